@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.20)
+project(pcdist VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: the metrics are losses in a training loop and must be fast.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Instruction set. "native" is fastest here; the valgrind regression gate builds with a
+# baseline architecture because valgrind cannot execute AVX-512.
+set(PCDIST_ARCH "native" CACHE STRING "Value for -march= (empty: compiler default)")
+option(PCDIST_BUILD_TESTS "Build pcdist_tests" ON)
+option(PCDIST_BUILD_BENCH "Build pcdist_bench (Google Benchmark)" ON)
+option(PCDIST_WERROR "Treat warnings as errors" OFF)
+
+add_library(pcdist_warnings INTERFACE)
+target_compile_options(pcdist_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+  -Wno-sign-conversion $<$<BOOL:${PCDIST_WERROR}>:-Werror>)
+if(PCDIST_ARCH)
+  target_compile_options(pcdist_warnings INTERFACE -march=${PCDIST_ARCH})
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nanoflann REQUIRED)
+find_package(OpenMP REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_subdirectory(metrics)
+add_subdirectory(lidar)
+add_subdirectory(cli)
+
+if(PCDIST_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(PCDIST_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,50 @@
+#pragma once
+/// @file auction_emd.hpp
+/// Earth mover's distance by Bertsekas' forward auction with epsilon scaling (DESIGN.md `emd`).
+
+#include <cstdint>
+#include <vector>
+
+#include "pcdist/cloud.hpp"
+#include "pcdist/metrics/ground_cost.hpp"
+#include "pcdist/metrics/status.hpp"
+
+namespace pcdist::metrics {
+
+struct AuctionEmdOptions {
+  GroundCost cost = GroundCost::euclidean;
+  /// Stop once the guaranteed gap bound is at most this fraction of the value (per-point cost).
+  double relative_gap = 1e-3;
+  /// Stop once epsilon is at most this (absolute, cost units); 0 = only relative_gap decides.
+  double final_epsilon = 0.0;
+  /// Epsilon is multiplied by this after each scaling phase, in (0, 1).
+  double epsilon_factor = 0.2;
+  /// Total bid budget over all phases; exhausted -> Status::max_iterations (0 = unlimited).
+  std::int64_t max_bids = 0;
+  bool compute_gradient = false;  ///< fill AuctionEmdResult::gradient
+  bool keep_assignment = false;   ///< fill AuctionEmdResult::assignment
+};
+
+struct AuctionEmdResult {
+  double value = 0.0;  ///< (1/n) sum_i c(x_i, y_phi(i))
+  Status status = Status::converged;
+  int iterations = 0;      ///< epsilon-scaling phases run
+  std::int64_t bids = 0;   ///< bids placed over all phases
+  double epsilon = 0.0;    ///< epsilon of the last phase
+  /// Guaranteed: value - gap_bound <= exact EMD <= value (gap_bound = final epsilon, per point).
+  double gap_bound = 0.0;
+  std::vector<std::int32_t> assignment;  ///< phi: X index -> Y index, a bijection (keep_assignment)
+  CloudGradient gradient;                ///< d value / d X through the assignment, #X by 3
+};
+
+/// EMD(X, Y) = (1/n) sum_i c(x_i, y_phi(i)), phi the bijection found by the auction.
+/// @param x  n by 3 (gradients w.r.t. it);  @param y  n by 3 (#X == #Y required)
+/// @return value, the bijection, epsilon, bid count and the bound value <= optimum + epsilon;
+///   gradient row i: (x_i - y_phi(i)) / (n ||x_i - y_phi(i)||) (euclidean) or 2 (x_i - y_phi(i)) / n.
+/// @throws std::invalid_argument on empty clouds, NaN/Inf, #X != #Y, or bad options
+/// @note O(n^2) memory-free bids (costs computed on the fly); single thread.
+///   Bertsekas, "The auction algorithm: a distributed relaxation method for the assignment problem",
+///   Annals of Operations Research 1988; Bertsekas & Castanon 1989 (epsilon scaling).
+AuctionEmdResult auction_emd(const Cloud& x, const Cloud& y, const AuctionEmdOptions& options = {});
+
+}  // namespace pcdist::metrics

@@ -1,0 +1,44 @@
+#pragma once
+/// @file chamfer.hpp
+/// Chamfer distance (DESIGN.md section 4, `cd`).
+
+#include <cstdint>
+#include <vector>
+
+#include "pcdist/cloud.hpp"
+#include "pcdist/metrics/nearest_neighbors.hpp"
+#include "pcdist/metrics/status.hpp"
+
+namespace pcdist::metrics {
+
+struct ChamferOptions {
+  bool squared = true;            ///< d^2 (PyTorch3D, PU-GAN); false: plain d
+  bool compute_gradient = false;  ///< fill ChamferResult::gradient
+  bool keep_indices = false;      ///< fill the nearest-index vectors
+  NeighborSearch search = NeighborSearch::automatic;
+};
+
+struct ChamferResult {
+  double value = 0.0;     ///< forward + backward
+  double forward = 0.0;   ///< mean_x min_y d(x, y)^q
+  double backward = 0.0;  ///< mean_y min_x d(x, y)^q
+  Status status = Status::converged;
+  int iterations = 0;
+  std::vector<std::int32_t> nearest_in_y;  ///< #X entries (keep_indices)
+  std::vector<std::int32_t> nearest_in_x;  ///< #Y entries (keep_indices)
+  CloudGradient gradient;                  ///< d value / d X, #X by 3 (compute_gradient)
+};
+
+/// Chamfer distance CD(X, Y) = mean_x min_y d(x,y)^2 + mean_y min_x d(x,y)^2 (q = 2 by default,
+/// q = 1 with squared = false).
+/// @param x  #X by 3, the prediction (gradients are taken with respect to it)
+/// @param y  #Y by 3, the target; #X != #Y allowed
+/// @return value, both directional means, optional nearest indices and gradient
+///   dCD/dx_i = q d_i^(q-2) (x_i - y_nn(i)) / #X + sum_{j : nn(j) = i} q d_j^(q-2) (x_i - y_j) / #Y
+///   (for q = 1 a subgradient, 0 where d = 0).
+/// @throws std::invalid_argument on an empty cloud or a NaN/Inf coordinate
+/// @note exact neighbours; O(#X #Y) brute force or O((#X + #Y) log) kd-tree; OpenMP; thread safe.
+///   Fan, Su, Guibas, "A point set generation network for 3D object reconstruction", CVPR 2017.
+ChamferResult chamfer(const Cloud& x, const Cloud& y, const ChamferOptions& options = {});
+
+}  // namespace pcdist::metrics

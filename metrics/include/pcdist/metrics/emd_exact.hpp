@@ -1,0 +1,36 @@
+#pragma once
+/// @file emd_exact.hpp
+/// Exact EMD through an optimal assignment (DESIGN.md `emd_exact`), for validation.
+
+#include <cstdint>
+#include <vector>
+
+#include "pcdist/cloud.hpp"
+#include "pcdist/metrics/ground_cost.hpp"
+#include "pcdist/metrics/status.hpp"
+
+namespace pcdist::metrics {
+
+struct EmdExactOptions {
+  GroundCost cost = GroundCost::euclidean;
+  bool compute_gradient = false;
+  bool keep_assignment = false;
+};
+
+struct EmdExactResult {
+  double value = 0.0;  ///< (1/n) sum_i c(x_i, y_phi*(i)), phi* optimal
+  Status status = Status::converged;
+  int iterations = 0;                    ///< augmenting paths
+  std::vector<std::int32_t> assignment;  ///< optimal phi: X index -> Y index (keep_assignment)
+  CloudGradient gradient;                ///< through the optimal assignment, #X by 3
+};
+
+/// Exact EMD by a shortest-augmenting-path assignment solver (Jonker-Volgenant family).
+/// @param x  n by 3;  @param y  n by 3 (#X == #Y required)
+/// @throws std::invalid_argument on empty clouds, NaN/Inf, #X != #Y
+/// @note O(n^3) worst case, O(n) memory beyond the cost rows computed on the fly; practical to ~8k.
+///   Jonker & Volgenant, "A shortest augmenting path algorithm for dense and sparse linear
+///   assignment problems", Computing 1987.
+EmdExactResult emd_exact(const Cloud& x, const Cloud& y, const EmdExactOptions& options = {});
+
+}  // namespace pcdist::metrics

@@ -1,0 +1,12 @@
+#pragma once
+/// @file ground_cost.hpp
+/// Ground cost c(x, y) of the assignment metrics (auction EMD, exact EMD).
+
+namespace pcdist::metrics {
+
+enum class GroundCost {
+  euclidean,          ///< c = ||x - y||_2 (DESIGN.md default for `emd`)
+  squared_euclidean,  ///< c = ||x - y||_2^2
+};
+
+}  // namespace pcdist::metrics

@@ -1,0 +1,43 @@
+#pragma once
+/// @file hausdorff.hpp
+/// Symmetric Hausdorff distance (DESIGN.md section 4, `hd`).
+
+#include <cstdint>
+#include <vector>
+
+#include "pcdist/cloud.hpp"
+#include "pcdist/metrics/nearest_neighbors.hpp"
+#include "pcdist/metrics/status.hpp"
+
+namespace pcdist::metrics {
+
+struct HausdorffOptions {
+  bool compute_gradient = false;  ///< fill HausdorffResult::gradient (a subgradient)
+  bool keep_indices = false;      ///< fill the nearest-index vectors
+  NeighborSearch search = NeighborSearch::automatic;
+};
+
+struct HausdorffResult {
+  double value = 0.0;     ///< max(forward, backward), not squared
+  double forward = 0.0;   ///< max_x min_y d(x, y)
+  double backward = 0.0;  ///< max_y min_x d(x, y)
+  Status status = Status::converged;
+  int iterations = 0;
+  /// The pair that attains `value`: x_index in X, y_index in Y (its nearest partner).
+  std::int32_t x_index = -1;
+  std::int32_t y_index = -1;
+  std::vector<std::int32_t> nearest_in_y;  ///< #X entries (keep_indices)
+  std::vector<std::int32_t> nearest_in_x;  ///< #Y entries (keep_indices)
+  CloudGradient gradient;                  ///< #X by 3 (compute_gradient)
+};
+
+/// HD(X, Y) = max( max_x min_y d(x,y), max_y min_x d(x,y) ), d Euclidean, not squared.
+/// @param x  #X by 3 (gradients w.r.t. it);  @param y  #Y by 3
+/// @return value, both directed distances, the attaining pair and optionally a subgradient:
+///   (x_a - y_b) / d(x_a, y_b) in row a for the attaining pair (a, b), zero elsewhere.
+/// @throws std::invalid_argument on an empty cloud or a NaN/Inf coordinate
+/// @note exact; same search as chamfer. Not the PU-GAN evaluation (sum of squared maxima).
+///   Huttenlocher, Klanderman, Rucklidge, "Comparing images using the Hausdorff distance", TPAMI 1993.
+HausdorffResult hausdorff(const Cloud& x, const Cloud& y, const HausdorffOptions& options = {});
+
+}  // namespace pcdist::metrics

@@ -1,0 +1,41 @@
+#pragma once
+/// @file nearest_neighbors.hpp
+/// Exact nearest neighbours between two clouds: a nanoflann kd-tree, or a blocked brute force
+/// that computes both directions from one pass over the #X x #Y distances (faster below ~10^7 pairs).
+
+#include <cstdint>
+#include <vector>
+
+#include "pcdist/cloud.hpp"
+
+namespace pcdist::metrics {
+
+/// Which exact search to use. `automatic` picks brute force when #X * #Y is small.
+enum class NeighborSearch { automatic, kd_tree, brute_force };
+
+/// For each query point: the index of its nearest reference point and the squared distance
+/// (recomputed in double from the coordinates). Ties go to the lowest index.
+struct NearestNeighbors {
+  std::vector<std::int32_t> index;
+  std::vector<double> squared_distance;
+};
+
+/// Both directions at once.
+struct BidirectionalNeighbors {
+  NearestNeighbors x_to_y;  ///< #X entries: nearest point of Y for each point of X
+  NearestNeighbors y_to_x;  ///< #Y entries: nearest point of X for each point of Y
+};
+
+/// Nearest point of `reference` for every point of `query`.
+/// @param query      #Q by 3, non-empty
+/// @param reference  #R by 3, non-empty
+/// @note O(#Q log #R) with the kd-tree, O(#Q #R) brute force; OpenMP over query points;
+///       the result does not depend on the thread count. Inputs are not validated here.
+NearestNeighbors nearest_neighbors(const Cloud& query, const Cloud& reference,
+                                   NeighborSearch search = NeighborSearch::automatic);
+
+/// Nearest neighbours X -> Y and Y -> X.
+BidirectionalNeighbors bidirectional_nearest_neighbors(const Cloud& x, const Cloud& y,
+                                                       NeighborSearch search = NeighborSearch::automatic);
+
+}  // namespace pcdist::metrics

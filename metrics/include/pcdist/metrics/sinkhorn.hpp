@@ -1,0 +1,48 @@
+#pragma once
+/// @file sinkhorn.hpp
+/// Entropic optimal transport by log-domain Sinkhorn (DESIGN.md `sinkhorn`).
+
+#include <Eigen/Core>
+
+#include "pcdist/cloud.hpp"
+#include "pcdist/metrics/status.hpp"
+
+namespace pcdist::metrics {
+
+struct SinkhornOptions {
+  /// Absolute regulariser eps in squared-distance units; 0 = relative_epsilon * extent^2, where
+  /// extent is the diagonal of the bounding box of X union Y (so the default is scale-free).
+  double epsilon = 0.0;
+  double relative_epsilon = 1e-3;
+  bool epsilon_scaling = true;   ///< anneal eps from ~extent^2 down to epsilon
+  double scaling_factor = 0.5;   ///< eps multiplier between annealing stages, in (0, 1)
+  int max_iterations = 1000;     ///< iterations at the target epsilon
+  double tolerance = 1e-5;       ///< stop when the L1 marginal error sum_j |P^T 1 - b|_j <= tolerance
+  bool debiased = false;         ///< also compute the debiased divergence S_eps
+  bool compute_gradient = false; ///< gradient of regularized_value (or of divergence when debiased)
+  bool keep_potentials = false;  ///< fill f and g
+};
+
+struct SinkhornResult {
+  double value = 0.0;              ///< <P_eps, C>, C_ij = ||x_i - y_j||^2 (equals POT ot.sinkhorn2)
+  double regularized_value = 0.0;  ///< OT_eps = <P, C> + eps KL(P | a b^T) = <a, f> + <b, g> at the optimum
+  double divergence = 0.0;         ///< S_eps = OT_eps(X,Y) - OT_eps(X,X)/2 - OT_eps(Y,Y)/2 (debiased)
+  double epsilon = 0.0;            ///< the absolute eps used
+  double marginal_error = 0.0;     ///< L1 error of the column marginal at exit
+  Status status = Status::converged;
+  int iterations = 0;              ///< Sinkhorn iterations, all stages together
+  Eigen::VectorXd f, g;            ///< dual potentials (keep_potentials)
+  CloudGradient gradient;          ///< row i: 2 sum_j P_ij (x_i - y_j) (minus the X-X term when debiased)
+};
+
+/// Entropic OT between uniform measures on X and Y with squared Euclidean cost.
+/// P_eps = argmin_P <P, C> + eps KL(P | a b^T) over couplings of a = 1/n, b = 1/m.
+/// @param x  #X by 3 (gradient w.r.t. it);  @param y  #Y by 3 (#X != #Y allowed)
+/// @throws std::invalid_argument on empty clouds, NaN/Inf, epsilon < 0 or bad options
+/// @note log-domain updates, O(n + m) memory (C never stored), O(n m) per iteration, OpenMP.
+///   Cuturi, "Sinkhorn distances", NeurIPS 2013; Schmitzer, "Stabilized sparse scaling algorithms
+///   for entropy regularized transport problems", SISC 2019; Feydy et al., "Interpolating between
+///   optimal transport and MMD using Sinkhorn divergences", AISTATS 2019.
+SinkhornResult sinkhorn(const Cloud& x, const Cloud& y, const SinkhornOptions& options = {});
+
+}  // namespace pcdist::metrics

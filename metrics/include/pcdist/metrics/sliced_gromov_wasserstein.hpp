@@ -1,0 +1,37 @@
+#pragma once
+/// @file sliced_gromov_wasserstein.hpp
+/// Sliced Gromov-Wasserstein discrepancy (DESIGN.md `sgw`).
+
+#include <cstdint>
+
+#include "pcdist/cloud.hpp"
+#include "pcdist/metrics/status.hpp"
+
+namespace pcdist::metrics {
+
+struct SlicedGromovWassersteinOptions {
+  int projections = 100;   ///< L, used when `directions` is empty
+  std::uint64_t seed = 0;  ///< for random_directions(projections, seed)
+  Directions directions;   ///< explicit L by 3 unit directions; overrides projections/seed
+  bool compute_gradient = false;
+};
+
+struct SlicedGromovWassersteinResult {
+  double value = 0.0;
+  Status status = Status::converged;
+  int iterations = 0;      ///< projections used (L)
+  CloudGradient gradient;  ///< through the sorting permutations and the chosen branch, #X by 3
+};
+
+/// SGW(X, Y) = (1/L) sum_l min( C(sort x^l, sort y^l), C(sort x^l, reverse sort y^l) ),
+/// C(u, v) = (1/n^2) sum_{i,k} ((u_i - u_k)^2 - (v_i - v_k)^2)^2, x^l = X theta_l.
+/// Evaluated in O(n) per projection after sorting through power sums of the centred projections.
+/// @param x  n by 3;  @param y  n by 3 (#X == #Y required). No root is taken.
+/// @throws std::invalid_argument on empty clouds, NaN/Inf, #X != #Y, L <= 0, bad directions
+/// @note translation invariant; scales as s^4. The identity/anti-identity choice is an upper bound
+///   of 1D GW for n > 6 (Beinert, Heiss, Steidl 2022).
+///   Vayer, Flamary, Tavenard, Chapel, Courty, "Sliced Gromov-Wasserstein", NeurIPS 2019.
+SlicedGromovWassersteinResult sliced_gromov_wasserstein(const Cloud& x, const Cloud& y,
+                                                        const SlicedGromovWassersteinOptions& options = {});
+
+}  // namespace pcdist::metrics

@@ -1,0 +1,39 @@
+#pragma once
+/// @file sliced_wasserstein.hpp
+/// Sliced Wasserstein distance (DESIGN.md `swd`), the paper's loss at p = 1.
+
+#include <cstdint>
+
+#include "pcdist/cloud.hpp"
+#include "pcdist/metrics/status.hpp"
+
+namespace pcdist::metrics {
+
+struct SlicedWassersteinOptions {
+  int projections = 100;     ///< L, used when `directions` is empty
+  int p = 1;                 ///< 1 or 2
+  std::uint64_t seed = 0;    ///< for random_directions(projections, seed)
+  Directions directions;     ///< explicit L by 3 unit directions; overrides projections/seed
+  bool compute_gradient = false;
+};
+
+struct SlicedWassersteinResult {
+  double value = 0.0;
+  Status status = Status::converged;
+  int iterations = 0;       ///< projections used (L)
+  CloudGradient gradient;   ///< d value / d X through the sorting permutations, #X by 3
+};
+
+/// p = 1: SWD = (1/L) sum_l W_1(theta_l # X, theta_l # Y);
+/// p = 2: SWD = ((1/L) sum_l W_2^2(theta_l # X, theta_l # Y))^(1/2).
+/// 1D W_p between uniform empirical measures via their quantile functions:
+/// W_p^p = int_0^1 |F_X^-1(t) - F_Y^-1(t)|^p dt (for n = m: (1/n) sum_i |x_(i) - y_(i)|^p).
+/// @param x  #X by 3 (gradient w.r.t. it);  @param y  #Y by 3 (#X != #Y allowed)
+/// @throws std::invalid_argument on empty clouds, NaN/Inf, p not in {1, 2}, L <= 0, bad directions
+/// @note O(L (n log n + m log m)); OpenMP over projections, result independent of thread count.
+///   Rabin, Peyre, Delon, Bernot, "Wasserstein barycenter and its application to texture mixing",
+///   SSVM 2011; Bonneel et al., "Sliced and Radon Wasserstein barycenters of measures", JMIV 2015.
+SlicedWassersteinResult sliced_wasserstein(const Cloud& x, const Cloud& y,
+                                           const SlicedWassersteinOptions& options = {});
+
+}  // namespace pcdist::metrics
