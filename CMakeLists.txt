@@ -11,16 +11,24 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
-# Instruction set. "native" is fastest here; the valgrind regression gate builds with a
-# baseline architecture because valgrind cannot execute AVX-512.
-set(PCDIST_ARCH "native" CACHE STRING "Value for -march= (empty: compiler default)")
+# Instruction set: AVX2 + FMA (x86-64-v3) when the build machine runs it. Not "native": valgrind
+# (the instruction-count regression gate) cannot execute AVX-512, and one build serves both.
+include(CheckCXXSourceRuns)
+check_cxx_source_runs("int main() { return __builtin_cpu_supports(\"avx2\") && __builtin_cpu_supports(\"fma\") ? 0 : 1; }"
+  PCDIST_HOST_HAS_AVX2)
+if(PCDIST_HOST_HAS_AVX2)
+  set(pcdist_default_arch "x86-64-v3")
+else()
+  set(pcdist_default_arch "")
+endif()
+set(PCDIST_ARCH "${pcdist_default_arch}" CACHE STRING "Value for -march= (empty: compiler default)")
 option(PCDIST_BUILD_TESTS "Build pcdist_tests" ON)
 option(PCDIST_BUILD_BENCH "Build pcdist_bench (Google Benchmark)" ON)
 option(PCDIST_WERROR "Treat warnings as errors" OFF)
 
 add_library(pcdist_warnings INTERFACE)
 target_compile_options(pcdist_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
-  -Wno-sign-conversion $<$<BOOL:${PCDIST_WERROR}>:-Werror>)
+  -Wno-sign-conversion -Wno-missing-field-initializers $<$<BOOL:${PCDIST_WERROR}>:-Werror>)
 if(PCDIST_ARCH)
   target_compile_options(pcdist_warnings INTERFACE -march=${PCDIST_ARCH})
 endif()

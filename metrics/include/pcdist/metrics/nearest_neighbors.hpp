@@ -14,7 +14,8 @@ namespace pcdist::metrics {
 enum class NeighborSearch { automatic, kd_tree, brute_force };
 
 /// For each query point: the index of its nearest reference point and the squared distance
-/// (recomputed in double from the coordinates). Ties go to the lowest index.
+/// (recomputed in double from the coordinates). Brute force breaks ties (equal float32 squared
+/// distances) by the lowest index; the kd-tree returns one of the tied points.
 struct NearestNeighbors {
   std::vector<std::int32_t> index;
   std::vector<double> squared_distance;

@@ -12,7 +12,7 @@ namespace pcdist::metrics {
 struct SlicedGromovWassersteinOptions {
   int projections = 100;   ///< L, used when `directions` is empty
   std::uint64_t seed = 0;  ///< for random_directions(projections, seed)
-  Directions directions;   ///< explicit L by 3 unit directions; overrides projections/seed
+  Directions directions{}; ///< explicit L by 3 unit directions; overrides projections/seed
   bool compute_gradient = false;
 };
 

@@ -13,7 +13,7 @@ struct SlicedWassersteinOptions {
   int projections = 100;     ///< L, used when `directions` is empty
   int p = 1;                 ///< 1 or 2
   std::uint64_t seed = 0;    ///< for random_directions(projections, seed)
-  Directions directions;     ///< explicit L by 3 unit directions; overrides projections/seed
+  Directions directions{};   ///< explicit L by 3 unit directions; overrides projections/seed
   bool compute_gradient = false;
 };
 

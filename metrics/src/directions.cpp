@@ -1,0 +1,52 @@
+#include "pcdist/metrics/directions.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+namespace pcdist::metrics {
+namespace {
+
+/// SplitMix64 (Steele, Lea, Flood 2014): a tiny, fully specified generator, so directions are
+/// identical on every standard library (std::normal_distribution is not).
+struct SplitMix64 {
+  std::uint64_t state;
+  std::uint64_t next() {
+    std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    return z ^ (z >> 31);
+  }
+  /// uniform in (0, 1]
+  double uniform() { return (static_cast<double>(next() >> 11) + 1.0) * 0x1.0p-53; }
+};
+
+}  // namespace
+
+Directions random_directions(int count, std::uint64_t seed) {
+  if (count <= 0) {
+    throw std::invalid_argument(fmt::format("pcdist::metrics::random_directions: count must be > 0, got {}", count));
+  }
+  SplitMix64 rng{seed};
+  Directions directions(count, 3);
+  for (int l = 0; l < count; ++l) {
+    double norm = 0.0;
+    do {  // Box-Muller pairs; a zero vector (probability ~0) is redrawn
+      double g[4];
+      for (int k = 0; k < 4; k += 2) {
+        const double r = std::sqrt(-2.0 * std::log(rng.uniform()));
+        const double a = 2.0 * std::numbers::pi * rng.uniform();
+        g[k] = r * std::cos(a);
+        g[k + 1] = r * std::sin(a);
+      }
+      for (int k = 0; k < 3; ++k) directions(l, k) = g[k];
+      norm = directions.row(l).norm();
+    } while (norm == 0.0);
+    directions.row(l) /= norm;
+  }
+  return directions;
+}
+
+}  // namespace pcdist::metrics

@@ -1,0 +1,57 @@
+#include "pcdist/metrics/hausdorff.hpp"
+
+#include <cmath>
+
+#include "pcdist/metrics/validation.hpp"
+
+namespace pcdist::metrics {
+namespace {
+
+/// Index of the largest nearest-neighbour distance (the first one on ties).
+Eigen::Index arg_max(const NearestNeighbors& nn) {
+  Eigen::Index best = 0;
+  for (Eigen::Index i = 1; i < static_cast<Eigen::Index>(nn.squared_distance.size()); ++i) {
+    if (nn.squared_distance[i] > nn.squared_distance[best]) best = i;
+  }
+  return best;
+}
+
+}  // namespace
+
+HausdorffResult hausdorff(const Cloud& x, const Cloud& y, const HausdorffOptions& options) {
+  require_valid_pair(x, y, "pcdist::metrics::hausdorff");
+  const BidirectionalNeighbors nn = bidirectional_nearest_neighbors(x, y, options.search);
+
+  const Eigen::Index fx = arg_max(nn.x_to_y);
+  const Eigen::Index by = arg_max(nn.y_to_x);
+  HausdorffResult result;
+  result.forward = std::sqrt(nn.x_to_y.squared_distance[fx]);
+  result.backward = std::sqrt(nn.y_to_x.squared_distance[by]);
+  if (result.forward >= result.backward) {
+    result.value = result.forward;
+    result.x_index = static_cast<std::int32_t>(fx);
+    result.y_index = nn.x_to_y.index[fx];
+  } else {
+    result.value = result.backward;
+    result.x_index = nn.y_to_x.index[by];
+    result.y_index = static_cast<std::int32_t>(by);
+  }
+
+  if (options.compute_gradient) {
+    // d/dx_a ||x_a - y_b|| = (x_a - y_b) / ||x_a - y_b||, at the attaining pair only.
+    result.gradient = CloudGradient::Zero(x.rows(), 3);
+    if (result.value > 0.0) {
+      for (int k = 0; k < 3; ++k) {
+        const double diff = static_cast<double>(x(result.x_index, k)) - static_cast<double>(y(result.y_index, k));
+        result.gradient(result.x_index, k) = static_cast<float>(diff / result.value);
+      }
+    }
+  }
+  if (options.keep_indices) {
+    result.nearest_in_y = nn.x_to_y.index;
+    result.nearest_in_x = nn.y_to_x.index;
+  }
+  return result;
+}
+
+}  // namespace pcdist::metrics

@@ -1,0 +1,91 @@
+#include "pcdist/metrics/sliced_wasserstein.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "pcdist/metrics/validation.hpp"
+#include "slicing.hpp"
+
+namespace pcdist::metrics {
+namespace {
+
+constexpr std::string_view kFunction = "pcdist::metrics::sliced_wasserstein";
+
+/// W_p^p between the uniform empirical measures of two sorted projections, integrating
+/// |F_X^-1(t) - F_Y^-1(t)|^p over t in [0, 1] segment by segment. Quantile breakpoints are i/n
+/// and j/m, compared exactly in integers (i m vs j n). If `coef` is given, coef[k] receives
+/// d W_p^p / d x_k for every point k of X (input order).
+double wasserstein_1d(const detail::SortedProjection& px, const detail::SortedProjection& py, int p, double* coef) {
+  const auto n = static_cast<std::int64_t>(px.order.size());
+  const auto m = static_cast<std::int64_t>(py.order.size());
+  double cost = 0.0;
+  if (n == m) {
+    const double w = 1.0 / static_cast<double>(n);
+    for (std::int64_t r = 0; r < n; ++r) {
+      const double diff = px.sorted(r) - py.sorted(r);
+      cost += p == 1 ? std::abs(diff) : diff * diff;
+      if (coef) coef[px.order[r]] = p == 1 ? w * ((diff > 0.0) - (diff < 0.0)) : 2.0 * w * diff;
+    }
+    return cost * w;
+  }
+  const double unit = 1.0 / (static_cast<double>(n) * static_cast<double>(m));
+  std::int64_t i = 0, j = 0, t = 0;  // t: position in [0, n m]
+  while (i < n && j < m) {
+    const std::int64_t next_x = (i + 1) * m, next_y = (j + 1) * n;
+    const std::int64_t end = std::min(next_x, next_y);
+    const double len = static_cast<double>(end - t) * unit;
+    const double diff = px.sorted(i) - py.sorted(j);
+    cost += (p == 1 ? std::abs(diff) : diff * diff) * len;
+    if (coef) coef[px.order[i]] += p == 1 ? len * ((diff > 0.0) - (diff < 0.0)) : 2.0 * len * diff;
+    t = end;
+    if (next_x == end) ++i;
+    if (next_y == end) ++j;
+  }
+  return cost;
+}
+
+}  // namespace
+
+SlicedWassersteinResult sliced_wasserstein(const Cloud& x, const Cloud& y, const SlicedWassersteinOptions& options) {
+  require_valid_pair(x, y, kFunction);
+  if (options.p != 1 && options.p != 2) {
+    throw std::invalid_argument(fmt::format("{}: p must be 1 or 2, got {}", kFunction, options.p));
+  }
+  const Directions theta = detail::resolve_directions(options.directions, options.projections, options.seed, kFunction);
+  const auto L = static_cast<int>(theta.rows());
+  const Eigen::Index n = x.rows();
+
+  std::vector<double> per_slice(L);
+  Eigen::MatrixXd coef;  // n by L: d W_p^p(slice l) / d (x_k . theta_l)
+  if (options.compute_gradient) coef = Eigen::MatrixXd::Zero(n, L);
+
+#pragma omp parallel
+  {
+    detail::SortedProjection px, py;
+#pragma omp for schedule(static)
+    for (int l = 0; l < L; ++l) {
+      px.compute(x, theta.row(l).data());
+      py.compute(y, theta.row(l).data());
+      per_slice[l] = wasserstein_1d(px, py, options.p, options.compute_gradient ? coef.col(l).data() : nullptr);
+    }
+  }
+
+  double mean = 0.0;
+  for (double c : per_slice) mean += c;
+  mean /= L;
+
+  SlicedWassersteinResult result;
+  result.iterations = L;
+  result.value = options.p == 1 ? mean : std::sqrt(mean);
+  if (options.compute_gradient) {
+    // p = 1: d/dX (1/L) sum_l W_1 ;  p = 2: d/dX sqrt(S) = dS/dX / (2 sqrt(S)), 0 at S = 0.
+    double scale = 1.0 / L;
+    if (options.p == 2) scale = result.value > 0.0 ? scale / (2.0 * result.value) : 0.0;
+    result.gradient = ((coef * theta) * scale).cast<float>();
+  }
+  return result;
+}
+
+}  // namespace pcdist::metrics

@@ -1,0 +1,45 @@
+#include "slicing.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "pcdist/metrics/argsort.hpp"
+#include "pcdist/metrics/directions.hpp"
+
+namespace pcdist::metrics::detail {
+
+Directions resolve_directions(const Directions& given, int projections, std::uint64_t seed,
+                              std::string_view function) {
+  if (given.rows() == 0) {
+    if (projections <= 0) {
+      throw std::invalid_argument(fmt::format("{}: the number of projections must be > 0, got {}", function, projections));
+    }
+    return random_directions(projections, seed);
+  }
+  for (Eigen::Index l = 0; l < given.rows(); ++l) {
+    const double norm = given.row(l).norm();
+    if (!std::isfinite(norm) || std::abs(norm - 1.0) > 1e-6) {
+      throw std::invalid_argument(
+          fmt::format("{}: direction {} must be a finite unit vector, has norm {}", function, l, norm));
+    }
+  }
+  return given;
+}
+
+void SortedProjection::compute(const Cloud& cloud, const double* theta) {
+  const auto n = static_cast<std::size_t>(cloud.rows());
+  value.resize(n);
+  key.resize(n);
+  const float* p = cloud.data();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double v = static_cast<double>(p[3 * i]) * theta[0] + static_cast<double>(p[3 * i + 1]) * theta[1] +
+                     static_cast<double>(p[3 * i + 2]) * theta[2];
+    value[i] = v;
+    key[i] = static_cast<float>(v);
+  }
+  radix_argsort(key, order, scratch);
+}
+
+}  // namespace pcdist::metrics::detail

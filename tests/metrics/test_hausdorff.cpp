@@ -1,0 +1,80 @@
+#include "pcdist/metrics/hausdorff.hpp"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "support/clouds.hpp"
+#include "support/naive.hpp"
+
+namespace pcdist::metrics {
+namespace {
+
+using namespace pcdist::testing;
+
+double naive_directed(const Cloud& a, const Cloud& b) {
+  double worst = 0.0;
+  for (double d2 : naive_min_squared(a, b)) worst = std::max(worst, d2);
+  return std::sqrt(worst);
+}
+
+TEST(Hausdorff, HandComputedCaseIsNotTheSquaredSum) {
+  Cloud x(2, 3), y(2, 3);
+  x << 0, 0, 0, 3, 0, 0;
+  y << 0, 0, 0, 0, 4, 0;
+  // X -> Y: point (3,0,0) is 3 from the origin; Y -> X: (0,4,0) is 4 from the origin.
+  const HausdorffResult r = hausdorff(x, y);
+  EXPECT_DOUBLE_EQ(r.forward, 3.0);
+  EXPECT_DOUBLE_EQ(r.backward, 4.0);
+  EXPECT_DOUBLE_EQ(r.value, 4.0);  // PU-GAN would report 3^2 + 4^2 = 25
+  EXPECT_EQ(r.x_index, 0);
+  EXPECT_EQ(r.y_index, 1);
+}
+
+TEST(Hausdorff, MatchesNaiveOracle) {
+  const std::vector<std::pair<Cloud, Cloud>> pairs = {
+      {uniform_cloud(500, 1), uniform_cloud(400, 2)},
+      {clustered_cloud(300, 3), clustered_cloud(350, 4)},
+      {scanline_cloud(600, 5), jittered(scanline_cloud(600, 5), 0.03f, 6)},
+  };
+  for (const auto& [x, y] : pairs) {
+    const double oracle = std::max(naive_directed(x, y), naive_directed(y, x));
+    for (NeighborSearch search : {NeighborSearch::brute_force, NeighborSearch::kd_tree}) {
+      EXPECT_NEAR(hausdorff(x, y, {.search = search}).value, oracle, 1e-9 * oracle);
+    }
+  }
+}
+
+TEST(Hausdorff, PropertiesZeroSymmetryScaling) {
+  const Cloud x = uniform_cloud(200, 7), y = clustered_cloud(150, 8);
+  EXPECT_EQ(hausdorff(x, x).value, 0.0);
+  EXPECT_DOUBLE_EQ(hausdorff(x, y).value, hausdorff(y, x).value);
+  const Cloud sx = x * 3.0f, sy = y * 3.0f;
+  EXPECT_NEAR(hausdorff(sx, sy).value, 3.0 * hausdorff(x, y).value, 1e-6);
+}
+
+TEST(Hausdorff, SubgradientMatchesFiniteDifferencesInBothDirections) {
+  // forward-attained and backward-attained cases
+  const Cloud x = uniform_cloud(20, 9);
+  Cloud y_near = jittered(x, 0.01f, 10);
+  y_near(4, 0) += 0.8f;  // Y's outlier: HD attained from Y's side
+  Cloud x_out = x;
+  x_out(7, 2) += 0.9f;   // X's outlier: HD attained from X's side
+  for (const auto& [px, py] : {std::pair{x, y_near}, std::pair{x_out, jittered(x, 0.01f, 11)}}) {
+    const HausdorffResult r = hausdorff(px, py, {.compute_gradient = true});
+    const Eigen::MatrixXd fd =
+        finite_difference_gradient([&](const Cloud& p) { return hausdorff(p, py).value; }, px, 1e-4f);
+    EXPECT_LT((r.gradient.cast<double>() - fd).cwiseAbs().maxCoeff(), 1e-3);
+    EXPECT_NEAR(r.gradient.row(r.x_index).norm(), 1.0, 1e-6);  // unit vector at the attaining point
+  }
+}
+
+TEST(Hausdorff, RejectsBadInput) {
+  EXPECT_THROW(hausdorff(Cloud(0, 3), uniform_cloud(3, 1)), std::invalid_argument);
+  Cloud bad = uniform_cloud(3, 1);
+  bad(0, 0) = std::nanf("");
+  EXPECT_THROW(hausdorff(uniform_cloud(3, 2), bad), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace pcdist::metrics

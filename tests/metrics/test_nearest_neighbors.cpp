@@ -1,0 +1,69 @@
+#include "pcdist/metrics/nearest_neighbors.hpp"
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include "support/clouds.hpp"
+#include "support/naive.hpp"
+
+namespace pcdist::metrics {
+namespace {
+
+using testing::naive_min_squared;
+using testing::uniform_cloud;
+
+void expect_exact(const NearestNeighbors& nn, const Cloud& query, const Cloud& reference) {
+  const auto oracle = naive_min_squared(query, reference);
+  ASSERT_EQ(nn.index.size(), static_cast<size_t>(query.rows()));
+  for (Eigen::Index i = 0; i < query.rows(); ++i) {
+    // the found point is at the true minimum distance (up to float32 rounding of the search)
+    EXPECT_NEAR(nn.squared_distance[i], oracle[i], 1e-6 * (1.0 + oracle[i])) << "query " << i;
+    EXPECT_DOUBLE_EQ(nn.squared_distance[i], testing::naive_squared_distance(query, i, reference, nn.index[i]));
+  }
+}
+
+TEST(NearestNeighbors, BruteForceAndKdTreeMatchNaiveSearch) {
+  const Cloud x = uniform_cloud(700, 1);
+  const Cloud y = uniform_cloud(333, 2);  // not a multiple of the SIMD width: padding is exercised
+  for (NeighborSearch search : {NeighborSearch::brute_force, NeighborSearch::kd_tree, NeighborSearch::automatic}) {
+    const BidirectionalNeighbors nn = bidirectional_nearest_neighbors(x, y, search);
+    expect_exact(nn.x_to_y, x, y);
+    expect_exact(nn.y_to_x, y, x);
+    expect_exact(nearest_neighbors(x, y, search), x, y);
+  }
+}
+
+TEST(NearestNeighbors, LargerThanOneBlockOfColumns) {
+  const Cloud x = uniform_cloud(50, 3);
+  const Cloud y = uniform_cloud(2500, 4);  // several 1024-column blocks
+  const BidirectionalNeighbors nn = bidirectional_nearest_neighbors(x, y, NeighborSearch::brute_force);
+  expect_exact(nn.x_to_y, x, y);
+  expect_exact(nn.y_to_x, y, x);
+}
+
+TEST(NearestNeighbors, TiesGoToLowestIndexWhateverTheThreadCount) {
+  Cloud y(4, 3);
+  y << 1, 0, 0, -1, 0, 0, 0, 1, 0, 1, 0, 0;  // points 0 and 3 coincide; 0, 1, 2 equidistant from origin
+  Cloud x = Cloud::Zero(3, 3);
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    const auto nn = bidirectional_nearest_neighbors(x, y, NeighborSearch::brute_force);
+    for (int i = 0; i < 3; ++i) EXPECT_EQ(nn.x_to_y.index[i], 0);
+    for (int j = 0; j < 4; ++j) EXPECT_EQ(nn.y_to_x.index[j], 0);  // all x coincide
+  }
+  omp_set_num_threads(omp_get_num_procs());
+}
+
+TEST(NearestNeighbors, ResultIndependentOfThreadCount) {
+  const Cloud x = uniform_cloud(999, 5), y = uniform_cloud(1001, 6);
+  omp_set_num_threads(1);
+  const auto one = bidirectional_nearest_neighbors(x, y, NeighborSearch::brute_force);
+  omp_set_num_threads(2);
+  const auto two = bidirectional_nearest_neighbors(x, y, NeighborSearch::brute_force);
+  omp_set_num_threads(omp_get_num_procs());
+  EXPECT_EQ(one.x_to_y.index, two.x_to_y.index);
+  EXPECT_EQ(one.y_to_x.index, two.y_to_x.index);
+}
+
+}  // namespace
+}  // namespace pcdist::metrics

@@ -1,0 +1,98 @@
+#include "pcdist/metrics/sliced_gromov_wasserstein.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "pcdist/metrics/directions.hpp"
+#include "support/clouds.hpp"
+
+namespace pcdist::metrics {
+namespace {
+
+using namespace pcdist::testing;
+
+/// DESIGN.md's definition evaluated literally in O(n^2): C(u, v) = (1/n^2) sum_{i,k} ((u_i - u_k)^2 - (v_i - v_k)^2)^2.
+double brute_force_cost(const std::vector<double>& u, const std::vector<double>& v) {
+  const auto n = static_cast<double>(u.size());
+  double s = 0.0;
+  for (std::size_t i = 0; i < u.size(); ++i)
+    for (std::size_t k = 0; k < u.size(); ++k) {
+      const double d = std::pow(u[i] - u[k], 2) - std::pow(v[i] - v[k], 2);
+      s += d * d;
+    }
+  return s / (n * n);
+}
+
+double oracle_sgw(const Cloud& x, const Cloud& y, const Directions& theta) {
+  double total = 0.0;
+  for (Eigen::Index l = 0; l < theta.rows(); ++l) {
+    std::vector<double> u, v;
+    for (Eigen::Index i = 0; i < x.rows(); ++i) u.push_back(x.row(i).cast<double>().dot(theta.row(l)));
+    for (Eigen::Index i = 0; i < y.rows(); ++i) v.push_back(y.row(i).cast<double>().dot(theta.row(l)));
+    std::sort(u.begin(), u.end());
+    std::sort(v.begin(), v.end());
+    const double same = brute_force_cost(u, v);
+    std::reverse(v.begin(), v.end());
+    total += std::min(same, brute_force_cost(u, v));
+  }
+  return total / static_cast<double>(theta.rows());
+}
+
+TEST(SlicedGromovWasserstein, MatchesBruteForceDefinition) {
+  const Directions theta = random_directions(10, 4);
+  const std::vector<std::pair<Cloud, Cloud>> pairs = {
+      {uniform_cloud(120, 1), uniform_cloud(120, 2)},
+      {clustered_cloud(90, 3), scanline_cloud(90, 4)},
+      {scanline_cloud(300, 5), jittered(scanline_cloud(300, 5), 0.05f, 6)},
+  };
+  for (const auto& [x, y] : pairs) {
+    const double oracle = oracle_sgw(x, y, theta);
+    EXPECT_NEAR(sliced_gromov_wasserstein(x, y, {.directions = theta}).value, oracle, 1e-8 * oracle + 1e-14);
+  }
+}
+
+TEST(SlicedGromovWasserstein, ReversedBranchIsChosenForMirroredClouds) {
+  // Y = mirror image of X: on every direction the anti-identity matching is exact, so SGW = 0.
+  const Cloud x = uniform_cloud(50, 7);
+  const Cloud y = -x;
+  EXPECT_NEAR(sliced_gromov_wasserstein(x, y).value, 0.0, 1e-12);
+}
+
+TEST(SlicedGromovWasserstein, PropertiesZeroSymmetryTranslationScaling) {
+  const Cloud x = uniform_cloud(200, 8), y = clustered_cloud(200, 9);
+  EXPECT_EQ(sliced_gromov_wasserstein(x, x).value, 0.0);
+  const double base = sliced_gromov_wasserstein(x, y).value;
+  EXPECT_NEAR(sliced_gromov_wasserstein(y, x).value, base, 1e-9 * base);
+  Cloud shifted = y;
+  shifted.rowwise() += Eigen::RowVector3f(3.0f, -2.0f, 10.0f);
+  EXPECT_NEAR(sliced_gromov_wasserstein(x, shifted).value, base, 1e-4 * base);  // float32 shift rounding
+  const Cloud sx = x * 2.0f, sy = y * 2.0f;
+  EXPECT_NEAR(sliced_gromov_wasserstein(sx, sy).value, 16.0 * base, 1e-9 * 16.0 * base);
+}
+
+TEST(SlicedGromovWasserstein, GradientMatchesFiniteDifferences) {
+  const Cloud x = uniform_cloud(20, 10), y = clustered_cloud(20, 11);
+  const SlicedGromovWassersteinOptions options{.projections = 30, .seed = 2};
+  SlicedGromovWassersteinOptions with_gradient = options;
+  with_gradient.compute_gradient = true;
+  const Eigen::MatrixXd analytic = sliced_gromov_wasserstein(x, y, with_gradient).gradient.cast<double>();
+  const Eigen::MatrixXd fd = finite_difference_gradient(
+      [&](const Cloud& c) { return sliced_gromov_wasserstein(c, y, options).value; }, x, 1e-4f);
+  EXPECT_LT((analytic - fd).cwiseAbs().maxCoeff(), 2e-3 * fd.cwiseAbs().maxCoeff());
+}
+
+TEST(SlicedGromovWasserstein, RejectsUnequalSizesAndBadOptions) {
+  try {
+    sliced_gromov_wasserstein(uniform_cloud(10, 1), uniform_cloud(11, 2));
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("sliced_gromov_wasserstein: needs clouds of equal size"), std::string::npos);
+  }
+  EXPECT_THROW(sliced_gromov_wasserstein(uniform_cloud(10, 1), uniform_cloud(10, 2), {.projections = -1}),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace pcdist::metrics
