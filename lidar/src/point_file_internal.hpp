@@ -131,6 +131,65 @@ void store_le(std::string& out, T value) {
   out.append(reinterpret_cast<const char*>(bytes), sizeof(T));
 }
 
+/// The scalar types of PLY properties and PCD fields.
+enum class Scalar { i8, u8, i16, u16, i32, u32, i64, u64, f32, f64 };
+
+inline std::size_t scalar_size(Scalar s) {
+  switch (s) {
+    case Scalar::i8: case Scalar::u8: return 1;
+    case Scalar::i16: case Scalar::u16: return 2;
+    case Scalar::i32: case Scalar::u32: case Scalar::f32: return 4;
+    case Scalar::i64: case Scalar::u64: case Scalar::f64: return 8;
+  }
+  return 0;
+}
+inline bool is_float(Scalar s) { return s == Scalar::f32 || s == Scalar::f64; }
+
+/// A little-endian binary value of type `s` at `p`, converted to float.
+inline float load_scalar(const char* p, Scalar s) {
+  switch (s) {
+    case Scalar::i8: return static_cast<float>(load_le<std::int8_t>(p));
+    case Scalar::u8: return static_cast<float>(load_le<std::uint8_t>(p));
+    case Scalar::i16: return static_cast<float>(load_le<std::int16_t>(p));
+    case Scalar::u16: return static_cast<float>(load_le<std::uint16_t>(p));
+    case Scalar::i32: return static_cast<float>(load_le<std::int32_t>(p));
+    case Scalar::u32: return static_cast<float>(load_le<std::uint32_t>(p));
+    case Scalar::i64: return static_cast<float>(load_le<std::int64_t>(p));
+    case Scalar::u64: return static_cast<float>(load_le<std::uint64_t>(p));
+    case Scalar::f32: return load_le<float>(p);
+    case Scalar::f64: return static_cast<float>(load_le<double>(p));
+  }
+  return 0.0f;
+}
+
+/// An ascii value of type `s` (integers must be integers in range), converted to float.
+inline bool parse_scalar(std::string_view token, Scalar s, float& value) {
+  if (s == Scalar::f32) return parse_number(token, value);
+  if (s == Scalar::f64) {
+    double d = 0.0;
+    if (!parse_number(token, d)) return false;
+    value = static_cast<float>(d);
+    return true;
+  }
+  if (s == Scalar::u64) {
+    std::uint64_t u = 0;
+    if (!parse_number(token, u)) return false;
+    value = static_cast<float>(u);
+    return true;
+  }
+  std::int64_t i = 0;
+  if (!parse_number(token, i)) return false;
+  const unsigned bits = static_cast<unsigned>(8 * scalar_size(s));
+  const bool is_signed = s == Scalar::i8 || s == Scalar::i16 || s == Scalar::i32 || s == Scalar::i64;
+  if (bits < 64) {
+    const std::int64_t lo = is_signed ? -(std::int64_t{1} << (bits - 1)) : 0;
+    const std::int64_t hi = is_signed ? (std::int64_t{1} << (bits - 1)) - 1 : (std::int64_t{1} << bits) - 1;
+    if (i < lo || i > hi) return false;
+  }
+  value = static_cast<float>(i);
+  return true;
+}
+
 /// Names "col3", "col4", ... for extra columns 3 .. columns-1.
 inline std::vector<std::string> column_names(std::size_t first, std::size_t columns) {
   std::vector<std::string> names;
