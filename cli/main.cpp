@@ -1,7 +1,27 @@
-// pcdist — one command over the suite. Subcommands are registered in their own files.
-#include <cstdio>
+// pcdist — one command over the suite: `pcdist <subcommand> ...`, `pcdist --help`.
+// Exit codes: 0 success, 2 bad input or options (one line on stderr naming the file or option).
 
-int main() {
-  std::puts("pcdist: subcommands arrive with the metrics issue");
+#include <cstdio>
+#include <exception>
+
+#include <fmt/format.h>
+
+#include "commands.hpp"
+#include "usage_error.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"pcdist: point-cloud distances (CD, HD, EMD, Sinkhorn, SWD, SGW), perturbations, lidar data"};
+  app.require_subcommand(1);
+  pcdist::cli::add_distance_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);  // prints help (code 0) or the parse error
+    return code == 0 ? 0 : pcdist::cli::kExitBadInput;
+  } catch (const std::exception& e) {
+    const auto* sub = app.get_subcommands().empty() ? nullptr : app.get_subcommands().front();
+    fmt::print(stderr, "pcdist{}: {}\n", sub ? " " + sub->get_name() : "", e.what());
+    return pcdist::cli::kExitBadInput;
+  }
   return 0;
 }

@@ -11,10 +11,9 @@ namespace pcdist::metrics {
 namespace {
 
 // Brute force is faster than the kd-tree up to about this many pairs (bench/bench_metrics.cpp).
-constexpr double kBruteForceMaxPairs = 6.0e7;
+constexpr double kBruteForceMaxPairs = 3.0e7;
 // Y is processed in blocks that stay in L1 together with their running column minima.
 constexpr Eigen::Index kBlock = 1024;
-constexpr int kLanes = 16;
 
 double squared_distance(const Cloud& a, Eigen::Index i, const Cloud& b, Eigen::Index j) {
   double s = 0.0;
@@ -23,6 +22,26 @@ double squared_distance(const Cloud& a, Eigen::Index i, const Cloud& b, Eigen::I
     s += d * d;
   }
   return s;
+}
+
+// GCC/Clang vector extensions: 8 floats / 8 int32 (one AVX register), element-wise operators.
+using f32x8 = float __attribute__((vector_size(32)));
+using i32x8 = std::int32_t __attribute__((vector_size(32)));
+constexpr int kLanes = 8;
+
+f32x8 load(const float* p) {
+  f32x8 v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return v;
+}
+i32x8 load(const std::int32_t* p) {
+  i32x8 v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return v;
+}
+template <class V, class T>
+void store(T* p, const V& v) {
+  __builtin_memcpy(p, &v, sizeof v);
 }
 
 /// Y as structure of arrays, padded to a multiple of kLanes with far-away points.
@@ -41,13 +60,63 @@ struct PaddedColumns {
   }
 };
 
-/// One pass over all #X x #Y squared distances (float), keeping row and column minima.
+/// Running minimum of one query row over the lanes: best squared distance and its column.
+struct RowMin {
+  f32x8 best = std::numeric_limits<float>::infinity() - f32x8{};
+  i32x8 arg = i32x8{};
+  /// Folds the lanes into (value, index) already held for the row: smallest d, then lowest index.
+  void reduce_into(float& value, std::int32_t& index) const {
+    for (int l = 0; l < kLanes; ++l) {
+      if (best[l] < value || (best[l] == value && arg[l] < index)) {
+        value = best[l];
+        index = arg[l];
+      }
+    }
+  }
+};
+
+/// Squared distances from rows i0 and i0 + 1 of X to columns [j0, j1) of Y (two rows share each
+/// load of Y and of the column minima). Updates the rows' minima and, if kColumns, the columns'.
+template <bool kColumns>
+void scan_row_pair(const Cloud& x, Eigen::Index i0, Eigen::Index i1, const PaddedColumns& cols, Eigen::Index j0,
+                   Eigen::Index j1, RowMin& r0, RowMin& r1, float* col_best, std::int32_t* col_arg) {
+  const f32x8 ax = x(i0, 0) - f32x8{}, ay = x(i0, 1) - f32x8{}, az = x(i0, 2) - f32x8{};
+  const f32x8 bx = x(i1, 0) - f32x8{}, by = x(i1, 1) - f32x8{}, bz = x(i1, 2) - f32x8{};
+  const i32x8 ia = static_cast<std::int32_t>(i0) - i32x8{}, ib = static_cast<std::int32_t>(i1) - i32x8{};
+  i32x8 jv;
+  for (int l = 0; l < kLanes; ++l) jv[l] = static_cast<std::int32_t>(j0) + l;
+  for (Eigen::Index j = j0; j < j1; j += kLanes, jv += kLanes) {
+    const f32x8 yx = load(&cols.x[j]), yy = load(&cols.y[j]), yz = load(&cols.z[j]);
+    f32x8 dx = ax - yx, dy = ay - yy, dz = az - yz;
+    const f32x8 da = dx * dx + dy * dy + dz * dz;
+    dx = bx - yx, dy = by - yy, dz = bz - yz;
+    const f32x8 db = dx * dx + dy * dy + dz * dz;
+    auto better = da < r0.best;
+    r0.best = better ? da : r0.best;
+    r0.arg = better ? jv : r0.arg;
+    better = db < r1.best;
+    r1.best = better ? db : r1.best;
+    r1.arg = better ? jv : r1.arg;
+    if constexpr (kColumns) {
+      const auto b_wins = db < da;  // ties keep the lower row i0
+      const f32x8 d = b_wins ? db : da;
+      const i32x8 who = b_wins ? ib : ia;
+      const f32x8 cb = load(col_best + j);
+      const auto col_better = d < cb;
+      store(col_best + j, col_better ? d : cb);
+      store(col_arg + j, col_better ? who : load(col_arg + j));
+    }
+  }
+}
+
+/// One pass over all #X x #Y squared distances (float), keeping row and, optionally, column minima.
 /// Ties go to the lowest index in both directions, independent of the thread count.
 void brute_force(const Cloud& x, const Cloud& y, std::vector<std::int32_t>& row_index,
                  std::vector<std::int32_t>* col_index) {
   const PaddedColumns cols(y);
   const Eigen::Index n = x.rows();
   const Eigen::Index m_padded = static_cast<Eigen::Index>(cols.x.size());
+  const Eigen::Index pairs = (n + 1) / 2;  // row pairs (i, i + 1); an odd last row pairs with itself
   row_index.assign(n, 0);
   std::vector<float> row_best(n, std::numeric_limits<float>::infinity());
   const bool want_cols = col_index != nullptr;
@@ -69,42 +138,16 @@ void brute_force(const Cloud& x, const Cloud& y, std::vector<std::int32_t>& row_
     for (Eigen::Index j0 = 0; j0 < m_padded; j0 += kBlock) {
       const Eigen::Index j1 = std::min(m_padded, j0 + kBlock);
 #pragma omp for schedule(static)
-      for (Eigen::Index i = 0; i < n; ++i) {
-        const float px = x(i, 0), py = x(i, 1), pz = x(i, 2);
-        const auto ii = static_cast<std::int32_t>(i);
-        alignas(64) float best[kLanes];
-        alignas(64) std::int32_t arg[kLanes];
-        for (int l = 0; l < kLanes; ++l) {
-          best[l] = std::numeric_limits<float>::infinity();
-          arg[l] = 0;
+      for (Eigen::Index pair = 0; pair < pairs; ++pair) {
+        const Eigen::Index i0 = 2 * pair, i1 = std::min(i0 + 1, n - 1);
+        RowMin r0, r1;
+        if (want_cols) {
+          scan_row_pair<true>(x, i0, i1, cols, j0, j1, r0, r1, cb, ca);
+        } else {
+          scan_row_pair<false>(x, i0, i1, cols, j0, j1, r0, r1, cb, ca);
         }
-        for (Eigen::Index jb = j0; jb < j1; jb += kLanes) {
-#pragma omp simd
-          for (int l = 0; l < kLanes; ++l) {
-            const Eigen::Index j = jb + l;
-            const float dx = px - cols.x[j], dy = py - cols.y[j], dz = pz - cols.z[j];
-            const float d = dx * dx + dy * dy + dz * dz;
-            const bool row_better = d < best[l];
-            best[l] = row_better ? d : best[l];
-            arg[l] = row_better ? static_cast<std::int32_t>(j) : arg[l];
-            if (want_cols) {
-              const bool col_better = d < cb[j];
-              cb[j] = col_better ? d : cb[j];
-              ca[j] = col_better ? ii : ca[j];
-            }
-          }
-        }
-        // lanes hold disjoint j; reduce to the smallest d, lowest j on ties
-        float b = row_best[i];
-        std::int32_t a = row_index[i];
-        for (int l = 0; l < kLanes; ++l) {
-          if (best[l] < b || (best[l] == b && arg[l] < a)) {
-            b = best[l];
-            a = arg[l];
-          }
-        }
-        row_best[i] = b;
-        row_index[i] = a;
+        r0.reduce_into(row_best[i0], row_index[i0]);
+        if (i1 != i0) r1.reduce_into(row_best[i1], row_index[i1]);
       }
     }
   }

@@ -1,0 +1,11 @@
+#pragma once
+// Each subcommand adds itself to the app; its callback runs after parsing and throws
+// UsageError (or the libraries' std::invalid_argument / std::runtime_error) on bad input.
+
+#include <CLI/CLI.hpp>
+
+namespace pcdist::cli {
+
+void add_distance_command(CLI::App& app);
+
+}  // namespace pcdist::cli

@@ -1,0 +1,15 @@
+#pragma once
+// A problem with what the user asked for (bad option, unreadable input): one line on stderr, exit 2.
+
+#include <stdexcept>
+
+namespace pcdist::cli {
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// Exit code for bad input or options, as every pcdist subcommand documents.
+inline constexpr int kExitBadInput = 2;
+
+}  // namespace pcdist::cli
