@@ -1,0 +1,611 @@
+#include "pcdist/metrics/auction_emd.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string_view>
+#include <vector>
+
+#if defined(__AVX2__) && defined(__FMA__)
+#include <immintrin.h>
+#define PCDIST_AUCTION_AVX2 1
+#endif
+
+#include <fmt/format.h>
+
+#include "assignment_common.hpp"
+#include "pcdist/metrics/validation.hpp"
+
+// Forward auction (Bertsekas 1988) with epsilon scaling (Bertsekas & Castanon 1989), minimisation form.
+// Person i (a point of X) bids for the object j (a point of Y) minimising c_ij + p_j; the bid raises
+// p_j by (second best - best) + eps. A phase ends when every person is assigned; then every person is
+// within eps of its best object (eps-complementary slackness), so cost <= optimum + n eps.
+//
+// Implementation choices:
+// - costs on the fly from a centred structure-of-arrays copy of Y; the bid scan (best and second best
+//   of c_ij + p_j over all j) runs in float, 8 lanes (AVX2), with a double fallback when eps gets
+//   below what float prices can resolve;
+// - between phases prices are kept and only persons that violate eps-CS for the new eps are released
+//   (a person's best value can only rise while it holds its object, so the others stay happy);
+// - after each phase one full scan computes the dual lower bound
+//   D = sum_i min_j (c_ij + p_j) - sum_j p_j <= optimum (weak duality, for any prices), with a margin for
+//   the float rounding of c and p, giving the honest gap_bound = value - D / n <= eps (+ rounding).
+//   The same scan caches each person's best / second best for its next bid (valid while the price of
+//   its best object is unchanged: the cached second best is then a lower bound, so the bid is valid).
+
+namespace pcdist::metrics {
+namespace {
+
+constexpr std::string_view kName = "pcdist::metrics::auction_emd";
+
+void validate_options(const AuctionEmdOptions& o) {
+  if (!std::isfinite(o.relative_gap) || o.relative_gap < 0.0) {
+    throw std::invalid_argument(fmt::format("{}: relative_gap must be finite and >= 0, got {}", kName, o.relative_gap));
+  }
+  if (!std::isfinite(o.final_epsilon) || o.final_epsilon < 0.0) {
+    throw std::invalid_argument(
+        fmt::format("{}: final_epsilon must be finite and >= 0, got {}", kName, o.final_epsilon));
+  }
+  if (o.relative_gap <= 0.0 && o.final_epsilon <= 0.0) {
+    throw std::invalid_argument(fmt::format(
+        "{}: no stopping rule: relative_gap and final_epsilon are both <= 0 (set one of them > 0)", kName));
+  }
+  if (!(o.epsilon_factor > 0.0 && o.epsilon_factor < 1.0)) {
+    throw std::invalid_argument(
+        fmt::format("{}: epsilon_factor must be in (0, 1), got {}", kName, o.epsilon_factor));
+  }
+  if (o.max_bids < 0) {
+    throw std::invalid_argument(fmt::format("{}: max_bids must be >= 0 (0 = unlimited), got {}", kName, o.max_bids));
+  }
+}
+
+/// Where the clouds live: the common centre and bounds used for the rounding margins.
+struct Geometry {
+  double centre[3] = {0.0, 0.0, 0.0};
+  double radius = 0.0;      ///< max ||p - centre|| over both clouds
+  double diameter = 0.0;    ///< ||extent of the joint bounding box||, >= any pair distance
+  double cost_scale = 0.0;  ///< upper bound on any c_ij
+};
+
+Geometry make_geometry(const Cloud& x, const Cloud& y, GroundCost cost) {
+  Geometry g;
+  double lo[3], hi[3];
+  for (int k = 0; k < 3; ++k) {
+    lo[k] = std::numeric_limits<double>::infinity();
+    hi[k] = -lo[k];
+  }
+  for (const Cloud* c : {&x, &y}) {
+    for (Eigen::Index i = 0; i < c->rows(); ++i) {
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = std::min(lo[k], static_cast<double>((*c)(i, k)));
+        hi[k] = std::max(hi[k], static_cast<double>((*c)(i, k)));
+      }
+    }
+  }
+  double ext2 = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    g.centre[k] = 0.5 * (lo[k] + hi[k]);
+    ext2 += (hi[k] - lo[k]) * (hi[k] - lo[k]);
+  }
+  g.diameter = std::sqrt(ext2);
+  g.radius = 0.5 * g.diameter;  // the bounding-box centre is within half the box diagonal of every point
+  g.cost_scale = cost == GroundCost::euclidean ? g.diameter : g.diameter * g.diameter;
+  return g;
+}
+
+template <typename T>
+struct Bid {
+  std::int32_t j = -1;  ///< best object
+  T w1;                 ///< best value c_ij + p_j
+  T w2;                 ///< second best value (+inf if there is none)
+};
+
+// ---- the bid scan: best and second best of c(q, y_j) + p_j over all (padded) objects ----------
+
+template <typename T, bool Squared>
+Bid<T> scan_scalar(const T* yx, const T* yy, const T* yz, const T* p, std::int32_t count, T qx, T qy, T qz) {
+  T best = std::numeric_limits<T>::infinity();
+  T second = best;
+  std::int32_t arg = 0;
+  for (std::int32_t j = 0; j < count; ++j) {
+    const T dx = yx[j] - qx, dy = yy[j] - qy, dz = yz[j] - qz;
+    const T d2 = dx * dx + dy * dy + dz * dz;
+    const T v = (Squared ? d2 : std::sqrt(d2)) + p[j];
+    if (v < best) {
+      second = best;
+      best = v;
+      arg = j;
+    } else if (v < second) {
+      second = v;
+    }
+  }
+  return {arg, best, second};
+}
+
+#ifdef PCDIST_AUCTION_AVX2
+template <typename T>
+Bid<T> reduce_lanes(const T* best, const T* second, const std::int32_t* arg, int lanes) {
+  int l = 0;
+  for (int k = 1; k < lanes; ++k) {
+    if (best[k] < best[l] || (best[k] == best[l] && arg[k] < arg[l])) l = k;
+  }
+  T w2 = std::numeric_limits<T>::infinity();
+  for (int k = 0; k < lanes; ++k) {
+    w2 = std::min(w2, second[k]);
+    if (k != l) w2 = std::min(w2, best[k]);
+  }
+  return {arg[l], best[l], w2};
+}
+
+/// float, 2 x 8 lanes; count is a multiple of 16 (padding objects have price +inf).
+template <bool Squared>
+Bid<float> scan_avx2(const float* yx, const float* yy, const float* yz, const float* p, std::int32_t count,
+                     float qx, float qy, float qz) {
+  const __m256 bx = _mm256_set1_ps(qx), by = _mm256_set1_ps(qy), bz = _mm256_set1_ps(qz);
+  const __m256 inf = _mm256_set1_ps(std::numeric_limits<float>::infinity());
+  __m256 best0 = inf, best1 = inf, sec0 = inf, sec1 = inf;
+  __m256i arg0 = _mm256_setzero_si256(), arg1 = _mm256_setzero_si256();
+  __m256i idx0 = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  __m256i idx1 = _mm256_setr_epi32(8, 9, 10, 11, 12, 13, 14, 15);
+  const __m256i step = _mm256_set1_epi32(16);
+  for (std::int32_t j = 0; j < count; j += 16) {
+    __m256 dx0 = _mm256_sub_ps(_mm256_loadu_ps(yx + j), bx);
+    __m256 dx1 = _mm256_sub_ps(_mm256_loadu_ps(yx + j + 8), bx);
+    __m256 dy0 = _mm256_sub_ps(_mm256_loadu_ps(yy + j), by);
+    __m256 dy1 = _mm256_sub_ps(_mm256_loadu_ps(yy + j + 8), by);
+    __m256 dz0 = _mm256_sub_ps(_mm256_loadu_ps(yz + j), bz);
+    __m256 dz1 = _mm256_sub_ps(_mm256_loadu_ps(yz + j + 8), bz);
+    __m256 c0 = _mm256_fmadd_ps(dz0, dz0, _mm256_fmadd_ps(dy0, dy0, _mm256_mul_ps(dx0, dx0)));
+    __m256 c1 = _mm256_fmadd_ps(dz1, dz1, _mm256_fmadd_ps(dy1, dy1, _mm256_mul_ps(dx1, dx1)));
+    if constexpr (!Squared) {
+      c0 = _mm256_sqrt_ps(c0);
+      c1 = _mm256_sqrt_ps(c1);
+    }
+    const __m256 v0 = _mm256_add_ps(c0, _mm256_loadu_ps(p + j));
+    const __m256 v1 = _mm256_add_ps(c1, _mm256_loadu_ps(p + j + 8));
+    const __m256 lt0 = _mm256_cmp_ps(v0, best0, _CMP_LT_OQ);
+    const __m256 lt1 = _mm256_cmp_ps(v1, best1, _CMP_LT_OQ);
+    sec0 = _mm256_min_ps(sec0, _mm256_max_ps(best0, v0));
+    sec1 = _mm256_min_ps(sec1, _mm256_max_ps(best1, v1));
+    best0 = _mm256_min_ps(best0, v0);
+    best1 = _mm256_min_ps(best1, v1);
+    arg0 = _mm256_castps_si256(_mm256_blendv_ps(_mm256_castsi256_ps(arg0), _mm256_castsi256_ps(idx0), lt0));
+    arg1 = _mm256_castps_si256(_mm256_blendv_ps(_mm256_castsi256_ps(arg1), _mm256_castsi256_ps(idx1), lt1));
+    idx0 = _mm256_add_epi32(idx0, step);
+    idx1 = _mm256_add_epi32(idx1, step);
+  }
+  alignas(32) float b[16], s[16];
+  alignas(32) std::int32_t a[16];
+  _mm256_store_ps(b, best0);
+  _mm256_store_ps(b + 8, best1);
+  _mm256_store_ps(s, sec0);
+  _mm256_store_ps(s + 8, sec1);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(a), arg0);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(a + 8), arg1);
+  return reduce_lanes<float>(b, s, a, 16);
+}
+
+#ifdef __AVX512F__
+// gcc 12 warns about the undefined upper halves inside its own AVX-512 headers
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+/// float, 2 x 16 lanes (AVX-512); sqrt from rsqrt14 plus one Newton step (error ~2 ulp, inside the
+/// rounding margin); count is a multiple of 32.
+template <bool Squared>
+Bid<float> scan_avx512(const float* yx, const float* yy, const float* yz, const float* p, std::int32_t count,
+                       float qx, float qy, float qz) {
+  const __m512 bx = _mm512_set1_ps(qx), by = _mm512_set1_ps(qy), bz = _mm512_set1_ps(qz);
+  const __m512 inf = _mm512_set1_ps(std::numeric_limits<float>::infinity());
+  const __m512 tiny = _mm512_set1_ps(1e-30f), half = _mm512_set1_ps(0.5f);
+  __m512 best0 = inf, best1 = inf, sec0 = inf, sec1 = inf;
+  __m512i arg0 = _mm512_setzero_si512(), arg1 = _mm512_setzero_si512();
+  __m512i idx0 = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  __m512i idx1 = _mm512_add_epi32(idx0, _mm512_set1_epi32(16));
+  const __m512i step = _mm512_set1_epi32(32);
+  const auto root = [&](__m512 d2) {
+    if constexpr (Squared) {
+      return d2;
+    } else {
+      d2 = _mm512_max_ps(d2, tiny);
+      const __m512 r = _mm512_rsqrt14_ps(d2);
+      const __m512 s = _mm512_mul_ps(d2, r);            // ~sqrt(d2)
+      const __m512 h = _mm512_mul_ps(half, r);          // ~1 / (2 sqrt(d2))
+      const __m512 e = _mm512_fnmadd_ps(s, s, d2);      // d2 - s^2
+      return _mm512_fmadd_ps(h, e, s);                  // s + (d2 - s^2) / (2 s)
+    }
+  };
+  for (std::int32_t j = 0; j < count; j += 32) {
+    const __m512 dx0 = _mm512_sub_ps(_mm512_loadu_ps(yx + j), bx);
+    const __m512 dx1 = _mm512_sub_ps(_mm512_loadu_ps(yx + j + 16), bx);
+    const __m512 dy0 = _mm512_sub_ps(_mm512_loadu_ps(yy + j), by);
+    const __m512 dy1 = _mm512_sub_ps(_mm512_loadu_ps(yy + j + 16), by);
+    const __m512 dz0 = _mm512_sub_ps(_mm512_loadu_ps(yz + j), bz);
+    const __m512 dz1 = _mm512_sub_ps(_mm512_loadu_ps(yz + j + 16), bz);
+    const __m512 c0 = root(_mm512_fmadd_ps(dz0, dz0, _mm512_fmadd_ps(dy0, dy0, _mm512_mul_ps(dx0, dx0))));
+    const __m512 c1 = root(_mm512_fmadd_ps(dz1, dz1, _mm512_fmadd_ps(dy1, dy1, _mm512_mul_ps(dx1, dx1))));
+    const __m512 v0 = _mm512_add_ps(c0, _mm512_loadu_ps(p + j));
+    const __m512 v1 = _mm512_add_ps(c1, _mm512_loadu_ps(p + j + 16));
+    const __mmask16 lt0 = _mm512_cmp_ps_mask(v0, best0, _CMP_LT_OQ);
+    const __mmask16 lt1 = _mm512_cmp_ps_mask(v1, best1, _CMP_LT_OQ);
+    sec0 = _mm512_min_ps(sec0, _mm512_max_ps(best0, v0));
+    sec1 = _mm512_min_ps(sec1, _mm512_max_ps(best1, v1));
+    best0 = _mm512_min_ps(best0, v0);
+    best1 = _mm512_min_ps(best1, v1);
+    arg0 = _mm512_mask_mov_epi32(arg0, lt0, idx0);
+    arg1 = _mm512_mask_mov_epi32(arg1, lt1, idx1);
+    idx0 = _mm512_add_epi32(idx0, step);
+    idx1 = _mm512_add_epi32(idx1, step);
+  }
+  alignas(64) float b[32], s[32];
+  alignas(64) std::int32_t a[32];
+  _mm512_store_ps(b, best0);
+  _mm512_store_ps(b + 16, best1);
+  _mm512_store_ps(s, sec0);
+  _mm512_store_ps(s + 16, sec1);
+  _mm512_store_si512(a, arg0);
+  _mm512_store_si512(a + 16, arg1);
+  return reduce_lanes<float>(b, s, a, 32);
+}
+#pragma GCC diagnostic pop
+#endif
+
+/// double, 4 lanes; count is a multiple of 16.
+template <bool Squared>
+Bid<double> scan_avx2(const double* yx, const double* yy, const double* yz, const double* p, std::int32_t count,
+                      double qx, double qy, double qz) {
+  const __m256d bx = _mm256_set1_pd(qx), by = _mm256_set1_pd(qy), bz = _mm256_set1_pd(qz);
+  const __m256d inf = _mm256_set1_pd(std::numeric_limits<double>::infinity());
+  __m256d best0 = inf, best1 = inf, sec0 = inf, sec1 = inf;
+  __m256d arg0 = _mm256_setzero_pd(), arg1 = _mm256_setzero_pd();  // indices as doubles (exact below 2^53)
+  __m256d idx0 = _mm256_setr_pd(0, 1, 2, 3), idx1 = _mm256_setr_pd(4, 5, 6, 7);
+  const __m256d step = _mm256_set1_pd(8);
+  for (std::int32_t j = 0; j < count; j += 8) {
+    __m256d dx0 = _mm256_sub_pd(_mm256_loadu_pd(yx + j), bx);
+    __m256d dx1 = _mm256_sub_pd(_mm256_loadu_pd(yx + j + 4), bx);
+    __m256d dy0 = _mm256_sub_pd(_mm256_loadu_pd(yy + j), by);
+    __m256d dy1 = _mm256_sub_pd(_mm256_loadu_pd(yy + j + 4), by);
+    __m256d dz0 = _mm256_sub_pd(_mm256_loadu_pd(yz + j), bz);
+    __m256d dz1 = _mm256_sub_pd(_mm256_loadu_pd(yz + j + 4), bz);
+    __m256d c0 = _mm256_fmadd_pd(dz0, dz0, _mm256_fmadd_pd(dy0, dy0, _mm256_mul_pd(dx0, dx0)));
+    __m256d c1 = _mm256_fmadd_pd(dz1, dz1, _mm256_fmadd_pd(dy1, dy1, _mm256_mul_pd(dx1, dx1)));
+    if constexpr (!Squared) {
+      c0 = _mm256_sqrt_pd(c0);
+      c1 = _mm256_sqrt_pd(c1);
+    }
+    const __m256d v0 = _mm256_add_pd(c0, _mm256_loadu_pd(p + j));
+    const __m256d v1 = _mm256_add_pd(c1, _mm256_loadu_pd(p + j + 4));
+    const __m256d lt0 = _mm256_cmp_pd(v0, best0, _CMP_LT_OQ);
+    const __m256d lt1 = _mm256_cmp_pd(v1, best1, _CMP_LT_OQ);
+    sec0 = _mm256_min_pd(sec0, _mm256_max_pd(best0, v0));
+    sec1 = _mm256_min_pd(sec1, _mm256_max_pd(best1, v1));
+    best0 = _mm256_min_pd(best0, v0);
+    best1 = _mm256_min_pd(best1, v1);
+    arg0 = _mm256_blendv_pd(arg0, idx0, lt0);
+    arg1 = _mm256_blendv_pd(arg1, idx1, lt1);
+    idx0 = _mm256_add_pd(idx0, step);
+    idx1 = _mm256_add_pd(idx1, step);
+  }
+  alignas(32) double b[8], s[8], af[8];
+  _mm256_store_pd(b, best0);
+  _mm256_store_pd(b + 4, best1);
+  _mm256_store_pd(s, sec0);
+  _mm256_store_pd(s + 4, sec1);
+  _mm256_store_pd(af, arg0);
+  _mm256_store_pd(af + 4, arg1);
+  std::int32_t a[8];
+  for (int k = 0; k < 8; ++k) a[k] = static_cast<std::int32_t>(af[k]);
+  return reduce_lanes<double>(b, s, a, 8);
+}
+#endif
+
+// ---- the auction state ------------------------------------------------------------------------
+
+constexpr std::int32_t kPad = 32;  // object count is padded to a multiple of this
+
+template <typename T, bool Squared>
+class Auction {
+ public:
+  Auction(const Cloud& x, const Cloud& y, const Geometry& g)
+      : n_(static_cast<std::int32_t>(x.rows())), count_((n_ + kPad - 1) / kPad * kPad) {
+    const T far = T(0);
+    yx_.assign(static_cast<std::size_t>(count_), far);
+    yy_ = yx_;
+    yz_ = yx_;
+    price_.assign(static_cast<std::size_t>(count_), std::numeric_limits<T>::infinity());
+    px_.resize(static_cast<std::size_t>(n_));
+    py_ = px_;
+    pz_ = px_;
+    for (std::int32_t i = 0; i < n_; ++i) {
+      const auto u = static_cast<std::size_t>(i);
+      px_[u] = static_cast<T>(static_cast<double>(x(i, 0)) - g.centre[0]);
+      py_[u] = static_cast<T>(static_cast<double>(x(i, 1)) - g.centre[1]);
+      pz_[u] = static_cast<T>(static_cast<double>(x(i, 2)) - g.centre[2]);
+      yx_[u] = static_cast<T>(static_cast<double>(y(i, 0)) - g.centre[0]);
+      yy_[u] = static_cast<T>(static_cast<double>(y(i, 1)) - g.centre[1]);
+      yz_[u] = static_cast<T>(static_cast<double>(y(i, 2)) - g.centre[2]);
+      price_[u] = T(0);
+    }
+    owner_.assign(static_cast<std::size_t>(n_), -1);
+    assigned_.assign(static_cast<std::size_t>(n_), -1);
+    cache_j_.assign(static_cast<std::size_t>(n_), -1);
+    cache_w1_.assign(static_cast<std::size_t>(n_), T(0));
+    cache_w2_ = cache_w1_;
+    cache_p_ = cache_w1_;
+    queue_.reserve(static_cast<std::size_t>(n_));
+    for (std::int32_t i = n_; i-- > 0;) queue_.push_back(i);
+    // Rounding margin per point for the dual bound: |c~ - c| (centring, differences, sqrt) and the
+    // rounding of c~ + p; constants are generous.
+    const double u = static_cast<double>(std::numeric_limits<T>::epsilon());
+    const double delta_e = 4.0 * u * (g.radius + g.diameter);
+    cost_margin_ = (Squared ? 2.0 * delta_e * g.diameter + 4.0 * u * g.cost_scale : delta_e) + 1e-15;
+    unit_ = u;
+    cost_scale_ = g.cost_scale;
+  }
+
+  /// Continue from another precision's state (prices, assignment), e.g. float -> double.
+  template <typename U>
+  void take_state(const Auction<U, Squared>& other) {
+    for (std::int32_t j = 0; j < n_; ++j) price_[static_cast<std::size_t>(j)] = static_cast<T>(other.price(j));
+    owner_ = other.owners();
+    assigned_ = other.assignment();
+    queue_ = other.queue();
+    std::fill(cache_j_.begin(), cache_j_.end(), -1);
+  }
+
+  Bid<T> scan(std::int32_t i) const {
+    const auto u = static_cast<std::size_t>(i);
+#if defined(PCDIST_AUCTION_AVX2) && defined(__AVX512F__)
+    if constexpr (std::is_same_v<T, float>) {
+      return scan_avx512<Squared>(yx_.data(), yy_.data(), yz_.data(), price_.data(), count_, px_[u], py_[u], pz_[u]);
+    }
+#endif
+#ifdef PCDIST_AUCTION_AVX2
+    return scan_avx2<Squared>(yx_.data(), yy_.data(), yz_.data(), price_.data(), count_, px_[u], py_[u], pz_[u]);
+#else
+    return scan_scalar<T, Squared>(yx_.data(), yy_.data(), yz_.data(), price_.data(), count_, px_[u], py_[u],
+                                   pz_[u]);
+#endif
+  }
+
+  T cost(std::int32_t i, std::int32_t j) const {
+    const auto a = static_cast<std::size_t>(i), b = static_cast<std::size_t>(j);
+    const T dx = yx_[b] - px_[a], dy = yy_[b] - py_[a], dz = yz_[b] - pz_[a];
+    const T d2 = dx * dx + dy * dy + dz * dz;
+    return Squared ? d2 : std::sqrt(d2);
+  }
+
+  /// Bids until every person is assigned. False if the bid budget ran out first.
+  bool run_phase(T eps, std::int64_t& bids, std::int64_t max_bids) {
+    while (!queue_.empty()) {
+      if (max_bids > 0 && bids >= max_bids) return false;
+      const std::int32_t i = queue_.back();
+      queue_.pop_back();
+      const auto u = static_cast<std::size_t>(i);
+      Bid<T> b;
+      const std::int32_t cj = cache_j_[u];
+      if (cj >= 0 && price_[static_cast<std::size_t>(cj)] == cache_p_[u]) {
+        b = {cj, cache_w1_[u], cache_w2_[u]};  // still the best; the cached second best is a lower bound
+      } else {
+        b = scan(i);
+      }
+      cache_j_[u] = -1;
+      const T w2 = b.w2 < std::numeric_limits<T>::infinity() ? b.w2 : b.w1;
+      const auto j = static_cast<std::size_t>(b.j);
+      price_[j] += (w2 - b.w1) + eps;
+      const std::int32_t previous = owner_[j];
+      if (previous >= 0) {
+        assigned_[static_cast<std::size_t>(previous)] = -1;
+        queue_.push_back(previous);
+      }
+      owner_[j] = i;
+      assigned_[u] = b.j;
+      ++bids;
+    }
+    return true;
+  }
+
+  /// Shifts prices so the smallest is 0 (changes nothing but keeps float prices small).
+  void normalise_prices() {
+    T lo = std::numeric_limits<T>::infinity();
+    for (std::int32_t j = 0; j < n_; ++j) lo = std::min(lo, price_[static_cast<std::size_t>(j)]);
+    for (std::int32_t j = 0; j < n_; ++j) price_[static_cast<std::size_t>(j)] -= lo;
+  }
+
+  /// Full scan with the current prices: caches every person's bid and returns the dual lower bound
+  /// D~ / n = (1/n) (sum_i min_j (c~_ij + p_j) - sum_j p_j) and the rounding margin of it.
+  double dual_scan(double& margin) {
+    double sum = 0.0;
+    T pmax = T(0);
+    for (std::int32_t i = 0; i < n_; ++i) {
+      const auto u = static_cast<std::size_t>(i);
+      const Bid<T> b = scan(i);
+      cache_j_[u] = b.j;
+      cache_w1_[u] = b.w1;
+      cache_w2_[u] = b.w2 < std::numeric_limits<T>::infinity() ? b.w2 : b.w1;
+      cache_p_[u] = price_[static_cast<std::size_t>(b.j)];
+      sum += static_cast<double>(b.w1);
+    }
+    for (std::int32_t j = 0; j < n_; ++j) {
+      sum -= static_cast<double>(price_[static_cast<std::size_t>(j)]);
+      pmax = std::max(pmax, price_[static_cast<std::size_t>(j)]);
+    }
+    margin = cost_margin_ + 2.0 * unit_ * (cost_scale_ + static_cast<double>(pmax));
+    return sum / static_cast<double>(n_);
+  }
+
+  /// Releases every person that is not within eps of its best value (from the last dual_scan).
+  void release_unhappy(T eps) {
+    queue_.clear();
+    for (std::int32_t i = n_; i-- > 0;) {
+      const auto u = static_cast<std::size_t>(i);
+      const std::int32_t j = assigned_[u];
+      if (j < 0) {
+        queue_.push_back(i);
+        continue;
+      }
+      if (cost(i, j) + price_[static_cast<std::size_t>(j)] > cache_w1_[u] + eps) {
+        assigned_[u] = -1;
+        owner_[static_cast<std::size_t>(j)] = -1;
+        queue_.push_back(i);
+      }
+    }
+  }
+
+  /// Budget exhausted: give each unassigned person the cheapest free object (a valid bijection).
+  void complete_greedily() {
+    std::vector<std::int32_t> free_objects;
+    for (std::int32_t j = 0; j < n_; ++j) {
+      if (owner_[static_cast<std::size_t>(j)] < 0) free_objects.push_back(j);
+    }
+    for (const std::int32_t i : queue_) {
+      std::size_t best = 0;
+      T best_cost = std::numeric_limits<T>::infinity();
+      for (std::size_t k = 0; k < free_objects.size(); ++k) {
+        const T c = cost(i, free_objects[k]);
+        if (c < best_cost) {
+          best_cost = c;
+          best = k;
+        }
+      }
+      const std::int32_t j = free_objects[best];
+      free_objects[best] = free_objects.back();
+      free_objects.pop_back();
+      owner_[static_cast<std::size_t>(j)] = i;
+      assigned_[static_cast<std::size_t>(i)] = j;
+    }
+    queue_.clear();
+  }
+
+  /// Largest price (after normalise_prices this is the price spread).
+  double max_price() const {
+    T pmax = T(0);
+    for (std::int32_t j = 0; j < n_; ++j) pmax = std::max(pmax, price_[static_cast<std::size_t>(j)]);
+    return static_cast<double>(pmax);
+  }
+
+  T price(std::int32_t j) const { return price_[static_cast<std::size_t>(j)]; }
+  const std::vector<std::int32_t>& owners() const { return owner_; }
+  const std::vector<std::int32_t>& assignment() const { return assigned_; }
+  const std::vector<std::int32_t>& queue() const { return queue_; }
+
+ private:
+  std::int32_t n_, count_;
+  std::vector<T> yx_, yy_, yz_, price_;  // objects, structure of arrays, padded to count_
+  std::vector<T> px_, py_, pz_;          // persons
+  std::vector<std::int32_t> owner_, assigned_, queue_;
+  std::vector<std::int32_t> cache_j_;
+  std::vector<T> cache_w1_, cache_w2_, cache_p_;
+  double cost_margin_ = 0.0, unit_ = 0.0, cost_scale_ = 0.0;
+};
+
+struct Outcome {
+  std::vector<std::int32_t> assignment;
+  double value = 0.0;
+  double gap = 0.0;
+  double epsilon = 0.0;
+  int phases = 0;
+  std::int64_t bids = 0;
+  Status status = Status::converged;
+};
+
+enum class Stage { done, budget, need_double };
+
+/// Epsilon-scaling phases at precision T until a stopping rule holds.
+template <typename T, bool Squared>
+Stage run_stage(Auction<T, Squared>& auction, const Cloud& x, const Cloud& y, const AuctionEmdOptions& o,
+                double& eps, Outcome& out) {
+  const GroundCost cost = Squared ? GroundCost::squared_euclidean : GroundCost::euclidean;
+  constexpr bool is_float = std::is_same_v<T, float>;
+  constexpr int kMaxPhases = 200;
+  for (;;) {
+    const bool complete = auction.run_phase(static_cast<T>(eps), out.bids, o.max_bids);
+    ++out.phases;
+    out.epsilon = eps;
+    if (!complete) auction.complete_greedily();
+    auction.normalise_prices();
+    double margin = 0.0;
+    const double dual = auction.dual_scan(margin);
+    out.assignment = auction.assignment();
+    out.value = assignment::assignment_value(x, y, out.assignment, cost);
+    out.gap = std::clamp(out.value - dual + margin, 0.0, out.value);
+    if (!complete) {
+      out.status = Status::max_iterations;
+      return Stage::budget;
+    }
+    const double target = o.relative_gap * out.value;
+    if ((o.relative_gap > 0.0 && out.gap <= target) || (o.final_epsilon > 0.0 && eps <= o.final_epsilon)) {
+      return Stage::done;
+    }
+    double next = eps * o.epsilon_factor;
+    if (o.relative_gap > 0.0 && 0.5 * target < eps) next = std::max(next, 0.5 * target);
+    if (o.final_epsilon > 0.0) next = std::max(next, o.final_epsilon);
+    const double resolution =
+        32.0 * static_cast<double>(std::numeric_limits<T>::epsilon()) * (out.value + auction.max_price());
+    if (next < resolution || out.phases >= kMaxPhases) {
+      if constexpr (is_float) {
+        if (out.phases < kMaxPhases) {
+          eps = next;
+          return Stage::need_double;
+        }
+      }
+      return Stage::done;  // as precise as double allows; gap_bound stays honest
+    }
+    if constexpr (is_float) {
+      if (o.relative_gap > 0.0 && margin > 0.25 * target) {
+        eps = next;
+        return Stage::need_double;  // float rounding alone would exceed the requested gap
+      }
+    }
+    eps = next;
+    auction.release_unhappy(static_cast<T>(eps));
+  }
+}
+
+template <bool Squared>
+Outcome solve(const Cloud& x, const Cloud& y, const AuctionEmdOptions& o) {
+  const GroundCost cost = Squared ? GroundCost::squared_euclidean : GroundCost::euclidean;
+  const Geometry g = make_geometry(x, y, cost);
+  Outcome out;
+  if (!(g.cost_scale > 0.0)) {  // all points equal: every bijection costs 0
+    out.assignment.resize(static_cast<std::size_t>(x.rows()));
+    for (Eigen::Index i = 0; i < x.rows(); ++i) out.assignment[static_cast<std::size_t>(i)] = static_cast<std::int32_t>(i);
+    return out;
+  }
+  double eps = g.cost_scale / 8.0;
+  Auction<float, Squared> single(x, y, g);
+  const Stage stage = run_stage(single, x, y, o, eps, out);
+  if (stage == Stage::need_double) {
+    Auction<double, Squared> precise(x, y, g);
+    precise.take_state(single);
+    double margin = 0.0;
+    precise.normalise_prices();
+    (void)precise.dual_scan(margin);
+    precise.release_unhappy(eps);
+    run_stage(precise, x, y, o, eps, out);
+  }
+  return out;
+}
+
+}  // namespace
+
+AuctionEmdResult auction_emd(const Cloud& x, const Cloud& y, const AuctionEmdOptions& options) {
+  require_equal_size_pair(x, y, kName);
+  validate_options(options);
+  if (x.rows() > std::numeric_limits<std::int32_t>::max() / 2) {
+    throw std::invalid_argument(fmt::format("{}: clouds of {} points are too large", kName, x.rows()));
+  }
+  Outcome out = options.cost == GroundCost::euclidean ? solve<false>(x, y, options) : solve<true>(x, y, options);
+  AuctionEmdResult result;
+  result.value = out.value;
+  result.status = out.status;
+  result.iterations = out.phases;
+  result.bids = out.bids;
+  result.epsilon = out.epsilon;
+  result.gap_bound = out.gap;
+  if (options.compute_gradient) result.gradient = assignment::assignment_gradient(x, y, out.assignment, options.cost);
+  if (options.keep_assignment) result.assignment = std::move(out.assignment);
+  return result;
+}
+
+}  // namespace pcdist::metrics

@@ -1,0 +1,266 @@
+// auction_emd against emd_exact (itself tested against brute force and a Hungarian solver):
+// bijection, the guaranteed ordering exact <= auction <= exact + gap_bound, accuracy at defaults,
+// degenerate clouds, the bid budget, properties, gradient and error paths.
+#include "pcdist/metrics/auction_emd.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <numeric>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "pcdist/metrics/emd_exact.hpp"
+#include "support/clouds.hpp"
+
+namespace {
+
+using pcdist::Cloud;
+using pcdist::metrics::auction_emd;
+using pcdist::metrics::AuctionEmdOptions;
+using pcdist::metrics::emd_exact;
+using pcdist::metrics::EmdExactOptions;
+using pcdist::metrics::GroundCost;
+using pcdist::metrics::Status;
+namespace t = pcdist::testing;
+
+bool is_permutation(const std::vector<std::int32_t>& phi, Eigen::Index n) {
+  if (static_cast<Eigen::Index>(phi.size()) != n) return false;
+  std::vector<char> seen(static_cast<std::size_t>(n), 0);
+  for (const auto j : phi) {
+    if (j < 0 || j >= n || seen[static_cast<std::size_t>(j)]) return false;
+    seen[static_cast<std::size_t>(j)] = 1;
+  }
+  return true;
+}
+
+double mean_cost(const Cloud& x, const Cloud& y, const std::vector<std::int32_t>& phi, GroundCost cost) {
+  double sum = 0.0;
+  for (Eigen::Index i = 0; i < x.rows(); ++i) {
+    const double d2 = (x.row(i).cast<double>() - y.row(phi[static_cast<std::size_t>(i)]).cast<double>()).squaredNorm();
+    sum += cost == GroundCost::euclidean ? std::sqrt(d2) : d2;
+  }
+  return sum / static_cast<double>(x.rows());
+}
+
+/// exact <= value and value - gap_bound <= exact, with double-rounding slack only.
+void expect_bracketed(const pcdist::metrics::AuctionEmdResult& a, double exact, const std::string& what) {
+  const double slack = 1e-12 * (1.0 + exact);
+  EXPECT_LE(exact, a.value + slack) << what;
+  EXPECT_LE(a.value - a.gap_bound, exact + slack) << what;
+  EXPECT_GE(a.gap_bound, 0.0) << what;
+}
+
+Cloud make_cloud(int kind, Eigen::Index n, std::uint64_t seed) {
+  switch (kind) {
+    case 0: return t::uniform_cloud(n, seed);
+    case 1: return t::clustered_cloud(n, seed);
+    default: return t::scanline_cloud(n, seed);
+  }
+}
+
+// Uniform, clustered and scan-line clouds, n from 1 to 1000, several seeds, both costs: the assignment
+// is a permutation, value is its mean cost, exact <= value <= exact + gap_bound, and at defaults the
+// bound meets the requested relative gap (status converged).
+TEST(AuctionEmd, BracketsTheExactValue) {
+  std::uint64_t seed = 1;
+  for (const GroundCost cost : {GroundCost::euclidean, GroundCost::squared_euclidean}) {
+    for (const Eigen::Index n : {1, 2, 3, 17, 100, 333, 1000}) {
+      for (int kind = 0; kind < 3; ++kind) {
+        if (cost == GroundCost::squared_euclidean && n == 1000 && kind != 2) continue;  // keep it fast
+        const Cloud x = make_cloud(kind, n, seed);
+        const Cloud y = make_cloud(kind, n, seed + 1000);
+        ++seed;
+        AuctionEmdOptions o;
+        o.cost = cost;
+        o.keep_assignment = true;
+        const auto a = auction_emd(x, y, o);
+        const std::string what = "n=" + std::to_string(n) + " kind=" + std::to_string(kind) +
+                                 " cost=" + std::to_string(static_cast<int>(cost));
+        ASSERT_TRUE(is_permutation(a.assignment, n)) << what;
+        EXPECT_NEAR(mean_cost(x, y, a.assignment, cost), a.value, 1e-12 * (1.0 + a.value)) << what;
+        EmdExactOptions eo;
+        eo.cost = cost;
+        expect_bracketed(a, emd_exact(x, y, eo).value, what);
+        EXPECT_EQ(a.status, Status::converged) << what;
+        EXPECT_LE(a.gap_bound, 1e-3 * a.value) << what;
+        EXPECT_GE(a.iterations, n > 1 ? 1 : 0) << what;
+      }
+    }
+  }
+}
+
+// The requirement at defaults: within 0.5% of exact (guarantee 0.1%) on 2048-point uniform and
+// scan-line clouds; bids and phases are reported.
+TEST(AuctionEmd, DefaultsAreWithinHalfAPercentOfExact) {
+  for (int kind : {0, 2}) {
+    const Cloud x = make_cloud(kind, 2048, 31);
+    const Cloud y = make_cloud(kind, 2048, 32);
+    const auto a = auction_emd(x, y);
+    const double exact = emd_exact(x, y).value;
+    EXPECT_LE((a.value - exact) / exact, 5e-3) << "kind " << kind;
+    expect_bracketed(a, exact, "kind " + std::to_string(kind));
+    EXPECT_LE(a.gap_bound, 1e-3 * a.value);
+    EXPECT_GT(a.bids, 2048);
+    EXPECT_GT(a.iterations, 1);
+    EXPECT_GT(a.epsilon, 0.0);
+  }
+}
+
+// final_epsilon alone (relative_gap = 0): the last phase has eps <= final_epsilon and the classical
+// bound mean cost <= optimum + eps holds.
+TEST(AuctionEmd, FinalEpsilonStopsTheScaling) {
+  const Cloud x = t::uniform_cloud(400, 5), y = t::uniform_cloud(400, 6);
+  AuctionEmdOptions o;
+  o.relative_gap = 0.0;
+  o.final_epsilon = 1e-3;
+  const auto a = auction_emd(x, y, o);
+  const double exact = emd_exact(x, y).value;
+  EXPECT_LE(a.epsilon, 1e-3);
+  EXPECT_LE(a.value, exact + a.epsilon + 1e-6);
+  expect_bracketed(a, exact, "final_epsilon");
+  EXPECT_EQ(a.status, Status::converged);
+}
+
+// A tiny bid budget: status max_iterations, still a bijection, and the reported bound is honest.
+TEST(AuctionEmd, BidBudgetReturnsAValidBijection) {
+  const Cloud x = t::clustered_cloud(300, 8), y = t::clustered_cloud(300, 9);
+  const double exact = emd_exact(x, y).value;
+  for (const std::int64_t budget : {1, 50, 299, 1000}) {
+    AuctionEmdOptions o;
+    o.max_bids = budget;
+    o.keep_assignment = true;
+    const auto a = auction_emd(x, y, o);
+    EXPECT_EQ(a.status, Status::max_iterations) << budget;
+    EXPECT_LE(a.bids, budget);
+    ASSERT_TRUE(is_permutation(a.assignment, 300)) << budget;
+    EXPECT_NEAR(mean_cost(x, y, a.assignment, GroundCost::euclidean), a.value, 1e-12);
+    expect_bracketed(a, exact, "budget " + std::to_string(budget));
+  }
+}
+
+// n = 1, identical clouds (0), duplicate points, all points equal, one cloud collapsed to a point.
+TEST(AuctionEmd, DegenerateClouds) {
+  const Cloud one = t::uniform_cloud(1, 1), other = t::uniform_cloud(1, 2);
+  EXPECT_NEAR(auction_emd(one, other).value, (one - other).cast<double>().norm(), 1e-7);
+  EXPECT_EQ(auction_emd(one, one).value, 0.0);
+
+  const Cloud x = t::scanline_cloud(500, 3);
+  AuctionEmdOptions o;
+  o.keep_assignment = true;
+  const auto same = auction_emd(x, x, o);
+  EXPECT_EQ(same.value, 0.0);
+  EXPECT_EQ(same.gap_bound, 0.0);
+  EXPECT_TRUE(is_permutation(same.assignment, 500));
+
+  Cloud dup(200, 3);
+  dup << t::uniform_cloud(100, 4), t::uniform_cloud(100, 4);  // every point twice
+  const Cloud target = t::uniform_cloud(200, 5);
+  const auto d = auction_emd(dup, target, o);
+  EXPECT_TRUE(is_permutation(d.assignment, 200));
+  expect_bracketed(d, emd_exact(dup, target).value, "duplicates");
+  EXPECT_EQ(auction_emd(dup, dup).value, 0.0);
+
+  Cloud point(64, 3);
+  point.setConstant(0.5f);
+  const auto p = auction_emd(point, point, o);
+  EXPECT_EQ(p.value, 0.0);
+  EXPECT_TRUE(is_permutation(p.assignment, 64));
+  const Cloud spread = t::uniform_cloud(64, 6);
+  const auto q = auction_emd(point, spread, o);  // every bijection is optimal
+  EXPECT_TRUE(is_permutation(q.assignment, 64));
+  expect_bracketed(q, emd_exact(point, spread).value, "collapsed X");
+}
+
+// d(X, X) = 0; symmetry, scaling (s EMD) and translation hold within the guaranteed gap.
+TEST(AuctionEmd, MetricProperties) {
+  const Cloud x = t::uniform_cloud(500, 21), y = t::scanline_cloud(500, 22) * 0.2f;
+  const auto a = auction_emd(x, y);
+  const auto b = auction_emd(y, x);
+  EXPECT_NEAR(a.value, b.value, a.gap_bound + b.gap_bound);
+  const float s = 3.0f;
+  const auto scaled = auction_emd(s * x, s * y);
+  EXPECT_NEAR(scaled.value, s * a.value, scaled.gap_bound + s * a.gap_bound + 1e-6);
+  Cloud tx = x, ty = y;
+  tx.rowwise() += Eigen::RowVector3f(-4.0f, 2.0f, 10.0f);
+  ty.rowwise() += Eigen::RowVector3f(-4.0f, 2.0f, 10.0f);
+  const auto moved = auction_emd(tx, ty);
+  EXPECT_NEAR(moved.value, a.value, moved.gap_bound + a.gap_bound + 1e-5);
+  EXPECT_EQ(auction_emd(x, x).value, 0.0);
+}
+
+// Well-separated clouds (jittered grid, spacing 1; Y a shuffled copy moved by < 0.15): the auction with a
+// tiny relative gap finds the unique optimum, and its gradient matches central finite differences of
+// the exact value, both costs.
+TEST(AuctionEmd, GradientMatchesFiniteDifferences) {
+  Cloud x(27, 3);
+  int r = 0;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b)
+      for (int c = 0; c < 3; ++c, ++r) x.row(r) << static_cast<float>(a), static_cast<float>(b), static_cast<float>(c);
+  x = t::jittered(x, 0.03f, 41);
+  const Cloud moved = t::jittered(x, 0.05f, 42);
+  std::vector<int> order(27);
+  std::iota(order.begin(), order.end(), 0);
+  std::shuffle(order.begin(), order.end(), std::mt19937(43));
+  Cloud y(27, 3);
+  for (int i = 0; i < 27; ++i) y.row(i) = moved.row(order[static_cast<std::size_t>(i)]);
+  for (const GroundCost cost : {GroundCost::euclidean, GroundCost::squared_euclidean}) {
+    AuctionEmdOptions o;
+    o.cost = cost;
+    o.relative_gap = 1e-7;
+    o.compute_gradient = true;
+    const auto a = auction_emd(x, y, o);
+    ASSERT_EQ(a.gradient.rows(), 27);
+    const Eigen::MatrixXd fd = t::finite_difference_gradient(
+        [&](const Cloud& p) {
+          EmdExactOptions eo;
+          eo.cost = cost;
+          return emd_exact(p, y, eo).value;
+        },
+        x, 1e-3f);
+    EXPECT_LT((a.gradient.cast<double>() - fd).cwiseAbs().maxCoeff(), 2e-4) << static_cast<int>(cost);
+  }
+}
+
+void expect_throws_with(const std::function<void()>& f, const std::string& reason) {
+  try {
+    f();
+    ADD_FAILURE() << "no exception, expected one mentioning " << reason;
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("pcdist::metrics::auction_emd"), std::string::npos) << what;
+    EXPECT_NE(what.find(reason), std::string::npos) << what;
+  }
+}
+
+// Empty cloud, NaN, size mismatch, and each bad option throw std::invalid_argument naming the function
+// and the reason.
+TEST(AuctionEmd, RejectsBadInputAndOptions) {
+  const Cloud x = t::uniform_cloud(5, 1);
+  expect_throws_with([&] { auction_emd(Cloud(0, 3), x); }, "empty");
+  Cloud bad = x;
+  bad(4, 2) = std::numeric_limits<float>::quiet_NaN();
+  expect_throws_with([&] { auction_emd(x, bad); }, "non-finite");
+  expect_throws_with([&] { auction_emd(x, t::uniform_cloud(4, 2)); }, "equal size");
+  const auto with = [&](const std::function<void(AuctionEmdOptions&)>& set, const std::string& reason) {
+    AuctionEmdOptions o;
+    set(o);
+    expect_throws_with([&] { auction_emd(x, x, o); }, reason);
+  };
+  with([](AuctionEmdOptions& o) { o.relative_gap = 0.0; }, "no stopping rule");
+  with([](AuctionEmdOptions& o) { o.relative_gap = -1.0; }, "relative_gap");
+  with([](AuctionEmdOptions& o) { o.relative_gap = std::numeric_limits<double>::quiet_NaN(); }, "relative_gap");
+  with([](AuctionEmdOptions& o) { o.final_epsilon = -1e-3; }, "final_epsilon");
+  with([](AuctionEmdOptions& o) { o.epsilon_factor = 0.0; }, "epsilon_factor");
+  with([](AuctionEmdOptions& o) { o.epsilon_factor = 1.0; }, "epsilon_factor");
+  with([](AuctionEmdOptions& o) { o.epsilon_factor = 1.5; }, "epsilon_factor");
+  with([](AuctionEmdOptions& o) { o.max_bids = -1; }, "max_bids");
+}
+
+}  // namespace
