@@ -12,6 +12,7 @@
 int main(int argc, char** argv) {
   CLI::App app{"pcdist: point-cloud distances (CD, HD, EMD, Sinkhorn, SWD, SGW), perturbations, lidar data"};
   app.require_subcommand(1);
+  app.failure_message(CLI::FailureMessage::simple);  // one line on stderr
   pcdist::cli::add_distance_command(app);
   try {
     app.parse(argc, argv);

@@ -1,0 +1,218 @@
+#!/usr/bin/python3
+"""Side-by-side timing and value check of pcdist against POT 0.8.2 / scipy on the same inputs.
+
+Run with Debian's Python (python3-pot, python3-scipy):
+    /usr/bin/python3 bench/reference/compare.py --pcdist build/cli/pcdist --out results/reference
+
+For every input (uniform unit-cube clouds; real KITTI patches when ../shared/data/kitti exists,
+else the synthetic scan-line patch) and size N, both sides get the identical float32 clouds.
+pcdist is timed by the `seconds` field of `pcdist distance --format json` (the metric's own compute
+time, file reading excluded); the references by time.perf_counter around the call (matrix building
+included, as a user would call them). Medians over --repeats runs; a reference call that takes more
+than 20 s is run once.
+
+Writes OUT/comparison.json and OUT/comparison.md.
+"""
+import argparse
+import json
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+import ot
+import scipy
+from scipy.optimize import linear_sum_assignment
+from scipy.spatial import cKDTree
+from scipy.spatial.distance import cdist, directed_hausdorff
+
+SINKHORN_EPS = 0.01      # absolute, squared-distance units, for unit-cube clouds (DESIGN.md table)
+SINKHORN_TOL = 1e-5      # pcdist: L1 column-marginal error; POT: L2 (stopThr) -- POT's is the looser one
+PROJECTIONS = 100
+
+
+def uniform_pair(n, seed):
+    rng = np.random.default_rng(seed)
+    return rng.random((n, 3), dtype=np.float32), rng.random((n, 3), dtype=np.float32)
+
+
+def kitti_patch(path, n, centre):
+    """The n points of a scan nearest to `centre` (a metric ball: a real-scan patch)."""
+    pts = np.fromfile(path, dtype=np.float32).reshape(-1, 4)[:, :3]
+    d = np.linalg.norm(pts - np.asarray(centre, dtype=np.float32), axis=1)
+    return pts[np.argsort(d, kind="stable")[:n]].copy()
+
+
+def scanline_patch(n, seed):
+    """Synthetic lidar-like patch: 16 scan lines on a tilted ground plane, 2 cm noise."""
+    rng = np.random.default_rng(seed)
+    ring = np.arange(n) % 16
+    x = 5.0 + 0.4 * ring + rng.normal(0, 0.02, n)
+    y = rng.uniform(-2, 2, n)
+    z = -1.73 + 0.02 * x + rng.normal(0, 0.02, n)
+    return np.stack([x, y, z], 1).astype(np.float32)
+
+
+def inputs(n, kitti_dir):
+    yield "uniform", *uniform_pair(n, 7)
+    if kitti_dir and os.path.isdir(kitti_dir):
+        centre = (12.0, 2.0, -1.0)
+        yield "kitti_patch", kitti_patch(os.path.join(kitti_dir, "000000.bin"), n, centre), \
+            kitti_patch(os.path.join(kitti_dir, "000001.bin"), n, centre)
+    else:
+        yield "scanline_patch", scanline_patch(n, 1), scanline_patch(n, 2)
+
+
+def timed(fn, repeats):
+    times, value = [], None
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        value = fn()
+        times.append(time.perf_counter() - t0)
+        if times[-1] > 20.0:
+            break
+    return statistics.median(times), float(value), len(times)
+
+
+def write_bin(path, cloud):
+    rec = np.zeros((cloud.shape[0], 4), dtype=np.float32)
+    rec[:, :3] = cloud
+    rec.tofile(path)
+
+
+def pcdist_run(exe, a, b, metric, repeats, extra=()):
+    times, value, status, params = [], None, None, None
+    for _ in range(repeats):
+        out = subprocess.run([exe, "distance", a, b, "--metric", metric, "--format", "json", *extra],
+                             check=True, capture_output=True, text=True).stdout
+        m = json.loads(out)["metrics"][metric]
+        times.append(m["seconds"])
+        value, status, params = m["value"], m["status"], m["params"]
+    return statistics.median(times), value, status, params
+
+
+def references(x, y, repeats):
+    """name -> (reference label, seconds, value, runs, pcdist metric, extra pcdist args)"""
+    xd, yd = x.astype(np.float64), y.astype(np.float64)
+    n, m = len(xd), len(yd)
+    a, b = np.full(n, 1.0 / n), np.full(m, 1.0 / m)
+
+    def emd2():
+        return ot.emd2(a, b, ot.dist(xd, yd, metric="euclidean"), numItermax=10**7)
+
+    def lsa():
+        c = cdist(xd, yd)
+        r, col = linear_sum_assignment(c)
+        return c[r, col].mean()
+
+    def sinkhorn():
+        return ot.sinkhorn2(a, b, ot.dist(xd, yd), SINKHORN_EPS, method="sinkhorn_log",
+                            numItermax=100000, stopThr=SINKHORN_TOL)
+
+    def swd():
+        return ot.sliced_wasserstein_distance(xd, yd, a, b, n_projections=PROJECTIONS, p=1, seed=0)
+
+    def ckdtree_cd():
+        dx, _ = cKDTree(yd).query(xd, workers=-1)
+        dy, _ = cKDTree(xd).query(yd, workers=-1)
+        return np.mean(dx**2) + np.mean(dy**2)
+
+    def ckdtree_hd():
+        dx, _ = cKDTree(yd).query(xd, workers=-1)
+        dy, _ = cKDTree(xd).query(yd, workers=-1)
+        return max(dx.max(), dy.max())
+
+    def scipy_hd():
+        return max(directed_hausdorff(xd, yd)[0], directed_hausdorff(yd, xd)[0])
+
+    def sgw_numpy():
+        # Vayer et al. 2019 closed form on sorted projections (identity or anti-identity), O(n) by power sums
+        rng = np.random.default_rng(0)
+        theta = rng.normal(size=(PROJECTIONS, 3))
+        theta /= np.linalg.norm(theta, axis=1, keepdims=True)
+        u = np.sort(xd @ theta.T, axis=0)
+        v = np.sort(yd @ theta.T, axis=0)
+        u -= u.mean(0)
+        v -= v.mean(0)
+
+        def cost(u, v):
+            def cross(p, q):
+                return (2 * n * (p**2 * q**2).sum(0) - 4 * (p**2 * q).sum(0) * q.sum(0)
+                        - 4 * (p * q**2).sum(0) * p.sum(0) + 2 * (p**2).sum(0) * (q**2).sum(0)
+                        + 4 * (p * q).sum(0) ** 2)
+            return (cross(u, u) + cross(v, v) - 2 * cross(u, v)) / n**2
+
+        return np.minimum(cost(u, v), cost(u, v[::-1])).mean()
+
+    rows = [("cd", "scipy cKDTree both ways (workers=-1)", ckdtree_cd, ()),
+            ("hd", "scipy cKDTree both ways (workers=-1)", ckdtree_hd, ()),
+            ("hd", "scipy directed_hausdorff both ways", scipy_hd, ()),
+            ("swd", f"ot.sliced_wasserstein_distance (L={PROJECTIONS}, p=1)", swd, ()),
+            ("sinkhorn", f"ot.sinkhorn2 sinkhorn_log (reg={SINKHORN_EPS})", sinkhorn,
+             ("--epsilon", str(SINKHORN_EPS)))]
+    if n == m:
+        rows += [("emd", "ot.emd2 exact (numItermax=1e7)", emd2, ()),
+                 ("emd", "scipy linear_sum_assignment", lsa, ()),
+                 ("emd_exact", "ot.emd2 exact (numItermax=1e7)", emd2, ()),
+                 ("sgw", "NumPy closed form (Vayer 2019)", sgw_numpy, ())]
+    for metric, label, fn, extra in rows:
+        seconds, value, runs = timed(fn, repeats)
+        yield metric, label, seconds, value, runs, extra
+
+
+def main():
+    here = os.path.dirname(os.path.abspath(__file__))
+    root = os.path.dirname(os.path.dirname(here))
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--pcdist", default=os.path.join(root, "build/cli/pcdist"))
+    ap.add_argument("--sizes", type=int, nargs="+", default=[1024, 4096])
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--kitti", default=os.environ.get("PCDIST_KITTI_DIR", os.path.join(root, "../shared/data/kitti")))
+    ap.add_argument("--out", default=os.path.join(root, "results/reference"))
+    args = ap.parse_args()
+
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for n in args.sizes:
+            for kind, x, y in inputs(n, args.kitti):
+                a, b = os.path.join(tmp, "a.bin"), os.path.join(tmp, "b.bin")
+                write_bin(a, x)
+                write_bin(b, y)
+                for metric, label, ref_s, ref_v, runs, extra in references(x, y, args.repeats):
+                    ours_s, ours_v, status, params = pcdist_run(args.pcdist, a, b, metric, args.repeats, extra)
+                    row = dict(input=kind, n=n, metric=metric, reference=label, reference_seconds=ref_s,
+                               reference_value=ref_v, reference_runs=runs, pcdist_seconds=ours_s, pcdist_value=ours_v,
+                               pcdist_status=status, pcdist_params=params, speedup=ref_s / ours_s,
+                               relative_difference=(ours_v - ref_v) / abs(ref_v) if ref_v else 0.0)
+                    rows.append(row)
+                    print(f"{kind:>14} N={n:<5} {metric:<9} {label:<45} ref {ref_s:9.4f}s  pcdist {ours_s:9.4f}s "
+                          f"x{row['speedup']:7.1f}  rel.diff {row['relative_difference']:+.2e}", file=sys.stderr,
+                          flush=True)
+
+    os.makedirs(args.out, exist_ok=True)
+    context = dict(command=" ".join([os.path.relpath(sys.argv[0], root)] + sys.argv[1:]), python=platform.python_version(),
+                   pot=ot.__version__, scipy=scipy.__version__, numpy=np.__version__, machine=platform.machine(),
+                   cpus=os.cpu_count(), sinkhorn_epsilon=SINKHORN_EPS, sinkhorn_tolerance=SINKHORN_TOL,
+                   repeats=args.repeats)
+    with open(os.path.join(args.out, "comparison.json"), "w") as f:
+        json.dump(dict(context=context, rows=rows), f, indent=1)
+    with open(os.path.join(args.out, "comparison.md"), "w") as f:
+        f.write(f"Made by `/usr/bin/python3 bench/reference/compare.py` (POT {ot.__version__}, scipy {scipy.__version__}, "
+                f"{os.cpu_count()} cores; medians of {args.repeats} runs, one run where a call exceeds 20 s).\n\n")
+        f.write("| input | N | metric | reference | reference s | pcdist s | speed-up | reference value | pcdist value | rel. diff |\n")
+        f.write("|---|---|---|---|---|---|---|---|---|---|\n")
+        for r in rows:
+            f.write(f"| {r['input']} | {r['n']} | {r['metric']} | {r['reference']} | {r['reference_seconds']:.4g} | "
+                    f"{r['pcdist_seconds']:.4g} | {r['speedup']:.1f}x | {r['reference_value']:.6g} | "
+                    f"{r['pcdist_value']:.6g} | {r['relative_difference']:+.2e} |\n")
+        f.write("\nNotes: swd values differ by Monte Carlo error (different random directions, L = 100); "
+                "sinkhorn stops at the same tolerance number, measured in L1 by pcdist and in L2 by POT; "
+                "emd (auction) is within its reported gap bound of the exact value.\n")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,136 @@
+// `pcdist distance`: output schema, agreement with the library, and every bad-input path (exit 2).
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "pcdist/metrics/chamfer.hpp"
+#include "pcdist/metrics/sliced_wasserstein.hpp"
+#include "support/clouds.hpp"
+#include "support/run_cli.hpp"
+
+namespace pcdist::testing {
+namespace {
+
+void write_xyz(const std::string& path, const Cloud& c) {
+  std::ofstream out(path);
+  out.precision(9);
+  for (Eigen::Index i = 0; i < c.rows(); ++i) out << c(i, 0) << ' ' << c(i, 1) << ' ' << c(i, 2) << " 0.5\n";
+}
+
+void write_bin(const std::string& path, const Cloud& c) {
+  std::ofstream out(path, std::ios::binary);
+  for (Eigen::Index i = 0; i < c.rows(); ++i) {
+    const float rec[4] = {c(i, 0), c(i, 1), c(i, 2), 0.25f};
+    out.write(reinterpret_cast<const char*>(rec), sizeof rec);
+  }
+}
+
+class DistanceCommand : public ::testing::Test {
+ protected:
+  TempDir dir{"pcdist_distance"};
+  Cloud a = uniform_cloud(200, 1), b = uniform_cloud(200, 2), c = uniform_cloud(150, 3);
+  std::string a_xyz = dir.file("a.xyz"), b_bin = dir.file("b.bin"), c_txt = dir.file("c.txt");
+  void SetUp() override {
+    write_xyz(a_xyz, a);
+    write_bin(b_bin, b);
+    write_xyz(c_txt, c);
+  }
+  /// Runs and expects exit 2 with one stderr line containing `needle`.
+  void expect_bad(const std::string& args, const std::string& needle) {
+    const CliRun run = run_cli("distance " + args);
+    EXPECT_EQ(run.exit_code, 2) << args << "\nstderr: " << run.err;
+    EXPECT_NE(run.err.find(needle), std::string::npos) << args << "\nstderr: " << run.err;
+    EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << "one line expected: " << run.err;
+  }
+};
+
+TEST_F(DistanceCommand, JsonHasEveryDefaultMetricAndMatchesTheLibrary) {
+  const CliRun run = run_cli("distance '" + a_xyz + "' '" + b_bin + "' --format json");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto j = nlohmann::json::parse(run.out);
+  EXPECT_EQ(j["a"]["path"], a_xyz);
+  EXPECT_EQ(j["a"]["points"], 200);
+  EXPECT_EQ(j["b"]["points"], 200);
+  for (const char* name : {"cd", "hd", "emd", "sinkhorn", "swd", "sgw"}) {
+    ASSERT_TRUE(j["metrics"].contains(name)) << name;
+    const auto& m = j["metrics"][name];
+    EXPECT_TRUE(m["value"].is_number()) << name;
+    EXPECT_GE(m["seconds"].get<double>(), 0.0) << name;
+    EXPECT_EQ(m["status"], "converged") << name;
+    EXPECT_TRUE(m["params"].is_object()) << name;
+  }
+  EXPECT_FALSE(j["metrics"].contains("emd_exact"));  // only by name
+  EXPECT_NEAR(j["metrics"]["cd"]["value"].get<double>(), metrics::chamfer(a, b).value, 1e-12);
+  EXPECT_NEAR(j["metrics"]["swd"]["value"].get<double>(), metrics::sliced_wasserstein(a, b).value, 1e-12);
+  EXPECT_GT(j["metrics"]["sinkhorn"]["params"]["epsilon"].get<double>(), 0.0);
+}
+
+TEST_F(DistanceCommand, OptionsReachTheMetrics) {
+  const CliRun run =
+      run_cli("distance '" + a_xyz + "' '" + b_bin + "' --metric swd,sinkhorn --p 2 --projections 7 --seed 9 "
+              "--epsilon 0.05 --format json");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto j = nlohmann::json::parse(run.out);
+  EXPECT_EQ(j["metrics"].size(), 2u);
+  EXPECT_NEAR(j["metrics"]["swd"]["value"].get<double>(),
+              metrics::sliced_wasserstein(a, b, {.projections = 7, .p = 2, .seed = 9}).value, 1e-12);
+  EXPECT_EQ(j["metrics"]["sinkhorn"]["params"]["epsilon"].get<double>(), 0.05);
+}
+
+TEST_F(DistanceCommand, TableNamesEveryMetric) {
+  const CliRun run = run_cli("distance '" + a_xyz + "' '" + b_bin + "' --metric cd,hd");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_NE(run.out.find("cd "), std::string::npos);
+  EXPECT_NE(run.out.find("hd "), std::string::npos);
+  EXPECT_NE(run.out.find("converged"), std::string::npos);
+}
+
+TEST_F(DistanceCommand, UnequalSizesSkipUnderAllAndFailWhenAskedFor) {
+  CliRun run = run_cli("distance '" + a_xyz + "' '" + c_txt + "' --format json");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto j = nlohmann::json::parse(run.out);
+  for (const char* name : {"emd", "sgw"}) {
+    EXPECT_EQ(j["metrics"][name]["status"], "skipped");
+    EXPECT_NE(j["metrics"][name]["reason"].get<std::string>().find("--equalize"), std::string::npos);
+  }
+  EXPECT_TRUE(j["metrics"]["cd"]["value"].is_number());
+  expect_bad("'" + a_xyz + "' '" + c_txt + "' --metric emd", "emd needs clouds of equal size");
+  run = run_cli("distance '" + a_xyz + "' '" + c_txt + "' --metric emd,sgw --equalize 100 --format json");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(nlohmann::json::parse(run.out)["a"]["points"], 100);
+}
+
+TEST_F(DistanceCommand, ExampleRunsWithoutFiles) {
+  const CliRun run = run_cli("distance --example --metric cd,swd --format json");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto j = nlohmann::json::parse(run.out);
+  EXPECT_EQ(j["a"]["points"], 2048);
+  EXPECT_GT(j["metrics"]["cd"]["value"].get<double>(), 0.0);
+}
+
+TEST_F(DistanceCommand, BadInputExitsTwoWithOneClearLine) {
+  const std::string ab = "'" + a_xyz + "' '" + b_bin + "'";
+  expect_bad("'" + dir.file("missing.xyz") + "' '" + b_bin + "'", "missing.xyz");
+  std::ofstream(dir.file("bad.xyz")) << "0 0 0\n1 2 oops\n";
+  expect_bad("'" + dir.file("bad.xyz") + "' '" + b_bin + "'", "line 2");
+  std::ofstream(dir.file("nan.xyz")) << "0 0 0\nnan 1 1\n";
+  expect_bad("'" + dir.file("nan.xyz") + "' '" + b_bin + "'", "nan.xyz");
+  std::ofstream(dir.file("short.bin"), std::ios::binary) << std::string(20, '\0');  // 20 is not a multiple of 16
+  expect_bad("'" + dir.file("short.bin") + "' '" + b_bin + "'", "short.bin");
+  std::ofstream(dir.file("empty.xyz")) << "# nothing\n";
+  expect_bad("'" + dir.file("empty.xyz") + "' '" + b_bin + "'", "empty.xyz");
+  expect_bad(ab + " --epsilon 0", "--epsilon must be a finite number > 0");
+  expect_bad(ab + " --epsilon -1", "--epsilon must be a finite number > 0");
+  expect_bad(ab + " --projections 0", "--projections must be > 0");
+  expect_bad(ab + " --p 3", "--p must be 1 or 2");
+  expect_bad(ab + " --metric cd,foo", "unknown metric 'foo'");
+  expect_bad(ab + " --format yaml", "--format must be table or json");
+  expect_bad(ab + " --equalize 500", "--equalize 500");
+  expect_bad("'" + a_xyz + "'", "needs two point files");
+}
+
+}  // namespace
+}  // namespace pcdist::testing
