@@ -30,7 +30,7 @@ void write_bin(const std::string& path, const Cloud& c) {
 
 class DistanceCommand : public ::testing::Test {
  protected:
-  TempDir dir{"pcdist_distance"};
+  ScratchDir dir{"pcdist_distance"};
   Cloud a = uniform_cloud(200, 1), b = uniform_cloud(200, 2), c = uniform_cloud(150, 3);
   std::string a_xyz = dir.file("a.xyz"), b_bin = dir.file("b.bin"), c_txt = dir.file("c.txt");
   void SetUp() override {

@@ -40,14 +40,14 @@ inline CliRun run_cli(const std::string& args) {
 }
 
 /// A fresh empty directory under the system temp dir, removed when the object dies.
-struct TempDir {
+struct ScratchDir {
   std::filesystem::path path;
-  explicit TempDir(const std::string& name)
+  explicit ScratchDir(const std::string& name)
       : path(std::filesystem::temp_directory_path() / (name + "_" + std::to_string(::getpid()))) {
     std::filesystem::remove_all(path);
     std::filesystem::create_directories(path);
   }
-  ~TempDir() { std::filesystem::remove_all(path); }
+  ~ScratchDir() { std::filesystem::remove_all(path); }
   [[nodiscard]] std::string file(const std::string& name) const { return (path / name).string(); }
 };
 
