@@ -11,6 +11,10 @@
 #include <immintrin.h>
 #define PCDIST_AUCTION_AVX2 1
 #endif
+#ifdef __AVX512F__
+// gcc 12 warns about the undefined upper halves inside its own AVX-512 headers (a false positive)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 
 #include <fmt/format.h>
 
@@ -24,8 +28,11 @@
 //
 // Implementation choices:
 // - costs on the fly from a centred structure-of-arrays copy of Y; the bid scan (best and second best
-//   of c_ij + p_j over all j) runs in float, 8 lanes (AVX2), with a double fallback when eps gets
-//   below what float prices can resolve;
+//   of c_ij + p_j over all j) runs in float (AVX-512 16 lanes / AVX2 8 lanes / scalar), with a double
+//   fallback when eps gets below what float prices can resolve;
+// - from 512 points (AVX-512 builds) Y is split into kd-tree leaves with boxes and minimum prices, and
+//   the scan skips leaves whose bound dist(q, box) + min price cannot beat the second best (exact;
+//   2-3x fewer cost evaluations on uniform and scan-line clouds; turned off when it prunes little);
 // - between phases prices are kept and only persons that violate eps-CS for the new eps are released
 //   (a person's best value can only rise while it holds its object, so the others stay happy);
 // - after each phase one full scan computes the dual lower bound
@@ -187,9 +194,6 @@ Bid<float> scan_avx2(const float* yx, const float* yy, const float* yz, const fl
 }
 
 #ifdef __AVX512F__
-// gcc 12 warns about the undefined upper halves inside its own AVX-512 headers
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 /// float, 2 x 16 lanes (AVX-512); sqrt from rsqrt14 plus one Newton step (error ~2 ulp, inside the
 /// rounding margin); count is a multiple of 32.
 template <bool Squared>
@@ -247,7 +251,6 @@ Bid<float> scan_avx512(const float* yx, const float* yy, const float* yz, const 
   _mm512_store_si512(a + 16, arg1);
   return reduce_lanes<float>(b, s, a, 32);
 }
-#pragma GCC diagnostic pop
 #endif
 
 /// double, 4 lanes; count is a multiple of 16.
@@ -306,13 +309,81 @@ constexpr std::int32_t kPad = 32;  // object count is padded to a multiple of th
 template <typename T, bool Squared>
 class Auction {
  public:
-  Auction(const Cloud& x, const Cloud& y, const Geometry& g)
-      : n_(static_cast<std::int32_t>(x.rows())), count_((n_ + kPad - 1) / kPad * kPad) {
-    const T far = T(0);
-    yx_.assign(static_cast<std::size_t>(count_), far);
+  /// Objects live in "slots": tree order with each leaf padded to kLeafPad (padding slots have price
+  /// +inf), or the input order padded to kPad when there is no tree.
+  Auction(const Cloud& x, const Cloud& y, const Geometry& g, bool use_tree)
+      : n_(static_cast<std::int32_t>(x.rows())) {
+    std::vector<double> cy(static_cast<std::size_t>(3 * n_));
+    for (std::int32_t i = 0; i < n_; ++i)
+      for (int k = 0; k < 3; ++k) cy[static_cast<std::size_t>(3 * i + k)] = static_cast<double>(y(i, k)) - g.centre[k];
+    std::vector<std::int32_t> order(static_cast<std::size_t>(n_));
+    for (std::int32_t j = 0; j < n_; ++j) order[static_cast<std::size_t>(j)] = j;
+    std::vector<std::pair<std::int32_t, std::int32_t>> leaves;  // ranges of `order`
+    if (use_tree) {
+      build_leaves(cy, order, 0, n_, leaves);
+    } else {
+      leaves.emplace_back(0, n_);
+    }
+    const std::int32_t pad = use_tree ? kLeafPad : kPad;
+    count_ = 0;
+    for (const auto& [b, e] : leaves) count_ += (e - b + pad - 1) / pad * pad;
+    count_ = (count_ + kPad - 1) / kPad * kPad;
+    const auto cnt = static_cast<std::size_t>(count_);
+    yx_.assign(cnt, T(0));
     yy_ = yx_;
     yz_ = yx_;
-    price_.assign(static_cast<std::size_t>(count_), std::numeric_limits<T>::infinity());
+    price_.assign(cnt, std::numeric_limits<T>::infinity());
+    object_of_.assign(cnt, -1);
+    slot_of_.assign(static_cast<std::size_t>(n_), -1);
+    owner_.assign(cnt, -1);
+    std::int32_t slot = 0;
+    for (const auto& [b, e] : leaves) {
+      const std::int32_t begin = slot;
+      T lo[3], hi[3];
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = std::numeric_limits<T>::infinity();
+        hi[k] = -lo[k];
+      }
+      for (std::int32_t r = b; r < e; ++r, ++slot) {
+        const std::int32_t j = order[static_cast<std::size_t>(r)];
+        const auto s = static_cast<std::size_t>(slot);
+        yx_[s] = static_cast<T>(cy[static_cast<std::size_t>(3 * j)]);
+        yy_[s] = static_cast<T>(cy[static_cast<std::size_t>(3 * j + 1)]);
+        yz_[s] = static_cast<T>(cy[static_cast<std::size_t>(3 * j + 2)]);
+        const T c[3] = {yx_[s], yy_[s], yz_[s]};
+        for (int k = 0; k < 3; ++k) {
+          lo[k] = std::min(lo[k], c[k]);
+          hi[k] = std::max(hi[k], c[k]);
+        }
+        price_[s] = T(0);
+        object_of_[s] = j;
+        slot_of_[static_cast<std::size_t>(j)] = slot;
+        slots_.push_back(slot);
+      }
+      slot = begin + (slot - begin + pad - 1) / pad * pad;
+      if (use_tree) {
+        leaf_begin_.push_back(begin);
+        leaf_end_.push_back(slot);
+        for (int k = 0; k < 3; ++k) {
+          leaf_lo_[k].push_back(lo[k]);
+          leaf_hi_[k].push_back(hi[k]);
+        }
+        leaf_min_.push_back(T(0));
+      }
+    }
+    use_tree_ = use_tree;
+    if (use_tree) {
+      leaf_of_slot_.assign(cnt, 0);
+      for (std::size_t l = 0; l < leaf_begin_.size(); ++l)
+        for (std::int32_t s = leaf_begin_[l]; s < leaf_end_[l]; ++s) leaf_of_slot_[static_cast<std::size_t>(s)] = static_cast<std::int32_t>(l);
+      const std::size_t lpad = (leaf_begin_.size() + 15) / 16 * 16;
+      for (int k = 0; k < 3; ++k) {
+        leaf_lo_[k].resize(lpad, T(0));
+        leaf_hi_[k].resize(lpad, T(0));
+      }
+      leaf_min_.resize(lpad, std::numeric_limits<T>::infinity());
+      lb_.resize(lpad);
+    }
     px_.resize(static_cast<std::size_t>(n_));
     py_ = px_;
     pz_ = px_;
@@ -321,12 +392,7 @@ class Auction {
       px_[u] = static_cast<T>(static_cast<double>(x(i, 0)) - g.centre[0]);
       py_[u] = static_cast<T>(static_cast<double>(x(i, 1)) - g.centre[1]);
       pz_[u] = static_cast<T>(static_cast<double>(x(i, 2)) - g.centre[2]);
-      yx_[u] = static_cast<T>(static_cast<double>(y(i, 0)) - g.centre[0]);
-      yy_[u] = static_cast<T>(static_cast<double>(y(i, 1)) - g.centre[1]);
-      yz_[u] = static_cast<T>(static_cast<double>(y(i, 2)) - g.centre[2]);
-      price_[u] = T(0);
     }
-    owner_.assign(static_cast<std::size_t>(n_), -1);
     assigned_.assign(static_cast<std::size_t>(n_), -1);
     cache_j_.assign(static_cast<std::size_t>(n_), -1);
     cache_w1_.assign(static_cast<std::size_t>(n_), T(0));
@@ -346,17 +412,26 @@ class Auction {
   /// Continue from another precision's state (prices, assignment), e.g. float -> double.
   template <typename U>
   void take_state(const Auction<U, Squared>& other) {
-    for (std::int32_t j = 0; j < n_; ++j) price_[static_cast<std::size_t>(j)] = static_cast<T>(other.price(j));
-    owner_ = other.owners();
-    assigned_ = other.assignment();
+    std::fill(owner_.begin(), owner_.end(), -1);
+    const std::vector<std::int32_t> phi = other.assignment();
+    for (std::int32_t j = 0; j < n_; ++j) {
+      price_[static_cast<std::size_t>(slot_of_[static_cast<std::size_t>(j)])] = static_cast<T>(other.price_of_object(j));
+    }
+    for (std::int32_t i = 0; i < n_; ++i) {
+      const std::int32_t j = phi[static_cast<std::size_t>(i)];
+      assigned_[static_cast<std::size_t>(i)] = j < 0 ? -1 : slot_of_[static_cast<std::size_t>(j)];
+      if (j >= 0) owner_[static_cast<std::size_t>(slot_of_[static_cast<std::size_t>(j)])] = i;
+    }
     queue_ = other.queue();
     std::fill(cache_j_.begin(), cache_j_.end(), -1);
+    refresh_leaf_minima();
   }
 
-  Bid<T> scan(std::int32_t i) const {
+  Bid<T> scan(std::int32_t i) {
     const auto u = static_cast<std::size_t>(i);
 #if defined(PCDIST_AUCTION_AVX2) && defined(__AVX512F__)
     if constexpr (std::is_same_v<T, float>) {
+      if (use_tree_) return tree_scan(px_[u], py_[u], pz_[u]);
       return scan_avx512<Squared>(yx_.data(), yy_.data(), yz_.data(), price_.data(), count_, px_[u], py_[u], pz_[u]);
     }
 #endif
@@ -368,8 +443,8 @@ class Auction {
 #endif
   }
 
-  T cost(std::int32_t i, std::int32_t j) const {
-    const auto a = static_cast<std::size_t>(i), b = static_cast<std::size_t>(j);
+  T cost(std::int32_t i, std::int32_t slot) const {
+    const auto a = static_cast<std::size_t>(i), b = static_cast<std::size_t>(slot);
     const T dx = yx_[b] - px_[a], dy = yy_[b] - py_[a], dz = yz_[b] - pz_[a];
     const T d2 = dx * dx + dy * dy + dz * dz;
     return Squared ? d2 : std::sqrt(d2);
@@ -392,7 +467,9 @@ class Auction {
       cache_j_[u] = -1;
       const T w2 = b.w2 < std::numeric_limits<T>::infinity() ? b.w2 : b.w1;
       const auto j = static_cast<std::size_t>(b.j);
+      const T old_price = price_[j];
       price_[j] += (w2 - b.w1) + eps;
+      if (use_tree_) raise_leaf_min(b.j, old_price);
       const std::int32_t previous = owner_[j];
       if (previous >= 0) {
         assigned_[static_cast<std::size_t>(previous)] = -1;
@@ -408,15 +485,21 @@ class Auction {
   /// Shifts prices so the smallest is 0 (changes nothing but keeps float prices small).
   void normalise_prices() {
     T lo = std::numeric_limits<T>::infinity();
-    for (std::int32_t j = 0; j < n_; ++j) lo = std::min(lo, price_[static_cast<std::size_t>(j)]);
-    for (std::int32_t j = 0; j < n_; ++j) price_[static_cast<std::size_t>(j)] -= lo;
+    for (const std::int32_t s : slots_) lo = std::min(lo, price_[static_cast<std::size_t>(s)]);
+    for (const std::int32_t s : slots_) price_[static_cast<std::size_t>(s)] -= lo;
+    // The leaf bounds prune little when a person's near-best objects fill whole regions (far-apart
+    // clusters): then the plain scan over all slots is cheaper.
+    if (use_tree_ && queries_ > 0 && static_cast<double>(scanned_) > 0.4 * static_cast<double>(queries_) * count_) {
+      use_tree_ = false;
+    }
+    scanned_ = queries_ = 0;
+    refresh_leaf_minima();
   }
 
   /// Full scan with the current prices: caches every person's bid and returns the dual lower bound
   /// D~ / n = (1/n) (sum_i min_j (c~_ij + p_j) - sum_j p_j) and the rounding margin of it.
   double dual_scan(double& margin) {
     double sum = 0.0;
-    T pmax = T(0);
     for (std::int32_t i = 0; i < n_; ++i) {
       const auto u = static_cast<std::size_t>(i);
       const Bid<T> b = scan(i);
@@ -426,11 +509,8 @@ class Auction {
       cache_p_[u] = price_[static_cast<std::size_t>(b.j)];
       sum += static_cast<double>(b.w1);
     }
-    for (std::int32_t j = 0; j < n_; ++j) {
-      sum -= static_cast<double>(price_[static_cast<std::size_t>(j)]);
-      pmax = std::max(pmax, price_[static_cast<std::size_t>(j)]);
-    }
-    margin = cost_margin_ + 2.0 * unit_ * (cost_scale_ + static_cast<double>(pmax));
+    for (const std::int32_t s : slots_) sum -= static_cast<double>(price_[static_cast<std::size_t>(s)]);
+    margin = cost_margin_ + 2.0 * unit_ * (cost_scale_ + max_price());
     return sum / static_cast<double>(n_);
   }
 
@@ -455,8 +535,8 @@ class Auction {
   /// Budget exhausted: give each unassigned person the cheapest free object (a valid bijection).
   void complete_greedily() {
     std::vector<std::int32_t> free_objects;
-    for (std::int32_t j = 0; j < n_; ++j) {
-      if (owner_[static_cast<std::size_t>(j)] < 0) free_objects.push_back(j);
+    for (const std::int32_t s : slots_) {
+      if (owner_[static_cast<std::size_t>(s)] < 0) free_objects.push_back(s);
     }
     for (const std::int32_t i : queue_) {
       std::size_t best = 0;
@@ -480,22 +560,160 @@ class Auction {
   /// Largest price (after normalise_prices this is the price spread).
   double max_price() const {
     T pmax = T(0);
-    for (std::int32_t j = 0; j < n_; ++j) pmax = std::max(pmax, price_[static_cast<std::size_t>(j)]);
+    for (const std::int32_t s : slots_) pmax = std::max(pmax, price_[static_cast<std::size_t>(s)]);
     return static_cast<double>(pmax);
   }
 
-  T price(std::int32_t j) const { return price_[static_cast<std::size_t>(j)]; }
-  const std::vector<std::int32_t>& owners() const { return owner_; }
-  const std::vector<std::int32_t>& assignment() const { return assigned_; }
+  T price_of_object(std::int32_t j) const {
+    return price_[static_cast<std::size_t>(slot_of_[static_cast<std::size_t>(j)])];
+  }
+  /// phi: person -> object index in Y (-1 where unassigned).
+  std::vector<std::int32_t> assignment() const {
+    std::vector<std::int32_t> phi(static_cast<std::size_t>(n_), -1);
+    for (std::size_t i = 0; i < phi.size(); ++i) {
+      if (assigned_[i] >= 0) phi[i] = object_of_[static_cast<std::size_t>(assigned_[i])];
+    }
+    return phi;
+  }
   const std::vector<std::int32_t>& queue() const { return queue_; }
 
  private:
-  std::int32_t n_, count_;
-  std::vector<T> yx_, yy_, yz_, price_;  // objects, structure of arrays, padded to count_
+  static constexpr std::int32_t kLeafSize = 64;  ///< leaves hold 33..64 objects
+  static constexpr std::int32_t kLeafPad = 16;
+
+  /// kd-tree leaves by median splits on the widest axis (only the leaves are kept).
+  static void build_leaves(const std::vector<double>& c, std::vector<std::int32_t>& order, std::int32_t b,
+                           std::int32_t e, std::vector<std::pair<std::int32_t, std::int32_t>>& leaves) {
+    if (e - b <= kLeafSize) {
+      leaves.emplace_back(b, e);
+      return;
+    }
+    double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+    for (std::int32_t r = b; r < e; ++r)
+      for (int k = 0; k < 3; ++k) {
+        const double v = c[static_cast<std::size_t>(3 * order[static_cast<std::size_t>(r)] + k)];
+        lo[k] = std::min(lo[k], v);
+        hi[k] = std::max(hi[k], v);
+      }
+    int axis = 0;
+    for (int k = 1; k < 3; ++k)
+      if (hi[k] - lo[k] > hi[axis] - lo[axis]) axis = k;
+    const std::int32_t mid = b + (e - b) / 2;
+    std::nth_element(order.begin() + b, order.begin() + mid, order.begin() + e, [&](std::int32_t p, std::int32_t q) {
+      return c[static_cast<std::size_t>(3 * p + axis)] < c[static_cast<std::size_t>(3 * q + axis)];
+    });
+    build_leaves(c, order, b, mid, leaves);
+    build_leaves(c, order, mid, e, leaves);
+  }
+
+  void refresh_leaf_minima() {
+    for (std::size_t l = 0; l < leaf_begin_.size(); ++l) {
+      T m = std::numeric_limits<T>::infinity();
+      for (std::int32_t s = leaf_begin_[l]; s < leaf_end_[l]; ++s) m = std::min(m, price_[static_cast<std::size_t>(s)]);
+      leaf_min_[l] = m;
+    }
+  }
+
+  /// Prices only rise: the leaf minimum changes only if the raised price was the minimum.
+  void raise_leaf_min(std::int32_t slot, T old_price) {
+    const auto l = static_cast<std::size_t>(leaf_of_slot_[static_cast<std::size_t>(slot)]);
+    if (old_price > leaf_min_[l]) return;
+    T m = std::numeric_limits<T>::infinity();
+    for (std::int32_t s = leaf_begin_[l]; s < leaf_end_[l]; ++s) m = std::min(m, price_[static_cast<std::size_t>(s)]);
+    leaf_min_[l] = m;
+  }
+
+#if defined(PCDIST_AUCTION_AVX2) && defined(__AVX512F__)
+  /// Best and second best of c + p by branch and bound over the leaves: a leaf is skipped once
+  /// dist(q, leaf box) + min price in the leaf (a lower bound of every value in it, shrunk by a few
+  /// ulps against rounding) is >= the second best found so far. Same result as the full scan.
+  Bid<float> tree_scan(float qx, float qy, float qz) {
+    ++queries_;
+    const std::size_t lcount = leaf_min_.size();
+    const __m512 bx = _mm512_set1_ps(qx), by = _mm512_set1_ps(qy), bz = _mm512_set1_ps(qz);
+    const __m512 zero = _mm512_setzero_ps();
+    const __m512 shrink = _mm512_set1_ps(1.0f - 64.0f * std::numeric_limits<float>::epsilon());
+    for (std::size_t l = 0; l < lcount; l += 16) {
+      const __m512 gx = _mm512_max_ps(zero, _mm512_max_ps(_mm512_sub_ps(_mm512_loadu_ps(&leaf_lo_[0][l]), bx),
+                                                          _mm512_sub_ps(bx, _mm512_loadu_ps(&leaf_hi_[0][l]))));
+      const __m512 gy = _mm512_max_ps(zero, _mm512_max_ps(_mm512_sub_ps(_mm512_loadu_ps(&leaf_lo_[1][l]), by),
+                                                          _mm512_sub_ps(by, _mm512_loadu_ps(&leaf_hi_[1][l]))));
+      const __m512 gz = _mm512_max_ps(zero, _mm512_max_ps(_mm512_sub_ps(_mm512_loadu_ps(&leaf_lo_[2][l]), bz),
+                                                          _mm512_sub_ps(bz, _mm512_loadu_ps(&leaf_hi_[2][l]))));
+      __m512 d = _mm512_fmadd_ps(gz, gz, _mm512_fmadd_ps(gy, gy, _mm512_mul_ps(gx, gx)));
+      if constexpr (!Squared) d = _mm512_sqrt_ps(d);
+      const __m512 lb = _mm512_mul_ps(_mm512_add_ps(d, _mm512_loadu_ps(&leaf_min_[l])), shrink);
+      _mm512_storeu_ps(&lb_[l], lb);
+    }
+    const float inf = std::numeric_limits<float>::infinity();
+    const __m512 vinf = _mm512_set1_ps(inf);
+    const __m512 tiny = _mm512_set1_ps(1e-30f), half = _mm512_set1_ps(0.5f);
+    const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+    __m512 best = vinf, sec = vinf;
+    __m512i arg = _mm512_setzero_si512();
+    float w2 = inf;  // an upper bound of the second best so far: enough for safe pruning
+    for (;;) {
+      // the leaf with the smallest lower bound
+      __m512 mv = _mm512_loadu_ps(&lb_[0]);
+      for (std::size_t l = 16; l < lcount; l += 16) mv = _mm512_min_ps(mv, _mm512_loadu_ps(&lb_[l]));
+      const float lbest = _mm512_reduce_min_ps(mv);
+      if (!(lbest < w2)) break;
+      std::size_t pick = 0;
+      for (std::size_t l = 0; l < lcount; l += 16) {
+        const __mmask16 hit = _mm512_cmp_ps_mask(_mm512_loadu_ps(&lb_[l]), _mm512_set1_ps(lbest), _CMP_EQ_OQ);
+        if (hit) {
+          pick = l + static_cast<std::size_t>(__builtin_ctz(hit));
+          break;
+        }
+      }
+      lb_[pick] = inf;
+      const std::int32_t s0 = leaf_begin_[pick], s1 = leaf_end_[pick];
+      scanned_ += s1 - s0;
+      for (std::int32_t j = s0; j < s1; j += 16) {
+        const __m512 dx = _mm512_sub_ps(_mm512_loadu_ps(yx_.data() + j), bx);
+        const __m512 dy = _mm512_sub_ps(_mm512_loadu_ps(yy_.data() + j), by);
+        const __m512 dz = _mm512_sub_ps(_mm512_loadu_ps(yz_.data() + j), bz);
+        __m512 c = _mm512_fmadd_ps(dz, dz, _mm512_fmadd_ps(dy, dy, _mm512_mul_ps(dx, dx)));
+        if constexpr (!Squared) {
+          c = _mm512_max_ps(c, tiny);
+          const __m512 r = _mm512_rsqrt14_ps(c);
+          const __m512 sq = _mm512_mul_ps(c, r);
+          c = _mm512_fmadd_ps(_mm512_mul_ps(half, r), _mm512_fnmadd_ps(sq, sq, c), sq);
+        }
+        const __m512 v = _mm512_add_ps(c, _mm512_loadu_ps(price_.data() + j));
+        const __mmask16 lt = _mm512_cmp_ps_mask(v, best, _CMP_LT_OQ);
+        sec = _mm512_min_ps(sec, _mm512_max_ps(best, v));
+        best = _mm512_min_ps(best, v);
+        arg = _mm512_mask_mov_epi32(arg, lt, _mm512_add_epi32(lane, _mm512_set1_epi32(j)));
+      }
+      // second best over lanes: min(all lane seconds, all lane bests but the smallest one)
+      const float b1 = _mm512_reduce_min_ps(best);
+      const __mmask16 at = _mm512_cmp_ps_mask(best, _mm512_set1_ps(b1), _CMP_EQ_OQ);
+      const __mmask16 first = static_cast<__mmask16>(at & static_cast<__mmask16>(-static_cast<int>(at)));
+      const float others = _mm512_reduce_min_ps(_mm512_mask_mov_ps(best, first, vinf));
+      w2 = std::min(_mm512_reduce_min_ps(sec), others);
+    }
+    alignas(64) float bb[16], ss[16];
+    alignas(64) std::int32_t aa[16];
+    _mm512_store_ps(bb, best);
+    _mm512_store_ps(ss, sec);
+    _mm512_store_si512(aa, arg);
+    return reduce_lanes<float>(bb, ss, aa, 16);
+  }
+#endif
+
+  std::int32_t n_, count_ = 0;
+  std::vector<T> yx_, yy_, yz_, price_;  // objects by slot, structure of arrays
   std::vector<T> px_, py_, pz_;          // persons
-  std::vector<std::int32_t> owner_, assigned_, queue_;
+  std::vector<std::int32_t> object_of_, slot_of_, slots_;
+  std::vector<std::int32_t> owner_, assigned_, queue_;  // owner_ by slot, assigned_ person -> slot
   std::vector<std::int32_t> cache_j_;
   std::vector<T> cache_w1_, cache_w2_, cache_p_;
+  // leaves of the kd-tree over Y (empty without a tree): slot ranges, boxes, minimum prices
+  std::vector<std::int32_t> leaf_begin_, leaf_end_, leaf_of_slot_;
+  std::vector<T> leaf_lo_[3], leaf_hi_[3], leaf_min_, lb_;
+  bool use_tree_ = false;
+  std::int64_t scanned_ = 0, queries_ = 0;  // slots scanned by tree_scan since the last phase end
   double cost_margin_ = 0.0, unit_ = 0.0, cost_scale_ = 0.0;
 };
 
@@ -572,11 +790,12 @@ Outcome solve(const Cloud& x, const Cloud& y, const AuctionEmdOptions& o) {
     for (Eigen::Index i = 0; i < x.rows(); ++i) out.assignment[static_cast<std::size_t>(i)] = static_cast<std::int32_t>(i);
     return out;
   }
-  double eps = g.cost_scale / 8.0;
-  Auction<float, Squared> single(x, y, g);
+  double eps = g.cost_scale / 8.0;  // first phase: coarse, cheap (few bids per person)
+  const bool tree = x.rows() >= 512;  // leaf pruning pays off from a few hundred points
+  Auction<float, Squared> single(x, y, g, tree);
   const Stage stage = run_stage(single, x, y, o, eps, out);
   if (stage == Stage::need_double) {
-    Auction<double, Squared> precise(x, y, g);
+    Auction<double, Squared> precise(x, y, g, false);
     precise.take_state(single);
     double margin = 0.0;
     precise.normalise_prices();
