@@ -80,4 +80,3 @@ BENCHMARK(BM_EmdExact)->ArgName("n")->RangeMultiplier(2)->Range(256, 2048)->Unit
 
 }  // namespace
 
-BENCHMARK_MAIN();
