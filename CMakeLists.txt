@@ -43,6 +43,7 @@ find_package(CLI11 REQUIRED)
 add_subdirectory(metrics)
 add_subdirectory(lidar)
 add_subdirectory(cli)
+add_subdirectory(bench/gate)
 
 if(PCDIST_BUILD_TESTS)
   find_package(GTest REQUIRED)
