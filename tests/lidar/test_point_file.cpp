@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -86,6 +87,40 @@ TEST(PointFileErrors, BadBinFieldsIsAnInvalidArgument) {
   write_bytes(dir / "a.bin", std::string(24, '\0'));
   const auto msg = error_of<std::invalid_argument>([&] { read_point_file(dir / "a.bin", {.bin_fields = 2}); });
   expect_contains(msg, {"a.bin", "bin_fields", "got 2"});
+}
+
+TEST(PointFileBuffer, ParsesBytesInMemoryWithTheFormatFromTheName) {
+  const PointFile f = read_point_buffer("1 2 3\n4 5 6\n", {}, "mem.xyz");
+  ASSERT_EQ(f.points.rows(), 2);
+  EXPECT_EQ(f.points(1, 2), 6.0f);
+  EXPECT_EQ(read_point_buffer("1 2 3\n", {.format = FileFormat::xyz}).points.rows(), 1);
+  expect_contains(error_of([] { read_point_buffer("1 2 x\n", {}, "mem.txt"); }), {"mem.txt: line 1: "});
+  expect_contains(error_of<std::invalid_argument>([] { read_point_buffer("1 2 3\n"); }),
+                  {"<buffer>: unknown point-file extension"});
+}
+
+// The committed fuzz seeds are valid files (fuzz/corpus/<format>/; .bin seeds carry a leading
+// byte that picks the record size, 3 + byte % 8 floats).
+TEST(PointFileBuffer, FuzzSeedCorpusReads) {
+  const auto root = std::filesystem::path(PCDIST_SOURCE_DIR) / "fuzz" / "corpus";
+  if (!std::filesystem::is_directory(root)) GTEST_SKIP() << "no seed corpus at " << root.string();
+  int count = 0;
+  for (const char* fmt : {"bin", "ply", "pcd", "xyz", "npy"}) {
+    for (const auto& entry : std::filesystem::directory_iterator(root / fmt)) {
+      std::ifstream in(entry.path(), std::ios::binary);
+      std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      ReadOptions options{.format = parse_file_format(fmt)};
+      std::string_view view = bytes;
+      if (options.format == FileFormat::bin) {
+        ASSERT_FALSE(view.empty());
+        options.bin_fields = 3 + static_cast<unsigned char>(view[0]) % 8;
+        view.remove_prefix(1);
+      }
+      EXPECT_EQ(read_point_buffer(view, options, entry.path().string()).points.rows(), 3) << entry.path();
+      ++count;
+    }
+  }
+  EXPECT_GE(count, 10);
 }
 
 // ---- .xyz / .txt -----------------------------------------------------------------------------
