@@ -10,7 +10,7 @@
 ///    points; both sides accumulate in double, so only summation order differs (~1e-15
 ///    relative). 1e-9 leaves room for blocked / OpenMP reductions but would catch a cost,
 ///    projection or distance computed in float (~1e-7 relative) or a wrong neighbour / pairing.
-///    (Measured against main at merge aa782b0: largest deviation 1.8e-14.)
+///    (Measured against main up to 2a1263c: largest deviation 1.8e-14.)
 ///  - kSgw = 1e-8: as kExact, but pcdist evaluates C(u, v) through power sums of the centred
 ///    projections (up to 4th powers) where the reference is a brute-force O(n^2) sum; the
 ///    expansion cancels terms of size ~|u|^4 against a result that can be ~10^3-10^4 times
