@@ -7,5 +7,8 @@
 namespace pcdist::cli {
 
 void add_distance_command(CLI::App& app);
+void add_info_command(CLI::App& app);
+void add_decimate_command(CLI::App& app);
+void add_patches_command(CLI::App& app);
 
 }  // namespace pcdist::cli

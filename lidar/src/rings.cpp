@@ -371,4 +371,31 @@ RingAssignment rings_from_column(const Eigen::MatrixXf& extras, const std::vecto
   return out;
 }
 
+RingSource parse_ring_source(std::string_view name) {
+  if (name == "auto") return RingSource::automatic;
+  if (name == "column") return RingSource::column;
+  if (name == "order") return RingSource::firing_order;
+  if (name == "elevation") return RingSource::elevation;
+  throw std::invalid_argument(fmt::format("ring source: expected auto, column, order or elevation, got '{}'", name));
+}
+
+RingAssignment assign_rings(const PointFile& file, RingSource source, const BeamTable& table) {
+  if (source == RingSource::automatic || source == RingSource::column) {
+    RingAssignment r = rings_from_column(file.extras, file.extra_names);
+    if (r.rings > 0) return r;
+    if (source == RingSource::column) throw std::runtime_error("the file has no \"ring\" column");
+    source = RingSource::firing_order;
+  }
+  if (source == RingSource::firing_order) return rings_from_firing_order(file.points);
+  RingAssignment e = rings_from_elevation(file.points, table);
+  RingAssignment out;  // ids = matched beams
+  out.ring.resize(e.ring.size());
+  for (std::size_t i = 0; i < e.ring.size(); ++i) out.ring[i] = e.beam[static_cast<std::size_t>(e.ring[i])];
+  out.rings = table.beams();
+  count_points(out);
+  out.beam.resize(static_cast<std::size_t>(out.rings));
+  std::iota(out.beam.begin(), out.beam.end(), 0);
+  return out;
+}
+
 }  // namespace pcdist::lidar

@@ -12,12 +12,14 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "pcdist/cloud.hpp"
 #include "pcdist/lidar/beam_table.hpp"
+#include "pcdist/lidar/point_file.hpp"
 
 namespace pcdist::lidar {
 
@@ -127,5 +129,21 @@ RingAgreement ring_agreement(const RingAssignment& a, const RingAssignment& b);
 /// ids as stored (rings = max id + 1). Returns an empty assignment (rings = 0) if there is none.
 /// @throws std::runtime_error for a negative or non-integer ring value.
 RingAssignment rings_from_column(const Eigen::MatrixXf& extras, const std::vector<std::string>& names);
+
+/// Where ring ids come from, for the commands that need them (decimate, patches).
+enum class RingSource {
+  automatic,     ///< the file's "ring" column if it has one, else firing order
+  column,        ///< the file's "ring" column (an error if there is none)
+  firing_order,  ///< rings_from_firing_order
+  elevation,     ///< rings_from_elevation against the table; ids are the matched beams
+};
+
+/// "auto", "column", "order", "elevation"; throws std::invalid_argument otherwise.
+RingSource parse_ring_source(std::string_view name);
+
+/// Ring ids for a point file from `source` (see RingSource).
+/// @throws std::runtime_error for RingSource::column on a file without a "ring" column; as the
+///   functions it calls otherwise.
+RingAssignment assign_rings(const PointFile& file, RingSource source, const BeamTable& table = hdl64());
 
 }  // namespace pcdist::lidar

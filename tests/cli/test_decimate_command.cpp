@@ -1,0 +1,85 @@
+// `pcdist decimate`: output is the even (odd) rings of the input, same floats, ring column; errors.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <numbers>
+
+#include "pcdist/lidar/point_file.hpp"
+#include "pcdist/lidar/rings.hpp"
+#include "support/run_cli.hpp"
+
+namespace pcdist::testing {
+namespace {
+
+void write_scan(const std::string& path, int rings) {  // firing order, azimuth from the front
+  std::ofstream out(path, std::ios::binary);
+  const double deg = std::numbers::pi / 180;
+  for (int b = 0; b < rings; ++b)
+    for (int s = 0; s < 2048; s += 2) {
+      const double az = s * 2 * std::numbers::pi / 2048;
+      if (az > 40 * deg && az < 320 * deg) continue;
+      const double r = 10.0 + b;
+      const float rec[4] = {static_cast<float>(r * std::cos(az)), static_cast<float>(r * std::sin(az)),
+                            static_cast<float>(-0.1 * b), static_cast<float>(b) / 100.0f};
+      out.write(reinterpret_cast<const char*>(rec), sizeof rec);
+    }
+}
+
+class DecimateCommand : public ::testing::Test {
+ protected:
+  ScratchDir dir{"pcdist_decimate"};
+  std::string scan = dir.file("scan.bin");
+  void SetUp() override { write_scan(scan, 10); }
+  void expect_bad(const std::string& args, const std::string& needle) {
+    const CliRun run = run_cli("decimate " + args);
+    EXPECT_EQ(run.exit_code, 2) << args << "\nstderr: " << run.err;
+    EXPECT_NE(run.err.find(needle), std::string::npos) << args << "\nstderr: " << run.err;
+    EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
+  }
+};
+
+TEST_F(DecimateCommand, KeepsTheEvenRingsExactly) {
+  const auto in = lidar::read_point_file(scan);
+  const auto rings = lidar::rings_from_firing_order(in.points);
+  ASSERT_EQ(rings.rings, 10);
+  for (const std::string keep : {"even", "odd"}) {
+    for (const std::string ext : {"bin", "xyz", "ply"}) {
+      const std::string out = dir.file("low_" + keep + "." + ext);
+      const CliRun run = run_cli("decimate '" + scan + "' '" + out + "' --keep " + keep);
+      ASSERT_EQ(run.exit_code, 0) << run.err;
+      lidar::ReadOptions ro;
+      ro.bin_fields = 5;  // x y z reflectance ring
+      const auto d = lidar::read_point_file(out, ro);
+      const auto ring_col = lidar::rings_from_column(d.extras, d.extra_names);
+      ASSERT_EQ(ring_col.ring.size(), static_cast<std::size_t>(d.points.rows())) << ext;
+      Eigen::Index k = 0;
+      for (Eigen::Index i = 0; i < in.points.rows(); ++i) {
+        const int r = rings.ring[static_cast<std::size_t>(i)];
+        if ((r % 2 == 0) != (keep == "even")) continue;
+        ASSERT_LT(k, d.points.rows());
+        EXPECT_TRUE((d.points.row(k).array() == in.points.row(i).array()).all()) << ext << " " << i;
+        EXPECT_EQ(ring_col.ring[static_cast<std::size_t>(k)], r);
+        ++k;
+      }
+      EXPECT_EQ(k, d.points.rows());
+      EXPECT_LT(d.points.rows(), in.points.rows());
+    }
+  }
+}
+
+TEST_F(DecimateCommand, BadInputExitsTwoWithOneLine) {
+  expect_bad("'" + scan + "' '" + dir.file("o.bin") + "' --keep all", "--keep");
+  expect_bad("'" + scan + "' '" + dir.file("o.foo") + "'", "unknown point-file extension");
+  expect_bad("'" + dir.file("none.bin") + "' '" + dir.file("o.bin") + "'", "cannot open");
+  expect_bad("'" + scan + "' '" + dir.file("o.bin") + "' --rings column", "no \"ring\" column");
+  expect_bad("'" + scan + "' '" + dir.file("o.bin") + "' --rings magic", "ring source");
+  {  // a missing required argument: CLI11's message (plus its help hint), exit 2
+    const CliRun run = run_cli("decimate " + std::string("'" + scan + "'"));
+    EXPECT_EQ(run.exit_code, 2);
+    EXPECT_NE(run.err.find("OUT"), std::string::npos) << run.err;
+  }
+}
+
+}  // namespace
+}  // namespace pcdist::testing
