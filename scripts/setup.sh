@@ -7,7 +7,7 @@ packages=(
   cmake g++ make git pkg-config
   libeigen3-dev libnanoflann-dev libfmt-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libbenchmark-dev libbenchmark-tools
-  gnuplot-nox
+  gnuplot-nox libpng-dev
   python3 python3-numpy python3-scipy python3-pot
 )
 
