@@ -68,7 +68,7 @@ std::optional<SceneHit> Scene::cast_ground(const Ray& ray, double t_min, double 
   const double yc = g.road_center_y, w = g.road_half_width, s = g.camber;
   // road halves: z = -s (y - yc) (left, y >= yc) and z = s (y - yc) (right)
   for (const double side : {1.0, -1.0}) {
-    const Eigen::Vector3d n(side * s, 0.0, 1.0);  // n.p = s*side*y + z = s*side*yc
+    const Eigen::Vector3d n(0.0, side * s, 1.0);  // n.p = s*side*y + z = s*side*yc
     const auto h = intersect_plane(ray, n, side * s * yc, t_min, t_max);
     if (h) {
       const double dy = (o.y() + h->t * d.y() - yc) * side;

@@ -125,7 +125,7 @@ Scan simulate(const SensorModel& sensor, const Scene& scene, const SimulationOpt
 }
 
 Scan simulate_street(const SensorModel& sensor, std::uint64_t seed) {
-  return simulate(sensor, make_street(seed), SimulationOptions{.seed = detail::splitmix64(seed)});
+  return simulate(sensor, make_street(seed), SimulationOptions{.seed = seed});
 }
 
 }  // namespace pcdist::lidar

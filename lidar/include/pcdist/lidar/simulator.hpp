@@ -40,7 +40,7 @@ struct Scan {
 /// @note deterministic in (sensor, scene, options.seed): each ray has its own random stream. O(rays * candidates).
 Scan simulate(const SensorModel& sensor, const Scene& scene, const SimulationOptions& options = {});
 
-/// make_street(seed) scanned with `sensor` (noise stream seeded from the same seed).
+/// simulate(sensor, make_street(seed), {.seed = seed}): what `pcdist simulate --seed` writes.
 Scan simulate_street(const SensorModel& sensor, std::uint64_t seed);
 
 }  // namespace pcdist::lidar
