@@ -7,5 +7,8 @@
 namespace pcdist::cli {
 
 void add_distance_command(CLI::App& app);
+void add_simulate_command(CLI::App& app);
+void add_render_command(CLI::App& app);
+void add_scanstats_command(CLI::App& app);
 
 }  // namespace pcdist::cli
