@@ -186,7 +186,7 @@ void run(const ScanstatsArgs& a) {
   const Summary ks = summarise(real, kitti_columns, nullptr);
   const Summary ss = summarise(sim, sensor.columns, &sensor.elevation_rad);
 
-  const std::string command = fmt::format("pcdist scanstats --kitti {} --sensor {} --seeds {} --first-seed {} --results {}",
+  const std::string command = fmt::format("pcdist scanstats --kitti {} --sensor {} --seeds {} --first-seed {} --results {} (lidar/tools/sim_vs_kitti.sh)",
                                           a.kitti, a.sensor, a.seeds, a.first_seed, a.results);
   fs::create_directories(a.results);
   json j = {{"command", command},

@@ -184,7 +184,7 @@ Scene make_street(std::uint64_t seed, const StreetOptions& opt) {
         x = cross_x + cross_w / 2;
         continue;
       }
-      if (rng.chance(0.22)) {  // gap: yard, drive, parking; sometimes a hedge or fence set back
+      if (rng.chance(0.3)) {  // gap: yard, drive, parking; sometimes a hedge or fence set back
         const double len = rng.uniform(3.0, 14.0);
         if (rng.chance(0.5)) {
           const double hy = facade_base + side * rng.uniform(0.0, 2.0);
@@ -199,7 +199,7 @@ Scene make_street(std::uint64_t seed, const StreetOptions& opt) {
       if (cross && x < cross_x - cross_w / 2) len = std::min(len, cross_x - cross_w / 2 - x);
       len = std::max(len, 2.0);
       const double setback = rng.chance(0.5) ? rng.uniform(0.0, 1.0) : rng.uniform(1.0, 5.0);
-      const double height = rng.uniform(4.0, 13.0), depth = rng.uniform(8.0, 14.0);
+      const double height = rng.uniform(3.5, 12.0), depth = rng.uniform(8.0, 14.0);
       const double front = facade_base + side * setback;
       const float r = refl(rng, 0.15, 0.45);
       if (len > 10.0 && rng.chance(0.35)) {  // recess in the middle third
