@@ -17,6 +17,9 @@ int main(int argc, char** argv) {
   pcdist::cli::add_info_command(app);
   pcdist::cli::add_decimate_command(app);
   pcdist::cli::add_patches_command(app);
+  pcdist::cli::add_simulate_command(app);
+  pcdist::cli::add_render_command(app);
+  pcdist::cli::add_scanstats_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
