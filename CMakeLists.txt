@@ -29,8 +29,11 @@ option(PCDIST_WERROR "Treat warnings as errors" OFF)
 add_library(pcdist_warnings INTERFACE)
 target_compile_options(pcdist_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
   -Wno-sign-conversion -Wno-missing-field-initializers $<$<BOOL:${PCDIST_WERROR}>:-Werror>)
+# The instruction set is part of the ABI: Eigen's alignment depends on it, so everything that links
+# pcdist::metrics (PUBLIC below) must be compiled with the same -march.
+add_library(pcdist_arch INTERFACE)
 if(PCDIST_ARCH)
-  target_compile_options(pcdist_warnings INTERFACE -march=${PCDIST_ARCH})
+  target_compile_options(pcdist_arch INTERFACE -march=${PCDIST_ARCH})
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

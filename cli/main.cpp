@@ -12,7 +12,8 @@
 int main(int argc, char** argv) {
   CLI::App app{"pcdist: point-cloud distances (CD, HD, EMD, Sinkhorn, SWD, SGW), perturbations, lidar data"};
   app.require_subcommand(1);
-  app.failure_message(CLI::FailureMessage::simple);  // one line on stderr
+  // one line on stderr (CLI11's own messages add a second "Run with --help" line)
+  app.failure_message([](const CLI::App*, const CLI::Error& e) { return fmt::format("pcdist: {}\n", e.what()); });
   pcdist::cli::add_distance_command(app);
   pcdist::cli::add_info_command(app);
   pcdist::cli::add_decimate_command(app);

@@ -4,5 +4,5 @@ add_library(pcdist_metrics ${PCDIST_METRICS_SOURCES})
 add_library(pcdist::metrics ALIAS pcdist_metrics)
 target_include_directories(pcdist_metrics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pcdist_metrics
-  PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
+  PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX pcdist_arch
   PRIVATE nanoflann::nanoflann fmt::fmt pcdist_warnings)
