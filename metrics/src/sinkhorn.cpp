@@ -1,0 +1,342 @@
+#include "pcdist/metrics/sinkhorn.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "pcdist/metrics/validation.hpp"
+#include "sinkhorn_kernel.hpp"
+
+// Implementation notes
+// --------------------
+// * Normalisation. Both clouds are centred on the centre of the bounding box of X u Y and divided
+//   by its diagonal L, so internally every squared distance lies in [0, 1] and eps' = eps / L^2.
+//   Potentials and values scale back by L^2, gradients by L. This makes the float kernel's
+//   accuracy independent of the coordinate scale and offset (lidar coordinates in metres at 50 m
+//   behave exactly like the unit cube).
+// * Default eps. eps = relative_epsilon * L^2 with relative_epsilon = 1e-3: the entropic blur
+//   length sqrt(eps) is ~3% of the cloud's diameter. It is scale-free (eps follows the data's
+//   units squared) and on unit-cube data gives eps = 0.003, i.e. blur 0.055 — geomloss's default
+//   (blur 0.05, eps = blur^2 = 0.0025) on the same data, and about the mean nearest-neighbour spacing
+//   of a few thousand points. Much smaller makes Sinkhorn slow (iterations grow ~1/eps) for little
+//   change in what a loss sees; much larger turns the value into an MMD-like blurred quantity. Kept.
+// * Degenerate input. If L = 0 (every point of X and Y identical) every cost is 0 and the plan is
+//   a b^T for any eps: the result is returned in closed form (value, objectives, gradient, potentials
+//   all 0, zero iterations). The default eps would be 0 there; it is floored at the smallest positive
+//   normal double so that the reported eps is always > 0.
+// * Precision. Exponents s = (g_j - C_ij)/eps, their exponentials and short partial sums are computed
+//   in float when eps' >= 1e-3 and tolerance >= 1e-7, in double otherwise; longer sums always in double.
+//   Float doubles the SIMD width (~2x faster). Measured: float values agree with the double kernel to
+//   ~1e-7 relative, and its marginal error bottoms out around 1e-9..1e-8 (float rounding), hence the
+//   tolerance condition; for eps' < 1e-3 the exponents reach 1/eps' > 1e3 and float rounding of
+//   them (~1e-4 absolute) would become visible.
+// * Determinism. Every potential entry is computed by one thread from a full row; the only
+//   reductions (marginal error, value, dual objective) are serial sums over per-row results, so the
+//   result does not depend on the thread count.
+
+namespace pcdist::metrics {
+namespace {
+
+constexpr std::string_view kFunction = "pcdist::metrics::sinkhorn";
+constexpr long kParallelMinWork = 1L << 15;  // below this many cost evaluations a pass runs serially
+constexpr double kFloatMinEpsilon = 1e-3;    // float kernel only for eps' >= this ...
+constexpr double kFloatMinTolerance = 1e-7;  // ... and a tolerance it can reach
+
+void validate_options(const SinkhornOptions& o) {
+  if (!std::isfinite(o.epsilon) || o.epsilon < 0.0) {
+    throw std::invalid_argument(
+        fmt::format("{}: epsilon must be finite and >= 0 (0 = relative default), got {}", kFunction, o.epsilon));
+  }
+  require_positive(o.relative_epsilon, kFunction, "relative_epsilon");
+  if (!std::isfinite(o.scaling_factor) || o.scaling_factor <= 0.0 || o.scaling_factor >= 1.0) {
+    throw std::invalid_argument(
+        fmt::format("{}: scaling_factor must lie in (0, 1), got {}", kFunction, o.scaling_factor));
+  }
+  if (o.max_iterations <= 0) {
+    throw std::invalid_argument(
+        fmt::format("{}: max_iterations must be > 0, got {}", kFunction, o.max_iterations));
+  }
+  require_positive(o.tolerance, kFunction, "tolerance");
+}
+
+/// A cloud in normalised coordinates, structure of arrays.
+template <class T>
+struct SoA {
+  std::vector<T> x, y, z;
+  SoA(const Cloud& c, const double centre[3], double inv_scale)
+      : x(static_cast<std::size_t>(c.rows())), y(x.size()), z(x.size()) {
+    for (Eigen::Index i = 0; i < c.rows(); ++i) {
+      x[i] = static_cast<T>((static_cast<double>(c(i, 0)) - centre[0]) * inv_scale);
+      y[i] = static_cast<T>((static_cast<double>(c(i, 1)) - centre[1]) * inv_scale);
+      z[i] = static_cast<T>((static_cast<double>(c(i, 2)) - centre[2]) * inv_scale);
+    }
+  }
+  [[nodiscard]] detail::Points<T> view() const {
+    return {x.data(), y.data(), z.data(), static_cast<long>(x.size())};
+  }
+};
+
+/// out_i = -eps (LSE_k(pot_k / eps - |p_i - q_k|^2 / eps) - log |q|): the soft-min (c-transform)
+/// of the potential on q against uniform weights 1/|q|, for every point of p.
+template <class T>
+void softmin(const detail::Points<T>& p, const detail::Points<T>& q, const std::vector<double>& pot, double eps,
+             std::vector<double>& out) {
+  const long n = p.size, m = q.size;
+  std::vector<T> h(static_cast<std::size_t>(m));
+  for (long k = 0; k < m; ++k) h[k] = static_cast<T>(pot[k] / eps);
+  const T inv_eps = static_cast<T>(1.0 / eps);
+  const double log_m = std::log(static_cast<double>(m));
+#pragma omp parallel if (n * m >= kParallelMinWork)
+  {
+    std::vector<T> buf(static_cast<std::size_t>(m));
+#pragma omp for schedule(static)
+    for (long i = 0; i < n; ++i) {
+      out[i] = -eps * (detail::log_sum_exp(p.x[i], p.y[i], p.z[i], q, h.data(), inv_eps, buf.data()) - log_m);
+    }
+  }
+}
+
+/// sum_i (1/n) |exp((old_i - new_i)/eps) - 1|: the L1 marginal error of the plan whose potential
+/// on this side is `old` when `fresh` is its soft-min update (serial sum: thread-count independent).
+double marginal_error(const std::vector<double>& old_pot, const std::vector<double>& fresh, double eps) {
+  double err = 0.0;
+  for (std::size_t i = 0; i < old_pot.size(); ++i) err += std::abs(std::expm1((old_pot[i] - fresh[i]) / eps));
+  return err / static_cast<double>(old_pot.size());
+}
+
+/// The eps' of the annealing stages above the target, from the largest normalised cost (1) down.
+std::vector<double> annealing_schedule(double eps, const SinkhornOptions& o) {
+  std::vector<double> stages;
+  if (!o.epsilon_scaling) return stages;
+  for (double e = 1.0; e > eps; e *= o.scaling_factor) stages.push_back(e);
+  return stages;
+}
+
+struct PairSolution {
+  std::vector<double> f, g;  // normalised units; f = softmin(g) exactly (row marginals exact)
+  int iterations = 0;
+  double error = 0.0;
+  bool converged = false;
+};
+
+template <class T>
+PairSolution solve_pair(const detail::Points<T>& px, const detail::Points<T>& py, double eps,
+                        const SinkhornOptions& o) {
+  PairSolution s;
+  s.f.assign(static_cast<std::size_t>(px.size), 0.0);
+  s.g.assign(static_cast<std::size_t>(py.size), 0.0);
+  std::vector<double> g_new(s.g.size()), f_new(s.f.size());
+  for (double e : annealing_schedule(eps, o)) {
+    softmin(py, px, s.f, e, s.g);
+    softmin(px, py, s.g, e, s.f);
+    ++s.iterations;
+  }
+  softmin(py, px, s.f, eps, s.g);
+  softmin(px, py, s.g, eps, s.f);
+  ++s.iterations;
+  // Over-relaxed Sinkhorn at the target eps: f <- f + w (softmin(g) - f), likewise g (Thibault,
+  // Chizat, Dossal, Papadakis 2021; Lehmann, von Renesse, Sambale, Uschmajew 2021). The first
+  // kRateProbe iterations are plain (w = 1) and measure the contraction rate r of the error; then
+  // w = 2 / (1 + sqrt(1 - r)), the optimum of the local (linearised) analysis, capped at kMaxOmega.
+  // Near convergence and for the final state the f-step is plain again, so the returned f is exactly
+  // softmin(g) (exact row marginals) and the error tested against the tolerance is exact.
+  constexpr int kRateProbe = 12;
+  constexpr double kMaxOmega = 1.9;
+  double omega = 1.0, probe_error = 0.0, best_error = std::numeric_limits<double>::infinity();
+  bool pure = true;  // f == softmin(g) exactly
+  for (int k = 1;; ++k) {
+    softmin(py, px, s.f, eps, g_new);  // also tells the column marginal of (f, g)
+    s.error = marginal_error(s.g, g_new, eps);
+    if (pure && s.error <= o.tolerance) {
+      s.converged = true;
+      break;
+    }
+    if (k >= o.max_iterations) break;
+    if (k == 2) probe_error = s.error;
+    if (k == kRateProbe && probe_error > 0.0 && s.error < probe_error) {
+      const double rate = std::pow(s.error / probe_error, 1.0 / (kRateProbe - 2));
+      omega = std::min(kMaxOmega, 2.0 / (1.0 + std::sqrt(1.0 - rate)));
+    }
+    if (s.error > 1e3 * best_error) omega = 1.0;  // relaxation misbehaves: back to plain Sinkhorn
+    best_error = std::min(best_error, s.error);
+    // Relax only while far from the tolerance; the last steps are plain.
+    const double w = s.error > 10.0 * o.tolerance ? omega : 1.0;
+    for (std::size_t j = 0; j < s.g.size(); ++j) s.g[j] += w * (g_new[j] - s.g[j]);
+    softmin(px, py, s.g, eps, f_new);
+    for (std::size_t i = 0; i < s.f.size(); ++i) s.f[i] += w * (f_new[i] - s.f[i]);
+    pure = w == 1.0;
+    ++s.iterations;
+  }
+  if (!pure) softmin(px, py, s.g, eps, s.f);  // budget exhausted while relaxed: rows exact again
+  return s;
+}
+
+struct SelfSolution {
+  std::vector<double> f;  // symmetric potential, normalised units
+  double objective = 0.0;  // OT_eps(X, X), normalised units
+  int iterations = 0;
+  double error = 0.0;
+  bool converged = false;
+};
+
+/// OT_eps(X, X) by the symmetric averaged iteration f <- (f + softmin(f)) / 2 (Feydy et al. 2019).
+template <class T>
+SelfSolution solve_self(const detail::Points<T>& p, double eps, const SinkhornOptions& o) {
+  SelfSolution s;
+  const auto n = static_cast<std::size_t>(p.size);
+  s.f.assign(n, 0.0);
+  std::vector<double> t(n);
+  auto average = [&] {
+    for (std::size_t i = 0; i < n; ++i) s.f[i] = 0.5 * (s.f[i] + t[i]);
+  };
+  for (double e : annealing_schedule(eps, o)) {
+    softmin(p, p, s.f, e, t);
+    average();
+    ++s.iterations;
+  }
+  for (int k = 0;; ++k) {
+    softmin(p, p, s.f, eps, t);
+    s.error = marginal_error(s.f, t, eps);  // row (= column) marginal error of the plan (f, f)
+    if (s.error <= o.tolerance) {
+      s.converged = true;
+      break;
+    }
+    if (k >= o.max_iterations) break;
+    average();
+    ++s.iterations;
+  }
+  // Dual objective 2 <a, f> - eps (<P, 1> - 1), P the plan of (f, f).
+  double mean_f = 0.0, mass = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    mean_f += s.f[i];
+    mass += std::exp((s.f[i] - t[i]) / eps);
+  }
+  mean_f /= static_cast<double>(n);
+  mass /= static_cast<double>(n);
+  s.objective = 2.0 * mean_f - eps * (mass - 1.0);
+  return s;
+}
+
+/// Soft-max barycentres (and mean costs) of q seen from every point of p under potential pot on q.
+template <class T>
+std::vector<detail::Moments> soft_moments_all(const detail::Points<T>& p, const detail::Points<T>& q,
+                                              const std::vector<double>& pot, double eps) {
+  const long n = p.size, m = q.size;
+  std::vector<T> h(static_cast<std::size_t>(m));
+  for (long k = 0; k < m; ++k) h[k] = static_cast<T>(pot[k] / eps);
+  const T inv_eps = static_cast<T>(1.0 / eps);
+  std::vector<detail::Moments> out(static_cast<std::size_t>(n));
+#pragma omp parallel if (n * m >= kParallelMinWork)
+  {
+    std::vector<T> buf(static_cast<std::size_t>(m));
+#pragma omp for schedule(static)
+    for (long i = 0; i < n; ++i) out[i] = detail::soft_moments(p.x[i], p.y[i], p.z[i], q, h.data(), inv_eps, buf.data());
+  }
+  return out;
+}
+
+template <class T>
+SinkhornResult solve(const Cloud& x, const Cloud& y, const double centre[3], double scale, double eps_abs,
+                     const SinkhornOptions& o) {
+  const double inv_scale = 1.0 / scale;
+  const double scale2 = scale * scale;
+  const double eps = eps_abs / scale2;  // normalised
+  const SoA<T> sx(x, centre, inv_scale), sy(y, centre, inv_scale);
+  const auto px = sx.view(), py = sy.view();
+  const auto n = static_cast<std::size_t>(x.rows());
+  const auto m = static_cast<std::size_t>(y.rows());
+
+  SinkhornResult r;
+  r.epsilon = eps_abs;
+  PairSolution pair = solve_pair(px, py, eps, o);
+  r.iterations = pair.iterations;
+  r.marginal_error = pair.error;
+  bool converged = pair.converged;
+
+  // Plan rows: P_ij = (1/n) softmax_j(g_j/eps - C_ij/eps), i.e. the plan of (f, g) with f = softmin(g).
+  const auto xy = soft_moments_all(px, py, pair.g, eps);
+  double value = 0.0, mean_f = 0.0, mean_g = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    value += xy[i].cost;
+    mean_f += pair.f[i];
+  }
+  for (std::size_t j = 0; j < m; ++j) mean_g += pair.g[j];
+  r.value = scale2 * value / static_cast<double>(n);
+  // Row marginals are exact, so <P, 1> = 1 and the dual objective is <a, f> + <b, g>.
+  r.regularized_value = scale2 * (mean_f / static_cast<double>(n) + mean_g / static_cast<double>(m));
+
+  std::vector<detail::Moments> xx;
+  if (o.debiased) {
+    const SelfSolution self_x = solve_self(px, eps, o);
+    const SelfSolution self_y = solve_self(py, eps, o);
+    r.iterations += self_x.iterations + self_y.iterations;
+    r.marginal_error = std::max({r.marginal_error, self_x.error, self_y.error});
+    converged = converged && self_x.converged && self_y.converged;
+    r.divergence = r.regularized_value - 0.5 * scale2 * (self_x.objective + self_y.objective);
+    if (o.compute_gradient) xx = soft_moments_all(px, px, self_x.f, eps);
+  }
+  r.status = converged ? Status::converged : Status::max_iterations;
+
+  if (o.compute_gradient) {
+    // d/dx_i: 2 sum_j P_ij (x_i - y_j) = (2/n)(x_i - ybar_i); debiased: minus 2 sum_k P^XX_ik (x_i - x_k)
+    // = (2/n)(xbar_i - ybar_i). Normalised gradients scale back by L.
+    r.gradient.resize(x.rows(), 3);
+    const double factor = 2.0 * scale / static_cast<double>(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double ox = o.debiased ? xx[i].bx : static_cast<double>(px.x[i]);
+      const double oy = o.debiased ? xx[i].by : static_cast<double>(px.y[i]);
+      const double oz = o.debiased ? xx[i].bz : static_cast<double>(px.z[i]);
+      const auto row = static_cast<Eigen::Index>(i);
+      r.gradient(row, 0) = static_cast<float>(factor * (ox - xy[i].bx));
+      r.gradient(row, 1) = static_cast<float>(factor * (oy - xy[i].by));
+      r.gradient(row, 2) = static_cast<float>(factor * (oz - xy[i].bz));
+    }
+  }
+  if (o.keep_potentials) {
+    r.f = scale2 * Eigen::Map<const Eigen::VectorXd>(pair.f.data(), static_cast<Eigen::Index>(n));
+    r.g = scale2 * Eigen::Map<const Eigen::VectorXd>(pair.g.data(), static_cast<Eigen::Index>(m));
+  }
+  return r;
+}
+
+}  // namespace
+
+SinkhornResult sinkhorn(const Cloud& x, const Cloud& y, const SinkhornOptions& options) {
+  require_valid_pair(x, y, kFunction);
+  validate_options(options);
+
+  // Bounding box of X u Y in double (float differences could overflow).
+  double lo[3], hi[3];
+  for (int k = 0; k < 3; ++k) {
+    lo[k] = std::min(static_cast<double>(x.col(k).minCoeff()), static_cast<double>(y.col(k).minCoeff()));
+    hi[k] = std::max(static_cast<double>(x.col(k).maxCoeff()), static_cast<double>(y.col(k).maxCoeff()));
+  }
+  const double centre[3] = {0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
+  const double extent2 =
+      (hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) + (hi[2] - lo[2]) * (hi[2] - lo[2]);
+  const double eps_abs = options.epsilon > 0.0
+                             ? options.epsilon
+                             : std::max(options.relative_epsilon * extent2, std::numeric_limits<double>::min());
+
+  if (!(extent2 > 0.0)) {  // every point identical: C = 0, P = a b^T, everything is 0
+    SinkhornResult r;
+    r.epsilon = eps_abs;
+    if (options.compute_gradient) r.gradient = CloudGradient::Zero(x.rows(), 3);
+    if (options.keep_potentials) {
+      r.f = Eigen::VectorXd::Zero(x.rows());
+      r.g = Eigen::VectorXd::Zero(y.rows());
+    }
+    return r;
+  }
+  const double scale = std::sqrt(extent2);
+  if (eps_abs / extent2 >= kFloatMinEpsilon && options.tolerance >= kFloatMinTolerance) return solve<float>(x, y, centre, scale, eps_abs, options);
+  return solve<double>(x, y, centre, scale, eps_abs, options);
+}
+
+}  // namespace pcdist::metrics

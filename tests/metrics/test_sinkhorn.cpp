@@ -1,0 +1,362 @@
+// Tests for pcdist::metrics::sinkhorn against independent oracles: a dense O(n m) log-domain
+// Sinkhorn in double written here, brute-force exact OT over permutations, closed forms
+// (n = 1, coincident points), finite differences, and invariances of the definition.
+
+// GCC 12 reports false -Wmaybe-uninitialized inside Eigen's AVX-512 reductions.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
+#include "pcdist/metrics/sinkhorn.hpp"
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "support/clouds.hpp"
+
+namespace {
+
+using pcdist::Cloud;
+using pcdist::metrics::sinkhorn;
+using pcdist::metrics::SinkhornOptions;
+using pcdist::metrics::SinkhornResult;
+using pcdist::metrics::Status;
+using pcdist::testing::clustered_cloud;
+using pcdist::testing::uniform_cloud;
+
+double sq_dist(const Cloud& x, Eigen::Index i, const Cloud& y, Eigen::Index j) {
+  double s = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    const double d = static_cast<double>(x(i, k)) - static_cast<double>(y(j, k));
+    s += d * d;
+  }
+  return s;
+}
+
+// ---- Dense reference: plain log-domain Sinkhorn in double, O(n m) memory, no tricks. ----
+struct Dense {
+  Eigen::MatrixXd plan;
+  Eigen::VectorXd f, g;
+  double value = 0.0, regularized = 0.0;
+};
+
+Dense dense_sinkhorn(const Cloud& x, const Cloud& y, double eps, int iterations) {
+  const Eigen::Index n = x.rows(), m = y.rows();
+  Eigen::MatrixXd c(n, m);
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = 0; j < m; ++j) c(i, j) = sq_dist(x, i, y, j);
+  const double log_a = -std::log(static_cast<double>(n)), log_b = -std::log(static_cast<double>(m));
+  Dense d;
+  d.f = Eigen::VectorXd::Zero(n);
+  d.g = Eigen::VectorXd::Zero(m);
+  auto lse = [](const Eigen::VectorXd& v) {
+    const double mx = v.maxCoeff();
+    return mx + std::log((v.array() - mx).exp().sum());
+  };
+  for (int it = 0; it < iterations; ++it) {
+    for (Eigen::Index j = 0; j < m; ++j)
+      d.g(j) = -eps * lse((d.f - c.col(j)).array() / eps + log_a);
+    for (Eigen::Index i = 0; i < n; ++i)
+      d.f(i) = -eps * lse((d.g - c.row(i).transpose()).array() / eps + log_b);
+  }
+  d.plan.resize(n, m);
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = 0; j < m; ++j) d.plan(i, j) = std::exp(log_a + log_b + (d.f(i) + d.g(j) - c(i, j)) / eps);
+  d.value = (d.plan.array() * c.array()).sum();
+  d.regularized = d.f.mean() + d.g.mean();
+  return d;
+}
+
+SinkhornOptions tight(double eps) {
+  SinkhornOptions o;
+  o.epsilon = eps;
+  o.tolerance = 1e-9;
+  o.max_iterations = 50000;
+  return o;
+}
+
+// The dense reference at absolute eps; float (eps' >= 1e-3) and double (eps' < 1e-3) kernels.
+class SinkhornDense : public ::testing::TestWithParam<double> {};
+
+TEST_P(SinkhornDense, MatchesDenseReference) {
+  const double eps = GetParam();
+  const Cloud x = uniform_cloud(60, 11), y = clustered_cloud(45, 12);
+  SinkhornOptions o = tight(eps);
+  o.keep_potentials = true;
+  const SinkhornResult r = sinkhorn(x, y, o);
+  ASSERT_EQ(r.status, Status::converged);
+  EXPECT_LE(r.marginal_error, o.tolerance);
+  EXPECT_DOUBLE_EQ(r.epsilon, eps);
+  const Dense d = dense_sinkhorn(x, y, eps, 20000);
+
+  EXPECT_NEAR(r.value, d.value, 2e-6 * d.value);
+  EXPECT_NEAR(r.regularized_value, d.regularized, 2e-6 * std::abs(d.regularized) + 1e-9);
+
+  // Potentials up to the constant (f + c, g - c).
+  const double shift = (r.f - d.f).mean();
+  EXPECT_NEAR((r.g - d.g).mean(), -shift, 1e-6);
+  EXPECT_LT((r.f.array() - d.f.array() - shift).abs().maxCoeff(), 1e-6);
+  EXPECT_LT((r.g.array() - d.g.array() + shift).abs().maxCoeff(), 1e-6);
+
+  // The plan of the returned potentials: rows exact, columns within the tolerance (L1).
+  Eigen::MatrixXd plan(x.rows(), y.rows());
+  for (Eigen::Index i = 0; i < x.rows(); ++i)
+    for (Eigen::Index j = 0; j < y.rows(); ++j)
+      plan(i, j) = std::exp((r.f(i) + r.g(j) - sq_dist(x, i, y, j)) / eps) / static_cast<double>(x.rows() * y.rows());
+  const Eigen::VectorXd rows = plan.rowwise().sum(), cols = plan.colwise().sum().transpose();
+  EXPECT_LT((rows.array() * static_cast<double>(x.rows()) - 1.0).abs().maxCoeff(), 1e-5);
+  EXPECT_LT((cols.array() - 1.0 / static_cast<double>(y.rows())).abs().sum(), 1e-6);
+  EXPECT_LT((plan - d.plan).cwiseAbs().sum(), 1e-5);
+}
+
+INSTANTIATE_TEST_SUITE_P(Eps, SinkhornDense, ::testing::Values(0.05, 0.01, 0.002));
+
+// ---- Small eps approaches exact OT (brute force over permutations), within eps log n. ----
+TEST(Sinkhorn, ApproachesExactOtAsEpsShrinks) {
+  const Eigen::Index n = 6;
+  const Cloud x = uniform_cloud(n, 21), y = uniform_cloud(n, 22);
+  std::vector<int> perm(n);
+  std::iota(perm.begin(), perm.end(), 0);
+  double exact = std::numeric_limits<double>::infinity();
+  do {
+    double c = 0.0;
+    for (Eigen::Index i = 0; i < n; ++i) c += sq_dist(x, i, y, perm[i]);
+    exact = std::min(exact, c / static_cast<double>(n));
+  } while (std::next_permutation(perm.begin(), perm.end()));
+
+  double previous_gap = std::numeric_limits<double>::infinity();
+  for (double eps : {1e-1, 1e-2, 1e-3, 2e-4}) {
+    SinkhornOptions o = tight(eps);
+    o.max_iterations = 1000000;  // 6 points: cheap, but slow to converge at small eps
+    const SinkhornResult r = sinkhorn(x, y, o);
+    ASSERT_EQ(r.status, Status::converged) << eps;
+    // <P_eps, C> >= OT (P_eps is a coupling) and <P_eps, C> <= OT_eps <= OT + eps KL(P* | ab^T) = OT + eps log n.
+    const double bound = eps * std::log(static_cast<double>(n));
+    const double gap = r.value - exact;
+    EXPECT_GE(gap, -1e-7) << eps;
+    EXPECT_LE(gap, bound + 1e-7) << eps;
+    EXPECT_GE(r.regularized_value, r.value - 1e-7) << eps;
+    EXPECT_LE(r.regularized_value - exact, bound + 1e-7) << eps;
+    EXPECT_LE(gap, previous_gap + 1e-9) << eps;
+    previous_gap = gap;
+  }
+  EXPECT_LT(previous_gap, 2e-4 * std::log(6.0));
+}
+
+// ---- Closed forms. ----
+TEST(Sinkhorn, SinglePointSourceIsMeanSquaredDistance) {
+  const Cloud x = uniform_cloud(1, 31), y = uniform_cloud(10, 32);
+  SinkhornOptions o = tight(0.01);
+  o.compute_gradient = true;
+  const SinkhornResult r = sinkhorn(x, y, o);
+  double mean = 0.0;
+  Eigen::Vector3d grad = Eigen::Vector3d::Zero();
+  for (Eigen::Index j = 0; j < y.rows(); ++j) {
+    mean += sq_dist(x, 0, y, j) / 10.0;
+    for (int k = 0; k < 3; ++k) grad(k) += 2.0 * (x(0, k) - y(j, k)) / 10.0;
+  }
+  EXPECT_EQ(r.status, Status::converged);
+  EXPECT_NEAR(r.value, mean, 1e-6 * mean);
+  // One coupling only: KL(P | a b^T) = 0, so the entropic objective is the cost itself.
+  EXPECT_NEAR(r.regularized_value, mean, 1e-6 * mean);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(r.gradient(0, k), grad(k), 1e-5);
+}
+
+TEST(Sinkhorn, AllPointsIdenticalIsZero) {
+  Cloud x(5, 3), y(3, 3);
+  x.rowwise() = Eigen::RowVector3f(1.5f, -2.0f, 0.25f);
+  y.rowwise() = Eigen::RowVector3f(1.5f, -2.0f, 0.25f);
+  SinkhornOptions o;
+  o.compute_gradient = true;
+  o.debiased = true;
+  o.keep_potentials = true;
+  const SinkhornResult r = sinkhorn(x, y, o);
+  EXPECT_EQ(r.status, Status::converged);
+  EXPECT_EQ(r.value, 0.0);
+  EXPECT_EQ(r.regularized_value, 0.0);
+  EXPECT_EQ(r.divergence, 0.0);
+  EXPECT_GT(r.epsilon, 0.0);  // default eps would be 0 here: floored
+  ASSERT_EQ(r.gradient.rows(), 5);
+  EXPECT_EQ(r.gradient.cwiseAbs().maxCoeff(), 0.0f);
+  EXPECT_EQ(r.f.size(), 5);
+  EXPECT_EQ(r.g.size(), 3);
+}
+
+// ---- Properties of the definition. ----
+TEST(Sinkhorn, DebiasedDivergenceIsZeroOnItselfAndNonNegative) {
+  SinkhornOptions o = tight(0.01);
+  o.debiased = true;
+  const Cloud x = clustered_cloud(80, 41);
+  const SinkhornResult same = sinkhorn(x, x, o);
+  EXPECT_NEAR(same.divergence, 0.0, 1e-8);
+  EXPECT_GT(same.value, 0.0);  // the biased value is not 0
+  for (std::uint64_t seed = 0; seed < 4; ++seed) {
+    const Cloud a = uniform_cloud(70, 100 + seed), b = clustered_cloud(50, 200 + seed);
+    const SinkhornResult r = sinkhorn(a, b, o);
+    EXPECT_EQ(r.status, Status::converged);
+    EXPECT_GT(r.divergence, 0.0) << seed;
+    EXPECT_LT(r.divergence, r.regularized_value) << seed;
+    // a small perturbation gives a small divergence
+    const SinkhornResult near = sinkhorn(a, pcdist::testing::jittered(a, 0.01f, seed), o);
+    EXPECT_GE(near.divergence, 0.0) << seed;
+    EXPECT_LT(near.divergence, 0.1 * r.divergence) << seed;
+  }
+}
+
+TEST(Sinkhorn, SymmetricInXAndY) {
+  const Cloud x = uniform_cloud(70, 51), y = clustered_cloud(40, 52);
+  const SinkhornResult xy = sinkhorn(x, y, tight(0.01)), yx = sinkhorn(y, x, tight(0.01));
+  EXPECT_NEAR(xy.value, yx.value, 1e-6 * xy.value);
+  EXPECT_NEAR(xy.regularized_value, yx.regularized_value, 1e-6 * xy.regularized_value);
+}
+
+TEST(Sinkhorn, TranslationInvariant) {
+  const Cloud x = uniform_cloud(70, 61), y = clustered_cloud(40, 62);
+  Cloud xs = x, ys = y;
+  const Eigen::RowVector3f shift(10.0f, -5.0f, 3.0f);
+  xs.rowwise() += shift;
+  ys.rowwise() += shift;
+  SinkhornOptions o = tight(0.01);
+  o.debiased = true;
+  const SinkhornResult a = sinkhorn(x, y, o), b = sinkhorn(xs, ys, o);
+  EXPECT_NEAR(a.value, b.value, 1e-5 * a.value);
+  EXPECT_NEAR(a.divergence, b.divergence, 1e-5 * a.divergence);
+  const double eps_a = sinkhorn(x, y).epsilon, eps_b = sinkhorn(xs, ys).epsilon;  // from the extent only
+  EXPECT_NEAR(eps_a, eps_b, 1e-5 * eps_a);
+}
+
+TEST(Sinkhorn, ScalesQuadratically) {
+  const Cloud x = uniform_cloud(70, 71), y = clustered_cloud(40, 72);
+  const float s = 7.0f;
+  const Cloud xs = s * x, ys = s * y;
+  const SinkhornResult a = sinkhorn(x, y, tight(0.01));
+  const SinkhornResult b = sinkhorn(xs, ys, tight(0.01 * s * s));
+  EXPECT_NEAR(b.value, s * s * a.value, 1e-5 * b.value);
+  EXPECT_NEAR(b.regularized_value, s * s * a.regularized_value, 1e-5 * b.regularized_value);
+
+  // Default eps: relative_epsilon * diagonal(bbox of X u Y)^2, so it scales with s^2 too.
+  const SinkhornResult da = sinkhorn(x, y), db = sinkhorn(xs, ys);
+  Eigen::RowVector3f lo = x.colwise().minCoeff().cwiseMin(y.colwise().minCoeff());
+  Eigen::RowVector3f hi = x.colwise().maxCoeff().cwiseMax(y.colwise().maxCoeff());
+  EXPECT_NEAR(da.epsilon, 1e-3 * (hi - lo).cast<double>().squaredNorm(), 1e-9);
+  EXPECT_NEAR(db.epsilon, s * s * da.epsilon, 1e-6 * db.epsilon);
+  EXPECT_NEAR(db.value, s * s * da.value, 1e-4 * db.value);
+}
+
+TEST(Sinkhorn, ThreadCountDoesNotChangeTheResult) {
+  const Cloud x = uniform_cloud(300, 81), y = uniform_cloud(257, 82);
+  SinkhornOptions o;
+  o.epsilon = 0.01;
+  o.compute_gradient = true;
+  o.debiased = true;
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const SinkhornResult one = sinkhorn(x, y, o);
+  omp_set_num_threads(std::max(2, threads));
+  const SinkhornResult many = sinkhorn(x, y, o);
+  omp_set_num_threads(threads);
+  EXPECT_EQ(one.value, many.value);
+  EXPECT_EQ(one.divergence, many.divergence);
+  EXPECT_EQ(one.iterations, many.iterations);
+  EXPECT_EQ((one.gradient - many.gradient).cwiseAbs().maxCoeff(), 0.0f);
+}
+
+// ---- Status. ----
+TEST(Sinkhorn, IterationBudgetIsAStatusNotAnException) {
+  const Cloud x = uniform_cloud(100, 91), y = clustered_cloud(100, 92);
+  SinkhornOptions o;
+  o.epsilon = 0.001;
+  o.max_iterations = 1;
+  o.tolerance = 1e-12;
+  o.epsilon_scaling = false;
+  SinkhornResult r;
+  ASSERT_NO_THROW(r = sinkhorn(x, y, o));
+  EXPECT_EQ(r.status, Status::max_iterations);
+  EXPECT_EQ(r.iterations, 1);
+  EXPECT_GT(r.marginal_error, o.tolerance);
+  EXPECT_TRUE(std::isfinite(r.value));
+
+  o.epsilon_scaling = true;
+  r = sinkhorn(x, y, o);
+  EXPECT_EQ(r.status, Status::max_iterations);
+  EXPECT_GT(r.iterations, 1);  // annealing stages count too
+
+  const SinkhornResult ok = sinkhorn(x, uniform_cloud(80, 93), SinkhornOptions{});
+  EXPECT_EQ(ok.status, Status::converged);
+  EXPECT_LE(ok.marginal_error, SinkhornOptions{}.tolerance);
+}
+
+// ---- Gradients vs central finite differences. ----
+TEST(Sinkhorn, GradientOfRegularizedValueMatchesFiniteDifferences) {
+  const Cloud x = uniform_cloud(12, 101), y = clustered_cloud(9, 102);
+  SinkhornOptions o = tight(0.05);
+  o.compute_gradient = true;
+  const SinkhornResult r = sinkhorn(x, y, o);
+  const Eigen::MatrixXd fd = pcdist::testing::finite_difference_gradient(
+      [&](const Cloud& p) { return sinkhorn(p, y, tight(0.05)).regularized_value; }, x, 1e-3f);
+  const Eigen::MatrixXd g = r.gradient.cast<double>();
+  EXPECT_LT((g - fd).cwiseAbs().maxCoeff(), 1e-4 * g.cwiseAbs().maxCoeff() + 1e-6) << g << "\n\n" << fd;
+}
+
+TEST(Sinkhorn, GradientOfDivergenceMatchesFiniteDifferences) {
+  const Cloud x = clustered_cloud(11, 111), y = uniform_cloud(8, 112);
+  SinkhornOptions o = tight(0.02);
+  o.debiased = true;
+  o.compute_gradient = true;
+  const SinkhornResult r = sinkhorn(x, y, o);
+  SinkhornOptions plain = o;
+  plain.compute_gradient = false;
+  const Eigen::MatrixXd fd = pcdist::testing::finite_difference_gradient(
+      [&](const Cloud& p) { return sinkhorn(p, y, plain).divergence; }, x, 1e-3f);
+  const Eigen::MatrixXd g = r.gradient.cast<double>();
+  EXPECT_LT((g - fd).cwiseAbs().maxCoeff(), 1e-4 * g.cwiseAbs().maxCoeff() + 1e-6) << g << "\n\n" << fd;
+}
+
+// ---- Error paths. ----
+void expect_invalid(const Cloud& x, const Cloud& y, const SinkhornOptions& o, const std::string& reason) {
+  try {
+    (void)sinkhorn(x, y, o);
+    ADD_FAILURE() << "no exception for " << reason;
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("pcdist::metrics::sinkhorn"), std::string::npos) << what;
+    EXPECT_NE(what.find(reason), std::string::npos) << what;
+  }
+}
+
+TEST(Sinkhorn, RejectsBadInputAndOptions) {
+  const Cloud x = uniform_cloud(5, 1), y = uniform_cloud(4, 2);
+  Cloud bad = x;
+  bad(2, 1) = std::numeric_limits<float>::quiet_NaN();
+  expect_invalid(Cloud(0, 3), y, {}, "cloud X is empty");
+  expect_invalid(x, Cloud(0, 3), {}, "cloud Y is empty");
+  expect_invalid(bad, y, {}, "non-finite");
+  bad(2, 1) = std::numeric_limits<float>::infinity();
+  expect_invalid(x, bad, {}, "cloud Y has a non-finite");
+
+  auto with = [](auto set) {
+    SinkhornOptions o;
+    set(o);
+    return o;
+  };
+  expect_invalid(x, y, with([](auto& o) { o.epsilon = -1.0; }), "epsilon");
+  expect_invalid(x, y, with([](auto& o) { o.epsilon = std::nan(""); }), "epsilon must be finite");
+  expect_invalid(x, y, with([](auto& o) { o.epsilon = HUGE_VAL; }), "epsilon must be finite");
+  expect_invalid(x, y, with([](auto& o) { o.relative_epsilon = 0.0; }), "relative_epsilon");
+  expect_invalid(x, y, with([](auto& o) { o.relative_epsilon = -1e-3; }), "relative_epsilon");
+  expect_invalid(x, y, with([](auto& o) { o.scaling_factor = 0.0; }), "scaling_factor must lie in (0, 1)");
+  expect_invalid(x, y, with([](auto& o) { o.scaling_factor = 1.0; }), "scaling_factor");
+  expect_invalid(x, y, with([](auto& o) { o.scaling_factor = std::nan(""); }), "scaling_factor");
+  expect_invalid(x, y, with([](auto& o) { o.max_iterations = 0; }), "max_iterations must be > 0");
+  expect_invalid(x, y, with([](auto& o) { o.max_iterations = -3; }), "max_iterations");
+  expect_invalid(x, y, with([](auto& o) { o.tolerance = 0.0; }), "tolerance");
+  expect_invalid(x, y, with([](auto& o) { o.tolerance = -1.0; }), "tolerance must be finite and > 0");
+}
+
+}  // namespace
