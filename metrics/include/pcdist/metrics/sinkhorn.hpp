@@ -36,13 +36,27 @@ struct SinkhornResult {
 };
 
 /// Entropic OT between uniform measures on X and Y with squared Euclidean cost.
-/// P_eps = argmin_P <P, C> + eps KL(P | a b^T) over couplings of a = 1/n, b = 1/m.
+/// P_eps = argmin_P <P, C> + eps KL(P | a b^T) over couplings of a = 1/n, b = 1/m, C_ij = ||x_i - y_j||^2.
+/// value = <P_eps, C> (POT `ot.sinkhorn2(a, b, C, eps, method='sinkhorn_log')`); regularized_value =
+/// OT_eps(X, Y) = <a, f> + <b, g>; with debiased, divergence = OT_eps(X,Y) - OT_eps(X,X)/2 - OT_eps(Y,Y)/2.
+/// Default eps (epsilon = 0): relative_epsilon * diag(bbox(X u Y))^2 (1e-3: blur sqrt(eps) ~3% of the
+/// diameter; 0.003 on the unit cube); if every point coincides the result is 0 in closed form.
 /// @param x  #X by 3 (gradient w.r.t. it);  @param y  #Y by 3 (#X != #Y allowed)
-/// @throws std::invalid_argument on empty clouds, NaN/Inf, epsilon < 0 or bad options
-/// @note log-domain updates, O(n + m) memory (C never stored), O(n m) per iteration, OpenMP.
+/// @return gradient (compute_gradient), #X by 3, with eps held fixed: without debiased it is the
+///   gradient of regularized_value, row i = 2 sum_j P_ij (x_i - y_j) (envelope theorem; NOT the
+///   gradient of value = <P, C>, whose plan also moves); with debiased it is the gradient of
+///   divergence, row i = 2 sum_j P^XY_ij (x_i - y_j) - 2 sum_k P^XX_ik (x_i - x_k).
+///   iterations counts annealing stages and target iterations (plus both self problems when debiased);
+///   status is max_iterations when the marginal error is above tolerance after max_iterations
+///   target iterations (of any of the solves).
+/// @throws std::invalid_argument on empty clouds, NaN/Inf, epsilon < 0 or non-finite,
+///   relative_epsilon <= 0, scaling_factor outside (0, 1), max_iterations <= 0, tolerance <= 0
+/// @note log-domain updates, O(n + m) memory (C never stored), O(n m) per iteration, OpenMP over
+///   rows (results independent of the thread count), over-relaxed at the target eps; thread safe.
 ///   Cuturi, "Sinkhorn distances", NeurIPS 2013; Schmitzer, "Stabilized sparse scaling algorithms
 ///   for entropy regularized transport problems", SISC 2019; Feydy et al., "Interpolating between
-///   optimal transport and MMD using Sinkhorn divergences", AISTATS 2019.
+///   optimal transport and MMD using Sinkhorn divergences", AISTATS 2019; Thibault et al.,
+///   "Overrelaxed Sinkhorn-Knopp algorithm for regularized optimal transport", Algorithms 2021.
 SinkhornResult sinkhorn(const Cloud& x, const Cloud& y, const SinkhornOptions& options = {});
 
 }  // namespace pcdist::metrics
