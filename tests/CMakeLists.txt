@@ -9,4 +9,5 @@ target_compile_definitions(pcdist_tests PRIVATE
   PCDIST_CLI_PATH="$<TARGET_FILE:pcdist>")
 add_dependencies(pcdist_tests pcdist)
 include(GoogleTest)
-gtest_discover_tests(pcdist_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# passive: with ctest -j, busy-waiting OpenMP threads of parallel test processes starve each other
+gtest_discover_tests(pcdist_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=passive")

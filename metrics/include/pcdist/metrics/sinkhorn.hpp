@@ -16,7 +16,9 @@ struct SinkhornOptions {
   double relative_epsilon = 1e-3;
   bool epsilon_scaling = true;   ///< anneal eps from ~extent^2 down to epsilon
   double scaling_factor = 0.5;   ///< eps multiplier between annealing stages, in (0, 1)
-  int max_iterations = 1000;     ///< iterations at the target epsilon
+  /// Iterations at the target epsilon. Small clouds at the default eps can need ~2000 (measured:
+  /// 1437-1814 for 100 uniform points, ~200 for 2048), so the budget leaves room.
+  int max_iterations = 10000;
   double tolerance = 1e-5;       ///< stop when the L1 marginal error sum_j |P^T 1 - b|_j <= tolerance
   bool debiased = false;         ///< also compute the debiased divergence S_eps
   bool compute_gradient = false; ///< gradient of regularized_value (or of divergence when debiased)
