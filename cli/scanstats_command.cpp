@@ -1,8 +1,7 @@
 // `pcdist scanstats`: simulated scans against real KITTI scans, same crop, same statistics.
 // Writes results/lidar/sim_vs_kitti.{json,md} and two CSVs that plots/sim_vs_kitti.gp draws.
 //
-// Ring ids for KITTI points come from firing order (lidar::display_rings: a new ring starts where the
-// azimuth drops by more than 20 deg) — a minimal local version; lidar/rings.hpp had not landed on main.
+// Ring ids for KITTI points come from firing order (lidar::rings_from_firing_order via display_rings).
 
 #include <algorithm>
 #include <cmath>
@@ -45,7 +44,7 @@ bool in_crop(double x, double y, double z) {
 int expected_columns(double elevation, int columns) {
   int n = 0;
   for (int c = 0; c < columns; ++c) {
-    const double a = -std::numbers::pi + (c + 0.5) * 2 * std::numbers::pi / columns;
+    const double a = (c + 0.5) * 2 * std::numbers::pi / columns;  // as SensorModel::azimuth_of_column
     if (in_crop(std::cos(elevation) * std::cos(a), std::cos(elevation) * std::sin(a), std::sin(elevation))) ++n;
   }
   return n;

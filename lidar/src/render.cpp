@@ -1,4 +1,5 @@
 #include "pcdist/lidar/render.hpp"
+#include "pcdist/lidar/rings.hpp"
 
 #include <algorithm>
 #include <array>
@@ -26,25 +27,8 @@ RenderColor parse_render_color(std::string_view name) {
 }
 
 std::vector<int> display_rings(const PointFile& file) {
-  const Eigen::Index n = file.points.rows();
-  std::vector<int> ring(static_cast<std::size_t>(n), 0);
-  for (std::size_t k = 0; k < file.extra_names.size(); ++k) {
-    if (file.extra_names[k] == "ring") {
-      for (Eigen::Index i = 0; i < n; ++i)
-        ring[static_cast<std::size_t>(i)] = static_cast<int>(std::lround(file.extras(i, static_cast<Eigen::Index>(k))));
-      return ring;
-    }
-  }
-  int r = 0;
-  double prev = 0.0;
-  const double jump = 20.0 * std::numbers::pi / 180.0;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const double az = std::atan2(file.points(i, 1), file.points(i, 0));
-    if (i > 0 && az < prev - jump) ++r;
-    prev = az;
-    ring[static_cast<std::size_t>(i)] = r;
-  }
-  return ring;
+  // one ring definition for the whole suite: the ring column, else firing order (lidar/rings.hpp)
+  return assign_rings(file, RingSource::automatic).ring;
 }
 
 namespace {

@@ -18,7 +18,7 @@ void append_linspace_deg(std::vector<double>& out, double a, double b, int n) {
 }  // namespace
 
 double SensorModel::azimuth_of_column(int c) const {
-  return -std::numbers::pi + (c + 0.5) * 2.0 * std::numbers::pi / columns;
+  return (c + 0.5) * 2.0 * std::numbers::pi / columns;
 }
 
 SensorModel hdl64_sensor() {

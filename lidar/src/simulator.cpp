@@ -49,8 +49,8 @@ Scan simulate(const SensorModel& sensor, const Scene& scene, const SimulationOpt
     }
     // azimuth in the sensor frame = scene azimuth - sensor yaw
     const double centre = std::atan2(bc.y(), bc.x()) - scene.sensor_yaw_rad, spread = std::asin(r / dist) + half_step;
-    const double first = (centre - spread + std::numbers::pi) / two_pi * columns - 0.5;
-    const double last = (centre + spread + std::numbers::pi) / two_pi * columns - 0.5;
+    const double first = (centre - spread) / two_pi * columns - 0.5;  // inverse of azimuth_of_column
+    const double last = (centre + spread) / two_pi * columns - 0.5;
     const int c0 = static_cast<int>(std::floor(first)), c1 = static_cast<int>(std::ceil(last));
     for (int c = c0; c <= c1 && c < c0 + columns; ++c)
       candidates[static_cast<std::size_t>(((c % columns) + columns) % columns)].push_back(static_cast<int>(i));

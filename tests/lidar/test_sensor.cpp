@@ -38,8 +38,8 @@ TEST(Sensor, Waymo64) {
 
 TEST(Sensor, ColumnsIncreaseInAzimuthOverOneTurn) {
   const SensorModel s = hdl64_sensor();
-  EXPECT_NEAR(s.azimuth_of_column(0), -std::numbers::pi + std::numbers::pi / 2048, 1e-12);
-  EXPECT_LT(s.azimuth_of_column(2047), std::numbers::pi);
+  EXPECT_NEAR(s.azimuth_of_column(0), std::numbers::pi / 2048, 1e-12);  // sweep starts facing forward
+  EXPECT_LT(s.azimuth_of_column(2047), 2.0 * std::numbers::pi);
   EXPECT_GT(s.azimuth_of_column(1), s.azimuth_of_column(0));
 }
 

@@ -30,8 +30,8 @@ struct Image {
   std::vector<std::uint8_t> rgb;  ///< height rows of width RGB triples, top row first
 };
 
-/// Ring per point: the "ring" extra when present, else from firing order (a new ring starts where the
-/// azimuth atan2(y, x) drops by more than 20 degrees; KITTI's order). N entries.
+/// Ring per point: assign_rings(file, RingSource::automatic) — the "ring" extra when present, else
+/// rings_from_firing_order (lidar/rings.hpp). N entries.
 std::vector<int> display_rings(const PointFile& file);
 
 /// Draws the scan. BEV: x forward is up, y left is left, equal scale on both axes, fitted to the 0.5 %..99.5 %

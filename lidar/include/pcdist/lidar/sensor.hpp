@@ -11,8 +11,9 @@
 namespace pcdist::lidar {
 
 /// The simulator's sensor. Beam 0 is the top beam; elevations descend. Column c fires at azimuth
-/// azimuth_of_column(c) = -pi + (c + 0.5) * 2 pi / columns, so within one ring the azimuth
-/// atan2(y, x) increases and a new ring starts with a large negative jump (KITTI's firing order).
+/// azimuth_of_column(c) = (c + 0.5) * 2 pi / columns, measured from +x (forward) towards +y: like
+/// KITTI, every sweep starts facing forward and azimuth increases along a ring, so
+/// rings_from_firing_order (lidar/rings.hpp) finds the rings of a simulated scan from point order.
 struct SensorModel {
   std::string name;
   std::vector<double> elevation_rad;  ///< per beam, beam 0 = top, strictly descending
