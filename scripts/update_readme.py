@@ -1,0 +1,44 @@
+#!/usr/bin/python3
+"""Copies generated results into README.md, so no number in it is typed by hand.
+
+Every block
+    <!-- BEGIN include results/some/table.md -->
+    ...
+    <!-- END include -->
+is replaced by the current content of that file. Run after the commands that write results/:
+    /usr/bin/python3 scripts/update_readme.py
+A missing file is an error (exit 2), naming it.
+"""
+import os
+import re
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+BLOCK = re.compile(r"(<!-- BEGIN include (\S+) -->\n)(.*?)(<!-- END include -->)", re.S)
+
+
+def main():
+    readme = os.path.join(ROOT, "README.md")
+    text = open(readme).read()
+    missing = []
+
+    def fill(m):
+        path = os.path.join(ROOT, m.group(2))
+        if not os.path.exists(path):
+            missing.append(m.group(2))
+            return m.group(0)
+        body = open(path).read()
+        return m.group(1) + body + ("" if body.endswith("\n") else "\n") + m.group(4)
+
+    new = BLOCK.sub(fill, text)
+    if missing:
+        print(f"update_readme: missing {', '.join(missing)}: run the command that writes it", file=sys.stderr)
+        return 2
+    if new != text:
+        open(readme, "w").write(new)
+        print("update_readme: README.md updated")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
