@@ -42,6 +42,8 @@ find_package(CLI11 REQUIRED)
 
 add_subdirectory(metrics)
 add_subdirectory(lidar)
+add_subdirectory(perturb)
+add_subdirectory(bench/sensitivity)
 add_subdirectory(cli)
 
 if(PCDIST_BUILD_TESTS)

@@ -1,0 +1,62 @@
+#pragma once
+/// @file input.hpp
+/// Where a sweep's points come from: a point file or the built-in synthetic scan, and the patch of N
+/// points cut from it. Each source is one function, so the lidar patches / ring assignment / simulator
+/// code can replace the placeholders here without touching the runner or the CLI.
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "pcdist/cloud.hpp"
+#include "pcdist/lidar/point_file.hpp"
+
+namespace pcdist::sensitivity {
+
+/// A cloud with per-point ring ids.
+struct SweepInput {
+  std::string name;          ///< path, or "simulate:<what>"
+  Cloud points;              ///< N by 3, sensor frame (sensor at the origin)
+  std::vector<int> rings;    ///< N ring ids (beam index) or empty when unknown
+  std::string rings_source;  ///< "file column 'ring'", "elevation gaps (estimated)", "simulated", ...
+};
+
+/// The built-in input of --simulate. For now a procedural 64-beam scan (synthetic_scan); this is the
+/// one place to switch to the lidar simulator when it lands.
+SweepInput simulated_input(std::uint64_t seed);
+
+/// An HDL-64E-like scan ray-cast into a small procedural street: ground at z = -1.73 (sensor mount),
+/// facades at y = +-9 m with gaps, parked cars (boxes), poles (cylinders). 64 beams (+2.0 .. -8.33 deg
+/// at 1/3 deg, -8.83 .. -24.33 deg at 1/2 deg), 1024 columns over 360 deg, max range 80 m, N(0, 0.02^2)
+/// range noise from the seed. Rings = beam index 0 (top) .. 63. About 50k points.
+SweepInput synthetic_scan(std::uint64_t seed);
+
+/// Reads a point file. Rings come from an extra column named "ring" if the file has one, else
+/// estimate_rings (until lidar ring assignment lands).
+/// @throws std::runtime_error / std::invalid_argument from the reader
+SweepInput file_input(const std::filesystem::path& path, const lidar::ReadOptions& options = {});
+
+/// Placeholder ring ids from elevation: sort the points' elevation angles atan2(z, |xy|), start a new
+/// ring at every gap larger than `gap_degrees`; ring 0 is the highest beam, like the simulator.
+/// Good for clean scans (exact beam elevations), not for noisy or tilted ones.
+std::vector<int> estimate_rings(const Cloud& cloud, double gap_degrees = 0.15);
+
+/// A patch: the rows of the source it holds, and its points and rings.
+struct Patch {
+  Cloud points;
+  std::vector<int> rings;                 ///< empty when the source has none
+  std::vector<Eigen::Index> source_rows;  ///< ascending
+  Eigen::Index centre_row = -1;
+  double radius = 0.0;                    ///< distance from the centre to the farthest patch point
+};
+
+/// N points cut from the input deterministically: the N nearest points (ties by row) to a centre row
+/// drawn uniformly from the seed; the patch keeps the source's row order. The lidar patches API will
+/// replace this function's body.
+/// @throws std::invalid_argument if count < 1 or count > #points (message names both)
+Patch cut_patch(const SweepInput& input, Eigen::Index count, std::uint64_t seed);
+
+}  // namespace pcdist::sensitivity

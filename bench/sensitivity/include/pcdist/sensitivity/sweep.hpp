@@ -1,0 +1,124 @@
+#pragma once
+/// @file sweep.hpp
+/// The sensitivity-curve runner: a perturbation swept over evenly spaced levels, each level repeated
+/// with different seeds, every requested metric between the clean patch X and the perturbed patch X'.
+/// This regenerates the paper's "distance metrics on jitter / rotation (normalized)" figures.
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "pcdist/cloud.hpp"
+#include "pcdist/sensitivity/indices.hpp"
+
+namespace pcdist::sensitivity {
+
+/// Metric settings used by sweeps (recorded in the JSON "params"). The defaults keep the default
+/// sweep (6 metrics, 21 levels, 3 repeats, 2048 points, jitter + rotation) within two minutes on 2 cores.
+struct MetricSettings {
+  int projections = 100;                  ///< swd and sgw: L
+  int p = 1;                              ///< swd exponent
+  double emd_relative_gap = 1e-3;         ///< auction stop: gap bound <= this * value (AuctionEmdOptions)
+  std::optional<double> sinkhorn_epsilon; ///< absolute eps; unset: sinkhorn_relative_epsilon * bbox diagonal^2
+  double sinkhorn_relative_epsilon = 1e-3;
+  int sinkhorn_max_iterations = 1000;
+  double sinkhorn_tolerance = 1e-5;
+};
+
+/// The six metrics of the paper's figures, in report order: cd, hd, emd, sinkhorn, swd, sgw.
+const std::vector<std::string>& sweep_metrics();
+/// Every name a sweep accepts: the six and emd_exact.
+const std::vector<std::string>& known_sweep_metrics();
+
+/// metric(X, Y) by name with `settings`; `seed` seeds the swd/sgw projections.
+/// @throws std::invalid_argument for an unknown name or the metric's own input errors
+double evaluate_metric(const std::string& name, const Cloud& x, const Cloud& y, const MetricSettings& settings,
+                       std::uint64_t seed);
+
+/// settings as JSON, per metric ({"swd": {"projections": 100, ...}, ...}) for the names given.
+nlohmann::json metric_settings_json(const MetricSettings& settings, const std::vector<std::string>& names);
+
+struct SweepOptions {
+  std::string perturbation = "jitter";  ///< a pcdist::perturb::perturbations() name
+  int levels = 21;                      ///< K >= 2
+  std::optional<double> max_level;      ///< V > 0; unset: the perturbation's default_max
+  int repeats = 3;                      ///< R >= 1
+  std::vector<std::string> metrics = sweep_metrics();
+  std::uint64_t seed = 0;
+  MetricSettings metric_settings;
+};
+
+/// Checks the options alone (no input needed): known perturbation and metrics, K >= 2, R >= 1, V in
+/// the perturbation's range, metric settings. @throws std::invalid_argument naming the CLI option.
+void validate_sweep_options(const SweepOptions& options);
+
+/// The largest level the options ask for: max_level or the perturbation's default_max.
+double effective_max_level(const SweepOptions& options);
+
+/// K levels l_k = V k / (K - 1), k = 0..K-1 (l_0 = 0, l_{K-1} = V exactly).
+/// @throws std::invalid_argument if count < 2 or V is not finite and > 0
+std::vector<double> sweep_levels(int count, double max_level);
+
+/// Seeds of repeat r (common random numbers: the same at every level, so a curve is smooth in the
+/// level): perturbation perturb::mix_seed(seed, 2 r), swd/sgw projections perturb::mix_seed(seed, 2 r + 1).
+std::uint64_t perturbation_seed(std::uint64_t seed, int repeat);
+std::uint64_t metric_seed(std::uint64_t seed, int repeat);
+
+struct MetricCurve {
+  std::string metric;
+  std::vector<std::vector<double>> values;  ///< [level][repeat]
+  std::vector<double> mean, stddev, normalized;  ///< per level; stddev with denominator R - 1 (0 if R = 1)
+  SensitivityIndices indices;
+  double seconds = 0.0;  ///< compute time of this metric over the sweep, all threads summed
+};
+
+struct SweepResult {
+  std::string perturbation;
+  std::string level_unit;
+  std::vector<double> levels;
+  int repeats = 0;
+  std::uint64_t seed = 0;
+  bool monotone_expected = false;
+  MetricSettings metric_settings;
+  std::vector<MetricCurve> curves;  ///< in the order of SweepOptions::metrics
+  double seconds = 0.0;             ///< wall time
+};
+
+struct SweepProgress {
+  int done = 0, total = 0;  ///< (level, repeat) jobs
+  double elapsed_seconds = 0.0;
+};
+using ProgressCallback = std::function<void(const SweepProgress&)>;
+
+/// Validates options (the messages name the CLI option: "--levels must be >= 2, got 1"), then for
+/// every (level k, repeat r) job: X' = apply_perturbation(X, l_k, perturbation_seed(seed, r)) and every
+/// metric(X', X) — X' is the "prediction", X the target — with metric_seed(seed, r).
+/// @param patch  N by 3; @param rings N ring ids (ring_dropout only; may be empty otherwise)
+/// @param progress  called after each job, serialised (never concurrently), from a worker thread
+/// @throws std::invalid_argument for bad options or inputs
+/// @note jobs run in parallel (OpenMP, dynamic schedule); each job and each metric is deterministic and
+///   thread-count independent, so the result is the same on any thread count (timings aside).
+SweepResult run_sweep(const Cloud& patch, const std::vector<int>& rings, const SweepOptions& options,
+                      const ProgressCallback& progress = {});
+
+/// What the JSON records besides the result.
+struct SweepContext {
+  std::string input;      ///< path or "simulate:..."
+  std::string command;    ///< the full command line that reproduces the run
+  nlohmann::json patch = nlohmann::json::object();  ///< patch selection details
+};
+
+/// {"perturbation", "input", "points", "levels", "metrics": {name: {"mean", "std", "normalized",
+///  "values" ([level][repeat]), "seconds"}}, "indices": {name: {...}}, "params": {...}, "command"}
+nlohmann::json sweep_json(const SweepResult& result, Eigen::Index points, const SweepContext& context);
+
+/// CSV, one row per level: level,<m>_mean,<m>_std,<m>_normalized for each metric in order, after one
+/// '#'-comment line with the command.
+void write_sweep_csv(const SweepResult& result, const std::string& command, std::ostream& out);
+
+}  // namespace pcdist::sensitivity
