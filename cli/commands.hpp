@@ -7,5 +7,6 @@
 namespace pcdist::cli {
 
 void add_distance_command(CLI::App& app);
+void add_sensitivity_command(CLI::App& app);
 
 }  // namespace pcdist::cli

@@ -1,0 +1,194 @@
+// `pcdist sensitivity`: one perturbation swept over evenly spaced levels on a patch, every metric's
+// response curve (mean, std, normalised), sensitivity indices, JSON (+ CSV for plots/sensitivity.gp).
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "pcdist/perturb/perturbation.hpp"
+#include "pcdist/perturb/random.hpp"
+#include "pcdist/sensitivity/input.hpp"
+#include "pcdist/sensitivity/sweep.hpp"
+#include "usage_error.hpp"
+
+namespace pcdist::cli {
+namespace {
+
+struct SensitivityArgs {
+  std::string perturbation;
+  std::string input;
+  bool simulate = false;
+  long points = 2048;
+  int levels = 21;
+  std::optional<double> max_level;
+  int repeats = 3;
+  std::string metrics = "all";
+  std::string out, csv;
+  std::uint64_t seed = 0;
+  int projections = 100;
+  int p = 1;
+  std::optional<double> epsilon;
+  double emd_gap = 1e-3;
+  std::string input_format = "auto";
+  int fields = 4;
+};
+
+// Seed streams derived from --seed (the sweep's repeats use mix_seed(seed, 0 .. 2R-1)).
+constexpr std::uint64_t kPatchStream = 1'000'001;
+
+std::vector<std::string> parse_metrics(const std::string& list) {
+  if (list == "all") return sensitivity::sweep_metrics();
+  std::vector<std::string> names;
+  std::stringstream stream(list);
+  std::string name;
+  while (std::getline(stream, name, ',')) {
+    if (name == "all") {
+      for (const auto& n : sensitivity::sweep_metrics()) names.push_back(n);
+    } else if (std::find(names.begin(), names.end(), name) == names.end()) {
+      names.push_back(name);
+    }
+  }
+  return names;  // unknown names are reported by validate_sweep_options
+}
+
+sensitivity::SweepOptions sweep_options(const SensitivityArgs& a) {
+  sensitivity::SweepOptions o;
+  o.perturbation = a.perturbation;
+  o.levels = a.levels;
+  o.max_level = a.max_level;
+  o.repeats = a.repeats;
+  o.metrics = parse_metrics(a.metrics);
+  o.seed = a.seed;
+  o.metric_settings.projections = a.projections;
+  o.metric_settings.p = a.p;
+  o.metric_settings.sinkhorn_epsilon = a.epsilon;
+  o.metric_settings.emd_relative_gap = a.emd_gap;
+  return o;
+}
+
+/// The fully resolved command line (defaults spelled out), so the JSON says exactly how to rerun it.
+std::string command_line(const SensitivityArgs& a, const sensitivity::SweepOptions& o) {
+  std::string s = fmt::format("pcdist sensitivity --perturbation {} {}", a.perturbation,
+                              a.simulate ? std::string("--simulate") : fmt::format("--input '{}'", a.input));
+  if (!a.simulate && a.input_format != "auto") s += " --input-format " + a.input_format;
+  if (!a.simulate && a.fields != 4) s += fmt::format(" --fields {}", a.fields);
+  s += fmt::format(" --points {} --levels {} --max {} --repeats {} --metrics {} --seed {} --projections {} --p {}",
+                   a.points, a.levels, sensitivity::effective_max_level(o), a.repeats, fmt::join(o.metrics, ","),
+                   a.seed, a.projections, a.p);
+  if (a.epsilon) s += fmt::format(" --epsilon {}", *a.epsilon);
+  s += fmt::format(" --emd-gap {} --out '{}'", a.emd_gap, a.out);
+  if (!a.csv.empty()) s += fmt::format(" --csv '{}'", a.csv);
+  return s;
+}
+
+std::ofstream open_output(const std::string& path, const char* option) {
+  std::ofstream out(path);
+  if (!out) throw UsageError(fmt::format("{} {}: cannot open for writing", option, path));
+  return out;
+}
+
+void run(const SensitivityArgs& a) {
+  // required options checked here, not by CLI11, whose parse errors take two lines on stderr
+  if (a.perturbation.empty()) {
+    std::vector<std::string> names;
+    for (const auto& info : perturb::perturbations()) names.push_back(info.name);
+    throw UsageError(fmt::format("--perturbation NAME is required ({})", fmt::join(names, ", ")));
+  }
+  if (a.simulate == !a.input.empty()) {
+    throw UsageError(a.simulate ? "--simulate replaces --input; give one or the other"
+                                : "needs an input: --input FILE or --simulate");
+  }
+  if (a.out.empty()) throw UsageError("--out FILE.json is required");
+  if (a.fields < 3) throw UsageError(fmt::format("--fields must be >= 3, got {}", a.fields));
+  const sensitivity::SweepOptions options = sweep_options(a);
+  sensitivity::validate_sweep_options(options);  // before any work: bad options fail fast
+
+  sensitivity::SweepInput input;
+  if (a.simulate) {
+    input = sensitivity::simulated_input(a.seed);
+  } else {
+    lidar::ReadOptions read;
+    read.bin_fields = a.fields;
+    if (a.input_format != "auto") read.format = lidar::parse_file_format(a.input_format);
+    input = sensitivity::file_input(a.input, read);
+  }
+  const sensitivity::Patch patch = sensitivity::cut_patch(input, a.points, perturb::mix_seed(a.seed, kPatchStream));
+
+  std::ofstream json_out = open_output(a.out, "--out");  // opened before the sweep: fail before the work
+  std::ofstream csv_out;
+  if (!a.csv.empty()) csv_out = open_output(a.csv, "--csv");
+
+  const bool terminal = ::isatty(::fileno(stderr)) != 0;
+  sensitivity::ProgressCallback progress;
+  if (terminal) {
+    progress = [&](const sensitivity::SweepProgress& p) {
+      fmt::print(stderr, "\rpcdist sensitivity: {} {}/{} jobs ({:.0f}%), {:.1f} s", a.perturbation, p.done, p.total,
+                 100.0 * p.done / p.total, p.elapsed_seconds);
+      std::fflush(stderr);
+    };
+  }
+  const sensitivity::SweepResult result = sensitivity::run_sweep(patch.points, patch.rings, options, progress);
+  if (terminal) fmt::print(stderr, "\n");
+
+  const std::string command = command_line(a, options);
+  sensitivity::SweepContext context;
+  context.input = input.name;
+  context.command = command;
+  const auto& centre = input.points.row(patch.centre_row);
+  context.patch = {{"method", "nearest points to a seeded centre point"},
+                   {"source_points", input.points.rows()},
+                   {"centre_row", patch.centre_row},
+                   {"centre", {centre(0), centre(1), centre(2)}},
+                   {"radius", patch.radius},
+                   {"rings", input.rings_source}};
+  json_out << sensitivity::sweep_json(result, patch.points.rows(), context).dump(2) << '\n';
+  if (!json_out) throw std::runtime_error(fmt::format("--out {}: write failed", a.out));
+  if (csv_out.is_open()) {
+    sensitivity::write_sweep_csv(result, command, csv_out);
+    if (!csv_out) throw std::runtime_error(fmt::format("--csv {}: write failed", a.csv));
+  }
+
+  std::vector<std::string> timing;
+  for (const auto& c : result.curves) timing.push_back(fmt::format("{} {:.1f}", c.metric, c.seconds));
+  fmt::print(stderr, "pcdist sensitivity: {} on {} points, {} levels to {} x {} repeats, {} metrics in {:.1f} s "
+             "(metric seconds: {}); wrote {}{}\n",
+             result.perturbation, patch.points.rows(), result.levels.size(), result.levels.back(), result.repeats,
+             result.curves.size(), result.seconds, fmt::join(timing, ", "), a.out, a.csv.empty() ? "" : ", " + a.csv);
+}
+
+}  // namespace
+
+void add_sensitivity_command(CLI::App& app) {
+  auto args = std::make_shared<SensitivityArgs>();
+  std::vector<std::string> names;
+  for (const auto& info : perturb::perturbations()) names.push_back(info.name);
+  CLI::App* cmd = app.add_subcommand("sensitivity", "Sensitivity curves: each metric against a growing perturbation of a patch");
+  cmd->add_option("--perturbation", args->perturbation, fmt::format("Required: one of {}", fmt::join(names, ", ")));
+  cmd->add_option("--input", args->input, "Point file to cut the patch from (.xyz .txt .bin .ply .pcd .npy)");
+  cmd->add_flag("--simulate", args->simulate, "Use the built-in synthetic 64-beam scan instead of --input");
+  cmd->add_option("--points", args->points, "Patch size N (nearest points to a seeded centre)")->capture_default_str();
+  cmd->add_option("--levels", args->levels, "Number of levels K, evenly spaced from 0 to --max")->capture_default_str();
+  cmd->add_option("--max", args->max_level, "Largest level V (degrees for rotation); default per perturbation");
+  cmd->add_option("--repeats", args->repeats, "Repeats R per level, with different seeds")->capture_default_str();
+  cmd->add_option("--metrics", args->metrics, "Comma-separated cd,hd,emd,emd_exact,sinkhorn,swd,sgw, or all")
+      ->capture_default_str();
+  cmd->add_option("--out", args->out, "JSON output file (required)");
+  cmd->add_option("--csv", args->csv, "CSV output file, one row per level (for plots/sensitivity.gp)");
+  cmd->add_option("--seed", args->seed, "Seed for the scan, the patch, the perturbations and projections")->capture_default_str();
+  cmd->add_option("--projections", args->projections, "Projections L for swd and sgw")->capture_default_str();
+  cmd->add_option("--p", args->p, "SWD exponent: 1 or 2")->capture_default_str();
+  cmd->add_option("--epsilon", args->epsilon, "Absolute Sinkhorn eps; default 1e-3 x bbox diagonal^2");
+  cmd->add_option("--emd-gap", args->emd_gap, "Auction EMD relative gap bound")->capture_default_str();
+  cmd->add_option("--input-format", args->input_format, "Input format: auto, bin, ply, pcd, xyz, npy")->capture_default_str();
+  cmd->add_option("--fields", args->fields, "Floats per point in .bin files")->capture_default_str();
+  cmd->callback([args] { run(*args); });
+}
+
+}  // namespace pcdist::cli

@@ -1,0 +1,168 @@
+// The sweep runner: levels, JSON schema, zero distance at 0 and 360 degrees for every metric,
+// determinism across thread counts, option errors.
+
+#include <gtest/gtest.h>
+
+#include <omp.h>
+
+#include <sstream>
+
+#include "pcdist/metrics/sinkhorn.hpp"
+#include "pcdist/perturb/rotation.hpp"
+#include "pcdist/sensitivity/input.hpp"
+#include "pcdist/sensitivity/sweep.hpp"
+#include "support/clouds.hpp"
+
+namespace pcdist::testing {
+namespace {
+
+using sensitivity::SweepOptions;
+
+TEST(SensitivitySweep, LevelsAreEvenlySpacedFromZero) {
+  const auto l = sensitivity::sweep_levels(5, 360.0);
+  EXPECT_EQ(l, (std::vector<double>{0, 90, 180, 270, 360}));
+  EXPECT_THROW(sensitivity::sweep_levels(1, 1.0), std::invalid_argument);
+  EXPECT_THROW(sensitivity::sweep_levels(3, 0.0), std::invalid_argument);
+}
+
+TEST(SensitivitySweep, RotationByZeroAndFullTurnGivesZeroForEveryMetric) {
+  const Cloud x = scanline_cloud(200, 1);
+  const sensitivity::MetricSettings settings;
+  for (const auto& name : sensitivity::known_sweep_metrics()) {
+    for (const double deg : {0.0, 360.0}) {
+      const Cloud y = perturb::rotate(x, {.degrees = deg});
+      const double v = sensitivity::evaluate_metric(name, y, x, settings, 5);
+      if (name == "sinkhorn") {
+        // <P_eps, C> is biased: at Y = X it is the entropic blur, not 0. A full turn gives that value.
+        EXPECT_NEAR(v, sensitivity::evaluate_metric(name, x, x, settings, 5), 1e-6 * std::max(1.0, v)) << deg;
+      } else {
+        EXPECT_LE(std::abs(v), 1e-5) << name << " at " << deg << " deg";
+      }
+    }
+  }
+}
+
+TEST(SensitivitySweep, CurvesJsonSchemaAndDeterminism) {
+  const Cloud x = scanline_cloud(256, 2);
+  SweepOptions o;
+  o.perturbation = "jitter";
+  o.levels = 4;
+  o.max_level = 0.06;
+  o.repeats = 2;
+  o.metrics = {"cd", "swd", "sgw", "emd"};
+  o.seed = 3;
+  int calls = 0;
+  const auto r = sensitivity::run_sweep(x, {}, o, [&](const sensitivity::SweepProgress& p) {
+    ++calls;
+    EXPECT_EQ(p.total, 8);
+  });
+  EXPECT_EQ(calls, 8);
+  ASSERT_EQ(r.curves.size(), 4u);
+  for (const auto& c : r.curves) {
+    EXPECT_EQ(c.mean.size(), 4u);
+    EXPECT_LE(c.mean[0], 1e-6) << c.metric;          // jitter 0: identical clouds
+    EXPECT_DOUBLE_EQ(*std::max_element(c.normalized.begin(), c.normalized.end()), 1.0);
+    EXPECT_GT(c.mean[3], c.mean[1]) << c.metric;     // more jitter, larger distance
+    EXPECT_GT(*c.indices.monotonicity, 0.9) << c.metric;
+  }
+  // same result with one thread
+  omp_set_num_threads(1);
+  const auto serial = sensitivity::run_sweep(x, {}, o);
+  omp_set_num_threads(omp_get_num_procs());
+  for (std::size_t m = 0; m < r.curves.size(); ++m) EXPECT_EQ(serial.curves[m].values, r.curves[m].values);
+
+  const auto j = sensitivity::sweep_json(r, x.rows(), {"test:scanline", "pcdist sensitivity ...", {}});
+  EXPECT_EQ(j["perturbation"], "jitter");
+  EXPECT_EQ(j["input"], "test:scanline");
+  EXPECT_EQ(j["points"], 256);
+  EXPECT_EQ(j["levels"].size(), 4u);
+  EXPECT_EQ(j["command"], "pcdist sensitivity ...");
+  for (const char* m : {"cd", "swd", "sgw", "emd"}) {
+    for (const char* key : {"mean", "std", "normalized"}) EXPECT_EQ(j["metrics"][m][key].size(), 4u) << m << key;
+    for (const char* key : {"first_response", "first_gain", "half_max_level", "monotonicity", "snr_first", "snr"})
+      EXPECT_TRUE(j["indices"][m].contains(key)) << m << key;
+  }
+  EXPECT_EQ(j["params"]["repeats"], 2);
+  EXPECT_EQ(j["params"]["seed"], 3);
+  EXPECT_EQ(j["params"]["max"], 0.06);
+  EXPECT_TRUE(j["params"]["metric_settings"].contains("swd"));
+
+  std::ostringstream csv;
+  sensitivity::write_sweep_csv(r, "pcdist sensitivity ...", csv);
+  std::istringstream lines(csv.str());
+  std::string line;
+  std::getline(lines, line);
+  EXPECT_EQ(line, "# pcdist sensitivity ...");
+  std::getline(lines, line);
+  EXPECT_EQ(line.rfind("level,cd_mean,cd_std,cd_normalized,swd_mean", 0), 0u) << line;
+  int rows = 0;
+  while (std::getline(lines, line)) ++rows;
+  EXPECT_EQ(rows, 4);
+}
+
+TEST(SensitivitySweep, BadOptionsNameTheOption) {
+  const Cloud x = scanline_cloud(64, 3);
+  const auto expect_message = [&](SweepOptions o, const std::string& needle) {
+    try {
+      sensitivity::run_sweep(x, {}, o);
+      ADD_FAILURE() << "no error for " << needle;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  SweepOptions o;
+  o.metrics = {"cd"};
+  o.levels = -3;
+  expect_message(o, "--levels must be >= 2, got -3");
+  o.levels = 3;
+  o.repeats = 0;
+  expect_message(o, "--repeats must be >= 1, got 0");
+  o.repeats = 1;
+  o.perturbation = "melt";
+  expect_message(o, "unknown perturbation 'melt'");
+  o.perturbation = "dropout";
+  o.max_level = 1.0;
+  expect_message(o, "--max 1 out of range for dropout");
+  o.perturbation = "jitter";
+  o.max_level = -1.0;
+  expect_message(o, "--max must be a finite number > 0");
+  o.max_level.reset();
+  o.metrics = {"cd", "bogus"};
+  expect_message(o, "--metrics: unknown metric 'bogus'");
+  o.metrics = {"cd"};
+  o.perturbation = "ring_dropout";
+  expect_message(o, "needs one ring id per point");
+}
+
+TEST(SensitivityInput, PatchIsTheNearestPointsToASeededCentre) {
+  const sensitivity::SweepInput scan = sensitivity::synthetic_scan(1);
+  ASSERT_GT(scan.points.rows(), 20000);
+  ASSERT_EQ(scan.rings.size(), static_cast<std::size_t>(scan.points.rows()));
+  const auto a = sensitivity::cut_patch(scan, 2048, 7), b = sensitivity::cut_patch(scan, 2048, 7);
+  EXPECT_EQ(a.points, b.points);
+  EXPECT_EQ(a.points.rows(), 2048);
+  EXPECT_EQ(a.rings.size(), 2048u);
+  // every point outside the patch is at least as far from the centre as the farthest patch point
+  const Eigen::RowVector3f centre = scan.points.row(a.centre_row);
+  std::vector<char> in(static_cast<std::size_t>(scan.points.rows()), 0);
+  for (const auto r : a.source_rows) in[r] = 1;
+  for (Eigen::Index i = 0; i < scan.points.rows(); ++i)
+    if (!in[i]) {
+      ASSERT_GE((scan.points.row(i) - centre).cast<double>().norm(), a.radius - 1e-9);
+    }
+  EXPECT_THROW(sensitivity::cut_patch(scan, scan.points.rows() + 1, 0), std::invalid_argument);
+  EXPECT_THROW(sensitivity::cut_patch(scan, 0, 0), std::invalid_argument);
+}
+
+TEST(SensitivityInput, ElevationRingsRecoverTheSimulatedBeams) {
+  // noise-free beams: estimated rings equal the beam index wherever the elevation is exact. With range
+  // noise the elevation is kept (noise is along the ray), so they match on the simulated scan too.
+  const sensitivity::SweepInput scan = sensitivity::synthetic_scan(2);
+  const auto estimated = sensitivity::estimate_rings(scan.points);
+  std::size_t agree = 0;
+  for (std::size_t i = 0; i < estimated.size(); ++i) agree += estimated[i] == scan.rings[i];
+  EXPECT_GT(double(agree) / double(estimated.size()), 0.99);
+}
+
+}  // namespace
+}  // namespace pcdist::testing

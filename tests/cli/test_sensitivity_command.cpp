@@ -1,0 +1,80 @@
+// `pcdist sensitivity`: output files and schema, file input, and every bad-option path (exit 2, one line).
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "support/clouds.hpp"
+#include "support/run_cli.hpp"
+
+namespace pcdist::testing {
+namespace {
+
+class SensitivityCommand : public ::testing::Test {
+ protected:
+  ScratchDir dir{"pcdist_sensitivity"};
+  std::string json = dir.file("out.json"), csv = dir.file("out.csv"), xyz = dir.file("scan.xyz");
+  void SetUp() override {
+    const Cloud c = scanline_cloud(600, 1);
+    std::ofstream out(xyz);
+    out.precision(9);
+    out << "# x y z ring\n";
+    for (Eigen::Index i = 0; i < c.rows(); ++i) out << c(i, 0) << ' ' << c(i, 1) << ' ' << c(i, 2) << ' ' << i % 16 << '\n';
+  }
+  void expect_bad(const std::string& args, const std::string& needle) {
+    const CliRun run = run_cli("sensitivity " + args);
+    EXPECT_EQ(run.exit_code, 2) << args << "\nstderr: " << run.err;
+    EXPECT_NE(run.err.find(needle), std::string::npos) << args << "\nstderr: " << run.err;
+    EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << "one line expected: " << run.err;
+  }
+};
+
+TEST_F(SensitivityCommand, SimulatedJitterWritesJsonAndCsv) {
+  const CliRun run = run_cli("sensitivity --perturbation jitter --simulate --points 300 --levels 3 --max 0.05 "
+                             "--repeats 2 --metrics cd,swd --seed 4 --out '" + json + "' --csv '" + csv + "'");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << "one summary line when not a terminal: " << run.err;
+  const auto j = nlohmann::json::parse(slurp(json));
+  EXPECT_EQ(j["perturbation"], "jitter");
+  EXPECT_EQ(j["input"], "simulate:synthetic_scan");
+  EXPECT_EQ(j["points"], 300);
+  EXPECT_EQ(j["levels"], (std::vector<double>{0.0, 0.025, 0.05}));
+  EXPECT_EQ(j["metrics"].size(), 2u);
+  EXPECT_EQ(j["metrics"]["swd"]["normalized"][2], 1.0);
+  EXPECT_TRUE(j["indices"]["cd"]["half_max_level"].is_number());
+  EXPECT_EQ(j["params"]["repeats"], 2);
+  EXPECT_NE(j["command"].get<std::string>().find("--perturbation jitter --simulate --points 300"), std::string::npos);
+  const std::string text = slurp(csv);
+  EXPECT_NE(text.find("level,cd_mean,cd_std,cd_normalized,swd_mean,swd_std,swd_normalized\n"), std::string::npos);
+}
+
+TEST_F(SensitivityCommand, FileInputWithRingColumnRunsRingDropout) {
+  const CliRun run = run_cli("sensitivity --perturbation ring_dropout --input '" + xyz +
+                             "' --points 500 --levels 3 --repeats 1 --metrics cd,emd --out '" + json + "'");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto j = nlohmann::json::parse(slurp(json));
+  EXPECT_EQ(j["input"], xyz);
+  EXPECT_EQ(j["params"]["patch"]["rings"], "file column 'ring'");
+  EXPECT_EQ(j["levels"].back(), 0.75);  // the default --max
+}
+
+TEST_F(SensitivityCommand, BadOptionsExitTwoWithOneLine) {
+  const std::string out = " --out '" + json + "'";
+  expect_bad("--perturbation jitter --simulate --levels -2" + out, "--levels must be >= 2, got -2");
+  expect_bad("--perturbation jitter --simulate --repeats 0" + out, "--repeats must be >= 1, got 0");
+  expect_bad("--perturbation wobble --simulate" + out, "unknown perturbation 'wobble'");
+  expect_bad("--perturbation jitter --input '" + xyz + "' --points 601" + out, "--points 601");
+  expect_bad("--perturbation jitter --simulate --metrics cd,xx" + out, "unknown metric 'xx'");
+  expect_bad("--perturbation jitter --simulate --max -1" + out, "--max must be a finite number > 0");
+  expect_bad("--perturbation dropout --simulate --max 1" + out, "--max 1 out of range for dropout");
+  expect_bad("--perturbation jitter" + out, "needs an input: --input FILE or --simulate");
+  expect_bad("--perturbation jitter --simulate --input '" + xyz + "'" + out, "--simulate replaces --input");
+  expect_bad("--perturbation jitter --input '" + dir.file("missing.xyz") + "'" + out, "missing.xyz");
+  expect_bad("--perturbation jitter --simulate --out '" + dir.file("no/such/dir.json") + "'", "cannot open for writing");
+  expect_bad("--simulate" + out, "--perturbation");  // required option
+}
+
+}  // namespace
+}  // namespace pcdist::testing
