@@ -5,6 +5,7 @@
 
 #include <omp.h>
 
+#include <cmath>
 #include <sstream>
 
 #include "pcdist/metrics/sinkhorn.hpp"
@@ -135,7 +136,7 @@ TEST(SensitivitySweep, BadOptionsNameTheOption) {
 }
 
 TEST(SensitivityInput, PatchIsTheNearestPointsToASeededCentre) {
-  const sensitivity::SweepInput scan = sensitivity::synthetic_scan(1);
+  const sensitivity::SweepInput scan = sensitivity::simulated_input(1);
   ASSERT_GT(scan.points.rows(), 20000);
   ASSERT_EQ(scan.rings.size(), static_cast<std::size_t>(scan.points.rows()));
   const auto a = sensitivity::cut_patch(scan, 2048, 7), b = sensitivity::cut_patch(scan, 2048, 7);
@@ -154,14 +155,16 @@ TEST(SensitivityInput, PatchIsTheNearestPointsToASeededCentre) {
   EXPECT_THROW(sensitivity::cut_patch(scan, 0, 0), std::invalid_argument);
 }
 
-TEST(SensitivityInput, ElevationRingsRecoverTheSimulatedBeams) {
-  // noise-free beams: estimated rings equal the beam index wherever the elevation is exact. With range
-  // noise the elevation is kept (noise is along the ray), so they match on the simulated scan too.
-  const sensitivity::SweepInput scan = sensitivity::synthetic_scan(2);
-  const auto estimated = sensitivity::estimate_rings(scan.points);
-  std::size_t agree = 0;
-  for (std::size_t i = 0; i < estimated.size(); ++i) agree += estimated[i] == scan.rings[i];
-  EXPECT_GT(double(agree) / double(estimated.size()), 0.99);
+TEST(SensitivityInput, ElevationRingsSeparateBeamsByTheirGaps) {
+  // three beams at +1, -2 and -2.4 deg elevation (0.4 deg apart: above the 0.15 deg gap), varied range
+  Cloud c(9, 3);
+  const double el[3] = {1.0, -2.0, -2.4};
+  for (int i = 0; i < 9; ++i) {
+    const double e = el[i % 3] * 3.14159265358979 / 180.0, az = 0.3 * i, r = 5.0 + i;
+    c.row(i) << float(r * std::cos(e) * std::cos(az)), float(r * std::cos(e) * std::sin(az)), float(r * std::sin(e));
+  }
+  const auto rings = sensitivity::estimate_rings(c);
+  for (int i = 0; i < 9; ++i) EXPECT_EQ(rings[i], i % 3) << i;  // ring 0 = the highest beam
 }
 
 }  // namespace

@@ -38,7 +38,7 @@ TEST_F(SensitivityCommand, SimulatedJitterWritesJsonAndCsv) {
   EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << "one summary line when not a terminal: " << run.err;
   const auto j = nlohmann::json::parse(slurp(json));
   EXPECT_EQ(j["perturbation"], "jitter");
-  EXPECT_EQ(j["input"], "simulate:synthetic_scan");
+  EXPECT_EQ(j["input"], "simulate:street/hdl64");
   EXPECT_EQ(j["points"], 300);
   EXPECT_EQ(j["levels"], (std::vector<double>{0.0, 0.025, 0.05}));
   EXPECT_EQ(j["metrics"].size(), 2u);

@@ -1,111 +1,25 @@
 #include "pcdist/sensitivity/input.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
-#include <limits>
 #include <numbers>
 #include <numeric>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
+#include "pcdist/lidar/sensor.hpp"
+#include "pcdist/lidar/simulator.hpp"
 #include "pcdist/perturb/random.hpp"
 
 namespace pcdist::sensitivity {
-namespace {
-
-constexpr double kNoHit = std::numeric_limits<double>::infinity();
-
-struct Box {
-  Eigen::Vector3d lo, hi;
-};
-struct Pole {
-  double x, y, radius, top;
-};
-
-/// Slab test: entry distance of the ray (origin 0, direction d) into the box, or kNoHit.
-double hit_box(const Box& box, const Eigen::Vector3d& d) {
-  double t_in = 0.0, t_out = kNoHit;
-  for (int k = 0; k < 3; ++k) {
-    if (std::abs(d[k]) < 1e-12) {
-      if (0.0 < box.lo[k] || 0.0 > box.hi[k]) return kNoHit;
-      continue;
-    }
-    double a = box.lo[k] / d[k], b = box.hi[k] / d[k];
-    if (a > b) std::swap(a, b);
-    t_in = std::max(t_in, a);
-    t_out = std::min(t_out, b);
-  }
-  return t_in <= t_out && t_in > 0.0 ? t_in : kNoHit;
-}
-
-double hit_pole(const Pole& pole, const Eigen::Vector3d& d, double ground) {
-  // |t d_xy - p|^2 = r^2 in the horizontal plane
-  const double a = d.x() * d.x() + d.y() * d.y();
-  if (a < 1e-12) return kNoHit;
-  const double b = -2.0 * (d.x() * pole.x + d.y() * pole.y);
-  const double c = pole.x * pole.x + pole.y * pole.y - pole.radius * pole.radius;
-  const double disc = b * b - 4.0 * a * c;
-  if (disc < 0.0) return kNoHit;
-  const double t = (-b - std::sqrt(disc)) / (2.0 * a);
-  const double z = t * d.z();
-  return t > 0.0 && z >= ground && z <= pole.top ? t : kNoHit;
-}
-
-std::array<double, 64> hdl64_elevations_degrees() {
-  std::array<double, 64> e{};
-  for (int b = 0; b < 32; ++b) e[b] = 2.0 - (2.0 + 8.33) * b / 31.0;           // upper block, ~1/3 deg
-  for (int b = 0; b < 32; ++b) e[32 + b] = -8.83 - (24.33 - 8.83) * b / 31.0;  // lower block, ~1/2 deg
-  return e;
-}
-
-}  // namespace
-
-SweepInput simulated_input(std::uint64_t seed) { return synthetic_scan(seed); }
-
-SweepInput synthetic_scan(std::uint64_t seed) {
-  constexpr double kGround = -1.73, kMaxRange = 80.0, kNoise = 0.02;
-  constexpr int kColumns = 1024;
-  std::vector<Box> boxes = {
-      // parked cars along both kerbs (1.8 x 4.2 x 1.5 m), a van, a low wall
-      {{4.0, 3.2, kGround}, {8.2, 5.0, kGround + 1.5}},     {{11.0, 3.3, kGround}, {15.2, 5.1, kGround + 1.5}},
-      {{-9.0, 3.1, kGround}, {-4.8, 4.9, kGround + 1.5}},   {{6.0, -5.0, kGround}, {10.2, -3.2, kGround + 1.5}},
-      {{-14.0, -5.2, kGround}, {-8.5, -3.1, kGround + 2.4}}, {{20.0, -6.0, kGround}, {30.0, -5.7, kGround + 0.8}},
-  };
-  // facades at y = +-9 m, 12 m high, with 4 m gaps every 16 m
-  for (int side = -1; side <= 1; side += 2) {
-    for (double x0 = -60.0; x0 < 60.0; x0 += 16.0) {
-      const double y0 = side > 0 ? 9.0 : -9.6, y1 = y0 + 0.6;
-      boxes.push_back({{x0, y0, kGround}, {x0 + 12.0, y1, kGround + 12.0}});
-    }
-  }
-  const std::vector<Pole> poles = {{2.0, 2.6, 0.12, 4.0}, {-6.0, -2.8, 0.12, 4.0}, {16.0, 2.6, 0.12, 4.0},
-                                   {-20.0, 2.7, 0.15, 5.0}, {12.0, -2.9, 0.3, 3.0}};
-  const auto elevations = hdl64_elevations_degrees();
-  perturb::Rng rng(seed);
-  std::vector<Eigen::Vector3f> points;
-  std::vector<int> rings;
-  for (int beam = 0; beam < 64; ++beam) {
-    const double el = elevations[beam] * std::numbers::pi / 180.0;
-    for (int c = 0; c < kColumns; ++c) {
-      const double az = -std::numbers::pi + 2.0 * std::numbers::pi * (c + 0.5) / kColumns;
-      const Eigen::Vector3d d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
-      double t = d.z() < 0.0 ? kGround / d.z() : kNoHit;
-      for (const Box& box : boxes) t = std::min(t, hit_box(box, d));
-      for (const Pole& pole : poles) t = std::min(t, hit_pole(pole, d, kGround));
-      const double noise = kNoise * rng.normal();  // drawn for every ray: the scene never shifts the stream
-      if (!(t <= kMaxRange)) continue;
-      points.push_back(((t + noise) * d).cast<float>());
-      rings.push_back(beam);
-    }
-  }
+SweepInput simulated_input(std::uint64_t seed) {
+  lidar::Scan scan = lidar::simulate_street(lidar::hdl64_sensor(), seed);
   SweepInput out;
-  out.name = "simulate:synthetic_scan";
-  out.points.resize(static_cast<Eigen::Index>(points.size()), 3);
-  for (std::size_t i = 0; i < points.size(); ++i) out.points.row(static_cast<Eigen::Index>(i)) = points[i].transpose();
-  out.rings = std::move(rings);
-  out.rings_source = "simulated";
+  out.name = "simulate:street/hdl64";
+  out.points = std::move(scan.points);
+  out.rings = std::move(scan.ring);
+  out.rings_source = "simulator beam index";
   return out;
 }
 

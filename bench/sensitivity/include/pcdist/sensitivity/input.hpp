@@ -24,15 +24,10 @@ struct SweepInput {
   std::string rings_source;  ///< "file column 'ring'", "elevation gaps (estimated)", "simulated", ...
 };
 
-/// The built-in input of --simulate. For now a procedural 64-beam scan (synthetic_scan); this is the
-/// one place to switch to the lidar simulator when it lands.
+/// The built-in input of --simulate, the one place that says what it is: the lidar simulator's
+/// procedural street seen by the HDL-64E-like sensor (lidar::simulate_street(hdl64_sensor(), seed)),
+/// rings = beam index (0 = top).
 SweepInput simulated_input(std::uint64_t seed);
-
-/// An HDL-64E-like scan ray-cast into a small procedural street: ground at z = -1.73 (sensor mount),
-/// facades at y = +-9 m with gaps, parked cars (boxes), poles (cylinders). 64 beams (+2.0 .. -8.33 deg
-/// at 1/3 deg, -8.83 .. -24.33 deg at 1/2 deg), 1024 columns over 360 deg, max range 80 m, N(0, 0.02^2)
-/// range noise from the seed. Rings = beam index 0 (top) .. 63. About 50k points.
-SweepInput synthetic_scan(std::uint64_t seed);
 
 /// Reads a point file. Rings come from an extra column named "ring" if the file has one, else
 /// estimate_rings (until lidar ring assignment lands).
