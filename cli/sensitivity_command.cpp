@@ -184,7 +184,7 @@ void add_sensitivity_command(CLI::App& app) {
   cmd->add_option("--seed", args->seed, "Seed for the scan, the patch, the perturbations and projections")->capture_default_str();
   cmd->add_option("--projections", args->projections, "Projections L for swd and sgw")->capture_default_str();
   cmd->add_option("--p", args->p, "SWD exponent: 1 or 2")->capture_default_str();
-  cmd->add_option("--epsilon", args->epsilon, "Absolute Sinkhorn eps; default 1e-3 x bbox diagonal^2");
+  cmd->add_option("--epsilon", args->epsilon, "Absolute Sinkhorn eps; default 1e-2 x bbox diagonal^2 (coarser than pcdist distance, for speed)");
   cmd->add_option("--emd-gap", args->emd_gap, "Auction EMD relative gap bound")->capture_default_str();
   cmd->add_option("--input-format", args->input_format, "Input format: auto, bin, ply, pcd, xyz, npy")->capture_default_str();
   cmd->add_option("--fields", args->fields, "Floats per point in .bin files")->capture_default_str();

@@ -14,6 +14,7 @@ namespace {
 constexpr double kBruteForceMaxPairs = 3.0e7;
 // Y is processed in blocks that stay in L1 together with their running column minima.
 constexpr Eigen::Index kBlock = 1024;
+constexpr double kParallelMinPairs = 4.0e6;
 
 double squared_distance(const Cloud& a, Eigen::Index i, const Cloud& b, Eigen::Index j) {
   double s = 0.0;
@@ -120,12 +121,21 @@ void brute_force(const Cloud& x, const Cloud& y, std::vector<std::int32_t>& row_
   row_index.assign(n, 0);
   std::vector<float> row_best(n, std::numeric_limits<float>::infinity());
   const bool want_cols = col_index != nullptr;
-  const int threads = omp_get_max_threads();
-  std::vector<std::vector<float>> col_best(want_cols ? threads : 0);
-  std::vector<std::vector<std::int32_t>> col_arg(want_cols ? threads : 0);
+  // below ~4M pairs (~1 ms) a second thread costs more in start-up and barriers than it saves
+  const int requested = static_cast<double>(n) * static_cast<double>(m_padded) < kParallelMinPairs ? 1 : omp_get_max_threads();
+  // per-thread column minima, sized by the team actually running (1 when called inside another
+  // parallel region, whatever omp_get_max_threads says)
+  std::vector<std::vector<float>> col_best;
+  std::vector<std::vector<std::int32_t>> col_arg;
 
-#pragma omp parallel num_threads(threads)
+#pragma omp parallel num_threads(requested)
   {
+#pragma omp single
+    {
+      const auto team = static_cast<std::size_t>(omp_get_num_threads());
+      col_best.resize(want_cols ? team : 0);
+      col_arg.resize(want_cols ? team : 0);
+    }  // implicit barrier: the buffers exist before anyone uses them
     const int t = omp_get_thread_num();
     float* cb = nullptr;
     std::int32_t* ca = nullptr;
@@ -158,7 +168,7 @@ void brute_force(const Cloud& x, const Cloud& y, std::vector<std::int32_t>& row_
     for (Eigen::Index j = 0; j < m; ++j) {
       float b = std::numeric_limits<float>::infinity();
       std::int32_t a = std::numeric_limits<std::int32_t>::max();
-      for (int t = 0; t < threads; ++t) {
+      for (std::size_t t = 0; t < col_best.size(); ++t) {
         if (col_best[t][j] < b || (col_best[t][j] == b && col_arg[t][j] < a)) {
           b = col_best[t][j];
           a = col_arg[t][j];

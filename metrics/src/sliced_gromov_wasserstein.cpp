@@ -9,6 +9,9 @@
 namespace pcdist::metrics {
 namespace {
 
+// below this many projected points (~1 ms of work) one thread beats the parallel region's overhead
+constexpr double kParallelMinWork = 2.0e5;
+
 constexpr std::string_view kFunction = "pcdist::metrics::sliced_gromov_wasserstein";
 
 /// Power sums of two paired sequences u_r, v_r (r = rank), enough for the 1D GW cost in O(n).
@@ -77,7 +80,7 @@ SlicedGromovWassersteinResult sliced_gromov_wasserstein(const Cloud& x, const Cl
   Eigen::MatrixXd coef;  // n by L: d C_l / d (x_k . theta_l)
   if (options.compute_gradient) coef = Eigen::MatrixXd::Zero(x.rows(), L);
 
-#pragma omp parallel
+#pragma omp parallel if (kParallelMinWork <= static_cast<double>(L) * static_cast<double>(x.rows() + y.rows()))
   {
     detail::SortedProjection px, py;
     std::vector<double> u(n), v(n), v_reversed(n);

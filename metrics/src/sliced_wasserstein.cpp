@@ -11,6 +11,9 @@
 namespace pcdist::metrics {
 namespace {
 
+// below this many projected points (~1 ms of work) one thread beats the parallel region's overhead
+constexpr double kParallelMinWork = 2.0e5;
+
 constexpr std::string_view kFunction = "pcdist::metrics::sliced_wasserstein";
 
 /// W_p^p between the uniform empirical measures of two sorted projections, integrating
@@ -61,7 +64,7 @@ SlicedWassersteinResult sliced_wasserstein(const Cloud& x, const Cloud& y, const
   Eigen::MatrixXd coef;  // n by L: d W_p^p(slice l) / d (x_k . theta_l)
   if (options.compute_gradient) coef = Eigen::MatrixXd::Zero(n, L);
 
-#pragma omp parallel
+#pragma omp parallel if (kParallelMinWork <= static_cast<double>(L) * static_cast<double>(x.rows() + y.rows()))
   {
     detail::SortedProjection px, py;
 #pragma omp for schedule(static)

@@ -155,17 +155,5 @@ TEST(SensitivityInput, PatchIsTheNearestPointsToASeededCentre) {
   EXPECT_THROW(sensitivity::cut_patch(scan, 0, 0), std::invalid_argument);
 }
 
-TEST(SensitivityInput, ElevationRingsSeparateBeamsByTheirGaps) {
-  // three beams at +1, -2 and -2.4 deg elevation (0.4 deg apart: above the 0.15 deg gap), varied range
-  Cloud c(9, 3);
-  const double el[3] = {1.0, -2.0, -2.4};
-  for (int i = 0; i < 9; ++i) {
-    const double e = el[i % 3] * 3.14159265358979 / 180.0, az = 0.3 * i, r = 5.0 + i;
-    c.row(i) << float(r * std::cos(e) * std::cos(az)), float(r * std::cos(e) * std::sin(az)), float(r * std::sin(e));
-  }
-  const auto rings = sensitivity::estimate_rings(c);
-  for (int i = 0; i < 9; ++i) EXPECT_EQ(rings[i], i % 3) << i;  // ring 0 = the highest beam
-}
-
 }  // namespace
 }  // namespace pcdist::testing

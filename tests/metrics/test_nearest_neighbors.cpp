@@ -65,5 +65,19 @@ TEST(NearestNeighbors, ResultIndependentOfThreadCount) {
   EXPECT_EQ(one.y_to_x.index, two.y_to_x.index);
 }
 
+TEST(NearestNeighbors, WorksInsideAnOuterParallelRegion) {
+  // regression: per-thread buffers were sized by omp_get_max_threads(), which inside a parallel
+  // region is not the size of the (nested, serialised) team -> out-of-bounds reads
+  const Cloud x = uniform_cloud(2100, 7), y = uniform_cloud(2100, 8);  // above the parallel threshold
+  const auto serial = bidirectional_nearest_neighbors(x, y, NeighborSearch::brute_force);
+  bool all_equal = true;
+#pragma omp parallel num_threads(2) reduction(&& : all_equal)
+  {
+    const auto inner = bidirectional_nearest_neighbors(x, y, NeighborSearch::brute_force);
+    all_equal = inner.x_to_y.index == serial.x_to_y.index && inner.y_to_x.index == serial.y_to_x.index;
+  }
+  EXPECT_TRUE(all_equal);
+}
+
 }  // namespace
 }  // namespace pcdist::metrics

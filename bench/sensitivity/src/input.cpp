@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "pcdist/lidar/rings.hpp"
 #include "pcdist/lidar/sensor.hpp"
 #include "pcdist/lidar/simulator.hpp"
 #include "pcdist/perturb/random.hpp"
@@ -27,37 +28,12 @@ SweepInput file_input(const std::filesystem::path& path, const lidar::ReadOption
   lidar::PointFile file = lidar::read_point_file(path, options);
   SweepInput out;
   out.name = path.string();
+  // the suite's one ring definition: the file's ring column, else firing order (lidar/rings.hpp)
+  const bool has_column = std::find(file.extra_names.begin(), file.extra_names.end(), "ring") != file.extra_names.end();
+  out.rings = lidar::assign_rings(file, lidar::RingSource::automatic).ring;
+  out.rings_source = has_column ? "file column 'ring'" : "firing order";
   out.points = std::move(file.points);
-  const auto it = std::find(file.extra_names.begin(), file.extra_names.end(), "ring");
-  if (it != file.extra_names.end()) {
-    const auto column = it - file.extra_names.begin();
-    out.rings.resize(static_cast<std::size_t>(out.points.rows()));
-    for (Eigen::Index i = 0; i < out.points.rows(); ++i) out.rings[i] = static_cast<int>(std::lround(file.extras(i, column)));
-    out.rings_source = "file column 'ring'";
-  } else {
-    out.rings = estimate_rings(out.points);
-    out.rings_source = "elevation gaps (estimated)";
-  }
   return out;
-}
-
-std::vector<int> estimate_rings(const Cloud& cloud, double gap_degrees) {
-  const auto n = static_cast<std::size_t>(cloud.rows());
-  std::vector<double> elevation(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double x = cloud(i, 0), y = cloud(i, 1), z = cloud(i, 2);
-    elevation[i] = std::atan2(z, std::hypot(x, y)) * 180.0 / std::numbers::pi;
-  }
-  std::vector<std::size_t> order(n);
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return elevation[a] > elevation[b]; });
-  std::vector<int> rings(n, 0);
-  int ring = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    if (k > 0 && elevation[order[k - 1]] - elevation[order[k]] > gap_degrees) ++ring;
-    rings[order[k]] = ring;
-  }
-  return rings;
 }
 
 Patch cut_patch(const SweepInput& input, Eigen::Index count, std::uint64_t seed) {

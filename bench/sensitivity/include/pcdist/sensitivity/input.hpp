@@ -29,15 +29,10 @@ struct SweepInput {
 /// rings = beam index (0 = top).
 SweepInput simulated_input(std::uint64_t seed);
 
-/// Reads a point file. Rings come from an extra column named "ring" if the file has one, else
-/// estimate_rings (until lidar ring assignment lands).
+/// Reads a point file. Rings: lidar::assign_rings(file, RingSource::automatic) — the "ring" column
+/// if the file has one, else firing order.
 /// @throws std::runtime_error / std::invalid_argument from the reader
 SweepInput file_input(const std::filesystem::path& path, const lidar::ReadOptions& options = {});
-
-/// Placeholder ring ids from elevation: sort the points' elevation angles atan2(z, |xy|), start a new
-/// ring at every gap larger than `gap_degrees`; ring 0 is the highest beam, like the simulator.
-/// Good for clean scans (exact beam elevations), not for noisy or tilted ones.
-std::vector<int> estimate_rings(const Cloud& cloud, double gap_degrees = 0.15);
 
 /// A patch: the rows of the source it holds, and its points and rings.
 struct Patch {

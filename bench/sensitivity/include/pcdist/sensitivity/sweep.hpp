@@ -25,8 +25,11 @@ struct MetricSettings {
   int p = 1;                              ///< swd exponent
   double emd_relative_gap = 1e-3;         ///< auction stop: gap bound <= this * value (AuctionEmdOptions)
   std::optional<double> sinkhorn_epsilon; ///< absolute eps; unset: sinkhorn_relative_epsilon * bbox diagonal^2
-  double sinkhorn_relative_epsilon = 1e-3;
-  int sinkhorn_max_iterations = 1000;
+  /// 1e-2 (blur = 10 % of the bounding-box diagonal), not the metric's 1e-3: at 1e-3 one 2048-point
+  /// evaluation needs ~400 iterations (seconds), and the 126 evaluations of the default sweep would not
+  /// fit in two minutes. --epsilon sets an absolute value instead.
+  double sinkhorn_relative_epsilon = 1e-2;
+  int sinkhorn_max_iterations = 10000;
   double sinkhorn_tolerance = 1e-5;
 };
 
