@@ -1,11 +1,18 @@
-// pcdist_gate_probe: runs one metric once on fixed inputs, counting instructions only around the
-// metric call when run under callgrind (--collect-atstart=no). Used by bench/gate/gate.py.
+// pcdist_gate_probe: runs one metric on fixed inputs, counting instructions only around the metric
+// call when run under callgrind (--collect-atstart=no). Used by bench/gate/gate.py.
 //   valgrind --tool=callgrind --collect-atstart=no pcdist_gate_probe --metric swd
+//   pcdist_gate_probe --list            # probe names, one a line
+// Inputs are fixed and fully specified (std::mt19937_64 bits, no std:: distributions, whose output
+// differs between standard libraries): uniform clouds in the unit cube, and for emd_scanlines a
+// scan-line-like cloud (16 lines over a tilted ground plane), so the auction is also counted on
+// structured input. One thread (gate.py sets OMP_NUM_THREADS=1).
+// A warm-up call on 64 points runs outside the counted region (symbol binding, allocator, OpenMP pool).
 // --repeat-work K (test only) runs the metric K times inside the counted region: an injected slowdown
 // that the gate must catch.
 
 #include <valgrind/callgrind.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -27,31 +34,69 @@ namespace {
 using namespace pcdist;
 using namespace pcdist::metrics;
 
-/// Fixed inputs: n points uniform in the unit cube (std::mt19937_64 is fully specified).
+/// Uniform in [0, 1) from the top 53 bits of one mt19937_64 draw.
+double unit(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+
+/// n points uniform in the unit cube.
 Cloud fixed_cloud(Eigen::Index n, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   Cloud c(n, 3);
   for (Eigen::Index i = 0; i < n; ++i)
-    for (int k = 0; k < 3; ++k) c(i, k) = static_cast<float>(static_cast<double>(rng() >> 11) * 0x1.0p-53);
+    for (int k = 0; k < 3; ++k) c(i, k) = static_cast<float>(unit(rng));
   return c;
 }
 
-const std::map<std::string, std::function<double()>>& probes() {
-  static const Cloud x = fixed_cloud(1024, 1), y = fixed_cloud(1024, 2);
-  static const Cloud xs = fixed_cloud(256, 3), ys = fixed_cloud(256, 4);
-  static const std::map<std::string, std::function<double()>> table = {
-      {"cd", [] { return chamfer(x, y).value; }},
-      {"cd_gradient", [] { return chamfer(x, y, {.compute_gradient = true}).gradient.sum(); }},
-      {"hd", [] { return hausdorff(x, y).value; }},
-      {"emd", [] { return auction_emd(x, y).value; }},
-      {"emd_gradient", [] { return auction_emd(x, y, {.compute_gradient = true}).gradient.sum(); }},
-      {"emd_exact", [] { return emd_exact(xs, ys).value; }},
-      {"sinkhorn", [] { return sinkhorn(x, y).value; }},
-      {"sinkhorn_gradient", [] { return sinkhorn(x, y, {.compute_gradient = true}).gradient.sum(); }},
-      {"swd", [] { return sliced_wasserstein(x, y).value; }},
-      {"swd_gradient", [] { return sliced_wasserstein(x, y, {.compute_gradient = true}).gradient.sum(); }},
-      {"sgw", [] { return sliced_gromov_wasserstein(x, y).value; }},
-      {"sgw_gradient", [] { return sliced_gromov_wasserstein(x, y, {.compute_gradient = true}).gradient.sum(); }},
+/// n points on 16 scan lines (x = 5 + 0.4 line) over a ground plane tilted by 0.02, +-2 cm uniform noise.
+Cloud fixed_scanlines(Eigen::Index n, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  Cloud c(n, 3);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double x = 5.0 + 0.4 * static_cast<double>(i % 16) + 0.04 * (unit(rng) - 0.5);
+    c(i, 0) = static_cast<float>(x);
+    c(i, 1) = static_cast<float>(4.0 * unit(rng) - 2.0);
+    c(i, 2) = static_cast<float>(-1.73 + 0.02 * x + 0.04 * (unit(rng) - 0.5));
+  }
+  return c;
+}
+
+/// Keeps a value alive (the warm-up result is otherwise unused).
+void benchmark_sink(double v) { asm volatile("" : : "r,m"(v) : "memory"); }
+
+double gsum(const CloudGradient& g) { return g.cast<double>().sum(); }
+
+using Metric = std::function<double(const Cloud&, const Cloud&)>;
+struct Probe {
+  const Cloud* x;
+  const Cloud* y;
+  Metric metric;
+};
+
+const std::map<std::string, Probe>& probes() {
+  // Sizes keep every probe to seconds under callgrind (about 50x slower than native).
+  static const Cloud x = fixed_cloud(2048, 1), y = fixed_cloud(2048, 2);    // nearest-neighbour, sliced
+  static const Cloud xm = fixed_cloud(1024, 3), ym = fixed_cloud(1024, 4);  // auction
+  static const Cloud xs = fixed_cloud(512, 5), ys = fixed_cloud(512, 6);    // exact EMD, O(n^3)
+  static const Cloud xk = fixed_cloud(256, 9), yk = fixed_cloud(256, 10);   // Sinkhorn
+  static const Cloud lx = fixed_scanlines(1024, 7), ly = fixed_scanlines(1024, 8);
+  // Sinkhorn at relative eps 1e-2 (~40 iterations instead of ~280 at the default 1e-3): the same
+  // log-domain kernel, at a cost callgrind gets through in seconds.
+  static const SinkhornOptions sk{.relative_epsilon = 1e-2};
+  static const SinkhornOptions skg{.relative_epsilon = 1e-2, .compute_gradient = true};
+  static const std::map<std::string, Probe> table = {
+      {"cd", {&x, &y, [](const Cloud& a, const Cloud& b) { return chamfer(a, b).value; }}},
+      {"cd_gradient", {&x, &y, [](const Cloud& a, const Cloud& b) { return gsum(chamfer(a, b, {.compute_gradient = true}).gradient); }}},
+      {"hd", {&x, &y, [](const Cloud& a, const Cloud& b) { return hausdorff(a, b).value; }}},
+      {"hd_gradient", {&x, &y, [](const Cloud& a, const Cloud& b) { return gsum(hausdorff(a, b, {.compute_gradient = true}).gradient); }}},
+      {"emd", {&xm, &ym, [](const Cloud& a, const Cloud& b) { return auction_emd(a, b).value; }}},
+      {"emd_gradient", {&xm, &ym, [](const Cloud& a, const Cloud& b) { return gsum(auction_emd(a, b, {.compute_gradient = true}).gradient); }}},
+      {"emd_scanlines", {&lx, &ly, [](const Cloud& a, const Cloud& b) { return auction_emd(a, b).value; }}},
+      {"emd_exact", {&xs, &ys, [](const Cloud& a, const Cloud& b) { return emd_exact(a, b).value; }}},
+      {"sinkhorn", {&xk, &yk, [](const Cloud& a, const Cloud& b) { return sinkhorn(a, b, sk).value; }}},
+      {"sinkhorn_gradient", {&xk, &yk, [](const Cloud& a, const Cloud& b) { return gsum(sinkhorn(a, b, skg).gradient); }}},
+      {"swd", {&x, &y, [](const Cloud& a, const Cloud& b) { return sliced_wasserstein(a, b).value; }}},
+      {"swd_gradient", {&x, &y, [](const Cloud& a, const Cloud& b) { return gsum(sliced_wasserstein(a, b, {.compute_gradient = true}).gradient); }}},
+      {"sgw", {&x, &y, [](const Cloud& a, const Cloud& b) { return sliced_gromov_wasserstein(a, b).value; }}},
+      {"sgw_gradient", {&x, &y, [](const Cloud& a, const Cloud& b) { return gsum(sliced_gromov_wasserstein(a, b, {.compute_gradient = true}).gradient); }}},
   };
   return table;
 }
@@ -79,11 +124,23 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "pcdist_gate_probe: needs --metric NAME (see --list) and --repeat-work >= 1\n");
     return 2;
   }
-  it->second();  // warm-up outside the counted region: static inputs, allocator, OpenMP pool
-  double sink = 0.0;
+  const Probe& p = it->second;
+  // Warm-up outside the counted region on the first 64 points (lazy symbol binding, allocator,
+  // OpenMP pool), so the counted call is in steady state without paying for a second full call.
+  const Cloud wx = p.x->topRows(64), wy = p.y->topRows(64);
+  benchmark_sink(p.metric(wx, wy));
+  double sink = 0.0, first = 0.0;
   CALLGRIND_TOGGLE_COLLECT;
-  for (int r = 0; r < repeat; ++r) sink += it->second();
+  for (int r = 0; r < repeat; ++r) {
+    const double v = p.metric(*p.x, *p.y);
+    if (r == 0) first = v;
+    sink += v;
+  }
   CALLGRIND_TOGGLE_COLLECT;
-  std::printf("%s %.17g\n", metric.c_str(), sink);
+  if (!std::isfinite(sink) || !std::isfinite(first)) {
+    std::fprintf(stderr, "pcdist_gate_probe: %s gave a non-finite value\n", metric.c_str());
+    return 3;
+  }
+  std::printf("%s %.17g\n", metric.c_str(), first);
   return 0;
 }

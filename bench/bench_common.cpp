@@ -1,0 +1,78 @@
+// Inputs and registration for pcdist_bench (see bench_common.hpp).
+#include "bench_common.hpp"
+
+#include <map>
+#include <mutex>
+#include <random>
+
+#include "pcdist/lidar/patches.hpp"
+#include "pcdist/lidar/sensor.hpp"
+#include "pcdist/lidar/simulator.hpp"
+
+namespace pcdist::bench {
+
+Cloud uniform_cloud(Eigen::Index n, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  Cloud c(n, 3);
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k) c(i, k) = u(rng);
+  return c;
+}
+
+namespace {
+
+const lidar::Scan& street_scan() {
+  static const lidar::Scan scan = lidar::simulate_street(lidar::hdl64_sensor(), 7);
+  return scan;
+}
+
+std::pair<Cloud, Cloud> patch_pair(Eigen::Index n) {
+  const lidar::Scan& scan = street_scan();
+  const lidar::Patch p = lidar::extract_patch(scan.points, scan.ring, {.points = n, .seed = 7}, 0);
+  const Cloud dropped = p.full.bottomRows(n);
+  return {lidar::normalized(p.low, p), lidar::normalized(dropped, p)};
+}
+
+}  // namespace
+
+const std::pair<Cloud, Cloud>& clouds(Input input, Eigen::Index n) {
+  static std::mutex mutex;
+  static std::map<std::pair<int, Eigen::Index>, std::pair<Cloud, Cloud>> cache;
+  const std::lock_guard lock(mutex);
+  const auto key = std::make_pair(static_cast<int>(input), n);
+  auto it = cache.find(key);
+  if (it == cache.end()) {
+    auto pair = input == Input::random ? std::make_pair(uniform_cloud(n, 1), uniform_cloud(n, 2)) : patch_pair(n);
+    it = cache.emplace(key, std::move(pair)).first;
+  }
+  return it->second;
+}
+
+std::vector<std::int64_t> sizes_up_to(std::int64_t max_n) {
+  std::vector<std::int64_t> sizes;
+  for (std::int64_t n = 256; n <= max_n; n *= 2) sizes.push_back(n);
+  return sizes;
+}
+
+void register_family(const Family& family) {
+  for (const Input input : family.inputs) {
+    for (const int threads : family.threads) {
+      const std::string name =
+          "BM_" + family.metric + "/" + input_name(input) + "/threads:" + std::to_string(threads);
+      auto* b = benchmark::RegisterBenchmark(name.c_str(), [input, threads, body = family.body](benchmark::State& state) {
+        const auto& [x, y] = clouds(input, static_cast<Eigen::Index>(state.range(0)));
+        omp_set_num_threads(threads);
+        body(state, x, y);
+        omp_set_num_threads(1);
+        state.SetComplexityN(state.range(0));
+      });
+      // Wall time drives the iteration count and is the headline; CPU time is the whole process's (all
+      // OpenMP threads), so on a loaded machine the two can be told apart.
+      b->ArgName("N")->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime()->Complexity();
+      for (const auto n : family.sizes) b->Arg(n);
+    }
+  }
+}
+
+}  // namespace pcdist::bench
