@@ -70,7 +70,9 @@ void register_family(const Family& family) {
       // Wall time drives the iteration count and is the headline; CPU time is the whole process's (all
       // OpenMP threads), so on a loaded machine the two can be told apart.
       b->ArgName("N")->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime()->Complexity();
-      for (const auto n : family.sizes) b->Arg(n);
+      for (const auto n : family.sizes)
+        if (threads == 1 || family.max_n_2_threads == 0 || n <= family.max_n_2_threads) b->Arg(n);
+      if (family.repetitions > 0) b->Repetitions(family.repetitions);
     }
   }
 }

@@ -50,6 +50,8 @@ struct Family {
   std::vector<int> threads = {1, 2};      ///< {1} for single-threaded metrics
   std::vector<Input> inputs = {Input::random, Input::patch};
   Body body;
+  int repetitions = 0;                    ///< 0: --benchmark_repetitions decides; 1 for the slow families
+  std::int64_t max_n_2_threads = 0;       ///< largest N with 2 threads (0: same sizes as 1 thread)
 };
 void register_family(const Family& family);
 

@@ -1,6 +1,9 @@
-// Log-domain Sinkhorn at the default eps (1e-3 x squared bounding-box diagonal), value and gradient,
-// N = 256 .. 8192, random and patch inputs, 1 and 2 threads; the debiased divergence with gradient to
-// 2048. Counters: iterations (annealing stages + target iterations), marginal_error at exit,
+// Log-domain Sinkhorn at the default eps (1e-3 x squared bounding-box diagonal). The slowest metric
+// (O(N^2) per iteration, ~200 iterations: ~28 s CPU at N = 4096 on this machine), so to keep a full run
+// affordable every Sinkhorn family runs once (no repetitions) and the sizes are cut:
+//   sinkhorn/random: N to 8192 with 1 thread, to 4096 with 2;  sinkhorn/patch: to 2048;
+//   sinkhorn_gradient/random: to 2048;  sinkhorn_debiased_gradient/random: to 1024, 1 thread.
+// Counters: iterations (annealing stages + target iterations), marginal_error at exit,
 // converged (1/0), epsilon (absolute).
 
 #include "bench_common.hpp"
@@ -26,11 +29,13 @@ bench::Body body(SinkhornOptions options) {
 }
 
 const bool registered = [] {
-  const std::vector<bench::Input> both = {bench::Input::random, bench::Input::patch};
-  bench::register_family({"sinkhorn", bench::sizes_up_to(8192), {1, 2}, both, body({})});
-  bench::register_family({"sinkhorn_gradient", bench::sizes_up_to(8192), {1, 2}, both, body({.compute_gradient = true})});
-  bench::register_family({"sinkhorn_debiased_gradient", bench::sizes_up_to(2048), {1, 2}, {bench::Input::random},
-                          body({.debiased = true, .compute_gradient = true})});
+  using bench::Input;
+  bench::register_family({"sinkhorn", bench::sizes_up_to(8192), {1, 2}, {Input::random}, body({}), 1, 4096});
+  bench::register_family({"sinkhorn", bench::sizes_up_to(2048), {1, 2}, {Input::patch}, body({}), 1});
+  bench::register_family({"sinkhorn_gradient", bench::sizes_up_to(2048), {1, 2}, {Input::random},
+                          body({.compute_gradient = true}), 1});
+  bench::register_family({"sinkhorn_debiased_gradient", bench::sizes_up_to(1024), {1}, {Input::random},
+                          body({.debiased = true, .compute_gradient = true}), 1});
   return true;
 }();
 

@@ -8,7 +8,6 @@ set terminal pngcairo size 1100,750 font ",11" noenhanced
 set output png
 set datafile separator ","
 set logscale xy 2
-set format y "10^{%L}"
 set logscale y 10
 set format y "%g"
 set xlabel "N (points per cloud)"
@@ -20,5 +19,5 @@ set xtics (256, 512, 1024, 2048, 4096, 8192, 16384)
 metrics = "cd cd_gradient hd hd_gradient emd emd_gradient emd_exact sinkhorn sinkhorn_gradient swd swd_gradient sgw sgw_gradient"
 # column 1 metric, 2 input, 3 threads, 4 N, 5 real_s, 6 cpu_s
 sel(m) = sprintf("< awk -F, '$1==\"%s\" && $2==\"random\" && $3==1 {print $4\",\"$5}' %s", m, csv)
-plot for [i=1:words(metrics)] sel(word(metrics,i)) using 1:2 with linespoints lw 2 pt (i % 7 + 1) \
-     dashtype (i % 2 == 0 ? 2 : 1) title word(metrics,i)
+plot for [i=1:words(metrics)] sel(word(metrics,i)) using 1:2 with linespoints lw 2 lc i pt (i % 7 + 1) \
+     title word(metrics,i)

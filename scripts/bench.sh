@@ -22,7 +22,7 @@ import csv, json, re, sys
 doc = json.load(open(sys.argv[1]))
 rows = {}
 for b in doc["benchmarks"]:
-    m = re.fullmatch(r"BM_(\w+)/(\w+)/threads:(\d+)/N:(\d+)(?:_(\w+))?", b["name"])
+    m = re.fullmatch(r"BM_(\w+)/(\w+)/threads:(\d+)/N:(\d+)(?:/process_time)?(?:/real_time)?(?:_(\w+))?", b["name"])
     if not m or b.get("run_type") == "aggregate" and b.get("aggregate_name") != "median":
         continue
     metric, inp, threads, n, agg = m.groups()
@@ -63,11 +63,11 @@ mkdir -p results/bench
 export OMP_WAIT_POLICY=passive  # idle OpenMP threads sleep instead of spinning on a shared machine
 if [[ $mode == quick ]]; then
   json=results/bench/benchmarks_quick.json csv=results/bench/runtime_quick.csv png=plots/runtime_quick.png
-  args=(--benchmark_filter='^BM_\w+/random/threads:[12]/N:(256|1024|4096)$' --benchmark_repetitions=1
+  args=(--benchmark_filter='^BM_(cd|hd|emd|swd|sgw)(_gradient)?/random/threads:1/N:(256|1024|4096)/|^BM_(emd_exact|sinkhorn)/random/threads:1/N:(256|1024)/' --benchmark_repetitions=1
         --benchmark_min_time=0.05)
 else
   json=results/bench/benchmarks.json csv=results/bench/runtime.csv png=plots/runtime.png
-  args=(--benchmark_repetitions="${BENCH_REPETITIONS:-3}" --benchmark_min_time=0.1)
+  args=(--benchmark_repetitions="${BENCH_REPETITIONS:-3}" --benchmark_min_time=0.05)
 fi
 "$build_dir/bench/pcdist_bench" "${args[@]}" --benchmark_display_aggregates_only=true \
   --benchmark_out="$json" --benchmark_out_format=json "$@"
