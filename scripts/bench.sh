@@ -22,7 +22,7 @@ import csv, json, re, sys
 doc = json.load(open(sys.argv[1]))
 rows = {}
 for b in doc["benchmarks"]:
-    m = re.fullmatch(r"BM_(\w+)/(\w+)/threads:(\d+)/N:(\d+)(?:/process_time)?(?:/real_time)?(?:_(\w+))?", b["name"])
+    m = re.fullmatch(r"BM_(\w+)/(\w+)/threads:(\d+)/N:(\d+)(?:/repeats:\d+)?(?:/process_time)?(?:/real_time)?(?:_(\w+))?", b["name"])
     if not m or b.get("run_type") == "aggregate" and b.get("aggregate_name") != "median":
         continue
     metric, inp, threads, n, agg = m.groups()

@@ -95,6 +95,7 @@ def main():
     args = ap.parse_args()
 
     start = time.monotonic()
+    args.probe = os.path.abspath(args.probe)
     if not os.access(args.probe, os.X_OK):
         print(f"gate: probe '{args.probe}' not found: build first (bash scripts/build.sh)", file=sys.stderr)
         return 2
