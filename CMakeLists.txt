@@ -11,24 +11,20 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
-# Instruction set: AVX2 + FMA (x86-64-v3) when the build machine runs it. Not "native": valgrind
-# (the instruction-count regression gate) cannot execute AVX-512, and one build serves both.
-include(CheckCXXSourceRuns)
-check_cxx_source_runs("int main() { return __builtin_cpu_supports(\"avx2\") && __builtin_cpu_supports(\"fma\") ? 0 : 1; }"
-  PCDIST_HOST_HAS_AVX2)
-if(PCDIST_HOST_HAS_AVX2)
-  set(pcdist_default_arch "x86-64-v3")
-else()
-  set(pcdist_default_arch "")
-endif()
-set(PCDIST_ARCH "${pcdist_default_arch}" CACHE STRING "Value for -march= (empty: compiler default)")
+# Instruction set: "native" by default (the auction's bid scan is ~5x faster with AVX-512 than with
+# AVX2 on this project's machines). valgrind cannot execute AVX-512, so the instruction-count gate
+# links its own copy of the metrics built for PCDIST_GATE_ARCH (bench/gate/CMakeLists.txt).
+set(PCDIST_ARCH "native" CACHE STRING "Value for -march= (empty: compiler default)")
+set(PCDIST_GATE_ARCH "x86-64-v3" CACHE STRING "-march= of the gate's metrics copy (must run under valgrind)")
 option(PCDIST_BUILD_TESTS "Build pcdist_tests" ON)
 option(PCDIST_BUILD_BENCH "Build pcdist_bench (Google Benchmark)" ON)
 option(PCDIST_WERROR "Treat warnings as errors" OFF)
 
 add_library(pcdist_warnings INTERFACE)
 target_compile_options(pcdist_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
-  -Wno-sign-conversion -Wno-missing-field-initializers $<$<BOOL:${PCDIST_WERROR}>:-Werror>)
+  -Wno-sign-conversion -Wno-missing-field-initializers
+  # GCC 12 false positives inside its own AVX-512 intrinsics headers as Eigen instantiates them
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized> $<$<BOOL:${PCDIST_WERROR}>:-Werror>)
 # The instruction set is part of the ABI: Eigen's alignment depends on it, so everything that links
 # pcdist::metrics (PUBLIC below) must be compiled with the same -march.
 add_library(pcdist_arch INTERFACE)

@@ -6,3 +6,5 @@ target_include_directories(pcdist_metrics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 target_link_libraries(pcdist_metrics
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX pcdist_arch
   PRIVATE nanoflann::nanoflann fmt::fmt pcdist_warnings)
+# the source list, for the gate's valgrind-runnable copy of this library (bench/gate)
+set(PCDIST_METRICS_SOURCES ${PCDIST_METRICS_SOURCES} PARENT_SCOPE)

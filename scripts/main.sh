@@ -33,6 +33,22 @@ else
   step "KITTI samples not found in $kitti (set PCDIST_KITTI_DIR): skipping the ring agreement and sim-vs-real steps"
 fi
 
+step "sensitivity curves: jitter and rotation (the default sweep), real patches, further perturbations, robustness checks"
+bash scripts/sensitivity.sh
+outputs+=("results/sensitivity/*.{json,csv}, results/sensitivity/summary.md" "plots/sensitivity_*.png")
+
+step "benchmarks: a short Google Benchmark run (the full suite: bash scripts/bench.sh)"
+bash scripts/bench.sh --quick
+outputs+=("results/bench/benchmarks_quick.json" "plots/runtime_quick.png")
+
+if /usr/bin/python3 -c "import ot, scipy" 2>/dev/null; then
+  step "side by side with POT and scipy (same inputs, one run)"
+  /usr/bin/python3 bench/reference/compare.py --pcdist "$pcdist" --out results/reference
+  outputs+=("results/reference/comparison.{json,md}")
+else
+  step "python3-pot / python3-scipy not installed: skipping the reference comparison (bash scripts/setup.sh installs them)"
+fi
+
 /usr/bin/python3 scripts/update_readme.py
 echo
 echo "== done; outputs:"

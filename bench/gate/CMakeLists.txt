@@ -5,9 +5,16 @@ if(NOT PCDIST_VALGRIND_INCLUDE)
   message(STATUS "valgrind/callgrind.h not found: the instruction-count gate is not built")
   return()
 endif()
+# The same metric sources as pcdist::metrics, compiled for PCDIST_GATE_ARCH: valgrind 3.19 cannot run
+# the AVX-512 code of a -march=native build. Counts are of this build.
+add_library(pcdist_metrics_gate STATIC ${PCDIST_METRICS_SOURCES})
+target_include_directories(pcdist_metrics_gate PUBLIC ${PROJECT_SOURCE_DIR}/metrics/include)
+target_compile_options(pcdist_metrics_gate PUBLIC -march=${PCDIST_GATE_ARCH})
+target_link_libraries(pcdist_metrics_gate PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
+  PRIVATE nanoflann::nanoflann fmt::fmt pcdist_warnings)
 add_executable(pcdist_gate_probe probe.cpp)
 target_include_directories(pcdist_gate_probe PRIVATE ${PCDIST_VALGRIND_INCLUDE})
-target_link_libraries(pcdist_gate_probe PRIVATE pcdist::metrics pcdist_warnings)
+target_link_libraries(pcdist_gate_probe PRIVATE pcdist_metrics_gate pcdist_warnings)
 
 if(PCDIST_BUILD_TESTS)
   # The probe itself, natively (no valgrind): lists its probes and runs one.

@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# Sensitivity curves (the paper's jitter and rotation figures, and further perturbations).
+# Writes results/sensitivity/*.{json,csv}, results/sensitivity/summary.md and plots/sensitivity_*.png.
+#   bash scripts/sensitivity.sh            # everything (~5 min on 2 idle cores)
+#   bash scripts/sensitivity.sh --default  # only the default sweep: jitter + rotation on the simulated patch
+set -euo pipefail
+cd "$(dirname "$0")/.."
+pcdist=${PCDIST_BUILD_DIR:-build}/cli/pcdist
+kitti=${PCDIST_KITTI_DIR:-../shared/data/kitti}
+out=results/sensitivity
+mkdir -p "$out" plots
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
+five=cd,hd,emd,swd,sgw   # Sinkhorn is ~95 % of a sweep's time: left out of the extra and robustness runs
+
+run() {  # name xlabel args...
+  local name=$1 xlabel=$2
+  shift 2
+  "$pcdist" sensitivity "$@" --out "$out/$name.json" --csv "$out/$name.csv"
+  gnuplot -e "csv='$out/$name.csv'; out='plots/sensitivity_$name.png'; xlabel='$xlabel'" plots/sensitivity.gp
+}
+
+# the default sweep: six metrics, 21 levels, 3 repeats, 2048 points, on the built-in simulated scan
+run sim_jitter "jitter sigma [m]" --perturbation jitter --simulate
+run sim_rotation "rotation about the vertical axis [deg]" --perturbation rotation --simulate --max 360
+[[ ${1:-} == --default ]] && exit 0
+
+if [[ -f $kitti/000000.bin ]]; then
+  run kitti_jitter "jitter sigma [m]" --perturbation jitter --input "$kitti/000000.bin"
+  run kitti_rotation "rotation about the vertical axis [deg]" --perturbation rotation --input "$kitti/000000.bin" --max 360
+else
+  echo "sensitivity: no KITTI scan in $kitti (set PCDIST_KITTI_DIR): real-patch curves skipped" >&2
+fi
+
+# beyond the paper, on the simulated patch
+run sim_translation "translation [m]" --perturbation translation --simulate --metrics "$five"
+run sim_scaling "scale change" --perturbation scaling --simulate --metrics "$five"
+run sim_dropout "dropout rate (resampled to N)" --perturbation dropout --simulate --metrics "$five"
+run sim_outliers "outlier fraction" --perturbation outliers --simulate --metrics "$five"
+run sim_ring_dropout "fraction of rings dropped (resampled to N)" --perturbation ring_dropout --simulate --metrics "$five"
+run sim_range_noise "range noise sigma [m]" --perturbation range_noise --simulate --metrics "$five"
+
+# does "SWD reacts first to jitter" depend on patch size, seed or the number of projections?
+for points in 1024 2048; do
+  for seed in 1 2; do
+    "$pcdist" sensitivity --perturbation jitter --simulate --metrics "$five" --points "$points" --seed "$seed" \
+      --out "$out/check_jitter_n${points}_seed${seed}.json"
+  done
+done
+"$pcdist" sensitivity --perturbation jitter --simulate --metrics "$five" --projections 10 --out "$out/check_jitter_L10.json"
+if [[ -f $kitti/000000.bin ]]; then
+  "$pcdist" sensitivity --perturbation jitter --input "$kitti/000000.bin" --metrics "$five" --points 1024 --seed 1 \
+    --out "$out/check_kitti_jitter_n1024_seed1.json"
+fi
+
+/usr/bin/python3 bench/sensitivity/summarize.py "$out" > "$out/summary.md"
+echo "sensitivity: wrote $out/*.json, $out/*.csv, $out/summary.md, plots/sensitivity_*.png"
