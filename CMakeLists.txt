@@ -42,9 +42,12 @@ find_package(OpenMP REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+# LibTorch (Debian libtorch-dev) for the reference upsampler; its config lives under /usr/lib/<triplet>/cmake/Torch.
+find_package(Torch REQUIRED)
 
 add_subdirectory(metrics)
 add_subdirectory(lidar)
+add_subdirectory(upsampler)
 add_subdirectory(cli)
 add_subdirectory(bench/gate)
 

@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libnanoflann-dev libfmt-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libbenchmark-dev libbenchmark-tools
   gnuplot-nox valgrind libpng-dev
+  libtorch-dev libopenblas0-pthread
   python3 python3-numpy python3-scipy python3-pot
 )
 

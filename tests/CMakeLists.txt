@@ -2,12 +2,19 @@
 file(GLOB_RECURSE PCDIST_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(pcdist_tests ${PCDIST_TEST_SOURCES})
 target_include_directories(pcdist_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pcdist_tests PRIVATE pcdist::metrics pcdist::lidar GTest::gtest_main
+target_link_libraries(pcdist_tests PRIVATE pcdist::metrics pcdist::lidar pcdist::upsampler GTest::gtest_main
   nlohmann_json::nlohmann_json fmt::fmt pcdist_warnings)
 target_compile_definitions(pcdist_tests PRIVATE
   PCDIST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   PCDIST_CLI_PATH="$<TARGET_FILE:pcdist>")
 add_dependencies(pcdist_tests pcdist)
+# Only the upsampler tests that use LibTorch directly get the (large) torch precompiled header.
+target_precompile_headers(pcdist_tests PRIVATE <torch/torch.h>)
+foreach(src ${PCDIST_TEST_SOURCES})
+  if(NOT src MATCHES "/tests/upsampler/test_(edge_conv|interpolation|network|losses|checkpoint|training)\\.cpp$")
+    set_source_files_properties(${src} PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+  endif()
+endforeach()
 include(GoogleTest)
 # passive: with ctest -j, busy-waiting OpenMP threads of parallel test processes starve each other
 gtest_discover_tests(pcdist_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=passive")

@@ -1,0 +1,12 @@
+# pcdist::upsampler — the reference lidar upsampler (LibTorch): network, losses over pcdist::metrics,
+# dataset, training, checkpoints, evaluation. Public headers that the CLI includes are torch-free
+# (config, dataset, training, evaluation, inference, fps, scanline_fidelity); only the sources and the
+# torch-facing headers (edge_conv, interpolation, network, losses, checkpoint) include <torch/torch.h>,
+# through one precompiled header.
+file(GLOB PCDIST_UPSAMPLER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(pcdist_upsampler ${PCDIST_UPSAMPLER_SOURCES})
+add_library(pcdist::upsampler ALIAS pcdist_upsampler)
+target_include_directories(pcdist_upsampler PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(pcdist_upsampler PUBLIC pcdist::metrics pcdist::lidar ${TORCH_LIBRARIES}
+  PRIVATE fmt::fmt nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX pcdist_warnings)
+target_precompile_headers(pcdist_upsampler PRIVATE <torch/torch.h>)

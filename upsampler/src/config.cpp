@@ -1,0 +1,120 @@
+#include "pcdist/upsampler/config.hpp"
+
+#include <stdexcept>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+namespace pcdist::upsampler {
+
+LossKind parse_loss(std::string_view name) {
+  if (name == "cd") return LossKind::cd;
+  if (name == "emd") return LossKind::emd;
+  if (name == "swd") return LossKind::swd;
+  if (name == "sinkhorn") return LossKind::sinkhorn;
+  if (name == "sgw") return LossKind::sgw;
+  throw std::invalid_argument(fmt::format("unknown loss '{}' (cd, emd, swd, sinkhorn, sgw)", name));
+}
+
+std::string_view to_string(LossKind kind) {
+  switch (kind) {
+    case LossKind::cd: return "cd";
+    case LossKind::emd: return "emd";
+    case LossKind::swd: return "swd";
+    case LossKind::sinkhorn: return "sinkhorn";
+    case LossKind::sgw: return "sgw";
+  }
+  return "unknown";
+}
+
+UpsamplerConfig config_by_name(std::string_view name) {
+  UpsamplerConfig c;
+  if (name == "quick") return c;  // the defaults
+  if (name == "paper") {
+    // DESIGN.md section 1: 2048-point input patches, Adam, 2000 epochs on a 24 GB GPU. The paper does not
+    // list its widths; these are DGCNN-like (C = 128, global 512), documented, not run on this machine.
+    c.name = "paper";
+    c.patch_points = 2048;
+    c.channels = 128;
+    c.global_channels = 512;
+    c.k = 20;
+    c.ratio = 4;
+    c.rec_hidden = 128;
+    c.patches_per_scan = 64;
+    c.val_patches_per_scan = 16;
+    c.epochs = 2000;
+    c.learning_rate = 1e-3;
+    c.batch = 16;
+    c.val_every = 50;
+    return c;
+  }
+  if (name == "smoke") {
+    c.name = "smoke";
+    c.patch_points = 64;
+    c.channels = 8;
+    c.global_channels = 16;
+    c.k = 4;
+    c.ratio = 4;
+    c.rec_hidden = 8;
+    c.patches_per_scan = 8;
+    c.val_patches_per_scan = 2;
+    c.epochs = 3;
+    c.batch = 4;
+    c.learning_rate = 3e-3;
+    c.swd_projections = 20;
+    c.val_every = 1;
+    return c;
+  }
+  throw std::invalid_argument(fmt::format("unknown upsampler config '{}' (quick, paper, smoke)", name));
+}
+
+std::vector<std::string> config_names() { return {"quick", "paper", "smoke"}; }
+
+nlohmann::json to_json(const UpsamplerConfig& c) {
+  return {{"name", c.name},
+          {"patch_points", c.patch_points},
+          {"channels", c.channels},
+          {"global_channels", c.global_channels},
+          {"k", c.k},
+          {"ratio", c.ratio},
+          {"rec_hidden", c.rec_hidden},
+          {"residual", c.residual},
+          {"patches_per_scan", c.patches_per_scan},
+          {"val_patches_per_scan", c.val_patches_per_scan},
+          {"epochs", c.epochs},
+          {"batch", c.batch},
+          {"learning_rate", c.learning_rate},
+          {"swd_projections", c.swd_projections},
+          {"val_every", c.val_every}};
+}
+
+UpsamplerConfig config_from_json(const nlohmann::json& j) {
+  try {
+    UpsamplerConfig c;
+    c.name = j.at("name").get<std::string>();
+    c.patch_points = j.at("patch_points").get<std::int64_t>();
+    c.channels = j.at("channels").get<std::int64_t>();
+    c.global_channels = j.at("global_channels").get<std::int64_t>();
+    c.k = j.at("k").get<std::int64_t>();
+    c.ratio = j.at("ratio").get<std::int64_t>();
+    c.rec_hidden = j.at("rec_hidden").get<std::int64_t>();
+    c.residual = j.at("residual").get<bool>();
+    c.patches_per_scan = j.at("patches_per_scan").get<int>();
+    c.val_patches_per_scan = j.at("val_patches_per_scan").get<int>();
+    c.epochs = j.at("epochs").get<int>();
+    c.batch = j.at("batch").get<int>();
+    c.learning_rate = j.at("learning_rate").get<double>();
+    c.swd_projections = j.at("swd_projections").get<int>();
+    c.val_every = j.at("val_every").get<int>();
+    return c;
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(fmt::format("upsampler config: {}", e.what()));
+  }
+}
+
+bool same_network(const UpsamplerConfig& a, const UpsamplerConfig& b) {
+  return a.patch_points == b.patch_points && a.channels == b.channels && a.global_channels == b.global_channels &&
+         a.k == b.k && a.ratio == b.ratio && a.rec_hidden == b.rec_hidden && a.residual == b.residual;
+}
+
+}  // namespace pcdist::upsampler
