@@ -1,0 +1,47 @@
+#pragma once
+/// @file checkpoint.hpp
+/// Checkpoints: the network's parameters, the Adam state and a JSON header (configuration, loss, epoch,
+/// step, seed, data) in one torch archive. Written atomically (PATH.tmp, then rename), so a crash never
+/// leaves a half-written model behind.
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include <torch/torch.h>
+
+#include "pcdist/upsampler/config.hpp"
+#include "pcdist/upsampler/network.hpp"
+
+namespace pcdist::upsampler {
+
+struct CheckpointMeta {
+  UpsamplerConfig config;
+  LossKind loss = LossKind::swd;
+  int epoch = 0;              ///< epochs completed
+  std::int64_t step = 0;      ///< optimiser steps taken
+  std::uint64_t seed = 0;
+  std::string data;           ///< DataSpec::describe()
+};
+
+/// Writes `path` atomically. `optimizer` may be null (a model-only file).
+/// @throws std::runtime_error naming the file when it cannot be written.
+void save_checkpoint(const std::filesystem::path& path, UpsamplerNet& net, torch::optim::Adam* optimizer,
+                     const CheckpointMeta& meta);
+
+/// The header of a checkpoint. @throws std::runtime_error "<path>: cannot open" / "<path>: not a pcdist
+/// upsampler checkpoint (...)".
+CheckpointMeta read_checkpoint_meta(const std::filesystem::path& path);
+
+/// Loads parameters (and the optimiser state when `optimizer` is not null) into `net`, which must have been
+/// built with the checkpoint's network configuration. @throws std::runtime_error naming the file and both
+/// configurations when they differ.
+CheckpointMeta load_checkpoint(const std::filesystem::path& path, UpsamplerNet& net, torch::optim::Adam* optimizer);
+
+/// A network built from the checkpoint's configuration with its parameters, in eval mode.
+/// @param expected if not null, the configuration name the caller expects ("model of another configuration"
+///   is an error naming both).
+UpsamplerNet load_model(const std::filesystem::path& path, CheckpointMeta* meta = nullptr,
+                        const std::string* expected = nullptr);
+
+}  // namespace pcdist::upsampler

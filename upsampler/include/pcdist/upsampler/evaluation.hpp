@@ -1,0 +1,52 @@
+#pragma once
+/// @file evaluation.hpp
+/// Scoring upsampled patches: CD, HD, EMD, SWD (DESIGN.md section 4; pcdist::metrics, the same code as the
+/// losses), normalised and in metres, plus scan-line fidelity and coverage (scanline_fidelity.hpp).
+/// Torch-free interface.
+
+#include <cstdint>
+#include <string>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "pcdist/cloud.hpp"
+#include "pcdist/upsampler/dataset.hpp"
+#include "pcdist/upsampler/scanline_fidelity.hpp"
+
+namespace pcdist::upsampler {
+
+struct PatchScores {
+  double cd = 0, hd = 0, emd = 0, swd = 0;          ///< normalised patch coordinates
+  double cd_m = 0, hd_m = 0, emd_m = 0, swd_m = 0;  ///< metres (cd: m^2 = cd * scale^2; others * scale)
+  double fidelity = 0, off_line = 0;                ///< scan-line fidelity (beams given), beam spacings
+  double coverage = 0;                              ///< fraction of target points covered
+};
+
+/// Scores a prediction against its target. cd squared; emd auction (relative gap 1e-3) with #pred = #target;
+/// swd p = 1, L = 100, seed 0 (fixed: every model is scored on the same directions).
+/// @param prediction, target normalised, #prediction = #target = 2n
+/// @param beams if null, fidelity and coverage are not computed (validation during training)
+PatchScores score_patch(const Cloud& prediction, const Cloud& target, const Eigen::Vector3d& centre, double scale,
+                        const BeamLines* beams);
+
+struct EvalOptions {
+  std::string model;             ///< MODEL.pt; empty with baseline = true
+  std::string expect_config;     ///< if set, the model must have this configuration
+  DataSpec data;
+  std::string split = "val";     ///< "val" (held-out scans), "train" or "all"
+  int patches_per_scan = 0;      ///< 0: the model configuration's val_patches_per_scan
+  std::uint64_t seed = 12345;    ///< patch draws (the same for every model)
+  bool baseline = false;         ///< score "input duplicated" (each input point twice) instead of a model
+  std::int64_t baseline_points = 256;  ///< n for the baseline when no model gives it
+  std::string dump_dir;          ///< if set: input_K / output_K / target_K .xyz (metres) of patch dump_patch
+  int dump_patch = 0;
+  int threads = 0;
+};
+
+/// Evaluates a model (or the baseline) on the patches of a split.
+/// @return {"model", "loss", "config", "data", "split", "patches", "per_patch": [...], "overall": {mean of every
+///   score}, "definitions": {...}}
+nlohmann::json evaluate_model(const EvalOptions& options);
+
+}  // namespace pcdist::upsampler

@@ -1,0 +1,118 @@
+#include "pcdist/upsampler/checkpoint.hpp"
+
+#include <fstream>
+#include <stdexcept>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+namespace pcdist::upsampler {
+namespace {
+constexpr const char* kMagic = "pcdist-upsampler-1";
+
+nlohmann::json meta_json(const CheckpointMeta& m) {
+  return {{"format", kMagic}, {"config", to_json(m.config)}, {"loss", std::string(to_string(m.loss))},
+          {"epoch", m.epoch}, {"step", m.step}, {"seed", m.seed}, {"data", m.data}};
+}
+}  // namespace
+
+void save_checkpoint(const std::filesystem::path& path, UpsamplerNet& net, torch::optim::Adam* optimizer,
+                     const CheckpointMeta& meta) {
+  const auto tmp = std::filesystem::path(path.string() + ".tmp");
+  try {
+    torch::serialize::OutputArchive archive;
+    archive.write("meta", c10::IValue(meta_json(meta).dump()));
+    torch::serialize::OutputArchive model;
+    net->save(model);
+    archive.write("model", model);
+    if (optimizer) {
+      torch::serialize::OutputArchive opt;
+      optimizer->save(opt);
+      archive.write("optimizer", opt);
+    }
+    archive.save_to(tmp.string());
+  } catch (const c10::Error& e) {
+    throw std::runtime_error(fmt::format("{}: cannot write checkpoint: {}", path.string(), e.what_without_backtrace()));
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw std::runtime_error(fmt::format("{}: cannot write checkpoint: {}", path.string(), ec.message()));
+}
+
+namespace {
+torch::serialize::InputArchive open_archive(const std::filesystem::path& path) {
+  {
+    std::ifstream probe(path, std::ios::binary);
+    if (!probe) throw std::runtime_error(fmt::format("{}: cannot open", path.string()));
+  }
+  torch::serialize::InputArchive archive;
+  try {
+    archive.load_from(path.string());
+  } catch (const c10::Error& e) {
+    throw std::runtime_error(fmt::format("{}: not a pcdist upsampler checkpoint ({})", path.string(),
+                                         std::string(e.what_without_backtrace()).substr(0, 120)));
+  }
+  return archive;
+}
+
+CheckpointMeta parse_meta(torch::serialize::InputArchive& archive, const std::filesystem::path& path) {
+  c10::IValue v;
+  if (!archive.try_read("meta", v) || !v.isString())
+    throw std::runtime_error(fmt::format("{}: not a pcdist upsampler checkpoint (no header)", path.string()));
+  try {
+    const auto j = nlohmann::json::parse(v.toStringRef());
+    if (j.at("format") != kMagic) throw std::invalid_argument("unknown format");
+    CheckpointMeta m;
+    m.config = config_from_json(j.at("config"));
+    m.loss = parse_loss(j.at("loss").get<std::string>());
+    m.epoch = j.at("epoch").get<int>();
+    m.step = j.at("step").get<std::int64_t>();
+    m.seed = j.at("seed").get<std::uint64_t>();
+    m.data = j.at("data").get<std::string>();
+    return m;
+  } catch (const std::exception& e) {
+    throw std::runtime_error(fmt::format("{}: bad checkpoint header: {}", path.string(), e.what()));
+  }
+}
+}  // namespace
+
+CheckpointMeta read_checkpoint_meta(const std::filesystem::path& path) {
+  auto archive = open_archive(path);
+  return parse_meta(archive, path);
+}
+
+CheckpointMeta load_checkpoint(const std::filesystem::path& path, UpsamplerNet& net, torch::optim::Adam* optimizer) {
+  auto archive = open_archive(path);
+  const auto meta = parse_meta(archive, path);
+  if (!same_network(meta.config, net->config))
+    throw std::runtime_error(fmt::format("{}: model of configuration '{}' ({}), expected '{}' ({})", path.string(),
+                                         meta.config.name, to_json(meta.config).dump(), net->config.name,
+                                         to_json(net->config).dump()));
+  try {
+    torch::serialize::InputArchive model;
+    archive.read("model", model);
+    net->load(model);
+    if (optimizer) {
+      torch::serialize::InputArchive opt;
+      if (archive.try_read("optimizer", opt)) optimizer->load(opt);
+    }
+  } catch (const c10::Error& e) {
+    throw std::runtime_error(fmt::format("{}: cannot load parameters: {}", path.string(),
+                                         std::string(e.what_without_backtrace()).substr(0, 200)));
+  }
+  return meta;
+}
+
+UpsamplerNet load_model(const std::filesystem::path& path, CheckpointMeta* meta_out, const std::string* expected) {
+  const auto meta = read_checkpoint_meta(path);
+  if (expected && meta.config.name != *expected)
+    throw std::runtime_error(fmt::format("{}: model of configuration '{}', expected '{}'", path.string(),
+                                         meta.config.name, *expected));
+  UpsamplerNet net(meta.config);
+  load_checkpoint(path, net, nullptr);
+  net->eval();
+  if (meta_out) *meta_out = meta;
+  return net;
+}
+
+}  // namespace pcdist::upsampler

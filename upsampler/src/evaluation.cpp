@@ -1,0 +1,146 @@
+#include "pcdist/upsampler/evaluation.hpp"
+
+#include <filesystem>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "pcdist/lidar/point_file.hpp"
+#include "pcdist/metrics/auction_emd.hpp"
+#include "pcdist/metrics/chamfer.hpp"
+#include "pcdist/metrics/hausdorff.hpp"
+#include "pcdist/metrics/sliced_wasserstein.hpp"
+#include "pcdist/upsampler/checkpoint.hpp"
+#include "pcdist/upsampler/losses.hpp"
+#include "pcdist/upsampler/network.hpp"
+#include "pcdist/upsampler/training.hpp"
+
+namespace pcdist::upsampler {
+
+PatchScores score_patch(const Cloud& pred, const Cloud& target, const Eigen::Vector3d& centre, double scale,
+                        const BeamLines* beams) {
+  PatchScores s;
+  s.cd = metrics::chamfer(pred, target).value;
+  s.hd = metrics::hausdorff(pred, target).value;
+  s.emd = metrics::auction_emd(pred, target).value;
+  metrics::SlicedWassersteinOptions so;
+  so.projections = 100;
+  so.seed = 0;
+  s.swd = metrics::sliced_wasserstein(pred, target, so).value;
+  s.cd_m = s.cd * scale * scale;
+  s.hd_m = s.hd * scale;
+  s.emd_m = s.emd * scale;
+  s.swd_m = s.swd * scale;
+  if (beams) {
+    Cloud metres = (pred * static_cast<float>(scale)).rowwise() + centre.cast<float>().transpose();
+    const auto f = scanline_fidelity(metres, *beams);
+    s.fidelity = f.mean;
+    s.off_line = f.off_line;
+    s.coverage = coverage(pred, target);
+  }
+  return s;
+}
+
+namespace {
+nlohmann::json to_json(const PatchScores& s) {
+  return {{"cd", s.cd},         {"hd", s.hd},         {"emd", s.emd},           {"swd", s.swd},
+          {"cd_m2", s.cd_m},    {"hd_m", s.hd_m},     {"emd_m", s.emd_m},       {"swd_m", s.swd_m},
+          {"fidelity", s.fidelity}, {"off_line", s.off_line}, {"coverage", s.coverage}};
+}
+
+void dump(const std::string& dir, const std::string& name, const Cloud& normalised, const PatchPair& p) {
+  std::filesystem::create_directories(dir);
+  lidar::PointFile f;
+  f.points = (normalised * static_cast<float>(p.scale)).rowwise() + p.centre.cast<float>().transpose();
+  lidar::write_point_file(std::filesystem::path(dir) / (name + ".xyz"), f);
+}
+}  // namespace
+
+nlohmann::json evaluate_model(const EvalOptions& o) {
+  set_threads(o.threads);
+  if (o.split != "val" && o.split != "train" && o.split != "all")
+    throw std::invalid_argument(fmt::format("--split must be val, train or all, got '{}'", o.split));
+  UpsamplerNet net{nullptr};
+  CheckpointMeta meta;
+  std::int64_t n = o.baseline_points;
+  int per_scan = o.patches_per_scan > 0 ? o.patches_per_scan : 8;
+  if (!o.baseline) {
+    if (o.model.empty()) throw std::invalid_argument("eval: --model MODEL.pt is required");
+    net = load_model(o.model, &meta, o.expect_config.empty() ? nullptr : &o.expect_config);
+    n = meta.config.patch_points;
+    if (o.patches_per_scan <= 0) per_scan = meta.config.val_patches_per_scan;
+  }
+  const ScanSplit split = load_scans(o.data);
+  std::vector<ScanData> scans;
+  if (o.split != "val") scans.insert(scans.end(), split.train.begin(), split.train.end());
+  if (o.split != "train") scans.insert(scans.end(), split.val.begin(), split.val.end());
+  const auto pairs = make_pairs(scans, n, per_scan, o.seed);
+  std::vector<BeamLines> beams;
+  for (const auto& s : scans) beams.push_back(beam_lines_from_scan(s.points, s.ring));
+
+  nlohmann::json per_patch = nlohmann::json::array();
+  PatchScores sum;
+  torch::NoGradGuard no_grad;
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    const auto& p = pairs[i];
+    Cloud pred;
+    if (o.baseline) {
+      pred.resize(2 * p.input.rows(), 3);
+      for (Eigen::Index r = 0; r < p.input.rows(); ++r) pred.row(2 * r) = pred.row(2 * r + 1) = p.input.row(r);
+    } else {
+      auto in = torch::empty({1, p.input.rows(), 3}, torch::kFloat);
+      std::copy(p.input.data(), p.input.data() + p.input.size(), in.data_ptr<float>());
+      pred = to_cloud(net->forward(in), 0);
+    }
+    const auto s = score_patch(pred, p.target, p.centre, p.scale, &beams[static_cast<std::size_t>(p.scan)]);
+    auto j = to_json(s);
+    j["scan"] = scans[static_cast<std::size_t>(p.scan)].name;
+    j["scale_m"] = p.scale;
+    per_patch.push_back(j);
+    sum.cd += s.cd, sum.hd += s.hd, sum.emd += s.emd, sum.swd += s.swd;
+    sum.cd_m += s.cd_m, sum.hd_m += s.hd_m, sum.emd_m += s.emd_m, sum.swd_m += s.swd_m;
+    sum.fidelity += s.fidelity, sum.off_line += s.off_line, sum.coverage += s.coverage;
+    if (!o.dump_dir.empty() && static_cast<int>(i) == o.dump_patch) {
+      dump(o.dump_dir, "input", p.input, p);
+      dump(o.dump_dir, "output", pred, p);
+      dump(o.dump_dir, "target", p.target, p);
+    }
+  }
+  const double k = static_cast<double>(pairs.size());
+  PatchScores mean{sum.cd / k,       sum.hd / k,       sum.emd / k,      sum.swd / k,      sum.cd_m / k,  sum.hd_m / k,
+                   sum.emd_m / k,    sum.swd_m / k,    sum.fidelity / k, sum.off_line / k, sum.coverage / k};
+  // the ground truth's own fidelity (how well the fitted beams describe the real points)
+  double gt_fidelity = 0;
+  for (const auto& p : pairs) {
+    Cloud metres = (p.target * static_cast<float>(p.scale)).rowwise() + p.centre.cast<float>().transpose();
+    gt_fidelity += scanline_fidelity(metres, beams[static_cast<std::size_t>(p.scan)]).mean;
+  }
+  nlohmann::json out;
+  out["model"] = o.baseline ? std::string("baseline: input duplicated") : o.model;
+  out["loss"] = o.baseline ? std::string("none") : std::string(to_string(meta.loss));
+  out["config"] = o.baseline ? std::string("none") : meta.config.name;
+  out["epochs"] = meta.epoch;
+  out["data"] = o.data.describe();
+  out["split"] = o.split;
+  out["scans"] = nlohmann::json::array();
+  for (const auto& s : scans) out["scans"].push_back(s.name);
+  out["patches"] = pairs.size();
+  out["points_in"] = n;
+  out["points_out"] = 2 * n;
+  out["overall"] = to_json(mean);
+  out["ground_truth_fidelity"] = gt_fidelity / k;
+  out["per_patch"] = per_patch;
+  out["definitions"] = {
+      {"cd", "mean_x min_y d^2 + mean_y min_x d^2, normalised patch (cd_m2: m^2)"},
+      {"hd", "symmetric Hausdorff, not squared"},
+      {"emd", "auction EMD, Euclidean, (1/n) sum d(x_i, y_phi(i))"},
+      {"swd", "sliced W1, L = 100, seed 0"},
+      {"fidelity", "mean over output points of min(1, angular distance to the nearest fitted beam cone / local beam "
+                   "spacing): 0 on scan lines, 0.25 uniform, 0.5 half-way (lower is better)"},
+      {"off_line", "fraction of output points more than 0.25 beam spacings from every scan line"},
+      {"coverage", "fraction of target points with an output point within the target's median nearest-neighbour "
+                   "spacing (higher is better)"}};
+  return out;
+}
+
+}  // namespace pcdist::upsampler
