@@ -13,5 +13,6 @@ void add_patches_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_scanstats_command(CLI::App& app);
+void add_upsample_command(CLI::App& app);
 
 }  // namespace pcdist::cli

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   pcdist::cli::add_simulate_command(app);
   pcdist::cli::add_render_command(app);
   pcdist::cli::add_scanstats_command(app);
+  pcdist::cli::add_upsample_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,339 @@
+// `pcdist upsample train|run|eval|bench`: the reference lidar upsampler (LibTorch) trained with one of the
+// metrics as its loss (DESIGN.md section 1; upsampler/).
+//   train --loss cd|emd|swd|sinkhorn|sgw --config quick|paper [--data sim|sim:N|kitti:DIR] --out MODEL.pt
+//         [--resume] [--epochs E] [--seed S] [--log LOG.jsonl]
+//   run   --model MODEL.pt IN OUT          a whole low-resolution scan in, the 2x scan out
+//   eval  --model MODEL.pt [--data ...] [--split val|train|all] [--format json|text] [--out FILE]
+//   bench --config quick|paper [--points 2048]   forward time per patch and model size
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "pcdist/lidar/point_file.hpp"
+#include "pcdist/lidar/rings.hpp"
+#include "pcdist/upsampler/evaluation.hpp"
+#include "pcdist/upsampler/inference.hpp"
+#include "pcdist/upsampler/training.hpp"
+#include "usage_error.hpp"
+
+namespace pcdist::cli {
+namespace {
+
+struct UpsampleArgs {
+  std::string loss = "swd", config = "quick", data = "sim", out, log, model, in, out_file, format = "text", split = "val";
+  std::string expect_config, dump_dir;
+  bool resume = false, baseline = false;
+  int epochs = 0, threads = 0, patches = 0, dump_patch = 0, repeats = 5;
+  std::uint64_t seed = 0;
+  long points = 2048;
+};
+
+upsampler::DataSpec data_spec(const std::string& text) {
+  try {
+    return upsampler::parse_data_spec(text);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+}
+
+void train(const UpsampleArgs& a) {
+  if (a.out.empty()) throw UsageError("--out MODEL.pt is required");
+  upsampler::TrainOptions o;
+  try {
+    o.config = upsampler::config_by_name(a.config);
+    o.loss = upsampler::parse_loss(a.loss);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  if (a.epochs < 0) throw UsageError(fmt::format("--epochs must be >= 0, got {}", a.epochs));
+  o.data = data_spec(a.data);
+  o.out = a.out;
+  o.log = a.log;
+  o.resume = a.resume;
+  o.seed = a.seed;
+  o.epochs = a.epochs;
+  o.threads = a.threads;
+  const bool tty = ::isatty(fileno(stderr)) != 0;
+  o.progress = [tty](const std::string& line) {
+    if (tty) fmt::print(stderr, "\r\033[K{}", line);
+    else fmt::print(stderr, "{}\n", line);
+  };
+  const auto s = upsampler::train_upsampler(o);
+  if (tty) fmt::print(stderr, "\n");
+  fmt::print("train: loss {} config {} data {}: {} epochs, {} steps, {} train / {} val patches, loss {:.5f} -> {:.5f}, "
+             "{:.1f} s -> {}\n",
+             a.loss, a.config, o.data.describe(), s.epochs, s.steps, s.train_patches, s.val_patches, s.first_loss,
+             s.last_loss, s.seconds, a.out);
+}
+
+void run_model(const UpsampleArgs& a) {
+  if (a.model.empty()) throw UsageError("--model MODEL.pt is required");
+  if (a.in.empty() || a.out_file.empty()) throw UsageError("IN and OUT are required");
+  const lidar::PointFile file = lidar::read_point_file(a.in);
+  const auto rings = lidar::assign_rings(file, lidar::RingSource::automatic);
+  if (rings.rings < 2)
+    throw std::runtime_error(fmt::format("{}: no scan lines found ({} ring from the firing order / ring column); "
+                                         "run expects a low-resolution lidar scan",
+                                         a.in, rings.rings));
+  upsampler::UpsampleStats st;
+  lidar::PointFile outf;
+  outf.points = upsampler::upsample_scan(a.model, file.points, &st, a.threads);
+  lidar::write_point_file(a.out_file, outf);
+  fmt::print("run: {} ({} points, {} rings) -> {} ({} points, {} patches, {:.2f} s)\n", a.in, st.input_points, rings.rings,
+             a.out_file, st.output_points, st.patches, st.seconds);
+}
+
+void eval(const UpsampleArgs& a) {
+  if (a.format != "json" && a.format != "text") throw UsageError(fmt::format("--format must be json or text, got '{}'", a.format));
+  if (!a.baseline && a.model.empty()) throw UsageError("--model MODEL.pt is required (or --baseline)");
+  upsampler::EvalOptions o;
+  o.model = a.model;
+  o.expect_config = a.expect_config;
+  o.data = data_spec(a.data);
+  o.split = a.split;
+  o.patches_per_scan = a.patches;
+  o.baseline = a.baseline;
+  o.dump_dir = a.dump_dir;
+  o.dump_patch = a.dump_patch;
+  o.threads = a.threads;
+  if (a.baseline) o.baseline_points = upsampler::config_by_name(a.config).patch_points;
+  auto j = upsampler::evaluate_model(o);
+  std::string text;
+  if (a.format == "json") {
+    text = j.dump(2) + "\n";
+  } else {
+    const auto& v = j["overall"];
+    text = fmt::format("eval: {} (loss {}, config {}) on {} {} ({} patches of {} -> {} points)\n"
+                       "  normalised: CD {:.5f}  HD {:.4f}  EMD {:.4f}  SWD {:.4f}\n"
+                       "  metres:     CD {:.5f} m^2  HD {:.3f} m  EMD {:.3f} m  SWD {:.3f} m\n"
+                       "  scan-line fidelity {:.3f} beam spacings (ground truth {:.3f}; off-line {:.1f} %), coverage {:.1f} %\n",
+                       j["model"].get<std::string>(), j["loss"].get<std::string>(), j["config"].get<std::string>(),
+                       j["data"].get<std::string>(), j["split"].get<std::string>(), j["patches"].get<int>(),
+                       j["points_in"].get<int>(), j["points_out"].get<int>(), v["cd"].get<double>(), v["hd"].get<double>(),
+                       v["emd"].get<double>(), v["swd"].get<double>(), v["cd_m2"].get<double>(), v["hd_m"].get<double>(),
+                       v["emd_m"].get<double>(), v["swd_m"].get<double>(), v["fidelity"].get<double>(),
+                       j["ground_truth_fidelity"].get<double>(), 100 * v["off_line"].get<double>(),
+                       100 * v["coverage"].get<double>());
+  }
+  if (a.out_file.empty()) {
+    fmt::print("{}", text);
+  } else {
+    std::ofstream f(a.out_file);
+    f << text;
+    if (!f) throw std::runtime_error(fmt::format("{}: cannot write", a.out_file));
+  }
+}
+
+void bench(const UpsampleArgs& a) {
+  if (a.points < 4) throw UsageError(fmt::format("--points must be >= 4, got {}", a.points));
+  upsampler::UpsamplerConfig c;
+  try {
+    c = upsampler::config_by_name(a.config);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  const auto b = upsampler::benchmark_forward(c, a.points, a.repeats, a.threads);
+  if (a.format == "json") {
+    fmt::print("{}\n", nlohmann::json{{"config", b.config}, {"points", b.points}, {"forward_seconds", b.seconds},
+                                      {"parameters", b.parameters}, {"megabytes", b.megabytes}, {"threads", b.threads},
+                                      {"paper_forward_seconds_gpu", 0.2}, {"paper_megabytes", 22}}
+                                .dump(2));
+  } else {
+    fmt::print("bench: config {} ({} parameters, {:.2f} MB): forward {:.3f} s per {}-point patch on {} CPU threads "
+               "(paper: 0.2 s on a GPU, 22 MB)\n",
+               b.config, b.parameters, b.megabytes, b.seconds, b.points, b.threads);
+  }
+}
+
+struct AblationArgs {
+  std::string data = "sim", work = "build/ablation", json = "results/ablation.json", md = "results/ablation.md";
+  std::string views = "results/ablation_views", losses = "cd,emd,swd", config = "quick";
+  std::uint64_t seed = 0;
+  int epochs = 0, threads = 0;
+};
+
+// Trains the same network with each loss (same seed, data, budget), evaluates each on the held-out scans and
+// writes the table (JSON + Markdown) and the views of one held-out patch for plots/ablation.gp.
+void ablation(const AblationArgs& a) {
+  const auto spec = data_spec(a.data);
+  upsampler::UpsamplerConfig config;
+  try {
+    config = upsampler::config_by_name(a.config);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  std::vector<std::string> losses;
+  for (std::size_t p = 0; p <= a.losses.size();) {
+    const auto q = std::min(a.losses.find(',', p), a.losses.size());
+    losses.push_back(a.losses.substr(p, q - p));
+    p = q + 1;
+  }
+  for (const auto& l : losses) (void)upsampler::parse_loss(l);
+  std::filesystem::create_directories(a.work);
+  const bool tty = ::isatty(fileno(stderr)) != 0;
+  nlohmann::json out;
+  out["command"] = fmt::format("pcdist upsample ablation --data {} --seed {} --config {}{}", a.data, a.seed, a.config,
+                               a.epochs > 0 ? fmt::format(" --epochs {}", a.epochs) : "");
+  out["data"] = spec.describe();
+  out["seed"] = a.seed;
+  out["config"] = upsampler::to_json(config);
+  // the baseline first: it picks the patch shown in the figure (the closest held-out patch: smallest scale)
+  upsampler::EvalOptions eo;
+  eo.data = spec;
+  eo.threads = a.threads;
+  eo.baseline = true;
+  eo.baseline_points = config.patch_points;
+  eo.patches_per_scan = config.val_patches_per_scan;
+  auto base = upsampler::evaluate_model(eo);
+  int shown = 0;
+  for (std::size_t i = 0; i < base["per_patch"].size(); ++i)
+    if (base["per_patch"][i]["scale_m"].get<double>() < base["per_patch"][shown]["scale_m"].get<double>()) shown = static_cast<int>(i);
+  eo.dump_patch = shown;
+  eo.dump_dir = a.views + "/source";
+  base = upsampler::evaluate_model(eo);
+  std::filesystem::rename(a.views + "/source/output.xyz", a.views + "/source/duplicated.xyz");
+  out["shown_patch"] = shown;
+  out["ground_truth_fidelity"] = base["ground_truth_fidelity"];
+  nlohmann::json rows = nlohmann::json::array();
+  rows.push_back({{"loss", "none (input duplicated)"}, {"overall", base["overall"]}, {"train_seconds", 0}});
+  for (const auto& l : losses) {
+    upsampler::TrainOptions to;
+    to.config = config;
+    to.loss = upsampler::parse_loss(l);
+    to.data = spec;
+    to.out = (std::filesystem::path(a.work) / (l + ".pt")).string();
+    to.resume = true;  // an interrupted ablation continues; a finished model is kept
+    to.seed = a.seed;
+    to.epochs = a.epochs;
+    to.threads = a.threads;
+    to.progress = [tty, l](const std::string& line) {
+      if (tty) fmt::print(stderr, "\r\033[K[{}] {}", l, line);
+      else fmt::print(stderr, "[{}] {}\n", l, line);
+    };
+    const auto s = upsampler::train_upsampler(to);
+    if (tty) fmt::print(stderr, "\n");
+    eo.baseline = false;
+    eo.model = to.out;
+    eo.dump_dir = a.views + "/" + l;
+    const auto e = upsampler::evaluate_model(eo);
+    rows.push_back({{"loss", l}, {"overall", e["overall"]}, {"train_seconds", s.seconds}, {"epochs", s.epochs},
+                    {"steps", s.steps}, {"final_train_loss", s.last_loss}, {"model", to.out}});
+    fmt::print(stderr, "ablation: {} trained ({} epochs, {:.0f} s) and evaluated on {} patches\n", l, s.epochs, s.seconds,
+               e["patches"].get<int>());
+  }
+  out["rows"] = rows;
+  out["patches"] = base["patches"];
+  out["scans"] = base["scans"];
+  out["definitions"] = base["definitions"];
+  nlohmann::json bench = nlohmann::json::array();
+  for (const char* name : {"quick", "paper"}) {
+    const auto b = upsampler::benchmark_forward(upsampler::config_by_name(name), 2048, 3, a.threads);
+    bench.push_back({{"config", b.config}, {"points", b.points}, {"forward_seconds", b.seconds},
+                     {"parameters", b.parameters}, {"megabytes", b.megabytes}, {"threads", b.threads}});
+  }
+  out["inference"] = {{"per_2048_point_patch", bench}, {"paper", {{"forward_seconds_gpu", 0.2}, {"megabytes", 22}}}};
+  std::filesystem::create_directories(std::filesystem::path(a.json).parent_path());
+  std::ofstream(a.json) << out.dump(2) << '\n';
+
+  std::string md = fmt::format(
+      "# Loss ablation (written by `{}`)\n\n"
+      "The same network (config `{}`: {} -> {} points, C = {}, k = {}) trained with each loss, same seed, data and budget, "
+      "on {} (training scans), evaluated on {} held-out patches of {} ({}). Normalised patch units (metres in "
+      "`results/ablation.json`). Lower is better except coverage. Fidelity: mean distance of output points from the "
+      "nearest real scan line in beam spacings (0 on the lines, 0.25 uniform, 0.5 half-way; ground truth: {:.3f}).\n\n"
+      "| training loss | CD | HD | EMD | SWD | scan-line fidelity | coverage | train time |\n"
+      "|---|---|---|---|---|---|---|---|\n",
+      out["command"].get<std::string>(), config.name, config.patch_points, 2 * config.patch_points, config.channels,
+      config.k, spec.describe(), base["patches"].get<int>(), spec.describe(), base["scans"].dump(),
+      base["ground_truth_fidelity"].get<double>());
+  for (const auto& r : rows) {
+    const auto& v = r["overall"];
+    md += fmt::format("| {} | {:.5f} | {:.4f} | {:.4f} | {:.4f} | {:.3f} | {:.1f} % | {:.0f} s |\n", r["loss"].get<std::string>(),
+                      v["cd"].get<double>(), v["hd"].get<double>(), v["emd"].get<double>(), v["swd"].get<double>(),
+                      v["fidelity"].get<double>(), 100 * v["coverage"].get<double>(), r["train_seconds"].get<double>());
+  }
+  md += "\nForward pass per 2048-point patch on this CPU (" + std::to_string(bench[0]["threads"].get<int>()) +
+        " threads), fresh weights:\n\n| config | forward | parameters | size |\n|---|---|---|---|\n";
+  for (const auto& b : bench)
+    md += fmt::format("| {} | {:.3f} s | {} | {:.2f} MB |\n", b["config"].get<std::string>(), b["forward_seconds"].get<double>(),
+                      b["parameters"].get<std::int64_t>(), b["megabytes"].get<double>());
+  md += "| paper (GPU) | 0.2 s | | 22 MB |\n";
+  std::ofstream(a.md) << md;
+  fmt::print("{}", md);
+}
+
+}  // namespace
+
+void add_upsample_command(CLI::App& app) {
+  auto a = std::make_shared<UpsampleArgs>();
+  CLI::App* up = app.add_subcommand("upsample", "Reference lidar upsampler (LibTorch): train, run, eval, bench");
+  up->require_subcommand(1);
+
+  CLI::App* t = up->add_subcommand("train", "Train the upsampler with one loss (checkpoint + JSON-lines log)");
+  t->add_option("--loss", a->loss, "cd, emd, swd, sinkhorn or sgw")->capture_default_str();
+  t->add_option("--config", a->config, "quick, paper or smoke")->capture_default_str();
+  t->add_option("--data", a->data, "sim, sim:N or kitti:DIR (last 2 scans held out)")->capture_default_str();
+  t->add_option("--out", a->out, "Checkpoint MODEL.pt (written atomically after every epoch)");
+  t->add_option("--log", a->log, "JSON-lines log (default MODEL.pt.jsonl)");
+  t->add_flag("--resume", a->resume, "Continue from --out");
+  t->add_option("--epochs", a->epochs, "Override the configuration's epochs");
+  t->add_option("--seed", a->seed, "Seed of weights, patches, shuffling, projections")->capture_default_str();
+  t->add_option("--threads", a->threads, "Threads (0: all cores)")->capture_default_str();
+  t->callback([a] { train(*a); });
+
+  CLI::App* r = up->add_subcommand("run", "Upsample a whole low-resolution scan 2x");
+  r->add_option("--model", a->model, "Trained MODEL.pt");
+  r->add_option("IN", a->in, "Low-resolution scan");
+  r->add_option("OUT", a->out_file, "Output scan (.ply .bin .xyz)");
+  r->add_option("--threads", a->threads, "Threads (0: all cores)")->capture_default_str();
+  r->callback([a] { run_model(*a); });
+
+  CLI::App* e = up->add_subcommand("eval", "Score a model on held-out patches: CD HD EMD SWD, fidelity, coverage");
+  e->add_option("--model", a->model, "Trained MODEL.pt");
+  e->add_flag("--baseline", a->baseline, "Score the input duplicated (no model) instead");
+  e->add_option("--config", a->config, "Patch size of --baseline from this configuration")->capture_default_str();
+  e->add_option("--expect-config", a->expect_config, "Fail unless the model has this configuration");
+  e->add_option("--data", a->data, "sim, sim:N or kitti:DIR")->capture_default_str();
+  e->add_option("--split", a->split, "val (held-out scans), train or all")->capture_default_str();
+  e->add_option("--patches", a->patches, "Patches per scan (0: the model's configuration)")->capture_default_str();
+  e->add_option("--format", a->format, "text or json")->capture_default_str();
+  e->add_option("--out", a->out_file, "Write the report here instead of stdout");
+  e->add_option("--dump", a->dump_dir, "Write input/output/target .xyz (metres) of one patch here");
+  e->add_option("--dump-patch", a->dump_patch, "Which patch --dump writes")->capture_default_str();
+  e->add_option("--threads", a->threads, "Threads (0: all cores)")->capture_default_str();
+  e->callback([a] { eval(*a); });
+
+  CLI::App* b = up->add_subcommand("bench", "Forward time per patch and model size of a configuration");
+  b->add_option("--config", a->config, "quick, paper or smoke")->capture_default_str();
+  b->add_option("--points", a->points, "Input points per patch")->capture_default_str();
+  b->add_option("--repeats", a->repeats, "Timed forward passes (median)")->capture_default_str();
+  b->add_option("--format", a->format, "text or json")->capture_default_str();
+  b->add_option("--threads", a->threads, "Threads (0: all cores)")->capture_default_str();
+  b->callback([a] { bench(*a); });
+
+  auto ab = std::make_shared<AblationArgs>();
+  CLI::App* x = up->add_subcommand("ablation", "Train with cd, emd and swd (same seed, data, budget), evaluate, write the table");
+  x->add_option("--data", ab->data, "sim, sim:N or kitti:DIR (last 2 scans held out)")->capture_default_str();
+  x->add_option("--seed", ab->seed, "Seed of every run")->capture_default_str();
+  x->add_option("--epochs", ab->epochs, "Override the configuration's epochs");
+  x->add_option("--config", ab->config, "Configuration")->capture_default_str();
+  x->add_option("--losses", ab->losses, "Comma-separated losses")->capture_default_str();
+  x->add_option("--work", ab->work, "Folder for the models and logs")->capture_default_str();
+  x->add_option("--json", ab->json, "Table as JSON")->capture_default_str();
+  x->add_option("--md", ab->md, "Table as Markdown")->capture_default_str();
+  x->add_option("--views", ab->views, "Folder for the shown patch's clouds (source, each loss, truth)")->capture_default_str();
+  x->add_option("--threads", ab->threads, "Threads (0: all cores)")->capture_default_str();
+  x->callback([ab] { ablation(*ab); });
+}
+
+}  // namespace pcdist::cli

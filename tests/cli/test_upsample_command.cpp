@@ -1,0 +1,92 @@
+// `pcdist upsample`: train (smoke) -> run on a whole decimated scan -> eval JSON -> bench; bad inputs.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "pcdist/lidar/point_file.hpp"
+#include "support/run_cli.hpp"
+
+namespace pcdist::testing {
+namespace {
+
+class UpsampleCommand : public ::testing::Test {
+ protected:
+  static inline ScratchDir* dir = nullptr;
+  static std::string file(const std::string& name) { return dir->file(name); }
+  static void SetUpTestSuite() {
+    dir = new ScratchDir("pcdist_upsample_cli");
+    const auto t = run_cli("upsample train --loss swd --config smoke --data sim:3 --epochs 2 --seed 1 --out '" +
+                           file("m.pt") + "'");
+    ASSERT_EQ(t.exit_code, 0) << t.err;
+    const auto s = run_cli("simulate --seed 5 --crop-kitti --out '" + file("scan.bin") + "'");
+    ASSERT_EQ(s.exit_code, 0) << s.err;
+    const auto d = run_cli("decimate '" + file("scan.bin") + "' '" + file("low.ply") + "'");
+    ASSERT_EQ(d.exit_code, 0) << d.err;
+  }
+  static void TearDownTestSuite() { delete dir; }
+  void expect_bad(const std::string& args, const std::string& needle) {
+    const CliRun run = run_cli("upsample " + args);
+    EXPECT_EQ(run.exit_code, 2) << args << "\nstderr: " << run.err;
+    EXPECT_NE(run.err.find(needle), std::string::npos) << args << "\nstderr: " << run.err;
+    EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
+  }
+};
+
+TEST_F(UpsampleCommand, TrainWritesCheckpointAndLog) {
+  EXPECT_TRUE(std::filesystem::exists(file("m.pt")));
+  std::ifstream log(file("m.pt.jsonl"));
+  int lines = 0;
+  for (std::string line; std::getline(log, line); ++lines) EXPECT_TRUE(nlohmann::json::parse(line).contains("loss"));
+  EXPECT_EQ(lines, 2);
+}
+
+TEST_F(UpsampleCommand, RunDoublesAWholeScan) {
+  const auto r = run_cli("upsample run --model '" + file("m.pt") + "' '" + file("low.ply") + "' '" + file("up.ply") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto low = lidar::read_cloud(file("low.ply")), up = lidar::read_cloud(file("up.ply"));
+  EXPECT_EQ(up.rows(), 2 * low.rows());
+  EXPECT_TRUE(up.allFinite());
+}
+
+TEST_F(UpsampleCommand, EvalJson) {
+  const auto r = run_cli("upsample eval --model '" + file("m.pt") + "' --data sim:3 --format json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["loss"], "swd");
+  EXPECT_EQ(j["split"], "val");
+  EXPECT_EQ(j["per_patch"].size(), j["patches"].get<std::size_t>());
+  for (const char* k : {"cd", "hd", "emd", "swd", "cd_m2", "hd_m", "emd_m", "swd_m", "fidelity", "coverage"})
+    EXPECT_GE(j["overall"][k].get<double>(), 0.0) << k;
+  EXPECT_LE(j["overall"]["coverage"].get<double>(), 1.0);
+}
+
+TEST_F(UpsampleCommand, Bench) {
+  const auto r = run_cli("upsample bench --config smoke --points 256 --repeats 1 --format json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_GT(nlohmann::json::parse(r.out)["forward_seconds"].get<double>(), 0.0);
+}
+
+TEST_F(UpsampleCommand, BadInputs) {
+  expect_bad("run --model '" + file("absent.pt") + "' '" + file("low.ply") + "' '" + file("o.ply") + "'", "cannot open");
+  expect_bad("eval --model '" + file("m.pt") + "' --expect-config paper", "configuration 'smoke'");
+  std::ofstream(file("empty.xyz")) << "# nothing\n";
+  expect_bad("run --model '" + file("m.pt") + "' '" + file("empty.xyz") + "' '" + file("o.ply") + "'", "empty.xyz");
+  {
+    std::ofstream blob(file("blob.xyz"));
+    // one sweep with growing azimuth and scattered heights: a single "ring", no scan lines
+    for (int i = 0; i < 300; ++i)
+      blob << 10 * std::cos(i * 0.003) << ' ' << 10 * std::sin(i * 0.003) << ' ' << (i * 7 % 13) * 0.1 << '\n';
+  }
+  expect_bad("run --model '" + file("m.pt") + "' '" + file("blob.xyz") + "' '" + file("o.ply") + "'", "no scan lines");
+  std::ofstream(file("junk.pt")) << "junk";
+  expect_bad("eval --model '" + file("junk.pt") + "'", "not a pcdist upsampler checkpoint");
+  expect_bad("train --loss l2 --out '" + file("x.pt") + "'", "unknown loss");
+  expect_bad("train --config huge --out '" + file("x.pt") + "'", "unknown upsampler config");
+  expect_bad("train --data waymo --out '" + file("x.pt") + "'", "--data");
+}
+
+}  // namespace
+}  // namespace pcdist::testing

@@ -1,0 +1,41 @@
+#pragma once
+/// @file inference.hpp
+/// Whole-scan upsampling with a trained model, and the forward-pass benchmark. Torch-free interface.
+
+#include <cstdint>
+#include <string>
+
+#include "pcdist/cloud.hpp"
+#include "pcdist/upsampler/config.hpp"
+
+namespace pcdist::upsampler {
+
+struct UpsampleStats {
+  int patches = 0;
+  std::int64_t input_points = 0, output_points = 0;
+  double seconds = 0.0;
+};
+
+/// Upsamples a whole low-resolution scan 2x. The scan is covered by patches of the model's n points (centre:
+/// the next uncovered point in a seeded order, members: its n nearest points), so patches overlap. Each patch
+/// is normalised by its own centroid and radius and run through the network; every input point is owned by
+/// the patch whose centre is nearest to it, and its two outputs (network rows 2j, 2j+1 of its position j)
+/// are taken from that patch only. Output rows 2i, 2i+1 come from input row i: exactly 2 N points.
+/// @param scan N by 3, metres, N >= n
+/// @throws std::runtime_error for a scan with fewer points than the model's patch size
+Cloud upsample_scan(const std::string& model, const Cloud& scan, UpsampleStats* stats = nullptr, int threads = 0);
+
+struct ForwardBenchmark {
+  std::string config;
+  std::int64_t points = 0;       ///< input points per patch
+  double seconds = 0.0;          ///< median forward time of one patch (no gradient)
+  std::int64_t parameters = 0;
+  double megabytes = 0.0;        ///< float32 parameters, 10^6 bytes
+  int threads = 0;
+};
+
+/// Times the forward pass of a freshly initialised network of `config` on one `points`-point patch
+/// (median of `repeats` after one warm-up).
+ForwardBenchmark benchmark_forward(const UpsamplerConfig& config, std::int64_t points, int repeats = 5, int threads = 0);
+
+}  // namespace pcdist::upsampler

@@ -1,0 +1,120 @@
+#include "pcdist/upsampler/inference.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <limits>
+#include <numeric>
+#include <random>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "pcdist/upsampler/checkpoint.hpp"
+#include "pcdist/upsampler/losses.hpp"
+#include "pcdist/upsampler/network.hpp"
+#include "pcdist/upsampler/training.hpp"
+
+namespace pcdist::upsampler {
+
+Cloud upsample_scan(const std::string& model, const Cloud& scan, UpsampleStats* stats, int threads) {
+  const auto t0 = std::chrono::steady_clock::now();
+  set_threads(threads);
+  CheckpointMeta meta;
+  UpsamplerNet net = load_model(model, &meta);
+  const Eigen::Index N = scan.rows(), n = meta.config.patch_points;
+  if (N < n)
+    throw std::runtime_error(fmt::format("scan has {} points, the model ({}) needs at least {}", N, model, n));
+  // cover the scan with overlapping n-point patches
+  std::vector<Eigen::Index> order(static_cast<std::size_t>(N));
+  std::iota(order.begin(), order.end(), 0);
+  std::mt19937_64 rng(0);
+  std::shuffle(order.begin(), order.end(), rng);
+  std::vector<char> covered(static_cast<std::size_t>(N), 0);
+  std::vector<int> owner(static_cast<std::size_t>(N), -1);
+  std::vector<float> owner_d(static_cast<std::size_t>(N), std::numeric_limits<float>::infinity());
+  std::vector<std::vector<Eigen::Index>> patches;
+  std::vector<float> d(static_cast<std::size_t>(N));
+  std::vector<Eigen::Index> idx(static_cast<std::size_t>(N));
+  for (Eigen::Index c : order) {
+    if (covered[static_cast<std::size_t>(c)]) continue;
+    for (Eigen::Index i = 0; i < N; ++i) d[static_cast<std::size_t>(i)] = (scan.row(i) - scan.row(c)).squaredNorm();
+    std::iota(idx.begin(), idx.end(), 0);
+    std::nth_element(idx.begin(), idx.begin() + n - 1, idx.end(), [&](Eigen::Index a, Eigen::Index b) {
+      return d[static_cast<std::size_t>(a)] < d[static_cast<std::size_t>(b)] || (d[static_cast<std::size_t>(a)] == d[static_cast<std::size_t>(b)] && a < b);
+    });
+    std::vector<Eigen::Index> members(idx.begin(), idx.begin() + n);
+    std::sort(members.begin(), members.end());
+    const int id = static_cast<int>(patches.size());
+    for (Eigen::Index m : members) {
+      covered[static_cast<std::size_t>(m)] = 1;
+      if (d[static_cast<std::size_t>(m)] < owner_d[static_cast<std::size_t>(m)]) owner_d[static_cast<std::size_t>(m)] = d[static_cast<std::size_t>(m)], owner[static_cast<std::size_t>(m)] = id;
+    }
+    patches.push_back(std::move(members));
+  }
+  Cloud out(2 * N, 3);
+  torch::NoGradGuard no_grad;
+  const int batch = 8;
+  for (std::size_t p0 = 0; p0 < patches.size(); p0 += batch) {
+    const std::size_t p1 = std::min(patches.size(), p0 + batch);
+    auto in = torch::empty({static_cast<std::int64_t>(p1 - p0), n, 3}, torch::kFloat);
+    std::vector<Eigen::Vector3d> centre(p1 - p0);
+    std::vector<double> scale(p1 - p0);
+    for (std::size_t p = p0; p < p1; ++p) {
+      Cloud c(n, 3);
+      for (Eigen::Index j = 0; j < n; ++j) c.row(j) = scan.row(patches[p][static_cast<std::size_t>(j)]);
+      const Eigen::Vector3d mean = c.cast<double>().colwise().mean().transpose();
+      double r = 0;
+      for (Eigen::Index j = 0; j < n; ++j) r = std::max(r, (c.row(j).cast<double>().transpose() - mean).norm());
+      r = std::max(r, 1e-6);
+      Cloud normed = ((c.cast<double>().rowwise() - mean.transpose()) / r).cast<float>();
+      std::copy(normed.data(), normed.data() + normed.size(), in[static_cast<std::int64_t>(p - p0)].data_ptr<float>());
+      centre[p - p0] = mean;
+      scale[p - p0] = r;
+    }
+    const auto pred = net->forward(in).contiguous();
+    for (std::size_t p = p0; p < p1; ++p) {
+      const float* q = pred[static_cast<std::int64_t>(p - p0)].data_ptr<float>();
+      for (Eigen::Index j = 0; j < n; ++j) {
+        const Eigen::Index m = patches[p][static_cast<std::size_t>(j)];
+        if (owner[static_cast<std::size_t>(m)] != static_cast<int>(p)) continue;
+        for (int s = 0; s < 2; ++s)
+          for (int a = 0; a < 3; ++a)
+            out(2 * m + s, a) = static_cast<float>(q[(2 * j + s) * 3 + a] * scale[p - p0] + centre[p - p0][a]);
+      }
+    }
+  }
+  if (stats) {
+    stats->patches = static_cast<int>(patches.size());
+    stats->input_points = N;
+    stats->output_points = out.rows();
+    stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  return out;
+}
+
+ForwardBenchmark benchmark_forward(const UpsamplerConfig& config, std::int64_t points, int repeats, int threads) {
+  set_threads(threads);
+  torch::manual_seed(0);
+  UpsamplerNet net(config);
+  net->eval();
+  torch::NoGradGuard no_grad;
+  const auto x = torch::rand({1, points, 3}) * 2 - 1;
+  (void)net->forward(x);
+  std::vector<double> t;
+  for (int r = 0; r < std::max(1, repeats); ++r) {
+    const auto a = std::chrono::steady_clock::now();
+    (void)net->forward(x);
+    t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count());
+  }
+  std::sort(t.begin(), t.end());
+  ForwardBenchmark b;
+  b.config = config.name;
+  b.points = points;
+  b.seconds = t[t.size() / 2];
+  b.parameters = parameter_count(*net);
+  b.megabytes = parameter_megabytes(*net);
+  b.threads = at::get_num_threads();
+  return b;
+}
+
+}  // namespace pcdist::upsampler
