@@ -47,6 +47,8 @@ find_package(Torch REQUIRED)
 
 add_subdirectory(metrics)
 add_subdirectory(lidar)
+add_subdirectory(perturb)
+add_subdirectory(bench/sensitivity)
 add_subdirectory(upsampler)
 add_subdirectory(cli)
 add_subdirectory(bench/gate)

@@ -13,6 +13,7 @@ void add_patches_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_scanstats_command(CLI::App& app);
+void add_sensitivity_command(CLI::App& app);
 void add_upsample_command(CLI::App& app);
 
 }  // namespace pcdist::cli
