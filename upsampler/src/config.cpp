@@ -29,7 +29,12 @@ std::string_view to_string(LossKind kind) {
 
 UpsamplerConfig config_by_name(std::string_view name) {
   UpsamplerConfig c;
-  if (name == "quick") return c;  // the defaults
+  if (name == "quick") {
+    // the defaults, with the epoch budget that keeps the whole cd/emd/swd ablation (scripts/ablation.sh)
+    // well under 25 minutes on the project's 2-core machine (~4 s per epoch per loss, 30 steps of 8 patches)
+    c.epochs = 40;
+    return c;
+  }
   if (name == "paper") {
     // DESIGN.md section 1: 2048-point input patches, Adam, 2000 epochs on a 24 GB GPU. The paper does not
     // list its widths; these are DGCNN-like (C = 128, global 512), documented, not run on this machine.

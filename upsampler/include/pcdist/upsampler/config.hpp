@@ -35,7 +35,7 @@ struct UpsamplerConfig {
   int patches_per_scan = 40;        ///< training patches drawn per training scan
   int val_patches_per_scan = 8;     ///< validation / evaluation patches per held-out scan
   // --- training ---
-  int epochs = 15;                  ///< passes over the training patches
+  int epochs = 15;                  ///< passes over the training patches (quick: 40, see config_by_name)
   int batch = 8;                    ///< patches per step
   double learning_rate = 2e-3;      ///< Adam
   int swd_projections = 100;        ///< L of the SWD loss (new directions every step)
