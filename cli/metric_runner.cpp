@@ -18,9 +18,20 @@ namespace {
 
 using Runner = std::function<void(const Cloud&, const Cloud&, const MetricSettings&, MetricReport&)>;
 
-/// Times `compute` alone (no I/O) and stores the seconds.
+/// Times `compute` alone (no I/O) and stores the seconds. The OpenMP thread pool is started before
+/// the clock (a one-off cost of the process, not of the metric).
 template <class F>
 auto timed(MetricReport& report, F&& compute) {
+  static const bool pool_started = [] {
+    int threads = 0;
+#pragma omp parallel
+    {
+#pragma omp atomic
+      ++threads;
+    }
+    return threads > 0;
+  }();
+  (void)pool_started;
   const auto start = std::chrono::steady_clock::now();
   auto result = compute();
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
