@@ -30,7 +30,8 @@ from scipy.optimize import linear_sum_assignment
 from scipy.spatial import cKDTree
 from scipy.spatial.distance import cdist, directed_hausdorff
 
-SINKHORN_EPS = 0.01      # absolute, squared-distance units, for unit-cube clouds (DESIGN.md table)
+SINKHORN_EPS = 0.01      # absolute, squared-distance units, for unit-cube clouds (DESIGN.md table);
+                         # other inputs get the same eps relative to their squared bbox diagonal (unit cube: 3)
 SINKHORN_TOL = 1e-5      # pcdist: L1 column-marginal error; POT: L2 (stopThr) -- POT's is the looser one
 PROJECTIONS = 100
 
@@ -95,9 +96,18 @@ def pcdist_run(exe, a, b, metric, repeats, extra=()):
     return statistics.median(times), value, status, params
 
 
-def references(x, y, repeats):
+def sinkhorn_epsilon(x, y):
+    """SINKHORN_EPS for unit-cube clouds, scaled by the squared bbox diagonal otherwise (a fixed
+    0.01 m^2 on metre-scale patches makes POT run for hours)."""
+    both = np.vstack([x, y]).astype(np.float64)
+    diag2 = float(np.sum((both.max(0) - both.min(0)) ** 2))
+    return SINKHORN_EPS * diag2 / 3.0
+
+
+def references(x, y, repeats, uniform):
     """name -> (reference label, seconds, value, runs, pcdist metric, extra pcdist args)"""
     xd, yd = x.astype(np.float64), y.astype(np.float64)
+    eps = SINKHORN_EPS if uniform else sinkhorn_epsilon(x, y)
     n, m = len(xd), len(yd)
     a, b = np.full(n, 1.0 / n), np.full(m, 1.0 / m)
 
@@ -110,7 +120,7 @@ def references(x, y, repeats):
         return c[r, col].mean()
 
     def sinkhorn():
-        return ot.sinkhorn2(a, b, ot.dist(xd, yd), SINKHORN_EPS, method="sinkhorn_log",
+        return ot.sinkhorn2(a, b, ot.dist(xd, yd), eps, method="sinkhorn_log",
                             numItermax=100000, stopThr=SINKHORN_TOL)
 
     def swd():
@@ -152,8 +162,8 @@ def references(x, y, repeats):
             ("hd", "scipy cKDTree both ways (workers=-1)", ckdtree_hd, ()),
             ("hd", "scipy directed_hausdorff both ways", scipy_hd, ()),
             ("swd", f"ot.sliced_wasserstein_distance (L={PROJECTIONS}, p=1)", swd, ()),
-            ("sinkhorn", f"ot.sinkhorn2 sinkhorn_log (reg={SINKHORN_EPS})", sinkhorn,
-             ("--epsilon", str(SINKHORN_EPS)))]
+            ("sinkhorn", f"ot.sinkhorn2 sinkhorn_log (reg={eps:.4g})", sinkhorn,
+             ("--epsilon", repr(eps)))]
     if n == m:
         rows += [("emd", "ot.emd2 exact (numItermax=1e7)", emd2, ()),
                  ("emd", "scipy linear_sum_assignment", lsa, ()),
@@ -182,7 +192,7 @@ def main():
                 a, b = os.path.join(tmp, "a.bin"), os.path.join(tmp, "b.bin")
                 write_bin(a, x)
                 write_bin(b, y)
-                for metric, label, ref_s, ref_v, runs, extra in references(x, y, args.repeats):
+                for metric, label, ref_s, ref_v, runs, extra in references(x, y, args.repeats, kind == "uniform"):
                     ours_s, ours_v, status, params = pcdist_run(args.pcdist, a, b, metric, args.repeats, extra)
                     row = dict(input=kind, n=n, metric=metric, reference=label, reference_seconds=ref_s,
                                reference_value=ref_v, reference_runs=runs, pcdist_seconds=ours_s, pcdist_value=ours_v,
@@ -209,7 +219,7 @@ def main():
             f.write(f"| {r['input']} | {r['n']} | {r['metric']} | {r['reference']} | {r['reference_seconds']:.4g} | "
                     f"{r['pcdist_seconds']:.4g} | {r['speedup']:.1f}x | {r['reference_value']:.6g} | "
                     f"{r['pcdist_value']:.6g} | {r['relative_difference']:+.2e} |\n")
-        f.write("\nNotes: swd values differ by Monte Carlo error (different random directions, L = 100); "
+        f.write("\nNotes: swd and sgw values differ by Monte Carlo error (different random directions, L = 100); "
                 "sinkhorn stops at the same tolerance number, measured in L1 by pcdist and in L2 by POT; "
                 "emd (auction) is within its reported gap bound of the exact value.\n")
 
