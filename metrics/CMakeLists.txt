@@ -8,3 +8,11 @@ target_link_libraries(pcdist_metrics
   PRIVATE nanoflann::nanoflann fmt::fmt pcdist_warnings)
 # the source list, for the gate's valgrind-runnable copy of this library (bench/gate)
 set(PCDIST_METRICS_SOURCES ${PCDIST_METRICS_SOURCES} PARENT_SCOPE)
+# Sinkhorn's streaming log-sum-exp is throughput-bound vector arithmetic: with AVX-512 available
+# (-march=native here), full 512-bit vectors instead of GCC's default 256-bit preference make it
+# ~1.25x faster (measured at N = 4096, one thread). Harmless where 512-bit vectors do not exist.
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag(-mprefer-vector-width=512 PCDIST_HAS_PREFER_VECTOR_WIDTH)
+if(PCDIST_HAS_PREFER_VECTOR_WIDTH)
+  set_source_files_properties(src/sinkhorn.cpp PROPERTIES COMPILE_OPTIONS -mprefer-vector-width=512)
+endif()

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 #include <string_view>
 #include <utility>
@@ -65,6 +66,15 @@ void validate_options(const SinkhornOptions& o) {
   require_positive(o.tolerance, kFunction, "tolerance");
 }
 
+/// A view of a cloud in normalised coordinates (structure of arrays).
+template <class T>
+struct Points {
+  const T* x;
+  const T* y;
+  const T* z;
+  long size;
+};
+
 /// A cloud in normalised coordinates, structure of arrays.
 template <class T>
 struct SoA {
@@ -77,28 +87,71 @@ struct SoA {
       z[i] = static_cast<T>((static_cast<double>(c(i, 2)) - centre[2]) * inv_scale);
     }
   }
-  [[nodiscard]] detail::Points<T> view() const {
+  [[nodiscard]] Points<T> view() const {
     return {x.data(), y.data(), z.data(), static_cast<long>(x.size())};
   }
 };
 
-/// out_i = -eps (LSE_k(pot_k / eps - |p_i - q_k|^2 / eps) - log |q|): the soft-min (c-transform)
-/// of the potential on q against uniform weights 1/|q|, for every point of p.
+/// What one soft-min call direction remembers for the next call at the same eps: the exponent
+/// offsets col_k it used (log2 units) and its per-row results log2 sum_k 2^(s_ik). The next call
+/// bounds each row's new result by the old one plus max_k |col_new_k - col_k| and streams in one pass.
 template <class T>
-void softmin(const detail::Points<T>& p, const detail::Points<T>& q, const std::vector<double>& pot, double eps,
-             std::vector<double>& out) {
+struct SoftminMemory {
+  double eps = 0.0;  // 0: nothing remembered
+  std::vector<T> col;
+  std::vector<double> lse2;
+};
+
+/// Largest max_k |col_new_k - col_k| (log2 units) for which the one-pass bound is used: the new sum
+/// is then >= 2^-(2 x this) = 2^-56, above the one-pass kernel's 2^-64 trust limit.
+constexpr double kMaxExponentDrift = 28.0;
+
+/// col_k = log2(e) pot_k / eps: the column offsets of the exponents (sinkhorn_kernel.hpp).
+template <class T>
+std::vector<T> column_offsets(const std::vector<double>& pot, double eps) {
+  std::vector<T> col(pot.size());
+  const double l = std::numbers::log2e / eps;
+  for (std::size_t k = 0; k < pot.size(); ++k) col[k] = static_cast<T>(l * pot[k]);
+  return col;
+}
+
+/// out_i = -eps (LSE_k(pot_k / eps - |p_i - q_k|^2 / eps) - log |q|): the soft-min (c-transform)
+/// of the potential on q against uniform weights 1/|q|, for every point of p. With `memory` from
+/// the previous call of the same direction at the same eps, rows take the one-pass kernel.
+template <class T>
+void softmin(const Points<T>& p, const Points<T>& q, const std::vector<double>& pot, double eps,
+             std::vector<double>& out, SoftminMemory<T>* memory = nullptr) {
   const long n = p.size, m = q.size;
-  std::vector<T> h(static_cast<std::size_t>(m));
-  for (long k = 0; k < m; ++k) h[k] = static_cast<T>(pot[k] / eps);
-  const T inv_eps = static_cast<T>(1.0 / eps);
-  const double log_m = std::log(static_cast<double>(m));
+  std::vector<T> col = column_offsets<T>(pot, eps);
+  double drift = std::numeric_limits<double>::infinity();
+  if (memory != nullptr && memory->eps == eps) {
+    drift = 0.0;
+    for (long k = 0; k < m; ++k) drift = std::max(drift, std::abs(static_cast<double>(col[k]) - memory->col[k]));
+  }
+  const bool one_pass = drift <= kMaxExponentDrift;
+  if (memory != nullptr) memory->lse2.resize(static_cast<std::size_t>(n));
+  const detail::Columns<T> cols{q.x, q.y, q.z, col.data(), m};
+  const auto l = static_cast<T>(std::numbers::log2e / eps);
+  const double log2_m = std::log2(static_cast<double>(m));
 #pragma omp parallel if (n * m >= kParallelMinWork)
   {
-    std::vector<T> buf(static_cast<std::size_t>(m));
+    std::vector<T> buf;
 #pragma omp for schedule(static)
     for (long i = 0; i < n; ++i) {
-      out[i] = -eps * (detail::log_sum_exp(p.x[i], p.y[i], p.z[i], q, h.data(), inv_eps, buf.data()) - log_m);
+      const detail::Row<T> row{p.x[i], p.y[i], p.z[i], l};
+      double lse2 = -std::numeric_limits<double>::infinity();
+      if (one_pass) lse2 = detail::log2_sum_exp2_below(row, cols, static_cast<T>(memory->lse2[i] + drift));
+      if (lse2 == -std::numeric_limits<double>::infinity()) {  // first call, eps changed, or bound too loose
+        buf.resize(static_cast<std::size_t>(m));
+        lse2 = detail::log2_sum_exp2(row, cols, buf.data());
+      }
+      if (memory != nullptr) memory->lse2[i] = lse2;
+      out[i] = -eps * std::numbers::ln2 * (lse2 - log2_m);
     }
+  }
+  if (memory != nullptr) {
+    memory->eps = eps;
+    memory->col = std::move(col);
   }
 }
 
@@ -126,19 +179,20 @@ struct PairSolution {
 };
 
 template <class T>
-PairSolution solve_pair(const detail::Points<T>& px, const detail::Points<T>& py, double eps,
+PairSolution solve_pair(const Points<T>& px, const Points<T>& py, double eps,
                         const SinkhornOptions& o) {
   PairSolution s;
   s.f.assign(static_cast<std::size_t>(px.size), 0.0);
   s.g.assign(static_cast<std::size_t>(py.size), 0.0);
   std::vector<double> g_new(s.g.size()), f_new(s.f.size());
+  SoftminMemory<T> to_y, to_x;  // the two directions: rows of Y (g) and rows of X (f)
   for (double e : annealing_schedule(eps, o)) {
     softmin(py, px, s.f, e, s.g);
     softmin(px, py, s.g, e, s.f);
     ++s.iterations;
   }
-  softmin(py, px, s.f, eps, s.g);
-  softmin(px, py, s.g, eps, s.f);
+  softmin(py, px, s.f, eps, s.g, &to_y);
+  softmin(px, py, s.g, eps, s.f, &to_x);
   ++s.iterations;
   // Over-relaxed Sinkhorn at the target eps: f <- f + w (softmin(g) - f), likewise g (Thibault,
   // Chizat, Dossal, Papadakis 2021; Lehmann, von Renesse, Sambale, Uschmajew 2021). The first
@@ -151,7 +205,7 @@ PairSolution solve_pair(const detail::Points<T>& px, const detail::Points<T>& py
   double omega = 1.0, probe_error = 0.0, best_error = std::numeric_limits<double>::infinity();
   bool pure = true;  // f == softmin(g) exactly
   for (int k = 1;; ++k) {
-    softmin(py, px, s.f, eps, g_new);  // also tells the column marginal of (f, g)
+    softmin(py, px, s.f, eps, g_new, &to_y);  // also tells the column marginal of (f, g)
     s.error = marginal_error(s.g, g_new, eps);
     if (pure && s.error <= o.tolerance) {
       s.converged = true;
@@ -168,12 +222,12 @@ PairSolution solve_pair(const detail::Points<T>& px, const detail::Points<T>& py
     // Relax only while far from the tolerance; the last steps are plain.
     const double w = s.error > 10.0 * o.tolerance ? omega : 1.0;
     for (std::size_t j = 0; j < s.g.size(); ++j) s.g[j] += w * (g_new[j] - s.g[j]);
-    softmin(px, py, s.g, eps, f_new);
+    softmin(px, py, s.g, eps, f_new, &to_x);
     for (std::size_t i = 0; i < s.f.size(); ++i) s.f[i] += w * (f_new[i] - s.f[i]);
     pure = w == 1.0;
     ++s.iterations;
   }
-  if (!pure) softmin(px, py, s.g, eps, s.f);  // budget exhausted while relaxed: rows exact again
+  if (!pure) softmin(px, py, s.g, eps, s.f, &to_x);  // budget exhausted while relaxed: rows exact again
   return s;
 }
 
@@ -187,7 +241,7 @@ struct SelfSolution {
 
 /// OT_eps(X, X) by the symmetric averaged iteration f <- (f + softmin(f)) / 2 (Feydy et al. 2019).
 template <class T>
-SelfSolution solve_self(const detail::Points<T>& p, double eps, const SinkhornOptions& o) {
+SelfSolution solve_self(const Points<T>& p, double eps, const SinkhornOptions& o) {
   SelfSolution s;
   const auto n = static_cast<std::size_t>(p.size);
   s.f.assign(n, 0.0);
@@ -200,8 +254,9 @@ SelfSolution solve_self(const detail::Points<T>& p, double eps, const SinkhornOp
     average();
     ++s.iterations;
   }
+  SoftminMemory<T> memory;
   for (int k = 0;; ++k) {
-    softmin(p, p, s.f, eps, t);
+    softmin(p, p, s.f, eps, t, &memory);
     s.error = marginal_error(s.f, t, eps);  // row (= column) marginal error of the plan (f, f)
     if (s.error <= o.tolerance) {
       s.converged = true;
@@ -225,18 +280,20 @@ SelfSolution solve_self(const detail::Points<T>& p, double eps, const SinkhornOp
 
 /// Soft-max barycentres (and mean costs) of q seen from every point of p under potential pot on q.
 template <class T>
-std::vector<detail::Moments> soft_moments_all(const detail::Points<T>& p, const detail::Points<T>& q,
-                                              const std::vector<double>& pot, double eps) {
+std::vector<detail::Moments> soft_moments_all(const Points<T>& p, const Points<T>& q, const std::vector<double>& pot,
+                                              double eps) {
   const long n = p.size, m = q.size;
-  std::vector<T> h(static_cast<std::size_t>(m));
-  for (long k = 0; k < m; ++k) h[k] = static_cast<T>(pot[k] / eps);
-  const T inv_eps = static_cast<T>(1.0 / eps);
+  const std::vector<T> col = column_offsets<T>(pot, eps);
+  const detail::Columns<T> cols{q.x, q.y, q.z, col.data(), m};
+  const auto l = static_cast<T>(std::numbers::log2e / eps);
   std::vector<detail::Moments> out(static_cast<std::size_t>(n));
 #pragma omp parallel if (n * m >= kParallelMinWork)
   {
     std::vector<T> buf(static_cast<std::size_t>(m));
 #pragma omp for schedule(static)
-    for (long i = 0; i < n; ++i) out[i] = detail::soft_moments(p.x[i], p.y[i], p.z[i], q, h.data(), inv_eps, buf.data());
+    for (long i = 0; i < n; ++i) {
+      out[i] = detail::soft_moments(detail::Row<T>{p.x[i], p.y[i], p.z[i], l}, cols, buf.data());
+    }
   }
   return out;
 }

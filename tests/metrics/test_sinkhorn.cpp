@@ -117,6 +117,42 @@ TEST_P(SinkhornDense, MatchesDenseReference) {
 
 INSTANTIATE_TEST_SUITE_P(Eps, SinkhornDense, ::testing::Values(0.05, 0.01, 0.002));
 
+// The float kernel (eps' >= 1e-3 and tolerance >= 1e-7) streams every row in one pass from the
+// second target iteration on, bounded by the previous iteration's result; it must agree with the
+// dense double reference to what its tolerance allows.
+TEST(Sinkhorn, FloatKernelMatchesDenseReference) {
+  const Cloud x = uniform_cloud(160, 13), y = clustered_cloud(130, 14);
+  SinkhornOptions o;
+  o.epsilon = 0.01;  // eps' = eps / diag^2 >= 0.01 / 3: the float kernel
+  o.tolerance = 1e-6;
+  const SinkhornResult r = sinkhorn(x, y, o);
+  ASSERT_EQ(r.status, Status::converged);
+  const Dense d = dense_sinkhorn(x, y, o.epsilon, 4000);
+  EXPECT_NEAR(r.value, d.value, 2e-5 * d.value);
+  EXPECT_NEAR(r.regularized_value, d.regularized, 2e-5 * std::abs(d.regularized));
+}
+
+// Without annealing the potentials first move by many eps per iteration: the one-pass bound is too
+// loose there and rows fall back to the two-pass kernel, then switch to one pass near convergence.
+// Clouds 3 units apart make the exponents large; both kernels (float, double) must land on the reference.
+TEST(Sinkhorn, WithoutAnnealingLargeUpdatesStillConverge) {
+  const Cloud x = uniform_cloud(70, 15);
+  Cloud y = clustered_cloud(50, 16);
+  y.col(0).array() += 3.0f;
+  for (const double tolerance : {1e-6, 1e-9}) {
+    SinkhornOptions o;
+    o.epsilon = 0.05;
+    o.tolerance = tolerance;
+    o.epsilon_scaling = false;
+    o.max_iterations = 50000;
+    const SinkhornResult r = sinkhorn(x, y, o);
+    ASSERT_EQ(r.status, Status::converged) << tolerance;
+    const Dense d = dense_sinkhorn(x, y, o.epsilon, 20000);
+    EXPECT_NEAR(r.value, d.value, 2e-5 * d.value) << tolerance;
+    EXPECT_NEAR(r.regularized_value, d.regularized, 2e-5 * std::abs(d.regularized)) << tolerance;
+  }
+}
+
 // ---- Small eps approaches exact OT (brute force over permutations), within eps log n. ----
 TEST(Sinkhorn, ApproachesExactOtAsEpsShrinks) {
   const Eigen::Index n = 6;
