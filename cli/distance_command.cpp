@@ -38,16 +38,16 @@ struct Input {
 };
 
 std::vector<std::string> parse_metric_list(const std::string& list) {
-  if (list == "all") return default_metrics();
+  if (list == "all") return metrics::default_metric_names();
   std::vector<std::string> names;
   std::stringstream stream(list);
   std::string name;
   while (std::getline(stream, name, ',')) {
     if (name == "all") {
-      for (const auto& n : default_metrics()) names.push_back(n);
+      for (const auto& n : metrics::default_metric_names()) names.push_back(n);
       continue;
     }
-    const auto& known = known_metrics();
+    const auto& known = metrics::known_metric_names();
     if (std::find(known.begin(), known.end(), name) == known.end()) {
       throw UsageError(fmt::format("--metric: unknown metric '{}' (known: {}, or all)", name, fmt::join(known, ", ")));
     }
@@ -109,11 +109,12 @@ void run(const DistanceArgs& args) {
   }
   const bool explicit_list = args.metric != "all";
   const bool same_size = a.cloud.rows() == b.cloud.rows();
-  MetricSettings settings{args.epsilon, args.projections, args.p, args.seed};
+  const metrics::MetricSettings settings{
+      .projections = args.projections, .p = args.p, .seed = args.seed, .sinkhorn_epsilon = args.epsilon};
 
   std::vector<MetricReport> reports;
   for (const auto& name : names) {
-    if (needs_equal_sizes(name) && !same_size) {
+    if (metrics::needs_equal_sizes(name) && !same_size) {
       const std::string reason = fmt::format(
           "{} needs clouds of equal size (a bijection); A has {} and B has {} points: add --equalize N to "
           "subsample both to N points",

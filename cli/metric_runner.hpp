@@ -1,25 +1,15 @@
 #pragma once
-// The metrics as the CLI names them (DESIGN.md section 4), run with the user's options and
-// reported uniformly: value, compute seconds, status and the parameters actually used.
+// One metric as `pcdist distance` reports it: pcdist::metrics::evaluate_metric (the registry of the
+// metrics by name) timed alone, with value, compute seconds, status and the parameters used.
 
-#include <cstdint>
-#include <optional>
 #include <string>
-#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "pcdist/cloud.hpp"
+#include "pcdist/metrics/registry.hpp"
 
 namespace pcdist::cli {
-
-/// Options of `pcdist distance` that reach the metrics.
-struct MetricSettings {
-  std::optional<double> epsilon;  ///< absolute Sinkhorn eps; unset: the metric's scale-free default
-  int projections = 100;          ///< L for swd and sgw
-  int p = 1;                      ///< swd exponent
-  std::uint64_t seed = 0;         ///< swd / sgw directions
-};
 
 struct MetricReport {
   std::string name;
@@ -31,15 +21,7 @@ struct MetricReport {
   nlohmann::json params = nlohmann::json::object();
 };
 
-/// The six metrics `all` stands for, in report order (emd_exact is asked for by name only:
-/// it is O(n^3) and exists to validate the auction).
-const std::vector<std::string>& default_metrics();
-/// Every name accepted by --metric.
-const std::vector<std::string>& known_metrics();
-/// True for metrics defined through a bijection (need #X == #Y).
-bool needs_equal_sizes(const std::string& name);
-
 /// Runs one metric. Throws std::invalid_argument from the metric on bad input.
-MetricReport run_metric(const std::string& name, const Cloud& x, const Cloud& y, const MetricSettings& settings);
+MetricReport run_metric(const std::string& name, const Cloud& x, const Cloud& y, const metrics::MetricSettings& settings);
 
 }  // namespace pcdist::cli

@@ -44,13 +44,13 @@ struct SensitivityArgs {
 constexpr std::uint64_t kPatchStream = 1'000'001;
 
 std::vector<std::string> parse_metrics(const std::string& list) {
-  if (list == "all") return sensitivity::sweep_metrics();
+  if (list == "all") return metrics::default_metric_names();
   std::vector<std::string> names;
   std::stringstream stream(list);
   std::string name;
   while (std::getline(stream, name, ',')) {
     if (name == "all") {
-      for (const auto& n : sensitivity::sweep_metrics()) names.push_back(n);
+      for (const auto& n : metrics::default_metric_names()) names.push_back(n);
     } else if (std::find(names.begin(), names.end(), name) == names.end()) {
       names.push_back(name);
     }

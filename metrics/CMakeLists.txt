@@ -4,7 +4,7 @@ add_library(pcdist_metrics ${PCDIST_METRICS_SOURCES})
 add_library(pcdist::metrics ALIAS pcdist_metrics)
 target_include_directories(pcdist_metrics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pcdist_metrics
-  PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX pcdist_arch
+  PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json pcdist_arch
   PRIVATE nanoflann::nanoflann fmt::fmt pcdist_warnings)
 # the source list, for the gate's valgrind-runnable copy of this library (bench/gate)
 set(PCDIST_METRICS_SOURCES ${PCDIST_METRICS_SOURCES} PARENT_SCOPE)

@@ -10,7 +10,7 @@ endif()
 add_library(pcdist_metrics_gate STATIC ${PCDIST_METRICS_SOURCES})
 target_include_directories(pcdist_metrics_gate PUBLIC ${PROJECT_SOURCE_DIR}/metrics/include)
 target_compile_options(pcdist_metrics_gate PUBLIC -march=${PCDIST_GATE_ARCH})
-target_link_libraries(pcdist_metrics_gate PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
+target_link_libraries(pcdist_metrics_gate PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json
   PRIVATE nanoflann::nanoflann fmt::fmt pcdist_warnings)
 add_executable(pcdist_gate_probe probe.cpp)
 target_include_directories(pcdist_gate_probe PRIVATE ${PCDIST_VALGRIND_INCLUDE})

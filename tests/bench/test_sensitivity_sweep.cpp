@@ -28,14 +28,15 @@ TEST(SensitivitySweep, LevelsAreEvenlySpacedFromZero) {
 
 TEST(SensitivitySweep, RotationByZeroAndFullTurnGivesZeroForEveryMetric) {
   const Cloud x = scanline_cloud(200, 1);
-  const sensitivity::MetricSettings settings;
-  for (const auto& name : sensitivity::known_sweep_metrics()) {
+  metrics::MetricSettings settings = sensitivity::sweep_metric_settings();
+  settings.seed = 5;
+  for (const auto& name : metrics::known_metric_names()) {
     for (const double deg : {0.0, 360.0}) {
       const Cloud y = perturb::rotate(x, {.degrees = deg});
-      const double v = sensitivity::evaluate_metric(name, y, x, settings, 5);
+      const double v = metrics::evaluate_metric(name, y, x, settings).value;
       if (name == "sinkhorn") {
         // <P_eps, C> is biased: at Y = X it is the entropic blur, not 0. A full turn gives that value.
-        EXPECT_NEAR(v, sensitivity::evaluate_metric(name, x, x, settings, 5), 1e-6 * std::max(1.0, v)) << deg;
+        EXPECT_NEAR(v, metrics::evaluate_metric(name, x, x, settings).value, 1e-6 * std::max(1.0, v)) << deg;
       } else {
         EXPECT_LE(std::abs(v), 1e-5) << name << " at " << deg << " deg";
       }

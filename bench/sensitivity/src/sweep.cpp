@@ -12,13 +12,6 @@
 
 #include <fmt/format.h>
 
-#include "pcdist/metrics/auction_emd.hpp"
-#include "pcdist/metrics/chamfer.hpp"
-#include "pcdist/metrics/emd_exact.hpp"
-#include "pcdist/metrics/hausdorff.hpp"
-#include "pcdist/metrics/sinkhorn.hpp"
-#include "pcdist/metrics/sliced_gromov_wasserstein.hpp"
-#include "pcdist/metrics/sliced_wasserstein.hpp"
 #include "pcdist/metrics/validation.hpp"
 #include "pcdist/perturb/perturbation.hpp"
 #include "pcdist/perturb/random.hpp"
@@ -44,7 +37,7 @@ void validate_sweep_options(const SweepOptions& o) {
                                             info.level_limit_inclusive ? "<=" : "<", info.level_limit));
   }
   if (o.metrics.empty()) throw std::invalid_argument("--metrics: empty list");
-  const auto& known = known_sweep_metrics();
+  const auto& known = metrics::known_metric_names();
   for (const auto& m : o.metrics) {
     if (std::find(known.begin(), known.end(), m) == known.end()) {
       throw std::invalid_argument(fmt::format("--metrics: unknown metric '{}' (known: {})", m, fmt::join(known, ", ")));
@@ -65,36 +58,13 @@ double effective_max_level(const SweepOptions& o) {
   return o.max_level.value_or(perturb::perturbation_info(o.perturbation).default_max);
 }
 
-const std::vector<std::string>& sweep_metrics() {
-  static const std::vector<std::string> names = {"cd", "hd", "emd", "sinkhorn", "swd", "sgw"};
-  return names;
+metrics::MetricSettings sweep_metric_settings() {
+  metrics::MetricSettings s;
+  s.sinkhorn_relative_epsilon = 1e-2;
+  return s;
 }
 
-const std::vector<std::string>& known_sweep_metrics() {
-  static const std::vector<std::string> names = {"cd", "hd", "emd", "emd_exact", "sinkhorn", "swd", "sgw"};
-  return names;
-}
-
-double evaluate_metric(const std::string& name, const Cloud& x, const Cloud& y, const MetricSettings& s,
-                       std::uint64_t seed) {
-  if (name == "cd") return metrics::chamfer(x, y).value;
-  if (name == "hd") return metrics::hausdorff(x, y).value;
-  if (name == "emd") return metrics::auction_emd(x, y, {.relative_gap = s.emd_relative_gap}).value;
-  if (name == "emd_exact") return metrics::emd_exact(x, y).value;
-  if (name == "sinkhorn") {
-    metrics::SinkhornOptions options;
-    if (s.sinkhorn_epsilon) options.epsilon = *s.sinkhorn_epsilon;
-    options.relative_epsilon = s.sinkhorn_relative_epsilon;
-    options.max_iterations = s.sinkhorn_max_iterations;
-    options.tolerance = s.sinkhorn_tolerance;
-    return metrics::sinkhorn(x, y, options).value;
-  }
-  if (name == "swd") return metrics::sliced_wasserstein(x, y, {.projections = s.projections, .p = s.p, .seed = seed}).value;
-  if (name == "sgw") return metrics::sliced_gromov_wasserstein(x, y, {.projections = s.projections, .seed = seed}).value;
-  throw std::invalid_argument(fmt::format("unknown metric '{}'", name));
-}
-
-nlohmann::json metric_settings_json(const MetricSettings& s, const std::vector<std::string>& names) {
+nlohmann::json metric_settings_json(const metrics::MetricSettings& s, const std::vector<std::string>& names) {
   nlohmann::json out = nlohmann::json::object();
   for (const auto& name : names) {
     if (name == "cd") out[name] = {{"squared", true}};
@@ -176,7 +146,9 @@ SweepResult run_sweep(const Cloud& patch, const std::vector<int>& rings, const S
       const Cloud perturbed = perturb::apply_perturbation(o.perturbation, patch, result.levels[k], perturbation_seed(o.seed, r), rings);
       for (int m = 0; m < m_count; ++m) {
         const auto t0 = Clock::now();
-        values[m][k][r] = evaluate_metric(o.metrics[m], perturbed, patch, o.metric_settings, metric_seed(o.seed, r));
+        metrics::MetricSettings settings = o.metric_settings;
+        settings.seed = metric_seed(o.seed, r);
+        values[m][k][r] = metrics::evaluate_metric(o.metrics[m], perturbed, patch, settings).value;
         seconds[job][m] = seconds_since(t0);
       }
       std::lock_guard lock(mutex);

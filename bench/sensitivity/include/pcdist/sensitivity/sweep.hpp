@@ -14,46 +14,29 @@
 #include <nlohmann/json.hpp>
 
 #include "pcdist/cloud.hpp"
+#include "pcdist/metrics/registry.hpp"
 #include "pcdist/sensitivity/indices.hpp"
 
 namespace pcdist::sensitivity {
 
-/// Metric settings used by sweeps (recorded in the JSON "params"). The defaults keep the default
-/// sweep (6 metrics, 21 levels, 3 repeats, 2048 points, jitter + rotation) within two minutes on 2 cores.
-struct MetricSettings {
-  int projections = 100;                  ///< swd and sgw: L
-  int p = 1;                              ///< swd exponent
-  double emd_relative_gap = 1e-3;         ///< auction stop: gap bound <= this * value (AuctionEmdOptions)
-  std::optional<double> sinkhorn_epsilon; ///< absolute eps; unset: sinkhorn_relative_epsilon * bbox diagonal^2
-  /// 1e-2 (blur = 10 % of the bounding-box diagonal), not the metric's 1e-3: at 1e-3 one 2048-point
-  /// evaluation needs ~400 iterations (seconds), and the 126 evaluations of the default sweep would not
-  /// fit in two minutes. --epsilon sets an absolute value instead.
-  double sinkhorn_relative_epsilon = 1e-2;
-  int sinkhorn_max_iterations = 10000;
-  double sinkhorn_tolerance = 1e-5;
-};
-
-/// The six metrics of the paper's figures, in report order: cd, hd, emd, sinkhorn, swd, sgw.
-const std::vector<std::string>& sweep_metrics();
-/// Every name a sweep accepts: the six and emd_exact.
-const std::vector<std::string>& known_sweep_metrics();
-
-/// metric(X, Y) by name with `settings`; `seed` seeds the swd/sgw projections.
-/// @throws std::invalid_argument for an unknown name or the metric's own input errors
-double evaluate_metric(const std::string& name, const Cloud& x, const Cloud& y, const MetricSettings& settings,
-                       std::uint64_t seed);
+/// The metric settings of sweeps (recorded in the JSON "params"): pcdist::metrics' defaults except
+/// Sinkhorn's relative eps, 1e-2 (blur = 10 % of the bounding-box diagonal) instead of the metric's
+/// 1e-3. Measured on the default sweep (idle 2-core machine, 2026-12-13): jitter + rotation take
+/// 5 + 5 s at 1e-2 but 95 + 45 s at 1e-3, where Sinkhorn needs hundreds of iterations on jittered
+/// patches. --epsilon sets an absolute value. The swd/sgw seed is set per repeat (metric_seed).
+metrics::MetricSettings sweep_metric_settings();
 
 /// settings as JSON, per metric ({"swd": {"projections": 100, ...}, ...}) for the names given.
-nlohmann::json metric_settings_json(const MetricSettings& settings, const std::vector<std::string>& names);
+nlohmann::json metric_settings_json(const metrics::MetricSettings& settings, const std::vector<std::string>& names);
 
 struct SweepOptions {
   std::string perturbation = "jitter";  ///< a pcdist::perturb::perturbations() name
   int levels = 21;                      ///< K >= 2
   std::optional<double> max_level;      ///< V > 0; unset: the perturbation's default_max
   int repeats = 3;                      ///< R >= 1
-  std::vector<std::string> metrics = sweep_metrics();
+  std::vector<std::string> metrics = metrics::default_metric_names();
   std::uint64_t seed = 0;
-  MetricSettings metric_settings;
+  metrics::MetricSettings metric_settings = sweep_metric_settings();
 };
 
 /// Checks the options alone (no input needed): known perturbation and metrics, K >= 2, R >= 1, V in
@@ -87,7 +70,7 @@ struct SweepResult {
   int repeats = 0;
   std::uint64_t seed = 0;
   bool monotone_expected = false;
-  MetricSettings metric_settings;
+  metrics::MetricSettings metric_settings;
   std::vector<MetricCurve> curves;  ///< in the order of SweepOptions::metrics
   double seconds = 0.0;             ///< wall time
 };
