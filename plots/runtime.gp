@@ -15,9 +15,15 @@ set ylabel "median wall time per call [s]"
 set title "pcdist metric runtime (random clouds in the unit cube, 1 thread, 2-core shared machine)\n".subtitle
 set key outside right top
 set grid xtics ytics mytics
+set xrange [200:21000]
 set xtics (256, 512, 1024, 2048, 4096, 8192, 16384)
-metrics = "cd cd_gradient hd hd_gradient emd emd_gradient emd_exact sinkhorn sinkhorn_gradient swd swd_gradient sgw sgw_gradient"
+# One colour per metric: its value solid, its gradient dashed in the same colour (13 lines would
+# otherwise exhaust gnuplot's 8-colour default cycle).
+metrics = "cd hd emd emd_exact sinkhorn swd sgw"
+colors = "#1b9e77 #d95f02 #7570b3 #e7298a #66a61e #e6ab02 #000000"
 # column 1 metric, 2 input, 3 threads, 4 N, 5 real_s, 6 cpu_s
 sel(m) = sprintf("< awk -F, '$1==\"%s\" && $2==\"random\" && $3==1 {print $4\",\"$5}' %s", m, csv)
-plot for [i=1:words(metrics)] sel(word(metrics,i)) using 1:2 with linespoints lw 2 lc i pt (i % 7 + 1) \
-     title word(metrics,i)
+plot for [i=1:words(metrics)] sel(word(metrics,i)) using 1:2 with linespoints lw 2 dt 1 \
+       lc rgb word(colors,i) pt (2*i) title word(metrics,i), \
+     for [i=1:words(metrics)] sel(word(metrics,i)."_gradient") using 1:2 with linespoints lw 2 dt 2 \
+       lc rgb word(colors,i) pt (2*i) title word(metrics,i)." gradient"

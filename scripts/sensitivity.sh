@@ -10,7 +10,6 @@ kitti=${PCDIST_KITTI_DIR:-../shared/data/kitti}
 out=results/sensitivity
 mkdir -p "$out" plots
 export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-passive}
-five=cd,hd,emd,swd,sgw   # Sinkhorn is ~95 % of a sweep's time: left out of the extra and robustness runs
 
 run() {  # name xlabel args...
   local name=$1 xlabel=$2
@@ -32,23 +31,25 @@ else
 fi
 
 # beyond the paper, on the simulated patch
-run sim_translation "translation [m]" --perturbation translation --simulate --metrics "$five"
-run sim_scaling "scale change" --perturbation scaling --simulate --metrics "$five"
-run sim_dropout "dropout rate (resampled to N)" --perturbation dropout --simulate --metrics "$five"
-run sim_outliers "outlier fraction" --perturbation outliers --simulate --metrics "$five"
-run sim_ring_dropout "fraction of rings dropped (resampled to N)" --perturbation ring_dropout --simulate --metrics "$five"
-run sim_range_noise "range noise sigma [m]" --perturbation range_noise --simulate --metrics "$five"
+run sim_translation "translation [m]" --perturbation translation --simulate
+run sim_scaling "scale change" --perturbation scaling --simulate
+run sim_dropout "dropout rate (resampled to N)" --perturbation dropout --simulate
+run sim_outliers "outlier fraction" --perturbation outliers --simulate
+run sim_ring_dropout "fraction of rings dropped (resampled to N)" --perturbation ring_dropout --simulate
+run sim_range_noise "range noise sigma [m]" --perturbation range_noise --simulate
 
 # does "SWD reacts first to jitter" depend on patch size, seed or the number of projections?
 for points in 1024 2048; do
   for seed in 1 2; do
-    "$pcdist" sensitivity --perturbation jitter --simulate --metrics "$five" --points "$points" --seed "$seed" \
+    "$pcdist" sensitivity --perturbation jitter --simulate --points "$points" --seed "$seed" \
       --out "$out/check_jitter_n${points}_seed${seed}.json"
   done
 done
-"$pcdist" sensitivity --perturbation jitter --simulate --metrics "$five" --projections 10 --out "$out/check_jitter_L10.json"
+"$pcdist" sensitivity --perturbation jitter --simulate --projections 10 --out "$out/check_jitter_L10.json"
+# ... or on the normalisation (each curve is divided by its value at the largest level, --max)?
+"$pcdist" sensitivity --perturbation jitter --simulate --max 0.05 --out "$out/check_jitter_max0.05.json"
 if [[ -f $kitti/000000.bin ]]; then
-  "$pcdist" sensitivity --perturbation jitter --input "$kitti/000000.bin" --metrics "$five" --points 1024 --seed 1 \
+  "$pcdist" sensitivity --perturbation jitter --input "$kitti/000000.bin" --points 1024 --seed 1 \
     --out "$out/check_kitti_jitter_n1024_seed1.json"
 fi
 
