@@ -45,7 +45,10 @@ namespace pcdist::metrics {
 namespace {
 
 constexpr std::string_view kFunction = "pcdist::metrics::sinkhorn";
-constexpr long kParallelMinWork = 1L << 15;  // below this many cost evaluations a pass runs serially
+// Below this many cost evaluations a pass runs serially: each pass is one parallel region, and
+// waking the second thread (OMP_WAIT_POLICY=passive) cost more than it saved up to 1024 x 1024
+// (bench, 2026-12-13: 1024 random points 0.126 s with 1 thread, 0.158 s with 2; 2048: 0.47 vs 0.35 s).
+constexpr long kParallelMinWork = 1L << 21;
 constexpr double kFloatMinEpsilon = 1e-3;    // float kernel only for eps' >= this ...
 constexpr double kFloatMinTolerance = 1e-7;  // ... and a tolerance it can reach
 

@@ -288,9 +288,9 @@ TEST(Sinkhorn, ScalesQuadratically) {
 }
 
 TEST(Sinkhorn, ThreadCountDoesNotChangeTheResult) {
-  const Cloud x = uniform_cloud(200, 81), y = uniform_cloud(171, 82);  // above the parallel cut-off
+  const Cloud x = uniform_cloud(1500, 81), y = uniform_cloud(1411, 82);  // above the parallel cut-off (2^21 pairs)
   SinkhornOptions o;
-  o.epsilon = 0.01;
+  o.epsilon = 0.05;
   o.compute_gradient = true;
   o.debiased = true;
   const int threads = omp_get_max_threads();
