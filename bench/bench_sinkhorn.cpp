@@ -1,8 +1,8 @@
 // Log-domain Sinkhorn at the default eps (1e-3 x squared bounding-box diagonal). The slowest metric
-// (O(N^2) per iteration, ~200 iterations: ~28 s CPU at N = 4096 on this machine), so to keep a full run
-// affordable every Sinkhorn family runs once (no repetitions) and the sizes are cut:
-//   sinkhorn/random: N to 8192 with 1 thread, to 4096 with 2;  sinkhorn/patch: to 2048;
-//   sinkhorn_gradient/random: to 2048;  sinkhorn_debiased_gradient/random: to 1024, 1 thread.
+// (O(N^2) per iteration, ~200 iterations: ~2 s at N = 4096 with 1 thread on this machine, 8 s at 8192),
+// so the sizes are cut: sinkhorn/random: N to 8192 with 1 thread, to 4096 with 2; sinkhorn/patch: to
+// 2048; sinkhorn_gradient/random: to 2048; sinkhorn_debiased_gradient/random: to 1024, 1 thread.
+// Repetitions as for every family (--benchmark_repetitions; ~20 s of Sinkhorn per repetition).
 // Counters: iterations (annealing stages + target iterations), marginal_error at exit,
 // converged (1/0), epsilon (absolute).
 
@@ -30,12 +30,12 @@ bench::Body body(SinkhornOptions options) {
 
 const bool registered = [] {
   using bench::Input;
-  bench::register_family({"sinkhorn", bench::sizes_up_to(8192), {1, 2}, {Input::random}, body({}), 1, 4096});
-  bench::register_family({"sinkhorn", bench::sizes_up_to(2048), {1, 2}, {Input::patch}, body({}), 1});
+  bench::register_family({"sinkhorn", bench::sizes_up_to(8192), {1, 2}, {Input::random}, body({}), 0, 4096});
+  bench::register_family({"sinkhorn", bench::sizes_up_to(2048), {1, 2}, {Input::patch}, body({})});
   bench::register_family({"sinkhorn_gradient", bench::sizes_up_to(2048), {1, 2}, {Input::random},
-                          body({.compute_gradient = true}), 1});
+                          body({.compute_gradient = true})});
   bench::register_family({"sinkhorn_debiased_gradient", bench::sizes_up_to(1024), {1}, {Input::random},
-                          body({.debiased = true, .compute_gradient = true}), 1});
+                          body({.debiased = true, .compute_gradient = true})});
   return true;
 }();
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runtime benchmarks (bench/README.md).
-#   bash scripts/bench.sh              full suite, 3 repetitions: results/bench/benchmarks.json,
+#   bash scripts/bench.sh              full suite, 5 repetitions: results/bench/benchmarks.json,
 #                                      results/bench/runtime.csv, plots/runtime.png (several minutes)
 #   bash scripts/bench.sh --quick      N <= 4096, random inputs, 1 repetition (~1 minute):
 #                                      results/bench/benchmarks_quick.json, runtime_quick.csv, plots/runtime_quick.png
@@ -9,7 +9,7 @@
 #                                      time change and, with repetitions, a Mann-Whitney U test
 #   bash scripts/bench.sh plot JSON    CSV + PNG from an existing run
 # Extra arguments after the mode go to pcdist_bench (e.g. --benchmark_filter='BM_(cd|swd)/').
-# Environment: PCDIST_BUILD_DIR (build), PCDIST_JOBS (build jobs), BENCH_REPETITIONS (3).
+# Environment: PCDIST_BUILD_DIR (build), PCDIST_JOBS (build jobs), BENCH_REPETITIONS (5).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build_dir=${PCDIST_BUILD_DIR:-build}
@@ -67,7 +67,7 @@ if [[ $mode == quick ]]; then
         --benchmark_min_time=0.05)
 else
   json=results/bench/benchmarks.json csv=results/bench/runtime.csv png=plots/runtime.png
-  args=(--benchmark_repetitions="${BENCH_REPETITIONS:-3}" --benchmark_min_time=0.05)
+  args=(--benchmark_repetitions="${BENCH_REPETITIONS:-5}" --benchmark_min_time=0.1)
 fi
 "$build_dir/bench/pcdist_bench" "${args[@]}" --benchmark_display_aggregates_only=true \
   --benchmark_out="$json" --benchmark_out_format=json "$@"
