@@ -23,7 +23,9 @@ bench::Body timed(Metric metric) {
       benchmark::DoNotOptimize(r.value);
       iterations = r.iterations;
     }
-    state.counters["iterations"] = iterations;  // cd/hd: 0; swd/sgw: projections used
+    // swd/sgw report the projections used as their iterations (cd/hd: 0, no counter). Not named
+    // "iterations": that key is Google Benchmark's own in the JSON output.
+    if (iterations > 0) state.counters["projections"] = iterations;
   };
 }
 

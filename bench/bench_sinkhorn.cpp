@@ -3,7 +3,7 @@
 // so the sizes are cut: sinkhorn/random: N to 8192 with 1 thread, to 4096 with 2; sinkhorn/patch: to
 // 2048; sinkhorn_gradient/random: to 2048; sinkhorn_debiased_gradient/random: to 1024, 1 thread.
 // Repetitions as for every family (--benchmark_repetitions; ~20 s of Sinkhorn per repetition).
-// Counters: iterations (annealing stages + target iterations), marginal_error at exit,
+// Counters: sinkhorn_iterations (annealing stages + target iterations), marginal_error at exit,
 // converged (1/0), epsilon (absolute).
 
 #include "bench_common.hpp"
@@ -21,7 +21,7 @@ bench::Body body(SinkhornOptions options) {
       r = sinkhorn(x, y, options);
       benchmark::DoNotOptimize(r.value);
     }
-    state.counters["iterations"] = r.iterations;
+    state.counters["sinkhorn_iterations"] = r.iterations;  // not "iterations": Google Benchmark's own JSON key
     state.counters["marginal_error"] = r.marginal_error;
     state.counters["converged"] = r.status == Status::converged ? 1 : 0;
     state.counters["epsilon"] = r.epsilon;

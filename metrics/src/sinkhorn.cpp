@@ -395,7 +395,12 @@ SinkhornResult sinkhorn(const Cloud& x, const Cloud& y, const SinkhornOptions& o
     return r;
   }
   const double scale = std::sqrt(extent2);
-  if (eps_abs / extent2 >= kFloatMinEpsilon && options.tolerance >= kFloatMinTolerance) return solve<float>(x, y, centre, scale, eps_abs, options);
+  // eps' = eps / diag^2; the relative default is compared as given: 1e-3 x diag^2 / diag^2 can round
+  // to just below 1e-3 and would send the default to the 4-8x slower double kernel.
+  const double relative = options.epsilon > 0.0 ? eps_abs / extent2 : options.relative_epsilon;
+  if (relative >= kFloatMinEpsilon && options.tolerance >= kFloatMinTolerance) {
+    return solve<float>(x, y, centre, scale, eps_abs, options);
+  }
   return solve<double>(x, y, centre, scale, eps_abs, options);
 }
 
