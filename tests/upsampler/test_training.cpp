@@ -49,12 +49,22 @@ TEST(Training, ResumeContinues) {
   ScratchDir dir("pcdist_resume");
   auto o = smoke(dir, LossKind::swd);
   o.epochs = 1;
-  train_upsampler(o);
+  const auto first = train_upsampler(o);
   o.epochs = 2;
   o.resume = true;
   const auto s = train_upsampler(o);
   EXPECT_EQ(s.epochs, 2);
+  const auto log = read_log(o.out + ".jsonl");
+  EXPECT_EQ(log.size(), 2u);
+  // Training time accumulates across resumes: the second epoch's time is added to the first run's.
+  EXPECT_GE(s.seconds, log[0]["seconds"].get<double>());
+  EXPECT_GE(log[1]["seconds"].get<double>(), log[0]["seconds"].get<double>());
+  EXPECT_LE(log[0]["seconds"].get<double>(), first.seconds);
+  // Resuming a finished run trains nothing and reports the time it took, not 0.
+  const auto again = train_upsampler(o);
+  EXPECT_EQ(again.epochs, 2);
   EXPECT_EQ(read_log(o.out + ".jsonl").size(), 2u);
+  EXPECT_GE(again.seconds, log[1]["seconds"].get<double>());
   const auto meta = read_checkpoint_meta(o.out);
   EXPECT_EQ(meta.epoch, 2);
   EXPECT_EQ(meta.step, s.steps);

@@ -60,6 +60,22 @@ nlohmann::json validate_pairs(UpsamplerNet& net, const std::vector<PatchPair>& p
   return {{"cd", cd / n}, {"hd", hd / n}, {"emd", emd / n}, {"swd", swd / n}};
 }
 
+namespace {
+
+/// The "seconds" of the last line of a training log (the training time so far), 0 if there is none.
+double logged_seconds(const std::string& log_path) {
+  std::ifstream in(log_path);
+  std::string line, last;
+  while (std::getline(in, line)) {
+    if (!line.empty()) last = line;
+  }
+  if (last.empty()) return 0.0;
+  const auto j = nlohmann::json::parse(last, nullptr, /*allow_exceptions=*/false);
+  return j.is_object() && j.contains("seconds") && j["seconds"].is_number() ? j["seconds"].get<double>() : 0.0;
+}
+
+}  // namespace
+
 TrainSummary train_upsampler(const TrainOptions& o) {
   if (o.out.empty()) throw std::invalid_argument("train: --out MODEL.pt is required");
   const auto t0 = std::chrono::steady_clock::now();
@@ -78,6 +94,7 @@ TrainSummary train_upsampler(const TrainOptions& o) {
   torch::optim::Adam adam(net->parameters(), torch::optim::AdamOptions(config.learning_rate));
   CheckpointMeta meta{config, o.loss, 0, 0, o.seed, o.data.describe()};
   const std::string log_path = o.log.empty() ? o.out + ".jsonl" : o.log;
+  double earlier_seconds = 0.0;  // training time of the runs this one resumes (from the log)
   if (o.resume && std::filesystem::exists(o.out)) {
     const auto old = read_checkpoint_meta(o.out);
     if (old.loss != o.loss || old.seed != o.seed || old.config.name != config.name || old.data != o.data.describe())
@@ -88,6 +105,7 @@ TrainSummary train_upsampler(const TrainOptions& o) {
     const auto loaded = load_checkpoint(o.out, net, &adam);
     meta.epoch = loaded.epoch;
     meta.step = loaded.step;
+    earlier_seconds = logged_seconds(log_path);
   } else {
     std::ofstream(log_path, std::ios::trunc);  // a fresh run starts a fresh log
   }
@@ -126,7 +144,7 @@ TrainSummary train_upsampler(const TrainOptions& o) {
     const double mean_loss = loss_sum / std::max(1, batches);
     if (first) summary.first_loss = mean_loss, first = false;
     summary.last_loss = mean_loss;
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double seconds = earlier_seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     nlohmann::json line{{"epoch", meta.epoch}, {"step", meta.step}, {"loss", mean_loss},
                         {"loss_kind", std::string(to_string(o.loss))}, {"seconds", seconds}};
     const bool validate = meta.epoch % std::max(1, config.val_every) == 0 || meta.epoch == config.epochs;
@@ -147,7 +165,7 @@ TrainSummary train_upsampler(const TrainOptions& o) {
   if (meta.epoch >= config.epochs && first) save_checkpoint(o.out, net, &adam, meta);  // nothing left to run
   summary.epochs = meta.epoch;
   summary.steps = meta.step;
-  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  summary.seconds = earlier_seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return summary;
 }
 

@@ -30,14 +30,15 @@ struct TrainSummary {
   int epochs = 0;              ///< epochs completed in total (including resumed ones)
   std::int64_t steps = 0;
   int train_patches = 0, val_patches = 0;
-  double seconds = 0.0;        ///< wall time of this run
+  double seconds = 0.0;        ///< wall time of the training, resumed runs included (theirs from the log)
   double first_loss = 0.0;     ///< mean training loss of the first epoch run here
   double last_loss = 0.0;      ///< of the last epoch
   nlohmann::json last_validation;  ///< mean normalised CD, HD, EMD, SWD of the last validation
 };
 
 /// Trains (or resumes) and writes the checkpoint. Each epoch appends one JSON line to the log:
-/// {"epoch", "step", "loss", "seconds", "lr"} and, every config.val_every epochs and at the end,
+/// {"epoch", "step", "loss", "seconds" (training time so far, across resumes), "lr"} and, every
+/// config.val_every epochs and at the end,
 /// "val": {"cd", "hd", "emd", "swd"} on the held-out patches. Deterministic per seed up to the
 /// floating-point reduction order of multi-threaded kernels.
 /// @throws std::invalid_argument / std::runtime_error for bad options, data or a mismatching checkpoint.
