@@ -7,7 +7,8 @@ Every block
     <!-- END include -->
 is replaced by the current content of that file. Run after the commands that write results/:
     /usr/bin/python3 scripts/update_readme.py
-A missing file is an error (exit 2), naming it.
+A missing file is an error (exit 2), naming it, and README.md is left as it was.
+--root DIR works on DIR/README.md with paths relative to DIR (for tests; default: this repository).
 """
 import os
 import re
@@ -17,13 +18,19 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BLOCK = re.compile(r"(<!-- BEGIN include (\S+) -->\n)(.*?)(<!-- END include -->)", re.S)
 
 
-def main():
-    readme = os.path.join(ROOT, "README.md")
+def main(argv):
+    root = ROOT
+    if len(argv) == 2 and argv[0] == "--root":
+        root = argv[1]
+    elif argv:
+        print("usage: update_readme.py [--root DIR]", file=sys.stderr)
+        return 2
+    readme = os.path.join(root, "README.md")
     text = open(readme).read()
     missing = []
 
     def fill(m):
-        path = os.path.join(ROOT, m.group(2))
+        path = os.path.join(root, m.group(2))
         if not os.path.exists(path):
             missing.append(m.group(2))
             return m.group(0)
@@ -41,4 +48,4 @@ def main():
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main(sys.argv[1:]))

@@ -18,3 +18,5 @@ endforeach()
 include(GoogleTest)
 # passive: with ctest -j, busy-waiting OpenMP threads of parallel test processes starve each other
 gtest_discover_tests(pcdist_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=passive")
+# scripts/update_readme.py (the README's generated tables) on a scratch README
+add_test(NAME scripts.update_readme COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_update_readme.py)
