@@ -49,7 +49,7 @@ else
   step "python3-pot / python3-scipy not installed: skipping the reference comparison (bash scripts/setup.sh installs them)"
 fi
 
-step "loss ablation: the reference upsampler trained with cd, emd and swd (quick configuration, ~12 min)"
+step "loss ablation: the reference upsampler trained with cd, emd and swd (quick configuration, ~5 min)"
 if [[ -f "$kitti/000000.bin" ]]; then bash scripts/ablation.sh "$kitti"; else bash scripts/ablation.sh; fi
 outputs+=("results/ablation.{json,md}" "results/ablation_views/" "plots/ablation.png")
 
