@@ -31,12 +31,14 @@
 //   a b^T for any eps: the result is returned in closed form (value, objectives, gradient, potentials
 //   all 0, zero iterations). The default eps would be 0 there; it is floored at the smallest positive
 //   normal double so that the reported eps is always > 0.
-// * Precision. Exponents s = (g_j - C_ij)/eps, their exponentials and short partial sums are computed
-//   in float when eps' >= 1e-3 and tolerance >= 1e-7, in double otherwise; longer sums always in double.
-//   Float doubles the SIMD width (~2x faster). Measured: float values agree with the double kernel to
-//   ~1e-7 relative, and its marginal error bottoms out around 1e-9..1e-8 (float rounding), hence the
-//   tolerance condition; for eps' < 1e-3 the exponents reach 1/eps' > 1e3 and float rounding of
-//   them (~1e-4 absolute) would become visible.
+// * Precision. Exponents s = log2(e) (g_j - C_ij)/eps, their 2^s and partial sums of up to 32 terms
+//   per SIMD lane are computed in float when eps' >= 1e-3 and tolerance >= 1e-7, in double otherwise;
+//   longer sums always in double. Float doubles the SIMD width (~2x faster). Measured at 4096
+//   uniform points: float and double values agree to ~1e-8 relative, and the float kernel still
+//   converges to a marginal error of 1e-7 (130 iterations; float rounding of the exponents sets its
+//   floor just below), hence the tolerance condition; for eps' < 1e-3 the exponents reach 1/eps' > 1e3
+//   and float rounding of them (~1e-4 absolute) would become visible. eps' below 1e-12 is refused: the
+//   exponents would leave the range of the vectorised 2^x (and Sinkhorn would need ~1/eps' iterations).
 // * Determinism. Every potential entry is computed by one thread from a full row; the only
 //   reductions (marginal error, value, dual objective) are serial sums over per-row results, so the
 //   result does not depend on the thread count.
@@ -48,9 +50,10 @@ constexpr std::string_view kFunction = "pcdist::metrics::sinkhorn";
 // Below this many cost evaluations a pass runs serially: each pass is one parallel region, and
 // waking the second thread (OMP_WAIT_POLICY=passive) cost more than it saved up to 1024 x 1024
 // (bench, 2026-12-13: 1024 random points 0.126 s with 1 thread, 0.158 s with 2; 2048: 0.47 vs 0.35 s).
-constexpr long kParallelMinWork = 1L << 21;
+constexpr std::int64_t kParallelMinWork = std::int64_t{1} << 21;
 constexpr double kFloatMinEpsilon = 1e-3;    // float kernel only for eps' >= this ...
 constexpr double kFloatMinTolerance = 1e-7;  // ... and a tolerance it can reach
+constexpr double kMinRelativeEpsilon = 1e-12;  // eps' below this is refused (see Precision)
 
 void validate_options(const SinkhornOptions& o) {
   if (!std::isfinite(o.epsilon) || o.epsilon < 0.0) {
@@ -127,7 +130,8 @@ void softmin(const Points<T>& p, const Points<T>& q, const std::vector<double>& 
   const long n = p.size, m = q.size;
   std::vector<T> col = column_offsets<T>(pot, eps);
   double drift = std::numeric_limits<double>::infinity();
-  if (memory != nullptr && memory->eps == eps) {
+  if (memory != nullptr && memory->eps == eps && memory->col.size() == col.size() &&
+      memory->lse2.size() == static_cast<std::size_t>(n)) {
     drift = 0.0;
     for (long k = 0; k < m; ++k) drift = std::max(drift, std::abs(static_cast<double>(col[k]) - memory->col[k]));
   }
@@ -136,7 +140,7 @@ void softmin(const Points<T>& p, const Points<T>& q, const std::vector<double>& 
   const detail::Columns<T> cols{q.x, q.y, q.z, col.data(), m};
   const auto l = static_cast<T>(std::numbers::log2e / eps);
   const double log2_m = std::log2(static_cast<double>(m));
-#pragma omp parallel if (n * m >= kParallelMinWork)
+#pragma omp parallel if (static_cast<std::int64_t>(n) * m >= kParallelMinWork)
   {
     std::vector<T> buf;
 #pragma omp for schedule(static)
@@ -290,7 +294,7 @@ std::vector<detail::Moments> soft_moments_all(const Points<T>& p, const Points<T
   const detail::Columns<T> cols{q.x, q.y, q.z, col.data(), m};
   const auto l = static_cast<T>(std::numbers::log2e / eps);
   std::vector<detail::Moments> out(static_cast<std::size_t>(n));
-#pragma omp parallel if (n * m >= kParallelMinWork)
+#pragma omp parallel if (static_cast<std::int64_t>(n) * m >= kParallelMinWork)
   {
     std::vector<T> buf(static_cast<std::size_t>(m));
 #pragma omp for schedule(static)
@@ -398,6 +402,12 @@ SinkhornResult sinkhorn(const Cloud& x, const Cloud& y, const SinkhornOptions& o
   // eps' = eps / diag^2; the relative default is compared as given: 1e-3 x diag^2 / diag^2 can round
   // to just below 1e-3 and would send the default to the 4-8x slower double kernel.
   const double relative = options.epsilon > 0.0 ? eps_abs / extent2 : options.relative_epsilon;
+  if (relative < kMinRelativeEpsilon) {
+    throw std::invalid_argument(fmt::format(
+        "{}: epsilon {} is {:.3g} x the squared bounding-box diagonal ({}), below {}: far too small for "
+        "entropic OT (iterations grow like 1/eps); use emd or emd_exact for unregularised transport",
+        kFunction, eps_abs, relative, extent2, kMinRelativeEpsilon));
+  }
   if (relative >= kFloatMinEpsilon && options.tolerance >= kFloatMinTolerance) {
     return solve<float>(x, y, centre, scale, eps_abs, options);
   }

@@ -24,7 +24,9 @@ namespace pcdist::metrics::detail {
 /// 1.5 x 2^M trick (M = mantissa bits: adding it rounds to an integer, and the integer sits in the
 /// low bits of the sum), 2^r on |r| <= 1/2 by a polynomial, times 2^k by adding k to the exponent
 /// field. k is clamped at -120 (float) / -1000 (double), so any t below gives a tiny normal number
-/// instead of a wrapped exponent: the log-sum-exps here always contain a term 2^0 = 1 next to it.
+/// instead of a wrapped exponent (valid while |t| < 2^22 / 2^51, which sinkhorn() guarantees by
+/// requiring eps' >= 1e-12). Next to what is summed the clamp is negligible: the two-pass sums contain
+/// a term 2^0 = 1, the one-pass sums are >= 2^-56 (sinkhorn.cpp, kMaxExponentDrift).
 /// The clamp is an integer max on purpose: a floating-point select is control flow that GCC cannot
 /// if-convert inside lane_sum for AVX2 (the loop would stay scalar, ~13x slower).
 /// float: degree-6 polynomial, a least-squares fit on Chebyshev nodes made for this file (max
@@ -86,8 +88,9 @@ struct Row {
 };
 
 /// sum_{k < size} term(k) for terms in [0, ~1], vectorised: one T accumulator per SIMD lane (a
-/// 512-bit vector's worth), flushed lane by lane into double every kChunk terms, so no float sum
-/// adds more than kChunk / lanes = 32 values; the lanes are summed in double once at the end.
+/// 512-bit vector's worth), flushed lane by lane into double every kChunk terms, so no lane adds more
+/// than kChunk / lanes values before a flush (32 in float, 64 in double); the lanes are summed in
+/// double once at the end.
 /// (An `omp simd reduction` per chunk would end each chunk with a serial horizontal sum, which
 /// measured ~25 % of the one-pass kernel's time.)
 inline constexpr long kChunk = 512;
@@ -148,8 +151,8 @@ inline double log2_sum_exp2(const Row<T>& p, const Columns<T>& q, T* buf) {
 
 /// log2 sum_k 2^(s_k) in one streaming pass, given an upper bound `shift` of the result (terms are
 /// 2^(s_k - shift) <= ~1, so nothing overflows and no maximum pass is needed). Returns -infinity
-/// when the sum is below 2^-64: the bound was too loose to trust next to the clamp at 2^-120, and
-/// the caller falls back to log2_sum_exp2.
+/// when the sum is below 2^-64 (the bound was too loose to trust next to the clamp at 2^-120) or
+/// above 2^32 (it was no bound), and the caller falls back to log2_sum_exp2.
 template <class T>
 inline double log2_sum_exp2_below(const Row<T>& p, const Columns<T>& q, T shift) {
   const T* __restrict qx = q.x;
@@ -162,7 +165,9 @@ inline double log2_sum_exp2_below(const Row<T>& p, const Columns<T>& q, T shift)
     const T dz = p.z - qz[k];
     return exp2_nonpositive((col[k] - shift) - p.l * (dx * dx + dy * dy + dz * dz));
   });
-  if (!(sum >= 0x1p-64) || !std::isfinite(sum)) return -std::numeric_limits<double>::infinity();
+  // A sum below 2^-64 means the bound was too loose to trust next to the clamp; above 2^32 it was
+  // not a bound at all (exponents could have wrapped). Both go back to the two-pass kernel.
+  if (!(sum >= 0x1p-64 && sum <= 0x1p32)) return -std::numeric_limits<double>::infinity();
   return static_cast<double>(shift) + std::log2(sum);
 }
 

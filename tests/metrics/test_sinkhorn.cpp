@@ -330,6 +330,29 @@ TEST(Sinkhorn, IterationBudgetIsAStatusNotAnException) {
   EXPECT_LE(ok.marginal_error, SinkhornOptions{}.tolerance);
 }
 
+// The budget runs out while the over-relaxed iteration is still relaxing (k > the 12-step rate probe,
+// far from the tolerance): the returned potentials must still give exact row marginals (f = softmin(g)).
+TEST(Sinkhorn, BudgetExhaustedWhileRelaxedKeepsRowsExact) {
+  const Cloud x = uniform_cloud(80, 94), y = clustered_cloud(70, 95);
+  for (const double tolerance : {1e-6, 1e-12}) {  // float and double kernels
+    SinkhornOptions o;
+    o.epsilon = 0.01;  // eps' > 1e-3: float kernel at tolerance 1e-6, double at 1e-12
+    o.tolerance = tolerance;
+    o.max_iterations = 20;
+    o.epsilon_scaling = false;
+    o.keep_potentials = true;
+    const SinkhornResult r = sinkhorn(x, y, o);
+    ASSERT_EQ(r.status, Status::max_iterations) << tolerance;
+    double worst = 0.0;
+    for (Eigen::Index i = 0; i < x.rows(); ++i) {
+      double row = 0.0;
+      for (Eigen::Index j = 0; j < y.rows(); ++j) row += std::exp((r.f(i) + r.g(j) - sq_dist(x, i, y, j)) / o.epsilon);
+      worst = std::max(worst, std::abs(row / static_cast<double>(y.rows()) - 1.0));  // n * sum_j P_ij
+    }
+    EXPECT_LT(worst, tolerance < 1e-7 ? 1e-10 : 1e-4) << tolerance;  // float: exponents rounded to ~1e-5
+  }
+}
+
 // ---- Gradients vs central finite differences. ----
 TEST(Sinkhorn, GradientOfRegularizedValueMatchesFiniteDifferences) {
   const Cloud x = uniform_cloud(12, 101), y = clustered_cloud(9, 102);
@@ -395,6 +418,9 @@ TEST(Sinkhorn, RejectsBadInputAndOptions) {
   expect_invalid(x, y, with([](auto& o) { o.max_iterations = -3; }), "max_iterations");
   expect_invalid(x, y, with([](auto& o) { o.tolerance = 0.0; }), "tolerance");
   expect_invalid(x, y, with([](auto& o) { o.tolerance = -1.0; }), "tolerance must be finite and > 0");
+  // eps far below the cloud's scale: refused (the vectorised 2^x and the iteration count both break down)
+  expect_invalid(x, y, with([](auto& o) { o.epsilon = 1e-15; }), "below 1e-12");
+  expect_invalid(x, y, with([](auto& o) { o.relative_epsilon = 1e-13; }), "use emd or emd_exact");
 }
 
 }  // namespace
