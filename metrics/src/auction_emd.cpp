@@ -564,6 +564,11 @@ class Auction {
     return static_cast<double>(pmax);
   }
 
+  std::vector<double> prices() const {
+    std::vector<double> p(static_cast<std::size_t>(n_));
+    for (std::int32_t j = 0; j < n_; ++j) p[static_cast<std::size_t>(j)] = static_cast<double>(price_of_object(j));
+    return p;
+  }
   T price_of_object(std::int32_t j) const {
     return price_[static_cast<std::size_t>(slot_of_[static_cast<std::size_t>(j)])];
   }
@@ -725,6 +730,7 @@ struct Outcome {
   int phases = 0;
   std::int64_t bids = 0;
   Status status = Status::converged;
+  std::vector<double> prices;  // of the auction that ran last
 };
 
 enum class Stage { done, budget, need_double };
@@ -794,6 +800,7 @@ Outcome solve(const Cloud& x, const Cloud& y, const AuctionEmdOptions& o) {
   const bool tree = x.rows() >= 512;  // leaf pruning pays off from a few hundred points
   Auction<float, Squared> single(x, y, g, tree);
   const Stage stage = run_stage(single, x, y, o, eps, out);
+  if (stage != Stage::need_double && o.keep_prices) out.prices = single.prices();
   if (stage == Stage::need_double) {
     Auction<double, Squared> precise(x, y, g, false);
     precise.take_state(single);
@@ -802,6 +809,7 @@ Outcome solve(const Cloud& x, const Cloud& y, const AuctionEmdOptions& o) {
     (void)precise.dual_scan(margin);
     precise.release_unhappy(eps);
     run_stage(precise, x, y, o, eps, out);
+    if (o.keep_prices) out.prices = precise.prices();
   }
   return out;
 }
@@ -824,6 +832,7 @@ AuctionEmdResult auction_emd(const Cloud& x, const Cloud& y, const AuctionEmdOpt
   result.gap_bound = out.gap;
   if (options.compute_gradient) result.gradient = assignment::assignment_gradient(x, y, out.assignment, options.cost);
   if (options.keep_assignment) result.assignment = std::move(out.assignment);
+  if (options.keep_prices) result.prices = std::move(out.prices);
   return result;
 }
 

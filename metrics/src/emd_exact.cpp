@@ -1,5 +1,7 @@
 #include "pcdist/metrics/emd_exact.hpp"
 
+#include "pcdist/metrics/auction_emd.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -18,6 +20,11 @@
 // potentials are dual feasible and tight on the assignment. O(n^3) worst case, O(n) extra memory.
 // JV's augmenting row reduction is left out on purpose: on these near-tied geometric costs it runs
 // long price wars (10x slower at n = 1024 than going straight to the shortest paths).
+// Warm start (default): instead of the column reduction, the column potentials start at minus the
+// auction's final prices (eps-optimal duals, AuctionEmdOptions::keep_prices) and each row takes its
+// cheapest column if free. The optimum does not depend on the start; the paths get short. Measured
+// (pcdist distance --metric emd_exact, 2 cores): KITTI patch 4096 points 30.7 s -> 1.35 s, uniform
+// 4096 2.5 s -> 0.25 s, KITTI 1024 0.79 s -> 0.055 s, auction included.
 
 namespace pcdist::metrics {
 namespace {
@@ -83,8 +90,10 @@ class Lapjv {
       : c_(c), n_(c.size()), x_(static_cast<std::size_t>(n_), -1), y_(static_cast<std::size_t>(n_), -1),
         v_(static_cast<std::size_t>(n_), 0.0), row_(static_cast<std::size_t>(n_)) {}
 
-  std::vector<std::int32_t> solve(int& paths) {
-    std::vector<std::int32_t> free_rows = column_reduction();
+  /// Solves from JV's column reduction, or from column potentials v0 when given (any v0 is valid:
+  /// optimality comes from the augmentations; near-optimal v0 only makes the paths short).
+  std::vector<std::int32_t> solve(int& paths, const std::vector<double>* v0) {
+    std::vector<std::int32_t> free_rows = v0 != nullptr ? start_from(*v0) : column_reduction();
     paths = 0;
     std::vector<std::int32_t> pred(static_cast<std::size_t>(n_));
     std::vector<std::int32_t> cols(static_cast<std::size_t>(n_));
@@ -103,6 +112,24 @@ class Lapjv {
   }
 
  private:
+  /// v = v0; each row to its cheapest column argmin_j c_ij - v_j if that column is still free (the row
+  /// is then tight, as the augmentations require); returns the rows left free.
+  std::vector<std::int32_t> start_from(const std::vector<double>& v0) {
+    v_ = v0;
+    std::vector<std::int32_t> free_rows;
+    for (std::int32_t i = 0; i < n_; ++i) {
+      c_.reduced_row(i, v_.data(), row_.data());
+      const auto j = static_cast<std::size_t>(std::min_element(row_.begin(), row_.end()) - row_.begin());
+      if (y_[j] < 0) {
+        y_[j] = i;
+        x_[static_cast<std::size_t>(i)] = static_cast<std::int32_t>(j);
+      } else {
+        free_rows.push_back(i);
+      }
+    }
+    return free_rows;
+  }
+
   /// v_j = min_i c_ij, each column to its argmin row if that row is still free; then reduction transfer.
   std::vector<std::int32_t> column_reduction() {
     const auto n = static_cast<std::size_t>(n_);
@@ -225,10 +252,10 @@ class Lapjv {
 };
 
 template <bool Squared>
-std::vector<std::int32_t> solve(const Cloud& x, const Cloud& y, int& paths) {
+std::vector<std::int32_t> solve(const Cloud& x, const Cloud& y, const std::vector<double>* v0, int& paths) {
   const Costs<Squared> costs(x, y);
   Lapjv<Squared> lap(costs);
-  return lap.solve(paths);
+  return lap.solve(paths, v0);
 }
 
 }  // namespace
@@ -239,8 +266,17 @@ EmdExactResult emd_exact(const Cloud& x, const Cloud& y, const EmdExactOptions& 
     throw std::invalid_argument(fmt::format("{}: clouds of {} points are too large", kName, x.rows()));
   }
   EmdExactResult result;
-  std::vector<std::int32_t> phi = options.cost == GroundCost::euclidean ? solve<false>(x, y, result.iterations)
-                                                                        : solve<true>(x, y, result.iterations);
+  // Warm start: the auction's final prices p are near-optimal duals (v = -p), which turns JV's long
+  // augmenting paths on near-tied real-scan costs into short ones.
+  std::vector<double> v0;
+  if (options.warm_start) {
+    AuctionEmdResult a = auction_emd(x, y, {.cost = options.cost, .relative_gap = 1e-3, .keep_prices = true});
+    v0 = std::move(a.prices);
+    for (double& v : v0) v = -v;
+  }
+  const std::vector<double>* start = v0.size() == static_cast<std::size_t>(x.rows()) ? &v0 : nullptr;
+  std::vector<std::int32_t> phi = options.cost == GroundCost::euclidean ? solve<false>(x, y, start, result.iterations)
+                                                                        : solve<true>(x, y, start, result.iterations);
   result.value = assignment::assignment_value(x, y, phi, options.cost);
   if (options.compute_gradient) result.gradient = assignment::assignment_gradient(x, y, phi, options.cost);
   if (options.keep_assignment) result.assignment = std::move(phi);

@@ -108,9 +108,11 @@ bool is_permutation(const std::vector<std::int32_t>& phi, Eigen::Index n) {
   return true;
 }
 
-// For n = 1..7, three seeds, both costs: the value equals the brute-force minimum over all n! bijections,
-// the returned assignment is a permutation whose mean cost is the value.
+// For n = 1..7, three seeds, both costs, with and without the auction's warm start: the value equals
+// the brute-force minimum over all n! bijections, the returned assignment is a permutation whose mean
+// cost is the value.
 TEST(EmdExact, MatchesBruteForceOverAllPermutations) {
+  for (const bool warm : {true, false})
   for (const GroundCost cost : {GroundCost::euclidean, GroundCost::squared_euclidean}) {
     for (Eigen::Index n = 1; n <= 7; ++n) {
       for (std::uint64_t seed = 1; seed <= 3; ++seed) {
@@ -119,6 +121,7 @@ TEST(EmdExact, MatchesBruteForceOverAllPermutations) {
         EmdExactOptions o;
         o.cost = cost;
         o.keep_assignment = true;
+        o.warm_start = warm;
         const auto r = emd_exact(x, y, o);
         const double expected = brute_force(x, y, cost);
         EXPECT_NEAR(r.value, expected, 1e-12 * (1.0 + expected)) << "n=" << n << " seed=" << seed;
@@ -132,8 +135,10 @@ TEST(EmdExact, MatchesBruteForceOverAllPermutations) {
   }
 }
 
-// n = 50..100 on uniform, clustered and scan-line clouds, both costs: equals the O(n^3) Hungarian.
+// n = 50..100 on uniform, clustered and scan-line clouds, both costs, warm and cold start: equals the
+// O(n^3) Hungarian.
 TEST(EmdExact, MatchesHungarianOnMediumClouds) {
+  for (const bool warm : {true, false}) {
   int seed = 7;
   for (const GroundCost cost : {GroundCost::euclidean, GroundCost::squared_euclidean}) {
     for (const Eigen::Index n : {50, 77, 100}) {
@@ -146,10 +151,12 @@ TEST(EmdExact, MatchesHungarianOnMediumClouds) {
       for (const auto& [x, y] : pairs) {
         EmdExactOptions o;
         o.cost = cost;
+        o.warm_start = warm;
         const double expected = hungarian(x, y, cost);
-        EXPECT_NEAR(emd_exact(x, y, o).value, expected, 1e-11 * (1.0 + expected)) << "n=" << n;
+        EXPECT_NEAR(emd_exact(x, y, o).value, expected, 1e-11 * (1.0 + expected)) << "n=" << n << " warm=" << warm;
       }
     }
+  }
   }
 }
 

@@ -23,6 +23,7 @@ struct AuctionEmdOptions {
   std::int64_t max_bids = 0;
   bool compute_gradient = false;  ///< fill AuctionEmdResult::gradient
   bool keep_assignment = false;   ///< fill AuctionEmdResult::assignment
+  bool keep_prices = false;       ///< fill AuctionEmdResult::prices
 };
 
 struct AuctionEmdResult {
@@ -34,6 +35,9 @@ struct AuctionEmdResult {
   /// Guaranteed: value - gap_bound <= exact EMD <= value (gap_bound = final epsilon, per point).
   double gap_bound = 0.0;
   std::vector<std::int32_t> assignment;  ///< phi: X index -> Y index, a bijection (keep_assignment)
+  /// Final object prices p_j in cost units (keep_prices): every person i is assigned within epsilon of
+  /// min_j c(x_i, y_j) + p_j, so v_j = -p_j are near-optimal column potentials (emd_exact starts from them).
+  std::vector<double> prices;
   CloudGradient gradient;                ///< d value / d X through the assignment, #X by 3
 };
 

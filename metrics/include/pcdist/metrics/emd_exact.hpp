@@ -15,6 +15,9 @@ struct EmdExactOptions {
   GroundCost cost = GroundCost::euclidean;
   bool compute_gradient = false;
   bool keep_assignment = false;
+  /// Start Jonker-Volgenant from the auction's final prices (near-optimal duals) instead of its column
+  /// reduction: same optimum, much shorter augmenting paths on real-scan patches.
+  bool warm_start = true;
 };
 
 struct EmdExactResult {
@@ -25,7 +28,8 @@ struct EmdExactResult {
   CloudGradient gradient;                ///< through the optimal assignment, #X by 3
 };
 
-/// Exact EMD by a shortest-augmenting-path assignment solver (Jonker-Volgenant family).
+/// Exact EMD by a shortest-augmenting-path assignment solver (Jonker-Volgenant family), started by
+/// default from the auction's prices (warm_start; the result is the exact optimum either way).
 /// @param x  n by 3;  @param y  n by 3 (#X == #Y required)
 /// @throws std::invalid_argument on empty clouds, NaN/Inf, #X != #Y
 /// @note O(n^3) worst case, O(n) memory beyond the cost rows computed on the fly; practical to ~8k.
