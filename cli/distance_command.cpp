@@ -3,7 +3,6 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
-#include <sstream>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -38,20 +37,12 @@ struct Input {
 };
 
 std::vector<std::string> parse_metric_list(const std::string& list) {
-  if (list == "all") return metrics::default_metric_names();
-  std::vector<std::string> names;
-  std::stringstream stream(list);
-  std::string name;
-  while (std::getline(stream, name, ',')) {
-    if (name == "all") {
-      for (const auto& n : metrics::default_metric_names()) names.push_back(n);
-      continue;
-    }
-    const auto& known = metrics::known_metric_names();
+  const std::vector<std::string> names = metrics::expand_metric_list(list);
+  const auto& known = metrics::known_metric_names();
+  for (const auto& name : names) {
     if (std::find(known.begin(), known.end(), name) == known.end()) {
       throw UsageError(fmt::format("--metric: unknown metric '{}' (known: {}, or all)", name, fmt::join(known, ", ")));
     }
-    if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
   }
   if (names.empty()) throw UsageError("--metric: empty list");
   return names;

@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
-#include <sstream>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -43,28 +42,13 @@ struct SensitivityArgs {
 // Seed streams derived from --seed (the sweep's repeats use mix_seed(seed, 0 .. 2R-1)).
 constexpr std::uint64_t kPatchStream = 1'000'001;
 
-std::vector<std::string> parse_metrics(const std::string& list) {
-  if (list == "all") return metrics::default_metric_names();
-  std::vector<std::string> names;
-  std::stringstream stream(list);
-  std::string name;
-  while (std::getline(stream, name, ',')) {
-    if (name == "all") {
-      for (const auto& n : metrics::default_metric_names()) names.push_back(n);
-    } else if (std::find(names.begin(), names.end(), name) == names.end()) {
-      names.push_back(name);
-    }
-  }
-  return names;  // unknown names are reported by validate_sweep_options
-}
-
 sensitivity::SweepOptions sweep_options(const SensitivityArgs& a) {
   sensitivity::SweepOptions o;
   o.perturbation = a.perturbation;
   o.levels = a.levels;
   o.max_level = a.max_level;
   o.repeats = a.repeats;
-  o.metrics = parse_metrics(a.metrics);
+  o.metrics = metrics::expand_metric_list(a.metrics);
   o.seed = a.seed;
   o.metric_settings.projections = a.projections;
   o.metric_settings.p = a.p;

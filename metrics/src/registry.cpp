@@ -1,6 +1,8 @@
 #include "pcdist/metrics/registry.hpp"
 
+#include <algorithm>
 #include <functional>
+#include <sstream>
 #include <map>
 #include <stdexcept>
 
@@ -88,6 +90,23 @@ const std::vector<std::string>& default_metric_names() {
 
 const std::vector<std::string>& known_metric_names() {
   static const std::vector<std::string> names = {"cd", "hd", "emd", "emd_exact", "sinkhorn", "swd", "sgw"};
+  return names;
+}
+
+std::vector<std::string> expand_metric_list(const std::string& list) {
+  std::vector<std::string> names;
+  auto add = [&](const std::string& name) {
+    if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+  };
+  std::stringstream stream(list);
+  std::string name;
+  while (std::getline(stream, name, ',')) {
+    if (name == "all") {
+      for (const auto& n : default_metric_names()) add(n);
+    } else {
+      add(name);
+    }
+  }
   return names;
 }
 

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "pcdist/metrics/auction_emd.hpp"
 #include "pcdist/metrics/chamfer.hpp"
@@ -65,6 +66,16 @@ TEST(MetricRegistry, NamesAndSizeRequirements) {
   EXPECT_EQ(known.size(), 7u);
   for (const std::string name : {"emd", "emd_exact", "sgw"}) EXPECT_TRUE(needs_equal_sizes(name)) << name;
   for (const std::string name : {"cd", "hd", "sinkhorn", "swd"}) EXPECT_FALSE(needs_equal_sizes(name)) << name;
+}
+
+TEST(MetricRegistry, MetricListsExpandAllAndDropDuplicates) {
+  EXPECT_EQ(expand_metric_list("all"), default_metric_names());
+  EXPECT_EQ(expand_metric_list("swd,cd,swd"), (std::vector<std::string>{"swd", "cd"}));
+  std::vector<std::string> all_and_exact = default_metric_names();
+  all_and_exact.push_back("emd_exact");
+  EXPECT_EQ(expand_metric_list("all,emd_exact,cd"), all_and_exact);
+  EXPECT_EQ(expand_metric_list("nope"), (std::vector<std::string>{"nope"}));  // checked by the caller
+  EXPECT_TRUE(expand_metric_list("").empty());
 }
 
 TEST(MetricRegistry, UnknownNameAndBadInputAreRefused) {

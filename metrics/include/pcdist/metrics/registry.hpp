@@ -39,6 +39,10 @@ struct MetricEvaluation {
 const std::vector<std::string>& default_metric_names();
 /// Every name evaluate_metric accepts: the six and emd_exact.
 const std::vector<std::string>& known_metric_names();
+/// A comma-separated list as the CLI takes it ("cd,swd", "all", "all,emd_exact") in order, "all"
+/// expanded to default_metric_names(), duplicates dropped. Names are not checked: callers report
+/// unknown ones against known_metric_names() in their own terms.
+std::vector<std::string> expand_metric_list(const std::string& list);
 /// True for metrics defined through a bijection or a plan between equal sizes (need #X == #Y).
 bool needs_equal_sizes(const std::string& name);
 
