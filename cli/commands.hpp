@@ -15,5 +15,6 @@ void add_render_command(CLI::App& app);
 void add_scanstats_command(CLI::App& app);
 void add_sensitivity_command(CLI::App& app);
 void add_upsample_command(CLI::App& app);
+void add_evaluate_command(CLI::App& app);
 
 }  // namespace pcdist::cli

@@ -49,9 +49,21 @@ else
   step "python3-pot / python3-scipy not installed: skipping the reference comparison (bash scripts/setup.sh installs them)"
 fi
 
+step "metric calibration: every metric on known corruptions of held-out ground-truth scans"
+if [[ -f "$kitti/000006.bin" ]]; then bash scripts/calibration.sh "$kitti"; else bash scripts/calibration.sh; fi
+outputs+=("results/calibration.{json,md,csv}" "plots/calibration.png")
+
 step "loss ablation: the reference upsampler trained with cd, emd and swd (quick configuration, ~5 min)"
 if [[ -f "$kitti/000000.bin" ]]; then bash scripts/ablation.sh "$kitti"; else bash scripts/ablation.sh; fi
 outputs+=("results/ablation.{json,md}" "results/ablation_views/" "plots/ablation.png")
+
+if [[ -f "$kitti/000006.bin" ]]; then
+  step "upsampling evaluation: the ablation's models and the baselines on held-out KITTI whole scans (pcdist evaluate)"
+  bash scripts/rescore_ablation.sh "$kitti"
+  outputs+=("results/upsampling_eval{,_patches}.md" "results/upsampling_eval/*.json")
+else
+  step "KITTI samples not found: skipping the upsampling evaluation on held-out real scans"
+fi
 
 /usr/bin/python3 scripts/update_readme.py
 echo

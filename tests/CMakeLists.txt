@@ -2,7 +2,7 @@
 file(GLOB_RECURSE PCDIST_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(pcdist_tests ${PCDIST_TEST_SOURCES})
 target_include_directories(pcdist_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pcdist_tests PRIVATE pcdist::metrics pcdist::lidar pcdist::perturb pcdist::sensitivity pcdist::upsampler GTest::gtest_main
+target_link_libraries(pcdist_tests PRIVATE pcdist::metrics pcdist::lidar pcdist::perturb pcdist::evaluate pcdist::sensitivity pcdist::upsampler GTest::gtest_main
   nlohmann_json::nlohmann_json fmt::fmt pcdist_warnings)
 target_compile_definitions(pcdist_tests PRIVATE
   PCDIST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -1,0 +1,8 @@
+# pcdist::evaluate — scoring an upsampled scan against its ground truth (F-score, ring recall, range image,
+# voxels, bootstrap intervals). Torch-free: `pcdist evaluate` scores files written by any method.
+file(GLOB PCDIST_EVALUATE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(pcdist_evaluate ${PCDIST_EVALUATE_SOURCES})
+add_library(pcdist::evaluate ALIAS pcdist_evaluate)
+target_include_directories(pcdist_evaluate PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(pcdist_evaluate PUBLIC pcdist::metrics pcdist::lidar nlohmann_json::nlohmann_json
+  PRIVATE fmt::fmt pcdist_warnings)

@@ -1,0 +1,220 @@
+#include "pcdist/evaluate/scan_evaluation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "pcdist/evaluate/nearest_ring.hpp"
+#include "pcdist/metrics/auction_emd.hpp"
+#include "pcdist/metrics/nearest_neighbors.hpp"
+#include "pcdist/metrics/sliced_wasserstein.hpp"
+#include "pcdist/metrics/subsample.hpp"
+#include "pcdist/metrics/validation.hpp"
+
+namespace pcdist::evaluate {
+namespace {
+
+constexpr const char* kFunction = "pcdist::evaluate::evaluate_scan";
+
+bool is_scored(const std::vector<char>* select, Eigen::Index i) { return !select || (*select)[static_cast<std::size_t>(i)]; }
+
+Cloud scored_rows(const Cloud& c, const std::vector<char>* select) {
+  if (!select) return c;
+  Eigen::Index n = 0;
+  for (char s : *select) n += s ? 1 : 0;
+  Cloud out(n, 3);
+  Eigen::Index k = 0;
+  for (Eigen::Index i = 0; i < c.rows(); ++i)
+    if ((*select)[static_cast<std::size_t>(i)]) out.row(k++) = c.row(i);
+  return out;
+}
+
+template <class T>
+std::vector<T> scored_values(const std::vector<T>& v, const std::vector<char>* select) {
+  if (!select) return v;
+  std::vector<T> out;
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if ((*select)[i]) out.push_back(v[i]);
+  return out;
+}
+
+void validate(const Cloud& prediction, const Cloud& truth, const std::vector<int>& truth_ring, const RingSplit& split,
+              const EvaluationOptions& o, const ScoredPoints& scored) {
+  metrics::require_valid_cloud(prediction, kFunction, "prediction");
+  metrics::require_valid_cloud(truth, kFunction, "truth");
+  if (truth_ring.size() != static_cast<std::size_t>(truth.rows()))
+    throw std::invalid_argument(fmt::format("{}: {} ring ids for {} ground-truth points", kFunction, truth_ring.size(), truth.rows()));
+  if (split.point_dropped.size() != truth_ring.size())
+    throw std::invalid_argument(fmt::format("{}: the ring split covers {} points, the ground truth has {}", kFunction,
+                                            split.point_dropped.size(), truth.rows()));
+  if (o.taus.empty()) throw std::invalid_argument(fmt::format("{}: no tau given", kFunction));
+  for (double t : o.taus)
+    if (!(t > 0.0) || !std::isfinite(t)) throw std::invalid_argument(fmt::format("{}: tau must be finite and > 0, got {}", kFunction, t));
+  if (o.emd_points < 1) throw std::invalid_argument(fmt::format("{}: emd_points must be >= 1, got {}", kFunction, o.emd_points));
+  if (o.swd_projections < 1)
+    throw std::invalid_argument(fmt::format("{}: swd_projections must be >= 1, got {}", kFunction, o.swd_projections));
+  if (scored.prediction && scored.prediction->size() != static_cast<std::size_t>(prediction.rows()))
+    throw std::invalid_argument(fmt::format("{}: prediction selection has the wrong size", kFunction));
+  if (scored.truth && scored.truth->size() != static_cast<std::size_t>(truth.rows()))
+    throw std::invalid_argument(fmt::format("{}: truth selection has the wrong size", kFunction));
+}
+
+}  // namespace
+
+std::string tau_key(double tau) { return fmt::format("{}", tau); }
+
+ScanEvaluation evaluate_scan(const Cloud& prediction, const Cloud& truth, const std::vector<int>& truth_ring,
+                             const RingSplit& split, const EvaluationOptions& o, const ScoredPoints& scored) {
+  validate(prediction, truth, truth_ring, split, o, scored);
+  ScanEvaluation e;
+  const auto nn = metrics::bidirectional_nearest_neighbors(prediction, truth);
+  const auto& p2t = nn.x_to_y.squared_distance;
+  const auto& t2p = nn.y_to_x.squared_distance;
+
+  // distances
+  double sum_p = 0.0, sum_t = 0.0, max_p = 0.0, max_t = 0.0;
+  for (Eigen::Index i = 0; i < prediction.rows(); ++i)
+    if (is_scored(scored.prediction, i)) ++e.prediction_points, sum_p += p2t[static_cast<std::size_t>(i)], max_p = std::max(max_p, p2t[static_cast<std::size_t>(i)]);
+  for (Eigen::Index j = 0; j < truth.rows(); ++j)
+    if (is_scored(scored.truth, j)) ++e.truth_points, sum_t += t2p[static_cast<std::size_t>(j)], max_t = std::max(max_t, t2p[static_cast<std::size_t>(j)]);
+  if (e.prediction_points == 0 || e.truth_points == 0)
+    throw std::invalid_argument(fmt::format("{}: no scored point in the prediction or the ground truth", kFunction));
+  e.cd = sum_p / static_cast<double>(e.prediction_points) + sum_t / static_cast<double>(e.truth_points);
+  e.hd = std::sqrt(std::max(max_p, max_t));
+
+  const Cloud p_scored = scored_rows(prediction, scored.prediction);
+  const Cloud t_scored = scored_rows(truth, scored.truth);
+  e.emd_points = std::min({p_scored.rows(), t_scored.rows(), o.emd_points});
+  const auto emd = metrics::auction_emd(metrics::subsample(p_scored, e.emd_points, o.seed),
+                                        metrics::subsample(t_scored, e.emd_points, o.seed + 1));
+  e.emd = emd.value;
+  e.emd_gap_bound = emd.gap_bound;
+  metrics::SlicedWassersteinOptions swd;
+  swd.projections = o.swd_projections;
+  swd.seed = o.seed;
+  e.swd = metrics::sliced_wasserstein(p_scored, t_scored, swd).value;
+
+  // F-score and ring recall
+  std::vector<char> dropped_select(truth_ring.size()), kept_select(truth_ring.size());
+  for (std::size_t j = 0; j < truth_ring.size(); ++j) {
+    const bool s = is_scored(scored.truth, static_cast<Eigen::Index>(j));
+    dropped_select[j] = s && split.point_dropped[j];
+    kept_select[j] = s && !split.point_dropped[j];
+    e.dropped_points += dropped_select[j] ? 1 : 0;
+    e.kept_points += kept_select[j] ? 1 : 0;
+  }
+  e.taus = o.taus;
+  for (double tau : o.taus) {
+    e.fscore.push_back(precision_recall(p2t, t2p, tau, scored.prediction, scored.truth));
+    e.dropped_recall.push_back(fraction_within(t2p, tau, &dropped_select));
+    e.kept_recall.push_back(fraction_within(t2p, tau, &kept_select));
+  }
+
+  // rings: the prediction's points go to the nearest ground-truth line
+  const auto fits = fit_ring_ids(truth, truth_ring);
+  const auto prediction_ring = nearest_rings(prediction, fits);
+  const auto rings = fits.size();
+  e.truth_per_ring.assign(rings, 0);
+  e.prediction_per_ring.assign(rings, 0);
+  for (std::size_t j = 0; j < truth_ring.size(); ++j)
+    if (is_scored(scored.truth, static_cast<Eigen::Index>(j))) ++e.truth_per_ring[static_cast<std::size_t>(truth_ring[j])];
+  for (std::size_t i = 0; i < prediction_ring.size(); ++i)
+    if (is_scored(scored.prediction, static_cast<Eigen::Index>(i))) ++e.prediction_per_ring[static_cast<std::size_t>(prediction_ring[i])];
+  double kept_p = 0, kept_t = 0, dropped_p = 0, dropped_t = 0;
+  for (std::size_t r = 0; r < rings; ++r) {
+    const bool kept = r < split.ring_kept.size() && split.ring_kept[r];
+    if (e.truth_per_ring[r] > 0) (kept ? e.kept_rings : e.dropped_rings) += 1;
+    (kept ? kept_p : dropped_p) += static_cast<double>(e.prediction_per_ring[r]);
+    (kept ? kept_t : dropped_t) += static_cast<double>(e.truth_per_ring[r]);
+  }
+  e.kept_ring_balance = kept_t > 0 ? kept_p / kept_t : 0.0;
+  e.dropped_ring_balance = dropped_t > 0 ? dropped_p / dropped_t : 0.0;
+
+  // range image
+  lidar::RangeImageOptions image = o.range_image;
+  image.height = std::max(image.height, static_cast<int>(rings));
+  std::vector<char> row_dropped(rings);
+  for (std::size_t r = 0; r < rings; ++r) row_dropped[r] = !(r < split.ring_kept.size() && split.ring_kept[r]);
+  e.range = compare_range_images(p_scored, scored_values(prediction_ring, scored.prediction), t_scored,
+                                 scored_values(truth_ring, scored.truth), row_dropped, image);
+  e.voxel = voxel_overlap(prediction, truth, o.voxel_m, scored.prediction, scored.truth);
+  return e;
+}
+
+nlohmann::json to_json(const ScanEvaluation& e) {
+  using nlohmann::json;
+  auto optional = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
+  json fscore = json::object(), dropped = json::object(), kept = json::object();
+  for (std::size_t k = 0; k < e.taus.size(); ++k) {
+    const auto key = tau_key(e.taus[k]);
+    fscore[key] = {{"precision", e.fscore[k].precision}, {"recall", e.fscore[k].recall}, {"f", e.fscore[k].f}};
+    dropped[key] = optional(e.dropped_recall[k]);
+    kept[key] = optional(e.kept_recall[k]);
+  }
+  json per_ring = json::array();
+  for (std::size_t r = 0; r < e.truth_per_ring.size(); ++r) {
+    if (e.truth_per_ring[r] == 0 && e.prediction_per_ring[r] == 0) continue;
+    per_ring.push_back({{"ring", r}, {"truth", e.truth_per_ring[r]}, {"prediction", e.prediction_per_ring[r]}});
+  }
+  return {{"points", {{"prediction", e.prediction_points}, {"truth", e.truth_points}}},
+          {"cd", e.cd},
+          {"hd", e.hd},
+          {"emd", e.emd},
+          {"emd_points", e.emd_points},
+          {"emd_gap_bound", e.emd_gap_bound},
+          {"swd", e.swd},
+          {"fscore", fscore},
+          {"dropped_rings", {{"recall", dropped}, {"rings", e.dropped_rings}, {"points", e.dropped_points}}},
+          {"kept_rings", {{"recall", kept}, {"rings", e.kept_rings}, {"points", e.kept_points}}},
+          {"range_mae", e.range.mae_m},
+          {"range_image",
+           {{"height", e.range.height},
+            {"width", e.range.width},
+            {"cells_both", e.range.both},
+            {"cells_truth_only", e.range.truth_only},
+            {"cells_prediction_only", e.range.prediction_only},
+            {"dropped_rows_mae", e.range.dropped_mae_m},
+            {"dropped_rows_cells_both", e.range.dropped_both},
+            {"dropped_rows_cells_truth_only", e.range.dropped_truth_only}}},
+          {"voxel",
+           {{"size_m", e.voxel.size_m},
+            {"iou", e.voxel.iou},
+            {"precision", e.voxel.precision},
+            {"recall", e.voxel.recall},
+            {"f1", e.voxel.f1},
+            {"prediction_voxels", e.voxel.prediction_voxels},
+            {"truth_voxels", e.voxel.truth_voxels},
+            {"common_voxels", e.voxel.common_voxels}}},
+          {"ring_balance", {{"kept", e.kept_ring_balance}, {"dropped", e.dropped_ring_balance}, {"per_ring", per_ring}}}};
+}
+
+nlohmann::json conventions(const EvaluationOptions& o, const std::string& split_method, const std::string& masking) {
+  return {
+      {"units", "metres, sensor frame; nothing is normalised (no quantity of the ground truth scales anything)"},
+      {"cd", "squared: mean_p min_t d^2 + mean_t min_p d^2, m^2 (sum of the two means)"},
+      {"hd", "symmetric Hausdorff max(max_p min_t d, max_t min_p d), not squared, m"},
+      {"emd", fmt::format("auction EMD (1/n) sum d(p_i, t_phi(i)), Euclidean, relative gap 1e-3, on uniform random "
+                          "subsamples of both sides to n = min(#prediction, #truth, {}) points (seeds {} and {})",
+                          o.emd_points, o.seed, o.seed + 1)},
+      {"swd", fmt::format("sliced W1 (p = 1), L = {} directions from seed {}, unequal sizes through quantile functions",
+                          o.swd_projections, o.seed)},
+      {"fscore", "precision = share of predicted points with a ground-truth point at distance < tau, recall = share of "
+                 "ground-truth points with a predicted point at distance < tau, f = 2PR/(P+R)"},
+      {"tau_m", o.taus},
+      {"dropped_rings", "recall per tau on the ground-truth points of the rings the low-resolution input lacks"},
+      {"kept_rings", "recall per tau on the ground-truth points of the rings the low-resolution input has"},
+      {"ring_split", split_method},
+      {"range_mae", fmt::format("mean |range_pred - range_truth| (range = ||p||, m) over the cells of a {} x {} range "
+                                "image (rows = ground-truth rings, predicted points to the nearest fitted ring line; "
+                                "columns = azimuth over the full circle) hit in both; nearest point per cell",
+                                o.range_image.height, o.range_image.width)},
+      {"voxel", fmt::format("occupied cells floor(p / {} m): iou, precision = common / predicted, recall = common / "
+                            "ground truth, f1", o.voxel_m)},
+      {"ring_balance", "points per ground-truth ring, prediction / ground truth, summed over the kept and the dropped "
+                       "rings (1 is right; duplicating the input gives 2 and 0)"},
+      {"masked", masking}};
+}
+
+}  // namespace pcdist::evaluate
