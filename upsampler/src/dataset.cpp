@@ -11,6 +11,7 @@
 #include "pcdist/lidar/rings.hpp"
 #include "pcdist/lidar/sensor.hpp"
 #include "pcdist/lidar/simulator.hpp"
+#include "pcdist/upsampler/input_normalizer.hpp"
 
 namespace pcdist::upsampler {
 
@@ -92,12 +93,14 @@ std::vector<PatchPair> make_pairs(const std::vector<ScanData>& scans, std::int64
       last_error = fmt::format("{}: {}", scans[s].name, e.what());
       continue;
     }
-    for (const auto& p : patches) {
+    for (auto& p : patches) {
+      const InputNormalizer normalizer = normalizer_of(p.low);
       PatchPair pair;
-      pair.input = lidar::normalized(p.low, p);
-      pair.target = lidar::normalized(p.full, p);
-      pair.centre = p.centre;
-      pair.scale = p.scale;
+      pair.input = normalizer.apply(p.low);
+      pair.target = normalizer.apply(p.full);
+      pair.input_points = std::move(p.low);
+      pair.centre = normalizer.centre;
+      pair.scale = normalizer.scale;
       pair.scan = static_cast<int>(s);
       out.push_back(std::move(pair));
     }

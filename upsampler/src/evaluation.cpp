@@ -11,6 +11,7 @@
 #include "pcdist/metrics/hausdorff.hpp"
 #include "pcdist/metrics/sliced_wasserstein.hpp"
 #include "pcdist/upsampler/checkpoint.hpp"
+#include "pcdist/upsampler/input_normalizer.hpp"
 #include "pcdist/upsampler/losses.hpp"
 #include "pcdist/upsampler/network.hpp"
 #include "pcdist/upsampler/training.hpp"
@@ -32,8 +33,7 @@ PatchScores score_patch(const Cloud& pred, const Cloud& target, const Eigen::Vec
   s.emd_m = s.emd * scale;
   s.swd_m = s.swd * scale;
   if (beams) {
-    Cloud metres = (pred * static_cast<float>(scale)).rowwise() + centre.cast<float>().transpose();
-    const auto f = scanline_fidelity(metres, *beams);
+    const auto f = scanline_fidelity(InputNormalizer{centre, scale}.invert(pred), *beams);
     s.fidelity = f.mean;
     s.off_line = f.off_line;
     s.coverage = coverage(pred, target);
@@ -48,12 +48,14 @@ nlohmann::json to_json(const PatchScores& s) {
           {"fidelity", s.fidelity}, {"off_line", s.off_line}, {"coverage", s.coverage}};
 }
 
-void dump(const std::string& dir, const std::string& name, const Cloud& normalised, const PatchPair& p) {
+void dump(const std::string& dir, const std::string& name, const Cloud& metres) {
   std::filesystem::create_directories(dir);
   lidar::PointFile f;
-  f.points = (normalised * static_cast<float>(p.scale)).rowwise() + p.centre.cast<float>().transpose();
+  f.points = metres;
   lidar::write_point_file(std::filesystem::path(dir) / (name + ".xyz"), f);
 }
+
+InputNormalizer normalizer(const PatchPair& p) { return {p.centre, p.scale}; }
 }  // namespace
 
 nlohmann::json evaluate_model(const EvalOptions& o) {
@@ -101,9 +103,9 @@ nlohmann::json evaluate_model(const EvalOptions& o) {
     sum.cd_m += s.cd_m, sum.hd_m += s.hd_m, sum.emd_m += s.emd_m, sum.swd_m += s.swd_m;
     sum.fidelity += s.fidelity, sum.off_line += s.off_line, sum.coverage += s.coverage;
     if (!o.dump_dir.empty() && static_cast<int>(i) == o.dump_patch) {
-      dump(o.dump_dir, "input", p.input, p);
-      dump(o.dump_dir, "output", pred, p);
-      dump(o.dump_dir, "target", p.target, p);
+      dump(o.dump_dir, "input", p.input_points);
+      dump(o.dump_dir, "output", normalizer(p).invert(pred));
+      dump(o.dump_dir, "target", normalizer(p).invert(p.target));
     }
   }
   const double k = static_cast<double>(pairs.size());
@@ -111,10 +113,8 @@ nlohmann::json evaluate_model(const EvalOptions& o) {
                    sum.emd_m / k,    sum.swd_m / k,    sum.fidelity / k, sum.off_line / k, sum.coverage / k};
   // the ground truth's own fidelity (how well the fitted beams describe the real points)
   double gt_fidelity = 0;
-  for (const auto& p : pairs) {
-    Cloud metres = (p.target * static_cast<float>(p.scale)).rowwise() + p.centre.cast<float>().transpose();
-    gt_fidelity += scanline_fidelity(metres, beams[static_cast<std::size_t>(p.scan)]).mean;
-  }
+  for (const auto& p : pairs)
+    gt_fidelity += scanline_fidelity(normalizer(p).invert(p.target), beams[static_cast<std::size_t>(p.scan)]).mean;
   nlohmann::json out;
   out["model"] = o.baseline ? std::string("baseline: input duplicated") : o.model;
   out["loss"] = o.baseline ? std::string("none") : std::string(to_string(meta.loss));
@@ -131,6 +131,8 @@ nlohmann::json evaluate_model(const EvalOptions& o) {
   out["ground_truth_fidelity"] = gt_fidelity / k;
   out["per_patch"] = per_patch;
   out["definitions"] = {
+      {"normalised", "patch coordinates (p - c) / scale_m, c and scale_m the centroid and radius of the patch's input "
+                     "points (the target never enters); metres = normalised * scale_m"},
       {"cd", "mean_x min_y d^2 + mean_y min_x d^2, normalised patch (cd_m2: m^2)"},
       {"hd", "symmetric Hausdorff, not squared"},
       {"emd", "auction EMD, Euclidean, (1/n) sum d(x_i, y_phi(i))"},

@@ -9,7 +9,9 @@
 
 #include <fmt/format.h>
 
+#include "pcdist/metrics/validation.hpp"
 #include "pcdist/upsampler/checkpoint.hpp"
+#include "pcdist/upsampler/input_normalizer.hpp"
 #include "pcdist/upsampler/losses.hpp"
 #include "pcdist/upsampler/network.hpp"
 #include "pcdist/upsampler/training.hpp"
@@ -24,6 +26,7 @@ Cloud upsample_scan(const std::string& model, const Cloud& scan, UpsampleStats* 
   const Eigen::Index N = scan.rows(), n = meta.config.patch_points;
   if (N < n)
     throw std::runtime_error(fmt::format("scan has {} points, the model ({}) needs at least {}", N, model, n));
+  metrics::require_valid_cloud(scan, "pcdist::upsampler::upsample_scan", "scan");
   // cover the scan with overlapping n-point patches
   std::vector<Eigen::Index> order(static_cast<std::size_t>(N));
   std::iota(order.begin(), order.end(), 0);
@@ -57,29 +60,22 @@ Cloud upsample_scan(const std::string& model, const Cloud& scan, UpsampleStats* 
   for (std::size_t p0 = 0; p0 < patches.size(); p0 += batch) {
     const std::size_t p1 = std::min(patches.size(), p0 + batch);
     auto in = torch::empty({static_cast<std::int64_t>(p1 - p0), n, 3}, torch::kFloat);
-    std::vector<Eigen::Vector3d> centre(p1 - p0);
-    std::vector<double> scale(p1 - p0);
+    std::vector<InputNormalizer> normalizers;
     for (std::size_t p = p0; p < p1; ++p) {
       Cloud c(n, 3);
       for (Eigen::Index j = 0; j < n; ++j) c.row(j) = scan.row(patches[p][static_cast<std::size_t>(j)]);
-      const Eigen::Vector3d mean = c.cast<double>().colwise().mean().transpose();
-      double r = 0;
-      for (Eigen::Index j = 0; j < n; ++j) r = std::max(r, (c.row(j).cast<double>().transpose() - mean).norm());
-      r = std::max(r, 1e-6);
-      Cloud normed = ((c.cast<double>().rowwise() - mean.transpose()) / r).cast<float>();
+      normalizers.push_back(normalizer_of(c));
+      const Cloud normed = normalizers.back().apply(c);
       std::copy(normed.data(), normed.data() + normed.size(), in[static_cast<std::int64_t>(p - p0)].data_ptr<float>());
-      centre[p - p0] = mean;
-      scale[p - p0] = r;
     }
-    const auto pred = net->forward(in).contiguous();
+    const auto pred = net->forward(in);
     for (std::size_t p = p0; p < p1; ++p) {
-      const float* q = pred[static_cast<std::int64_t>(p - p0)].data_ptr<float>();
+      const Cloud metres = normalizers[p - p0].invert(to_cloud(pred, static_cast<std::int64_t>(p - p0)));
       for (Eigen::Index j = 0; j < n; ++j) {
         const Eigen::Index m = patches[p][static_cast<std::size_t>(j)];
         if (owner[static_cast<std::size_t>(m)] != static_cast<int>(p)) continue;
-        for (int s = 0; s < 2; ++s)
-          for (int a = 0; a < 3; ++a)
-            out(2 * m + s, a) = static_cast<float>(q[(2 * j + s) * 3 + a] * scale[p - p0] + centre[p - p0][a]);
+        out.row(2 * m) = metres.row(2 * j);
+        out.row(2 * m + 1) = metres.row(2 * j + 1);
       }
     }
   }

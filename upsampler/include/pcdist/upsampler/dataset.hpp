@@ -7,7 +7,10 @@
 /// scan: the last `val_scans` scans (sorted by file name / seed) are held out. For `kitti:../shared/data/kitti`
 /// (frames 000000-000007) that is training on 000000-000005 and validation on 000006-000007.
 /// A pair is an extract_patch pair (lidar/patches.hpp): input = n points of the kept (even) rings, target =
-/// the 2n-point full-resolution patch; both normalised by the full patch's centre and scale.
+/// the 2n-point full-resolution patch; both normalised by the INPUT's normaliser (input_normalizer.hpp:
+/// centroid and radius of the n input points), the one `upsample run` uses. Nothing of the target (its
+/// dropped-ring points, centre, size or extent) enters the input or its normaliser (lidar::Patch::centre
+/// and scale, which are the full patch's, are not used).
 
 #include <cstdint>
 #include <string>
@@ -45,17 +48,26 @@ struct ScanSplit {
 ///   that cannot be read; std::invalid_argument for val_scans < 1.
 ScanSplit load_scans(const DataSpec& spec);
 
-/// One normalised training / evaluation pair.
+/// One normalised training / evaluation pair. With N = normalizer_of(input_points) (input_normalizer.hpp):
+/// input = N.apply(input_points), target = N.apply(full patch), centre = N.centre, scale = N.scale.
 struct PatchPair {
-  Cloud input;    ///< n by 3, normalised: (p - centre) / scale
-  Cloud target;   ///< 2n by 3, normalised
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-  double scale = 1.0;
-  int scan = 0;   ///< index into the scan list it came from
+  Cloud input_points;  ///< n by 3, metres: the input's scan rows as they are (what `upsample run` is given)
+  Cloud input;         ///< n by 3, normalised: (p - centre) / scale; the network's input, bit for bit
+  Cloud target;        ///< 2n by 3, normalised with the input's centre and scale (may leave the unit ball)
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< centroid of input_points, metres
+  double scale = 1.0;  ///< radius of input_points about centre, metres (>= kMinInputScale); metres = normalised * scale
+  int scan = 0;        ///< index into the scan list it came from
 };
 
-/// `per_scan` pairs of n input points from every scan (lidar::extract_patches, seed `seed` xor scan index).
-/// Scans too small for a patch are skipped; @throws std::runtime_error when no scan gives a patch.
+/// `per_scan` pairs of n input points from every scan (lidar::extract_patches, seed `seed` xor scan index),
+/// each normalised by its input (see PatchPair).
+/// @param scans full-resolution scans with ring ids; the even rings are kept as the input
+/// @param n input points per patch (the target has 2n)
+/// @return the pairs, scan by scan; deterministic in (scans, n, per_scan, seed)
+/// @throws std::runtime_error when no scan gives a patch (scans too small for one are skipped; the message is
+///   the last scan's reason), std::invalid_argument from lidar::extract_patches for bad scans or n < 1
+/// @note The input points, and so input, centre and scale, depend only on the kept-ring points of a scan:
+///   moving or changing its dropped-ring points changes the targets alone.
 std::vector<PatchPair> make_pairs(const std::vector<ScanData>& scans, std::int64_t n, int per_scan, std::uint64_t seed);
 
 }  // namespace pcdist::upsampler

@@ -2,7 +2,10 @@
 /// @file evaluation.hpp
 /// Scoring upsampled patches: CD, HD, EMD, SWD (DESIGN.md section 4; pcdist::metrics, the same code as the
 /// losses), normalised and in metres, plus scan-line fidelity and coverage (scanline_fidelity.hpp).
-/// Torch-free interface.
+/// "Normalised" is the frame of the network's input: every patch (prediction and target alike) is mapped by
+/// its input's normaliser (input_normalizer.hpp: centroid and radius of the n input points, PatchPair's
+/// centre and scale), so the network is never told where the target is, and a score in metres is the
+/// normalised score times that input radius. Torch-free interface.
 
 #include <cstdint>
 #include <string>
@@ -18,15 +21,18 @@ namespace pcdist::upsampler {
 
 struct PatchScores {
   double cd = 0, hd = 0, emd = 0, swd = 0;          ///< normalised patch coordinates
-  double cd_m = 0, hd_m = 0, emd_m = 0, swd_m = 0;  ///< metres (cd: m^2 = cd * scale^2; others * scale)
+  double cd_m = 0, hd_m = 0, emd_m = 0, swd_m = 0;  ///< metres (cd: m^2 = cd * scale^2; others * scale; scale: the input's)
   double fidelity = 0, off_line = 0;                ///< scan-line fidelity (beams given), beam spacings
   double coverage = 0;                              ///< fraction of target points covered
 };
 
 /// Scores a prediction against its target. cd squared; emd auction (relative gap 1e-3) with #pred = #target;
-/// swd p = 1, L = 100, seed 0 (fixed: every model is scored on the same directions).
+/// swd p = 1, L = 100, seed 0 (fixed: every model is scored on the same directions). Metres: cd_m = cd scale^2,
+/// the others times scale; fidelity is measured on InputNormalizer{centre, scale}.invert(prediction).
 /// @param prediction, target normalised, #prediction = #target = 2n
+/// @param centre, scale the input's normaliser (PatchPair::centre, PatchPair::scale), metres
 /// @param beams if null, fidelity and coverage are not computed (validation during training)
+/// @throws std::invalid_argument from pcdist::metrics for empty, non-finite or unequal-size clouds
 PatchScores score_patch(const Cloud& prediction, const Cloud& target, const Eigen::Vector3d& centre, double scale,
                         const BeamLines* beams);
 
@@ -44,7 +50,10 @@ struct EvalOptions {
   int threads = 0;
 };
 
-/// Evaluates a model (or the baseline) on the patches of a split.
+/// Evaluates a model (or the baseline) on the patches of a split: make_pairs (dataset.hpp) draws the pairs,
+/// the network gets each pair's input (normalised by the input alone, as in `upsample run` and training) and
+/// its output is scored against the target normalised the same way. dump_dir: input.xyz holds the input's scan
+/// rows as they are, output.xyz and target.xyz are mapped back to metres with the input's normaliser.
 /// @return {"model", "loss", "config", "data", "split", "patches", "per_patch": [...], "overall": {mean of every
 ///   score}, "definitions": {...}}
 nlohmann::json evaluate_model(const EvalOptions& options);

@@ -17,12 +17,19 @@ struct UpsampleStats {
 };
 
 /// Upsamples a whole low-resolution scan 2x. The scan is covered by patches of the model's n points (centre:
-/// the next uncovered point in a seeded order, members: its n nearest points), so patches overlap. Each patch
-/// is normalised by its own centroid and radius and run through the network; every input point is owned by
-/// the patch whose centre is nearest to it, and its two outputs (network rows 2j, 2j+1 of its position j)
-/// are taken from that patch only. Output rows 2i, 2i+1 come from input row i: exactly 2 N points.
+/// the next uncovered point in a seeded order, members: its n nearest points, in scan order), so patches
+/// overlap. Each patch is normalised by its own centroid and radius (normalizer_of, input_normalizer.hpp: the
+/// normalisation training and evaluation give the network) and run through the network, whose output is
+/// mapped back to metres with the same normaliser; every input point is owned by the patch whose centre is
+/// nearest to it, and its two outputs (network rows 2j, 2j+1 of its position j) are taken from that patch
+/// only. Output rows 2i, 2i+1 come from input row i: exactly 2 N points. For N = n the one patch is the
+/// whole scan in its order, so the output is what `eval` predicts for a pair with these input points.
 /// @param scan N by 3, metres, N >= n
-/// @throws std::runtime_error for a scan with fewer points than the model's patch size
+/// @param stats if not null, receives patch and point counts and the wall time
+/// @param threads torch / OpenMP threads (set_threads); 0: all cores
+/// @return 2N by 3, metres
+/// @throws std::runtime_error for a scan with fewer points than the model's patch size, or a model that
+///   cannot be loaded (checkpoint.hpp); std::invalid_argument naming upsample_scan for a non-finite scan
 Cloud upsample_scan(const std::string& model, const Cloud& scan, UpsampleStats* stats = nullptr, int threads = 0);
 
 struct ForwardBenchmark {

@@ -36,7 +36,9 @@ struct TrainSummary {
   nlohmann::json last_validation;  ///< mean normalised CD, HD, EMD, SWD of the last validation
 };
 
-/// Trains (or resumes) and writes the checkpoint. Each epoch appends one JSON line to the log:
+/// Trains (or resumes) and writes the checkpoint. The pairs come from make_pairs (dataset.hpp): the network
+/// gets each pair's input normalised by the input alone, the loss compares its output with the target in
+/// that same frame. Each epoch appends one JSON line to the log:
 /// {"epoch", "step", "loss", "seconds" (training time so far, across resumes), "lr"} and, every
 /// config.val_every epochs and at the end,
 /// "val": {"cd", "hd", "emd", "swd"} on the held-out patches. Deterministic per seed up to the
