@@ -33,9 +33,11 @@ TEST(Dataset, SimulatedSplitAndPairs) {
       radius = std::max(radius, (p.input_points.row(r).cast<double>().transpose() - mean).norm());
     EXPECT_NEAR((p.centre - mean).norm(), 0.0, 1e-9);
     EXPECT_NEAR(p.scale, radius, 1e-9);
+    double worst = 0;
     for (Eigen::Index r = 0; r < 64; ++r)
-      EXPECT_NEAR((p.input.row(r).cast<double>().transpose() - (p.input_points.row(r).cast<double>().transpose() - mean) / radius).norm(),
-                  0.0, 1e-6);
+      worst = std::max(worst, (p.input.row(r).cast<double>().transpose() -
+                               (p.input_points.row(r).cast<double>().transpose() - mean) / radius).norm());
+    EXPECT_LT(worst, 1e-6);
     EXPECT_NEAR(p.input.rowwise().norm().maxCoeff(), 1.0, 1e-6);
     // the target's centroid is elsewhere: it was not used
     EXPECT_GT(p.target.cast<double>().colwise().mean().norm(), 1e-3);
