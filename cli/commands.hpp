@@ -15,5 +15,7 @@ void add_render_command(CLI::App& app);
 void add_scanstats_command(CLI::App& app);
 void add_sensitivity_command(CLI::App& app);
 void add_upsample_command(CLI::App& app);
+/// Adds `baseline` to the `upsample` subcommand: call after add_upsample_command.
+void add_upsample_baseline_command(CLI::App& app);
 
 }  // namespace pcdist::cli

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   pcdist::cli::add_scanstats_command(app);
   pcdist::cli::add_sensitivity_command(app);
   pcdist::cli::add_upsample_command(app);
+  pcdist::cli::add_upsample_baseline_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
