@@ -15,6 +15,9 @@ void add_render_command(CLI::App& app);
 void add_scanstats_command(CLI::App& app);
 void add_sensitivity_command(CLI::App& app);
 void add_upsample_command(CLI::App& app);
+/// Adds `baseline` to the `upsample` subcommand: call after add_upsample_command.
+void add_upsample_baseline_command(CLI::App& app);
 void add_evaluate_command(CLI::App& app);
+void add_calibrate_command(CLI::App& app);
 
 }  // namespace pcdist::cli
