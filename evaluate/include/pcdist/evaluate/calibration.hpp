@@ -1,0 +1,48 @@
+#pragma once
+/// @file calibration.hpp
+/// Metric calibration: the score every metric gives to known corruptions of a ground-truth scan — the input
+/// duplicated, the range-interpolation baseline, elevation jitter of 1/4, 1/2 and 1 beam spacing, points
+/// spread uniformly between the lines, one ring missing, every dropped ring shifted by half a spacing. It
+/// shows which metrics reward scan-line structure and which tolerate scatter between lines.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "pcdist/cloud.hpp"
+#include "pcdist/evaluate/scan_evaluation.hpp"
+#include "pcdist/lidar/decimation.hpp"
+
+namespace pcdist::evaluate {
+
+struct CalibrationCase {
+  std::string name;         ///< short key, e.g. "jitter_0.25"
+  std::string description;  ///< one line for the table
+  Cloud points;             ///< the corrupted scan, metres
+};
+
+/// The corruptions of `truth` (ring ids `truth_ring`, 2x decimation keeping `keep`), in table order:
+/// truth (the reference: every distance 0), duplicate, midpoint, interp (lidar::upsample_rings on the kept
+/// rings), jitter_0.25 / jitter_0.5 / jitter_1 (perturb::elevation_jitter), spread (perturb::spread_between_lines),
+/// ring_missing (perturb::remove_ring of the median-elevation ring), dropped_shifted (perturb::shift_rings of
+/// the dropped rings by 0.5 spacing). Random ones use `seed`.
+/// @throws as the functions it calls (fewer than 2 rings, bad ids, ...).
+std::vector<CalibrationCase> calibration_cases(const Cloud& truth, const std::vector<int>& truth_ring,
+                                               lidar::KeepRings keep, std::uint64_t seed);
+
+struct CalibrationOptions {
+  EvaluationOptions evaluation;       ///< taus, voxel, EMD subsample size, SWD directions, seed
+  /// Sinkhorn divergence and SGW need O(n^2) time or equal sizes: both sides are subsampled to
+  /// min(#scored prediction, #scored truth, ot_points) (seeds seed + 2, seed + 3).
+  Eigen::Index ot_points = 2048;
+};
+
+/// Every metric for one case: evaluate_scan's JSON plus "sinkhorn_divergence" (debiased, m^2, metric default
+/// eps = 1e-3 x squared bounding-box diagonal of the two subsamples; its "sinkhorn_epsilon") and "sgw" (m^4),
+/// both on the subsamples; `scored` as in evaluate_scan (patch protocol).
+nlohmann::json calibrate_case(const Cloud& prediction, const Cloud& truth, const std::vector<int>& truth_ring,
+                              const RingSplit& split, const CalibrationOptions& options, const ScoredPoints& scored = {});
+
+}  // namespace pcdist::evaluate
