@@ -1,6 +1,7 @@
 // .pcd (Point Cloud Library): DATA ascii and binary; binary_compressed is reported as unsupported.
 // x y z must be F fields of COUNT 1; further fields become extras ("name", or "name_i" for COUNT > 1;
-// PCL's "_" padding fields are skipped).
+// PCL's "_" padding fields are skipped). The writer writes DATA binary (exact and compact): x y z and
+// every extra as F 4 COUNT 1 fields, an unorganised cloud (WIDTH N, HEIGHT 1).
 #include <limits>
 #include <optional>
 #include <string>
@@ -209,6 +210,28 @@ PointFile read_pcd(std::string_view data, std::string_view name) {
     values.insert(values.end(), row.begin(), row.end());
   }
   return from_rows(values, static_cast<std::size_t>(n), columns, std::move(extra_names));
+}
+
+std::string encode_pcd(const PointFile& file) {
+  const std::size_t n_extra = file.extra_names.size();
+  std::string fields = "x y z";
+  for (std::size_t k = 0; k < n_extra; ++k) {
+    const std::string field = writable_name(file.extra_names[k], k + 3);
+    fields += ' ' + (field == "_" ? fmt::format("col{}", k + 3) : field);  // "_" is PCL's padding
+  }
+  std::string sizes = "4 4 4", types = "F F F", counts = "1 1 1";
+  for (std::size_t k = 0; k < n_extra; ++k) {
+    sizes += " 4";
+    types += " F";
+    counts += " 1";
+  }
+  const Eigen::Index n = file.points.rows();
+  std::string out = fmt::format(
+      "# .PCD v0.7 - Point Cloud Data file format, written by pcdist\nVERSION 0.7\nFIELDS {}\nSIZE {}\nTYPE {}\n"
+      "COUNT {}\nWIDTH {}\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS {}\nDATA binary\n",
+      fields, sizes, types, counts, n, n);
+  append_float_records(out, file);
+  return out;
 }
 
 }  // namespace pcdist::lidar::detail

@@ -269,21 +269,12 @@ PointFile read_ply(std::string_view data, std::string_view name) {
 }
 
 std::string encode_ply(const PointFile& file) {
-  const std::size_t n_extra = file.extra_names.size();
   std::string out = "ply\nformat binary_little_endian 1.0\ncomment written by pcdist\n";
   out += fmt::format("element vertex {}\nproperty float x\nproperty float y\nproperty float z\n", file.points.rows());
-  for (std::size_t k = 0; k < n_extra; ++k) {
-    std::string n;
-    for (const char c : file.extra_names[k]) n += (is_space(c) || c == '\n') ? '_' : c;
-    if (n.empty()) n = fmt::format("col{}", k + 3);
-    out += fmt::format("property float {}\n", n);
-  }
+  for (std::size_t k = 0; k < file.extra_names.size(); ++k)
+    out += fmt::format("property float {}\n", writable_name(file.extra_names[k], k + 3));
   out += "end_header\n";
-  out.reserve(out.size() + static_cast<std::size_t>(file.points.rows()) * (3 + n_extra) * 4);
-  for (Eigen::Index i = 0; i < file.points.rows(); ++i) {
-    for (int k = 0; k < 3; ++k) store_le<float>(out, file.points(i, k));
-    for (std::size_t k = 0; k < n_extra; ++k) store_le<float>(out, file.extras(i, static_cast<Eigen::Index>(k)));
-  }
+  append_float_records(out, file);
   return out;
 }
 

@@ -16,12 +16,6 @@ bool iequals(std::string_view a, std::string_view b) {
          });
 }
 
-std::string sanitize_name(std::string_view name, std::size_t column) {
-  std::string out;
-  for (const char c : name) out += (is_space(c) || c == '\n' || c == '#') ? '_' : c;
-  return out.empty() ? fmt::format("col{}", column) : out;
-}
-
 }  // namespace
 
 PointFile read_xyz(std::string_view data, std::string_view name) {
@@ -79,7 +73,7 @@ std::string encode_xyz(const PointFile& file) {
   std::string out = "# x y z";
   for (std::size_t k = 0; k < n_extra; ++k) {
     out += ' ';
-    out += sanitize_name(file.extra_names[k], k + 3);
+    out += writable_name(file.extra_names[k], k + 3);
   }
   out += '\n';
   out.reserve(out.size() + static_cast<std::size_t>(file.points.rows()) * (3 + n_extra) * 12);

@@ -93,6 +93,39 @@ void check_points(const PointFile& file, std::string_view name) {
   }
 }
 
+/// bin_fields must be in [3, 4096]: x y z first.
+void check_bin_fields(int bin_fields, std::string_view name) {
+  if (bin_fields < 3 || bin_fields > 4096) {
+    throw std::invalid_argument(
+        fmt::format("{}: bin_fields must be between 3 and 4096 (x y z first), got {}", name, bin_fields));
+  }
+}
+
+/// The extras' shape must match their names: N by names, or no extras at all.
+void check_extras(const PointFile& file, std::string_view name) {
+  const std::size_t n_extra = file.extra_names.size();
+  if (static_cast<std::size_t>(file.extras.cols()) != n_extra && !(n_extra == 0 && file.extras.size() == 0)) {
+    throw std::invalid_argument(fmt::format("{}: extras have {} columns but {} names", name, file.extras.cols(),
+                                            n_extra));
+  }
+  if (n_extra > 0 && file.extras.rows() != file.points.rows()) {
+    throw std::invalid_argument(fmt::format("{}: extras have {} rows but there are {} points", name,
+                                            file.extras.rows(), file.points.rows()));
+  }
+}
+
+/// Writes `bytes` to `name`, replacing the file; "<name>: cannot open for writing / cannot write: ...".
+void write_bytes(const std::string& name, const std::string& bytes) {
+  std::FILE* f = std::fopen(name.c_str(), "wb");
+  if (!f) throw std::runtime_error(fmt::format("{}: cannot open for writing: {}", name, std::strerror(errno)));
+  const std::size_t written = std::fwrite(bytes.data(), 1, bytes.size(), f);
+  const int write_errno = errno;
+  const bool closed = std::fclose(f) == 0;
+  if (written != bytes.size() || !closed) {
+    throw std::runtime_error(fmt::format("{}: cannot write: {}", name, std::strerror(written != bytes.size() ? write_errno : errno)));
+  }
+}
+
 }  // namespace
 
 namespace detail {
@@ -113,6 +146,15 @@ PointFile from_rows(const std::vector<float>& values, std::size_t rows, std::siz
   }
   file.extra_names = std::move(extra_names);
   return file;
+}
+
+void append_float_records(std::string& out, const PointFile& file) {
+  const Eigen::Index n_extra = static_cast<Eigen::Index>(file.extra_names.size());
+  out.reserve(out.size() + static_cast<std::size_t>(file.points.rows() * (3 + n_extra) * 4));
+  for (Eigen::Index i = 0; i < file.points.rows(); ++i) {
+    for (int k = 0; k < 3; ++k) store_le<float>(out, file.points(i, k));
+    for (Eigen::Index k = 0; k < n_extra; ++k) store_le<float>(out, file.extras(i, k));
+  }
 }
 
 }  // namespace detail
@@ -143,10 +185,7 @@ std::string_view to_string(FileFormat format) {
 FileFormat format_from_path(const std::filesystem::path& path) { return format_for_name(path.string()); }
 
 PointFile read_point_buffer(std::string_view bytes, const ReadOptions& options, std::string_view name) {
-  if (options.bin_fields < 3 || options.bin_fields > 4096) {
-    throw std::invalid_argument(
-        fmt::format("{}: bin_fields must be between 3 and 4096 (x y z first), got {}", name, options.bin_fields));
-  }
+  check_bin_fields(options.bin_fields, name);
   const FileFormat format = options.format == FileFormat::automatic ? format_for_name(name) : options.format;
   PointFile file;
   switch (format) {
@@ -171,35 +210,26 @@ Cloud read_cloud(const std::filesystem::path& path, const ReadOptions& options) 
   return read_point_file(path, options).points;
 }
 
-void write_point_file(const std::filesystem::path& path, const PointFile& file, FileFormat format) {
+void write_point_file(const std::filesystem::path& path, const PointFile& file, const WriteOptions& options) {
   const std::string name = path.string();
-  if (format == FileFormat::automatic) format = format_for_name(name);
-  const std::size_t n_extra = file.extra_names.size();
-  if (static_cast<std::size_t>(file.extras.cols()) != n_extra && !(n_extra == 0 && file.extras.size() == 0)) {
-    throw std::invalid_argument(fmt::format("{}: extras have {} columns but {} names", name, file.extras.cols(),
-                                            n_extra));
-  }
-  if (n_extra > 0 && file.extras.rows() != file.points.rows()) {
-    throw std::invalid_argument(fmt::format("{}: extras have {} rows but there are {} points", name,
-                                            file.extras.rows(), file.points.rows()));
-  }
+  const FileFormat format = options.format == FileFormat::automatic ? format_for_name(name) : options.format;
+  check_bin_fields(options.bin_fields, name);
+  check_extras(file, name);
   std::string bytes;
   switch (format) {
-    case FileFormat::bin: bytes = detail::encode_bin(file); break;
+    case FileFormat::bin: bytes = detail::encode_bin(file, options.bin_fields, name); break;
     case FileFormat::xyz: bytes = detail::encode_xyz(file); break;
     case FileFormat::ply: bytes = detail::encode_ply(file); break;
+    case FileFormat::pcd: bytes = detail::encode_pcd(file); break;
     default:
-      throw std::runtime_error(
-          fmt::format("{}: writing {} files is not supported (write .bin, .ply or .xyz)", name, to_string(format)));
+      throw std::runtime_error(fmt::format("{}: writing {} files is not supported (write .bin, .ply, .pcd or .xyz)", name,
+                                           to_string(format)));
   }
-  std::FILE* f = std::fopen(name.c_str(), "wb");
-  if (!f) throw std::runtime_error(fmt::format("{}: cannot open for writing: {}", name, std::strerror(errno)));
-  const std::size_t written = std::fwrite(bytes.data(), 1, bytes.size(), f);
-  const int write_errno = errno;
-  const bool closed = std::fclose(f) == 0;
-  if (written != bytes.size() || !closed) {
-    throw std::runtime_error(fmt::format("{}: cannot write: {}", name, std::strerror(written != bytes.size() ? write_errno : errno)));
-  }
+  write_bytes(name, bytes);
+}
+
+void write_point_file(const std::filesystem::path& path, const PointFile& file, FileFormat format) {
+  write_point_file(path, file, WriteOptions{.format = format});
 }
 
 }  // namespace pcdist::lidar

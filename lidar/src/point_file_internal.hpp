@@ -197,9 +197,20 @@ inline std::vector<std::string> column_names(std::size_t first, std::size_t colu
   return names;
 }
 
+/// An extra's name as writers store it, readable by every reader: whitespace and '#' become '_';
+/// an empty name becomes "col<column>" (column = 3 + the extra's index).
+inline std::string writable_name(std::string_view name, std::size_t column) {
+  std::string out;
+  for (const char c : name) out += (is_space(c) || c == '\n' || c == '#') ? '_' : c;
+  return out.empty() ? fmt::format("col{}", column) : out;
+}
+
 /// Moves row-major values (rows x columns, x y z first) into a PointFile.
 PointFile from_rows(const std::vector<float>& values, std::size_t rows, std::size_t columns,
                     std::vector<std::string> extra_names);
+
+/// Appends every point as little-endian float32 x y z and then each extra (the .ply and .pcd records).
+void append_float_records(std::string& out, const PointFile& file);
 
 // Readers: parse a whole file held in memory; `name` is used in error messages. They do not
 // check for NaN or emptiness — the dispatcher does that for every format.
@@ -209,9 +220,10 @@ PointFile read_ply(std::string_view data, std::string_view name);
 PointFile read_pcd(std::string_view data, std::string_view name);
 PointFile read_npy(std::string_view data, std::string_view name);
 
-// Writers: encode a whole file into bytes.
+// Writers: encode a whole file into bytes (write_point_file has checked the extras' shape).
 std::string encode_xyz(const PointFile& file);
-std::string encode_bin(const PointFile& file);
+std::string encode_bin(const PointFile& file, int fields, std::string_view name);
 std::string encode_ply(const PointFile& file);
+std::string encode_pcd(const PointFile& file);
 
 }  // namespace pcdist::lidar::detail

@@ -65,10 +65,37 @@ PointFile read_point_buffer(std::string_view bytes, const ReadOptions& options =
 /// read_point_file(path, options).points
 Cloud read_cloud(const std::filesystem::path& path, const ReadOptions& options = {});
 
-/// Writes points (and extras where the format can hold them) as .bin (float32 x y z + extras),
-/// .ply (binary little endian) or .xyz (text). Format from the extension unless given.
-/// @throws std::runtime_error naming the file on I/O failure or an unsupported format.
-void write_point_file(const std::filesystem::path& path, const PointFile& file,
-                      FileFormat format = FileFormat::automatic);
+/// How write_point_file writes a file.
+struct WriteOptions {
+  FileFormat format = FileFormat::automatic;  ///< automatic: from the extension (.bin .ply .pcd .xyz .txt)
+  /// floats per point in .bin files, x y z first; the further fields are those read_point_file names
+  /// for this count: "reflectance" (4, KITTI), "intensity" "ring" (5, nuScenes), "col3" ... otherwise
+  int bin_fields = 4;
+};
+
+/// Writes a point file that read_point_file reads back without options (.bin: with the same
+/// bin_fields), points bit for bit:
+/// - .bin: options.bin_fields float32 per point, little endian: x y z, then each field named as
+///   read_point_file names it for that count, taken from the extra of that name ("reflectance" and
+///   "intensity" stand for each other; 0 when the cloud has neither). Other extras are not written:
+///   readers then find rings from the firing order (lidar::assign_rings does when there is no column).
+/// - .ply: binary little endian, a float vertex property per extra (a "ring" extra as property "ring").
+/// - .pcd: DATA binary, a field F 4 COUNT 1 per extra, WIDTH N HEIGHT 1.
+/// - .xyz/.txt: a "# x y z <extra names>" header line, then one point per line, each float printed
+///   as the shortest decimal that reads back as the same float32 (so text round trips are exact).
+/// Extra names are made readable by every reader: whitespace and '#' become '_', an empty name (or
+/// "_" in .pcd, PCL's padding) becomes "col<k>".
+/// @param path the file to write (replaced if it exists)
+/// @param file N by 3 points; extras N by extra_names.size() (or no extras at all)
+/// @param options the format (default: from the extension) and the .bin field count
+/// @throws std::invalid_argument for extras whose shape does not match, bin_fields outside [3, 4096],
+///   a .bin field other than reflectance/intensity the cloud has no extra for ("<path>: ... needs an
+///   extra 'ring'"), or an unknown extension; std::runtime_error naming the file on I/O failure or
+///   for a format without a writer (.npy).
+/// @note The whole file is encoded in memory first; linear in N.
+void write_point_file(const std::filesystem::path& path, const PointFile& file, const WriteOptions& options = {});
+
+/// write_point_file(path, file, {.format = format}).
+void write_point_file(const std::filesystem::path& path, const PointFile& file, FileFormat format);
 
 }  // namespace pcdist::lidar
