@@ -1,4 +1,7 @@
 // `pcdist decimate IN OUT [--keep even|odd]`: the 2x task's low-resolution scan, every second ring.
+// The output keeps the input's firing order and extras plus a "ring" column (.ply .pcd .xyz); a .bin
+// output has --fields floats per point like the input (KITTI: x y z reflectance, so readers recompute
+// the rings from the firing order, numbered 0 .. kept-1 instead of the input's ids).
 
 #include <memory>
 
@@ -32,7 +35,7 @@ void run(const DecimateArgs& args) {
   const lidar::PointFile file = lidar::read_point_file(args.in, options);
   const auto rings = lidar::assign_rings(file, source, table);
   const auto out = lidar::decimate(file, rings.ring, lidar::parse_keep_rings(args.keep));
-  lidar::write_point_file(args.out, out);
+  lidar::write_point_file(args.out, out, {.bin_fields = args.fields});
   fmt::print(stderr, "decimate: kept {} of {} points ({} rings, {} kept) -> {}\n", out.points.rows(), file.points.rows(), rings.rings,
              args.keep, args.out);
 }
@@ -43,12 +46,16 @@ void add_decimate_command(CLI::App& app) {
   auto args = std::make_shared<DecimateArgs>();
   CLI::App* cmd = app.add_subcommand("decimate", "Keep every second ring (the 2x upsampling task's low-resolution input)");
   cmd->add_option("IN", args->in, "Input point file")->required();
-  cmd->add_option("OUT", args->out, "Output point file (.bin .ply .xyz); a ring column is added")->required();
+  cmd->add_option("OUT", args->out,
+                  "Output point file: .ply .pcd .xyz (the input's extras + a ring column) or .bin (--fields floats "
+                  "per point, like the input)")
+      ->required();
   cmd->add_option("--keep", args->keep, "Rings to keep: even or odd")->capture_default_str();
   cmd->add_option("--rings", args->rings, "Ring ids from: auto (ring column, else firing order), column, order, elevation")
       ->capture_default_str();
   cmd->add_option("--beams", args->beams, "Beam table for --rings elevation (hdl64, waymo64)")->capture_default_str();
-  cmd->add_option("--fields", args->fields, "Floats per point in .bin files (KITTI 4, nuScenes 5)")->capture_default_str();
+  cmd->add_option("--fields", args->fields, "Floats per point in .bin files, read and written (KITTI 4, nuScenes 5)")
+      ->capture_default_str();
   cmd->callback([args] { run(*args); });
 }
 

@@ -1,8 +1,13 @@
-// `pcdist info FILE...`: points, bounds, extras, rings found by firing order; with --beams, the
-// rings found by calibrated elevation binning, both matched to the table, and their agreement.
+// `pcdist info FILE...`: points, bounds, extras, rings (the file's "ring" column if it has one, else
+// the firing order: lidar::assign_rings' automatic source); with --beams, the rings found by firing order
+// and by calibrated elevation binning, both matched to the table, and their agreement.
+// JSON "rings" counts the rings that hold points, "ring_points" has the points of ring id 0, 1, ...
+// (a column may skip ids, e.g. a decimated scan's even rings: those ids have 0 points), "ring_method"
+// says "column" or "firing_order".
 // Several files: JSON {"files": [...], "total": {...}} (scripts/ring_agreement.sh writes
 // results/lidar/ring_agreement.json this way).
 
+#include <algorithm>
 #include <iostream>
 #include <memory>
 
@@ -24,6 +29,15 @@ struct InfoArgs {
   std::string beams;
 };
 
+/// lidar::assign_rings' automatic source; a bad ring column is an error naming the file.
+lidar::RingAssignment rings_of(const lidar::PointFile& file, const std::string& path) {
+  try {
+    return lidar::assign_rings(file, lidar::RingSource::automatic);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(fmt::format("{}: {}", path, e.what()));
+  }
+}
+
 nlohmann::json info_of(const std::string& path, const InfoArgs& args, Eigen::Index& points_total, Eigen::Index& same_total) {
   lidar::ReadOptions options;
   options.bin_fields = args.fields;
@@ -35,14 +49,14 @@ nlohmann::json info_of(const std::string& path, const InfoArgs& args, Eigen::Ind
   j["extras"] = file.extra_names;
   const Eigen::RowVector3f lo = p.colwise().minCoeff(), hi = p.colwise().maxCoeff();
   j["bounds"] = {{"min", {lo[0], lo[1], lo[2]}}, {"max", {hi[0], hi[1], hi[2]}}};
-  lidar::RingAssignment order = lidar::rings_from_firing_order(p);
-  j["rings"] = order.rings;
-  j["ring_points"] = order.points;
-  j["ring_method"] = "firing_order";
-  const auto column = lidar::rings_from_column(file.extras, file.extra_names);
-  if (column.rings > 0) j["ring_column_rings"] = column.rings;
+  const bool from_column = std::find(file.extra_names.begin(), file.extra_names.end(), "ring") != file.extra_names.end();
+  const lidar::RingAssignment rings = rings_of(file, path);
+  j["rings"] = std::count_if(rings.points.begin(), rings.points.end(), [](Eigen::Index n) { return n > 0; });
+  j["ring_points"] = rings.points;
+  j["ring_method"] = from_column ? "column" : "firing_order";
   if (!args.beams.empty()) {
     const lidar::BeamTable table = lidar::beam_table_by_name(args.beams);
+    lidar::RingAssignment order = lidar::rings_from_firing_order(p);
     if (order.rings > table.beams()) {
       throw std::runtime_error(fmt::format("{}: firing order finds {} rings, more than the {} beams of {}", path, order.rings,
                                            table.beams(), table.name));
@@ -75,7 +89,7 @@ void print_table(const nlohmann::json& j) {
              fmt::join(j["extras"].get<std::vector<std::string>>(), " "));
   const auto lo = j["bounds"]["min"].get<std::vector<float>>(), hi = j["bounds"]["max"].get<std::vector<float>>();
   fmt::print("bounds:  x [{:.3f}, {:.3f}]  y [{:.3f}, {:.3f}]  z [{:.3f}, {:.3f}]\n", lo[0], hi[0], lo[1], hi[1], lo[2], hi[2]);
-  fmt::print("rings:   {} (firing order)\n", j["rings"].get<int>());
+  fmt::print("rings:   {} ({})\n", j["rings"].get<int>(), j["ring_method"] == "column" ? "ring column" : "firing order");
   if (j.contains("beams")) {
     const auto& b = j["beams"];
     const auto& a = b["agreement"];

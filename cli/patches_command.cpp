@@ -1,5 +1,8 @@
 // `pcdist patches IN --points N --count K --out DIR [--seed S]`: K aligned (low, full) patch pairs
-// low_K / full_K (.xyz or .bin, metres) and patches.json with each pair's centre, scale and indices.
+// low_K / full_K (metres, --ext xyz ply pcd or bin) and patches.json with each pair's centre, scale and
+// indices. Patch files carry each point's ring id as a "ring" column, except .bin: x y z 0 (the KITTI
+// layout, no reflectance), whose ring ids are lost (a patch spans too little azimuth for the firing-order
+// split to find them again).
 
 #include <filesystem>
 #include <fstream>
@@ -33,7 +36,8 @@ void run(const PatchesArgs& args) {
   if (args.points < 1) throw UsageError(fmt::format("--points must be >= 1, got {}", args.points));
   if (args.count < 1) throw UsageError(fmt::format("--count must be >= 1, got {}", args.count));
   if (args.keep != "even" && args.keep != "odd") throw UsageError(fmt::format("--keep must be even or odd, got '{}'", args.keep));
-  if (args.ext != "xyz" && args.ext != "bin" && args.ext != "ply") throw UsageError(fmt::format("--ext must be xyz, bin or ply, got '{}'", args.ext));
+  if (args.ext != "xyz" && args.ext != "ply" && args.ext != "pcd" && args.ext != "bin")
+    throw UsageError(fmt::format("--ext must be xyz, ply, pcd or bin, got '{}'", args.ext));
   if (args.out.empty()) throw UsageError("--out DIR is required");
   const auto source = lidar::parse_ring_source(args.rings);
   const auto table = lidar::beam_table_by_name(args.beams);
@@ -98,7 +102,7 @@ void add_patches_command(CLI::App& app) {
   cmd->add_option("--keep", args->keep, "Rings of the low-resolution scan: even or odd")->capture_default_str();
   cmd->add_option("--rings", args->rings, "Ring ids from: auto, column, order, elevation")->capture_default_str();
   cmd->add_option("--beams", args->beams, "Beam table for --rings elevation")->capture_default_str();
-  cmd->add_option("--ext", args->ext, "Patch file format: xyz, bin or ply")->capture_default_str();
+  cmd->add_option("--ext", args->ext, "Patch file format: xyz, ply, pcd (with a ring column) or bin (x y z 0)")->capture_default_str();
   cmd->add_option("--fields", args->fields, "Floats per point in .bin files")->capture_default_str();
   cmd->callback([args] { run(*args); });
 }

@@ -294,7 +294,7 @@ void add_upsample_command(CLI::App& app) {
   CLI::App* r = up->add_subcommand("run", "Upsample a whole low-resolution scan 2x");
   r->add_option("--model", a->model, "Trained MODEL.pt");
   r->add_option("IN", a->in, "Low-resolution scan");
-  r->add_option("OUT", a->out_file, "Output scan (.ply .bin .xyz)");
+  r->add_option("OUT", a->out_file, "Output scan (.bin .ply .pcd .xyz)");
   r->add_option("--threads", a->threads, "Threads (0: all cores)")->capture_default_str();
   r->callback([a] { run_model(*a); });
 

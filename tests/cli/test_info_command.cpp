@@ -1,4 +1,5 @@
-// `pcdist info`: JSON schema, rings of a synthetic firing-order scan, --beams, bad input (exit 2).
+// `pcdist info`: JSON schema, rings of a synthetic firing-order scan or from a ring column, --beams, bad
+// input (exit 2).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -69,11 +70,40 @@ TEST_F(InfoCommand, TableAndSeveralFiles) {
   EXPECT_GE(j["total"]["beam_fraction"].get<double>(), 0.999);
 }
 
+// A ring column wins over the firing order (here the points are one sweep: firing order finds 1 ring);
+// ids the column skips count no points and no ring.
+TEST_F(InfoCommand, RingsComeFromTheRingColumn) {
+  const std::string xyz = dir.file("rings.xyz");
+  {
+    std::ofstream out(xyz);
+    out << "# x y z ring\n";
+    const int ids[] = {0, 0, 4, 2, 4, 4};
+    for (int i = 0; i < 6; ++i) out << 10.0 * std::cos(0.01 * i) << ' ' << 10.0 * std::sin(0.01 * i) << " -1 " << ids[i] << '\n';
+  }
+  const CliRun run = run_cli("info '" + xyz + "' --format json");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto j = nlohmann::json::parse(run.out);
+  EXPECT_EQ(j["rings"].get<int>(), 3);
+  EXPECT_EQ(j["ring_method"], "column");
+  EXPECT_EQ(j["ring_points"].get<std::vector<int>>(), (std::vector<int>{2, 0, 1, 0, 3}));
+  const CliRun table = run_cli("info '" + xyz + "'");
+  ASSERT_EQ(table.exit_code, 0) << table.err;
+  EXPECT_NE(table.out.find("rings:   3 (ring column)"), std::string::npos) << table.out;
+  const CliRun plain = run_cli("info '" + scan + "' --format json");
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  EXPECT_EQ(nlohmann::json::parse(plain.out)["ring_method"], "firing_order");
+}
+
 TEST_F(InfoCommand, BadInputExitsTwoWithOneLine) {
   expect_bad("'" + dir.file("missing.bin") + "'", "cannot open");
   expect_bad("'" + scan + "' --format yaml", "--format");
   expect_bad("'" + scan + "' --beams vlp16", "unknown name 'vlp16'");
   expect_bad("'" + scan + "' --fields 2", "--fields");
+  {
+    const std::string bad = dir.file("bad_ring.xyz");
+    std::ofstream(bad) << "# x y z ring\n1 2 3 0.5\n";
+    expect_bad("'" + bad + "'", "bad_ring.xyz: ring column: point 0 has ring 0.5");
+  }
   {  // a missing required argument: CLI11's message (plus its help hint), exit 2
     const CliRun run = run_cli("info " + std::string(""));
     EXPECT_EQ(run.exit_code, 2);

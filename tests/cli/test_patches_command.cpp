@@ -81,7 +81,7 @@ TEST_F(PatchesCommand, BadInputExitsTwoWithOneLine) {
   expect_bad("'" + scan + "' --points 0 --out '" + out + "'", "--points");
   expect_bad("'" + scan + "' --count 0 --out '" + out + "'", "--count");
   expect_bad("'" + scan + "' --keep both --out '" + out + "'", "--keep");
-  expect_bad("'" + scan + "' --ext pcd --out '" + out + "'", "--ext");
+  expect_bad("'" + scan + "' --ext npy --out '" + out + "'", "--ext");
   expect_bad("'" + dir.file("none.bin") + "' --out '" + out + "'", "cannot open");
   {  // a missing required argument: CLI11's message (plus its help hint), exit 2
     const CliRun run = run_cli("patches " + std::string("'" + scan + "' --points 16"));
