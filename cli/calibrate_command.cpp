@@ -28,7 +28,7 @@ using nlohmann::json;
 struct CalibrateArgs {
   std::vector<std::string> scans;
   std::string keep = "even", rings = "auto", out;
-  int patches = 4;
+  int patches = 2;
   long patch_points = 8192, emd_points = 4096, ot_points = 2048;
   std::uint64_t seed = 0;
 };
@@ -81,6 +81,7 @@ void run(const CalibrateArgs& a) {
               {"patch_protocol", {{"patches_per_scan", a.patches}, {"points", a.patch_points}, {"margin_m", margin}}},
               {"conventions", evaluate::conventions(o.evaluation, fmt::format("ring-id parity (--keep {})", a.keep),
                                                     "whole: nothing; patches: mean over the patches of a scan")},
+              {"emd_points", a.emd_points},
               {"ot_points", a.ot_points}};
   std::ofstream f(a.out);
   if (!f) throw UsageError(fmt::format("--out {}: cannot open for writing", a.out));

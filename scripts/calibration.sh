@@ -3,7 +3,7 @@
 # ground-truth scans -> results/calibration.{json,md,csv}, plots/calibration.png.
 #   scripts/calibration.sh [KITTI_DIR]   real scans 000006 and 000007 (held out from every training run)
 #   scripts/calibration.sh               two simulated HDL-64E-like scans (seeds 101, 102; not used in training)
-# Environment: PCDIST_BUILD_DIR, PATCHES (default 4 per scan).
+# Environment: PCDIST_BUILD_DIR, PATCHES (default 2 per scan).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 pcdist=${PCDIST_BUILD_DIR:-build}/cli/pcdist
@@ -22,7 +22,7 @@ else
   done
   what="bash scripts/calibration.sh"
 fi
-"$pcdist" calibrate "${scans[@]}" --patches "${PATCHES:-4}" --out results/calibration.json
+"$pcdist" calibrate "${scans[@]}" --patches "${PATCHES:-2}" --out results/calibration.json
 /usr/bin/python3 scripts/calibration_table.py results/calibration.json --command "$what" \
   --md results/calibration.md --csv results/calibration.csv
 if command -v gnuplot >/dev/null; then gnuplot plots/calibration.gp && echo "== wrote plots/calibration.png"; fi

@@ -77,6 +77,19 @@ def markdown(title, rows):
     return out
 
 
+def ranks(title, raw):
+    rows = [(case, row) for case, row in raw if case["name"] != "truth"]
+    columns = []
+    for k in range(len(METRICS)):
+        values = sorted(set(row[k] for _, row in rows if row[k] is not None))
+        columns.append({v: 1 + sum(1 for w in values if w < v) for v in values})
+    ranked = [(case, [None if row[k] is None else columns[k][row[k]] for k in range(len(METRICS))]) for case, row in rows]
+    out = [f"**{title}**", "", "| corruption | " + " | ".join(m[0] for m in METRICS) + " |", "|---|" + "---|" * len(METRICS)]
+    for case, row in ranked:
+        out.append(f"| `{case['name']}` | " + " | ".join("-" if v is None else str(v) for v in row) + " |")
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("json")
@@ -92,9 +105,12 @@ def main():
              f"Made by `{a.command}` at revision `{revision()}`. Ground truth: {', '.join(data['scans'])} "
              f"(held out from every training run); rings from firing order, the 2x task keeps the even rings. "
              f"Whole scans, and the patch protocol ({pp['patches_per_scan']} patches of {pp['points']} ground-truth "
-             f"points per scan, a {pp['margin_m']} m border band masked). Mean over the scans. EMD on "
-             f"{data['conventions']['emd'].split('to n = ')[1].split(' points')[0]} points, Sinkhorn divergence "
-             f"(debiased, eps = 1e-3 x squared diagonal) and SGW on {data['ot_points']}-point subsamples.", ""]
+             f"points per scan, a {pp['margin_m']} m border band masked). Mean over the scans. EMD on at most "
+             f"{data['emd_points']} points, the Sinkhorn divergence (debiased, eps = 1e-3 x squared bounding-box "
+             f"diagonal) and SGW on at most {data['ot_points']} points: larger sides are subsampled with one seed for "
+             "both, so equal-size clouds keep the same rows. The range MAE is over cells hit in both images, so the "
+             "duplicated input (which hits only the kept rows, exactly) scores 0 and its ratio is undefined (-); "
+             "the ranks (table 3) order every corruption per metric.", ""]
     rows_csv = []
     for protocol, label in (("whole", "whole scans"), ("patches", "patches")):
         if not data.get(protocol):
@@ -103,6 +119,8 @@ def main():
         lines += markdown(f"Scores, {label}", raw) + [""]
         lines += markdown(f"Ratio to the score of the duplicated input, {label} (< 1: rated better than copying the "
                           f"input)", ratio) + [""]
+        lines += ranks(f"Rank of each corruption per metric, {label} (1 = rated closest to the ground truth; "
+                       f"the ground truth itself left out)", raw) + [""]
         for index, (case, row) in enumerate(ratio):
             rows_csv.append([protocol, index, case["name"]] + ["NaN" if v is None else f"{v:.6g}" for v in row])
     with open(a.md, "w") as f:

@@ -5,7 +5,6 @@
 #include "pcdist/lidar/ring_upsampling.hpp"
 #include "pcdist/metrics/sinkhorn.hpp"
 #include "pcdist/metrics/sliced_gromov_wasserstein.hpp"
-#include "pcdist/metrics/subsample.hpp"
 #include "pcdist/perturb/scanline_corruptions.hpp"
 
 namespace pcdist::evaluate {
@@ -60,7 +59,7 @@ nlohmann::json calibrate_case(const Cloud& prediction, const Cloud& truth, const
   const Cloud t = scored.truth ? rows_where(truth, *scored.truth) : truth;
   const Eigen::Index n = std::min({p.rows(), t.rows(), options.ot_points});
   const std::uint64_t seed = options.evaluation.seed;
-  const Cloud ps = metrics::subsample(p, n, seed + 2), ts = metrics::subsample(t, n, seed + 3);
+  const Cloud ps = equal_size_sample(p, n, seed + 2), ts = equal_size_sample(t, n, seed + 2);
   metrics::SinkhornOptions so;
   so.debiased = true;
   const auto s = metrics::sinkhorn(ps, ts, so);

@@ -63,6 +63,10 @@ void validate(const Cloud& prediction, const Cloud& truth, const std::vector<int
 
 }  // namespace
 
+Cloud equal_size_sample(const Cloud& cloud, Eigen::Index n, std::uint64_t seed) {
+  return cloud.rows() > n ? metrics::subsample(cloud, n, seed) : cloud;
+}
+
 std::string tau_key(double tau) { return fmt::format("{}", tau); }
 
 ScanEvaluation evaluate_scan(const Cloud& prediction, const Cloud& truth, const std::vector<int>& truth_ring,
@@ -87,8 +91,8 @@ ScanEvaluation evaluate_scan(const Cloud& prediction, const Cloud& truth, const 
   const Cloud p_scored = scored_rows(prediction, scored.prediction);
   const Cloud t_scored = scored_rows(truth, scored.truth);
   e.emd_points = std::min({p_scored.rows(), t_scored.rows(), o.emd_points});
-  const auto emd = metrics::auction_emd(metrics::subsample(p_scored, e.emd_points, o.seed),
-                                        metrics::subsample(t_scored, e.emd_points, o.seed + 1));
+  const auto emd = metrics::auction_emd(equal_size_sample(p_scored, e.emd_points, o.seed),
+                                        equal_size_sample(t_scored, e.emd_points, o.seed));
   e.emd = emd.value;
   e.emd_gap_bound = emd.gap_bound;
   metrics::SlicedWassersteinOptions swd;
@@ -195,9 +199,11 @@ nlohmann::json conventions(const EvaluationOptions& o, const std::string& split_
       {"units", "metres, sensor frame; nothing is normalised (no quantity of the ground truth scales anything)"},
       {"cd", "squared: mean_p min_t d^2 + mean_t min_p d^2, m^2 (sum of the two means)"},
       {"hd", "symmetric Hausdorff max(max_p min_t d, max_t min_p d), not squared, m"},
-      {"emd", fmt::format("auction EMD (1/n) sum d(p_i, t_phi(i)), Euclidean, relative gap 1e-3, on uniform random "
-                          "subsamples of both sides to n = min(#prediction, #truth, {}) points (seeds {} and {})",
-                          o.emd_points, o.seed, o.seed + 1)},
+      {"emd", fmt::format("auction EMD (1/n) sum d(p_i, t_phi(i)), Euclidean, relative gap 1e-3, on equal sizes n = "
+                          "min(#prediction, #truth, {}): a side with more than n points is subsampled uniformly to n "
+                          "(metrics::subsample, seed {}; equal-size sides get the same rows, so a cloud against itself "
+                          "or a copy corrupted in place stays paired)",
+                          o.emd_points, o.seed)},
       {"swd", fmt::format("sliced W1 (p = 1), L = {} directions from seed {}, unequal sizes through quantile functions",
                           o.swd_projections, o.seed)},
       {"fscore", "precision = share of predicted points with a ground-truth point at distance < tau, recall = share of "

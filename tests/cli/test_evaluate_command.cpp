@@ -63,6 +63,17 @@ TEST_F(EvaluateCommand, DecimatedInputRecallsKeptRingsOnly) {
   EXPECT_NEAR(with_low["ring_balance"]["dropped"].get<double>(), 0.0, 0.05);
 }
 
+TEST_F(EvaluateCommand, ReadsWhatDecimateWritesInEveryFormat) {
+  for (const std::string ext : {"bin", "pcd", "xyz"}) {
+    const std::string low_file = dir->file("low1." + ext);
+    ASSERT_EQ(run_cli("decimate '" + scan(1) + "' '" + low_file + "'").exit_code, 0) << ext;
+    const auto j = json_of("'" + low_file + "' '" + scan(1) + "' --low '" + low_file + "'");
+    EXPECT_EQ(j["kept_rings"]["recall"]["0.05"].get<double>(), 1.0) << ext;
+    EXPECT_EQ(j["fscore"]["0.05"]["precision"].get<double>(), 1.0) << ext;
+    EXPECT_NEAR(j["ring_balance"]["dropped"].get<double>(), 0.0, 0.05) << ext;
+  }
+}
+
 TEST_F(EvaluateCommand, DataSetGivesRowsMeanAndInterval) {
   const auto j = json_of("--pred-dir '" + dir->file("pred") + "' --gt-dir '" + dir->file("gt") + "' --low-dir '" + dir->file("low") + "'");
   ASSERT_EQ(j["count"].get<int>(), 2);

@@ -35,7 +35,7 @@ std::vector<CalibrationCase> calibration_cases(const Cloud& truth, const std::ve
 struct CalibrationOptions {
   EvaluationOptions evaluation;       ///< taus, voxel, EMD subsample size, SWD directions, seed
   /// Sinkhorn divergence and SGW need O(n^2) time or equal sizes: both sides are subsampled to
-  /// min(#scored prediction, #scored truth, ot_points) (seeds seed + 2, seed + 3).
+  /// min(#scored prediction, #scored truth, ot_points) (equal_size_sample, seed + 2 on both sides).
   Eigen::Index ot_points = 2048;
 };
 

@@ -23,8 +23,8 @@ namespace pcdist::evaluate {
 struct EvaluationOptions {
   std::vector<double> taus{0.05, 0.1, 0.2};  ///< F-score / recall thresholds, metres
   double voxel_m = 0.1;                      ///< voxel edge for voxel_overlap
-  /// EMD needs equal sizes: both sides are subsampled (metrics::subsample, seeds seed and seed + 1) to
-  /// min(#prediction, #truth, emd_points) points.
+  /// EMD needs equal sizes: n = min(#prediction, #truth, emd_points); a side with more than n points is
+  /// subsampled to n (equal_size_sample).
   Eigen::Index emd_points = 8192;
   int swd_projections = 100;                 ///< SWD: p = 1, L directions from `seed`
   std::uint64_t seed = 0;
@@ -79,6 +79,12 @@ nlohmann::json to_json(const ScanEvaluation& e);
 /// The "conventions" object: units, squared or not, normalisation, taus, voxel size, sampling, masking.
 nlohmann::json conventions(const EvaluationOptions& options, const std::string& split_method,
                            const std::string& masking);
+
+/// `cloud` itself when it has at most n rows, else metrics::subsample(cloud, n, seed). Both sides of a pair use
+/// the same seed: two clouds of the same size get the same rows, so a scan against itself scores 0 and a copy
+/// corrupted in place (row i moved) stays paired row by row. (Independent subsamples of one 20k-point KITTI
+/// scan to 4096 points are 0.66 m apart in EMD: sampling noise larger than every corruption it should see.)
+Cloud equal_size_sample(const Cloud& cloud, Eigen::Index n, std::uint64_t seed);
 
 /// "0.1" for 0.1: the key of a tau in the JSON objects.
 std::string tau_key(double tau);
