@@ -9,7 +9,7 @@ Two tables per protocol (whole scans, patches), mean over the scans:
   2. the same as a ratio to the score of "input duplicated" (the trivial baseline that copies the kept lines and
      recovers none): below 1 = the metric rates the corruption better than copying the input, above 1 = worse.
      F-score and dropped-ring recall enter as errors (1 - F, 1 - recall) so that lower is better everywhere.
-The CSV (the plot's input, plots/calibration.gp) holds table 2 for both protocols.
+The CSVs (the plot's input, plots/calibration.gp) hold table 2: --csv X.csv writes X_whole.csv and X_patches.csv.
 """
 import argparse
 import csv
@@ -125,11 +125,15 @@ def main():
             rows_csv.append([protocol, index, case["name"]] + ["NaN" if v is None else f"{v:.6g}" for v in row])
     with open(a.md, "w") as f:
         f.write("\n".join(lines))
-    with open(a.csv, "w", newline="") as f:
-        w = csv.writer(f, delimiter=" ")
-        w.writerow(["protocol", "index", "case"] + [m[0].replace(" ", "_") for m in METRICS])
-        w.writerows(rows_csv)
-    print(f"wrote {a.md} {a.csv}")
+    written = []
+    for protocol in ("whole", "patches"):
+        path = a.csv.replace(".csv", f"_{protocol}.csv")
+        with open(path, "w", newline="") as f:
+            w = csv.writer(f, delimiter=" ")
+            w.writerow(["protocol", "index", "case"] + [m[0].replace(" ", "_") for m in METRICS])
+            w.writerows(r for r in rows_csv if r[0] == protocol)
+        written.append(path)
+    print(f"wrote {a.md} {' '.join(written)}")
 
 
 if __name__ == "__main__":

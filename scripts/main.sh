@@ -51,7 +51,7 @@ fi
 
 step "metric calibration: every metric on known corruptions of held-out ground-truth scans"
 if [[ -f "$kitti/000006.bin" ]]; then bash scripts/calibration.sh "$kitti"; else bash scripts/calibration.sh; fi
-outputs+=("results/calibration.{json,md,csv}" "plots/calibration.png")
+outputs+=("results/calibration{.json,.md,_whole.csv,_patches.csv}" "plots/calibration.png")
 
 step "loss ablation: the reference upsampler trained with cd, emd and swd (quick configuration, ~5 min)"
 if [[ -f "$kitti/000000.bin" ]]; then bash scripts/ablation.sh "$kitti"; else bash scripts/ablation.sh; fi
