@@ -78,7 +78,9 @@ void run(const BaselineArgs& a) {
   const lidar::PointFile in = lidar::read_point_file(a.in, read);
   const auto rings = lidar::assign_rings(in, source, table);
   const auto up = lidar::upsample_rings(in.points, rings.ring, o);
-  lidar::write_point_file(a.out, output_file(in, up));
+  lidar::WriteOptions write;
+  write.bin_fields = a.fields;  // a .bin out has the layout of the .bin in (KITTI in, KITTI out)
+  lidar::write_point_file(a.out, output_file(in, up), write);
   const std::string detail =
       o.method == lidar::UpsampleMethod::duplicate
           ? "every point twice"
@@ -96,7 +98,7 @@ void add_upsample_baseline_command(CLI::App& app) {
   CLI::App* cmd = up->add_subcommand("baseline", "Non-learned 2x ring upsampling of a whole scan: duplicate, interp or midpoint");
   cmd->add_option("--method", args->method, "duplicate (every point twice), interp (range interpolation), midpoint")->required();
   cmd->add_option("IN", args->in, "Low-resolution scan (e.g. from `pcdist decimate`)")->required();
-  cmd->add_option("OUT", args->out, "Output scan (.bin .ply .xyz): the input's extras and a ring column")->required();
+  cmd->add_option("OUT", args->out, "Output scan (.bin .ply .pcd .xyz): the input's extras and a ring column (.bin: --fields floats)")->required();
   cmd->add_option("--beams", args->beams,
                   "none: new rings' elevations fitted from the scan; hdl64 or waymo64: from the table (ring ids must be the "
                   "original beam ids); also the table of --rings elevation (hdl64 when none)")
@@ -105,7 +107,7 @@ void add_upsample_baseline_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--depth-tolerance", args->depth_tolerance, "Relative tolerance of the depth-jump test")->capture_default_str();
   cmd->add_option("--azimuth-window", args->window_deg, "Degrees: farther from the ring below is a gap")->capture_default_str();
-  cmd->add_option("--fields", args->fields, "Floats per point in .bin files (KITTI 4; `pcdist decimate` writes 5)")->capture_default_str();
+  cmd->add_option("--fields", args->fields, "Floats per point in .bin files, read and written (KITTI 4, nuScenes 5)")->capture_default_str();
   cmd->callback([args] { run(*args); });
 }
 

@@ -64,17 +64,24 @@ TEST_F(UpsampleBaselineCommand, EveryMethodWritesTheLibrarysPointsAndRings) {
   }
 }
 
-// `pcdist decimate` writes .bin with 5 floats (x y z reflectance ring): --fields 5 reads its ring column.
-TEST_F(UpsampleBaselineCommand, BinInputWithItsRingColumn) {
-  const CliRun run = run_cli("upsample baseline --method duplicate --fields 5 " + quoted("low.bin") + " " + quoted("up.bin"));
+// `pcdist decimate` writes KITTI .bin (4 floats, rings from firing order): read without flags. A 5-float
+// .bin (x y z intensity ring, nuScenes-like) is read with --fields 5 and its ring column used.
+TEST_F(UpsampleBaselineCommand, BinInputWithAndWithoutItsRingColumn) {
+  const CliRun plain = run_cli("upsample baseline --method duplicate " + quoted("low.bin") + " " + quoted("up4.bin"));
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  EXPECT_EQ(lidar::read_point_file(file("up4.bin")).points.rows(), 2 * lidar::read_point_file(file("low.bin")).points.rows());
+  lidar::WriteOptions five_out;
+  five_out.bin_fields = 5;
+  lidar::write_point_file(file("low5.bin"), lidar::read_point_file(file("low.ply")), five_out);
+  const CliRun run = run_cli("upsample baseline --method duplicate --fields 5 " + quoted("low5.bin") + " " + quoted("up.bin"));
   ASSERT_EQ(run.exit_code, 0) << run.err;
   lidar::ReadOptions five;
   five.bin_fields = 5;
-  const auto low = lidar::read_point_file(file("low.bin"), five);
+  const auto low = lidar::read_point_file(file("low5.bin"), five);
   const auto up = lidar::read_point_file(file("up.bin"), five);
   EXPECT_EQ(up.points.rows(), 2 * low.points.rows());
   EXPECT_EQ(up.extra_names, low.extra_names);
-  const auto interp = run_cli("upsample baseline --method interp --beams hdl64 --fields 5 " + quoted("low.bin") + " " + quoted("up.xyz"));
+  const auto interp = run_cli("upsample baseline --method interp --beams hdl64 --fields 5 " + quoted("low5.bin") + " " + quoted("up.xyz"));
   EXPECT_EQ(interp.exit_code, 0) << interp.err;
 }
 

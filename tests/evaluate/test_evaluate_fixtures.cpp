@@ -15,7 +15,7 @@ namespace pcdist::evaluate {
 namespace {
 
 nlohmann::json fixture() {
-  std::ifstream in(std::filesystem::path(PCDIST_SOURCE_DIR) / "tests/reference/fixtures/evaluate_kitti.json");
+  std::ifstream in(std::filesystem::path(PCDIST_SOURCE_DIR) / "tests/reference/evaluate/evaluate_kitti.json");
   return nlohmann::json::parse(in);
 }
 

@@ -11,7 +11,11 @@ TEST(PatchRegions, BallOfTheRequestedSizeMinusTheBorderBand) {
   // points on a line x = 0, 1, ..., 99 (ring = x % 2); prediction = the same points shifted by 0.25
   Cloud truth(100, 3), pred(100, 3);
   std::vector<int> ring(100);
-  for (int i = 0; i < 100; ++i) truth.row(i) << float(i), 0.f, 0.f, pred.row(i) << float(i) + 0.25f, 0.f, 0.f, ring[i] = i % 2;
+  for (int i = 0; i < 100; ++i) {
+    truth.row(i) << float(i), 0.f, 0.f;
+    pred.row(i) << float(i) + 0.25f, 0.f, 0.f;
+    ring[static_cast<std::size_t>(i)] = i % 2;
+  }
   const auto split = split_by_parity(ring, lidar::KeepRings::even);
   const auto regions = patch_regions(pred, truth, split, 4, 21, 2.0, 7);
   ASSERT_EQ(regions.size(), 4u);

@@ -67,7 +67,7 @@ TEST(ScanEvaluation, AgreesWithBruteForceOracles) {
   EXPECT_NEAR(e.hd, std::sqrt(hd2), 1e-12);
   const std::vector<char> all(p2t.size(), 1);
   std::vector<char> dropped(t2p.size()), kept(t2p.size());
-  for (std::size_t j = 0; j < t2p.size(); ++j) dropped[j] = s.ring[j] % 2, kept[j] = !dropped[j];
+  for (std::size_t j = 0; j < t2p.size(); ++j) dropped[j] = s.ring[j] % 2 == 1, kept[j] = !dropped[j];
   ASSERT_EQ(e.taus.size(), 3u);
   for (std::size_t k = 0; k < e.taus.size(); ++k) {
     const double tau = e.taus[k];

@@ -4,7 +4,7 @@
     /usr/bin/python3 tests/reference/generate_evaluate_fixtures.py [KITTI_DIR]
 
 KITTI_DIR defaults to ../shared/data/kitti (relative to the repository root). Writes
-tests/reference/fixtures/evaluate_kitti.json, which tests/evaluate/test_evaluate_fixtures.cpp reads (it needs
+tests/reference/evaluate/evaluate_kitti.json, which tests/evaluate/test_evaluate_fixtures.cpp reads (it needs
 the KITTI scans themselves, not Python). The scans are not copied: the fixture stores file names and values.
 
 Independent of pcdist's C++: ring ids are recomputed here from the firing-order rule of
@@ -81,7 +81,7 @@ def main():
                "dropped_points": int(dropped.sum()), "taus": TAUS, "voxel_m": VOXEL, "pairs": {}}
     for name, (description, pred) in pairs.items():
         fixture["pairs"][name] = {"prediction": description, "points": int(len(pred)), **scores(pred, gt, dropped)}
-    path = os.path.join(ROOT, "tests", "reference", "fixtures", "evaluate_kitti.json")
+    path = os.path.join(ROOT, "tests", "reference", "evaluate", "evaluate_kitti.json")
     with open(path, "w") as f:
         json.dump(fixture, f, indent=1)
         f.write("\n")
