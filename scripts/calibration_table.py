@@ -13,7 +13,9 @@ The CSVs (the plot's input, plots/calibration.gp) hold table 2: --csv X.csv writ
 """
 import argparse
 import csv
-import subprocess
+import json
+
+from table_support import get, revision
 
 METRICS = [  # (column, json path, is a "higher is better" score turned into 1 - x)
     ("CD", ("cd",), False),
@@ -26,22 +28,6 @@ METRICS = [  # (column, json path, is a "higher is better" score turned into 1 -
     ("1 - dropped R@0.1", ("dropped_rings", "recall", "0.1"), True),
     ("range MAE", ("range_mae",), False),
 ]
-
-
-def revision():
-    try:
-        return subprocess.run(["git", "describe", "--always", "--dirty"], capture_output=True, text=True,
-                              check=True).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
-
-
-def get(tree, path):
-    for key in path:
-        tree = tree.get(key) if isinstance(tree, dict) else None
-        if tree is None:
-            return None
-    return tree
 
 
 def score(per_scan, path, complement):
@@ -97,7 +83,7 @@ def main():
     ap.add_argument("--md", required=True)
     ap.add_argument("--csv", required=True)
     a = ap.parse_args()
-    import json
+
     with open(a.json) as f:
         data = json.load(f)
     pp = data["patch_protocol"]

@@ -10,7 +10,8 @@ The table names the revision of the working tree it was made from (git describe,
 """
 import argparse
 import json
-import subprocess
+
+from table_support import get, revision
 
 COLUMNS = [
     ("F@0.1", ("fscore", "0.1", "f"), "{:.3f}"),
@@ -24,22 +25,6 @@ COLUMNS = [
     ("voxel IoU", ("voxel", "iou"), "{:.3f}"),
     ("dropped-ring balance", ("ring_balance", "dropped"), "{:.2f}"),
 ]
-
-
-def revision():
-    try:
-        return subprocess.run(["git", "describe", "--always", "--dirty"], capture_output=True, text=True,
-                              check=True).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
-
-
-def get(tree, path):
-    for key in path:
-        if not isinstance(tree, dict) or key not in tree:
-            return None
-        tree = tree[key]
-    return tree
 
 
 def cell(result, path, fmt):

@@ -8,28 +8,16 @@
 #include "pcdist/perturb/scanline_corruptions.hpp"
 
 namespace pcdist::evaluate {
-namespace {
-
-Cloud rows_where(const Cloud& c, const std::vector<char>& keep) {
-  Eigen::Index n = 0;
-  for (char k : keep) n += k ? 1 : 0;
-  Cloud out(n, 3);
-  Eigen::Index j = 0;
-  for (Eigen::Index i = 0; i < c.rows(); ++i)
-    if (keep[static_cast<std::size_t>(i)]) out.row(j++) = c.row(i);
-  return out;
-}
-
-}  // namespace
 
 std::vector<CalibrationCase> calibration_cases(const Cloud& truth, const std::vector<int>& truth_ring,
                                                lidar::KeepRings keep, std::uint64_t seed) {
-  std::vector<char> kept(truth_ring.size());
-  for (std::size_t i = 0; i < kept.size(); ++i) kept[i] = lidar::is_kept(truth_ring[i], keep);
-  const Cloud low = rows_where(truth, kept);
+  const auto kept = lidar::decimate_indices(truth_ring, keep);
+  Cloud low(static_cast<Eigen::Index>(kept.size()), 3);
   std::vector<int> low_ring;
-  for (std::size_t i = 0; i < kept.size(); ++i)
-    if (kept[i]) low_ring.push_back(truth_ring[i]);
+  for (std::size_t k = 0; k < kept.size(); ++k) {
+    low.row(static_cast<Eigen::Index>(k)) = truth.row(kept[k]);
+    low_ring.push_back(truth_ring[static_cast<std::size_t>(kept[k])]);
+  }
   auto baseline = [&](lidar::UpsampleMethod m) {
     lidar::RingUpsampleOptions o;
     o.method = m;
@@ -55,8 +43,7 @@ std::vector<CalibrationCase> calibration_cases(const Cloud& truth, const std::ve
 nlohmann::json calibrate_case(const Cloud& prediction, const Cloud& truth, const std::vector<int>& truth_ring,
                               const RingSplit& split, const CalibrationOptions& options, const ScoredPoints& scored) {
   auto j = to_json(evaluate_scan(prediction, truth, truth_ring, split, options.evaluation, scored));
-  const Cloud p = scored.prediction ? rows_where(prediction, *scored.prediction) : prediction;
-  const Cloud t = scored.truth ? rows_where(truth, *scored.truth) : truth;
+  const Cloud p = scored_rows(prediction, scored.prediction), t = scored_rows(truth, scored.truth);
   const Eigen::Index n = std::min({p.rows(), t.rows(), options.ot_points});
   const std::uint64_t seed = options.evaluation.seed;
   const Cloud ps = equal_size_sample(p, n, seed + 2), ts = equal_size_sample(t, n, seed + 2);

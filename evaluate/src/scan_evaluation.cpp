@@ -20,17 +20,6 @@ constexpr const char* kFunction = "pcdist::evaluate::evaluate_scan";
 
 bool is_scored(const std::vector<char>* select, Eigen::Index i) { return !select || (*select)[static_cast<std::size_t>(i)]; }
 
-Cloud scored_rows(const Cloud& c, const std::vector<char>* select) {
-  if (!select) return c;
-  Eigen::Index n = 0;
-  for (char s : *select) n += s ? 1 : 0;
-  Cloud out(n, 3);
-  Eigen::Index k = 0;
-  for (Eigen::Index i = 0; i < c.rows(); ++i)
-    if ((*select)[static_cast<std::size_t>(i)]) out.row(k++) = c.row(i);
-  return out;
-}
-
 template <class T>
 std::vector<T> scored_values(const std::vector<T>& v, const std::vector<char>* select) {
   if (!select) return v;
@@ -62,6 +51,17 @@ void validate(const Cloud& prediction, const Cloud& truth, const std::vector<int
 }
 
 }  // namespace
+
+Cloud scored_rows(const Cloud& c, const std::vector<char>* select) {
+  if (!select) return c;
+  Eigen::Index n = 0;
+  for (char s : *select) n += s ? 1 : 0;
+  Cloud out(n, 3);
+  Eigen::Index k = 0;
+  for (Eigen::Index i = 0; i < c.rows(); ++i)
+    if ((*select)[static_cast<std::size_t>(i)]) out.row(k++) = c.row(i);
+  return out;
+}
 
 Cloud equal_size_sample(const Cloud& cloud, Eigen::Index n, std::uint64_t seed) {
   return cloud.rows() > n ? metrics::subsample(cloud, n, seed) : cloud;

@@ -80,6 +80,9 @@ nlohmann::json to_json(const ScanEvaluation& e);
 nlohmann::json conventions(const EvaluationOptions& options, const std::string& split_method,
                            const std::string& masking);
 
+/// The rows of `c` whose flag in `select` is set, in order; `c` itself when select is null.
+Cloud scored_rows(const Cloud& c, const std::vector<char>* select);
+
 /// `cloud` itself when it has at most n rows, else metrics::subsample(cloud, n, seed). Both sides of a pair use
 /// the same seed: two clouds of the same size get the same rows, so a scan against itself scores 0 and a copy
 /// corrupted in place (row i moved) stays paired row by row. (Independent subsamples of one 20k-point KITTI
