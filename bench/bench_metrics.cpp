@@ -1,56 +1,75 @@
-// Nearest-neighbour and sliced metrics, values and gradients: cd, hd, swd, sgw (all OpenMP-parallel),
-// N = 256 .. 16384, random and patch inputs, 1 and 2 threads. Counters: projections (swd, sgw).
+// Every metric of metric_specs(), value and gradient (d/dX), through the spec's evaluator, so a new
+// metric is benchmarked without touching this file (it gets the default schedule). The schedule says
+// how far each family runs on this machine's budget:
+//   default (cd, hd, swd, sgw): N = 256 .. 16384, 1 and 2 threads, random and patch inputs;
+//   emd, emd_gradient: to 8192, 1 thread (the auction is single-threaded);
+//   emd_exact: to 2048, 1 thread (Jonker-Volgenant, O(N^3)), no gradient family;
+//   sinkhorn (default eps, ~200 iterations of O(N^2)): random to 8192 with 1 thread and 4096 with 2,
+//   patch to 2048; sinkhorn_gradient random to 2048; sinkhorn_debiased_gradient random to 1024, 1 thread.
+// Counters: every numeric parameter the metric reports (bids, phases, epsilon, marginal_error, ...;
+// "iterations" is renamed <metric>_iterations: that key is Google Benchmark's own in the JSON), value,
+// converged (1/0) and, where a gap bound is reported, gap_rel = gap_bound / value.
 //   build/bench/pcdist_bench --benchmark_filter='BM_(cd|hd)'
 
+#include <map>
+
 #include "bench_common.hpp"
-#include "pcdist/metrics/chamfer.hpp"
-#include "pcdist/metrics/hausdorff.hpp"
-#include "pcdist/metrics/sliced_gromov_wasserstein.hpp"
-#include "pcdist/metrics/sliced_wasserstein.hpp"
+#include "pcdist/metrics/metric_spec.hpp"
 
 namespace {
 
 using namespace pcdist;
 using namespace pcdist::metrics;
-using pcdist::bench::Family;
+using pcdist::bench::Input;
 
-template <class Metric>
-bench::Body timed(Metric metric) {
-  return [metric](benchmark::State& state, const Cloud& x, const Cloud& y) {
-    int iterations = 0;
+bench::Body timed(const MetricSpec& spec, const MetricOptions& options, bool gradient) {
+  return [&spec, options, gradient](benchmark::State& state, const Cloud& x, const Cloud& y) {
+    MetricOutput r;
     for (auto _ : state) {
-      const auto r = metric(x, y);
+      r = spec.evaluator(x, y, options, {.x = gradient});
       benchmark::DoNotOptimize(r.value);
-      iterations = r.iterations;
     }
-    // swd/sgw report the projections used as their iterations (cd/hd: 0, no counter). Not named
-    // "iterations": that key is Google Benchmark's own in the JSON output.
-    if (iterations > 0) state.counters["projections"] = iterations;
+    for (const auto& p : r.params) {
+      const std::string name = p.name == "iterations" ? spec.name + "_iterations" : p.name;
+      if (std::holds_alternative<std::int64_t>(p.value)) state.counters[name] = static_cast<double>(std::get<std::int64_t>(p.value));
+      if (std::holds_alternative<double>(p.value)) state.counters[name] = std::get<double>(p.value);
+      if (p.name == "gap_bound" && r.value > 0.0) state.counters["gap_rel"] = std::get<double>(p.value) / r.value;
+    }
+    state.counters["value"] = r.value;
+    state.counters["converged"] = r.status == Status::converged ? 1 : 0;
   };
 }
 
+/// One family of a metric: a name suffix, options over the metric's defaults, and its reach.
+struct Run {
+  std::string suffix;  ///< "" or "_gradient", "_debiased_gradient"
+  bool gradient = false;
+  std::map<std::string, OptionValue> options;
+  std::int64_t max_n = 16384;
+  std::vector<int> threads = {1, 2};
+  std::vector<Input> inputs = {Input::random, Input::patch};
+  std::int64_t max_n_2_threads = 0;
+};
+
+std::vector<Run> schedule(const std::string& metric) {
+  const std::vector<Input> random = {Input::random}, patch = {Input::patch};
+  if (metric == "emd") return {{"", false, {}, 8192, {1}}, {"_gradient", true, {}, 8192, {1}}};
+  if (metric == "emd_exact") return {{"", false, {}, 2048, {1}}};
+  if (metric == "sinkhorn")
+    return {{"", false, {}, 8192, {1, 2}, random, 4096},
+            {"", false, {}, 2048, {1, 2}, patch},
+            {"_gradient", true, {}, 2048, {1, 2}, random},
+            {"_debiased_gradient", true, {{"debiased", true}}, 1024, {1}, random}};
+  return {{"", false}, {"_gradient", true}};
+}
+
 const bool registered = [] {
-  const auto sizes = bench::sizes_up_to(16384);
-  bench::register_family({"cd", sizes, {1, 2}, {bench::Input::random, bench::Input::patch},
-                          timed([](const Cloud& x, const Cloud& y) { return chamfer(x, y); })});
-  bench::register_family({"cd_gradient", sizes, {1, 2}, {bench::Input::random, bench::Input::patch},
-                          timed([](const Cloud& x, const Cloud& y) { return chamfer(x, y, {.compute_gradient = true}); })});
-  bench::register_family({"hd", sizes, {1, 2}, {bench::Input::random, bench::Input::patch},
-                          timed([](const Cloud& x, const Cloud& y) { return hausdorff(x, y); })});
-  bench::register_family({"hd_gradient", sizes, {1, 2}, {bench::Input::random, bench::Input::patch},
-                          timed([](const Cloud& x, const Cloud& y) { return hausdorff(x, y, {.compute_gradient = true}); })});
-  bench::register_family({"swd", sizes, {1, 2}, {bench::Input::random, bench::Input::patch},
-                          timed([](const Cloud& x, const Cloud& y) { return sliced_wasserstein(x, y); })});
-  bench::register_family({"swd_gradient", sizes, {1, 2}, {bench::Input::random, bench::Input::patch},
-                          timed([](const Cloud& x, const Cloud& y) {
-                            return sliced_wasserstein(x, y, {.compute_gradient = true});
-                          })});
-  bench::register_family({"sgw", sizes, {1, 2}, {bench::Input::random, bench::Input::patch},
-                          timed([](const Cloud& x, const Cloud& y) { return sliced_gromov_wasserstein(x, y); })});
-  bench::register_family({"sgw_gradient", sizes, {1, 2}, {bench::Input::random, bench::Input::patch},
-                          timed([](const Cloud& x, const Cloud& y) {
-                            return sliced_gromov_wasserstein(x, y, {.compute_gradient = true});
-                          })});
+  for (const auto& spec : metric_specs()) {
+    for (const auto& run : schedule(spec.name)) {
+      bench::register_family({spec.name + run.suffix, bench::sizes_up_to(run.max_n), run.threads, run.inputs,
+                              timed(spec, spec.resolve(run.options), run.gradient), 0, run.max_n_2_threads});
+    }
+  }
   return true;
 }();
 

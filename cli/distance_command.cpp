@@ -9,6 +9,7 @@
 
 #include "commands.hpp"
 #include "example_clouds.hpp"
+#include "metric_flags.hpp"
 #include "metric_runner.hpp"
 #include "pcdist/lidar/point_file.hpp"
 #include "subsample.hpp"
@@ -21,10 +22,7 @@ struct DistanceArgs {
   std::string a, b;
   bool example = false;
   std::string metric = "all";
-  std::optional<double> epsilon;
-  int projections = 100;
-  int p = 1;
-  std::uint64_t seed = 0;
+  MetricFlags metric_flags;  // --projections, --p, --seed, --epsilon, --emd-gap, ... (metric_specs())
   std::string format = "table";
   std::optional<long> equalize;
   std::string input_format = "auto";
@@ -38,10 +36,10 @@ struct Input {
 
 std::vector<std::string> parse_metric_list(const std::string& list) {
   const std::vector<std::string> names = metrics::expand_metric_list(list);
-  const auto& known = metrics::known_metric_names();
   for (const auto& name : names) {
-    if (std::find(known.begin(), known.end(), name) == known.end()) {
-      throw UsageError(fmt::format("--metric: unknown metric '{}' (known: {}, or all)", name, fmt::join(known, ", ")));
+    if (!metrics::is_metric(name)) {
+      throw UsageError(
+          fmt::format("--metric: unknown metric '{}' (known: {}, or all)", name, fmt::join(metrics::metric_names(), ", ")));
     }
   }
   if (names.empty()) throw UsageError("--metric: empty list");
@@ -54,11 +52,7 @@ void validate(const DistanceArgs& args) {
                                   : "needs two point files A B (or --example)");
   }
   if (!args.example && args.b.empty()) throw UsageError("needs two point files A B, got one");
-  if (args.epsilon && !(*args.epsilon > 0.0 && std::isfinite(*args.epsilon))) {
-    throw UsageError(fmt::format("--epsilon must be a finite number > 0, got {}", *args.epsilon));
-  }
-  if (args.projections <= 0) throw UsageError(fmt::format("--projections must be > 0, got {}", args.projections));
-  if (args.p != 1 && args.p != 2) throw UsageError(fmt::format("--p must be 1 or 2, got {}", args.p));
+  for (const auto& spec : metrics::metric_specs()) (void)args.metric_flags.options_for(spec);  // UsageError naming the flag
   if (args.format != "table" && args.format != "json") {
     throw UsageError(fmt::format("--format must be table or json, got '{}'", args.format));
   }
@@ -95,17 +89,18 @@ void run(const DistanceArgs& args) {
   const std::vector<std::string> names = parse_metric_list(args.metric);
   auto [a, b] = load_inputs(args);
   if (args.equalize) {
-    a.cloud = subsample(a.cloud, *args.equalize, args.seed, "A");
-    b.cloud = subsample(b.cloud, *args.equalize, args.seed + 1, "B");
+    // --seed is also the directions' seed of swd and sgw (validated there: an integer >= 0)
+    const auto seed = static_cast<std::uint64_t>(std::stoull(args.metric_flags.raw("seed").value_or("0")));
+    a.cloud = subsample(a.cloud, *args.equalize, seed, "A");
+    b.cloud = subsample(b.cloud, *args.equalize, seed + 1, "B");
   }
   const bool explicit_list = args.metric != "all";
   const bool same_size = a.cloud.rows() == b.cloud.rows();
-  const metrics::MetricSettings settings{
-      .projections = args.projections, .p = args.p, .seed = args.seed, .sinkhorn_epsilon = args.epsilon};
 
   std::vector<MetricReport> reports;
   for (const auto& name : names) {
-    if (metrics::needs_equal_sizes(name) && !same_size) {
+    const metrics::MetricSpec& spec = metrics::find_metric(name);
+    if (spec.equal_sizes && !same_size) {
       const std::string reason = fmt::format(
           "{} needs clouds of equal size (a bijection); A has {} and B has {} points: add --equalize N to "
           "subsample both to N points",
@@ -114,7 +109,7 @@ void run(const DistanceArgs& args) {
       reports.push_back({.name = name, .skipped = true, .reason = reason});
       continue;
     }
-    reports.push_back(run_metric(name, a.cloud, b.cloud, settings));
+    reports.push_back(run_metric(spec, a.cloud, b.cloud, args.metric_flags.options_for(spec)));
   }
 
   if (args.format == "json") {
@@ -137,12 +132,9 @@ void add_distance_command(CLI::App& app) {
   cmd->add_option("A", args->a, "First point file (.xyz .txt .bin .ply .pcd .npy)");
   cmd->add_option("B", args->b, "Second point file");
   cmd->add_flag("--example", args->example, "Use the built-in example pair: a synthetic lidar patch and its jittered copy");
-  cmd->add_option("--metric", args->metric, "Comma-separated list of cd,hd,emd,emd_exact,sinkhorn,swd,sgw, or all")
+  cmd->add_option("--metric", args->metric, fmt::format("Comma-separated list of {}, or all", fmt::join(metrics::metric_names(), ",")))
       ->capture_default_str();
-  cmd->add_option("--epsilon", args->epsilon, "Absolute Sinkhorn regulariser (squared-distance units); default: 1e-3 x bbox diagonal^2");
-  cmd->add_option("--projections", args->projections, "Projections L for swd and sgw")->capture_default_str();
-  cmd->add_option("--p", args->p, "SWD exponent: 1 (the paper's loss) or 2")->capture_default_str();
-  cmd->add_option("--seed", args->seed, "Seed for projections and --equalize")->capture_default_str();
+  args->metric_flags.add_to(cmd);  // every metric option, from the specs; --seed also seeds --equalize
   cmd->add_option("--format", args->format, "Output: table or json")->capture_default_str();
   cmd->add_option("--equalize", args->equalize, "Subsample both clouds to N points (deterministic from --seed)");
   cmd->add_option("--input-format", args->input_format, "Input format: auto (by extension), bin, ply, pcd, xyz, npy")

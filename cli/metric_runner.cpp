@@ -2,9 +2,12 @@
 
 #include <chrono>
 
+#include "pcdist/metrics_json/spec_json.hpp"
+
 namespace pcdist::cli {
 
-MetricReport run_metric(const std::string& name, const Cloud& x, const Cloud& y, const metrics::MetricSettings& settings) {
+MetricReport run_metric(const metrics::MetricSpec& spec, const Cloud& x, const Cloud& y,
+                        const metrics::MetricOptions& options) {
   // The OpenMP thread pool is started before the clock (a one-off cost of the process, not of the metric).
   static const bool pool_started = [] {
     int threads = 0;
@@ -17,13 +20,13 @@ MetricReport run_metric(const std::string& name, const Cloud& x, const Cloud& y,
   }();
   (void)pool_started;
   MetricReport report;
-  report.name = name;
+  report.name = spec.name;
   const auto start = std::chrono::steady_clock::now();
-  metrics::MetricEvaluation e = metrics::evaluate_metric(name, x, y, settings);
+  const metrics::MetricOutput e = spec.evaluate(x, y, options);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   report.value = e.value;
   report.status = std::string(metrics::to_string(e.status));
-  report.params = std::move(e.params);
+  report.params = metrics::params_json(e.params);
   return report;
 }
 

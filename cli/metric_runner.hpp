@@ -1,13 +1,13 @@
 #pragma once
-// One metric as `pcdist distance` reports it: pcdist::metrics::evaluate_metric (the registry of the
-// metrics by name) timed alone, with value, compute seconds, status and the parameters used.
+// One metric as `pcdist distance` reports it: the metric's spec (metric_spec.hpp) evaluated and timed
+// alone, with value, compute seconds, status and the parameters used.
 
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "pcdist/cloud.hpp"
-#include "pcdist/metrics/registry.hpp"
+#include "pcdist/metrics/metric_spec.hpp"
 
 namespace pcdist::cli {
 
@@ -21,7 +21,8 @@ struct MetricReport {
   nlohmann::json params = nlohmann::json::object();
 };
 
-/// Runs one metric. Throws std::invalid_argument from the metric on bad input.
-MetricReport run_metric(const std::string& name, const Cloud& x, const Cloud& y, const metrics::MetricSettings& settings);
+/// Runs one metric with resolved options. Throws std::invalid_argument from the metric on bad input.
+MetricReport run_metric(const metrics::MetricSpec& spec, const Cloud& x, const Cloud& y,
+                        const metrics::MetricOptions& options);
 
 }  // namespace pcdist::cli

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "metric_flags.hpp"
 #include "pcdist/perturb/perturbation.hpp"
 #include "pcdist/perturb/random.hpp"
 #include "pcdist/sensitivity/input.hpp"
@@ -31,10 +32,7 @@ struct SensitivityArgs {
   std::string metrics = "all";
   std::string out, csv;
   std::uint64_t seed = 0;
-  int projections = 100;
-  int p = 1;
-  std::optional<double> epsilon;
-  double emd_gap = 1e-3;
+  MetricFlags metric_flags;  // --projections, --p, --epsilon, --emd-gap, ... over the sweep's overrides
   std::string input_format = "auto";
   int fields = 4;
 };
@@ -50,10 +48,15 @@ sensitivity::SweepOptions sweep_options(const SensitivityArgs& a) {
   o.repeats = a.repeats;
   o.metrics = metrics::expand_metric_list(a.metrics);
   o.seed = a.seed;
-  o.metric_settings.projections = a.projections;
-  o.metric_settings.p = a.p;
-  o.metric_settings.sinkhorn_epsilon = a.epsilon;
-  o.metric_settings.emd_relative_gap = a.emd_gap;
+  for (const auto& spec : metrics::metric_specs()) {
+    for (const auto& [option, value] : a.metric_flags.given_for(spec)) o.metric_options[spec.name][option] = value;
+    try {
+      (void)spec.resolve(o.metric_options[spec.name]);
+    } catch (const std::invalid_argument&) {
+      (void)a.metric_flags.options_for(spec);  // rethrows as a UsageError naming the flag
+      throw;
+    }
+  }
   return o;
 }
 
@@ -63,11 +66,10 @@ std::string command_line(const SensitivityArgs& a, const sensitivity::SweepOptio
                               a.simulate ? std::string("--simulate") : fmt::format("--input '{}'", a.input));
   if (!a.simulate && a.input_format != "auto") s += " --input-format " + a.input_format;
   if (!a.simulate && a.fields != 4) s += fmt::format(" --fields {}", a.fields);
-  s += fmt::format(" --points {} --levels {} --max {} --repeats {} --metrics {} --seed {} --projections {} --p {}",
-                   a.points, a.levels, sensitivity::effective_max_level(o), a.repeats, fmt::join(o.metrics, ","),
-                   a.seed, a.projections, a.p);
-  if (a.epsilon) s += fmt::format(" --epsilon {}", *a.epsilon);
-  s += fmt::format(" --emd-gap {} --out '{}'", a.emd_gap, a.out);
+  s += fmt::format(" --points {} --levels {} --max {} --repeats {} --metrics {} --seed {}{}", a.points, a.levels,
+                   sensitivity::effective_max_level(o), a.repeats, fmt::join(o.metrics, ","), a.seed,
+                   a.metric_flags.given_text());
+  s += fmt::format(" --out '{}'", a.out);
   if (!a.csv.empty()) s += fmt::format(" --csv '{}'", a.csv);
   return s;
 }
@@ -161,15 +163,14 @@ void add_sensitivity_command(CLI::App& app) {
   cmd->add_option("--levels", args->levels, "Number of levels K, evenly spaced from 0 to --max")->capture_default_str();
   cmd->add_option("--max", args->max_level, "Largest level V (degrees for rotation); default per perturbation");
   cmd->add_option("--repeats", args->repeats, "Repeats R per level, with different seeds")->capture_default_str();
-  cmd->add_option("--metrics", args->metrics, "Comma-separated cd,hd,emd,emd_exact,sinkhorn,swd,sgw, or all")
+  cmd->add_option("--metrics", args->metrics, fmt::format("Comma-separated {}, or all", fmt::join(metrics::metric_names(), ",")))
       ->capture_default_str();
   cmd->add_option("--out", args->out, "JSON output file (required)");
   cmd->add_option("--csv", args->csv, "CSV output file, one row per level (for plots/sensitivity.gp)");
   cmd->add_option("--seed", args->seed, "Seed for the scan, the patch, the perturbations and projections")->capture_default_str();
-  cmd->add_option("--projections", args->projections, "Projections L for swd and sgw")->capture_default_str();
-  cmd->add_option("--p", args->p, "SWD exponent: 1 or 2")->capture_default_str();
-  cmd->add_option("--epsilon", args->epsilon, "Absolute Sinkhorn eps; default 1e-2 x bbox diagonal^2 (coarser than pcdist distance, for speed)");
-  cmd->add_option("--emd-gap", args->emd_gap, "Auction EMD relative gap bound")->capture_default_str();
+  // every metric option from the specs (sinkhorn's relative epsilon defaults to 1e-2 here, for speed);
+  // --seed is the sweep's own (the swd/sgw seeds derive from it per repeat)
+  args->metric_flags.add_to(cmd, {"seed"});
   cmd->add_option("--input-format", args->input_format, "Input format: auto, bin, ply, pcd, xyz, npy")->capture_default_str();
   cmd->add_option("--fields", args->fields, "Floats per point in .bin files")->capture_default_str();
   cmd->callback([args] { run(*args); });

@@ -16,3 +16,9 @@ check_cxx_compiler_flag(-mprefer-vector-width=512 PCDIST_HAS_PREFER_VECTOR_WIDTH
 if(PCDIST_HAS_PREFER_VECTOR_WIDTH)
   set_source_files_properties(src/sinkhorn.cpp PROPERTIES COMPILE_OPTIONS -mprefer-vector-width=512)
 endif()
+
+# pcdist::metrics_json — JSON views of the metric specs (params, options) for callers that write JSON.
+add_library(pcdist_metrics_json json/spec_json.cpp)
+add_library(pcdist::metrics_json ALIAS pcdist_metrics_json)
+target_include_directories(pcdist_metrics_json PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/json/include)
+target_link_libraries(pcdist_metrics_json PUBLIC pcdist_metrics nlohmann_json::nlohmann_json PRIVATE fmt::fmt pcdist_warnings)

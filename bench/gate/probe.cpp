@@ -21,13 +21,7 @@
 #include <random>
 #include <string>
 
-#include "pcdist/metrics/auction_emd.hpp"
-#include "pcdist/metrics/chamfer.hpp"
-#include "pcdist/metrics/emd_exact.hpp"
-#include "pcdist/metrics/hausdorff.hpp"
-#include "pcdist/metrics/sinkhorn.hpp"
-#include "pcdist/metrics/sliced_gromov_wasserstein.hpp"
-#include "pcdist/metrics/sliced_wasserstein.hpp"
+#include "pcdist/metrics/metric_spec.hpp"
 
 namespace {
 
@@ -71,6 +65,8 @@ struct Probe {
   Metric metric;
 };
 
+/// Every metric of metric_specs() as "<name>" (the value) and "<name>_gradient" (value and d/dX), plus
+/// "emd_scanlines" (the auction on structured input).
 const std::map<std::string, Probe>& probes() {
   // Sizes keep every probe to seconds under callgrind (about 50x slower than native).
   static const Cloud x = fixed_cloud(2048, 1), y = fixed_cloud(2048, 2);    // nearest-neighbour, sliced
@@ -78,26 +74,34 @@ const std::map<std::string, Probe>& probes() {
   static const Cloud xs = fixed_cloud(512, 5), ys = fixed_cloud(512, 6);    // exact EMD, O(n^3)
   static const Cloud xk = fixed_cloud(256, 9), yk = fixed_cloud(256, 10);   // Sinkhorn
   static const Cloud lx = fixed_scanlines(1024, 7), ly = fixed_scanlines(1024, 8);
+  struct Inputs {
+    const Cloud* x;
+    const Cloud* y;
+    MetricOptions options;
+  };
   // Sinkhorn at relative eps 1e-2 (~40 iterations instead of ~280 at the default 1e-3): the same
   // log-domain kernel, at a cost callgrind gets through in seconds.
-  static const SinkhornOptions sk{.relative_epsilon = 1e-2};
-  static const SinkhornOptions skg{.relative_epsilon = 1e-2, .compute_gradient = true};
-  static const std::map<std::string, Probe> table = {
-      {"cd", {&x, &y, [](const Cloud& a, const Cloud& b) { return chamfer(a, b).value; }}},
-      {"cd_gradient", {&x, &y, [](const Cloud& a, const Cloud& b) { return gsum(chamfer(a, b, {.compute_gradient = true}).gradient); }}},
-      {"hd", {&x, &y, [](const Cloud& a, const Cloud& b) { return hausdorff(a, b).value; }}},
-      {"hd_gradient", {&x, &y, [](const Cloud& a, const Cloud& b) { return gsum(hausdorff(a, b, {.compute_gradient = true}).gradient); }}},
-      {"emd", {&xm, &ym, [](const Cloud& a, const Cloud& b) { return auction_emd(a, b).value; }}},
-      {"emd_gradient", {&xm, &ym, [](const Cloud& a, const Cloud& b) { return gsum(auction_emd(a, b, {.compute_gradient = true}).gradient); }}},
-      {"emd_scanlines", {&lx, &ly, [](const Cloud& a, const Cloud& b) { return auction_emd(a, b).value; }}},
-      {"emd_exact", {&xs, &ys, [](const Cloud& a, const Cloud& b) { return emd_exact(a, b).value; }}},
-      {"sinkhorn", {&xk, &yk, [](const Cloud& a, const Cloud& b) { return sinkhorn(a, b, sk).value; }}},
-      {"sinkhorn_gradient", {&xk, &yk, [](const Cloud& a, const Cloud& b) { return gsum(sinkhorn(a, b, skg).gradient); }}},
-      {"swd", {&x, &y, [](const Cloud& a, const Cloud& b) { return sliced_wasserstein(a, b).value; }}},
-      {"swd_gradient", {&x, &y, [](const Cloud& a, const Cloud& b) { return gsum(sliced_wasserstein(a, b, {.compute_gradient = true}).gradient); }}},
-      {"sgw", {&x, &y, [](const Cloud& a, const Cloud& b) { return sliced_gromov_wasserstein(a, b).value; }}},
-      {"sgw_gradient", {&x, &y, [](const Cloud& a, const Cloud& b) { return gsum(sliced_gromov_wasserstein(a, b, {.compute_gradient = true}).gradient); }}},
+  static const std::map<std::string, Inputs> inputs = {
+      {"emd", {&xm, &ym, {}}},
+      {"emd_exact", {&xs, &ys, {}}},
+      {"sinkhorn", {&xk, &yk, MetricOptions({{"relative_epsilon", 1e-2}})}},
   };
+  static const std::map<std::string, Probe> table = [] {
+    std::map<std::string, Probe> t;
+    for (const auto& spec : metric_specs()) {
+      const auto it = inputs.find(spec.name);
+      const Inputs in = it == inputs.end() ? Inputs{&x, &y, {}} : it->second;
+      const MetricSpec* s = &spec;
+      const MetricOptions options = s->resolve(in.options.values());  // resolved once, outside the count
+      t[spec.name] = {in.x, in.y, [s, options](const Cloud& a, const Cloud& b) { return s->evaluator(a, b, options, {}).value; }};
+      t[spec.name + "_gradient"] = {in.x, in.y, [s, options](const Cloud& a, const Cloud& b) {
+                                      return gsum(s->evaluator(a, b, options, {.x = true}).gradient_x);
+                                    }};
+    }
+    const MetricSpec* emd = &find_metric("emd");
+    t["emd_scanlines"] = {&lx, &ly, [emd](const Cloud& a, const Cloud& b) { return emd->evaluator(a, b, emd->defaults(), {}).value; }};
+    return t;
+  }();
   return table;
 }
 

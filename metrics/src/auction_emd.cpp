@@ -837,3 +837,38 @@ AuctionEmdResult auction_emd(const Cloud& x, const Cloud& y, const AuctionEmdOpt
 }
 
 }  // namespace pcdist::metrics
+
+namespace pcdist::metrics {
+
+MetricSpec auction_emd_spec() {
+  MetricSpec s;
+  s.name = "emd";
+  s.title = "Earth mover's distance (auction)";
+  s.definition = "(1/n) sum_i ||x_i - y_phi(i)||, phi the auction's bijection, within gap_bound of the optimum";
+  s.equal_sizes = true;
+  s.options = {{.name = "relative_gap", .cli_flag = "emd-gap", .type = OptionType::real, .default_value = 1e-3,
+                .help = "auction stop: guaranteed gap bound <= this fraction of the value", .minimum = 0.0,
+                .minimum_exclusive = true},
+               {.name = "max_bids", .cli_flag = "emd-max-bids", .type = OptionType::integer,
+                .default_value = std::int64_t{0}, .help = "auction bid budget over all phases (0: unlimited)",
+                .minimum = 0.0}};
+  s.evaluator = [](const Cloud& x, const Cloud& y, const MetricOptions& o, GradientRequest g) {
+    const double gap = o.real("relative_gap");
+    const std::int64_t max_bids = o.integer("max_bids");
+    const auto r = auction_emd(x, y, {.relative_gap = gap, .max_bids = max_bids, .compute_gradient = g.x || g.y,
+                                      .keep_assignment = g.y});
+    MetricOutput out{.value = r.value, .status = r.status};
+    if (g.x) out.gradient_x = r.gradient;
+    if (g.y) {
+      out.gradient_y = CloudGradient::Zero(y.rows(), 3);
+      for (Eigen::Index i = 0; i < x.rows(); ++i) out.gradient_y.row(r.assignment[static_cast<std::size_t>(i)]) = -r.gradient.row(i);
+    }
+    out.params = {{"relative_gap", gap},          {"max_bids", max_bids},         {"algorithm", std::string("auction")},
+                  {"cost", std::string("euclidean")}, {"epsilon", r.epsilon},     {"gap_bound", r.gap_bound},
+                  {"bids", r.bids},               {"phases", std::int64_t{r.iterations}}};
+    return out;
+  };
+  return s;
+}
+
+}  // namespace pcdist::metrics

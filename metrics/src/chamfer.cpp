@@ -60,3 +60,39 @@ ChamferResult chamfer(const Cloud& x, const Cloud& y, const ChamferOptions& opti
 }
 
 }  // namespace pcdist::metrics
+
+namespace pcdist::metrics {
+
+MetricSpec chamfer_spec() {
+  MetricSpec s;
+  s.name = "cd";
+  s.title = "Chamfer distance";
+  s.definition = "mean_x min_y d(x,y)^q + mean_y min_x d(x,y)^q, q = 2 (squared) or 1";
+  s.options = {{.name = "squared", .cli_flag = "squared", .type = OptionType::boolean, .default_value = true,
+                .help = "true: squared distances (PyTorch3D, PU-GAN), m^2; false: plain distances, m"}};
+  s.evaluator = [](const Cloud& x, const Cloud& y, const MetricOptions& o, GradientRequest g) {
+    const bool squared = o.boolean("squared");
+    const auto r = chamfer(x, y, {.squared = squared, .compute_gradient = g.x, .keep_indices = g.y});
+    MetricOutput out{.value = r.value, .status = r.status};
+    if (g.x) out.gradient_x = r.gradient;
+    if (g.y) {
+      // d/dy_j of both means: the x whose nearest is y_j (forward term) and y_j's own nearest x (backward term).
+      const double nx = static_cast<double>(x.rows()), ny = static_cast<double>(y.rows());
+      Eigen::MatrixXd gy = Eigen::MatrixXd::Zero(y.rows(), 3);
+      auto add = [&](Eigen::Index j, Eigen::Index i, double weight) {
+        const Eigen::Vector3d d = (y.row(j) - x.row(i)).cast<double>().transpose();
+        const double n = d.norm();
+        const double scale = squared ? 2.0 : (n > 0.0 ? 1.0 / n : 0.0);
+        gy.row(j) += weight * scale * d.transpose();
+      };
+      for (Eigen::Index i = 0; i < x.rows(); ++i) add(r.nearest_in_y[static_cast<std::size_t>(i)], i, 1.0 / nx);
+      for (Eigen::Index j = 0; j < y.rows(); ++j) add(j, r.nearest_in_x[static_cast<std::size_t>(j)], 1.0 / ny);
+      out.gradient_y = gy.cast<float>();
+    }
+    out.params = {{"squared", squared}, {"forward", r.forward}, {"backward", r.backward}};
+    return out;
+  };
+  return s;
+}
+
+}  // namespace pcdist::metrics

@@ -284,3 +284,31 @@ EmdExactResult emd_exact(const Cloud& x, const Cloud& y, const EmdExactOptions& 
 }
 
 }  // namespace pcdist::metrics
+
+namespace pcdist::metrics {
+
+MetricSpec emd_exact_spec() {
+  MetricSpec s;
+  s.name = "emd_exact";
+  s.title = "Earth mover's distance (exact assignment)";
+  s.definition = "(1/n) min_phi sum_i ||x_i - y_phi(i)||, Jonker-Volgenant; O(n^3), for validation";
+  s.equal_sizes = true;
+  s.in_default_set = false;
+  s.options = {{.name = "warm_start", .cli_flag = "emd-warm-start", .type = OptionType::boolean, .default_value = true,
+                .help = "start from the auction's prices (same optimum, shorter augmenting paths)"}};
+  s.evaluator = [](const Cloud& x, const Cloud& y, const MetricOptions& o, GradientRequest g) {
+    const bool warm = o.boolean("warm_start");
+    const auto r = emd_exact(x, y, {.compute_gradient = g.x || g.y, .keep_assignment = g.y, .warm_start = warm});
+    MetricOutput out{.value = r.value, .status = r.status};
+    if (g.x) out.gradient_x = r.gradient;
+    if (g.y) {
+      out.gradient_y = CloudGradient::Zero(y.rows(), 3);
+      for (Eigen::Index i = 0; i < x.rows(); ++i) out.gradient_y.row(r.assignment[static_cast<std::size_t>(i)]) = -r.gradient.row(i);
+    }
+    out.params = {{"warm_start", warm}, {"cost", std::string("euclidean")}, {"augmentations", std::int64_t{r.iterations}}};
+    return out;
+  };
+  return s;
+}
+
+}  // namespace pcdist::metrics

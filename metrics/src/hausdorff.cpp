@@ -55,3 +55,28 @@ HausdorffResult hausdorff(const Cloud& x, const Cloud& y, const HausdorffOptions
 }
 
 }  // namespace pcdist::metrics
+
+namespace pcdist::metrics {
+
+MetricSpec hausdorff_spec() {
+  MetricSpec s;
+  s.name = "hd";
+  s.title = "Hausdorff distance";
+  s.definition = "max(max_x min_y d(x,y), max_y min_x d(x,y)), d Euclidean, m";
+  s.evaluator = [](const Cloud& x, const Cloud& y, const MetricOptions&, GradientRequest g) {
+    const auto r = hausdorff(x, y, {.compute_gradient = g.x});
+    MetricOutput out{.value = r.value, .status = r.status};
+    if (g.x) out.gradient_x = r.gradient;
+    if (g.y) {
+      // the value is d(x_a, y_b) for the attaining pair: d/dy_b = (y_b - x_a) / d, zero elsewhere
+      out.gradient_y = CloudGradient::Zero(y.rows(), 3);
+      const Eigen::Vector3d d = (y.row(r.y_index) - x.row(r.x_index)).cast<double>().transpose();
+      if (d.norm() > 0.0) out.gradient_y.row(r.y_index) = (d / d.norm()).cast<float>().transpose();
+    }
+    out.params = {{"forward", r.forward}, {"backward", r.backward}};
+    return out;
+  };
+  return s;
+}
+
+}  // namespace pcdist::metrics

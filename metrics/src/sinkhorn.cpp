@@ -415,3 +415,71 @@ SinkhornResult sinkhorn(const Cloud& x, const Cloud& y, const SinkhornOptions& o
 }
 
 }  // namespace pcdist::metrics
+
+namespace pcdist::metrics {
+
+MetricSpec sinkhorn_spec() {
+  MetricSpec s;
+  s.name = "sinkhorn";
+  s.title = "Sinkhorn (entropic optimal transport)";
+  s.definition =
+      "<P_eps, C> (POT sinkhorn2), or OT_eps = <P,C> + eps KL (regularized), or S_eps = OT_eps(X,Y) - "
+      "(OT_eps(X,X) + OT_eps(Y,Y))/2 (debiased); C = squared distances";
+  s.options = {
+      {.name = "epsilon", .cli_flag = "epsilon", .type = OptionType::real, .default_value = 0.0,
+       .help = "absolute regulariser, m^2 (0: relative_epsilon x bbox diagonal^2)", .minimum = 0.0},
+      {.name = "relative_epsilon", .cli_flag = "relative-epsilon", .type = OptionType::real, .default_value = 1e-3,
+       .help = "regulariser relative to the squared bbox diagonal of X u Y (when epsilon = 0)", .minimum = 0.0,
+       .minimum_exclusive = true},
+      {.name = "max_iterations", .cli_flag = "sinkhorn-max-iterations", .type = OptionType::integer,
+       .default_value = std::int64_t{10000}, .help = "iterations at the target epsilon", .minimum = 1.0,
+       .maximum = 2147483647.0},
+      {.name = "tolerance", .cli_flag = "sinkhorn-tolerance", .type = OptionType::real, .default_value = 1e-5,
+       .help = "stop when the L1 marginal error is at most this", .minimum = 0.0, .minimum_exclusive = true},
+      {.name = "debiased", .cli_flag = "debiased", .type = OptionType::boolean, .default_value = false,
+       .help = "report the debiased divergence S_eps (0 for X = Y)"},
+      {.name = "regularized", .cli_flag = "regularized", .type = OptionType::boolean, .default_value = false,
+       .help = "report OT_eps (the value whose gradient is returned) instead of <P_eps, C>"},
+  };
+  s.evaluator = [](const Cloud& x, const Cloud& y, const MetricOptions& o, GradientRequest g) {
+    SinkhornOptions so;
+    so.epsilon = o.real("epsilon");
+    so.relative_epsilon = o.real("relative_epsilon");
+    so.max_iterations = static_cast<int>(o.integer("max_iterations"));
+    so.tolerance = o.real("tolerance");
+    so.debiased = o.boolean("debiased");
+    so.compute_gradient = g.x;
+    const bool regularized = o.boolean("regularized");
+    const auto r = sinkhorn(x, y, so);
+    MetricOutput out{.value = so.debiased ? r.divergence : (regularized ? r.regularized_value : r.value),
+                     .status = r.status};
+    if (g.x) out.gradient_x = r.gradient;
+    if (g.y) {
+      // OT_eps and S_eps are symmetric in (X, Y): d/dY is d/dX of the swapped problem at the same epsilon
+      SinkhornOptions swapped = so;
+      swapped.epsilon = r.epsilon;
+      swapped.compute_gradient = true;
+      auto ry = sinkhorn(y, x, swapped);
+      out.gradient_y = std::move(ry.gradient);
+      if (ry.status != Status::converged) out.status = ry.status;
+    }
+    out.params = {{"epsilon", r.epsilon},
+                  {"epsilon_source", std::string(so.epsilon > 0.0 ? "absolute" : "relative_epsilon * bbox_diagonal^2")},
+                  {"relative_epsilon", so.relative_epsilon},
+                  {"max_iterations", std::int64_t{so.max_iterations}},
+                  {"tolerance", so.tolerance},
+                  {"debiased", so.debiased},
+                  {"regularized", regularized},
+                  {"cost", std::string("squared_euclidean")},
+                  {"iterations", std::int64_t{r.iterations}},
+                  {"marginal_error", r.marginal_error},
+                  {"transport_value", r.value},
+                  {"regularized_value", r.regularized_value}};
+    if (so.debiased) out.params.push_back({"divergence", r.divergence});
+    out.params.push_back({"gradient_of", std::string(so.debiased ? "divergence" : "regularized_value")});
+    return out;
+  };
+  return s;
+}
+
+}  // namespace pcdist::metrics

@@ -126,3 +126,36 @@ SlicedGromovWassersteinResult sliced_gromov_wasserstein(const Cloud& x, const Cl
 }
 
 }  // namespace pcdist::metrics
+
+namespace pcdist::metrics {
+
+MetricSpec sliced_gromov_wasserstein_spec() {
+  MetricSpec s;
+  s.name = "sgw";
+  s.title = "Sliced Gromov-Wasserstein discrepancy";
+  s.definition = "(1/L) sum_l min over identity / anti-identity matchings of the 1D GW cost, m^4";
+  s.equal_sizes = true;
+  s.options = {{.name = "projections", .cli_flag = "projections", .type = OptionType::integer,
+                .default_value = std::int64_t{100}, .help = "L random directions", .minimum = 1.0,
+                .maximum = 2147483647.0},
+               {.name = "seed", .cli_flag = "seed", .type = OptionType::integer, .default_value = std::int64_t{0},
+                .help = "seed of the directions (random_directions; any 64-bit integer, read as its unsigned bits)"}};
+  s.evaluator = [](const Cloud& x, const Cloud& y, const MetricOptions& o, GradientRequest g) {
+    const SlicedGromovWassersteinOptions so{.projections = static_cast<int>(o.integer("projections")),
+                                            .seed = static_cast<std::uint64_t>(o.integer("seed")),
+                                            .compute_gradient = g.x};
+    const auto r = sliced_gromov_wasserstein(x, y, so);
+    MetricOutput out{.value = r.value, .status = r.status};
+    if (g.x) out.gradient_x = r.gradient;
+    if (g.y) {
+      auto swapped = so;
+      swapped.compute_gradient = true;
+      out.gradient_y = sliced_gromov_wasserstein(y, x, swapped).gradient;
+    }
+    out.params = {{"projections", std::int64_t{so.projections}}, {"seed", static_cast<std::int64_t>(so.seed)}};
+    return out;
+  };
+  return s;
+}
+
+}  // namespace pcdist::metrics

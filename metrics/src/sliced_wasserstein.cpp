@@ -92,3 +92,39 @@ SlicedWassersteinResult sliced_wasserstein(const Cloud& x, const Cloud& y, const
 }
 
 }  // namespace pcdist::metrics
+
+namespace pcdist::metrics {
+
+MetricSpec sliced_wasserstein_spec() {
+  MetricSpec s;
+  s.name = "swd";
+  s.title = "Sliced Wasserstein distance";
+  s.definition = "p = 1: (1/L) sum_l W_1(theta_l#X, theta_l#Y); p = 2: ((1/L) sum_l W_2^2)^(1/2); m";
+  s.options = {{.name = "projections", .cli_flag = "projections", .type = OptionType::integer,
+                .default_value = std::int64_t{100}, .help = "L random directions", .minimum = 1.0,
+                .maximum = 2147483647.0},
+               {.name = "p", .cli_flag = "p", .type = OptionType::integer, .default_value = std::int64_t{1},
+                .help = "exponent: 1 (the paper's loss) or 2", .choices = {"1", "2"}},
+               {.name = "seed", .cli_flag = "seed", .type = OptionType::integer, .default_value = std::int64_t{0},
+                .help = "seed of the directions (random_directions; any 64-bit integer, read as its unsigned bits)"}};
+  s.evaluator = [](const Cloud& x, const Cloud& y, const MetricOptions& o, GradientRequest g) {
+    const SlicedWassersteinOptions so{.projections = static_cast<int>(o.integer("projections")),
+                                      .p = static_cast<int>(o.integer("p")),
+                                      .seed = static_cast<std::uint64_t>(o.integer("seed")),
+                                      .compute_gradient = g.x};
+    const auto r = sliced_wasserstein(x, y, so);
+    MetricOutput out{.value = r.value, .status = r.status};
+    if (g.x) out.gradient_x = r.gradient;
+    if (g.y) {
+      auto swapped = so;
+      swapped.compute_gradient = true;
+      out.gradient_y = sliced_wasserstein(y, x, swapped).gradient;
+    }
+    out.params = {{"projections", std::int64_t{so.projections}}, {"p", std::int64_t{so.p}},
+                  {"seed", static_cast<std::int64_t>(so.seed)}};
+    return out;
+  };
+  return s;
+}
+
+}  // namespace pcdist::metrics

@@ -24,7 +24,7 @@ TEST(Checkpoint, RoundTripIsBitExact) {
   adam.zero_grad();
   a->forward(x).pow(2).sum().backward();
   adam.step();  // non-trivial optimiser state
-  CheckpointMeta meta{config, LossKind::cd, 3, 17, 42, "sim:3"};
+  CheckpointMeta meta{config, "cd", 3, 17, 42, "sim:3"};
   const auto path = dir.file("m.pt");
   save_checkpoint(path, a, &adam, meta);
   EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
@@ -36,7 +36,7 @@ TEST(Checkpoint, RoundTripIsBitExact) {
   EXPECT_EQ(got.epoch, 3);
   EXPECT_EQ(got.step, 17);
   EXPECT_EQ(got.seed, 42u);
-  EXPECT_EQ(got.loss, LossKind::cd);
+  EXPECT_EQ(got.loss, "cd");
   EXPECT_EQ(got.data, "sim:3");
   const auto pa = a->named_parameters(), pb = b->named_parameters();
   ASSERT_EQ(pa.size(), pb.size());
@@ -54,7 +54,7 @@ TEST(Checkpoint, RoundTripIsBitExact) {
 TEST(Checkpoint, OtherConfigurationIsAnError) {
   ScratchDir dir("pcdist_ckpt2");
   UpsamplerNet a(config_by_name("smoke"));
-  save_checkpoint(dir.file("m.pt"), a, nullptr, {config_by_name("smoke"), LossKind::swd, 1, 1, 0, "sim"});
+  save_checkpoint(dir.file("m.pt"), a, nullptr, {config_by_name("smoke"), "swd", 1, 1, 0, "sim"});
   UpsamplerNet q(config_by_name("quick"));
   try {
     load_checkpoint(dir.file("m.pt"), q, nullptr);

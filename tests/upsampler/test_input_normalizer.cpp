@@ -83,7 +83,7 @@ TEST(InputNormalizer, EvalAndRunGiveTheNetworkTheSameInput) {
   torch::manual_seed(11);
   UpsamplerNet net(config);
   const std::string model = dir.file("fresh.pt");
-  save_checkpoint(model, net, nullptr, CheckpointMeta{config, LossKind::swd, 0, 0, 11, "sim:3"});
+  save_checkpoint(model, net, nullptr, CheckpointMeta{config, "swd", 0, 0, 11, "sim:3"});
 
   EvalOptions o;
   o.model = model;

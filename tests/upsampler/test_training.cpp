@@ -21,7 +21,7 @@ std::vector<nlohmann::json> read_log(const std::string& path) {
   return lines;
 }
 
-TrainOptions smoke(const ScratchDir& dir, LossKind loss) {
+TrainOptions smoke(const ScratchDir& dir, const std::string& loss) {
   TrainOptions o;
   o.config = config_by_name("smoke");
   o.loss = loss;
@@ -33,7 +33,7 @@ TrainOptions smoke(const ScratchDir& dir, LossKind loss) {
 
 TEST(Training, SmokeLossDecreases) {
   ScratchDir dir("pcdist_train");
-  auto o = smoke(dir, LossKind::cd);
+  auto o = smoke(dir, "cd");
   o.epochs = 6;
   const auto s = train_upsampler(o);
   EXPECT_EQ(s.epochs, 6);
@@ -47,7 +47,7 @@ TEST(Training, SmokeLossDecreases) {
 
 TEST(Training, ResumeContinues) {
   ScratchDir dir("pcdist_resume");
-  auto o = smoke(dir, LossKind::swd);
+  auto o = smoke(dir, "swd");
   o.epochs = 1;
   const auto first = train_upsampler(o);
   o.epochs = 2;
@@ -68,7 +68,7 @@ TEST(Training, ResumeContinues) {
   const auto meta = read_checkpoint_meta(o.out);
   EXPECT_EQ(meta.epoch, 2);
   EXPECT_EQ(meta.step, s.steps);
-  o.loss = LossKind::cd;  // another loss cannot resume this checkpoint
+  o.loss = "cd";  // another loss cannot resume this checkpoint
   EXPECT_THROW(train_upsampler(o), std::runtime_error);
 }
 

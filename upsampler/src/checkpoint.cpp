@@ -11,7 +11,7 @@ namespace {
 constexpr const char* kMagic = "pcdist-upsampler-1";
 
 nlohmann::json meta_json(const CheckpointMeta& m) {
-  return {{"format", kMagic}, {"config", to_json(m.config)}, {"loss", std::string(to_string(m.loss))},
+  return {{"format", kMagic}, {"config", to_json(m.config)}, {"loss", m.loss},
           {"epoch", m.epoch}, {"step", m.step}, {"seed", m.seed}, {"data", m.data}};
 }
 }  // namespace

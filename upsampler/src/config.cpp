@@ -3,28 +3,18 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
+
+#include "pcdist/metrics/metric_spec.hpp"
 
 namespace pcdist::upsampler {
 
-LossKind parse_loss(std::string_view name) {
-  if (name == "cd") return LossKind::cd;
-  if (name == "emd") return LossKind::emd;
-  if (name == "swd") return LossKind::swd;
-  if (name == "sinkhorn") return LossKind::sinkhorn;
-  if (name == "sgw") return LossKind::sgw;
-  throw std::invalid_argument(fmt::format("unknown loss '{}' (cd, emd, swd, sinkhorn, sgw)", name));
-}
-
-std::string_view to_string(LossKind kind) {
-  switch (kind) {
-    case LossKind::cd: return "cd";
-    case LossKind::emd: return "emd";
-    case LossKind::swd: return "swd";
-    case LossKind::sinkhorn: return "sinkhorn";
-    case LossKind::sgw: return "sgw";
-  }
-  return "unknown";
+std::string parse_loss(std::string_view name) {
+  if (!metrics::is_metric(name))
+    throw std::invalid_argument(
+        fmt::format("unknown loss '{}' (any metric: {})", name, fmt::join(metrics::metric_names(), ", ")));
+  return std::string(name);
 }
 
 UpsamplerConfig config_by_name(std::string_view name) {

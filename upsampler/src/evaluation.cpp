@@ -6,10 +6,7 @@
 #include <fmt/format.h>
 
 #include "pcdist/lidar/point_file.hpp"
-#include "pcdist/metrics/auction_emd.hpp"
-#include "pcdist/metrics/chamfer.hpp"
-#include "pcdist/metrics/hausdorff.hpp"
-#include "pcdist/metrics/sliced_wasserstein.hpp"
+#include "pcdist/metrics/metric_spec.hpp"
 #include "pcdist/upsampler/checkpoint.hpp"
 #include "pcdist/upsampler/input_normalizer.hpp"
 #include "pcdist/upsampler/losses.hpp"
@@ -21,13 +18,12 @@ namespace pcdist::upsampler {
 PatchScores score_patch(const Cloud& pred, const Cloud& target, const Eigen::Vector3d& centre, double scale,
                         const BeamLines* beams) {
   PatchScores s;
-  s.cd = metrics::chamfer(pred, target).value;
-  s.hd = metrics::hausdorff(pred, target).value;
-  s.emd = metrics::auction_emd(pred, target).value;
-  metrics::SlicedWassersteinOptions so;
-  so.projections = 100;
-  so.seed = 0;
-  s.swd = metrics::sliced_wasserstein(pred, target, so).value;
+  // the reported metrics at their spec defaults (swd: 100 directions, seed 0)
+  auto value = [&](const char* name) { return metrics::find_metric(name).evaluate(pred, target).value; };
+  s.cd = value("cd");
+  s.hd = value("hd");
+  s.emd = value("emd");
+  s.swd = value("swd");
   s.cd_m = s.cd * scale * scale;
   s.hd_m = s.hd * scale;
   s.emd_m = s.emd * scale;
@@ -117,7 +113,7 @@ nlohmann::json evaluate_model(const EvalOptions& o) {
     gt_fidelity += scanline_fidelity(normalizer(p).invert(p.target), beams[static_cast<std::size_t>(p.scan)]).mean;
   nlohmann::json out;
   out["model"] = o.baseline ? std::string("baseline: input duplicated") : o.model;
-  out["loss"] = o.baseline ? std::string("none") : std::string(to_string(meta.loss));
+  out["loss"] = o.baseline ? std::string("none") : meta.loss;
   out["config"] = o.baseline ? std::string("none") : meta.config.name;
   out["epochs"] = meta.epoch;
   out["data"] = o.data.describe();

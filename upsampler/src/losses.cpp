@@ -6,56 +6,22 @@
 #include <fmt/format.h>
 #include <omp.h>
 
-#include "pcdist/metrics/auction_emd.hpp"
-#include "pcdist/metrics/chamfer.hpp"
-#include "pcdist/metrics/sinkhorn.hpp"
-#include "pcdist/metrics/sliced_gromov_wasserstein.hpp"
-#include "pcdist/metrics/sliced_wasserstein.hpp"
 
 namespace pcdist::upsampler {
 
+LossOptions training_loss(const std::string& metric, const UpsamplerConfig& config) {
+  const auto& spec = metrics::find_metric(metric);
+  LossOptions o;
+  o.metric = metric;
+  if (spec.option("projections")) o.options["projections"] = std::int64_t{config.swd_projections};
+  if (spec.option("regularized")) o.options["regularized"] = true;
+  return o;
+}
+
 double metric_loss(const Cloud& x, const Cloud& y, const LossOptions& o, CloudGradient* gradient) {
-  const bool g = gradient != nullptr;
-  auto take = [&](auto&& result) {
-    if (g) *gradient = std::move(result.gradient);
-    return result.value;
-  };
-  switch (o.kind) {
-    case LossKind::cd: {
-      metrics::ChamferOptions co;
-      co.compute_gradient = g;
-      return take(metrics::chamfer(x, y, co));
-    }
-    case LossKind::emd: {
-      metrics::AuctionEmdOptions eo;
-      eo.compute_gradient = g;
-      eo.relative_gap = o.emd_relative_gap;
-      return take(metrics::auction_emd(x, y, eo));
-    }
-    case LossKind::swd: {
-      metrics::SlicedWassersteinOptions so;
-      so.projections = o.projections;
-      so.seed = o.seed;
-      so.p = 1;
-      so.compute_gradient = g;
-      return take(metrics::sliced_wasserstein(x, y, so));
-    }
-    case LossKind::sinkhorn: {
-      metrics::SinkhornOptions so;
-      so.compute_gradient = g;
-      auto r = metrics::sinkhorn(x, y, so);
-      if (g) *gradient = std::move(r.gradient);
-      return r.regularized_value;
-    }
-    case LossKind::sgw: {
-      metrics::SlicedGromovWassersteinOptions so;
-      so.projections = o.projections;
-      so.seed = o.seed;
-      so.compute_gradient = g;
-      return take(metrics::sliced_gromov_wasserstein(x, y, so));
-    }
-  }
-  throw std::invalid_argument("metric_loss: unknown loss");
+  auto r = metrics::find_metric(o.metric).evaluate(x, y, metrics::MetricOptions(o.options), {.x = gradient != nullptr});
+  if (gradient) *gradient = std::move(r.gradient_x);
+  return r.value;
 }
 
 Cloud to_cloud(const torch::Tensor& batch, std::int64_t b) {
@@ -66,18 +32,12 @@ Cloud to_cloud(const torch::Tensor& batch, std::int64_t b) {
 }
 
 torch::Tensor MetricLossFunction::forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& prediction,
-                                          const torch::Tensor& target, std::int64_t kind, std::int64_t projections,
-                                          std::int64_t seed, double emd_relative_gap) {
+                                          const torch::Tensor& target, const LossOptions& o) {
   if (prediction.dim() != 3 || prediction.size(2) != 3 || target.dim() != 3 || target.size(2) != 3 ||
       prediction.size(0) != target.size(0))
     throw std::invalid_argument("point_cloud_loss: prediction and target must be B x M x 3 and B x K x 3");
   const auto batch = prediction.size(0);
   if (batch < 1) throw std::invalid_argument("point_cloud_loss: empty batch");
-  LossOptions o;
-  o.kind = static_cast<LossKind>(kind);
-  o.projections = static_cast<int>(projections);
-  o.seed = static_cast<std::uint64_t>(seed);
-  o.emd_relative_gap = emd_relative_gap;
   const bool need_grad = prediction.requires_grad();
   auto grad = torch::zeros({batch, prediction.size(1), 3}, torch::kFloat);
   std::vector<double> values(static_cast<std::size_t>(batch));
@@ -113,13 +73,12 @@ torch::Tensor MetricLossFunction::forward(torch::autograd::AutogradContext* ctx,
 torch::autograd::tensor_list MetricLossFunction::backward(torch::autograd::AutogradContext* ctx,
                                                           torch::autograd::tensor_list grad_output) {
   const auto g = ctx->saved_data["gradient"].toTensor() * grad_output[0];
-  return {g, torch::Tensor(), torch::Tensor(), torch::Tensor(), torch::Tensor(), torch::Tensor()};
+  return {g, torch::Tensor(), torch::Tensor()};
 }
 
 torch::Tensor point_cloud_loss(const torch::Tensor& prediction, const torch::Tensor& target, const LossOptions& o) {
-  return MetricLossFunction::apply(prediction, target.detach(), static_cast<std::int64_t>(o.kind),
-                                   static_cast<std::int64_t>(o.projections), static_cast<std::int64_t>(o.seed),
-                                   o.emd_relative_gap);
+  (void)metrics::find_metric(o.metric).resolve(o.options);  // bad options throw here, not inside the OpenMP loop
+  return MetricLossFunction::apply(prediction, target.detach(), o);
 }
 
 }  // namespace pcdist::upsampler

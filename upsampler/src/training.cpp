@@ -100,7 +100,7 @@ TrainSummary train_upsampler(const TrainOptions& o) {
     if (old.loss != o.loss || old.seed != o.seed || old.config.name != config.name || old.data != o.data.describe())
       throw std::runtime_error(fmt::format("{}: trained with --loss {} --config {} --seed {}, cannot resume with --loss {} "
                                            "--config {} --seed {} (data {} vs {})",
-                                           o.out, to_string(old.loss), old.config.name, old.seed, to_string(o.loss),
+                                           o.out, old.loss, old.config.name, old.seed, o.loss,
                                            config.name, o.seed, old.data, o.data.describe()));
     const auto loaded = load_checkpoint(o.out, net, &adam);
     meta.epoch = loaded.epoch;
@@ -128,10 +128,9 @@ TrainSummary train_upsampler(const TrainOptions& o) {
       std::vector<std::size_t> idx(order.begin() + static_cast<std::ptrdiff_t>(s),
                                    order.begin() + static_cast<std::ptrdiff_t>(std::min(order.size(), s + static_cast<std::size_t>(config.batch))));
       const auto input = stack(train, idx, false), target = stack(train, idx, true);
-      LossOptions lo;
-      lo.kind = o.loss;
-      lo.projections = config.swd_projections;
-      lo.seed = mix(o.seed, 1u << 20 | static_cast<std::uint64_t>(meta.step));
+      LossOptions lo = training_loss(o.loss, config);
+      if (metrics::find_metric(o.loss).option("seed"))  // new directions every step
+        lo.options["seed"] = static_cast<std::int64_t>(mix(o.seed, 1u << 20 | static_cast<std::uint64_t>(meta.step)));
       adam.zero_grad();
       const auto loss = point_cloud_loss(net->forward(input), target, lo);
       loss.backward();
@@ -146,7 +145,7 @@ TrainSummary train_upsampler(const TrainOptions& o) {
     summary.last_loss = mean_loss;
     const double seconds = earlier_seconds + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     nlohmann::json line{{"epoch", meta.epoch}, {"step", meta.step}, {"loss", mean_loss},
-                        {"loss_kind", std::string(to_string(o.loss))}, {"seconds", seconds}};
+                        {"loss_kind", o.loss}, {"seconds", seconds}};
     const bool validate = meta.epoch % std::max(1, config.val_every) == 0 || meta.epoch == config.epochs;
     if (validate) {
       line["val"] = validate_pairs(net, val);

@@ -49,7 +49,7 @@ nlohmann::json sweep_json(const SweepResult& r, Eigen::Index points, const Sweep
                    {"monotone_expected", r.monotone_expected},
                    {"std", "sample standard deviation over repeats (R - 1)"},
                    {"patch", context.patch},
-                   {"metric_settings", metric_settings_json(r.metric_settings, names)},
+                   {"metric_settings", metric_options_json(r.metric_options)},
                    {"seconds", r.seconds}};
   out["command"] = context.command;
   return out;

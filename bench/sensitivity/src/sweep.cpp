@@ -11,8 +11,10 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "pcdist/metrics/validation.hpp"
+#include "pcdist/metrics_json/spec_json.hpp"
 #include "pcdist/perturb/perturbation.hpp"
 #include "pcdist/perturb/random.hpp"
 
@@ -37,20 +39,16 @@ void validate_sweep_options(const SweepOptions& o) {
                                             info.level_limit_inclusive ? "<=" : "<", info.level_limit));
   }
   if (o.metrics.empty()) throw std::invalid_argument("--metrics: empty list");
-  const auto& known = metrics::known_metric_names();
   for (const auto& m : o.metrics) {
-    if (std::find(known.begin(), known.end(), m) == known.end()) {
-      throw std::invalid_argument(fmt::format("--metrics: unknown metric '{}' (known: {})", m, fmt::join(known, ", ")));
+    if (!metrics::is_metric(m)) {
+      throw std::invalid_argument(
+          fmt::format("--metrics: unknown metric '{}' (known: {})", m, fmt::join(metrics::metric_names(), ", ")));
     }
   }
-  const auto& s = o.metric_settings;
-  if (s.projections <= 0) throw std::invalid_argument(fmt::format("--projections must be > 0, got {}", s.projections));
-  if (s.p != 1 && s.p != 2) throw std::invalid_argument(fmt::format("--p must be 1 or 2, got {}", s.p));
-  if (s.sinkhorn_epsilon && !(*s.sinkhorn_epsilon > 0.0 && std::isfinite(*s.sinkhorn_epsilon))) {
-    throw std::invalid_argument(fmt::format("--epsilon must be a finite number > 0, got {}", *s.sinkhorn_epsilon));
-  }
-  if (!(s.emd_relative_gap > 0.0 && std::isfinite(s.emd_relative_gap))) {
-    throw std::invalid_argument(fmt::format("--emd-gap must be a finite number > 0, got {}", s.emd_relative_gap));
+  for (const auto& [name, given] : o.metric_options) {
+    if (!metrics::is_metric(name))
+      throw std::invalid_argument(fmt::format("pcdist::sensitivity: options for unknown metric '{}'", name));
+    (void)metrics::find_metric(name).resolve(given);  // throws naming the metric and option
   }
 }
 
@@ -58,30 +56,13 @@ double effective_max_level(const SweepOptions& o) {
   return o.max_level.value_or(perturb::perturbation_info(o.perturbation).default_max);
 }
 
-metrics::MetricSettings sweep_metric_settings() {
-  metrics::MetricSettings s;
-  s.sinkhorn_relative_epsilon = 1e-2;
-  return s;
-}
+MetricOverrides sweep_metric_overrides() { return {{"sinkhorn", {{"relative_epsilon", 1e-2}}}}; }
 
-nlohmann::json metric_settings_json(const metrics::MetricSettings& s, const std::vector<std::string>& names) {
+nlohmann::json metric_options_json(const std::map<std::string, metrics::MetricOptions>& options) {
   nlohmann::json out = nlohmann::json::object();
-  for (const auto& name : names) {
-    if (name == "cd") out[name] = {{"squared", true}};
-    if (name == "hd") out[name] = nlohmann::json::object();
-    if (name == "emd") out[name] = {{"algorithm", "auction"}, {"cost", "euclidean"}, {"relative_gap", s.emd_relative_gap}};
-    if (name == "emd_exact") out[name] = {{"cost", "euclidean"}};
-    if (name == "sinkhorn") {
-      out[name] = {{"cost", "squared_euclidean"},
-                   {"epsilon", s.sinkhorn_epsilon ? nlohmann::json(*s.sinkhorn_epsilon) : nlohmann::json(nullptr)},
-                   {"relative_epsilon", s.sinkhorn_relative_epsilon},
-                   {"epsilon_rule", s.sinkhorn_epsilon ? "absolute" : "relative_epsilon * bbox_diagonal^2 per pair"},
-                   {"max_iterations", s.sinkhorn_max_iterations},
-                   {"tolerance", s.sinkhorn_tolerance},
-                   {"value", "<P_eps, C> (biased: > 0 at level 0)"}};
-    }
-    if (name == "swd") out[name] = {{"projections", s.projections}, {"p", s.p}, {"seed", "metric_seed(seed, repeat)"}};
-    if (name == "sgw") out[name] = {{"projections", s.projections}, {"seed", "metric_seed(seed, repeat)"}};
+  for (const auto& [name, resolved] : options) {
+    out[name] = metrics::options_json(resolved);
+    if (resolved.has("seed")) out[name]["seed"] = "metric_seed(seed, repeat)";
   }
   return out;
 }
@@ -117,7 +98,14 @@ SweepResult run_sweep(const Cloud& patch, const std::vector<int>& rings, const S
   result.repeats = o.repeats;
   result.seed = o.seed;
   result.monotone_expected = result.levels.back() <= info.monotone_up_to;
-  result.metric_settings = o.metric_settings;
+  std::vector<const metrics::MetricSpec*> specs;
+  for (const auto& name : o.metrics) {
+    const auto& spec = metrics::find_metric(name);
+    const auto given = o.metric_options.find(name);
+    result.metric_options[name] = spec.resolve(given == o.metric_options.end() ? std::map<std::string, metrics::OptionValue>{}
+                                                                                : given->second);
+    specs.push_back(&spec);
+  }
 
   const int k_count = o.levels, r_count = o.repeats;
   const auto m_count = static_cast<int>(o.metrics.size());
@@ -146,9 +134,9 @@ SweepResult run_sweep(const Cloud& patch, const std::vector<int>& rings, const S
       const Cloud perturbed = perturb::apply_perturbation(o.perturbation, patch, result.levels[k], perturbation_seed(o.seed, r), rings);
       for (int m = 0; m < m_count; ++m) {
         const auto t0 = Clock::now();
-        metrics::MetricSettings settings = o.metric_settings;
-        settings.seed = metric_seed(o.seed, r);
-        values[m][k][r] = metrics::evaluate_metric(o.metrics[m], perturbed, patch, settings).value;
+        metrics::MetricOptions options = result.metric_options.at(o.metrics[m]);
+        if (options.has("seed")) options.set("seed", static_cast<std::int64_t>(metric_seed(o.seed, r))  /* the uint64 bits */);
+        values[m][k][r] = specs[m]->evaluate(perturbed, patch, options).value;
         seconds[job][m] = seconds_since(t0);
       }
       std::lock_guard lock(mutex);

@@ -8,6 +8,7 @@
 #include "pcdist/cloud.hpp"
 #include "pcdist/metrics/ground_cost.hpp"
 #include "pcdist/metrics/status.hpp"
+#include "pcdist/metrics/metric_spec.hpp"
 
 namespace pcdist::metrics {
 
@@ -50,5 +51,9 @@ struct AuctionEmdResult {
 ///   Bertsekas, "The auction algorithm: a distributed relaxation method for the assignment problem",
 ///   Annals of Operations Research 1988; Bertsekas & Castanon 1989 (epsilon scaling).
 AuctionEmdResult auction_emd(const Cloud& x, const Cloud& y, const AuctionEmdOptions& options = {});
+
+/// The metric_spec.hpp description of this metric (one entry of metric_specs()).
+/// emd: options relative_gap, max_bids; gradient_y row phi(i) = -gradient_x row i.
+MetricSpec auction_emd_spec();
 
 }  // namespace pcdist::metrics

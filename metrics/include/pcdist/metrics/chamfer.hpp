@@ -8,6 +8,7 @@
 #include "pcdist/cloud.hpp"
 #include "pcdist/metrics/nearest_neighbors.hpp"
 #include "pcdist/metrics/status.hpp"
+#include "pcdist/metrics/metric_spec.hpp"
 
 namespace pcdist::metrics {
 
@@ -40,5 +41,9 @@ struct ChamferResult {
 /// @note exact neighbours; O(#X #Y) brute force or O((#X + #Y) log) kd-tree; OpenMP; thread safe.
 ///   Fan, Su, Guibas, "A point set generation network for 3D object reconstruction", CVPR 2017.
 ChamferResult chamfer(const Cloud& x, const Cloud& y, const ChamferOptions& options = {});
+
+/// The metric_spec.hpp description of this metric (one entry of metric_specs()).
+/// cd: option squared; gradient_y from the nearest indices (same formula, X and Y swapped).
+MetricSpec chamfer_spec();
 
 }  // namespace pcdist::metrics

@@ -8,6 +8,7 @@
 #include "pcdist/cloud.hpp"
 #include "pcdist/metrics/ground_cost.hpp"
 #include "pcdist/metrics/status.hpp"
+#include "pcdist/metrics/metric_spec.hpp"
 
 namespace pcdist::metrics {
 
@@ -36,5 +37,9 @@ struct EmdExactResult {
 ///   Jonker & Volgenant, "A shortest augmenting path algorithm for dense and sparse linear
 ///   assignment problems", Computing 1987.
 EmdExactResult emd_exact(const Cloud& x, const Cloud& y, const EmdExactOptions& options = {});
+
+/// The metric_spec.hpp description of this metric (one entry of metric_specs()).
+/// emd_exact: option warm_start; gradient_y through the optimal assignment.
+MetricSpec emd_exact_spec();
 
 }  // namespace pcdist::metrics

@@ -8,6 +8,7 @@
 #include "pcdist/cloud.hpp"
 #include "pcdist/metrics/nearest_neighbors.hpp"
 #include "pcdist/metrics/status.hpp"
+#include "pcdist/metrics/metric_spec.hpp"
 
 namespace pcdist::metrics {
 
@@ -39,5 +40,9 @@ struct HausdorffResult {
 /// @note exact; same search as chamfer. Not the PU-GAN evaluation (sum of squared maxima).
 ///   Huttenlocher, Klanderman, Rucklidge, "Comparing images using the Hausdorff distance", TPAMI 1993.
 HausdorffResult hausdorff(const Cloud& x, const Cloud& y, const HausdorffOptions& options = {});
+
+/// The metric_spec.hpp description of this metric (one entry of metric_specs()).
+/// hd: no options; gradient_y: minus the attaining pair's unit vector in row y_index.
+MetricSpec hausdorff_spec();
 
 }  // namespace pcdist::metrics

@@ -6,6 +6,7 @@
 
 #include "pcdist/cloud.hpp"
 #include "pcdist/metrics/status.hpp"
+#include "pcdist/metrics/metric_spec.hpp"
 
 namespace pcdist::metrics {
 
@@ -60,5 +61,10 @@ struct SinkhornResult {
 ///   optimal transport and MMD using Sinkhorn divergences", AISTATS 2019; Thibault et al.,
 ///   "Overrelaxed Sinkhorn-Knopp algorithm for regularized optimal transport", Algorithms 2021.
 SinkhornResult sinkhorn(const Cloud& x, const Cloud& y, const SinkhornOptions& options = {});
+
+/// The metric_spec.hpp description of this metric (one entry of metric_specs()).
+/// sinkhorn: options epsilon, relative_epsilon, max_iterations, tolerance, debiased, regularized;
+/// gradient_y by the solve with X and Y swapped at the same absolute epsilon.
+MetricSpec sinkhorn_spec();
 
 }  // namespace pcdist::metrics

@@ -6,6 +6,7 @@
 
 #include "pcdist/cloud.hpp"
 #include "pcdist/metrics/status.hpp"
+#include "pcdist/metrics/metric_spec.hpp"
 
 namespace pcdist::metrics {
 
@@ -33,5 +34,9 @@ struct SlicedGromovWassersteinResult {
 ///   Vayer, Flamary, Tavenard, Chapel, Courty, "Sliced Gromov-Wasserstein", NeurIPS 2019.
 SlicedGromovWassersteinResult sliced_gromov_wasserstein(const Cloud& x, const Cloud& y,
                                                         const SlicedGromovWassersteinOptions& options = {});
+
+/// The metric_spec.hpp description of this metric (one entry of metric_specs()).
+/// sgw: options projections, seed; gradient_y by the swapped evaluation.
+MetricSpec sliced_gromov_wasserstein_spec();
 
 }  // namespace pcdist::metrics

@@ -6,6 +6,7 @@
 
 #include "pcdist/cloud.hpp"
 #include "pcdist/metrics/status.hpp"
+#include "pcdist/metrics/metric_spec.hpp"
 
 namespace pcdist::metrics {
 
@@ -35,5 +36,10 @@ struct SlicedWassersteinResult {
 ///   SSVM 2011; Bonneel et al., "Sliced and Radon Wasserstein barycenters of measures", JMIV 2015.
 SlicedWassersteinResult sliced_wasserstein(const Cloud& x, const Cloud& y,
                                            const SlicedWassersteinOptions& options = {});
+
+/// The metric_spec.hpp description of this metric (one entry of metric_specs()).
+/// swd: options projections, p, seed; gradient_y by the evaluation with X and Y swapped
+/// (same directions; the metric is symmetric).
+MetricSpec sliced_wasserstein_spec();
 
 }  // namespace pcdist::metrics

@@ -17,7 +17,7 @@ namespace pcdist::upsampler {
 
 struct CheckpointMeta {
   UpsamplerConfig config;
-  LossKind loss = LossKind::swd;
+  std::string loss = "swd";  ///< a metric name (parse_loss)
   int epoch = 0;              ///< epochs completed
   std::int64_t step = 0;      ///< optimiser steps taken
   std::uint64_t seed = 0;

@@ -13,11 +13,9 @@
 
 namespace pcdist::upsampler {
 
-/// The training losses: the metrics of DESIGN.md section 4 (pcdist::metrics) with analytic gradients.
-enum class LossKind { cd, emd, swd, sinkhorn, sgw };
-/// "cd" "emd" "swd" "sinkhorn" "sgw"; @throws std::invalid_argument naming the value otherwise.
-LossKind parse_loss(std::string_view name);
-std::string_view to_string(LossKind kind);
+/// A training loss is any metric of pcdist::metrics::metric_specs() (all have analytic gradients), by
+/// name. Returns `name` when it is one; @throws std::invalid_argument listing the metric names otherwise.
+std::string parse_loss(std::string_view name);
 
 /// Network and training hyper-parameters. Every field is stored in checkpoints; a checkpoint is only
 /// loaded into a network of the same configuration.
@@ -38,7 +36,7 @@ struct UpsamplerConfig {
   int epochs = 15;                  ///< passes over the training patches (quick: 40, see config_by_name)
   int batch = 8;                    ///< patches per step
   double learning_rate = 2e-3;      ///< Adam
-  int swd_projections = 100;        ///< L of the SWD loss (new directions every step)
+  int swd_projections = 100;        ///< L of the swd/sgw losses (every loss with a "projections" option; new directions every step)
   int val_every = 5;                ///< epochs between validations (and the last epoch)
 };
 

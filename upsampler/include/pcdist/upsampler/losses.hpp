@@ -1,29 +1,33 @@
 #pragma once
 /// @file losses.hpp
-/// Training losses as torch::autograd::Functions over pcdist::metrics: the forward pass calls the metric
-/// for the value, the backward pass returns the metric's analytic gradient d value / d prediction. One
-/// implementation of every metric serves training and evaluation.
+/// Training losses as torch::autograd::Functions over the metric specs (pcdist/metrics/metric_spec.hpp):
+/// the forward pass evaluates the metric for the value, the backward pass returns the metric's analytic
+/// gradient d value / d prediction. Any metric of metric_specs() is a loss; one implementation of every
+/// metric serves training, evaluation, the CLI and the Python binding.
 
 #include <cstdint>
+#include <map>
+#include <string>
 
 #include <torch/torch.h>
 
 #include "pcdist/cloud.hpp"
+#include "pcdist/metrics/metric_spec.hpp"
 #include "pcdist/upsampler/config.hpp"
 
 namespace pcdist::upsampler {
 
 struct LossOptions {
-  LossKind kind = LossKind::swd;
-  int projections = 100;        ///< swd, sgw: L directions
-  std::uint64_t seed = 0;       ///< swd, sgw: directions from random_directions(L, seed) (training: new per step)
-  double emd_relative_gap = 1e-3;  ///< emd: auction stopping gap (AuctionEmdOptions::relative_gap)
+  std::string metric = "swd";  ///< a metric_specs() name
+  std::map<std::string, metrics::OptionValue> options;  ///< over the metric's defaults (seed: new per step)
 };
 
+/// The loss the trainer uses for `metric`: its defaults, with `projections` = config.swd_projections
+/// where the metric has that option, and Sinkhorn's `regularized` value (OT_eps, whose gradient the
+/// metric returns). @throws std::invalid_argument for an unknown metric.
+LossOptions training_loss(const std::string& metric, const UpsamplerConfig& config);
+
 /// The metric between one predicted and one target cloud, and optionally its gradient w.r.t. `x`.
-/// cd: chamfer (squared, sum of the two means); emd: auction EMD (Euclidean, #X = #Y); swd: sliced W1
-/// (p = 1, the paper's loss); sinkhorn: the regularised OT_eps (whose gradient the metric returns);
-/// sgw: sliced Gromov-Wasserstein (#X = #Y).
 /// @param x #X by 3 (prediction), @param y #Y by 3 (target)
 double metric_loss(const Cloud& x, const Cloud& y, const LossOptions& options, CloudGradient* gradient = nullptr);
 
@@ -32,13 +36,12 @@ double metric_loss(const Cloud& x, const Cloud& y, const LossOptions& options, C
 /// Patches run in parallel (OpenMP); each metric is deterministic, so the result is too.
 struct MetricLossFunction : torch::autograd::Function<MetricLossFunction> {
   static torch::Tensor forward(torch::autograd::AutogradContext* ctx, const torch::Tensor& prediction,
-                               const torch::Tensor& target, std::int64_t kind, std::int64_t projections,
-                               std::int64_t seed, double emd_relative_gap);
+                               const torch::Tensor& target, const LossOptions& options);
   static torch::autograd::tensor_list backward(torch::autograd::AutogradContext* ctx,
                                                torch::autograd::tensor_list grad_output);
 };
 
-/// MetricLossFunction::apply with the options unpacked.
+/// MetricLossFunction::apply.
 torch::Tensor point_cloud_loss(const torch::Tensor& prediction, const torch::Tensor& target, const LossOptions& options);
 
 /// A B x N x 3 float tensor's patch b as a Cloud (copy).

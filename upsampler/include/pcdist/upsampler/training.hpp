@@ -15,7 +15,7 @@ namespace pcdist::upsampler {
 
 struct TrainOptions {
   UpsamplerConfig config = config_by_name("quick");
-  LossKind loss = LossKind::swd;
+  std::string loss = "swd";  ///< a metric name (parse_loss)
   DataSpec data;
   std::string out;             ///< MODEL.pt, rewritten atomically after every epoch
   std::string log;             ///< JSON-lines log; empty: out + ".jsonl"

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -14,20 +15,24 @@
 #include <nlohmann/json.hpp>
 
 #include "pcdist/cloud.hpp"
-#include "pcdist/metrics/registry.hpp"
+#include "pcdist/metrics/metric_spec.hpp"
 #include "pcdist/sensitivity/indices.hpp"
 
 namespace pcdist::sensitivity {
 
-/// The metric settings of sweeps (recorded in the JSON "params"): pcdist::metrics' defaults except
+/// Options given per metric (metric name -> option name -> value), over the metric's own defaults.
+using MetricOverrides = std::map<std::string, std::map<std::string, metrics::OptionValue>>;
+
+/// The overrides of sweeps (recorded in the JSON "params"): pcdist::metrics' defaults except
 /// Sinkhorn's relative eps, 1e-2 (blur = 10 % of the bounding-box diagonal) instead of the metric's
 /// 1e-3. Measured on the default sweep (idle 2-core machine, 2026-12-13): jitter + rotation take
 /// 5 + 5 s at 1e-2 but 95 + 45 s at 1e-3, where Sinkhorn needs hundreds of iterations on jittered
-/// patches. --epsilon sets an absolute value. The swd/sgw seed is set per repeat (metric_seed).
-metrics::MetricSettings sweep_metric_settings();
+/// patches. The swd/sgw "seed" is set per repeat (metric_seed), whatever is given.
+MetricOverrides sweep_metric_overrides();
 
-/// settings as JSON, per metric ({"swd": {"projections": 100, ...}, ...}) for the names given.
-nlohmann::json metric_settings_json(const metrics::MetricSettings& settings, const std::vector<std::string>& names);
+/// The resolved options of every metric of a sweep as JSON ({"swd": {"projections": 100, ...}, ...});
+/// a metric's "seed" reads "metric_seed(seed, repeat)".
+nlohmann::json metric_options_json(const std::map<std::string, metrics::MetricOptions>& options);
 
 struct SweepOptions {
   std::string perturbation = "jitter";  ///< a pcdist::perturb::perturbations() name
@@ -36,7 +41,7 @@ struct SweepOptions {
   int repeats = 3;                      ///< R >= 1
   std::vector<std::string> metrics = metrics::default_metric_names();
   std::uint64_t seed = 0;
-  metrics::MetricSettings metric_settings = sweep_metric_settings();
+  MetricOverrides metric_options = sweep_metric_overrides();
 };
 
 /// Checks the options alone (no input needed): known perturbation and metrics, K >= 2, R >= 1, V in
@@ -70,7 +75,7 @@ struct SweepResult {
   int repeats = 0;
   std::uint64_t seed = 0;
   bool monotone_expected = false;
-  metrics::MetricSettings metric_settings;
+  std::map<std::string, metrics::MetricOptions> metric_options;  ///< resolved, by metric name
   std::vector<MetricCurve> curves;  ///< in the order of SweepOptions::metrics
   double seconds = 0.0;             ///< wall time
 };

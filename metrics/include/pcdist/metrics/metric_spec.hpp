@@ -1,0 +1,130 @@
+#pragma once
+/// @file metric_spec.hpp
+/// One self-describing specification per metric: its name, whether it needs equal sizes, its options
+/// (type, default, validation, JSON name, CLI flag, help) and `evaluate(X, Y, options, gradients)`
+/// returning the value, status, the gradients asked for and the parameters used. Every caller (the
+/// CLI's `distance`, the sensitivity sweep, the upsampler's losses and evaluation, the instruction-count
+/// gate, the benchmarks and the Python binding) iterates over the one list, metric_specs().
+/// Adding a metric: its own files (header, source, `<name>_spec()` beside the metric) and one entry in
+/// metric_specs.cpp. No JSON and no Torch here: parameters are plain values (spec_json.hpp converts).
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "pcdist/cloud.hpp"
+#include "pcdist/metrics/status.hpp"
+
+namespace pcdist::metrics {
+
+/// An option or parameter value: switches, integers (counts, seeds, exponents), reals, words.
+using OptionValue = std::variant<bool, std::int64_t, double, std::string>;
+
+enum class OptionType { boolean, integer, real, choice };
+
+/// One option of one metric. Validation: `minimum`/`maximum` (reals and integers, inclusive unless
+/// the *_exclusive flag says otherwise) and `choices` (choice options; integer options may also list
+/// the allowed values there, e.g. p in {"1", "2"}). Anything else the metric itself checks.
+struct OptionSpec {
+  std::string name;      ///< JSON key and Python keyword, snake_case ("projections", "relative_gap")
+  std::string cli_flag;  ///< CLI long flag without dashes ("projections", "emd-gap"); metrics may share one
+  OptionType type = OptionType::real;
+  OptionValue default_value;
+  std::string help;      ///< one line, with the unit
+  double minimum = -1e308, maximum = 1e308;
+  bool minimum_exclusive = false, maximum_exclusive = false;
+  std::vector<std::string> choices;  ///< allowed values (choice: words; integer: decimal spellings)
+};
+
+/// Resolved option values of one metric, by OptionSpec::name (every option present after resolve()).
+class MetricOptions {
+ public:
+  MetricOptions() = default;
+  explicit MetricOptions(std::map<std::string, OptionValue> values) : values_(std::move(values)) {}
+  bool has(std::string_view name) const { return values_.find(std::string(name)) != values_.end(); }
+  void set(const std::string& name, OptionValue value) { values_[name] = std::move(value); }
+  /// Typed reads; @throws std::invalid_argument naming the option when it is absent or of another type
+  /// (an integer reads as a real too).
+  bool boolean(std::string_view name) const;
+  std::int64_t integer(std::string_view name) const;
+  double real(std::string_view name) const;
+  const std::string& word(std::string_view name) const;
+  const std::map<std::string, OptionValue>& values() const { return values_; }
+
+ private:
+  const OptionValue& at(std::string_view name) const;
+  std::map<std::string, OptionValue> values_;
+};
+
+/// Which gradients evaluate() fills: d value / d X, d value / d Y (each #cloud by 3).
+struct GradientRequest {
+  bool x = false;
+  bool y = false;
+};
+
+/// A named parameter of a result: an option used or a solver diagnostic (epsilon, bids, iterations).
+struct MetricParam {
+  std::string name;
+  OptionValue value;
+};
+
+struct MetricOutput {
+  double value = 0.0;
+  Status status = Status::converged;
+  CloudGradient gradient_x;  ///< #X by 3 when GradientRequest::x, else empty
+  CloudGradient gradient_y;  ///< #Y by 3 when GradientRequest::y, else empty
+  std::vector<MetricParam> params;  ///< the resolved options, then diagnostics, in a fixed order
+};
+
+/// The metric's own computation; options are resolved (every option present and valid).
+using MetricEvaluator =
+    std::function<MetricOutput(const Cloud& x, const Cloud& y, const MetricOptions& options, GradientRequest gradients)>;
+
+struct MetricSpec {
+  std::string name;        ///< "cd" (DESIGN.md section 4)
+  std::string title;       ///< "Chamfer distance"
+  std::string definition;  ///< the formula in one line
+  bool equal_sizes = false;  ///< defined through a bijection: #X == #Y required
+  bool in_default_set = true;  ///< part of "all" (false: emd_exact, a validation tool)
+  std::vector<OptionSpec> options;
+  MetricEvaluator evaluator;
+
+  /// The option of this name, or nullptr.
+  const OptionSpec* option(std::string_view name) const;
+  /// Every option at its default.
+  MetricOptions defaults() const;
+  /// Defaults overridden by `given`, each checked against its OptionSpec (an integer is accepted for
+  /// a real option). @throws std::invalid_argument "pcdist::metrics::<name>: option '<o>' ..." for an
+  /// unknown name, a wrong type or a value out of range (the CLI maps option names to its flags).
+  MetricOptions resolve(const std::map<std::string, OptionValue>& given) const;
+  /// evaluator(x, y, resolve(options.values()), gradients). @throws std::invalid_argument from resolve
+  /// and from the metric on bad input (empty, NaN/Inf, #X != #Y where equal_sizes).
+  MetricOutput evaluate(const Cloud& x, const Cloud& y, const MetricOptions& options = {},
+                        GradientRequest gradients = {}) const;
+};
+
+/// THE list, in report order: cd, hd, emd, emd_exact, sinkhorn, swd, sgw (metric_specs.cpp).
+const std::vector<MetricSpec>& metric_specs();
+/// The spec named `name`; @throws std::invalid_argument listing the known names.
+const MetricSpec& find_metric(std::string_view name);
+/// True when `name` is in metric_specs().
+bool is_metric(std::string_view name);
+/// Names of the specs with in_default_set (what "all" means), in list order.
+std::vector<std::string> default_metric_names();
+/// Every name in metric_specs(), in list order.
+std::vector<std::string> metric_names();
+/// A comma-separated list as the CLI takes it ("cd,swd", "all", "all,emd_exact") in order, "all"
+/// expanded to default_metric_names(), duplicates dropped. Names are not checked here.
+std::vector<std::string> expand_metric_list(const std::string& list);
+
+/// Parses a CLI/Python spelling ("true", "1e-3", "100", "uniform") into the option's type.
+/// @throws std::invalid_argument naming the option and the text
+OptionValue parse_option_value(const OptionSpec& option, const std::string& text);
+/// The value as text ("true", "0.001", "100").
+std::string to_string(const OptionValue& value);
+
+}  // namespace pcdist::metrics
