@@ -7,6 +7,7 @@
 namespace pcdist::cli {
 
 void add_distance_command(CLI::App& app);
+void add_metrics_command(CLI::App& app);
 void add_info_command(CLI::App& app);
 void add_decimate_command(CLI::App& app);
 void add_patches_command(CLI::App& app);

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   // one line on stderr (CLI11's own messages add a second "Run with --help" line)
   app.failure_message([](const CLI::App*, const CLI::Error& e) { return fmt::format("pcdist: {}\n", e.what()); });
   pcdist::cli::add_distance_command(app);
+  pcdist::cli::add_metrics_command(app);
   pcdist::cli::add_info_command(app);
   pcdist::cli::add_decimate_command(app);
   pcdist::cli::add_patches_command(app);

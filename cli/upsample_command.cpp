@@ -1,6 +1,6 @@
 // `pcdist upsample train|run|eval|bench`: the reference lidar upsampler (LibTorch) trained with one of the
 // metrics as its loss (DESIGN.md section 1; upsampler/).
-//   train --loss cd|emd|swd|sinkhorn|sgw --config quick|paper [--data sim|sim:N|kitti:DIR] --out MODEL.pt
+//   train --loss METRIC (any of metric_specs()) --config quick|paper [--data sim|sim:N|kitti:DIR] --out MODEL.pt
 //         [--resume] [--epochs E] [--seed S] [--log LOG.jsonl]
 //   run   --model MODEL.pt IN OUT          a whole low-resolution scan in, the 2x scan out
 //   eval  --model MODEL.pt [--data ...] [--split val|train|all] [--format json|text] [--out FILE]
@@ -16,10 +16,12 @@
 #include <string>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
 #include "pcdist/lidar/point_file.hpp"
+#include "pcdist/metrics/metric_spec.hpp"
 #include "pcdist/lidar/rings.hpp"
 #include "pcdist/upsampler/evaluation.hpp"
 #include "pcdist/upsampler/inference.hpp"
@@ -280,7 +282,7 @@ void add_upsample_command(CLI::App& app) {
   up->require_subcommand(1);
 
   CLI::App* t = up->add_subcommand("train", "Train the upsampler with one loss (checkpoint + JSON-lines log)");
-  t->add_option("--loss", a->loss, "cd, emd, swd, sinkhorn or sgw")->capture_default_str();
+  t->add_option("--loss", a->loss, fmt::format("Any metric: {}", fmt::join(metrics::metric_names(), ", ")))->capture_default_str();
   t->add_option("--config", a->config, "quick, paper or smoke")->capture_default_str();
   t->add_option("--data", a->data, "sim, sim:N or kitti:DIR (last 2 scans held out)")->capture_default_str();
   t->add_option("--out", a->out, "Checkpoint MODEL.pt (written atomically after every epoch)");

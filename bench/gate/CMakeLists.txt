@@ -10,7 +10,7 @@ endif()
 add_library(pcdist_metrics_gate STATIC ${PCDIST_METRICS_SOURCES})
 target_include_directories(pcdist_metrics_gate PUBLIC ${PROJECT_SOURCE_DIR}/metrics/include)
 target_compile_options(pcdist_metrics_gate PUBLIC -march=${PCDIST_GATE_ARCH})
-target_link_libraries(pcdist_metrics_gate PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json
+target_link_libraries(pcdist_metrics_gate PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE nanoflann::nanoflann fmt::fmt pcdist_warnings)
 add_executable(pcdist_gate_probe probe.cpp)
 target_include_directories(pcdist_gate_probe PRIVATE ${PCDIST_VALGRIND_INCLUDE})
@@ -20,6 +20,8 @@ if(PCDIST_BUILD_TESTS)
   # The probe itself, natively (no valgrind): lists its probes and runs one.
   add_test(NAME gate.probe_lists COMMAND pcdist_gate_probe --list)
   set_tests_properties(gate.probe_lists PROPERTIES PASS_REGULAR_EXPRESSION "sinkhorn_gradient")
+  add_test(NAME gate.probe_lists_every_metric
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_probe_lists_every_metric.sh $<TARGET_FILE:pcdist_gate_probe> $<TARGET_FILE:pcdist>)
   add_test(NAME gate.probe_runs COMMAND pcdist_gate_probe --metric hd)
   add_test(NAME gate.probe_rejects_unknown COMMAND pcdist_gate_probe --metric nope)
   set_tests_properties(gate.probe_rejects_unknown PROPERTIES WILL_FAIL TRUE)

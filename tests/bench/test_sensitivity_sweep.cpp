@@ -28,15 +28,18 @@ TEST(SensitivitySweep, LevelsAreEvenlySpacedFromZero) {
 
 TEST(SensitivitySweep, RotationByZeroAndFullTurnGivesZeroForEveryMetric) {
   const Cloud x = scanline_cloud(200, 1);
-  metrics::MetricSettings settings = sensitivity::sweep_metric_settings();
-  settings.seed = 5;
-  for (const auto& name : metrics::known_metric_names()) {
+  const auto overrides = sensitivity::sweep_metric_overrides();
+  for (const auto& spec : metrics::metric_specs()) {
+    const auto given = overrides.find(spec.name);
+    metrics::MetricOptions options = spec.resolve(given == overrides.end() ? std::map<std::string, metrics::OptionValue>{} : given->second);
+    if (options.has("seed")) options.set("seed", std::int64_t{5});
+    const std::string& name = spec.name;
     for (const double deg : {0.0, 360.0}) {
       const Cloud y = perturb::rotate(x, {.degrees = deg});
-      const double v = metrics::evaluate_metric(name, y, x, settings).value;
+      const double v = spec.evaluate(y, x, options).value;
       if (name == "sinkhorn") {
         // <P_eps, C> is biased: at Y = X it is the entropic blur, not 0. A full turn gives that value.
-        EXPECT_NEAR(v, metrics::evaluate_metric(name, x, x, settings).value, 1e-6 * std::max(1.0, v)) << deg;
+        EXPECT_NEAR(v, spec.evaluate(x, x, options).value, 1e-6 * std::max(1.0, v)) << deg;
       } else {
         EXPECT_LE(std::abs(v), 1e-5) << name << " at " << deg << " deg";
       }

@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include "pcdist/metrics/metric_spec.hpp"
+
+#include <fmt/format.h>
+
 #include <fstream>
 
 #include <nlohmann/json.hpp>
@@ -80,6 +84,33 @@ TEST_F(DistanceCommand, OptionsReachTheMetrics) {
   EXPECT_EQ(j["metrics"]["sinkhorn"]["params"]["epsilon"].get<double>(), 0.05);
 }
 
+TEST_F(DistanceCommand, EveryListedMetricAndOptionIsReachable) {
+  // every spec of metric_specs() by --metric, with the value its spec gives; every option by its flag
+  for (const auto& spec : metrics::metric_specs()) {
+    const CliRun run = run_cli("distance '" + a_xyz + "' '" + b_bin + "' --metric " + spec.name + " --format json");
+    ASSERT_EQ(run.exit_code, 0) << spec.name << ": " << run.err;
+    const auto j = nlohmann::json::parse(run.out);
+    EXPECT_EQ(j["metrics"][spec.name]["value"].get<double>(), spec.evaluate(a, b).value) << spec.name;
+    for (const auto& o : spec.options) {
+      // a non-default value of the option's type, which the metric records in its params
+      std::string text = o.type == metrics::OptionType::boolean ? (std::get<bool>(o.default_value) ? "false" : "true")
+                         : o.name == "p"                        ? "2"
+                         : o.type == metrics::OptionType::integer ? "17"
+                                                                  : "0.25";
+      const CliRun r = run_cli("distance '" + a_xyz + "' '" + b_bin + "' --metric " + spec.name + " --" + o.cli_flag + " " +
+                               text + " --format json");
+      ASSERT_EQ(r.exit_code, 0) << spec.name << " --" << o.cli_flag << ": " << r.err;
+      const auto params = nlohmann::json::parse(r.out)["metrics"][spec.name]["params"];
+      ASSERT_TRUE(params.contains(o.name)) << spec.name << "." << o.name;
+      EXPECT_EQ(metrics::to_string(metrics::parse_option_value(o, text)),
+                params[o.name].is_boolean() ? (params[o.name].get<bool>() ? "true" : "false")
+                : params[o.name].is_number_integer() ? std::to_string(params[o.name].get<std::int64_t>())
+                                                     : fmt::format("{}", params[o.name].get<double>()))
+          << spec.name << "." << o.name;
+    }
+  }
+}
+
 TEST_F(DistanceCommand, TableNamesEveryMetric) {
   const CliRun run = run_cli("distance '" + a_xyz + "' '" + b_bin + "' --metric cd,hd");
   ASSERT_EQ(run.exit_code, 0) << run.err;
@@ -122,10 +153,13 @@ TEST_F(DistanceCommand, BadInputExitsTwoWithOneClearLine) {
   expect_bad("'" + dir.file("short.bin") + "' '" + b_bin + "'", "short.bin");
   std::ofstream(dir.file("empty.xyz")) << "# nothing\n";
   expect_bad("'" + dir.file("empty.xyz") + "' '" + b_bin + "'", "empty.xyz");
-  expect_bad(ab + " --epsilon 0", "--epsilon must be a finite number > 0");
-  expect_bad(ab + " --epsilon -1", "--epsilon must be a finite number > 0");
-  expect_bad(ab + " --projections 0", "--projections must be > 0");
-  expect_bad(ab + " --p 3", "--p must be 1 or 2");
+  // the flags come from the metric specs; their checks name the flag and the metric
+  expect_bad(ab + " --epsilon -1", "--epsilon must be >= 0, got -1 (sinkhorn)");
+  expect_bad(ab + " --epsilon abc", "--epsilon: 'abc' is not a number");
+  expect_bad(ab + " --projections 0", "--projections must be >= 1 and <= 2147483647, got 0 (swd)");
+  expect_bad(ab + " --p 3", "--p must be one of 1, 2, got 3 (swd)");
+  expect_bad(ab + " --emd-gap 0", "--emd-gap must be > 0, got 0 (emd)");
+  expect_bad(ab + " --debiased maybe", "--debiased: 'maybe' is not true or false");
   expect_bad(ab + " --metric cd,foo", "unknown metric 'foo'");
   expect_bad(ab + " --format yaml", "--format must be table or json");
   expect_bad(ab + " --equalize 500", "--equalize 500");
