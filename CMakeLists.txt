@@ -19,6 +19,7 @@ set(PCDIST_GATE_ARCH "x86-64-v3" CACHE STRING "-march= of the gate's metrics cop
 option(PCDIST_BUILD_TESTS "Build pcdist_tests" ON)
 option(PCDIST_BUILD_BENCH "Build pcdist_bench (Google Benchmark)" ON)
 option(PCDIST_WERROR "Treat warnings as errors" OFF)
+option(PCDIST_BUILD_PYTHON "Build the Python extension pcdist._pcdist (pip install . sets it)" OFF)
 
 add_library(pcdist_warnings INTERFACE)
 target_compile_options(pcdist_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
@@ -48,6 +49,7 @@ add_subdirectory(evaluate)
 add_subdirectory(bench/sensitivity)
 add_subdirectory(upsampler)
 add_subdirectory(cli)
+add_subdirectory(python)  # empty unless PCDIST_BUILD_PYTHON
 
 if(PCDIST_BUILD_TESTS)
   find_package(GTest REQUIRED)

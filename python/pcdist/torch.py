@@ -1,0 +1,244 @@
+"""pcdist.torch: the pcdist metrics as torch.autograd Functions, with the C++ analytic gradients with
+respect to both inputs (each computed only when that input requires grad).
+
+Every function takes x and y as
+  * one pair: (N, 3) and (M, 3) tensors -> a 0-dim tensor;
+  * a padded batch: (B, N, 3) and (B, M, 3) tensors with optional x_lengths / y_lengths (B,) (cloud b is
+    rows [0, length_b); the PyTorch3D convention; padding rows get zero gradient);
+  * a ragged batch: lists of (n_b, 3) and (m_b, 3) tensors;
+and reduction = "mean" (default) | "sum" | "none" (the (B,) values) over the pairs. A batch is evaluated
+in one C++ call, pairs in parallel (OpenMP; pcdist.set_num_threads), each metric single-threaded.
+float32 and float64 tensors (the result has the promoted dtype; the C++ reads float32 coordinates and
+accumulates in double; gradients come back in each input's dtype). CPU only: tensors on another device
+raise ValueError (move them with .cpu(): autograd carries the gradient back). No double backward.
+
+Gradients are those of the value returned: subgradients where the metric is not differentiable (CD, HD
+at ties of nearest neighbours, SWD/SGW at ties of projections, HD away from its attaining pair); EMD
+through the assignment found (the auction's is within gap_bound of optimal; exact=True: the optimal one).
+"""
+import warnings
+
+import torch as _torch
+from torch.autograd.function import once_differentiable as _once_differentiable
+
+from . import _pcdist
+from .specs import _spec, options_doc
+
+_REDUCTIONS = ("mean", "sum", "none")
+
+
+class _Call:
+    """One metric call: name, options, label for messages, and the padded lengths."""
+
+    def __init__(self, name, options, label, dtype, x_lengths=None, y_lengths=None):
+        self.name, self.options, self.label, self.dtype = name, options, label, dtype
+        self.x_lengths, self.y_lengths = x_lengths, y_lengths
+
+    def check(self, statuses):
+        stopped = sum(s != "converged" for s in statuses)
+        if stopped:
+            warnings.warn(f"{self.label}: {stopped} of {len(statuses)} pairs stopped before converging "
+                          "(status max_iterations); value and gradient are the last iterate's", RuntimeWarning,
+                          stacklevel=5)
+
+
+class _PaddedPairs(_torch.autograd.Function):
+    """values[b] = metric(x[b, :x_lengths[b]], y[b, :y_lengths[b]]) for padded (B, N, 3), (B, M, 3)."""
+
+    @staticmethod
+    def forward(ctx, call, x, y):
+        want_x, want_y = ctx.needs_input_grad[1], ctx.needs_input_grad[2]
+        r = _pcdist.evaluate_padded(call.name, x.detach().numpy(), call.x_lengths, y.detach().numpy(),
+                                    call.y_lengths, call.options, want_x, want_y, call.label)
+        call.check(r.statuses)
+        ctx.gradient_x = _torch.from_numpy(r.padded_gradient_x).to(x.dtype) if want_x else None
+        ctx.gradient_y = _torch.from_numpy(r.padded_gradient_y).to(y.dtype) if want_y else None
+        return _torch.from_numpy(r.values).to(call.dtype)
+
+    @staticmethod
+    @_once_differentiable
+    def backward(ctx, grad_values):
+        def scaled(g):
+            return None if g is None else g * grad_values.to(g.dtype).view(-1, 1, 1)
+        return None, scaled(ctx.gradient_x), scaled(ctx.gradient_y)
+
+
+class _ListPairs(_torch.autograd.Function):
+    """values[b] = metric(xs[b], ys[b]); forward(call, *xs, *ys)."""
+
+    @staticmethod
+    def forward(ctx, call, *clouds):
+        batch = len(clouds) // 2
+        needs = ctx.needs_input_grad[1:]
+        want_x, want_y = any(needs[:batch]), any(needs[batch:])
+        r = _pcdist.evaluate_pairs(call.name, [t.detach().numpy() for t in clouds[:batch]],
+                                   [t.detach().numpy() for t in clouds[batch:]], call.options, want_x, want_y,
+                                   call.label)
+        call.check(r.statuses)
+        gradients = list(r.gradients_x) + list(r.gradients_y)
+        ctx.batch = batch
+        ctx.gradients = [_torch.from_numpy(g).to(t.dtype) if need else None
+                         for g, t, need in zip(gradients, clouds, needs)]
+        return _torch.from_numpy(r.values).to(call.dtype)
+
+    @staticmethod
+    @_once_differentiable
+    def backward(ctx, grad_values):
+        out = [None if g is None else g * grad_values[k % ctx.batch].to(g.dtype) for k, g in enumerate(ctx.gradients)]
+        return (None, *out)
+
+
+def _check_tensor(t, label, name):
+    if not isinstance(t, _torch.Tensor):
+        raise ValueError(f"{label}: {name} must be a torch.Tensor, got {type(t).__name__}")
+    if t.device.type != "cpu":
+        raise ValueError(f"{label}: {name} is on device {t.device}, but pcdist runs on the CPU: pass {name}.cpu() "
+                         "(autograd carries the gradient back to the device)")
+    if t.dtype not in (_torch.float32, _torch.float64):
+        raise ValueError(f"{label}: {name} must be float32 or float64, got {t.dtype}")
+    return t
+
+
+def _as_list(t, lengths, label, name):
+    """A padded (B, N, 3) tensor and its lengths as a list of (n_b, 3) views (autograd-tracked)."""
+    if lengths is None:
+        return list(t.unbind(0))
+    n = _lengths(lengths, label, name)
+    if n.ndim != 1 or len(n) != t.shape[0]:
+        raise ValueError(f"{label}: {name}_lengths must have shape ({t.shape[0]},), got {tuple(n.shape)}")
+    for b, k in enumerate(n.tolist()):
+        if not 1 <= k <= t.shape[1]:
+            raise ValueError(f"{label}: {name}_lengths[{b}] = {k} is outside [1, {t.shape[1]}] (the padded size of {name})")
+    return [t[b, :k] for b, k in enumerate(n.tolist())]
+
+
+def _lengths(lengths, label, name):
+    if isinstance(lengths, _torch.Tensor):
+        if lengths.is_floating_point() or lengths.is_complex():
+            raise ValueError(f"{label}: {name}_lengths must hold integers, got {lengths.dtype}")
+        return lengths.detach().cpu().numpy()
+    import numpy as np
+    return np.asarray(lengths)
+
+
+def _evaluate(name, x, y, x_lengths, y_lengths, reduction, options, label):
+    _spec(name)
+    if reduction not in _REDUCTIONS:
+        raise ValueError(f"{label}: reduction must be one of {', '.join(_REDUCTIONS)}, got {reduction!r}")
+    if isinstance(x, (list, tuple)) or isinstance(y, (list, tuple)):
+        xs = _batch_as_list(x, x_lengths, label, "x")
+        ys = _batch_as_list(y, y_lengths, label, "y")
+        if len(xs) != len(ys):
+            raise ValueError(f"{label}: x has {len(xs)} clouds, y has {len(ys)}")
+        if not xs:
+            raise ValueError(f"{label}: empty batch")
+        dtype = _promoted(xs + ys)
+        values = _ListPairs.apply(_Call(name, options, label, dtype), *xs, *ys)
+        return _reduce(values, reduction)
+    _check_tensor(x, label, "x")
+    _check_tensor(y, label, "y")
+    if x.dim() == 2 and y.dim() == 2:
+        for t, lengths, n in ((x, x_lengths, "x"), (y, y_lengths, "y")):
+            if t.shape[1] != 3:
+                raise ValueError(f"{label}: {n} must have shape (N, 3), got {tuple(t.shape)}")
+            if lengths is not None:
+                raise ValueError(f"{label}: {n}_lengths is for padded (B, N, 3) batches; {n} is one cloud {tuple(t.shape)}")
+        return _ListPairs.apply(_Call(name, options, label, _promoted([x, y])), x, y)[0]
+    if x.dim() == 3 and y.dim() == 3:
+        if x.shape[0] != y.shape[0]:
+            raise ValueError(f"{label}: x has {x.shape[0]} clouds, y has {y.shape[0]}")
+        xl = None if x_lengths is None else _lengths(x_lengths, label, "x")
+        yl = None if y_lengths is None else _lengths(y_lengths, label, "y")
+        values = _PaddedPairs.apply(_Call(name, options, label, _promoted([x, y]), xl, yl), x, y)
+        return _reduce(values, reduction)
+    raise ValueError(f"{label}: x and y must both be (N, 3) clouds, both (B, N, 3) padded batches or lists of "
+                     f"(n_b, 3) clouds, got shapes {tuple(x.shape)} and {tuple(y.shape)}")
+
+
+def _batch_as_list(t, lengths, label, name):
+    if isinstance(t, (list, tuple)):
+        if lengths is not None:
+            raise ValueError(f"{label}: {name}_lengths is for padded (B, N, 3) batches; {name} is a list")
+        return [_check_tensor(c, label, f"{name}[{b}]") for b, c in enumerate(t)]
+    _check_tensor(t, label, name)
+    if t.dim() != 3:
+        raise ValueError(f"{label}: {name} must be a (B, N, 3) padded batch or a list of clouds when the other "
+                         f"input is a list, got shape {tuple(t.shape)}")
+    return _as_list(t, lengths, label, name)
+
+
+def _promoted(tensors):
+    dtype = tensors[0].dtype
+    for t in tensors[1:]:
+        dtype = _torch.promote_types(dtype, t.dtype)
+    return dtype
+
+
+def _reduce(values, reduction):
+    if reduction == "mean":
+        return values.mean()
+    if reduction == "sum":
+        return values.sum()
+    return values
+
+
+def chamfer(x, y, *, x_lengths=None, y_lengths=None, reduction="mean", **options):
+    """Chamfer distance (pcdist.chamfer) as a loss; gradients through the nearest neighbours."""
+    return _evaluate("cd", x, y, x_lengths, y_lengths, reduction, options, "pcdist.torch.chamfer")
+
+
+def hausdorff(x, y, *, x_lengths=None, y_lengths=None, reduction="mean", **options):
+    """Hausdorff distance (pcdist.hausdorff); a subgradient, nonzero only at the attaining pair."""
+    return _evaluate("hd", x, y, x_lengths, y_lengths, reduction, options, "pcdist.torch.hausdorff")
+
+
+def emd(x, y, *, exact=False, x_lengths=None, y_lengths=None, reduction="mean", **options):
+    """Earth mover's distance (pcdist.emd), #x == #y per pair; gradient through the assignment (the
+    auction's, within gap_bound of optimal, or with exact=True the optimal one)."""
+    name, label = ("emd_exact", "pcdist.torch.emd(exact=True)") if exact else ("emd", "pcdist.torch.emd")
+    return _evaluate(name, x, y, x_lengths, y_lengths, reduction, options, label)
+
+
+def _sinkhorn_options(options, label):
+    options = dict(options)
+    if options.get("regularized") is False and not options.get("debiased"):
+        raise ValueError(f"{label}: regularized=False (the transport cost <P_eps, C>) has no gradient here; the "
+                         "loss is OT_eps (regularized=True, the default) or the debiased divergence (debiased=True)")
+    options["regularized"] = True
+    return options
+
+
+def sinkhorn(x, y, *, x_lengths=None, y_lengths=None, reduction="mean", **options):
+    """Entropic OT as a loss. The value returned is the one whose gradient is returned: OT_eps(x, y) =
+    <P, C> + eps KL(P | a b^T) (regularized=True, forced here), or with debiased=True the divergence
+    S_eps = OT_eps(x, y) - (OT_eps(x, x) + OT_eps(y, y)) / 2 — not pcdist.sinkhorn's default <P_eps, C>,
+    whose gradient would also need the plan's derivative. The gradient holds eps fixed: pass an absolute
+    epsilon for an exact one (the default eps, relative to the bounding box of x and y, moves with the
+    points, and that dependence is not differentiated)."""
+    label = "pcdist.torch.sinkhorn"
+    return _evaluate("sinkhorn", x, y, x_lengths, y_lengths, reduction, _sinkhorn_options(options, label), label)
+
+
+def swd(x, y, *, x_lengths=None, y_lengths=None, reduction="mean", **options):
+    """Sliced Wasserstein distance (pcdist.swd), the SWD loss; gradient through the sorting permutations.
+    Directions: pcdist.random_directions(projections, seed) (pass a new seed per step for fresh ones)."""
+    return _evaluate("swd", x, y, x_lengths, y_lengths, reduction, options, "pcdist.torch.swd")
+
+
+def sgw(x, y, *, x_lengths=None, y_lengths=None, reduction="mean", **options):
+    """Sliced Gromov-Wasserstein (pcdist.sgw), #x == #y per pair; gradient through the sorting permutations
+    and the matching (identity or anti-identity) chosen per direction."""
+    return _evaluate("sgw", x, y, x_lengths, y_lengths, reduction, options, "pcdist.torch.sgw")
+
+
+def distance(name, x, y, *, x_lengths=None, y_lengths=None, reduction="mean", **options):
+    """The metric `name` (pcdist.metric_names()) as a loss; for sinkhorn as pcdist.torch.sinkhorn."""
+    label = f"pcdist.torch.distance({name!r})"
+    if name == "sinkhorn":
+        options = _sinkhorn_options(options, label)
+    return _evaluate(name, x, y, x_lengths, y_lengths, reduction, options, label)
+
+
+for _function, _names in ((chamfer, ["cd"]), (hausdorff, ["hd"]), (emd, ["emd", "emd_exact"]),
+                          (sinkhorn, ["sinkhorn"]), (swd, ["swd"]), (sgw, ["sgw"])):
+    _function.__doc__ += "".join(f"\n\n    Options of {n}:\n{options_doc(n)}" for n in _names)

@@ -1,0 +1,75 @@
+#pragma once
+/// @file binding.hpp
+/// Shared pieces of the extension module pcdist._pcdist (the Python package's C++ half). Every entry point
+/// converts its inputs with the GIL held, runs the metric with the GIL released, and raises ValueError
+/// (pybind11's translation of std::invalid_argument) with the reason on bad input.
+
+#include <string_view>
+#include <vector>
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include "pcdist/cloud.hpp"
+#include "pcdist/metrics/metric_spec.hpp"
+
+namespace pcdist::python {
+
+namespace py = pybind11;
+
+// arrays.cpp ---------------------------------------------------------------------------------------------
+
+/// An (N, 3) array-like (NumPy array, nested lists, anything numpy.asarray reads) of real numbers as a Cloud
+/// (float32 coordinates; float64 input is rounded). @throws std::invalid_argument "<label>: <name> ..." for
+/// another shape, a non-numeric dtype or no points. NaN/Inf are left to the metric's own check.
+Cloud to_cloud(py::handle array, std::string_view label, std::string_view name);
+
+/// A (B, N, 3) array-like as B clouds, cloud b being rows [0, lengths[b]) of slice b; `lengths` None means
+/// every cloud has N points; *padded_rows = N. @throws std::invalid_argument for shapes, lengths outside [1, N] or of the
+/// wrong count.
+std::vector<Cloud> to_padded_clouds(py::handle array, py::handle lengths, std::string_view label,
+                                    std::string_view name, py::ssize_t* padded_rows);
+
+/// A read-only-by-convention (rows, 3) float32 view of `gradient` kept alive by `owner`; None when empty.
+py::object gradient_view(const CloudGradient& gradient, py::handle owner);
+
+/// The clouds' gradients as one zero-padded (B, N, 3) float32 array (N = padded_rows); None when empty.
+py::object padded_gradients(const std::vector<metrics::MetricOutput>& outputs, bool of_x, py::ssize_t padded_rows);
+
+// options.cpp --------------------------------------------------------------------------------------------
+
+/// Keyword options {name: bool | int | float | str} as spec options; None values are skipped (the
+/// default applies). Validation against the spec is the spec's (MetricSpec::resolve).
+/// @throws std::invalid_argument for a value of another Python type
+metrics::MetricOptions to_options(const py::dict& options, std::string_view label);
+
+/// bool -> bool, int64 -> int, double -> float, string -> str.
+py::object to_python(const metrics::OptionValue& value);
+
+/// {name: value} in the params' order (dicts keep insertion order).
+py::dict params_dict(const std::vector<metrics::MetricParam>& params);
+
+// threads.cpp --------------------------------------------------------------------------------------------
+
+/// Sets the calling thread's OpenMP thread count to pcdist.set_num_threads()'s value for its lifetime
+/// (nothing when none was set) and restores the previous count after: torch shares the OpenMP runtime.
+class ThreadScope {
+ public:
+  ThreadScope();
+  ~ThreadScope();
+  ThreadScope(const ThreadScope&) = delete;
+  ThreadScope& operator=(const ThreadScope&) = delete;
+
+ private:
+  int previous_ = 0;
+};
+
+// registration, one per file -----------------------------------------------------------------------------
+
+void register_threads(py::module_& m);
+void register_specs(py::module_& m);
+void register_evaluate(py::module_& m);
+void register_batch(py::module_& m);
+void register_details(py::module_& m);
+
+}  // namespace pcdist::python
