@@ -10,6 +10,7 @@ packages=(
   gnuplot-nox valgrind libpng-dev
   libtorch-dev libopenblas0-pthread
   python3 python3-numpy python3-scipy python3-pot
+  python3-dev python3-venv python3-setuptools python3-wheel python3-pytest pybind11-dev python3-torch
 )
 
 missing=()
