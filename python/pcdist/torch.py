@@ -42,6 +42,27 @@ class _Call:
                           stacklevel=5)
 
 
+class _OnePair(_torch.autograd.Function):
+    """metric(x, y) for one (N, 3), (M, 3) pair, as a 0-dim tensor."""
+
+    @staticmethod
+    def forward(ctx, call, x, y):
+        want_x, want_y = ctx.needs_input_grad[1], ctx.needs_input_grad[2]
+        r = _pcdist.evaluate(call.name, x.detach().numpy(), y.detach().numpy(), call.options, want_x, want_y,
+                             call.label)
+        call.check([r.status])
+        ctx.gradient_x = _torch.from_numpy(r.gradient_x).to(x.dtype) if want_x else None
+        ctx.gradient_y = _torch.from_numpy(r.gradient_y).to(y.dtype) if want_y else None
+        return _torch.tensor(r.value, dtype=call.dtype)
+
+    @staticmethod
+    @_once_differentiable
+    def backward(ctx, grad_value):
+        def scaled(g):
+            return None if g is None else g * grad_value.to(g.dtype)
+        return None, scaled(ctx.gradient_x), scaled(ctx.gradient_y)
+
+
 class _PaddedPairs(_torch.autograd.Function):
     """values[b] = metric(x[b, :x_lengths[b]], y[b, :y_lengths[b]]) for padded (B, N, 3), (B, M, 3)."""
 
@@ -143,7 +164,7 @@ def _evaluate(name, x, y, x_lengths, y_lengths, reduction, options, label):
                 raise ValueError(f"{label}: {n} must have shape (N, 3), got {tuple(t.shape)}")
             if lengths is not None:
                 raise ValueError(f"{label}: {n}_lengths is for padded (B, N, 3) batches; {n} is one cloud {tuple(t.shape)}")
-        return _ListPairs.apply(_Call(name, options, label, _promoted([x, y])), x, y)[0]
+        return _OnePair.apply(_Call(name, options, label, _promoted([x, y])), x, y)
     if x.dim() == 3 and y.dim() == 3:
         if x.shape[0] != y.shape[0]:
             raise ValueError(f"{label}: x has {x.shape[0]} clouds, y has {y.shape[0]}")
@@ -170,7 +191,8 @@ def _batch_as_list(t, lengths, label, name):
 def _promoted(tensors):
     dtype = tensors[0].dtype
     for t in tensors[1:]:
-        dtype = _torch.promote_types(dtype, t.dtype)
+        if t.dtype != dtype:
+            dtype = _torch.promote_types(dtype, t.dtype)
     return dtype
 
 
