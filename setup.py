@@ -1,7 +1,8 @@
 """Builds pcdist's extension module with CMake (setuptools has only the metadata, in pyproject.toml).
 
 The repository's top-level CMake project is configured with -DPCDIST_BUILD_PYTHON=ON (tests and benchmarks
-off) in build/python-ext (or $PCDIST_PYTHON_BUILD_DIR), kept between installs so rebuilds are incremental;
+off) in build/python-ext, kept between installs so rebuilds are incremental, or in $PCDIST_PYTHON_BUILD_DIR
+(scripts/test_python.sh points it at scripts/build.sh's folder, which already holds the extension);
 only the target _pcdist (python/CMakeLists.txt) is built, with ccache when it is installed, and its shared
 object is copied into the package. The interpreter running the build (the venv's python) is the one the
 extension is built for.
@@ -32,12 +33,12 @@ class BuildWithCMake(build_ext):
         env = dict(os.environ)
         if shutil.which("ccache"):
             env.setdefault("CMAKE_CXX_COMPILER_LAUNCHER", "ccache")
-        configure = [
-            "cmake", "-S", str(ROOT), "-B", str(build_dir),
-            "-DCMAKE_BUILD_TYPE=Release",
-            "-DPCDIST_BUILD_PYTHON=ON", "-DPCDIST_BUILD_TESTS=OFF", "-DPCDIST_BUILD_BENCH=OFF",
-            f"-DPython_EXECUTABLE={sys.executable}",
-        ]
+        python = os.path.realpath(sys.executable)  # the venv's python is a link to Debian's
+        configure = ["cmake", "-S", str(ROOT), "-B", str(build_dir), "-DPCDIST_BUILD_PYTHON=ON", f"-DPython_EXECUTABLE={python}"]
+        if not (build_dir / "CMakeCache.txt").exists():
+            # a build folder of its own: only what the extension needs. An existing one (scripts/build.sh's,
+            # which already builds _pcdist) keeps its settings, so nothing else is rebuilt.
+            configure += ["-DCMAKE_BUILD_TYPE=Release", "-DPCDIST_BUILD_TESTS=OFF", "-DPCDIST_BUILD_BENCH=OFF"]
         jobs = env.get("CMAKE_BUILD_PARALLEL_LEVEL", str(os.cpu_count() or 2))
         subprocess.run(configure, check=True, env=env)
         subprocess.run(["cmake", "--build", str(build_dir), "--target", ext.target, "-j", jobs], check=True, env=env)

@@ -2,6 +2,8 @@
 file(GLOB PCDIST_METRICS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(pcdist_metrics ${PCDIST_METRICS_SOURCES})
 add_library(pcdist::metrics ALIAS pcdist_metrics)
+# position independent: the static library also ends up inside the Python extension (python/)
+set_target_properties(pcdist_metrics PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(pcdist_metrics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pcdist_metrics
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json pcdist_arch

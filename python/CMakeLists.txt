@@ -12,6 +12,4 @@ find_package(pybind11 2.10 REQUIRED CONFIG)
 pybind11_add_module(_pcdist
   src/module.cpp src/arrays.cpp src/options.cpp src/evaluate.cpp src/batch.cpp src/details.cpp src/specs.cpp
   src/threads.cpp)
-# The metrics library is static and ends up inside a shared object.
-set_target_properties(pcdist_metrics PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(_pcdist PRIVATE pcdist::metrics fmt::fmt pcdist_warnings)

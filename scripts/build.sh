@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# Configures and builds pcdist (Release) into build/ with all cores.
+# Configures and builds pcdist (Release, with the Python extension) into build/ with all cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build_dir=${PCDIST_BUILD_DIR:-build}
-cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release >/dev/null
+# the Python extension too (python/; scripts/setup.sh installs pybind11 and python3-dev), for Debian's python3
+cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release -DPCDIST_BUILD_PYTHON=ON \
+  -DPython_EXECUTABLE="$(realpath /usr/bin/python3)" >/dev/null
 cmake --build "$build_dir" -j "$(nproc)"

@@ -9,6 +9,11 @@ venv="$(realpath -m "${PCDIST_VENV:-build/venv}")"
 if [[ ! -x "$venv/bin/python" ]]; then
   /usr/bin/python3 -m venv --system-site-packages "$venv"
 fi
+# scripts/build.sh's folder already holds the extension: the install reuses it instead of compiling again
+main_build="${PCDIST_BUILD_DIR:-build}"
+if [[ -z ${PCDIST_PYTHON_BUILD_DIR:-} && -f $main_build/CMakeCache.txt ]]; then
+  export PCDIST_PYTHON_BUILD_DIR="$(realpath "$main_build")"
+fi
 "$venv/bin/pip" install --no-build-isolation --no-deps .
 # from python/tests, so that the imported pcdist is the installed one (python/pcdist has no extension)
 cd python/tests
