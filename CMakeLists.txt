@@ -25,12 +25,21 @@ target_compile_options(pcdist_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshad
   -Wno-sign-conversion -Wno-missing-field-initializers
   # GCC 12 false positives inside its own AVX-512 intrinsics headers as Eigen instantiates them
   $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized> $<$<BOOL:${PCDIST_WERROR}>:-Werror>)
-# The instruction set is part of the ABI: Eigen's alignment depends on it, so everything that links
-# pcdist::metrics (PUBLIC below) must be compiled with the same -march.
+# -march is a build detail, linked PRIVATE by every target, never exported. Left alone, Eigen 3.4 would
+# make it part of the ABI: EIGEN_MAX_STATIC_ALIGN_BYTES (alignment, hence layout, of fixed-size members)
+# and the heap alignment EIGEN_DEFAULT_ALIGN_BYTES = max(ISA ideal, EIGEN_MAX_ALIGN_BYTES) follow the
+# vector ISA (16 SSE, 32 AVX, 64 AVX-512), and at 16 Eigen uses glibc malloc/free, above it its own
+# hand-made aligned malloc/free: a Cloud allocated on one side and freed on the other would crash.
+# pcdist::metrics fixes both to 64 for itself and everything that links it (PUBLIC): 64 is the largest
+# value any ISA picks (no smaller fixed value pins the heap alignment), an AVX-512 build keeps today's
+# alignment, and code built for any -march (a consumer of the installed package) agrees with the library.
 add_library(pcdist_arch INTERFACE)
 if(PCDIST_ARCH)
   target_compile_options(pcdist_arch INTERFACE -march=${PCDIST_ARCH})
 endif()
+set(PCDIST_EIGEN_ABI_DEFINITIONS EIGEN_MAX_ALIGN_BYTES=64 EIGEN_MAX_STATIC_ALIGN_BYTES=64)
+
+include(GNUInstallDirs)  # CMAKE_INSTALL_INCLUDEDIR etc., used by the libraries' install-tree include paths
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nanoflann REQUIRED)
@@ -39,15 +48,33 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 # LibTorch (Debian libtorch-dev) for the reference upsampler; its config lives under /usr/lib/<triplet>/cmake/Torch.
-find_package(Torch REQUIRED)
+# Optional: without it the upsampler, `pcdist upsample train|run|eval|bench|ablation` and their tests
+# are not built (the default follows whether LibTorch is found on the first configure).
+if(NOT DEFINED PCDIST_WITH_TORCH)
+  find_package(Torch QUIET)
+endif()
+if(Torch_FOUND)
+  set(pcdist_torch_default ON)
+else()
+  set(pcdist_torch_default OFF)
+endif()
+option(PCDIST_WITH_TORCH "Build the LibTorch reference upsampler and `pcdist upsample`" ${pcdist_torch_default})
+if(PCDIST_WITH_TORCH AND NOT Torch_FOUND)
+  find_package(Torch REQUIRED)
+endif()
+message(STATUS "pcdist: PCDIST_WITH_TORCH=${PCDIST_WITH_TORCH}")
 
 add_subdirectory(metrics)
 add_subdirectory(lidar)
 add_subdirectory(perturb)
 add_subdirectory(evaluate)
 add_subdirectory(bench/sensitivity)
-add_subdirectory(upsampler)
+if(PCDIST_WITH_TORCH)
+  add_subdirectory(upsampler)
+endif()
 add_subdirectory(cli)
+# cmake --install: pcdist::metrics, pcdist::lidar, pcdist::perturb, their headers, the config package
+include(cmake/pcdistInstall.cmake)
 
 if(PCDIST_BUILD_TESTS)
   find_package(GTest REQUIRED)

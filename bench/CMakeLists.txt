@@ -1,7 +1,7 @@
 # pcdist_bench — Google Benchmark runtime benchmarks of the metrics (see bench/README.md).
 file(GLOB PCDIST_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(pcdist_bench ${PCDIST_BENCH_SOURCES})
-target_link_libraries(pcdist_bench PRIVATE pcdist::metrics pcdist::lidar benchmark::benchmark pcdist_warnings)
+target_link_libraries(pcdist_bench PRIVATE pcdist::metrics pcdist::lidar benchmark::benchmark pcdist_arch pcdist_warnings)
 
 # Context for the JSON output. Evaluated at configure time: scripts/bench.sh re-runs the configure step
 # before building, so a recorded run carries the revision it was built from ("-dirty": uncommitted edits).

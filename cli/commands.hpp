@@ -14,8 +14,10 @@ void add_simulate_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_scanstats_command(CLI::App& app);
 void add_sensitivity_command(CLI::App& app);
+/// `upsample train|run|eval|bench|ablation` (LibTorch; only in PCDIST_WITH_TORCH builds).
 void add_upsample_command(CLI::App& app);
-/// Adds `baseline` to the `upsample` subcommand: call after add_upsample_command.
+/// Adds `baseline` to the `upsample` subcommand: call after add_upsample_command (or, without LibTorch,
+/// after adding a bare `upsample`).
 void add_upsample_baseline_command(CLI::App& app);
 void add_evaluate_command(CLI::App& app);
 void add_calibrate_command(CLI::App& app);

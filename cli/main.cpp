@@ -22,7 +22,13 @@ int main(int argc, char** argv) {
   pcdist::cli::add_render_command(app);
   pcdist::cli::add_scanstats_command(app);
   pcdist::cli::add_sensitivity_command(app);
+#ifdef PCDIST_WITH_TORCH
   pcdist::cli::add_upsample_command(app);
+#else
+  // built without LibTorch: `upsample` holds only the non-learned baselines
+  app.add_subcommand("upsample", "Non-learned ring upsampling (built without LibTorch: only `baseline`)")
+      ->require_subcommand(1);
+#endif
   pcdist::cli::add_upsample_baseline_command(app);
   pcdist::cli::add_evaluate_command(app);
   pcdist::cli::add_calibrate_command(app);

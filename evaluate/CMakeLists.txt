@@ -5,4 +5,4 @@ add_library(pcdist_evaluate ${PCDIST_EVALUATE_SOURCES})
 add_library(pcdist::evaluate ALIAS pcdist_evaluate)
 target_include_directories(pcdist_evaluate PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pcdist_evaluate PUBLIC pcdist::metrics pcdist::lidar pcdist::perturb nlohmann_json::nlohmann_json
-  PRIVATE fmt::fmt pcdist_warnings)
+  PRIVATE fmt::fmt pcdist_arch pcdist_warnings)

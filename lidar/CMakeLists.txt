@@ -4,12 +4,17 @@ if(NOT PCDIST_LIDAR_SOURCES)
   # no sources yet: a header-only interface so dependents still configure
   add_library(pcdist_lidar INTERFACE)
   add_library(pcdist::lidar ALIAS pcdist_lidar)
-  target_include_directories(pcdist_lidar INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  set_target_properties(pcdist_lidar PROPERTIES EXPORT_NAME lidar)
+  target_include_directories(pcdist_lidar INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(pcdist_lidar INTERFACE pcdist::metrics)
   return()
 endif()
 find_package(PNG REQUIRED)  # render.cpp writes PNGs (libpng-dev)
 add_library(pcdist_lidar ${PCDIST_LIDAR_SOURCES})
 add_library(pcdist::lidar ALIAS pcdist_lidar)
-target_include_directories(pcdist_lidar PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(pcdist_lidar PUBLIC pcdist::metrics PRIVATE fmt::fmt PNG::PNG pcdist_warnings)
+set_target_properties(pcdist_lidar PROPERTIES EXPORT_NAME lidar)
+target_include_directories(pcdist_lidar PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(pcdist_lidar PUBLIC pcdist::metrics
+  PRIVATE fmt::fmt PNG::PNG $<BUILD_INTERFACE:pcdist_arch> $<BUILD_INTERFACE:pcdist_warnings>)

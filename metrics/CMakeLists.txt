@@ -2,10 +2,19 @@
 file(GLOB PCDIST_METRICS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(pcdist_metrics ${PCDIST_METRICS_SOURCES})
 add_library(pcdist::metrics ALIAS pcdist_metrics)
-target_include_directories(pcdist_metrics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+set_target_properties(pcdist_metrics PROPERTIES EXPORT_NAME metrics)
+target_include_directories(pcdist_metrics PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# Eigen's alignment, fixed for every -march (top-level CMakeLists.txt): part of the ABI, so PUBLIC.
+target_compile_definitions(pcdist_metrics PUBLIC ${PCDIST_EIGEN_ABI_DEFINITIONS})
+# nlohmann_json is PRIVATE: registry.hpp, the one public header that includes it, is on its way out
+# (metric_spec.hpp is JSON-free), and its in-tree users (cli, sensitivity, tests) link nlohmann_json
+# themselves. Header-only and build-only dependencies are wrapped in $<BUILD_INTERFACE:...> so the
+# exported (static) library does not ask consumers for them.
 target_link_libraries(pcdist_metrics
-  PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json pcdist_arch
-  PRIVATE nanoflann::nanoflann fmt::fmt pcdist_warnings)
+  PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
+  PRIVATE fmt::fmt $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:nanoflann::nanoflann>
+    $<BUILD_INTERFACE:pcdist_arch> $<BUILD_INTERFACE:pcdist_warnings>)
 # the source list, for the gate's valgrind-runnable copy of this library (bench/gate)
 set(PCDIST_METRICS_SOURCES ${PCDIST_METRICS_SOURCES} PARENT_SCOPE)
 # Sinkhorn's streaming log-sum-exp is throughput-bound vector arithmetic: with AVX-512 available

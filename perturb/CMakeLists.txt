@@ -3,5 +3,8 @@
 file(GLOB PCDIST_PERTURB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(pcdist_perturb ${PCDIST_PERTURB_SOURCES})
 add_library(pcdist::perturb ALIAS pcdist_perturb)
-target_include_directories(pcdist_perturb PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(pcdist_perturb PUBLIC pcdist::metrics pcdist::lidar PRIVATE fmt::fmt pcdist_warnings)
+set_target_properties(pcdist_perturb PROPERTIES EXPORT_NAME perturb)
+target_include_directories(pcdist_perturb PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(pcdist_perturb PUBLIC pcdist::metrics pcdist::lidar
+  PRIVATE fmt::fmt $<BUILD_INTERFACE:pcdist_arch> $<BUILD_INTERFACE:pcdist_warnings>)

@@ -8,5 +8,5 @@ add_library(pcdist_upsampler ${PCDIST_UPSAMPLER_SOURCES})
 add_library(pcdist::upsampler ALIAS pcdist_upsampler)
 target_include_directories(pcdist_upsampler PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pcdist_upsampler PUBLIC pcdist::metrics pcdist::lidar ${TORCH_LIBRARIES}
-  PRIVATE fmt::fmt nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX pcdist_warnings)
+  PRIVATE fmt::fmt nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX pcdist_arch pcdist_warnings)
 target_precompile_headers(pcdist_upsampler PRIVATE <torch/torch.h>)

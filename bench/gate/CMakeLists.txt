@@ -10,6 +10,7 @@ endif()
 add_library(pcdist_metrics_gate STATIC ${PCDIST_METRICS_SOURCES})
 target_include_directories(pcdist_metrics_gate PUBLIC ${PROJECT_SOURCE_DIR}/metrics/include)
 target_compile_options(pcdist_metrics_gate PUBLIC -march=${PCDIST_GATE_ARCH})
+target_compile_definitions(pcdist_metrics_gate PUBLIC ${PCDIST_EIGEN_ABI_DEFINITIONS})  # as pcdist::metrics
 target_link_libraries(pcdist_metrics_gate PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json
   PRIVATE nanoflann::nanoflann fmt::fmt pcdist_warnings)
 add_executable(pcdist_gate_probe probe.cpp)

@@ -6,4 +6,4 @@ add_library(pcdist::sensitivity ALIAS pcdist_sensitivity)
 target_include_directories(pcdist_sensitivity PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pcdist_sensitivity
   PUBLIC pcdist::perturb pcdist::metrics pcdist::lidar nlohmann_json::nlohmann_json
-  PRIVATE fmt::fmt OpenMP::OpenMP_CXX pcdist_warnings)
+  PRIVATE fmt::fmt OpenMP::OpenMP_CXX pcdist_arch pcdist_warnings)

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Installs a pcdist build tree into a scratch prefix and builds and runs tests/package/consumer against it:
+#   bash tests/package/test_install.sh BUILD_DIR [SCRATCH_DIR]
+# (ctest: package.install_and_consume). SCRATCH_DIR (default: a mktemp folder) is emptied first; it
+# holds prefix/ (the install) and consumer-build/. The consumer is configured by a fresh CMake process
+# with only CMAKE_PREFIX_PATH=prefix, no -march and no CXXFLAGS from the environment, so it sees only
+# what the installed package exports. Exit 0 when the install, the consumer's build and its checks pass.
+set -euo pipefail
+build=$(cd "${1:?usage: test_install.sh BUILD_DIR [SCRATCH_DIR]}" && pwd)
+here="$(cd "$(dirname "$0")" && pwd)"
+if [[ -n "${2:-}" ]]; then
+  scratch=$2
+  rm -rf "$scratch"
+  mkdir -p "$scratch"
+else
+  scratch=$(mktemp -d)
+  trap 'rm -rf "$scratch"' EXIT
+fi
+fail() { echo "test_install: FAIL: $*" >&2; exit 1; }
+
+cmake --install "$build" --prefix "$scratch/prefix" >"$scratch/install.log" || { cat "$scratch/install.log"; fail "cmake --install $build"; }
+config=$(find "$scratch/prefix" -name pcdistConfig.cmake -path "*/cmake/pcdist/*")
+[[ -n "$config" ]] || fail "no lib/cmake/pcdist/pcdistConfig.cmake under the prefix"
+# the exported interface must not pass the build's instruction set on
+if grep -n -- "-march=" "$(dirname "$config")"/*.cmake; then fail "the installed config carries -march"; fi
+
+launcher=()
+command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+unset CXXFLAGS CPPFLAGS LDFLAGS CMAKE_PREFIX_PATH
+cmake -S "$here/consumer" -B "$scratch/consumer-build" -DCMAKE_PREFIX_PATH="$scratch/prefix" \
+  -DCMAKE_BUILD_TYPE= -DCMAKE_CXX_FLAGS= "${launcher[@]}" >"$scratch/configure.log" \
+  || { cat "$scratch/configure.log"; fail "configuring the consumer"; }
+cmake --build "$scratch/consumer-build" -j2 || fail "building the consumer"
+"$scratch/consumer-build/pcdist_consumer" "$scratch" || fail "the consumer's checks"
+echo "test_install: ok (installed to $scratch/prefix, consumer built without -march and passed)"
