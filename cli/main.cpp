@@ -1,8 +1,13 @@
 // pcdist — one command over the suite: `pcdist <subcommand> ...`, `pcdist --help`.
-// Exit codes: 0 success, 2 bad input or options (one line on stderr naming the file or option).
+// Exit codes: 0 success; 2 bad input or options (one line on stderr naming the file or option: usage
+// errors, std::invalid_argument from the libraries, std::runtime_error from readers and writers);
+// 1 anything else, as "internal error: ..." (out of memory, a failed internal check, an unknown exception).
 
 #include <cstdio>
 #include <exception>
+#include <new>
+#include <stdexcept>
+#include <string>
 
 #include <fmt/format.h>
 
@@ -38,10 +43,31 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);  // prints help (code 0) or the parse error
     return code == 0 ? 0 : pcdist::cli::kExitBadInput;
-  } catch (const std::exception& e) {
+  } catch (...) {
     const auto* sub = app.get_subcommands().empty() ? nullptr : app.get_subcommands().front();
-    fmt::print(stderr, "pcdist{}: {}\n", sub ? " " + sub->get_name() : "", e.what());
-    return pcdist::cli::kExitBadInput;
+    const std::string who = sub ? "pcdist " + sub->get_name() : "pcdist";
+    try {
+      throw;
+    } catch (const pcdist::cli::UsageError& e) {
+      fmt::print(stderr, "{}: {}\n", who, e.what());
+      return pcdist::cli::kExitBadInput;
+    } catch (const std::invalid_argument& e) {  // the libraries' checks of inputs and options
+      fmt::print(stderr, "{}: {}\n", who, e.what());
+      return pcdist::cli::kExitBadInput;
+    } catch (const std::runtime_error& e) {  // unreadable or malformed files, unwritable outputs
+      fmt::print(stderr, "{}: {}\n", who, e.what());
+      return pcdist::cli::kExitBadInput;
+    } catch (const std::bad_alloc&) {
+      fmt::print(stderr, "{}: internal error: out of memory (an option that scales memory, such as --projections, "
+                 "--points or --emd-points, may ask for more than this machine has)\n", who);
+      return pcdist::cli::kExitInternalError;
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "{}: internal error: {}\n", who, e.what());
+      return pcdist::cli::kExitInternalError;
+    } catch (...) {
+      fmt::print(stderr, "{}: internal error: unknown exception\n", who);
+      return pcdist::cli::kExitInternalError;
+    }
   }
   return 0;
 }

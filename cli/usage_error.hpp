@@ -11,5 +11,7 @@ struct UsageError : std::runtime_error {
 
 /// Exit code for bad input or options, as every pcdist subcommand documents.
 inline constexpr int kExitBadInput = 2;
+/// Exit code for anything else: a bug or the machine (out of memory), reported as "internal error: ...".
+inline constexpr int kExitInternalError = 1;
 
 }  // namespace pcdist::cli
