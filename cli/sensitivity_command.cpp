@@ -60,7 +60,8 @@ sensitivity::SweepOptions sweep_options(const SensitivityArgs& a) {
   return o;
 }
 
-/// The fully resolved command line (defaults spelled out), so the JSON says exactly how to rerun it.
+/// The command line with the sweep's own options spelled out and the metric options that were given; the
+/// resolved value of every metric option is in the JSON's params.metric_settings, so it says how to rerun it.
 std::string command_line(const SensitivityArgs& a, const sensitivity::SweepOptions& o) {
   std::string s = fmt::format("pcdist sensitivity --perturbation {} {}", a.perturbation,
                               a.simulate ? std::string("--simulate") : fmt::format("--input '{}'", a.input));
