@@ -5,7 +5,6 @@
 #include <memory>
 
 #include <fmt/format.h>
-#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
@@ -29,22 +28,13 @@ std::string type_name(OptionType t) {
   return "?";
 }
 
-/// "> 0", ">= 1 and <= 2147483647", "1, 2" or "" (no bound).
-std::string range_of(const OptionSpec& o) {
-  if (!o.choices.empty()) return fmt::format("{}", fmt::join(o.choices, ", "));
-  std::vector<std::string> parts;
-  if (o.minimum > -1e308) parts.push_back(fmt::format("{} {}", o.minimum_exclusive ? ">" : ">=", o.minimum));
-  if (o.maximum < 1e308) parts.push_back(fmt::format("{} {}", o.maximum_exclusive ? "<" : "<=", o.maximum));
-  return fmt::format("{}", fmt::join(parts, " and "));
-}
-
 nlohmann::json specs_json() {
   nlohmann::json out = nlohmann::json::array();
   for (const auto& s : metrics::metric_specs()) {
     nlohmann::json options = nlohmann::json::array();
     for (const auto& o : s.options)
       options.push_back({{"name", o.name}, {"flag", "--" + o.cli_flag}, {"type", type_name(o.type)},
-                         {"default", metrics::to_json(o.default_value)}, {"range", range_of(o)}, {"help", o.help}});
+                         {"default", metrics::to_json(o.default_value)}, {"range", metrics::option_range(o)}, {"help", o.help}});
     out.push_back({{"name", s.name}, {"title", s.title}, {"definition", s.definition}, {"equal_sizes", s.equal_sizes},
                    {"in_all", s.in_default_set}, {"options", options}});
   }
@@ -59,7 +49,7 @@ void print_markdown() {
     for (std::size_t i = 0; i < s.options.size(); ++i) {
       const auto& o = s.options[i];
       fmt::print("| {} | `{}` | `--{}` | {} | `{}` | {} | {} |\n", i == 0 ? name : "", o.name, o.cli_flag, type_name(o.type),
-                 metrics::to_string(o.default_value), range_of(o), o.help);
+                 metrics::to_string(o.default_value), metrics::option_range(o), o.help);
     }
   }
 }
@@ -70,7 +60,7 @@ void print_table() {
                s.in_default_set ? "" : " (not in 'all')", s.definition);
     for (const auto& o : s.options)
       fmt::print("  --{:<26} {:<5} default {:<8} {}{}\n", fmt::format("{} ({})", o.cli_flag, o.name), type_name(o.type),
-                 metrics::to_string(o.default_value), o.help, range_of(o).empty() ? "" : "; " + range_of(o));
+                 metrics::to_string(o.default_value), o.help, metrics::option_range(o).empty() ? "" : "; " + metrics::option_range(o));
   }
 }
 

@@ -22,13 +22,6 @@ std::string_view type_name(OptionType t) {
   return "a value";
 }
 
-std::string range_text(const OptionSpec& o) {
-  std::string lo = o.minimum > -1e308 ? fmt::format("{} {}", o.minimum_exclusive ? ">" : ">=", o.minimum) : "";
-  std::string hi = o.maximum < 1e308 ? fmt::format("{} {}", o.maximum_exclusive ? "<" : "<=", o.maximum) : "";
-  if (!lo.empty() && !hi.empty()) return lo + " and " + hi;
-  return lo + hi;
-}
-
 /// Checks `v` against `o`; returns it in the option's own type (integer -> real where the option is real).
 OptionValue checked(const std::string& metric, const OptionSpec& o, const OptionValue& v) {
   auto fail = [&](const std::string& why) {
@@ -58,7 +51,7 @@ OptionValue checked(const std::string& metric, const OptionSpec& o, const Option
       if (!std::isfinite(x)) throw fail(fmt::format("must be finite, got {}", x));
       const bool low = o.minimum_exclusive ? x <= o.minimum : x < o.minimum;
       const bool high = o.maximum_exclusive ? x >= o.maximum : x > o.maximum;
-      if (low || high) throw fail(fmt::format("must be {}, got {}", range_text(o), to_string(v)));
+      if (low || high) throw fail(fmt::format("must be {}, got {}", option_range(o), to_string(v)));
       if (o.type == OptionType::integer && !o.choices.empty() &&
           std::find(o.choices.begin(), o.choices.end(), to_string(v)) == o.choices.end())
         throw fail(fmt::format("must be one of {}, got {}", fmt::join(o.choices, ", "), to_string(v)));
@@ -207,6 +200,14 @@ OptionValue parse_option_value(const OptionSpec& o, const std::string& text) {
     }
   }
   throw fail();
+}
+
+std::string option_range(const OptionSpec& o) {
+  if (!o.choices.empty()) return fmt::format("{}", fmt::join(o.choices, ", "));
+  std::vector<std::string> parts;
+  if (o.minimum > -1e308) parts.push_back(fmt::format("{} {}", o.minimum_exclusive ? ">" : ">=", o.minimum));
+  if (o.maximum < 1e308) parts.push_back(fmt::format("{} {}", o.maximum_exclusive ? "<" : "<=", o.maximum));
+  return fmt::format("{}", fmt::join(parts, " and "));
 }
 
 std::string to_string(const OptionValue& value) {

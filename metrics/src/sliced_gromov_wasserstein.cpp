@@ -135,11 +135,7 @@ MetricSpec sliced_gromov_wasserstein_spec() {
   s.title = "Sliced Gromov-Wasserstein discrepancy";
   s.definition = "(1/L) sum_l min over identity / anti-identity matchings of the 1D GW cost, m^4";
   s.equal_sizes = true;
-  s.options = {{.name = "projections", .cli_flag = "projections", .type = OptionType::integer,
-                .default_value = std::int64_t{100}, .help = "L random directions", .minimum = 1.0,
-                .maximum = 2147483647.0},
-               {.name = "seed", .cli_flag = "seed", .type = OptionType::integer, .default_value = std::int64_t{0},
-                .help = "seed of the directions (random_directions; any 64-bit integer, read as its unsigned bits)"}};
+  s.options = {detail::projections_option(), detail::seed_option()};
   s.evaluator = [](const Cloud& x, const Cloud& y, const MetricOptions& o, GradientRequest g) {
     const SlicedGromovWassersteinOptions so{.projections = static_cast<int>(o.integer("projections")),
                                             .seed = static_cast<std::uint64_t>(o.integer("seed")),

@@ -100,13 +100,10 @@ MetricSpec sliced_wasserstein_spec() {
   s.name = "swd";
   s.title = "Sliced Wasserstein distance";
   s.definition = "p = 1: (1/L) sum_l W_1(theta_l#X, theta_l#Y); p = 2: ((1/L) sum_l W_2^2)^(1/2); m";
-  s.options = {{.name = "projections", .cli_flag = "projections", .type = OptionType::integer,
-                .default_value = std::int64_t{100}, .help = "L random directions", .minimum = 1.0,
-                .maximum = 2147483647.0},
+  s.options = {detail::projections_option(),
                {.name = "p", .cli_flag = "p", .type = OptionType::integer, .default_value = std::int64_t{1},
                 .help = "exponent: 1 (the paper's loss) or 2", .choices = {"1", "2"}},
-               {.name = "seed", .cli_flag = "seed", .type = OptionType::integer, .default_value = std::int64_t{0},
-                .help = "seed of the directions (random_directions; any 64-bit integer, read as its unsigned bits)"}};
+               detail::seed_option()};
   s.evaluator = [](const Cloud& x, const Cloud& y, const MetricOptions& o, GradientRequest g) {
     const SlicedWassersteinOptions so{.projections = static_cast<int>(o.integer("projections")),
                                       .p = static_cast<int>(o.integer("p")),

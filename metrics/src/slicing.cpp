@@ -42,4 +42,14 @@ void SortedProjection::compute(const Cloud& cloud, const double* theta) {
   radix_argsort(key, order, scratch);
 }
 
+OptionSpec projections_option() {
+  return {.name = "projections", .cli_flag = "projections", .type = OptionType::integer,
+          .default_value = std::int64_t{100}, .help = "L random directions", .minimum = 1.0, .maximum = 2147483647.0};
+}
+
+OptionSpec seed_option() {
+  return {.name = "seed", .cli_flag = "seed", .type = OptionType::integer, .default_value = std::int64_t{0},
+          .help = "seed of the directions (random_directions; any 64-bit integer, read as its unsigned bits)"};
+}
+
 }  // namespace pcdist::metrics::detail

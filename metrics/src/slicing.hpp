@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "pcdist/cloud.hpp"
+#include "pcdist/metrics/metric_spec.hpp"
 
 namespace pcdist::metrics::detail {
 
@@ -13,6 +14,10 @@ namespace pcdist::metrics::detail {
 /// random_directions(projections, seed). Throws std::invalid_argument naming `function`.
 Directions resolve_directions(const Directions& given, int projections, std::uint64_t seed,
                               std::string_view function);
+
+/// The spec options both sliced metrics share: "projections" (L, default 100) and "seed".
+OptionSpec projections_option();
+OptionSpec seed_option();
 
 /// A cloud projected on one direction and argsorted: value[order[0]] <= value[order[1]] <= ...
 /// Buffers are reused across calls, one instance per thread.

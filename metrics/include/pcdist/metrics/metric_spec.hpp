@@ -124,6 +124,9 @@ std::vector<std::string> expand_metric_list(const std::string& list);
 /// Parses a CLI/Python spelling ("true", "1e-3", "100", "uniform") into the option's type.
 /// @throws std::invalid_argument naming the option and the text
 OptionValue parse_option_value(const OptionSpec& option, const std::string& text);
+/// The allowed values of an option as text: its choices ("1, 2"), else its bounds ("> 0",
+/// ">= 1 and <= 2147483647"), else "" (any value of its type).
+std::string option_range(const OptionSpec& option);
 /// The value as text ("true", "0.001", "100").
 std::string to_string(const OptionValue& value);
 
