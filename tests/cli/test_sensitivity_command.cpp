@@ -74,6 +74,10 @@ TEST_F(SensitivityCommand, BadOptionsExitTwoWithOneLine) {
   expect_bad("--perturbation jitter --input '" + dir.file("missing.xyz") + "'" + out, "missing.xyz");
   expect_bad("--perturbation jitter --simulate --out '" + dir.file("no/such/dir.json") + "'", "cannot open for writing");
   expect_bad("--simulate" + out, "--perturbation");  // required option
+  // the metric flags (from the metric specs) name the flag and the metric
+  expect_bad("--perturbation jitter --simulate --projections 0" + out, "--projections must be >= 1 and <= 2147483647, got 0 (swd)");
+  expect_bad("--perturbation jitter --simulate --relative-epsilon 0" + out, "--relative-epsilon must be > 0, got 0 (sinkhorn)");
+  expect_bad("--perturbation jitter --simulate --emd-gap x" + out, "--emd-gap: 'x' is not a number");
 }
 
 }  // namespace
