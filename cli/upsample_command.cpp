@@ -1,7 +1,8 @@
 // `pcdist upsample train|run|eval|bench`: the reference lidar upsampler (LibTorch) trained with one of the
 // metrics as its loss (DESIGN.md section 1; upsampler/).
-//   train --loss METRIC (any of metric_specs()) --config quick|paper [--data sim|sim:N|kitti:DIR] --out MODEL.pt
-//         [--resume] [--epochs E] [--seed S] [--log LOG.jsonl]
+//   train --loss METRIC (any of metric_specs()) --config reference|quick|paper|smoke
+//         [--data sim|sim:N|kitti:DIR|kitti:DIR+sim:N] --out MODEL.pt [--resume [--force]] [--epochs E] [--seed S]
+//         [--log LOG.jsonl] [--loss-option NAME=VALUE ...] [--lr-schedule constant|cosine] [--fixed-directions]
 //   run   --model MODEL.pt IN OUT          a whole low-resolution scan in, the 2x scan out
 //   eval  --model MODEL.pt [--data ...] [--split val|train|all] [--format json|text] [--out FILE]
 //   bench --config quick|paper [--points 2048]   forward time per patch and model size
@@ -10,6 +11,7 @@
 
 #include <cstdio>
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -34,11 +36,20 @@ namespace {
 struct UpsampleArgs {
   std::string loss = "swd", config = "quick", data = "sim", out, log, model, in, out_file, format = "text", split = "val";
   std::string expect_config, dump_dir;
-  bool resume = false, baseline = false;
+  bool resume = false, force = false, baseline = false, fixed_directions = false;
+  std::vector<std::string> loss_options;
+  std::string lr_schedule, base;
+  int train_threads = 1;
   int epochs = 0, threads = 0, patches = 0, dump_patch = 0, repeats = 5;
   std::uint64_t seed = 0;
   long points = 2048;
 };
+
+std::vector<std::string> option_names(const metrics::MetricSpec& spec) {
+  std::vector<std::string> names;
+  for (const auto& option : spec.options) names.push_back(option.name);
+  return names;
+}
 
 upsampler::DataSpec data_spec(const std::string& text) {
   try {
@@ -58,13 +69,41 @@ void train(const UpsampleArgs& a) {
     throw UsageError(e.what());
   }
   if (a.epochs < 0) throw UsageError(fmt::format("--epochs must be >= 0, got {}", a.epochs));
+  const auto& spec = metrics::find_metric(o.loss);
+  for (const auto& item : a.loss_options) {
+    const auto eq = item.find('=');
+    const std::string name = item.substr(0, eq);
+    const auto* option = eq == std::string::npos ? nullptr : spec.option(name);
+    if (option == nullptr)
+      throw UsageError(fmt::format("--loss-option '{}': expected NAME=VALUE with NAME an option of {} ({})", item, o.loss,
+                                   fmt::join(option_names(spec), ", ")));
+    try {
+      o.loss_options[name] = metrics::parse_option_value(*option, item.substr(eq + 1));
+      (void)spec.resolve(o.loss_options);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(fmt::format("--loss-option '{}': {}", item, e.what()));
+    }
+  }
+  if (!a.lr_schedule.empty()) {
+    if (a.lr_schedule != "constant" && a.lr_schedule != "cosine")
+      throw UsageError(fmt::format("--lr-schedule must be constant or cosine, got '{}'", a.lr_schedule));
+    o.config.lr_schedule = a.lr_schedule;
+  }
+  if (a.fixed_directions) o.config.redraw_directions = false;
+  if (!a.base.empty()) {
+    if (a.base != "duplicate" && a.base != "interp") throw UsageError(fmt::format("--base must be duplicate or interp, got '{}'", a.base));
+    o.config.base = a.base;
+  }
+  if (a.force && !a.resume) throw UsageError("--force only applies with --resume");
+  if (a.train_threads < 0) throw UsageError(fmt::format("--threads must be >= 0, got {}", a.train_threads));
   o.data = data_spec(a.data);
   o.out = a.out;
   o.log = a.log;
   o.resume = a.resume;
+  o.force = a.force;
   o.seed = a.seed;
   o.epochs = a.epochs;
-  o.threads = a.threads;
+  o.threads = a.train_threads;
   const bool tty = ::isatty(fileno(stderr)) != 0;
   o.progress = [tty](const std::string& line) {
     if (tty) fmt::print(stderr, "\r\033[K{}", line);
@@ -72,10 +111,10 @@ void train(const UpsampleArgs& a) {
   };
   const auto s = upsampler::train_upsampler(o);
   if (tty) fmt::print(stderr, "\n");
-  fmt::print("train: loss {} config {} data {}: {} epochs, {} steps, {} train / {} val patches, loss {:.5f} -> {:.5f}, "
-             "{:.1f} s -> {}\n",
-             a.loss, a.config, o.data.describe(), s.epochs, s.steps, s.train_patches, s.val_patches, s.first_loss,
-             s.last_loss, s.seconds, a.out);
+  const std::string losses = std::isnan(s.first_loss) ? fmt::format("nothing left to train, last loss {:.5f}", s.last_loss)
+                                                     : fmt::format("loss {:.5f} -> {:.5f}", s.first_loss, s.last_loss);
+  fmt::print("train: loss {} config {} data {}: {} epochs, {} steps, {} train / {} val patches, {}, {:.1f} s -> {}\n", a.loss,
+             a.config, o.data.describe(), s.epochs, s.steps, s.train_patches, s.val_patches, losses, s.seconds, a.out);
 }
 
 void run_model(const UpsampleArgs& a) {
@@ -89,7 +128,7 @@ void run_model(const UpsampleArgs& a) {
                                          a.in, rings.rings));
   upsampler::UpsampleStats st;
   lidar::PointFile outf;
-  outf.points = upsampler::upsample_scan(a.model, file.points, &st, a.threads);
+  outf.points = upsampler::upsample_scan(a.model, file.points, rings.ring, &st, a.threads);
   lidar::write_point_file(a.out_file, outf);
   fmt::print("run: {} ({} points, {} rings) -> {} ({} points, {} patches, {:.2f} s)\n", a.in, st.input_points, rings.rings,
              a.out_file, st.output_points, st.patches, st.seconds);
@@ -283,14 +322,19 @@ void add_upsample_command(CLI::App& app) {
 
   CLI::App* t = up->add_subcommand("train", "Train the upsampler with one loss (checkpoint + JSON-lines log)");
   t->add_option("--loss", a->loss, fmt::format("Any metric: {}", fmt::join(metrics::metric_names(), ", ")))->capture_default_str();
-  t->add_option("--config", a->config, "quick, paper or smoke")->capture_default_str();
-  t->add_option("--data", a->data, "sim, sim:N or kitti:DIR (last 2 scans held out)")->capture_default_str();
+  t->add_option("--config", a->config, "reference, quick, paper or smoke")->capture_default_str();
+  t->add_option("--data", a->data, "sim, sim:N, kitti:DIR or kitti:DIR+sim:N (last 2 scans of each held out)")->capture_default_str();
   t->add_option("--out", a->out, "Checkpoint MODEL.pt (written atomically after every epoch)");
   t->add_option("--log", a->log, "JSON-lines log (default MODEL.pt.jsonl)");
-  t->add_flag("--resume", a->resume, "Continue from --out");
+  t->add_flag("--resume", a->resume, "Continue from --out (refused when its provenance differs)");
+  t->add_flag("--force", a->force, "With --resume: continue even when configuration, loss, seed, data or revision differ");
   t->add_option("--epochs", a->epochs, "Override the configuration's epochs");
-  t->add_option("--seed", a->seed, "Seed of weights, patches, shuffling, projections")->capture_default_str();
-  t->add_option("--threads", a->threads, "Threads (0: all cores)")->capture_default_str();
+  t->add_option("--seed", a->seed, "Seed of weights, patches, augmentation, shuffling, projections")->capture_default_str();
+  t->add_option("--loss-option", a->loss_options, "NAME=VALUE over the loss's defaults (pcdist metrics lists them), repeatable");
+  t->add_option("--lr-schedule", a->lr_schedule, "constant or cosine (default: the configuration's)");
+  t->add_option("--base", a->base, "duplicate (the paper's network) or interp (offsets on the interp baseline); default: the configuration's");
+  t->add_flag("--fixed-directions", a->fixed_directions, "swd/sgw losses: one fixed set of directions instead of new ones every step");
+  t->add_option("--threads", a->train_threads, "Threads (0: all cores; the result depends on it)")->capture_default_str();
   t->callback([a] { train(*a); });
 
   CLI::App* r = up->add_subcommand("run", "Upsample a whole low-resolution scan 2x");

@@ -98,7 +98,7 @@ TEST(InputNormalizer, EvalAndRunGiveTheNetworkTheSameInput) {
   ASSERT_EQ(input.rows(), config.patch_points);
 
   UpsampleStats stats;
-  const Cloud run_output = upsample_scan(model, input, &stats, 1);
+  const Cloud run_output = upsample_scan(model, input, {}, &stats, 1);
   EXPECT_EQ(stats.patches, 1);
   EXPECT_TRUE(bit_identical(run_output, eval_output));
   // the network does move the points (else any normaliser would cancel out)

@@ -6,15 +6,39 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "pcdist/metrics_json/spec_json.hpp"
+
 namespace pcdist::upsampler {
 namespace {
 constexpr const char* kMagic = "pcdist-upsampler-1";
 
+nlohmann::json loss_options_json(const std::map<std::string, metrics::OptionValue>& options) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [k, v] : options) j[k] = metrics::to_json(v);
+  return j;
+}
+
 nlohmann::json meta_json(const CheckpointMeta& m) {
   return {{"format", kMagic}, {"config", to_json(m.config)}, {"loss", m.loss},
-          {"epoch", m.epoch}, {"step", m.step}, {"seed", m.seed}, {"data", m.data}};
+          {"loss_options", loss_options_json(m.loss_options)}, {"epoch", m.epoch}, {"step", m.step},
+          {"seed", m.seed}, {"data", m.data}, {"revision", m.revision}, {"last_loss", m.last_loss}};
 }
 }  // namespace
+
+std::vector<std::string> provenance_differences(const CheckpointMeta& a, const CheckpointMeta& b) {
+  std::vector<std::string> out;
+  auto differ = [&](const std::string& what, const nlohmann::json& x, const nlohmann::json& y) {
+    if (x != y) out.push_back(fmt::format("{}: {} vs {}", what, x.dump(), y.dump()));
+  };
+  const auto ca = to_json(a.config), cb = to_json(b.config);
+  for (const auto& [key, value] : ca.items()) differ("config." + key, value, cb.contains(key) ? cb[key] : nlohmann::json());
+  differ("loss", a.loss, b.loss);
+  differ("loss_options", loss_options_json(a.loss_options), loss_options_json(b.loss_options));
+  differ("seed", a.seed, b.seed);
+  differ("data", a.data, b.data);
+  differ("revision", a.revision, b.revision);
+  return out;
+}
 
 void save_checkpoint(const std::filesystem::path& path, UpsamplerNet& net, torch::optim::Adam* optimizer,
                      const CheckpointMeta& meta) {
@@ -69,6 +93,10 @@ CheckpointMeta parse_meta(torch::serialize::InputArchive& archive, const std::fi
     m.step = j.at("step").get<std::int64_t>();
     m.seed = j.at("seed").get<std::uint64_t>();
     m.data = j.at("data").get<std::string>();
+    // provenance added later: absent in older checkpoints
+    if (j.contains("loss_options")) m.loss_options = metrics::options_from_json(metrics::find_metric(m.loss), j["loss_options"]);
+    m.revision = j.value("revision", std::string("unknown"));
+    m.last_loss = j.value("last_loss", 0.0);
     return m;
   } catch (const std::exception& e) {
     throw std::runtime_error(fmt::format("{}: bad checkpoint header: {}", path.string(), e.what()));

@@ -1,5 +1,8 @@
 #include "pcdist/upsampler/config.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -23,6 +26,24 @@ UpsamplerConfig config_by_name(std::string_view name) {
     // the defaults, with the epoch budget that keeps the whole cd/emd/swd ablation (scripts/ablation.sh)
     // well under 25 minutes on the project's 2-core machine (~4 s per epoch per loss, 30 steps of 8 patches)
     c.epochs = 40;
+    return c;
+  }
+  if (name == "reference") {
+    // The paper's ablation setting (2x of 1024-point patches) on 2 CPU cores: the quick widths, the interp
+    // baseline as the base of the residual, KITTI + simulator patches redrawn and augmented every epoch,
+    // a cosine learning-rate decay. Epochs sized from the measured speed (README "Training at scale").
+    c.name = "reference";
+    c.patch_points = 1024;
+    c.base = "interp";
+    c.patches_per_scan = 24;
+    c.val_patches_per_scan = 8;
+    c.epochs = 16;  // 1152 steps: cd ~5 min, swd ~7, emd ~10 on one core (measured, README)
+    c.batch = 4;
+    c.learning_rate = 1e-3;
+    c.val_every = 1;
+    c.lr_schedule = "cosine";
+    c.redraw_patches = true;
+    c.augment = true;
     return c;
   }
   if (name == "paper") {
@@ -60,10 +81,30 @@ UpsamplerConfig config_by_name(std::string_view name) {
     c.val_every = 1;
     return c;
   }
-  throw std::invalid_argument(fmt::format("unknown upsampler config '{}' (quick, paper, smoke)", name));
+  throw std::invalid_argument(fmt::format("unknown upsampler config '{}' (reference, paper, quick, smoke)", name));
 }
 
-std::vector<std::string> config_names() { return {"quick", "paper", "smoke"}; }
+std::vector<std::string> config_names() { return {"reference", "paper", "quick", "smoke"}; }
+
+std::int64_t input_channels(const UpsamplerConfig& config) { return config.base == "interp" ? 6 : 3; }
+
+double learning_rate_at(const UpsamplerConfig& c, std::int64_t step, std::int64_t total_steps) {
+  if (c.lr_schedule != "cosine" || total_steps <= 1) return c.learning_rate;
+  const double t = std::clamp(static_cast<double>(step) / static_cast<double>(total_steps - 1), 0.0, 1.0);
+  const double low = c.learning_rate * c.lr_final_fraction;
+  return low + (c.learning_rate - low) * 0.5 * (1.0 + std::cos(std::numbers::pi * t));
+}
+
+namespace {
+void check_config(const UpsamplerConfig& c) {
+  if (c.base != "duplicate" && c.base != "interp")
+    throw std::invalid_argument(fmt::format("upsampler config: base must be duplicate or interp, got '{}'", c.base));
+  if (c.lr_schedule != "constant" && c.lr_schedule != "cosine")
+    throw std::invalid_argument(fmt::format("upsampler config: lr_schedule must be constant or cosine, got '{}'", c.lr_schedule));
+  if (!(c.lr_final_fraction > 0.0 && c.lr_final_fraction <= 1.0))
+    throw std::invalid_argument(fmt::format("upsampler config: lr_final_fraction must be in (0, 1], got {}", c.lr_final_fraction));
+}
+}  // namespace
 
 nlohmann::json to_json(const UpsamplerConfig& c) {
   return {{"name", c.name},
@@ -80,7 +121,13 @@ nlohmann::json to_json(const UpsamplerConfig& c) {
           {"batch", c.batch},
           {"learning_rate", c.learning_rate},
           {"swd_projections", c.swd_projections},
-          {"val_every", c.val_every}};
+          {"val_every", c.val_every},
+          {"base", c.base},
+          {"lr_schedule", c.lr_schedule},
+          {"lr_final_fraction", c.lr_final_fraction},
+          {"redraw_directions", c.redraw_directions},
+          {"redraw_patches", c.redraw_patches},
+          {"augment", c.augment}};
 }
 
 UpsamplerConfig config_from_json(const nlohmann::json& j) {
@@ -101,6 +148,13 @@ UpsamplerConfig config_from_json(const nlohmann::json& j) {
     c.learning_rate = j.at("learning_rate").get<double>();
     c.swd_projections = j.at("swd_projections").get<int>();
     c.val_every = j.at("val_every").get<int>();
+    c.base = j.value("base", c.base);
+    c.lr_schedule = j.value("lr_schedule", c.lr_schedule);
+    c.lr_final_fraction = j.value("lr_final_fraction", c.lr_final_fraction);
+    c.redraw_directions = j.value("redraw_directions", c.redraw_directions);
+    c.redraw_patches = j.value("redraw_patches", c.redraw_patches);
+    c.augment = j.value("augment", c.augment);
+    check_config(c);
     return c;
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument(fmt::format("upsampler config: {}", e.what()));
@@ -109,7 +163,8 @@ UpsamplerConfig config_from_json(const nlohmann::json& j) {
 
 bool same_network(const UpsamplerConfig& a, const UpsamplerConfig& b) {
   return a.patch_points == b.patch_points && a.channels == b.channels && a.global_channels == b.global_channels &&
-         a.k == b.k && a.ratio == b.ratio && a.rec_hidden == b.rec_hidden && a.residual == b.residual;
+         a.k == b.k && a.ratio == b.ratio && a.rec_hidden == b.rec_hidden && a.residual == b.residual &&
+         a.base == b.base;
 }
 
 }  // namespace pcdist::upsampler

@@ -18,7 +18,8 @@
 
 namespace pcdist::upsampler {
 
-Cloud upsample_scan(const std::string& model, const Cloud& scan, UpsampleStats* stats, int threads) {
+Cloud upsample_scan(const std::string& model, const Cloud& scan, const std::vector<int>& ring, UpsampleStats* stats,
+                    int threads) {
   const auto t0 = std::chrono::steady_clock::now();
   set_threads(threads);
   CheckpointMeta meta;
@@ -27,6 +28,11 @@ Cloud upsample_scan(const std::string& model, const Cloud& scan, UpsampleStats* 
   if (N < n)
     throw std::runtime_error(fmt::format("scan has {} points, the model ({}) needs at least {}", N, model, n));
   metrics::require_valid_cloud(scan, "pcdist::upsampler::upsample_scan", "scan");
+  const bool with_partner = input_channels(meta.config) == 6;
+  if (with_partner && ring.size() != static_cast<std::size_t>(N))
+    throw std::invalid_argument(fmt::format("pcdist::upsampler::upsample_scan: the model ({}, base interp) needs a ring id per "
+                                            "point, got {} for {} points", model, ring.size(), N));
+  const Cloud partner = with_partner ? interp_partners(scan, ring) : Cloud();
   // cover the scan with overlapping n-point patches
   std::vector<Eigen::Index> order(static_cast<std::size_t>(N));
   std::iota(order.begin(), order.end(), 0);
@@ -59,16 +65,19 @@ Cloud upsample_scan(const std::string& model, const Cloud& scan, UpsampleStats* 
   const int batch = 8;
   for (std::size_t p0 = 0; p0 < patches.size(); p0 += batch) {
     const std::size_t p1 = std::min(patches.size(), p0 + batch);
-    auto in = torch::empty({static_cast<std::int64_t>(p1 - p0), n, 3}, torch::kFloat);
+    std::vector<torch::Tensor> rows;
     std::vector<InputNormalizer> normalizers;
     for (std::size_t p = p0; p < p1; ++p) {
-      Cloud c(n, 3);
-      for (Eigen::Index j = 0; j < n; ++j) c.row(j) = scan.row(patches[p][static_cast<std::size_t>(j)]);
+      Cloud c(n, 3), c_partner(with_partner ? n : 0, 3);
+      for (Eigen::Index j = 0; j < n; ++j) {
+        const Eigen::Index m = patches[p][static_cast<std::size_t>(j)];
+        c.row(j) = scan.row(m);
+        if (with_partner) c_partner.row(j) = partner.row(m);
+      }
       normalizers.push_back(normalizer_of(c));
-      const Cloud normed = normalizers.back().apply(c);
-      std::copy(normed.data(), normed.data() + normed.size(), in[static_cast<std::int64_t>(p - p0)].data_ptr<float>());
+      rows.push_back(network_input(meta.config, normalizers.back().apply(c), normalizers.back().apply(c_partner)));
     }
-    const auto pred = net->forward(in);
+    const auto pred = net->forward(torch::cat(rows, 0));
     for (std::size_t p = p0; p < p1; ++p) {
       const Cloud metres = normalizers[p - p0].invert(to_cloud(pred, static_cast<std::int64_t>(p - p0)));
       for (Eigen::Index j = 0; j < n; ++j) {
@@ -94,7 +103,7 @@ ForwardBenchmark benchmark_forward(const UpsamplerConfig& config, std::int64_t p
   UpsamplerNet net(config);
   net->eval();
   torch::NoGradGuard no_grad;
-  const auto x = torch::rand({1, points, 3}) * 2 - 1;
+  const auto x = torch::rand({1, points, input_channels(config)}) * 2 - 1;
   (void)net->forward(x);
   std::vector<double> t;
   for (int r = 0; r < std::max(1, repeats); ++r) {

@@ -20,7 +20,9 @@ UpsamplerNetImpl::UpsamplerNetImpl(const UpsamplerConfig& c) : config(c) {
   if (c.channels < 1 || c.global_channels < 1 || c.k < 1 || c.ratio < 1 || c.rec_hidden < 1)
     throw std::invalid_argument(fmt::format("upsampler config '{}': widths, k and ratio must be >= 1", c.name));
   const auto C = c.channels, G = c.global_channels, H = c.rec_hidden;
-  conv0 = register_module("conv0", pointwise(3, C));
+  if (c.base == "interp" && !c.residual)
+    throw std::invalid_argument(fmt::format("upsampler config '{}': base interp needs residual offsets", c.name));
+  conv0 = register_module("conv0", pointwise(input_channels(c), C));
   ec1 = register_module("ec1", EdgeConv(C, C, c.k));
   conv2 = register_module("conv2", pointwise(C, C));
   ec2 = register_module("ec2", EdgeConv(C, C, c.k));
@@ -33,21 +35,25 @@ UpsamplerNetImpl::UpsamplerNetImpl(const UpsamplerConfig& c) : config(c) {
   rec3 = register_module("rec3", pointwise(H, 3));
   if (c.residual) {
     torch::NoGradGuard no_grad;
-    rec3->weight.mul_(0.1);
+    rec3->weight.mul_(c.base == "interp" ? 0.0 : 0.1);  // interp: the untrained network is the baseline exactly
     rec3->bias.zero_();
   }
 }
 
-torch::Tensor UpsamplerNetImpl::forward(const torch::Tensor& xyz_in, ShapeTrace* trace) {
-  if (xyz_in.dim() != 3 || xyz_in.size(2) != 3 || xyz_in.size(1) < 1)
-    throw std::invalid_argument("UpsamplerNet: input must be B x N x 3 with N >= 1");
-  const auto xyz = xyz_in.to(torch::kFloat).contiguous();
+torch::Tensor UpsamplerNetImpl::forward(const torch::Tensor& input, ShapeTrace* trace) {
+  const auto D = input_channels(config);
+  if (input.dim() != 3 || input.size(2) != D || input.size(1) < 1)
+    throw std::invalid_argument(fmt::format("UpsamplerNet: input must be B x N x {} with N >= 1{}", D,
+                                            D == 6 ? " (xyz ++ interp partner)" : ""));
+  const auto all = input.to(torch::kFloat).contiguous();
+  const auto xyz = D == 3 ? all : all.narrow(2, 0, 3).contiguous();
+  const auto partner = D == 3 ? torch::Tensor() : all.narrow(2, 3, 3).contiguous();
   const auto B = xyz.size(0), N = xyz.size(1), C = config.channels;
   const auto M = std::max<std::int64_t>(1, N / config.ratio);
   auto note = [&](const char* name, const torch::Tensor& t) {
     if (trace) (*trace)[name] = shape(t);
   };
-  const auto x = xyz.transpose(1, 2);  // B x 3 x N
+  const auto x = (D == 3 ? xyz : torch::cat({xyz, partner - xyz}, 2)).transpose(1, 2);  // B x D x N
   const auto f0 = torch::relu(conv0(x));
   note("f0", f0);
   const auto f1 = ec1(f0);
@@ -82,9 +88,32 @@ torch::Tensor UpsamplerNetImpl::forward(const torch::Tensor& xyz_in, ShapeTrace*
   const auto r2 = torch::relu(rec2(r1));
   note("rec2", r2);
   auto out = rec3(r2).transpose(1, 2);  // B x 2N x 3
-  if (config.residual) out = out + xyz.repeat_interleave(2, 1);
+  if (D == 6) {  // kept rows: the input; new rows: the partner plus the offset
+    out = torch::stack({xyz, partner + out.reshape({B, N, 2, 3}).select(2, 1)}, 2).reshape({B, 2 * N, 3});
+  } else if (config.residual) {
+    out = out + xyz.repeat_interleave(2, 1);
+  }
   note("output", out);
   return out;
+}
+
+torch::Tensor network_input(const UpsamplerConfig& config, const Cloud& input, const Cloud& partner) {
+  const auto D = input_channels(config), n = static_cast<std::int64_t>(input.rows());
+  if (D == 6 && (partner.rows() != input.rows() || partner.cols() != 3))
+    throw std::invalid_argument(fmt::format("network_input: config '{}' (base interp) needs an interp partner per input point, "
+                                            "got {} partners for {} points", config.name, partner.rows(), n));
+  auto t = torch::empty({1, n, D}, torch::kFloat);
+  auto a = t.accessor<float, 3>();
+  for (std::int64_t i = 0; i < n; ++i)
+    for (std::int64_t c = 0; c < D; ++c) a[0][i][c] = c < 3 ? input(i, c) : partner(i, c - 3);
+  return t;
+}
+
+torch::Tensor network_input(const UpsamplerConfig& config, const std::vector<PatchPair>& pairs,
+                            const std::vector<std::size_t>& index) {
+  std::vector<torch::Tensor> rows;
+  for (const auto i : index) rows.push_back(network_input(config, pairs[i].input, pairs[i].partner));
+  return torch::cat(rows, 0);
 }
 
 std::int64_t parameter_count(torch::nn::Module& module) {

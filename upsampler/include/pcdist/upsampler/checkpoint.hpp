@@ -1,15 +1,18 @@
 #pragma once
 /// @file checkpoint.hpp
-/// Checkpoints: the network's parameters, the Adam state and a JSON header (configuration, loss, epoch,
-/// step, seed, data) in one torch archive. Written atomically (PATH.tmp, then rename), so a crash never
+/// Checkpoints: the network's parameters, the Adam state and a JSON header (provenance: configuration,
+/// loss and its options, seed, data, code revision; progress: epoch, step, last loss) in one torch archive. Written atomically (PATH.tmp, then rename), so a crash never
 /// leaves a half-written model behind.
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <string>
+#include <vector>
 
 #include <torch/torch.h>
 
+#include "pcdist/metrics/metric_spec.hpp"
 #include "pcdist/upsampler/config.hpp"
 #include "pcdist/upsampler/network.hpp"
 
@@ -22,7 +25,15 @@ struct CheckpointMeta {
   std::int64_t step = 0;      ///< optimiser steps taken
   std::uint64_t seed = 0;
   std::string data;           ///< DataSpec::describe()
+  std::map<std::string, metrics::OptionValue> loss_options;  ///< TrainOptions::loss_options
+  std::string revision = "unknown";  ///< code_revision() of the build that wrote it
+  double last_loss = 0.0;     ///< mean training loss of the last epoch completed (0 before the first)
 };
+
+/// The provenance fields in which `a` and `b` differ ("config.epochs: 8 vs 12", "revision: x vs y", ...);
+/// empty when a run of `b` may resume from a checkpoint of `a`. Epoch, step and last loss are progress, not
+/// provenance.
+std::vector<std::string> provenance_differences(const CheckpointMeta& a, const CheckpointMeta& b);
 
 /// Writes `path` atomically. `optimizer` may be null (a model-only file).
 /// @throws std::runtime_error naming the file when it cannot be written.

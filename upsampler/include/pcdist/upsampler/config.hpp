@@ -1,7 +1,8 @@
 #pragma once
 /// @file config.hpp
 /// Hyper-parameters of the reference upsampler (network widths, patch size, training budget), as named
-/// configurations: `paper` (the paper's setting, for a GPU) and `quick` (sized for a 2-core CPU ablation),
+/// configurations: `paper` (the paper's setting, for a GPU), `reference` (the paper's 1024 -> 2048 ablation
+/// setting sized for 2 CPU cores, residual on the interp baseline), `quick` (the old 256-point toy budget),
 /// plus `smoke` (a tiny network for tests). Torch-free.
 
 #include <cstdint>
@@ -28,7 +29,13 @@ struct UpsamplerConfig {
   std::int64_t k = 12;              ///< neighbours of every EdgeConv (kNN in feature space)
   std::int64_t ratio = 4;           ///< r: farthest point sampling N -> N/r
   std::int64_t rec_hidden = 48;     ///< hidden width of Rec's linear layers
-  bool residual = true;             ///< Rec predicts offsets added to the duplicated input points
+  bool residual = true;             ///< Rec predicts offsets added to the base points (see `base`)
+  /// What the offsets are added to. "duplicate": output 2i + s = input i + offset (the paper's network).
+  /// "interp": the network also gets, per input point, its partner on the new ring from the interp
+  /// baseline (lidar::upsample_rings, input channels xyz ++ partner - xyz); output 2i = input i exactly
+  /// (a kept point is already right) and 2i + 1 = partner i + offset. A network that learned nothing is
+  /// then the interp baseline, not the input duplicated.
+  std::string base = "duplicate";
   // --- data ---
   int patches_per_scan = 40;        ///< training patches drawn per training scan
   int val_patches_per_scan = 8;     ///< validation / evaluation patches per held-out scan
@@ -38,14 +45,27 @@ struct UpsamplerConfig {
   double learning_rate = 2e-3;      ///< Adam
   int swd_projections = 100;        ///< L of the swd/sgw losses (every loss with a "projections" option; new directions every step)
   int val_every = 5;                ///< epochs between validations (and the last epoch)
+  /// "constant" or "cosine": lr(t) = lr_min + (lr - lr_min) (1 + cos(pi t / T)) / 2 over the T steps of
+  /// all epochs, lr_min = learning_rate * lr_final_fraction.
+  std::string lr_schedule = "constant";
+  double lr_final_fraction = 0.05;
+  bool redraw_directions = true;    ///< losses with a "seed" option (swd, sgw): new directions every step, else one fixed set
+  bool redraw_patches = false;      ///< draw new training patches every epoch (else one fixed set)
+  bool augment = false;             ///< random rotation about z and mirror in y of every training patch, per epoch
 };
 
-/// The named configurations: "paper", "quick", "smoke". @throws std::invalid_argument for other names.
+/// The input channels of a network of `config`: 3 (xyz) or 6 (xyz ++ interp partner - xyz).
+std::int64_t input_channels(const UpsamplerConfig& config);
+/// Learning rate at optimiser step `step` of `total_steps` under config.lr_schedule.
+double learning_rate_at(const UpsamplerConfig& config, std::int64_t step, std::int64_t total_steps);
+
+/// The named configurations: "reference", "paper", "quick", "smoke". @throws std::invalid_argument for other names.
 UpsamplerConfig config_by_name(std::string_view name);
 /// The names config_by_name accepts.
 std::vector<std::string> config_names();
 
-/// JSON round trip (checkpoints, logs). from_json throws std::invalid_argument on a missing field.
+/// JSON round trip (checkpoints, logs). from_json throws std::invalid_argument on a missing field (the
+/// fields added after the first checkpoints, base .. augment, default to the old behaviour) or a bad value.
 nlohmann::json to_json(const UpsamplerConfig& config);
 UpsamplerConfig config_from_json(const nlohmann::json& json);
 /// True when the network-shaping fields agree (what a checkpoint must match to be loaded).

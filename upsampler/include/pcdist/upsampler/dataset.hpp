@@ -2,10 +2,11 @@
 /// @file dataset.hpp
 /// Training and evaluation data for the 2x ring-upsampling task, from pcdist::lidar. Torch-free.
 ///
-/// Scans come from the built-in simulator (default; `sim` or `sim:N` for N scans, seeds 1..N) or from a
-/// folder of KITTI `.bin` files (`kitti:DIR`, firing order, rings from the order). The split is fixed and by
-/// scan: the last `val_scans` scans (sorted by file name / seed) are held out. For `kitti:../shared/data/kitti`
-/// (frames 000000-000007) that is training on 000000-000005 and validation on 000006-000007.
+/// Scans come from the built-in simulator (default; `sim` or `sim:N` for N scans, seeds 1..N), from a
+/// folder of KITTI `.bin` files (`kitti:DIR`, firing order, rings from the order), or both
+/// (`kitti:DIR+sim:N`). The split is fixed and by scan: the last `val_scans` scans of each source (sorted by
+/// file name / seed) are held out. For `kitti:../shared/data/kitti` (frames 000000-000007) that is training on
+/// 000000-000005 and validation on 000006-000007; `+sim:8` adds streets 1-6 to training and 7-8 to validation.
 /// A pair is an extract_patch pair (lidar/patches.hpp): input = n points of the kept (even) rings, target =
 /// the 2n-point full-resolution patch; both normalised by the INPUT's normaliser (input_normalizer.hpp:
 /// centroid and radius of the n input points), the one `upsample run` uses. Nothing of the target (its
@@ -24,12 +25,12 @@ namespace pcdist::upsampler {
 struct DataSpec {
   bool kitti = false;
   std::string dir;         ///< kitti: the folder
-  int sim_scans = 8;       ///< sim: number of simulated scans (street seeds 1 .. sim_scans)
-  int val_scans = 2;       ///< held-out scans (the last ones)
+  int sim_scans = 8;       ///< simulated scans (street seeds 1 .. sim_scans); 0 with kitti: none
+  int val_scans = 2;       ///< held-out scans (the last ones of each source)
   [[nodiscard]] std::string describe() const;
 };
 
-/// "sim", "sim:N" or "kitti:DIR". @throws std::invalid_argument naming the value otherwise.
+/// "sim", "sim:N", "kitti:DIR" or "kitti:DIR+sim:N". @throws std::invalid_argument naming the value otherwise.
 DataSpec parse_data_spec(std::string_view text);
 
 /// A full-resolution scan with a ring id per point.
@@ -37,7 +38,19 @@ struct ScanData {
   std::string name;        ///< file name or "sim-<seed>"
   Cloud points;            ///< N by 3, metres, sensor frame
   std::vector<int> ring;   ///< N
+  /// N by 3 or empty: for a kept-ring point (lidar::is_kept(ring, even)), its partner on the new ring below
+  /// from the interp baseline run on the scan's kept rings (interp_partners); other rows unused.
+  Cloud partner;
 };
+
+/// For every point of `low` (a low-resolution scan with ring ids), the point the interp baseline
+/// (lidar::upsample_rings, default options, no beam table) makes from it on the new ring below; the point
+/// itself where it makes none (the lowest ring, gaps). N by 3, metres.
+/// @throws std::invalid_argument from lidar::upsample_rings.
+Cloud interp_partners(const Cloud& low, const std::vector<int>& ring);
+
+/// Fills scan.partner: interp_partners of the scan's kept (even) rings, scattered to their rows.
+void add_interp_partners(ScanData& scan);
 
 struct ScanSplit {
   std::vector<ScanData> train, val;
@@ -54,6 +67,8 @@ struct PatchPair {
   Cloud input_points;  ///< n by 3, metres: the input's scan rows as they are (what `upsample run` is given)
   Cloud input;         ///< n by 3, normalised: (p - centre) / scale; the network's input, bit for bit
   Cloud target;        ///< 2n by 3, normalised with the input's centre and scale (may leave the unit ball)
+  Cloud partner;       ///< n by 3, normalised like input: each input point's interp partner (ScanData::partner);
+                       ///< empty when the scan has none
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< centroid of input_points, metres
   double scale = 1.0;  ///< radius of input_points about centre, metres (>= kMinInputScale); metres = normalised * scale
   int scan = 0;        ///< index into the scan list it came from
@@ -69,5 +84,11 @@ struct PatchPair {
 /// @note The input points, and so input, centre and scale, depend only on the kept-ring points of a scan:
 ///   moving or changing its dropped-ring points changes the targets alone.
 std::vector<PatchPair> make_pairs(const std::vector<ScanData>& scans, std::int64_t n, int per_scan, std::uint64_t seed);
+
+/// Augmentation: rotates input, target and partner by `angle` radians about the z axis (through the
+/// normalised frame's origin, the input centroid) and, when `mirror`, negates y afterwards. A rigid motion
+/// (or reflection) in the horizontal plane: scan lines stay scan lines, the pair stays aligned; input_points,
+/// centre and scale (metres, for scoring) are left as they are.
+void augment_pair(PatchPair& pair, double angle, bool mirror);
 
 }  // namespace pcdist::upsampler

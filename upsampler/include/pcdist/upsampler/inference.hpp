@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "pcdist/cloud.hpp"
 #include "pcdist/upsampler/config.hpp"
@@ -24,13 +25,17 @@ struct UpsampleStats {
 /// nearest to it, and its two outputs (network rows 2j, 2j+1 of its position j) are taken from that patch
 /// only. Output rows 2i, 2i+1 come from input row i: exactly 2 N points. For N = n the one patch is the
 /// whole scan in its order, so the output is what `eval` predicts for a pair with these input points.
+/// A model of base interp gets each point's interp partner (interp_partners, dataset.hpp) computed on the
+/// whole scan, as in training.
 /// @param scan N by 3, metres, N >= n
+/// @param ring N ring ids (e.g. lidar::assign_rings), needed by base-interp models; may be empty otherwise
 /// @param stats if not null, receives patch and point counts and the wall time
 /// @param threads torch / OpenMP threads (set_threads); 0: all cores
 /// @return 2N by 3, metres
 /// @throws std::runtime_error for a scan with fewer points than the model's patch size, or a model that
 ///   cannot be loaded (checkpoint.hpp); std::invalid_argument naming upsample_scan for a non-finite scan
-Cloud upsample_scan(const std::string& model, const Cloud& scan, UpsampleStats* stats = nullptr, int threads = 0);
+Cloud upsample_scan(const std::string& model, const Cloud& scan, const std::vector<int>& ring, UpsampleStats* stats = nullptr,
+                    int threads = 0);
 
 struct ForwardBenchmark {
   std::string config;

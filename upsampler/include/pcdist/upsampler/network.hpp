@@ -12,6 +12,9 @@
 ///   Exp  exp    EdgeConv C -> 2C, reshaped to C x 2N (output 2i + s takes the s-th C-block of point i)
 ///   Rec  rec    Conv1d C -> H, ReLU, Conv1d H -> H, ReLU, Conv1d H -> 3 (pointwise linear layers)  B x 2N x 3
 ///        residual (config): output 2i + s = input i + rec offset (the last layer starts at 0.1x init)
+///        base interp (config): input B x N x 6 = xyz ++ interp partner; conv0 sees xyz ++ (partner - xyz);
+///        output 2i = input i, 2i + 1 = partner i + rec offset of row 2i + 1 (the last layer starts at 0:
+///        the untrained network is the interp baseline)
 ///
 /// Output row j comes from input row j / 2 (used by whole-scan inference to merge overlapping patches).
 
@@ -23,6 +26,7 @@
 #include <torch/torch.h>
 
 #include "pcdist/upsampler/config.hpp"
+#include "pcdist/upsampler/dataset.hpp"
 #include "pcdist/upsampler/edge_conv.hpp"
 
 namespace pcdist::upsampler {
@@ -32,9 +36,10 @@ using ShapeTrace = std::map<std::string, std::vector<std::int64_t>>;
 
 struct UpsamplerNetImpl : torch::nn::Module {
   explicit UpsamplerNetImpl(const UpsamplerConfig& config);
-  /// @param xyz B x N x 3 (normalised patch), N >= 1 @return B x 2N x 3
+  /// @param input B x N x input_channels(config): the normalised patch (xyz) and, for base interp, each
+  ///   point's interp partner in the same frame; N >= 1 @return B x 2N x 3
   /// @param trace if not null, receives every intermediate shape
-  torch::Tensor forward(const torch::Tensor& xyz, ShapeTrace* trace = nullptr);
+  torch::Tensor forward(const torch::Tensor& input, ShapeTrace* trace = nullptr);
 
   UpsamplerConfig config;
   torch::nn::Conv1d conv0{nullptr}, conv2{nullptr}, glob{nullptr}, fp2{nullptr}, fp1{nullptr};
@@ -42,6 +47,14 @@ struct UpsamplerNetImpl : torch::nn::Module {
   torch::nn::Conv1d rec1{nullptr}, rec2{nullptr}, rec3{nullptr};
 };
 TORCH_MODULE(UpsamplerNet);
+
+/// The network's input for patches `pairs[index[0]], pairs[index[1]], ...`: B x n x input_channels(config),
+/// each row the pair's normalised input point followed, for base interp, by its partner.
+/// @throws std::invalid_argument naming the patch when base interp and a pair has no partner.
+torch::Tensor network_input(const UpsamplerConfig& config, const std::vector<PatchPair>& pairs,
+                            const std::vector<std::size_t>& index);
+/// One patch: input n by 3 and, for base interp, partner n by 3 (else ignored) -> 1 x n x input_channels.
+torch::Tensor network_input(const UpsamplerConfig& config, const Cloud& input, const Cloud& partner);
 
 /// Number of parameters and their size in MB (float32, 10^6 bytes).
 std::int64_t parameter_count(torch::nn::Module& module);

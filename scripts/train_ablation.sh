@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# The loss ablation at scale (issue 11): trains the reference upsampler (config `reference`: 1024 -> 2048-point
+# patches, residual on the interp baseline, KITTI + simulated scans, augmentation, cosine LR) with every loss
+# and seed, plus the SWD study and the paper's network (base duplicate), JOBS runs at a time on one thread each.
+#   scripts/train_ablation.sh [KITTI_DIR]      (default ../shared/data/kitti; needs its 000000-000007)
+# Environment: JOBS (default 2), SEEDS (default "0 1 2"), WORK (default build/ablation-reference),
+#   PCDIST (the binary; default build/cli/pcdist), ONLY (a regex: run only the matching run names).
+# Every run resumes where it stopped (pcdist upsample train --resume: refused if the provenance differs);
+# a finished run is not trained again. Per run: WORK/<run>.pt, WORK/<run>.pt.jsonl (log), WORK/<run>.out.
+# Held out: KITTI 000006-000007 and simulated streets 7-8 (the data spec's last two of each source).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+kitti=${1:-../shared/data/kitti}
+[[ -f $kitti/000007.bin ]] || { echo "train_ablation: $kitti has no KITTI scans 000000-000007" >&2; exit 2; }
+pcdist=${PCDIST:-build/cli/pcdist}
+work=${WORK:-build/ablation-reference}
+jobs=${JOBS:-2}
+seeds=${SEEDS:-0 1 2}
+data="kitti:$kitti+sim:8"
+mkdir -p "$work"
+export OMP_WAIT_POLICY=passive
+runs=()  # "name|train arguments"
+for seed in $seeds; do
+  for loss in cd emd swd; do runs+=("$loss-s$seed|--loss $loss --seed $seed"); done
+done
+# the SWD study (seed 0; the default SWD setting is swd-s0: p = 1, L = 100, new directions per step, cosine LR)
+runs+=("swd-L1000-s0|--loss swd --seed 0 --loss-option projections=1000")
+runs+=("swd-p2-s0|--loss swd --seed 0 --loss-option p=2")
+runs+=("swd-fixed-s0|--loss swd --seed 0 --fixed-directions")
+runs+=("swd-constlr-s0|--loss swd --seed 0 --lr-schedule constant")
+runs+=("emd-loose-s0|--loss emd --seed 0 --loss-option relative_gap=0.05")
+# the paper's network: offsets on the duplicated input instead of the interp baseline
+for loss in cd emd swd; do runs+=("paper-$loss-s0|--loss $loss --seed 0 --base duplicate"); done
+
+printf '%s\n' "${runs[@]}" | { if [[ -n ${ONLY:-} ]]; then grep -E "^(${ONLY})\|" || true; else cat; fi; } |
+  xargs -P "$jobs" -I{} bash -c '
+    name=${1%%|*}; args=${1#*|}
+    echo "== $name: $args" >&2
+    # shellcheck disable=SC2086
+    if "$2" upsample train --config reference --data "$3" --out "$4/$name.pt" --resume $args --threads 1 > "$4/$name.out" 2>&1; then
+      tail -1 "$4/$name.out" >&2
+    else
+      echo "== $name FAILED (see $4/$name.out)" >&2
+    fi' _ {} "$pcdist" "$data" "$work"
+echo "== train_ablation: runs in $work"
