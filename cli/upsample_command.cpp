@@ -2,7 +2,7 @@
 // metrics as its loss (DESIGN.md section 1; upsampler/).
 //   train --loss METRIC (any of metric_specs()) --config reference|quick|paper|smoke
 //         [--data sim|sim:N|kitti:DIR|kitti:DIR+sim:N] --out MODEL.pt [--resume [--force]] [--epochs E] [--seed S]
-//         [--log LOG.jsonl] [--loss-option NAME=VALUE ...] [--lr-schedule constant|cosine] [--fixed-directions]
+//         [--log LOG.jsonl] [--loss-option NAME=VALUE ...] [--learning-rate LR] [--lr-schedule constant|cosine] [--fixed-directions]
 //   run   --model MODEL.pt IN OUT          a whole low-resolution scan in, the 2x scan out
 //   eval  --model MODEL.pt [--data ...] [--split val|train|all] [--format json|text] [--out FILE]
 //   bench --config quick|paper [--points 2048]   forward time per patch and model size
@@ -41,6 +41,7 @@ struct UpsampleArgs {
   std::string lr_schedule, base;
   int train_threads = 1;
   int epochs = 0, threads = 0, patches = 0, dump_patch = 0, repeats = 5;
+  double learning_rate = 0;  ///< 0: the configuration's
   std::uint64_t seed = 0;
   long points = 2048;
 };
@@ -88,6 +89,11 @@ void train(const UpsampleArgs& a) {
     if (a.lr_schedule != "constant" && a.lr_schedule != "cosine")
       throw UsageError(fmt::format("--lr-schedule must be constant or cosine, got '{}'", a.lr_schedule));
     o.config.lr_schedule = a.lr_schedule;
+  }
+  if (a.learning_rate != 0) {
+    if (!(a.learning_rate > 0 && a.learning_rate < 1))
+      throw UsageError(fmt::format("--learning-rate must be in (0, 1), got {}", a.learning_rate));
+    o.config.learning_rate = a.learning_rate;
   }
   if (a.fixed_directions) o.config.redraw_directions = false;
   if (!a.base.empty()) {
@@ -331,6 +337,7 @@ void add_upsample_command(CLI::App& app) {
   t->add_option("--epochs", a->epochs, "Override the configuration's epochs");
   t->add_option("--seed", a->seed, "Seed of weights, patches, augmentation, shuffling, projections")->capture_default_str();
   t->add_option("--loss-option", a->loss_options, "NAME=VALUE over the loss's defaults (pcdist metrics lists them), repeatable");
+  t->add_option("--learning-rate", a->learning_rate, "Peak (initial) Adam learning rate (default: the configuration's)");
   t->add_option("--lr-schedule", a->lr_schedule, "constant or cosine (default: the configuration's)");
   t->add_option("--base", a->base, "duplicate (the paper's network) or interp (offsets on the interp baseline); default: the configuration's");
   t->add_flag("--fixed-directions", a->fixed_directions, "swd/sgw losses: one fixed set of directions instead of new ones every step");

@@ -35,9 +35,10 @@ UpsamplerConfig config_by_name(std::string_view name) {
     c.name = "reference";
     c.patch_points = 1024;
     c.base = "interp";
+    c.sensor_features = true;
     c.patches_per_scan = 24;
     c.val_patches_per_scan = 8;
-    c.epochs = 16;  // 1152 steps: cd ~5 min, swd ~7, emd ~10 on one core (measured, README)
+    c.epochs = 12;  // 864 steps: cd ~5 min, swd ~6, emd ~9 on one core beside another run (measured, README)
     c.batch = 4;
     c.learning_rate = 1e-3;
     c.val_every = 1;
@@ -86,7 +87,9 @@ UpsamplerConfig config_by_name(std::string_view name) {
 
 std::vector<std::string> config_names() { return {"reference", "paper", "quick", "smoke"}; }
 
-std::int64_t input_channels(const UpsamplerConfig& config) { return config.base == "interp" ? 6 : 3; }
+std::int64_t input_channels(const UpsamplerConfig& config) {
+  return 3 + (config.base == "interp" ? 3 : 0) + (config.sensor_features ? 4 : 0);
+}
 
 double learning_rate_at(const UpsamplerConfig& c, std::int64_t step, std::int64_t total_steps) {
   if (c.lr_schedule != "cosine" || total_steps <= 1) return c.learning_rate;
@@ -123,6 +126,7 @@ nlohmann::json to_json(const UpsamplerConfig& c) {
           {"swd_projections", c.swd_projections},
           {"val_every", c.val_every},
           {"base", c.base},
+          {"sensor_features", c.sensor_features},
           {"lr_schedule", c.lr_schedule},
           {"lr_final_fraction", c.lr_final_fraction},
           {"redraw_directions", c.redraw_directions},
@@ -149,6 +153,7 @@ UpsamplerConfig config_from_json(const nlohmann::json& j) {
     c.swd_projections = j.at("swd_projections").get<int>();
     c.val_every = j.at("val_every").get<int>();
     c.base = j.value("base", c.base);
+    c.sensor_features = j.value("sensor_features", c.sensor_features);
     c.lr_schedule = j.value("lr_schedule", c.lr_schedule);
     c.lr_final_fraction = j.value("lr_final_fraction", c.lr_final_fraction);
     c.redraw_directions = j.value("redraw_directions", c.redraw_directions);
@@ -164,7 +169,7 @@ UpsamplerConfig config_from_json(const nlohmann::json& j) {
 bool same_network(const UpsamplerConfig& a, const UpsamplerConfig& b) {
   return a.patch_points == b.patch_points && a.channels == b.channels && a.global_channels == b.global_channels &&
          a.k == b.k && a.ratio == b.ratio && a.rec_hidden == b.rec_hidden && a.residual == b.residual &&
-         a.base == b.base;
+         a.base == b.base && a.sensor_features == b.sensor_features;
 }
 
 }  // namespace pcdist::upsampler

@@ -88,6 +88,9 @@ void augment_pair(PatchPair& pair, double angle, bool mirror) {
       (*cloud)(i, 1) = static_cast<float>(m * (s * x + c * y));
     }
   }
+  const double x = pair.sensor.x(), y = pair.sensor.y();
+  pair.sensor.x() = static_cast<float>(c * x - s * y);
+  pair.sensor.y() = static_cast<float>(m * (s * x + c * y));
 }
 
 ScanSplit load_scans(const DataSpec& spec) {
@@ -162,6 +165,7 @@ std::vector<PatchPair> make_pairs(const std::vector<ScanData>& scans, std::int64
       }
       pair.input_points = std::move(p.low);
       pair.centre = normalizer.centre;
+      pair.sensor = (-normalizer.centre / normalizer.scale).cast<float>();
       pair.scale = normalizer.scale;
       pair.scan = static_cast<int>(s);
       out.push_back(std::move(pair));

@@ -86,7 +86,7 @@ nlohmann::json evaluate_model(const EvalOptions& o) {
       pred.resize(2 * p.input.rows(), 3);
       for (Eigen::Index r = 0; r < p.input.rows(); ++r) pred.row(2 * r) = pred.row(2 * r + 1) = p.input.row(r);
     } else {
-      pred = to_cloud(net->forward(network_input(meta.config, p.input, p.partner)), 0);
+      pred = to_cloud(net->forward(network_input(meta.config, p.input, p.partner, p.sensor)), 0);
     }
     const auto s = score_patch(pred, p.target, p.centre, p.scale, &beams[static_cast<std::size_t>(p.scan)]);
     auto j = to_json(s);

@@ -28,7 +28,7 @@ Cloud upsample_scan(const std::string& model, const Cloud& scan, const std::vect
   if (N < n)
     throw std::runtime_error(fmt::format("scan has {} points, the model ({}) needs at least {}", N, model, n));
   metrics::require_valid_cloud(scan, "pcdist::upsampler::upsample_scan", "scan");
-  const bool with_partner = input_channels(meta.config) == 6;
+  const bool with_partner = meta.config.base == "interp";
   if (with_partner && ring.size() != static_cast<std::size_t>(N))
     throw std::invalid_argument(fmt::format("pcdist::upsampler::upsample_scan: the model ({}, base interp) needs a ring id per "
                                             "point, got {} for {} points", model, ring.size(), N));
@@ -75,7 +75,8 @@ Cloud upsample_scan(const std::string& model, const Cloud& scan, const std::vect
         if (with_partner) c_partner.row(j) = partner.row(m);
       }
       normalizers.push_back(normalizer_of(c));
-      rows.push_back(network_input(meta.config, normalizers.back().apply(c), normalizers.back().apply(c_partner)));
+      const Eigen::Vector3f sensor = (-normalizers.back().centre / normalizers.back().scale).cast<float>();
+      rows.push_back(network_input(meta.config, normalizers.back().apply(c), normalizers.back().apply(c_partner), sensor));
     }
     const auto pred = net->forward(torch::cat(rows, 0));
     for (std::size_t p = p0; p < p1; ++p) {

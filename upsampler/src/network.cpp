@@ -1,6 +1,7 @@
 #include "pcdist/upsampler/network.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -43,17 +44,23 @@ UpsamplerNetImpl::UpsamplerNetImpl(const UpsamplerConfig& c) : config(c) {
 torch::Tensor UpsamplerNetImpl::forward(const torch::Tensor& input, ShapeTrace* trace) {
   const auto D = input_channels(config);
   if (input.dim() != 3 || input.size(2) != D || input.size(1) < 1)
-    throw std::invalid_argument(fmt::format("UpsamplerNet: input must be B x N x {} with N >= 1{}", D,
-                                            D == 6 ? " (xyz ++ interp partner)" : ""));
+    throw std::invalid_argument(fmt::format("UpsamplerNet: input must be B x N x {} with N >= 1 (xyz{}{})", D,
+                                            config.base == "interp" ? " ++ interp partner" : "",
+                                            config.sensor_features ? " ++ sensor direction, log distance" : ""));
   const auto all = input.to(torch::kFloat).contiguous();
+  const bool with_partner = config.base == "interp";
   const auto xyz = D == 3 ? all : all.narrow(2, 0, 3).contiguous();
-  const auto partner = D == 3 ? torch::Tensor() : all.narrow(2, 3, 3).contiguous();
+  const auto partner = with_partner ? all.narrow(2, 3, 3).contiguous() : torch::Tensor();
+  const auto sensor = config.sensor_features ? all.narrow(2, D - 4, 4) : torch::Tensor();
   const auto B = xyz.size(0), N = xyz.size(1), C = config.channels;
   const auto M = std::max<std::int64_t>(1, N / config.ratio);
   auto note = [&](const char* name, const torch::Tensor& t) {
     if (trace) (*trace)[name] = shape(t);
   };
-  const auto x = (D == 3 ? xyz : torch::cat({xyz, partner - xyz}, 2)).transpose(1, 2);  // B x D x N
+  std::vector<torch::Tensor> channels{xyz};
+  if (with_partner) channels.push_back(partner - xyz);
+  if (config.sensor_features) channels.push_back(sensor);
+  const auto x = torch::cat(channels, 2).transpose(1, 2);  // B x D x N
   const auto f0 = torch::relu(conv0(x));
   note("f0", f0);
   const auto f1 = ec1(f0);
@@ -88,7 +95,7 @@ torch::Tensor UpsamplerNetImpl::forward(const torch::Tensor& input, ShapeTrace* 
   const auto r2 = torch::relu(rec2(r1));
   note("rec2", r2);
   auto out = rec3(r2).transpose(1, 2);  // B x 2N x 3
-  if (D == 6) {  // kept rows: the input; new rows: the partner plus the offset
+  if (with_partner) {  // kept rows: the input; new rows: the partner plus the offset
     out = torch::stack({xyz, partner + out.reshape({B, N, 2, 3}).select(2, 1)}, 2).reshape({B, 2 * N, 3});
   } else if (config.residual) {
     out = out + xyz.repeat_interleave(2, 1);
@@ -97,22 +104,36 @@ torch::Tensor UpsamplerNetImpl::forward(const torch::Tensor& input, ShapeTrace* 
   return out;
 }
 
-torch::Tensor network_input(const UpsamplerConfig& config, const Cloud& input, const Cloud& partner) {
+torch::Tensor network_input(const UpsamplerConfig& config, const Cloud& input, const Cloud& partner,
+                            const Eigen::Vector3f& sensor) {
   const auto D = input_channels(config), n = static_cast<std::int64_t>(input.rows());
-  if (D == 6 && (partner.rows() != input.rows() || partner.cols() != 3))
+  const bool with_partner = config.base == "interp";
+  if (with_partner && (partner.rows() != input.rows() || partner.cols() != 3))
     throw std::invalid_argument(fmt::format("network_input: config '{}' (base interp) needs an interp partner per input point, "
                                             "got {} partners for {} points", config.name, partner.rows(), n));
-  auto t = torch::empty({1, n, D}, torch::kFloat);
+  auto t = torch::zeros({1, n, D}, torch::kFloat);
   auto a = t.accessor<float, 3>();
-  for (std::int64_t i = 0; i < n; ++i)
-    for (std::int64_t c = 0; c < D; ++c) a[0][i][c] = c < 3 ? input(i, c) : partner(i, c - 3);
+  for (std::int64_t i = 0; i < n; ++i) {
+    std::int64_t c = 0;
+    for (int k = 0; k < 3; ++k) a[0][i][c++] = input(i, k);
+    if (with_partner)
+      for (int k = 0; k < 3; ++k) a[0][i][c++] = partner(i, k);
+    if (config.sensor_features) {
+      const Eigen::Vector3f v = sensor - input.row(i).transpose();
+      const float d = v.norm();
+      if (d >= 1e-6f) {
+        for (int k = 0; k < 3; ++k) a[0][i][c + k] = v(k) / d;
+        a[0][i][c + 3] = std::log(d);
+      }
+    }
+  }
   return t;
 }
 
 torch::Tensor network_input(const UpsamplerConfig& config, const std::vector<PatchPair>& pairs,
                             const std::vector<std::size_t>& index) {
   std::vector<torch::Tensor> rows;
-  for (const auto i : index) rows.push_back(network_input(config, pairs[i].input, pairs[i].partner));
+  for (const auto i : index) rows.push_back(network_input(config, pairs[i].input, pairs[i].partner, pairs[i].sensor));
   return torch::cat(rows, 0);
 }
 

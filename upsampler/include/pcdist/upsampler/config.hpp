@@ -36,6 +36,11 @@ struct UpsamplerConfig {
   /// (a kept point is already right) and 2i + 1 = partner i + offset. A network that learned nothing is
   /// then the interp baseline, not the input duplicated.
   std::string base = "duplicate";
+  /// Per point, where the sensor is: the unit direction from the point to the sensor origin and the log of
+  /// that distance, both in the normalised frame (4 more input channels). Centring a patch hides how far and
+  /// in which direction the sensor is, which decides the shape of every scan line (a ring's spacing on flat
+  /// ground grows as range^2): the interp baseline's error on the ground is a function of it.
+  bool sensor_features = false;
   // --- data ---
   int patches_per_scan = 40;        ///< training patches drawn per training scan
   int val_patches_per_scan = 8;     ///< validation / evaluation patches per held-out scan
@@ -54,7 +59,8 @@ struct UpsamplerConfig {
   bool augment = false;             ///< random rotation about z and mirror in y of every training patch, per epoch
 };
 
-/// The input channels of a network of `config`: 3 (xyz) or 6 (xyz ++ interp partner - xyz).
+/// The input channels of a network of `config`: 3 (xyz), + 3 for base interp (the partner), + 4 with
+/// sensor_features.
 std::int64_t input_channels(const UpsamplerConfig& config);
 /// Learning rate at optimiser step `step` of `total_steps` under config.lr_schedule.
 double learning_rate_at(const UpsamplerConfig& config, std::int64_t step, std::int64_t total_steps);

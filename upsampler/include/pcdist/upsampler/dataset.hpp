@@ -71,6 +71,7 @@ struct PatchPair {
                        ///< empty when the scan has none
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< centroid of input_points, metres
   double scale = 1.0;  ///< radius of input_points about centre, metres (>= kMinInputScale); metres = normalised * scale
+  Eigen::Vector3f sensor = Eigen::Vector3f::Zero();  ///< the sensor origin in the normalised frame: -centre / scale
   int scan = 0;        ///< index into the scan list it came from
 };
 
@@ -85,7 +86,7 @@ struct PatchPair {
 ///   moving or changing its dropped-ring points changes the targets alone.
 std::vector<PatchPair> make_pairs(const std::vector<ScanData>& scans, std::int64_t n, int per_scan, std::uint64_t seed);
 
-/// Augmentation: rotates input, target and partner by `angle` radians about the z axis (through the
+/// Augmentation: rotates input, target, partner and sensor by `angle` radians about the z axis (through the
 /// normalised frame's origin, the input centroid) and, when `mirror`, negates y afterwards. A rigid motion
 /// (or reflection) in the horizontal plane: scan lines stay scan lines, the pair stays aligned; input_points,
 /// centre and scale (metres, for scoring) are left as they are.

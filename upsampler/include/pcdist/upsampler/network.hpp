@@ -15,6 +15,7 @@
 ///        base interp (config): input B x N x 6 = xyz ++ interp partner; conv0 sees xyz ++ (partner - xyz);
 ///        output 2i = input i, 2i + 1 = partner i + rec offset of row 2i + 1 (the last layer starts at 0:
 ///        the untrained network is the interp baseline)
+///        sensor_features (config): 4 more input channels, the direction and log distance to the sensor
 ///
 /// Output row j comes from input row j / 2 (used by whole-scan inference to merge overlapping patches).
 
@@ -49,12 +50,15 @@ struct UpsamplerNetImpl : torch::nn::Module {
 TORCH_MODULE(UpsamplerNet);
 
 /// The network's input for patches `pairs[index[0]], pairs[index[1]], ...`: B x n x input_channels(config),
-/// each row the pair's normalised input point followed, for base interp, by its partner.
+/// each row the pair's normalised input point p followed, for base interp, by its partner and, with
+/// sensor_features, by (s - p) / |s - p| and log |s - p| (s: the pair's sensor; 0, 0 when |s - p| < 1e-6).
 /// @throws std::invalid_argument naming the patch when base interp and a pair has no partner.
 torch::Tensor network_input(const UpsamplerConfig& config, const std::vector<PatchPair>& pairs,
                             const std::vector<std::size_t>& index);
-/// One patch: input n by 3 and, for base interp, partner n by 3 (else ignored) -> 1 x n x input_channels.
-torch::Tensor network_input(const UpsamplerConfig& config, const Cloud& input, const Cloud& partner);
+/// One patch: input n by 3, for base interp partner n by 3 (else ignored), the sensor in the same frame
+/// -> 1 x n x input_channels.
+torch::Tensor network_input(const UpsamplerConfig& config, const Cloud& input, const Cloud& partner,
+                            const Eigen::Vector3f& sensor);
 
 /// Number of parameters and their size in MB (float32, 10^6 bytes).
 std::int64_t parameter_count(torch::nn::Module& module);
