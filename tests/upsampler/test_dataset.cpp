@@ -5,12 +5,92 @@
 #include <algorithm>
 #include <cstring>
 #include <filesystem>
+#include <numbers>
 
 #include "pcdist/lidar/decimation.hpp"
+#include "pcdist/lidar/ring_upsampling.hpp"
 #include "pcdist/upsampler/dataset.hpp"
+#include "pcdist/upsampler/input_normalizer.hpp"
 
 namespace pcdist::upsampler {
 namespace {
+
+TEST(Dataset, MixedKittiAndSimulatedSpec) {
+  const auto spec = parse_data_spec("kitti:/data/k+sim:6");
+  EXPECT_TRUE(spec.kitti);
+  EXPECT_EQ(spec.dir, "/data/k");
+  EXPECT_EQ(spec.sim_scans, 6);
+  EXPECT_EQ(spec.describe(), "kitti:/data/k+sim:6");
+  EXPECT_EQ(parse_data_spec("kitti:/data/k").describe(), "kitti:/data/k");
+  EXPECT_EQ(parse_data_spec("kitti:/data/k").sim_scans, 0);
+  EXPECT_EQ(parse_data_spec("kitti:/a+b").dir, "/a+b");  // a '+' that is not '+sim' stays in the folder name
+  EXPECT_EQ(parse_data_spec("sim:5").describe(), "sim:5");
+}
+
+// Every kept point's partner is the interp baseline's new point made from it (lidar::upsample_rings'
+// source map, searched here by brute force), or the point itself where the baseline makes none.
+TEST(Dataset, InterpPartnersAreTheBaselinesNewPoints) {
+  auto scan = load_scans(parse_data_spec("sim:3")).train[0];
+  ASSERT_EQ(scan.partner.rows(), scan.points.rows());
+  const auto kept = lidar::decimate_indices(scan.ring, lidar::KeepRings::even);
+  Cloud low(static_cast<Eigen::Index>(kept.size()), 3);
+  std::vector<int> ring;
+  for (std::size_t i = 0; i < kept.size(); ++i) low.row(static_cast<Eigen::Index>(i)) = scan.points.row(kept[i]), ring.push_back(scan.ring[static_cast<std::size_t>(kept[i])]);
+  const auto up = lidar::upsample_rings(low, ring, {});
+  std::vector<Eigen::Index> made(kept.size(), -1);
+  for (Eigen::Index k = low.rows(); k < up.points.rows(); ++k) made[static_cast<std::size_t>(up.source[static_cast<std::size_t>(k)])] = k;
+  int with_partner = 0, self = 0;
+  for (std::size_t i = 0; i < kept.size(); ++i) {
+    const auto p = scan.partner.row(kept[i]);
+    if (made[i] >= 0) {
+      EXPECT_EQ(p, up.points.row(made[i]));
+      ++with_partner;
+    } else {
+      EXPECT_EQ(p, scan.points.row(kept[i]));
+      ++self;  // the lowest kept ring, gaps
+    }
+  }
+  EXPECT_GT(with_partner, static_cast<int>(kept.size()) / 2);
+  EXPECT_GT(self, 0);
+  // the pairs carry the partners of their input points, normalised like the input
+  const auto pairs = make_pairs({scan}, 64, 2, 5);
+  for (const auto& pair : pairs) {
+    ASSERT_EQ(pair.partner.rows(), 64);
+    const InputNormalizer n{pair.centre, pair.scale};
+    for (Eigen::Index j = 0; j < 64; ++j) {
+      // find the scan row of this input point, then compare its partner
+      Eigen::Index row = -1;
+      for (Eigen::Index r = 0; r < scan.points.rows() && row < 0; ++r)
+        if (scan.points.row(r) == pair.input_points.row(j)) row = r;
+      ASSERT_GE(row, 0);
+      EXPECT_LT((n.invert(pair.partner.row(j)) - scan.partner.row(row)).norm(), 1e-4f * pair.scale + 1e-5f);
+    }
+  }
+}
+
+// augment_pair: a rotation about z by 90 degrees maps (1, 0, z) to (0, 1, z); the mirror negates y after it;
+// distances within the pair are unchanged.
+TEST(Dataset, AugmentationIsARigidHorizontalMotion) {
+  PatchPair p;
+  p.input = Cloud(2, 3);
+  p.input << 1, 0, 0.5, 0, 2, -1;
+  p.target = p.input;
+  p.partner = p.input;
+  PatchPair r = p;
+  augment_pair(r, std::numbers::pi / 2, false);
+  EXPECT_NEAR(r.input(0, 0), 0.0f, 1e-6f);
+  EXPECT_NEAR(r.input(0, 1), 1.0f, 1e-6f);
+  EXPECT_EQ(r.input(0, 2), 0.5f);
+  EXPECT_NEAR(r.input(1, 0), -2.0f, 1e-6f);
+  EXPECT_NEAR(r.input(1, 1), 0.0f, 1e-6f);
+  PatchPair m = p;
+  augment_pair(m, std::numbers::pi / 2, true);
+  EXPECT_NEAR(m.target(0, 1), -1.0f, 1e-6f);
+  EXPECT_NEAR(m.partner(1, 0), -2.0f, 1e-6f);
+  PatchPair any = p;
+  augment_pair(any, 0.7, true);
+  EXPECT_NEAR((any.input.row(0) - any.input.row(1)).norm(), (p.input.row(0) - p.input.row(1)).norm(), 1e-5f);
+}
 
 TEST(Dataset, SimulatedSplitAndPairs) {
   const auto split = load_scans(parse_data_spec("sim:3"));

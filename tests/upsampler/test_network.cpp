@@ -49,6 +49,34 @@ TEST(Network, ResidualStartsNearDuplicatedInput) {
   EXPECT_LT((out - x.repeat_interleave(2, 1)).abs().max().item<float>(), 0.5f);
 }
 
+// base interp: the input carries each point's interp partner; the untrained network is exactly the baseline
+// (kept rows the input, new rows the partner), and after a gradient step the kept rows still are the input.
+TEST(Network, InterpBaseStartsAtTheBaselineAndKeepsKeptPoints) {
+  auto c = config_by_name("smoke");
+  c.base = "interp";
+  torch::manual_seed(0);
+  UpsamplerNet net(c);
+  const auto xyz = torch::rand({2, 64, 3}), partner = torch::rand({2, 64, 3});
+  const auto input = torch::cat({xyz, partner}, 2);
+  {
+    torch::NoGradGuard no_grad;
+    const auto out = net->forward(input);
+    ASSERT_EQ(out.sizes(), (Shape{2, 128, 3}));
+    for (std::int64_t i = 0; i < 64; ++i) {
+      EXPECT_TRUE(torch::equal(out.select(1, 2 * i), xyz.select(1, i)));
+      EXPECT_TRUE(torch::equal(out.select(1, 2 * i + 1), partner.select(1, i)));
+    }
+  }
+  torch::optim::SGD sgd(net->parameters(), 0.1);
+  net->forward(input).pow(2).sum().backward();
+  sgd.step();
+  torch::NoGradGuard no_grad;
+  const auto out = net->forward(input);
+  EXPECT_TRUE(torch::equal(out.view({2, 64, 2, 3}).select(2, 0), xyz));
+  EXPECT_GT((out.view({2, 64, 2, 3}).select(2, 1) - partner).abs().max().item<float>(), 0.0f);  // new rows did move
+  EXPECT_THROW(net->forward(xyz), std::invalid_argument);  // 3 channels for a 6-channel network
+}
+
 TEST(Network, RejectsBadInput) {
   UpsamplerNet net(config_by_name("smoke"));
   EXPECT_THROW(net->forward(torch::rand({1, 10, 2})), std::invalid_argument);

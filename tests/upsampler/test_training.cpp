@@ -1,7 +1,10 @@
-// Smoke training on simulated patches: the loss decreases, the log has one line per epoch, resume works.
+// Smoke training on simulated patches: the loss decreases, the log has one line per epoch, resume works and
+// checks provenance, two trainings with one seed are bit-identical, the learning-rate schedule.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
+#include <iterator>
 
 #include <nlohmann/json.hpp>
 
@@ -14,11 +17,24 @@ namespace {
 
 using pcdist::testing::ScratchDir;
 
-std::vector<nlohmann::json> read_log(const std::string& path) {
+std::vector<nlohmann::json> read_all(const std::string& path) {
   std::ifstream in(path);
   std::vector<nlohmann::json> lines;
   for (std::string line; std::getline(in, line);) lines.push_back(nlohmann::json::parse(line));
   return lines;
+}
+
+/// The per-epoch lines (epoch >= 1) of a training log.
+std::vector<nlohmann::json> read_log(const std::string& path) {
+  std::vector<nlohmann::json> lines;
+  for (auto& j : read_all(path))
+    if (j.contains("epoch") && j["epoch"].get<int>() >= 1) lines.push_back(std::move(j));
+  return lines;
+}
+
+std::string file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 TrainOptions smoke(const ScratchDir& dir, const std::string& loss) {
@@ -52,6 +68,7 @@ TEST(Training, ResumeContinues) {
   const auto first = train_upsampler(o);
   o.epochs = 2;
   o.resume = true;
+  o.force = true;  // two epochs instead of one: a different configuration
   const auto s = train_upsampler(o);
   EXPECT_EQ(s.epochs, 2);
   const auto log = read_log(o.out + ".jsonl");
@@ -68,8 +85,128 @@ TEST(Training, ResumeContinues) {
   const auto meta = read_checkpoint_meta(o.out);
   EXPECT_EQ(meta.epoch, 2);
   EXPECT_EQ(meta.step, s.steps);
+  o.force = false;
   o.loss = "cd";  // another loss cannot resume this checkpoint
   EXPECT_THROW(train_upsampler(o), std::runtime_error);
+}
+
+// The log's first lines: the run's provenance, then the untrained network's validation.
+TEST(Training, LogStartsWithProvenanceAndUntrainedValidation) {
+  ScratchDir dir("pcdist_train_log");
+  auto o = smoke(dir, "cd");
+  o.epochs = 2;
+  (void)train_upsampler(o);
+  const auto all = read_all(o.out + ".jsonl");
+  ASSERT_EQ(all.size(), 4u);
+  EXPECT_EQ(all[0]["event"], "start");
+  EXPECT_EQ(all[0]["revision"], code_revision());
+  EXPECT_EQ(all[0]["loss"], "cd");
+  EXPECT_EQ(all[0]["seed"], 3);
+  EXPECT_EQ(all[0]["data"], "sim:3");
+  EXPECT_EQ(all[1]["epoch"], 0);
+  for (const char* key : {"loss", "cd", "hd", "emd", "swd", "f_0.1", "dropped_recall_0.1"}) EXPECT_TRUE(all[1]["val"].contains(key)) << key;
+  EXPECT_EQ(all[2]["epoch"], 1);
+  EXPECT_GT(all[2]["steps_per_second"].get<double>(), 0.0);
+  EXPECT_EQ(read_checkpoint_meta(o.out).revision, code_revision());
+}
+
+// Resuming is refused when the checkpoint's provenance differs (the message names every difference), and
+// accepted with force; the reported final loss is the checkpoint's after a resume that has nothing left.
+TEST(Training, ResumeChecksProvenance) {
+  ScratchDir dir("pcdist_provenance");
+  auto o = smoke(dir, "swd");
+  o.epochs = 1;
+  const auto first = train_upsampler(o);
+  o.resume = true;
+  auto other = o;
+  other.seed = 4;
+  other.loss_options["p"] = std::int64_t{2};
+  try {
+    (void)train_upsampler(other);
+    ADD_FAILURE() << "resume with another seed and loss option was accepted";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("seed: 3 vs 4"), std::string::npos) << what;
+    EXPECT_NE(what.find("loss_options"), std::string::npos) << what;
+    EXPECT_NE(what.find("--force"), std::string::npos) << what;
+  }
+  auto longer = o;
+  longer.epochs = 2;  // the schedule is part of the configuration
+  EXPECT_THROW(train_upsampler(longer), std::runtime_error);
+  longer.force = true;
+  const auto forced = train_upsampler(longer);
+  EXPECT_EQ(forced.epochs, 2);
+  const auto all = read_all(o.out + ".jsonl");
+  bool saw_forced = false;
+  for (const auto& j : all)
+    if (j.value("event", "") == "resume") saw_forced = !j["forced"].empty() && j["forced"][0].get<std::string>().starts_with("config.epochs");
+  EXPECT_TRUE(saw_forced);
+  // nothing left to train: the last loss is the one logged for epoch 2, not 0
+  const auto again = train_upsampler(longer);
+  EXPECT_TRUE(std::isnan(again.first_loss));
+  EXPECT_DOUBLE_EQ(again.last_loss, read_log(o.out + ".jsonl").back()["loss"].get<double>());
+  EXPECT_DOUBLE_EQ(again.last_loss, forced.last_loss);
+  EXPECT_NE(first.last_loss, 0.0);
+}
+
+// Same seed, build and threads: bit-identical checkpoints and logs (but for the wall times), with every
+// randomised part switched on (redrawn patches, augmentation, new SWD directions, cosine schedule, interp base).
+TEST(Training, SameSeedIsBitIdentical) {
+  ScratchDir dir("pcdist_determinism");
+  auto o = smoke(dir, "swd");
+  o.config.redraw_patches = o.config.augment = true;
+  o.config.lr_schedule = "cosine";
+  o.config.base = "interp";
+  o.epochs = 2;
+  o.threads = 1;
+  (void)train_upsampler(o);
+  const std::string a = file_bytes(o.out);
+  const auto log_a = read_log(o.out + ".jsonl");
+  auto b = o;
+  b.out = dir.file("again.pt");
+  (void)train_upsampler(b);
+  EXPECT_EQ(file_bytes(b.out), a);
+  const auto log_b = read_log(b.out + ".jsonl");
+  ASSERT_EQ(log_a.size(), log_b.size());
+  for (std::size_t i = 0; i < log_a.size(); ++i) {
+    EXPECT_EQ(log_a[i]["loss"], log_b[i]["loss"]);
+    EXPECT_EQ(log_a[i]["val"], log_b[i]["val"]);
+  }
+  auto c = o;  // another seed really trains another model
+  c.out = dir.file("other.pt");
+  c.seed = 4;
+  (void)train_upsampler(c);
+  EXPECT_NE(file_bytes(c.out), a);
+}
+
+TEST(Training, LossOptionsReachTheLossAndAreValidated) {
+  ScratchDir dir("pcdist_loss_options");
+  auto o = smoke(dir, "emd");
+  o.epochs = 1;
+  o.loss_options["relative_gap"] = 0.05;
+  (void)train_upsampler(o);
+  EXPECT_EQ(std::get<double>(read_checkpoint_meta(o.out).loss_options.at("relative_gap")), 0.05);
+  EXPECT_EQ(read_all(o.out + ".jsonl")[0]["loss_options"]["relative_gap"], 0.05);
+  o.loss_options["relative_gap"] = -1.0;
+  o.out = dir.file("bad.pt");
+  EXPECT_THROW(train_upsampler(o), std::invalid_argument);
+}
+
+// cosine: lr at the first step, lr * fraction at the last, the mean of both half-way (hand-computed).
+TEST(Training, CosineSchedule) {
+  UpsamplerConfig c;
+  c.learning_rate = 1e-3;
+  c.lr_final_fraction = 0.1;
+  c.lr_schedule = "cosine";
+  EXPECT_DOUBLE_EQ(learning_rate_at(c, 0, 101), 1e-3);
+  EXPECT_DOUBLE_EQ(learning_rate_at(c, 100, 101), 1e-4);
+  EXPECT_NEAR(learning_rate_at(c, 50, 101), 5.5e-4, 1e-15);
+  EXPECT_LT(learning_rate_at(c, 60, 101), learning_rate_at(c, 40, 101));
+  c.lr_schedule = "constant";
+  EXPECT_DOUBLE_EQ(learning_rate_at(c, 100, 101), 1e-3);
+  auto j = to_json(c);
+  j["lr_schedule"] = "step";
+  EXPECT_THROW(config_from_json(j), std::invalid_argument);
 }
 
 TEST(Training, BadOptions) {
@@ -77,6 +214,8 @@ TEST(Training, BadOptions) {
   EXPECT_THROW(train_upsampler(o), std::invalid_argument);  // no --out
   EXPECT_THROW(parse_data_spec("kitti:"), std::invalid_argument);
   EXPECT_THROW(parse_data_spec("sim:x"), std::invalid_argument);
+  EXPECT_THROW(parse_data_spec("kitti:+sim:4"), std::invalid_argument);
+  EXPECT_THROW(parse_data_spec("kitti:d+sim:1"), std::invalid_argument);
   EXPECT_THROW(config_by_name("huge"), std::invalid_argument);
 }
 
