@@ -28,6 +28,7 @@
 #include "pcdist/upsampler/evaluation.hpp"
 #include "pcdist/upsampler/inference.hpp"
 #include "pcdist/upsampler/training.hpp"
+#include "pcdist/upsampler/ring_refiner.hpp"
 #include "usage_error.hpp"
 
 namespace pcdist::cli {
@@ -39,6 +40,7 @@ struct UpsampleArgs {
   bool resume = false, force = false, baseline = false, fixed_directions = false;
   std::vector<std::string> loss_options;
   std::string lr_schedule, base;
+  std::string network = "points";  ///< train --model: points (the reference network) or ring (the ring refiner)
   int train_threads = 1;
   int epochs = 0, threads = 0, patches = 0, dump_patch = 0, repeats = 5;
   double learning_rate = 0;  ///< 0: the configuration's
@@ -60,8 +62,38 @@ upsampler::DataSpec data_spec(const std::string& text) {
   }
 }
 
-void train(const UpsampleArgs& a) {
+/// `train --model ring`: the ring refiner (ring_refiner.hpp), which has its own loss and schedule.
+void train_ring(const UpsampleArgs& a, const CLI::App& cmd) {
+  for (const char* flag : {"--loss", "--config", "--loss-option", "--lr-schedule", "--base", "--fixed-directions", "--resume", "--force"})
+    if (cmd.count(flag) > 0)
+      throw UsageError(fmt::format("{} does not apply to --model ring (its loss is the Huber distance to the dropped "
+                                   "rings; it trains in about a minute, so it does not resume)", flag));
+  if (a.epochs < 0) throw UsageError(fmt::format("--epochs must be >= 0, got {}", a.epochs));
+  if (a.train_threads < 0) throw UsageError(fmt::format("--threads must be >= 0, got {}", a.train_threads));
+  upsampler::RingRefinerOptions o;
+  o.data = data_spec(a.data);
+  o.out = a.out;
+  o.log = a.log;
+  o.seed = a.seed;
+  if (a.epochs > 0) o.epochs = a.epochs;
+  if (a.learning_rate != 0) {
+    if (!(a.learning_rate > 0 && a.learning_rate < 1))
+      throw UsageError(fmt::format("--learning-rate must be in (0, 1), got {}", a.learning_rate));
+    o.learning_rate = a.learning_rate;
+  }
+  o.threads = a.train_threads;
+  o.progress = [](const std::string& line) { fmt::print(stderr, "{}\n", line); };
+  const auto s = upsampler::train_ring_refiner(o);
+  fmt::print("train: ring refiner on {}: {} epochs, {} steps, {} train / {} held-out samples, held-out new points within "
+             "0.1 m of the dropped rings {:.3f} (interp {:.3f}), {:.1f} s -> {}\n",
+             o.data.describe(), s.epochs, s.steps, s.train_samples, s.val_samples, s.val_within, s.val_within_interp,
+             s.seconds, a.out);
+}
+
+void train(const UpsampleArgs& a, const CLI::App& cmd) {
   if (a.out.empty()) throw UsageError("--out MODEL.pt is required");
+  if (a.network == "ring") return train_ring(a, cmd);
+  if (a.network != "points") throw UsageError(fmt::format("--model must be points or ring, got '{}'", a.network));
   upsampler::TrainOptions o;
   try {
     o.config = upsampler::config_by_name(a.config);
@@ -342,7 +374,9 @@ void add_upsample_command(CLI::App& app) {
   t->add_option("--base", a->base, "duplicate (the paper's network) or interp (offsets on the interp baseline); default: the configuration's");
   t->add_flag("--fixed-directions", a->fixed_directions, "swd/sgw losses: one fixed set of directions instead of new ones every step");
   t->add_option("--threads", a->train_threads, "Threads (0: all cores; the result depends on it)")->capture_default_str();
-  t->callback([a] { train(*a); });
+  t->add_option("--model", a->network, "points (the reference network) or ring (the ring refiner: interp + a learned "
+                 "per-point correction, ring_refiner.hpp)")->capture_default_str();
+  t->callback([a, t] { train(*a, *t); });
 
   CLI::App* r = up->add_subcommand("run", "Upsample a whole low-resolution scan 2x");
   r->add_option("--model", a->model, "Trained MODEL.pt");

@@ -37,6 +37,8 @@ METRICS = [  # key, label, path in a scan's (or patch's) evaluation, format, hig
 ]
 RESAMPLES = 4000
 RUN_NAME = re.compile(r"^(?P<setting>.+)-s(?P<seed>\d+)$")
+BASELINES = ("duplicate", "interp", "midpoint")
+RUN_FILES = {}  # (setting, seed) -> the file stem it was read from (its log: <stem>.pt.jsonl)
 
 
 def units(evaluation, patches):
@@ -60,8 +62,12 @@ def load(evals, patches):
         with open(path) as f:
             evaluation = json.load(f)
         m = RUN_NAME.match(name)
-        setting, seed = (m["setting"], int(m["seed"])) if m else (name, -1)
+        if m:
+            setting, seed = m["setting"], int(m["seed"])
+        else:  # a baseline, or a committed model named after its setting alone (results/models/cd.pt: seed 0)
+            setting, seed = name, (-1 if name in BASELINES else 0)
         settings.setdefault(setting, {})[seed] = units(evaluation, patches)
+        RUN_FILES[(setting, seed)] = name
     return settings
 
 
@@ -133,7 +139,7 @@ def training_stats(logs, run):
         return None
     return {"epochs": epochs[-1]["epoch"], "steps": epochs[-1]["step"],
             "steps_per_second": float(np.median([e["steps_per_second"] for e in epochs])),
-            "last_train_loss": epochs[-1]["loss"], "seconds": sum(e["seconds"] for e in epochs),
+            "last_train_loss": epochs[-1]["loss"], "seconds": epochs[-1]["seconds"],  # cumulative in the logs
             "revision": start.get("revision") if start else None,
             "loss_options": start.get("loss_options") if start else None}
 
@@ -192,7 +198,7 @@ def main():
     if "interp" not in whole:
         raise SystemExit(f"ablation_table: {args.evals} has no interp.json (the reference baseline)")
     sw, sp = summarise(whole), summarise(patches)
-    runs = sorted({f"{s}-s{seed}" for s, r in whole.items() for seed in r if seed >= 0})
+    runs = sorted({RUN_FILES[(s, seed)] for s, r in whole.items() for seed in r if seed >= 0})
     train = {r: training_stats(args.logs, r) for r in runs}
     comparisons = {}
     for a, b in (("swd", "cd"), ("swd", "emd"), ("emd", "cd")):
@@ -239,11 +245,13 @@ def main():
             lines.append(f"| {r} | {t['epochs']} | {t['steps']} | {t['steps_per_second']:.2f} | {t['last_train_loss']:.5g} | "
                          f"{t['seconds']:.0f} | {json.dumps(t['loss_options']) if t['loss_options'] else '-'} |")
     verdict = []
-    for s in ("cd", "emd", "swd"):
-        if s in sw:
-            c = sw[s]["metrics"]
-            verdict.append(f"{s}: F@0.1 {beats(c['f']['vs_interp'], True)} than interp, "
-                           f"dropped R@0.1 {beats(c['dropped']['vs_interp'], True)} (whole scans, paired)")
+    for s in [x for x in order(whole) if x not in BASELINES]:
+        for part, summary in (("whole scans", sw), ("patches", sp)):
+            c, ref = summary[s]["metrics"], summary["interp"]["metrics"]
+            apart = [k for k in ("f", "dropped") if c[k]["ci95"][0] > ref[k]["ci95"][1]]
+            verdict.append(f"{s} vs interp on {part}: F@0.1 {beats(c['f']['vs_interp'], True)}, dropped R@0.1 "
+                           f"{beats(c['dropped']['vs_interp'], True)} (paired); unpaired intervals above interp's for "
+                           f"{', '.join(apart) if apart else 'neither'} of F, dropped R")
     for name, c in comparisons.items():
         verdict.append(f"{name}: dropped R@0.1 {beats(c['whole']['dropped'], True)} on whole scans, "
                        f"{beats(c['patches']['dropped'], True)} on patches")

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The loss ablation at scale (issue 11): trains the reference upsampler (config `reference`: 1024 -> 2048-point
 # patches, residual on the interp baseline, KITTI + simulated scans, augmentation, cosine LR) with every loss
-# and seed, plus the SWD study and the paper's network (base duplicate), JOBS runs at a time on one thread each.
+# and seed, plus the SWD study, the paper's network (base duplicate) and the ring refiner (--model ring), JOBS runs
+# at a time on one thread each.
 #   scripts/train_ablation.sh [KITTI_DIR]      (default ../shared/data/kitti; needs its 000000-000007)
 # Environment: JOBS (default 2), SEEDS (default "0 1 2"), WORK (default build/ablation-reference),
 #   PCDIST (the binary; default build/cli/pcdist), ONLY (a regex: run only the matching run names).
@@ -31,13 +32,23 @@ runs+=("swd-constlr-s0|--loss swd --seed 0 --lr-schedule constant")
 runs+=("emd-loose-s0|--loss emd --seed 0 --loss-option relative_gap=0.05")
 # the paper's network: offsets on the duplicated input instead of the interp baseline
 for loss in cd emd swd; do runs+=("paper-$loss-s0|--loss $loss --seed 0 --base duplicate"); done
+# the ring refiner (interp + a learned per-point correction; ring_refiner.hpp): every seed, and KITTI alone
+for seed in $seeds; do runs+=("ring-s$seed|--model ring --seed $seed"); done
+runs+=("ring-kitti-s0|--model ring --seed 0 --data kitti:$kitti")
 
 printf '%s\n' "${runs[@]}" | { if [[ -n ${ONLY:-} ]]; then grep -E "^(${ONLY})\|" || true; else cat; fi; } |
   xargs -P "$jobs" -I{} bash -c '
     name=${1%%|*}; args=${1#*|}
+    case $args in
+      *"--model ring"*)  # trains in minutes and does not resume: skipped once finished
+        if grep -q "^train: ring refiner" "$4/$name.out" 2>/dev/null; then echo "== $name: done" >&2; exit 0; fi
+        [[ $args == *--data* ]] || args="$args --data $3"
+        common="" ;;
+      *) common="--config reference --data $3 --resume" ;;
+    esac
     echo "== $name: $args" >&2
     # shellcheck disable=SC2086
-    if "$2" upsample train --config reference --data "$3" --out "$4/$name.pt" --resume $args --threads 1 > "$4/$name.out" 2>&1; then
+    if "$2" upsample train $common --out "$4/$name.pt" $args --threads 1 > "$4/$name.out" 2>&1; then
       tail -1 "$4/$name.out" >&2
     else
       echo "== $name FAILED (see $4/$name.out)" >&2

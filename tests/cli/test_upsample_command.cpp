@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -38,9 +39,17 @@ class UpsampleCommand : public ::testing::Test {
 TEST_F(UpsampleCommand, TrainWritesCheckpointAndLog) {
   EXPECT_TRUE(std::filesystem::exists(file("m.pt")));
   std::ifstream log(file("m.pt.jsonl"));
-  int lines = 0;
-  for (std::string line; std::getline(log, line); ++lines) EXPECT_TRUE(nlohmann::json::parse(line).contains("loss"));
-  EXPECT_EQ(lines, 2);
+  std::vector<nlohmann::json> lines;
+  for (std::string line; std::getline(log, line);) lines.push_back(nlohmann::json::parse(line));
+  // the provenance line, the untrained model's validation (epoch 0), then one line per epoch with its loss
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_EQ(lines[0]["event"], "start");
+  EXPECT_EQ(lines[0]["loss"], "swd");
+  EXPECT_EQ(lines[1]["epoch"], 0);
+  for (int e = 1; e <= 2; ++e) {
+    EXPECT_EQ(lines[static_cast<std::size_t>(e) + 1]["epoch"], e);
+    EXPECT_TRUE(lines[static_cast<std::size_t>(e) + 1].contains("loss"));
+  }
 }
 
 TEST_F(UpsampleCommand, RunDoublesAWholeScan) {
@@ -69,6 +78,21 @@ TEST_F(UpsampleCommand, Bench) {
   EXPECT_GT(nlohmann::json::parse(r.out)["forward_seconds"].get<double>(), 0.0);
 }
 
+TEST_F(UpsampleCommand, RingRefinerTrainsAndRuns) {
+  const auto t = run_cli("upsample train --model ring --data sim:3 --epochs 1 --out '" + file("ring.pt") + "'");
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_NE(t.out.find("train: ring refiner"), std::string::npos) << t.out;
+  const auto r = run_cli("upsample run --model '" + file("ring.pt") + "' '" + file("low.ply") + "' '" + file("up_ring.ply") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto low = lidar::read_point_file(file("low.ply")).points;
+  const auto up = lidar::read_point_file(file("up_ring.ply")).points;
+  EXPECT_GT(up.rows(), low.rows());  // interp's new points, corrected: one per kept point with a ring below
+  EXPECT_LE(up.rows(), 2 * low.rows());
+  EXPECT_TRUE(up.topRows(low.rows()).isApprox(low, 0.0));
+  expect_bad("train --model ring --loss cd --out '" + file("x.pt") + "'", "--loss does not apply to --model ring");
+  expect_bad("train --model ring --resume --out '" + file("x.pt") + "'", "--resume does not apply to --model ring");
+}
+
 TEST_F(UpsampleCommand, BadInputs) {
   expect_bad("run --model '" + file("absent.pt") + "' '" + file("low.ply") + "' '" + file("o.ply") + "'", "cannot open");
   expect_bad("eval --model '" + file("m.pt") + "' --expect-config paper", "configuration 'smoke'");
@@ -86,6 +110,18 @@ TEST_F(UpsampleCommand, BadInputs) {
   expect_bad("train --loss l2 --out '" + file("x.pt") + "'", "unknown loss");
   expect_bad("train --config huge --out '" + file("x.pt") + "'", "unknown upsampler config");
   expect_bad("train --data waymo --out '" + file("x.pt") + "'", "--data");
+  expect_bad("train --model mesh --out '" + file("x.pt") + "'", "--model must be points or ring");
+  expect_bad("train --learning-rate 2 --out '" + file("x.pt") + "'", "--learning-rate must be in (0, 1)");
+  expect_bad("train --learning-rate -1e-3 --out '" + file("x.pt") + "'", "--learning-rate must be in (0, 1)");
+  expect_bad("train --lr-schedule step --out '" + file("x.pt") + "'", "--lr-schedule must be constant or cosine");
+  expect_bad("train --base mean --out '" + file("x.pt") + "'", "--base must be duplicate or interp");
+  expect_bad("train --force --out '" + file("x.pt") + "'", "--force only applies with --resume");
+  expect_bad("train --threads -1 --out '" + file("x.pt") + "'", "--threads must be >= 0");
+  expect_bad("train --loss cd --loss-option squared --out '" + file("x.pt") + "'", "expected NAME=VALUE");
+  expect_bad("train --loss cd --loss-option projections=5 --out '" + file("x.pt") + "'", "an option of cd");
+  expect_bad("train --loss swd --loss-option p=3 --out '" + file("x.pt") + "'", "--loss-option 'p=3'");
+  // resuming with another loss is refused naming what differs, and --force is not a way around a different network
+  expect_bad("train --loss cd --config smoke --data sim:3 --epochs 3 --seed 1 --resume --out '" + file("m.pt") + "'", "loss");
 }
 
 }  // namespace

@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <fstream>
-#include <iterator>
 
 #include <nlohmann/json.hpp>
 
@@ -32,9 +31,15 @@ std::vector<nlohmann::json> read_log(const std::string& path) {
   return lines;
 }
 
-std::string file_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+/// True when the two checkpoints hold bit-identical parameters (the archives themselves differ: they embed
+/// their own file names).
+bool same_parameters(const std::string& a, const std::string& b) {
+  auto na = load_model(a), nb = load_model(b);
+  const auto pa = na->named_parameters(), pb = nb->named_parameters();
+  if (pa.size() != pb.size()) return false;
+  for (const auto& item : pa)
+    if (!torch::equal(item.value(), pb[item.key()])) return false;
+  return true;
 }
 
 TrainOptions smoke(const ScratchDir& dir, const std::string& loss) {
@@ -149,7 +154,7 @@ TEST(Training, ResumeChecksProvenance) {
   EXPECT_NE(first.last_loss, 0.0);
 }
 
-// Same seed, build and threads: bit-identical checkpoints and logs (but for the wall times), with every
+// Same seed, build and threads: bit-identical parameters and logs (but for the wall times), with every
 // randomised part switched on (redrawn patches, augmentation, new SWD directions, cosine schedule, interp base).
 TEST(Training, SameSeedIsBitIdentical) {
   ScratchDir dir("pcdist_determinism");
@@ -160,12 +165,11 @@ TEST(Training, SameSeedIsBitIdentical) {
   o.epochs = 2;
   o.threads = 1;
   (void)train_upsampler(o);
-  const std::string a = file_bytes(o.out);
   const auto log_a = read_log(o.out + ".jsonl");
   auto b = o;
   b.out = dir.file("again.pt");
   (void)train_upsampler(b);
-  EXPECT_EQ(file_bytes(b.out), a);
+  EXPECT_TRUE(same_parameters(b.out, o.out));
   const auto log_b = read_log(b.out + ".jsonl");
   ASSERT_EQ(log_a.size(), log_b.size());
   for (std::size_t i = 0; i < log_a.size(); ++i) {
@@ -176,7 +180,7 @@ TEST(Training, SameSeedIsBitIdentical) {
   c.out = dir.file("other.pt");
   c.seed = 4;
   (void)train_upsampler(c);
-  EXPECT_NE(file_bytes(c.out), a);
+  EXPECT_FALSE(same_parameters(c.out, o.out));
 }
 
 TEST(Training, LossOptionsReachTheLossAndAreValidated) {

@@ -40,20 +40,9 @@ std::vector<std::string> provenance_differences(const CheckpointMeta& a, const C
   return out;
 }
 
-void save_checkpoint(const std::filesystem::path& path, UpsamplerNet& net, torch::optim::Adam* optimizer,
-                     const CheckpointMeta& meta) {
+void save_archive_atomically(const std::filesystem::path& path, torch::serialize::OutputArchive& archive) {
   const auto tmp = std::filesystem::path(path.string() + ".tmp");
   try {
-    torch::serialize::OutputArchive archive;
-    archive.write("meta", c10::IValue(meta_json(meta).dump()));
-    torch::serialize::OutputArchive model;
-    net->save(model);
-    archive.write("model", model);
-    if (optimizer) {
-      torch::serialize::OutputArchive opt;
-      optimizer->save(opt);
-      archive.write("optimizer", opt);
-    }
     archive.save_to(tmp.string());
   } catch (const c10::Error& e) {
     throw std::runtime_error(fmt::format("{}: cannot write checkpoint: {}", path.string(), e.what_without_backtrace()));
@@ -61,6 +50,21 @@ void save_checkpoint(const std::filesystem::path& path, UpsamplerNet& net, torch
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
   if (ec) throw std::runtime_error(fmt::format("{}: cannot write checkpoint: {}", path.string(), ec.message()));
+}
+
+void save_checkpoint(const std::filesystem::path& path, UpsamplerNet& net, torch::optim::Adam* optimizer,
+                     const CheckpointMeta& meta) {
+  torch::serialize::OutputArchive archive;
+  archive.write("meta", c10::IValue(meta_json(meta).dump()));
+  torch::serialize::OutputArchive model;
+  net->save(model);
+  archive.write("model", model);
+  if (optimizer) {
+    torch::serialize::OutputArchive opt;
+    optimizer->save(opt);
+    archive.write("optimizer", opt);
+  }
+  save_archive_atomically(path, archive);
 }
 
 namespace {

@@ -1,4 +1,5 @@
 #include "pcdist/upsampler/inference.hpp"
+#include "pcdist/upsampler/ring_refiner.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -20,6 +21,10 @@ namespace pcdist::upsampler {
 
 Cloud upsample_scan(const std::string& model, const Cloud& scan, const std::vector<int>& ring, UpsampleStats* stats,
                     int threads) {
+  if (is_ring_refiner(model)) {
+    metrics::require_valid_cloud(scan, "pcdist::upsampler::upsample_scan", "scan");
+    return refine_scan(model, scan, ring, stats, threads);
+  }
   const auto t0 = std::chrono::steady_clock::now();
   set_threads(threads);
   CheckpointMeta meta;

@@ -35,6 +35,10 @@ struct CheckpointMeta {
 /// provenance.
 std::vector<std::string> provenance_differences(const CheckpointMeta& a, const CheckpointMeta& b);
 
+/// Writes `archive` to `path` atomically (PATH.tmp, then rename: a crash leaves no half-written file).
+/// @throws std::runtime_error naming the file when it cannot be written.
+void save_archive_atomically(const std::filesystem::path& path, torch::serialize::OutputArchive& archive);
+
 /// Writes `path` atomically. `optimizer` may be null (a model-only file).
 /// @throws std::runtime_error naming the file when it cannot be written.
 void save_checkpoint(const std::filesystem::path& path, UpsamplerNet& net, torch::optim::Adam* optimizer,

@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# Scores trained upsamplers and the baselines on held-out KITTI scans with `pcdist evaluate` (whole scans and
+# the patch protocol) and writes the ablation tables (scripts/ablation_table.py):
+#   decimate 000006/000007 (keep even rings) -> duplicate, interp (pcdist upsample baseline) and every
+#   MODELS_DIR/<run>.pt (pcdist upsample run, whole-scan tiling) -> pcdist evaluate --pred-dir/--gt-dir/--low-dir
+#   scripts/evaluate_ablation.sh KITTI_DIR MODELS_DIR OUT_MD
+# MODELS_DIR: build/ablation-reference (the full ablation, scripts/train_ablation.sh) or results/models (the
+# committed seed-0 models cd.pt, emd.pt, swd.pt, ring.pt); each MODEL.pt's training log is MODEL.pt.jsonl.
+# Writes OUT_MD, OUT_MD with .json, and under OUT_MD without .md: eval/<method>[_patches].json (the evaluations)
+# and logs/<run>.pt.jsonl (the training logs of the models scored, copied: the tables read them from there).
+# Environment: PCDIST_BUILD_DIR, JOBS (default 2), PATCHES (default 8 per scan), PATCH_POINTS (default 8192).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+pcdist=$(realpath "${PCDIST_BUILD_DIR:-build}/cli/pcdist")
+usage="usage: scripts/evaluate_ablation.sh KITTI_DIR MODELS_DIR OUT_MD"
+kitti=${1:?$usage}
+models=${2:?$usage}
+out_md=${3:?$usage}
+[[ $out_md == *.md ]] || { echo "evaluate_ablation: OUT_MD must end in .md, got $out_md" >&2; exit 2; }
+evals=${out_md%.md}/eval
+logs=${out_md%.md}/logs
+jobs=${JOBS:-2}
+patches=${PATCHES:-8}
+patch_points=${PATCH_POINTS:-8192}
+held_out=(000006 000007)
+work=build/evaluate-ablation
+export OMP_WAIT_POLICY=passive
+rm -rf "$work" "$evals" "$logs" && mkdir -p "$work/gt" "$work/low" "$evals" "$logs"
+start=$(date +%s)
+for s in "${held_out[@]}"; do
+  [[ -f $kitti/$s.bin ]] || { echo "evaluate_ablation: $kitti/$s.bin not found" >&2; exit 2; }
+  ln -s "$(realpath "$kitti/$s.bin")" "$work/gt/$s.bin"
+  "$pcdist" decimate "$kitti/$s.bin" "$work/low/$s.bin" --keep even >/dev/null
+done
+methods=(duplicate interp)
+for f in "$models"/*.pt; do
+  [[ -f $f ]] || continue
+  methods+=("$(basename "$f" .pt)")
+  [[ -f $f.jsonl ]] && cp "$f.jsonl" "$logs/"
+done
+((${#methods[@]} > 2)) || { echo "evaluate_ablation: no models (*.pt) in $models" >&2; exit 2; }
+printf '%s\n' "${methods[@]}" | xargs -P "$jobs" -I{} bash -c '
+  set -euo pipefail
+  m=$1 pcdist=$2 work=$3 models=$4 evals=$5 patches=$6 patch_points=$7
+  mkdir -p "$work/$m"
+  for low in "$work"/low/*.bin; do
+    s=$(basename "$low")
+    case $m in
+      duplicate|interp) "$pcdist" upsample baseline --method "$m" "$low" "$work/$m/$s" >/dev/null ;;
+      *) "$pcdist" upsample run --model "$models/$m.pt" "$low" "$work/$m/$s" >/dev/null ;;
+    esac
+  done
+  "$pcdist" evaluate --pred-dir "$work/$m" --gt-dir "$work/gt" --low-dir "$work/low" --label "$m" \
+    --format json --out "$evals/$m.json"
+  "$pcdist" evaluate --pred-dir "$work/$m" --gt-dir "$work/gt" --low-dir "$work/low" --label "$m" \
+    --patches "$patches" --patch-points "$patch_points" --format json --out "$evals/${m}_patches.json"
+  echo "evaluate_ablation: $m scored" >&2' _ {} "$pcdist" "$work" "$models" "$evals" "$patches" "$patch_points"
+/usr/bin/python3 scripts/ablation_table.py --evals "$evals" --logs "$logs" \
+  --command "bash scripts/evaluate_ablation.sh $kitti $models $out_md" --out "$out_md" --json "${out_md%.md}.json"
+echo "== evaluate_ablation took $(( $(date +%s) - start )) s; wrote $out_md"

@@ -1,0 +1,187 @@
+// The ring refiner: features by hand, training that moves interp's new points onto the dropped rings of
+// held-out simulated scans (checked against the full scan by brute force), seeded bit-identity, checkpoint
+// detection and the error paths.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+
+#include <nlohmann/json.hpp>
+
+#include "pcdist/lidar/decimation.hpp"
+#include "pcdist/lidar/ring_upsampling.hpp"
+#include "pcdist/upsampler/ring_refiner.hpp"
+#include "pcdist/upsampler/training.hpp"
+#include "support/run_cli.hpp"
+
+namespace pcdist::upsampler {
+namespace {
+
+using pcdist::testing::ScratchDir;
+
+TEST(RingRefiner, FeaturesByHand) {
+  // upper kept point u = (10, 0, -1); interp made n = (0, 11, -1.2) from it (source 0): r_l = 2 * 11 - 10 = 12
+  Cloud low(2, 3);
+  low << 10, 0, -1, 30, 0, 5;
+  lidar::RingUpsampling up;
+  up.points.resize(3, 3);
+  up.points << 10, 0, -1, 30, 0, 5, 0, 11, -1.2f;
+  up.source = {0, 1, 0};
+  up.new_points = 1;
+  const auto f = refiner_features(low, up);
+  ASSERT_EQ(f.rows(), 1);
+  const double en = std::atan2(-1.2, 11.0), eu = std::atan2(-1.0, 10.0);
+  const double expected[kRingRefinerFeatures] = {std::log(11.0), std::log(10.0), (10.0 - 12.0) / 11.0, 10 * en,
+                                                 100 * (eu - en), -1.0 - -1.2, -1.2};
+  for (int c = 0; c < kRingRefinerFeatures; ++c) EXPECT_NEAR(f(0, c), expected[c], 2e-6) << "feature " << c;
+}
+
+/// Mean distance from every 25th new point of `out` (rows n_low.. of an upsampling) to the nearest point of the
+/// dropped (odd) rings of the full scan, by brute force.
+double mean_distance_to_dropped(const ScanData& scan, const Cloud& out, Eigen::Index n_low) {
+  std::vector<Eigen::Index> dropped;
+  for (Eigen::Index i = 0; i < scan.points.rows(); ++i)
+    if (scan.ring[static_cast<std::size_t>(i)] % 2 == 1) dropped.push_back(i);
+  double sum = 0;
+  int count = 0;
+  for (Eigen::Index k = n_low; k < out.rows(); k += 25, ++count) {
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto d : dropped) best = std::min(best, double((scan.points.row(d) - out.row(k)).squaredNorm()));
+    sum += std::min(std::sqrt(best), 1.0);  // as in training: a point without a true point within 1 m counts 1 m
+  }
+  return sum / count;
+}
+
+/// The low-resolution scan of `scan`: its even rings and their ids.
+std::pair<Cloud, std::vector<int>> even_rings(const ScanData& scan) {
+  const auto kept = lidar::decimate_indices(scan.ring, lidar::KeepRings::even);
+  Cloud low(static_cast<Eigen::Index>(kept.size()), 3);
+  std::vector<int> ring;
+  for (std::size_t i = 0; i < kept.size(); ++i) {
+    low.row(static_cast<Eigen::Index>(i)) = scan.points.row(kept[i]);
+    ring.push_back(scan.ring[static_cast<std::size_t>(kept[i])]);
+  }
+  return {low, ring};
+}
+
+struct Trained {
+  ScratchDir dir{"pcdist_ring_refiner"};
+  RingRefinerOptions options;
+  RingRefinerSummary summary;
+  Trained() {
+    options.data = parse_data_spec("sim:3");  // street 1 to train, 2 and 3 held out
+    options.out = dir.file("ring.pt");
+    options.seed = 5;
+    options.epochs = 4;
+    options.hidden = 32;
+    summary = train_ring_refiner(options);
+  }
+};
+
+const Trained& trained() {
+  static const Trained t;
+  return t;
+}
+
+TEST(RingRefiner, TrainingMovesNewPointsOntoTheDroppedRings) {
+  const auto& t = trained();
+  EXPECT_EQ(t.summary.epochs, 4);
+  EXPECT_GT(t.summary.train_samples, 1000);
+  EXPECT_GT(t.summary.val_within, t.summary.val_within_interp);
+  // independently of the training's own validation: a held-out scan, refined vs interp, against the full scan
+  const auto split = load_scans(parse_data_spec("sim:3"));
+  const auto& scan = split.val.front();
+  const auto [low, ring] = even_rings(scan);
+  const auto interp = lidar::upsample_rings(low, ring);
+  UpsampleStats stats;
+  const Cloud refined = refine_scan(t.options.out, low, ring, &stats);
+  ASSERT_EQ(refined.rows(), interp.points.rows());
+  EXPECT_EQ(stats.output_points, refined.rows());
+  EXPECT_TRUE(refined.topRows(low.rows()).isApprox(low, 0.0)) << "the kept points are the input";
+  EXPECT_TRUE(refined.allFinite());
+  const double before = mean_distance_to_dropped(scan, interp.points, low.rows());
+  const double after = mean_distance_to_dropped(scan, refined, low.rows());
+  EXPECT_LT(after, before) << "interp " << before << " m, refined " << after << " m";
+  // and upsample_scan, the whole-scan entry point `pcdist upsample run` uses, dispatches to it
+  const Cloud via_scan = upsample_scan(t.options.out, low, ring, nullptr, 1);
+  EXPECT_TRUE(via_scan.isApprox(refined, 0.0));
+}
+
+TEST(RingRefiner, SameSeedIsBitIdentical) {
+  const auto& t = trained();
+  ScratchDir dir("pcdist_ring_refiner_again");
+  auto o = t.options;
+  o.out = dir.file("again.pt");
+  const auto s = train_ring_refiner(o);
+  EXPECT_EQ(s.last_loss, t.summary.last_loss);
+  EXPECT_EQ(s.val_within, t.summary.val_within);
+  const auto split = load_scans(parse_data_spec("sim:3"));
+  const auto& scan = split.val.back();
+  const auto [low, ring] = even_rings(scan);
+  EXPECT_TRUE(refine_scan(o.out, low, ring).isApprox(refine_scan(t.options.out, low, ring), 0.0));
+}
+
+TEST(RingRefiner, LogHasProvenanceAndEveryEpoch) {
+  const auto& t = trained();
+  std::ifstream in(t.options.out + ".jsonl");
+  std::vector<nlohmann::json> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(nlohmann::json::parse(line));
+  ASSERT_EQ(lines.size(), 6u);  // start, epoch 0 (interp), 4 epochs
+  EXPECT_EQ(lines[0]["event"], "start");
+  EXPECT_EQ(lines[0]["model"], "ring_refiner");
+  EXPECT_EQ(lines[0]["revision"], code_revision());
+  EXPECT_EQ(lines[0]["seed"], 5);
+  EXPECT_EQ(lines[0]["feature_mean"].size(), static_cast<std::size_t>(kRingRefinerFeatures));
+  EXPECT_EQ(lines[1]["epoch"], 0);
+  EXPECT_DOUBLE_EQ(lines[1]["val_within_0.1"].get<double>(), t.summary.val_within_interp);
+  for (int e = 1; e <= 4; ++e) {
+    const auto& l = lines[static_cast<std::size_t>(e) + 1];
+    EXPECT_EQ(l["epoch"], e);
+    for (const char* key : {"step", "loss", "lr", "val_loss", "val_within_0.1", "seconds", "steps_per_second"})
+      EXPECT_TRUE(l.contains(key)) << key;
+  }
+  EXPECT_DOUBLE_EQ(lines.back()["loss"].get<double>(), t.summary.last_loss);
+}
+
+TEST(RingRefiner, CheckpointDetectionAndErrors) {
+  const auto& t = trained();
+  ScratchDir dir("pcdist_ring_refiner_errors");
+  EXPECT_TRUE(is_ring_refiner(t.options.out));
+  EXPECT_FALSE(is_ring_refiner(dir.file("absent.pt")));
+  std::ofstream(dir.file("junk.pt")) << "junk";
+  EXPECT_FALSE(is_ring_refiner(dir.file("junk.pt")));
+  // a point-network checkpoint is not a refiner
+  TrainOptions p;
+  p.config = config_by_name("smoke");
+  p.data = parse_data_spec("sim:3");
+  p.out = dir.file("points.pt");
+  p.epochs = 1;
+  train_upsampler(p);
+  EXPECT_FALSE(is_ring_refiner(p.out));
+  Cloud low(4, 3);
+  low.setRandom();
+  try {
+    (void)refine_scan(p.out, low, {0, 0, 1, 1});
+    FAIL() << "refine_scan accepted a point-network checkpoint";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("not a pcdist ring-refiner checkpoint"), std::string::npos) << e.what();
+  }
+  auto bad = t.options;
+  bad.out = dir.file("bad.pt");
+  bad.epochs = 0;
+  EXPECT_THROW(train_ring_refiner(bad), std::invalid_argument);
+  bad.epochs = 1;
+  bad.learning_rate = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(train_ring_refiner(bad), std::invalid_argument);
+  ScanData even_only{"flat", Cloud::Zero(3, 3), {0, 2, 4}, {}};
+  try {
+    (void)refiner_samples(even_only, 1.0);
+    FAIL() << "refiner_samples accepted a scan without odd rings";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("flat"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace pcdist::upsampler

@@ -1,0 +1,97 @@
+#pragma once
+/// @file ring_refiner.hpp
+/// The ring refiner: the interp baseline (lidar::upsample_rings) plus a learned correction of every new
+/// point, computed from range-image quantities of the point and the kept point above it. A pointwise MLP
+/// (the "range-image branch" of issue 11), trained by direct supervision: each new point's target is the
+/// nearest point of the dropped rings of the full scan.
+///
+/// Why: interp is exact on vertical surfaces but not on the ground, where a ring's range grows as
+/// 1 / tan(elevation) (linear range interpolation overshoots by about (r_u - r_l)^2 / (2 (r_u + r_l))), and
+/// the dropped beam's elevation is not the mean of its neighbours' (the HDL-64E's beams are unevenly spaced);
+/// both are functions of the quantities below, which a patch network that sees centred patches cannot see.
+///
+/// Features of a new point n made from the upper kept point u (metres, sensor frame; r = hypot(x, y),
+/// e = atan2(z, r); r_l = 2 r_n - r_u is the ring below's range, exact for interp without a beam table, where
+/// the new range is the mean; r_l = r_u at a depth jump):
+///   [log r_n, log r_u, (r_u - r_l) / r_n, 10 e_n, 100 (e_u - e_n), z_u - z_n, z_n]   (r clamped to >= 0.1 m),
+/// standardised with the training set's mean and standard deviation (stored in the checkpoint).
+/// Output: the offset in the point's local frame (radial, tangential, vertical), metres:
+///   n' = n + o_0 (cos a, sin a, 0) + o_1 (-sin a, cos a, 0) + o_2 (0, 0, 1),   a = atan2(y_n, x_n).
+/// Network: Linear(7, H) ReLU Linear(H, H) ReLU Linear(H, 3), the last layer zero-initialised, so the untrained
+/// refiner is exactly interp. Loss: Huber (smooth L1, beta huber_m) between the predicted and the target
+/// offset, over new points whose target lies within max_match_m. Torch-free interface.
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "pcdist/cloud.hpp"
+#include "pcdist/lidar/ring_upsampling.hpp"
+#include "pcdist/upsampler/dataset.hpp"
+#include "pcdist/upsampler/inference.hpp"
+
+namespace pcdist::upsampler {
+
+inline constexpr int kRingRefinerFeatures = 7;
+using RefinerFeatures = Eigen::Matrix<float, Eigen::Dynamic, kRingRefinerFeatures, Eigen::RowMajor>;
+
+/// The features (file comment) of the new points of `up`, an interp upsampling of `low`: up.new_points rows,
+/// in the order of up.points' rows N, N + 1, ...
+RefinerFeatures refiner_features(const Cloud& low, const lidar::RingUpsampling& up);
+
+/// One scan's training samples: the interp upsampling of its even rings, and for each new point its target
+/// offset in the local frame (the nearest point of the odd rings minus the new point) and whether that target
+/// is within max_match_m.
+struct RefinerSamples {
+  RefinerFeatures features;
+  Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor> target;  ///< local-frame offsets, metres
+  std::vector<char> matched;
+};
+/// @throws std::invalid_argument naming the scan when it has no point on an odd ring or interp makes no point.
+RefinerSamples refiner_samples(const ScanData& scan, double max_match_m);
+
+struct RingRefinerOptions {
+  DataSpec data;
+  std::string out;         ///< MODEL.pt (written atomically after every epoch)
+  std::string log;         ///< JSON lines; empty: out + ".jsonl"
+  std::uint64_t seed = 0;  ///< weights and sample order
+  int epochs = 40;
+  int batch = 256;
+  double learning_rate = 1e-3;  ///< Adam, cosine decay to 5 % over the run
+  int hidden = 64;
+  double huber_m = 0.05;
+  double max_match_m = 1.0;
+  int threads = 1;
+  std::function<void(const std::string&)> progress;
+};
+
+struct RingRefinerSummary {
+  int epochs = 0;
+  std::int64_t steps = 0, train_samples = 0, val_samples = 0;
+  double val_within_interp = 0.0;   ///< held-out new points within 0.1 m of their target, interp (epoch 0)
+  double val_within = 0.0;          ///< the same after training
+  double last_loss = 0.0, seconds = 0.0;
+};
+
+/// Trains a refiner on the training scans of options.data, validating on its held-out scans every epoch.
+/// Log: a "start" line (model "ring_refiner", revision, data, seed, options, sample counts), an epoch-0 line
+/// (held-out loss and within-0.1 m fraction of interp), then per epoch {epoch, step, loss, lr, val_loss,
+/// val_within_0.1, seconds, steps_per_second}.
+/// @throws std::invalid_argument for options out of range (naming the option); what load_scans and
+///   refiner_samples throw.
+RingRefinerSummary train_ring_refiner(const RingRefinerOptions& options);
+
+/// True when `path` is a ring-refiner checkpoint (false for anything else, including unreadable files).
+bool is_ring_refiner(const std::string& path);
+
+/// interp on `low` with `ring`, then the refiner's correction of every new point: N + new points by 3 (the
+/// input first, as lidar::upsample_rings orders them).
+/// @throws std::runtime_error naming the file when it is not a ring-refiner checkpoint; what upsample_rings
+///   throws for bad scans.
+Cloud refine_scan(const std::string& model, const Cloud& low, const std::vector<int>& ring, UpsampleStats* stats = nullptr,
+                  int threads = 1);
+
+}  // namespace pcdist::upsampler
