@@ -242,7 +242,7 @@ struct AblationArgs {
 };
 
 // Trains the same network with each loss (same seed, data, budget), evaluates each on the held-out scans and
-// writes the table (JSON + Markdown) and the views of one held-out patch for plots/ablation.gp.
+// writes the table (JSON + Markdown) and the views (input/output/target .xyz) of one held-out patch.
 void ablation(const AblationArgs& a) {
   const auto spec = data_spec(a.data);
   upsampler::UpsamplerConfig config;

@@ -248,14 +248,15 @@ def main():
     for s in [x for x in order(whole) if x not in BASELINES]:
         for part, summary in (("whole scans", sw), ("patches", sp)):
             c, ref = summary[s]["metrics"], summary["interp"]["metrics"]
-            apart = [k for k in ("f", "dropped") if c[k]["ci95"][0] > ref[k]["ci95"][1]]
+            apart = {k: "yes" if c[k]["ci95"][0] > ref[k]["ci95"][1] else "no" for k in ("f", "dropped")}
             verdict.append(f"{s} vs interp on {part}: F@0.1 {beats(c['f']['vs_interp'], True)}, dropped R@0.1 "
-                           f"{beats(c['dropped']['vs_interp'], True)} (paired); unpaired intervals above interp's for "
-                           f"{', '.join(apart) if apart else 'neither'} of F, dropped R")
+                           f"{beats(c['dropped']['vs_interp'], True)} (paired); its unpaired interval wholly above "
+                           f"interp's: F@0.1 {apart['f']}, dropped R@0.1 {apart['dropped']}")
     for name, c in comparisons.items():
         verdict.append(f"{name}: dropped R@0.1 {beats(c['whole']['dropped'], True)} on whole scans, "
                        f"{beats(c['patches']['dropped'], True)} on patches")
-    lines += ["", "## Automatic reading (an interval wholly on one side of 0 decides; otherwise undecided)", ""]
+    lines += ["", "## Automatic reading (better / worse: the paired interval lies wholly on that side of 0; otherwise "
+              "undecided)", ""]
     lines += ["- " + v for v in verdict]
     with open(args.out, "w") as f:
         f.write("\n".join(lines) + "\n")

@@ -8,7 +8,8 @@
 # committed seed-0 models cd.pt, emd.pt, swd.pt, ring.pt); each MODEL.pt's training log is MODEL.pt.jsonl.
 # Writes OUT_MD, OUT_MD with .json, and under OUT_MD without .md: eval/<method>[_patches].json (the evaluations)
 # and logs/<run>.pt.jsonl (the training logs of the models scored, copied: the tables read them from there).
-# Environment: PCDIST_BUILD_DIR, JOBS (default 2), PATCHES (default 8 per scan), PATCH_POINTS (default 8192).
+# Environment: PCDIST_BUILD_DIR, JOBS (default 2), PATCHES (default 8 per scan), PATCH_POINTS (default 8192),
+#   REUSE=1: keep the evaluations already in eval/ that are newer than their model (and the baselines'), score the rest.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 pcdist=$(realpath "${PCDIST_BUILD_DIR:-build}/cli/pcdist")
@@ -25,7 +26,8 @@ patch_points=${PATCH_POINTS:-8192}
 held_out=(000006 000007)
 work=build/evaluate-ablation
 export OMP_WAIT_POLICY=passive
-rm -rf "$work" "$evals" "$logs" && mkdir -p "$work/gt" "$work/low" "$evals" "$logs"
+[[ ${REUSE:-0} == 1 ]] || rm -rf "$evals"
+rm -rf "$work" "$logs" && mkdir -p "$work/gt" "$work/low" "$evals" "$logs"
 start=$(date +%s)
 for s in "${held_out[@]}"; do
   [[ -f $kitti/$s.bin ]] || { echo "evaluate_ablation: $kitti/$s.bin not found" >&2; exit 2; }
@@ -42,6 +44,10 @@ done
 printf '%s\n' "${methods[@]}" | xargs -P "$jobs" -I{} bash -c '
   set -euo pipefail
   m=$1 pcdist=$2 work=$3 models=$4 evals=$5 patches=$6 patch_points=$7
+  if [[ ${REUSE:-0} == 1 && -f $evals/${m}_patches.json && -f $evals/$m.json ]] &&
+     [[ ! -f $models/$m.pt || $evals/$m.json -nt $models/$m.pt ]]; then
+    echo "evaluate_ablation: $m kept (REUSE=1)" >&2; exit 0
+  fi
   mkdir -p "$work/$m"
   for low in "$work"/low/*.bin; do
     s=$(basename "$low")
@@ -55,6 +61,10 @@ printf '%s\n' "${methods[@]}" | xargs -P "$jobs" -I{} bash -c '
   "$pcdist" evaluate --pred-dir "$work/$m" --gt-dir "$work/gt" --low-dir "$work/low" --label "$m" \
     --patches "$patches" --patch-points "$patch_points" --format json --out "$evals/${m}_patches.json"
   echo "evaluate_ablation: $m scored" >&2' _ {} "$pcdist" "$work" "$models" "$evals" "$patches" "$patch_points"
+for f in "$evals"/*.json; do  # REUSE=1 may have kept the evaluation of a model no longer in MODELS_DIR
+  m=$(basename "$f" .json); m=${m%_patches}
+  printf '%s\n' "${methods[@]}" | grep -qx -- "$m" || rm -f "$f"
+done
 /usr/bin/python3 scripts/ablation_table.py --evals "$evals" --logs "$logs" \
   --command "bash scripts/evaluate_ablation.sh $kitti $models $out_md" --out "$out_md" --json "${out_md%.md}.json"
 echo "== evaluate_ablation took $(( $(date +%s) - start )) s; wrote $out_md"

@@ -61,17 +61,17 @@ step "metric calibration: every metric on known corruptions of held-out ground-t
 if [[ -f "$kitti/000006.bin" ]]; then bash scripts/calibration.sh "$kitti"; else bash scripts/calibration.sh; fi
 outputs+=("results/calibration{.json,.md,_whole.csv,_patches.csv}" "plots/calibration.png")
 
-step "loss ablation: the reference upsampler trained with cd, emd and swd (quick configuration, ~5 min)"
-if [[ -f "$kitti/000000.bin" ]]; then bash scripts/ablation.sh "$kitti"; else bash scripts/ablation.sh; fi
-outputs+=("results/ablation.{json,md}" "results/ablation_views/" "plots/ablation.png")
-
 if [[ -f "$kitti/000006.bin" ]]; then
-  step "upsampling evaluation: the ablation's models and the baselines on held-out KITTI whole scans (pcdist evaluate)"
-  bash scripts/rescore_ablation.sh "$kitti"
-  outputs+=("results/upsampling_eval{,_patches}.md" "results/upsampling_eval/*.json")
+  step "upsamplers: the committed models (results/models: cd-, emd-, swd-trained networks, ring refiner) and the baselines on held-out KITTI scans (pcdist evaluate)"
+  bash scripts/evaluate_ablation.sh "$kitti" results/models results/models_eval.md
+  outputs+=("results/models_eval.{md,json}" "results/models_eval/{eval,logs}/")
 else
-  step "KITTI samples not found: skipping the upsampling evaluation on held-out real scans"
+  step "KITTI samples not found in $kitti: skipping the evaluation of the committed upsamplers (it needs the held-out scans)"
 fi
+
+step "learning curves of the full loss ablation, from its committed training logs (training: bash scripts/train_ablation.sh)"
+/usr/bin/python3 scripts/learning_curves.py results/ablation_reference/logs
+outputs+=("plots/learning_curves.png" "results/ablation_reference/curves/*.csv")
 
 /usr/bin/python3 scripts/update_readme.py
 echo
