@@ -3,9 +3,10 @@
 //   train --loss METRIC (any of metric_specs()) --config reference|quick|paper|smoke
 //         [--data sim|sim:N|kitti:DIR|kitti:DIR+sim:N] --out MODEL.pt [--resume [--force]] [--epochs E] [--seed S]
 //         [--log LOG.jsonl] [--loss-option NAME=VALUE ...] [--learning-rate LR] [--lr-schedule constant|cosine] [--fixed-directions]
+//         [--model points|ring|punet|3pu|pugan|fcae]
 //   run   --model MODEL.pt IN OUT          a whole low-resolution scan in, the 2x scan out
 //   eval  --model MODEL.pt [--data ...] [--split val|train|all] [--format json|text] [--out FILE]
-//   bench --config quick|paper [--points 2048]   forward time per patch and model size
+//   bench --config quick|paper [--model NAME] [--points 2048]   forward time per patch and model size
 
 #include <unistd.h>
 
@@ -40,7 +41,7 @@ struct UpsampleArgs {
   bool resume = false, force = false, baseline = false, fixed_directions = false;
   std::vector<std::string> loss_options;
   std::string lr_schedule, base;
-  std::string network = "points";  ///< train --model: points (the reference network) or ring (the ring refiner)
+  std::string network = "points";  ///< train/bench --model: points, ring (the ring refiner), punet, 3pu, pugan, fcae
   int train_threads = 1;
   int epochs = 0, threads = 0, patches = 0, dump_patch = 0, repeats = 5;
   double learning_rate = 0;  ///< 0: the configuration's
@@ -93,13 +94,28 @@ void train_ring(const UpsampleArgs& a, const CLI::App& cmd) {
 void train(const UpsampleArgs& a, const CLI::App& cmd) {
   if (a.out.empty()) throw UsageError("--out MODEL.pt is required");
   if (a.network == "ring") return train_ring(a, cmd);
-  if (a.network != "points") throw UsageError(fmt::format("--model must be points or ring, got '{}'", a.network));
+  const auto models = upsampler::model_names();
+  if (std::find(models.begin(), models.end(), a.network) == models.end())
+    throw UsageError(fmt::format("--model must be ring or one of {}, got '{}'", fmt::join(models, ", "), a.network));
   upsampler::TrainOptions o;
   try {
     o.config = upsampler::config_by_name(a.config);
     o.loss = upsampler::parse_loss(a.loss);
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
+  }
+  o.config.model = a.network;
+  if (a.network != "points") {  // the others see xyz only
+    if (!a.base.empty()) throw UsageError(fmt::format("--base does not apply to --model {} (it sees xyz only)", a.network));
+    o.config.base = "duplicate";
+    o.config.sensor_features = false;
+  }
+  if (upsampler::is_baseline_model(a.network)) {
+    const auto published = upsampler::published_loss(a.network);
+    if (cmd.count("--loss") > 0 && a.loss != published)
+      throw UsageError(fmt::format("--loss does not apply to --model {}: it trains with its published objective (metric {})",
+                                   a.network, published));
+    o.loss = published;
   }
   if (a.epochs < 0) throw UsageError(fmt::format("--epochs must be >= 0, got {}", a.epochs));
   const auto& spec = metrics::find_metric(o.loss);
@@ -151,8 +167,8 @@ void train(const UpsampleArgs& a, const CLI::App& cmd) {
   if (tty) fmt::print(stderr, "\n");
   const std::string losses = std::isnan(s.first_loss) ? fmt::format("nothing left to train, last loss {:.5f}", s.last_loss)
                                                      : fmt::format("loss {:.5f} -> {:.5f}", s.first_loss, s.last_loss);
-  fmt::print("train: loss {} config {} data {}: {} epochs, {} steps, {} train / {} val patches, {}, {:.1f} s -> {}\n", a.loss,
-             a.config, o.data.describe(), s.epochs, s.steps, s.train_patches, s.val_patches, losses, s.seconds, a.out);
+  fmt::print("train: model {} loss {} config {} data {}: {} epochs, {} steps, {} train / {} val patches, {}, {:.1f} s -> {}\n",
+             a.network, o.loss, a.config, o.data.describe(), s.epochs, s.steps, s.train_patches, s.val_patches, losses, s.seconds, a.out);
 }
 
 void run_model(const UpsampleArgs& a) {
@@ -214,23 +230,28 @@ void eval(const UpsampleArgs& a) {
 }
 
 void bench(const UpsampleArgs& a) {
-  if (a.points < 4) throw UsageError(fmt::format("--points must be >= 4, got {}", a.points));
+  if (a.points < 8) throw UsageError(fmt::format("--points must be >= 8, got {}", a.points));
   upsampler::UpsamplerConfig c;
   try {
     c = upsampler::config_by_name(a.config);
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
+  const auto models = upsampler::model_names();
+  if (std::find(models.begin(), models.end(), a.network) == models.end())
+    throw UsageError(fmt::format("--model must be one of {}, got '{}'", fmt::join(models, ", "), a.network));
+  c.model = a.network;
+  if (c.model != "points") c.base = "duplicate", c.sensor_features = false;
   const auto b = upsampler::benchmark_forward(c, a.points, a.repeats, a.threads);
   if (a.format == "json") {
-    fmt::print("{}\n", nlohmann::json{{"config", b.config}, {"points", b.points}, {"forward_seconds", b.seconds},
+    fmt::print("{}\n", nlohmann::json{{"config", b.config}, {"model", c.model}, {"points", b.points}, {"forward_seconds", b.seconds},
                                       {"parameters", b.parameters}, {"megabytes", b.megabytes}, {"threads", b.threads},
                                       {"paper_forward_seconds_gpu", 0.2}, {"paper_megabytes", 22}}
                                 .dump(2));
   } else {
-    fmt::print("bench: config {} ({} parameters, {:.2f} MB): forward {:.3f} s per {}-point patch on {} CPU threads "
+    fmt::print("bench: config {} model {} ({} parameters, {:.2f} MB): forward {:.3f} s per {}-point patch on {} CPU threads "
                "(paper: 0.2 s on a GPU, 22 MB)\n",
-               b.config, b.parameters, b.megabytes, b.seconds, b.points, b.threads);
+               b.config, c.model, b.parameters, b.megabytes, b.seconds, b.points, b.threads);
   }
 }
 
@@ -374,8 +395,9 @@ void add_upsample_command(CLI::App& app) {
   t->add_option("--base", a->base, "duplicate (the paper's network) or interp (offsets on the interp baseline); default: the configuration's");
   t->add_flag("--fixed-directions", a->fixed_directions, "swd/sgw losses: one fixed set of directions instead of new ones every step");
   t->add_option("--threads", a->train_threads, "Threads (0: all cores; the result depends on it)")->capture_default_str();
-  t->add_option("--model", a->network, "points (the reference network) or ring (the ring refiner: interp + a learned "
-                 "per-point correction, ring_refiner.hpp)")->capture_default_str();
+  t->add_option("--model", a->network, "points (the reference network), ring (the ring refiner: interp + a learned "
+                 "per-point correction), the baselines punet, 3pu, pugan (their published objectives), or fcae (the "
+                 "PointNet autoencoder, reconstructs 2N-point patches)")->capture_default_str();
   t->callback([a, t] { train(*a, *t); });
 
   CLI::App* r = up->add_subcommand("run", "Upsample a whole low-resolution scan 2x");
@@ -402,6 +424,7 @@ void add_upsample_command(CLI::App& app) {
 
   CLI::App* b = up->add_subcommand("bench", "Forward time per patch and model size of a configuration");
   b->add_option("--config", a->config, "quick, paper or smoke")->capture_default_str();
+  b->add_option("--model", a->network, "points, punet, 3pu, pugan or fcae (its input is 2 n points of --config)")->capture_default_str();
   b->add_option("--points", a->points, "Input points per patch")->capture_default_str();
   b->add_option("--repeats", a->repeats, "Timed forward passes (median)")->capture_default_str();
   b->add_option("--format", a->format, "text or json")->capture_default_str();

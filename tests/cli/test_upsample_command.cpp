@@ -93,6 +93,20 @@ TEST_F(UpsampleCommand, RingRefinerTrainsAndRuns) {
   expect_bad("train --model ring --resume --out '" + file("x.pt") + "'", "--resume does not apply to --model ring");
 }
 
+TEST_F(UpsampleCommand, BaselinesTrainWithTheirPublishedLossAndRun) {
+  const auto t = run_cli("upsample train --model 3pu --config smoke --data sim:3 --epochs 1 --out '" + file("3pu.pt") + "'");
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_NE(t.out.find("model 3pu loss cd"), std::string::npos) << t.out;
+  const auto r = run_cli("upsample run --model '" + file("3pu.pt") + "' '" + file("low.ply") + "' '" + file("up_3pu.ply") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto a = run_cli("upsample train --model fcae --loss swd --config smoke --data sim:3 --epochs 1 --out '" + file("ae.pt") + "'");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  expect_bad("run --model '" + file("ae.pt") + "' '" + file("low.ply") + "' '" + file("o.ply") + "'", "is an autoencoder");
+  const auto b = run_cli("upsample bench --config smoke --model pugan --points 64 --repeats 1 --format json");
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  EXPECT_NE(b.out.find("\"model\": \"pugan\""), std::string::npos) << b.out;
+}
+
 TEST_F(UpsampleCommand, BadInputs) {
   expect_bad("run --model '" + file("absent.pt") + "' '" + file("low.ply") + "' '" + file("o.ply") + "'", "cannot open");
   expect_bad("eval --model '" + file("m.pt") + "' --expect-config paper", "configuration 'smoke'");
@@ -110,7 +124,10 @@ TEST_F(UpsampleCommand, BadInputs) {
   expect_bad("train --loss l2 --out '" + file("x.pt") + "'", "unknown loss");
   expect_bad("train --config huge --out '" + file("x.pt") + "'", "unknown upsampler config");
   expect_bad("train --data waymo --out '" + file("x.pt") + "'", "--data");
-  expect_bad("train --model mesh --out '" + file("x.pt") + "'", "--model must be points or ring");
+  expect_bad("train --model mesh --out '" + file("x.pt") + "'", "--model must be ring or one of points, punet, 3pu, pugan, fcae");
+  expect_bad("train --model punet --loss cd --out '" + file("x.pt") + "'", "--loss does not apply to --model punet");
+  expect_bad("train --model 3pu --base interp --out '" + file("x.pt") + "'", "--base does not apply to --model 3pu");
+  expect_bad("bench --model pointnet", "--model must be one of");
   expect_bad("train --learning-rate 2 --out '" + file("x.pt") + "'", "--learning-rate must be in (0, 1)");
   expect_bad("train --learning-rate -1e-3 --out '" + file("x.pt") + "'", "--learning-rate must be in (0, 1)");
   expect_bad("train --lr-schedule step --out '" + file("x.pt") + "'", "--lr-schedule must be constant or cosine");

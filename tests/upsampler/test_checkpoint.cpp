@@ -7,6 +7,7 @@
 #include <torch/torch.h>
 
 #include "pcdist/upsampler/checkpoint.hpp"
+#include "pcdist/upsampler/network.hpp"
 #include "support/run_cli.hpp"
 
 namespace pcdist::upsampler {
@@ -26,13 +27,13 @@ TEST(Checkpoint, RoundTripIsBitExact) {
   adam.step();  // non-trivial optimiser state
   CheckpointMeta meta{config, "cd", 3, 17, 42, "sim:3"};
   const auto path = dir.file("m.pt");
-  save_checkpoint(path, a, &adam, meta);
+  save_checkpoint(path, *a, &adam, meta);
   EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
 
   torch::manual_seed(2);
   UpsamplerNet b(config);
   torch::optim::Adam adam_b(b->parameters(), torch::optim::AdamOptions(1e-3));
-  const auto got = load_checkpoint(path, b, &adam_b);
+  const auto got = load_checkpoint(path, *b, &adam_b);
   EXPECT_EQ(got.epoch, 3);
   EXPECT_EQ(got.step, 17);
   EXPECT_EQ(got.seed, 42u);
@@ -46,18 +47,18 @@ TEST(Checkpoint, RoundTripIsBitExact) {
   torch::NoGradGuard no_grad;
   EXPECT_TRUE(torch::equal(a->forward(x), b->forward(x)));
   // a second save of the loaded model is byte-identical in its parameters
-  save_checkpoint(dir.file("m2.pt"), b, &adam_b, got);
-  UpsamplerNet c = load_model(dir.file("m2.pt"));
+  save_checkpoint(dir.file("m2.pt"), *b, &adam_b, got);
+  const auto c = load_model(dir.file("m2.pt"));
   for (const auto& item : pa) EXPECT_TRUE(torch::equal(item.value(), c->named_parameters()[item.key()]));
 }
 
 TEST(Checkpoint, OtherConfigurationIsAnError) {
   ScratchDir dir("pcdist_ckpt2");
   UpsamplerNet a(config_by_name("smoke"));
-  save_checkpoint(dir.file("m.pt"), a, nullptr, {config_by_name("smoke"), "swd", 1, 1, 0, "sim"});
+  save_checkpoint(dir.file("m.pt"), *a, nullptr, {config_by_name("smoke"), "swd", 1, 1, 0, "sim"});
   UpsamplerNet q(config_by_name("quick"));
   try {
-    load_checkpoint(dir.file("m.pt"), q, nullptr);
+    load_checkpoint(dir.file("m.pt"), *q, nullptr);
     FAIL() << "no error";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("configuration 'smoke'"), std::string::npos) << e.what();

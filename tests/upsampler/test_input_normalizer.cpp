@@ -10,6 +10,7 @@
 
 #include "pcdist/lidar/point_file.hpp"
 #include "pcdist/upsampler/checkpoint.hpp"
+#include "pcdist/upsampler/network.hpp"
 #include "pcdist/upsampler/evaluation.hpp"
 #include "pcdist/upsampler/inference.hpp"
 #include "pcdist/upsampler/input_normalizer.hpp"
@@ -83,7 +84,7 @@ TEST(InputNormalizer, EvalAndRunGiveTheNetworkTheSameInput) {
   torch::manual_seed(11);
   UpsamplerNet net(config);
   const std::string model = dir.file("fresh.pt");
-  save_checkpoint(model, net, nullptr, CheckpointMeta{config, "swd", 0, 0, 11, "sim:3"});
+  save_checkpoint(model, *net, nullptr, CheckpointMeta{config, "swd", 0, 0, 11, "sim:3"});
 
   EvalOptions o;
   o.model = model;

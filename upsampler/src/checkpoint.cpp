@@ -52,17 +52,22 @@ void save_archive_atomically(const std::filesystem::path& path, torch::serialize
   if (ec) throw std::runtime_error(fmt::format("{}: cannot write checkpoint: {}", path.string(), ec.message()));
 }
 
-void save_checkpoint(const std::filesystem::path& path, UpsamplerNet& net, torch::optim::Adam* optimizer,
-                     const CheckpointMeta& meta) {
+void save_checkpoint(const std::filesystem::path& path, PatchModel& net, torch::optim::Adam* optimizer,
+                     const CheckpointMeta& meta, torch::optim::Adam* discriminator_optimizer) {
   torch::serialize::OutputArchive archive;
   archive.write("meta", c10::IValue(meta_json(meta).dump()));
   torch::serialize::OutputArchive model;
-  net->save(model);
+  net.save(model);
   archive.write("model", model);
   if (optimizer) {
     torch::serialize::OutputArchive opt;
     optimizer->save(opt);
     archive.write("optimizer", opt);
+  }
+  if (discriminator_optimizer) {
+    torch::serialize::OutputArchive opt;
+    discriminator_optimizer->save(opt);
+    archive.write("discriminator_optimizer", opt);
   }
   save_archive_atomically(path, archive);
 }
@@ -113,20 +118,25 @@ CheckpointMeta read_checkpoint_meta(const std::filesystem::path& path) {
   return parse_meta(archive, path);
 }
 
-CheckpointMeta load_checkpoint(const std::filesystem::path& path, UpsamplerNet& net, torch::optim::Adam* optimizer) {
+CheckpointMeta load_checkpoint(const std::filesystem::path& path, PatchModel& net, torch::optim::Adam* optimizer,
+                               torch::optim::Adam* discriminator_optimizer) {
   auto archive = open_archive(path);
   const auto meta = parse_meta(archive, path);
-  if (!same_network(meta.config, net->config))
+  if (!same_network(meta.config, net.config))
     throw std::runtime_error(fmt::format("{}: model of configuration '{}' ({}), expected '{}' ({})", path.string(),
-                                         meta.config.name, to_json(meta.config).dump(), net->config.name,
-                                         to_json(net->config).dump()));
+                                         meta.config.name, to_json(meta.config).dump(), net.config.name,
+                                         to_json(net.config).dump()));
   try {
     torch::serialize::InputArchive model;
     archive.read("model", model);
-    net->load(model);
+    net.load(model);
     if (optimizer) {
       torch::serialize::InputArchive opt;
       if (archive.try_read("optimizer", opt)) optimizer->load(opt);
+    }
+    if (discriminator_optimizer) {
+      torch::serialize::InputArchive opt;
+      if (archive.try_read("discriminator_optimizer", opt)) discriminator_optimizer->load(opt);
     }
   } catch (const c10::Error& e) {
     throw std::runtime_error(fmt::format("{}: cannot load parameters: {}", path.string(),
@@ -135,13 +145,13 @@ CheckpointMeta load_checkpoint(const std::filesystem::path& path, UpsamplerNet& 
   return meta;
 }
 
-UpsamplerNet load_model(const std::filesystem::path& path, CheckpointMeta* meta_out, const std::string* expected) {
+PatchModelPtr load_model(const std::filesystem::path& path, CheckpointMeta* meta_out, const std::string* expected) {
   const auto meta = read_checkpoint_meta(path);
   if (expected && meta.config.name != *expected)
     throw std::runtime_error(fmt::format("{}: model of configuration '{}', expected '{}'", path.string(),
                                          meta.config.name, *expected));
-  UpsamplerNet net(meta.config);
-  load_checkpoint(path, net, nullptr);
+  PatchModelPtr net = make_model(meta.config);
+  load_checkpoint(path, *net, nullptr);
   net->eval();
   if (meta_out) *meta_out = meta;
   return net;

@@ -85,6 +85,16 @@ UpsamplerConfig config_by_name(std::string_view name) {
   throw std::invalid_argument(fmt::format("unknown upsampler config '{}' (reference, paper, quick, smoke)", name));
 }
 
+std::vector<std::string> model_names() { return {"points", "punet", "3pu", "pugan", "fcae"}; }
+
+bool is_baseline_model(std::string_view model) { return model == "punet" || model == "3pu" || model == "pugan"; }
+
+std::string published_loss(std::string_view model) {
+  if (model == "punet" || model == "pugan") return "emd";
+  if (model == "3pu") return "cd";
+  return "";
+}
+
 std::vector<std::string> config_names() { return {"reference", "paper", "quick", "smoke"}; }
 
 std::int64_t input_channels(const UpsamplerConfig& config) {
@@ -100,6 +110,11 @@ double learning_rate_at(const UpsamplerConfig& c, std::int64_t step, std::int64_
 
 namespace {
 void check_config(const UpsamplerConfig& c) {
+  const auto models = model_names();
+  if (std::find(models.begin(), models.end(), c.model) == models.end())
+    throw std::invalid_argument(fmt::format("upsampler config: model must be one of {}, got '{}'", fmt::join(models, ", "), c.model));
+  if (c.model != "points" && (c.base != "duplicate" || c.sensor_features))
+    throw std::invalid_argument(fmt::format("upsampler config: model {} sees xyz only (base duplicate, no sensor features)", c.model));
   if (c.base != "duplicate" && c.base != "interp")
     throw std::invalid_argument(fmt::format("upsampler config: base must be duplicate or interp, got '{}'", c.base));
   if (c.lr_schedule != "constant" && c.lr_schedule != "cosine")
@@ -111,6 +126,7 @@ void check_config(const UpsamplerConfig& c) {
 
 nlohmann::json to_json(const UpsamplerConfig& c) {
   return {{"name", c.name},
+          {"model", c.model},
           {"patch_points", c.patch_points},
           {"channels", c.channels},
           {"global_channels", c.global_channels},
@@ -138,6 +154,7 @@ UpsamplerConfig config_from_json(const nlohmann::json& j) {
   try {
     UpsamplerConfig c;
     c.name = j.at("name").get<std::string>();
+    c.model = j.value("model", c.model);
     c.patch_points = j.at("patch_points").get<std::int64_t>();
     c.channels = j.at("channels").get<std::int64_t>();
     c.global_channels = j.at("global_channels").get<std::int64_t>();
@@ -167,7 +184,7 @@ UpsamplerConfig config_from_json(const nlohmann::json& j) {
 }
 
 bool same_network(const UpsamplerConfig& a, const UpsamplerConfig& b) {
-  return a.patch_points == b.patch_points && a.channels == b.channels && a.global_channels == b.global_channels &&
+  return a.model == b.model && a.patch_points == b.patch_points && a.channels == b.channels && a.global_channels == b.global_channels &&
          a.k == b.k && a.ratio == b.ratio && a.rec_hidden == b.rec_hidden && a.residual == b.residual &&
          a.base == b.base && a.sensor_features == b.sensor_features;
 }

@@ -58,7 +58,7 @@ nlohmann::json evaluate_model(const EvalOptions& o) {
   set_threads(o.threads);
   if (o.split != "val" && o.split != "train" && o.split != "all")
     throw std::invalid_argument(fmt::format("--split must be val, train or all, got '{}'", o.split));
-  UpsamplerNet net{nullptr};
+  PatchModelPtr net;
   CheckpointMeta meta;
   std::int64_t n = o.baseline_points;
   int per_scan = o.patches_per_scan > 0 ? o.patches_per_scan : 8;
@@ -86,7 +86,7 @@ nlohmann::json evaluate_model(const EvalOptions& o) {
       pred.resize(2 * p.input.rows(), 3);
       for (Eigen::Index r = 0; r < p.input.rows(); ++r) pred.row(2 * r) = pred.row(2 * r + 1) = p.input.row(r);
     } else {
-      pred = to_cloud(net->forward(network_input(meta.config, p.input, p.partner, p.sensor)), 0);
+      pred = to_cloud(net->forward(network_input(meta.config, pairs, {i})), 0);
     }
     const auto s = score_patch(pred, p.target, p.centre, p.scale, &beams[static_cast<std::size_t>(p.scan)]);
     auto j = to_json(s);

@@ -28,7 +28,9 @@ Cloud upsample_scan(const std::string& model, const Cloud& scan, const std::vect
   const auto t0 = std::chrono::steady_clock::now();
   set_threads(threads);
   CheckpointMeta meta;
-  UpsamplerNet net = load_model(model, &meta);
+  const PatchModelPtr net = load_model(model, &meta);
+  if (meta.config.model == "fcae")
+    throw std::invalid_argument(fmt::format("pcdist::upsampler::upsample_scan: {} is an autoencoder (fcae), not an upsampler", model));
   const Eigen::Index N = scan.rows(), n = meta.config.patch_points;
   if (N < n)
     throw std::runtime_error(fmt::format("scan has {} points, the model ({}) needs at least {}", N, model, n));
@@ -106,10 +108,10 @@ Cloud upsample_scan(const std::string& model, const Cloud& scan, const std::vect
 ForwardBenchmark benchmark_forward(const UpsamplerConfig& config, std::int64_t points, int repeats, int threads) {
   set_threads(threads);
   torch::manual_seed(0);
-  UpsamplerNet net(config);
+  const PatchModelPtr net = make_model(config);
   net->eval();
   torch::NoGradGuard no_grad;
-  const auto x = torch::rand({1, points, input_channels(config)}) * 2 - 1;
+  const auto x = torch::rand({1, config.model == "fcae" ? 2 * config.patch_points : points, input_channels(config)}) * 2 - 1;
   (void)net->forward(x);
   std::vector<double> t;
   for (int r = 0; r < std::max(1, repeats); ++r) {

@@ -17,7 +17,7 @@ torch::nn::Conv1d pointwise(std::int64_t in, std::int64_t out) {
 std::vector<std::int64_t> shape(const torch::Tensor& t) { return t.sizes().vec(); }
 }  // namespace
 
-UpsamplerNetImpl::UpsamplerNetImpl(const UpsamplerConfig& c) : config(c) {
+UpsamplerNetImpl::UpsamplerNetImpl(const UpsamplerConfig& c) : PatchModel(c) {
   if (c.channels < 1 || c.global_channels < 1 || c.k < 1 || c.ratio < 1 || c.rec_hidden < 1)
     throw std::invalid_argument(fmt::format("upsampler config '{}': widths, k and ratio must be >= 1", c.name));
   const auto C = c.channels, G = c.global_channels, H = c.rec_hidden;
@@ -133,6 +133,13 @@ torch::Tensor network_input(const UpsamplerConfig& config, const Cloud& input, c
 torch::Tensor network_input(const UpsamplerConfig& config, const std::vector<PatchPair>& pairs,
                             const std::vector<std::size_t>& index) {
   std::vector<torch::Tensor> rows;
+  if (config.model == "fcae") {  // the autoencoder reconstructs the full patch
+    for (const auto i : index) {
+      const Cloud& t = pairs[i].target;
+      rows.push_back(torch::from_blob(const_cast<float*>(t.data()), {1, t.rows(), 3}, torch::kFloat).clone());
+    }
+    return torch::cat(rows, 0);
+  }
   for (const auto i : index) rows.push_back(network_input(config, pairs[i].input, pairs[i].partner, pairs[i].sensor));
   return torch::cat(rows, 0);
 }

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <numbers>
 #include <numeric>
 #include <random>
@@ -23,6 +24,8 @@
 #include "pcdist/upsampler/evaluation.hpp"
 #include "pcdist/upsampler/losses.hpp"
 #include "pcdist/upsampler/network.hpp"
+#include "pcdist/upsampler/objective.hpp"
+#include "pcdist/upsampler/baseline_losses.hpp"
 
 namespace pcdist::upsampler {
 
@@ -51,9 +54,14 @@ std::uint64_t mix(std::uint64_t a, std::uint64_t b) {
   return z ^ (z >> 31);
 }
 
-/// F-score and dropped-ring recall at tau metres of one patch: pred and target in metres, the target's rows
-/// n .. 2n-1 its dropped-ring points (lidar::Patch::full). Brute-force nearest neighbours.
-std::pair<double, double> fscore_and_dropped_recall(const Cloud& pred, const Cloud& target, Eigen::Index n_kept, double tau) {
+struct LineRecall {
+  double f = 0, dropped = 0, kept = 0;
+};
+
+/// F-score and the recall of the dropped-ring and of the kept-ring points at tau metres of one patch: pred
+/// and target in metres, the target's rows 0 .. n-1 its kept-ring points and n .. 2n-1 its dropped-ring
+/// points (lidar::Patch::full). Brute-force nearest neighbours.
+LineRecall fscore_and_line_recall(const Cloud& pred, const Cloud& target, Eigen::Index n_kept, double tau) {
   std::vector<double> p2t(static_cast<std::size_t>(pred.rows()), std::numeric_limits<double>::infinity());
   std::vector<double> t2p(static_cast<std::size_t>(target.rows()), std::numeric_limits<double>::infinity());
   for (Eigen::Index i = 0; i < pred.rows(); ++i)
@@ -62,33 +70,36 @@ std::pair<double, double> fscore_and_dropped_recall(const Cloud& pred, const Clo
       p2t[static_cast<std::size_t>(i)] = std::min(p2t[static_cast<std::size_t>(i)], d);
       t2p[static_cast<std::size_t>(j)] = std::min(t2p[static_cast<std::size_t>(j)], d);
     }
-  std::vector<char> dropped(static_cast<std::size_t>(target.rows()), 0);
-  for (Eigen::Index j = n_kept; j < target.rows(); ++j) dropped[static_cast<std::size_t>(j)] = 1;
-  const auto f = evaluate::precision_recall(p2t, t2p, tau).f;
-  return {f, evaluate::fraction_within(t2p, tau, &dropped).value_or(0.0)};
+  std::vector<char> dropped(static_cast<std::size_t>(target.rows()), 0), kept(static_cast<std::size_t>(target.rows()), 1);
+  for (Eigen::Index j = n_kept; j < target.rows(); ++j) dropped[static_cast<std::size_t>(j)] = 1, kept[static_cast<std::size_t>(j)] = 0;
+  return {evaluate::precision_recall(p2t, t2p, tau).f, evaluate::fraction_within(t2p, tau, &dropped).value_or(0.0),
+          evaluate::fraction_within(t2p, tau, &kept).value_or(0.0)};
 }
 
 }  // namespace
 
-nlohmann::json validate_pairs(UpsamplerNet& net, const std::vector<PatchPair>& pairs, const LossOptions& loss) {
+nlohmann::json validate_pairs(PatchModel& net, const std::vector<PatchPair>& pairs, const LossOptions& loss) {
   torch::NoGradGuard no_grad;
-  net->eval();
-  double cd = 0, hd = 0, emd = 0, swd = 0, f = 0, dropped = 0, loss_sum = 0;
+  net.eval();
+  double cd = 0, hd = 0, emd = 0, swd = 0, f = 0, dropped = 0, kept = 0, uniform = 0, uniform_target = 0, loss_sum = 0;
   for (std::size_t i = 0; i < pairs.size(); ++i) {
-    const auto pred = net->forward(network_input(net->config, pairs, {i}));
+    const auto pred = net.forward(network_input(net.config, pairs, {i}));
     const Cloud p = to_cloud(pred, 0);
     const auto s = score_patch(p, pairs[i].target, pairs[i].centre, pairs[i].scale, nullptr);
     cd += s.cd, hd += s.hd, emd += s.emd, swd += s.swd;
     const InputNormalizer normalizer{pairs[i].centre, pairs[i].scale};
-    const auto [fi, di] = fscore_and_dropped_recall(normalizer.invert(p), normalizer.invert(pairs[i].target),
-                                                    pairs[i].input.rows(), 0.1);
-    f += fi, dropped += di;
+    const auto r = fscore_and_line_recall(normalizer.invert(p), normalizer.invert(pairs[i].target), pairs[i].input.rows(), 0.1);
+    f += r.f, dropped += r.dropped, kept += r.kept;
+    const auto target = torch::from_blob(const_cast<float*>(pairs[i].target.data()), {1, pairs[i].target.rows(), 3}, torch::kFloat);
+    uniform += uniform_loss(pred).item<double>();
+    uniform_target += uniform_loss(target).item<double>();
     loss_sum += metric_loss(p, pairs[i].target, loss);
   }
-  net->train();
+  net.train();
   const double n = static_cast<double>(pairs.size());
   return {{"loss", loss_sum / n}, {"cd", cd / n}, {"hd", hd / n}, {"emd", emd / n}, {"swd", swd / n},
-          {"f_0.1", f / n}, {"dropped_recall_0.1", dropped / n}};
+          {"f_0.1", f / n}, {"dropped_recall_0.1", dropped / n}, {"kept_recall_0.1", kept / n},
+          {"uniform", uniform / n}, {"uniform_target", uniform_target / n}};
 }
 
 namespace {
@@ -134,6 +145,9 @@ TrainSummary train_upsampler(const TrainOptions& o) {
   if (o.epochs > 0) config.epochs = o.epochs;
   if (config.batch < 1 || config.epochs < 1 || config.patches_per_scan < 1 || config.val_patches_per_scan < 1)
     throw std::invalid_argument("train: batch, epochs and patches per scan must be >= 1");
+  if (is_baseline_model(config.model) && o.loss != published_loss(config.model))
+    throw std::invalid_argument(fmt::format("train: model {} trains with its published objective, whose metric is {}, not {}",
+                                            config.model, published_loss(config.model), o.loss));
   LossOptions loss = training_loss(o.loss, config);
   for (const auto& [k, v] : o.loss_options)
     if (k != "seed") loss.options[k] = v;
@@ -151,8 +165,11 @@ TrainSummary train_upsampler(const TrainOptions& o) {
   const std::int64_t total_steps = steps_per_epoch * config.epochs;
 
   torch::manual_seed(o.seed);
-  UpsamplerNet net(config);
-  torch::optim::Adam adam(net->parameters(), torch::optim::AdamOptions(config.learning_rate));
+  const PatchModelPtr net = make_model(config);
+  torch::optim::Adam adam(net->generator_parameters(), torch::optim::AdamOptions(config.learning_rate));
+  std::unique_ptr<torch::optim::Adam> critic_adam;  // a GAN's discriminator: its own optimiser, the same schedule
+  if (net->discriminator())
+    critic_adam = std::make_unique<torch::optim::Adam>(net->discriminator()->parameters(), torch::optim::AdamOptions(config.learning_rate));
   CheckpointMeta meta{config, o.loss, 0, 0, o.seed, o.data.describe(), o.loss_options, code_revision(), 0.0};
   meta.loss_options.erase("seed");
   const std::string log_path = o.log.empty() ? o.out + ".jsonl" : o.log;
@@ -170,7 +187,7 @@ TrainSummary train_upsampler(const TrainOptions& o) {
     if (!differences.empty() && !o.force)
       throw std::runtime_error(fmt::format("{}: cannot resume, the checkpoint differs from this run in {} (use --force to "
                                            "resume anyway)", o.out, fmt::join(differences, "; ")));
-    const auto loaded = load_checkpoint(o.out, net, &adam);
+    const auto loaded = load_checkpoint(o.out, *net, &adam, critic_adam.get());
     meta.epoch = loaded.epoch;
     meta.step = loaded.step;
     meta.last_loss = loaded.last_loss;
@@ -185,7 +202,7 @@ TrainSummary train_upsampler(const TrainOptions& o) {
   if (!log) throw std::runtime_error(fmt::format("{}: cannot write log", log_path));
   if (meta.epoch < config.epochs) log << start.dump() << '\n' << std::flush;
   if (start["event"] == "start") {  // the untrained network (for base interp: the interp baseline itself)
-    log << nlohmann::json{{"epoch", 0}, {"step", 0}, {"seconds", 0.0}, {"val", validate_pairs(net, val, val_loss)}}.dump() << '\n'
+    log << nlohmann::json{{"epoch", 0}, {"step", 0}, {"seconds", 0.0}, {"val", validate_pairs(*net, val, val_loss)}}.dump() << '\n'
         << std::flush;
   }
 
@@ -202,7 +219,8 @@ TrainSummary train_upsampler(const TrainOptions& o) {
     std::iota(order.begin(), order.end(), 0);
     std::mt19937_64 rng(mix(o.seed, 1000 + static_cast<std::uint64_t>(epoch)));
     std::shuffle(order.begin(), order.end(), rng);
-    double loss_sum = 0, lr = config.learning_rate;
+    double loss_sum = 0, critic_sum = 0, lr = config.learning_rate;
+    std::map<std::string, double> term_sums;
     int batches = 0;
     for (std::size_t s = 0; s < order.size(); s += static_cast<std::size_t>(config.batch)) {
       std::vector<std::size_t> idx(order.begin() + static_cast<std::ptrdiff_t>(s),
@@ -213,10 +231,21 @@ TrainSummary train_upsampler(const TrainOptions& o) {
             config.redraw_directions ? mix(o.seed, 1u << 20 | static_cast<std::uint64_t>(meta.step + 1)) : fixed_direction_seed);
       lr = learning_rate_at(config, meta.step, total_steps);
       for (auto& group : adam.param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+      const auto prediction = net->forward(input);
+      if (critic_adam) {  // the discriminator's step on this batch, then the generator's against it
+        for (auto& group : critic_adam->param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+        critic_adam->zero_grad();
+        const auto critic_value = discriminator_objective(*net, prediction, target);
+        critic_value.backward();
+        critic_adam->step();
+        critic_sum += critic_value.item<double>();
+      }
       adam.zero_grad();
-      const auto value = point_cloud_loss(net->forward(input), target, loss);
+      const auto objective = generator_objective(*net, prediction, target, loss);
+      const auto& value = objective.total;
       value.backward();
       adam.step();
+      for (const auto& [name, v] : objective.terms) term_sums[name] += v;
       const double v = value.item<double>();
       if (!std::isfinite(v))
         throw std::runtime_error(fmt::format("train: loss {} is {} at step {} (epoch {})", o.loss, v, meta.step, epoch + 1));
@@ -233,12 +262,15 @@ TrainSummary train_upsampler(const TrainOptions& o) {
     nlohmann::json line{{"epoch", meta.epoch}, {"step", meta.step}, {"loss", mean_loss}, {"lr", lr},
                         {"loss_kind", o.loss}, {"seconds", seconds},
                         {"steps_per_second", batches / std::max(1e-9, epoch_seconds)}};
+    if (term_sums.size() > 1)
+      for (const auto& [name, v] : term_sums) line["terms"][name] = v / std::max(1, batches);
+    if (critic_adam) line["discriminator_loss"] = critic_sum / std::max(1, batches);
     const bool validate = meta.epoch % std::max(1, config.val_every) == 0 || meta.epoch == config.epochs;
     if (validate) {
-      line["val"] = validate_pairs(net, val, val_loss);
+      line["val"] = validate_pairs(*net, val, val_loss);
       summary.last_validation = line["val"];
     }
-    save_checkpoint(o.out, net, &adam, meta);
+    save_checkpoint(o.out, *net, &adam, meta, critic_adam.get());
     log << line.dump() << '\n' << std::flush;
     if (o.progress)
       o.progress(validate ? fmt::format("epoch {}/{} step {} loss {:.5f} | val loss {:.5f} F@0.1 {:.3f} dropped R@0.1 {:.3f} | {:.0f} s",
@@ -247,7 +279,7 @@ TrainSummary train_upsampler(const TrainOptions& o) {
                           : fmt::format("epoch {}/{} step {} loss {:.5f} | {:.0f} s", meta.epoch, config.epochs, meta.step,
                                         mean_loss, seconds));
   }
-  if (meta.epoch >= config.epochs && first && !std::filesystem::exists(o.out)) save_checkpoint(o.out, net, &adam, meta);
+  if (meta.epoch >= config.epochs && first && !std::filesystem::exists(o.out)) save_checkpoint(o.out, *net, &adam, meta, critic_adam.get());
   summary.epochs = meta.epoch;
   summary.steps = meta.step;
   summary.last_loss = meta.last_loss;

@@ -14,7 +14,7 @@
 
 #include "pcdist/metrics/metric_spec.hpp"
 #include "pcdist/upsampler/config.hpp"
-#include "pcdist/upsampler/network.hpp"
+#include "pcdist/upsampler/patch_model.hpp"
 
 namespace pcdist::upsampler {
 
@@ -39,10 +39,11 @@ std::vector<std::string> provenance_differences(const CheckpointMeta& a, const C
 /// @throws std::runtime_error naming the file when it cannot be written.
 void save_archive_atomically(const std::filesystem::path& path, torch::serialize::OutputArchive& archive);
 
-/// Writes `path` atomically. `optimizer` may be null (a model-only file).
+/// Writes `path` atomically. `optimizer` may be null (a model-only file); `discriminator_optimizer` is a
+/// GAN's second optimiser (null for every other model).
 /// @throws std::runtime_error naming the file when it cannot be written.
-void save_checkpoint(const std::filesystem::path& path, UpsamplerNet& net, torch::optim::Adam* optimizer,
-                     const CheckpointMeta& meta);
+void save_checkpoint(const std::filesystem::path& path, PatchModel& net, torch::optim::Adam* optimizer,
+                     const CheckpointMeta& meta, torch::optim::Adam* discriminator_optimizer = nullptr);
 
 /// The header of a checkpoint. @throws std::runtime_error "<path>: cannot open" / "<path>: not a pcdist
 /// upsampler checkpoint (...)".
@@ -51,12 +52,14 @@ CheckpointMeta read_checkpoint_meta(const std::filesystem::path& path);
 /// Loads parameters (and the optimiser state when `optimizer` is not null) into `net`, which must have been
 /// built with the checkpoint's network configuration. @throws std::runtime_error naming the file and both
 /// configurations when they differ.
-CheckpointMeta load_checkpoint(const std::filesystem::path& path, UpsamplerNet& net, torch::optim::Adam* optimizer);
+CheckpointMeta load_checkpoint(const std::filesystem::path& path, PatchModel& net, torch::optim::Adam* optimizer,
+                               torch::optim::Adam* discriminator_optimizer = nullptr);
 
-/// A network built from the checkpoint's configuration with its parameters, in eval mode.
+/// A network built from the checkpoint's configuration (make_model: the model it names) with its
+/// parameters, in eval mode.
 /// @param expected if not null, the configuration name the caller expects ("model of another configuration"
 ///   is an error naming both).
-UpsamplerNet load_model(const std::filesystem::path& path, CheckpointMeta* meta = nullptr,
+PatchModelPtr load_model(const std::filesystem::path& path, CheckpointMeta* meta = nullptr,
                         const std::string* expected = nullptr);
 
 }  // namespace pcdist::upsampler

@@ -22,6 +22,9 @@ std::string parse_loss(std::string_view name);
 /// loaded into a network of the same configuration.
 struct UpsamplerConfig {
   std::string name = "quick";
+  /// The architecture (patch_model.hpp): points (the reference network), punet, 3pu, pugan, fcae. The
+  /// widths below shape `points`; the baselines and fcae have their own published layer lists, reduced.
+  std::string model = "points";
   // --- network (DESIGN.md section 1) ---
   std::int64_t patch_points = 256;  ///< n: input patch size; output and target have 2n points
   std::int64_t channels = 48;       ///< C: feature width of Ext and of Exp's output per point
@@ -64,6 +67,17 @@ struct UpsamplerConfig {
 std::int64_t input_channels(const UpsamplerConfig& config);
 /// Learning rate at optimiser step `step` of `total_steps` under config.lr_schedule.
 double learning_rate_at(const UpsamplerConfig& config, std::int64_t step, std::int64_t total_steps);
+
+/// The architectures UpsamplerConfig::model may name: points, punet, 3pu, pugan, fcae.
+std::vector<std::string> model_names();
+/// True for the published comparison baselines (punet, 3pu, pugan), which see xyz only and train with
+/// their own published objectives (objective.hpp).
+bool is_baseline_model(std::string_view model);
+
+/// The metric a baseline's published objective reconstructs with (its `loss` in checkpoints and logs):
+/// punet and pugan "emd", 3pu "cd" (truncated, objective.hpp); "" for points and fcae, which train with any
+/// metric.
+std::string published_loss(std::string_view model);
 
 /// The named configurations: "reference", "paper", "quick", "smoke". @throws std::invalid_argument for other names.
 UpsamplerConfig config_by_name(std::string_view name);

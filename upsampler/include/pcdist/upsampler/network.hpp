@@ -29,20 +29,21 @@
 #include "pcdist/upsampler/config.hpp"
 #include "pcdist/upsampler/dataset.hpp"
 #include "pcdist/upsampler/edge_conv.hpp"
+#include "pcdist/upsampler/patch_model.hpp"
 
 namespace pcdist::upsampler {
 
 /// Shapes of the intermediate tensors of one forward pass, by the names in the table above.
 using ShapeTrace = std::map<std::string, std::vector<std::int64_t>>;
 
-struct UpsamplerNetImpl : torch::nn::Module {
+struct UpsamplerNetImpl : PatchModel {
   explicit UpsamplerNetImpl(const UpsamplerConfig& config);
   /// @param input B x N x input_channels(config): the normalised patch (xyz) and, for base interp, each
   ///   point's interp partner in the same frame; N >= 1 @return B x 2N x 3
   /// @param trace if not null, receives every intermediate shape
-  torch::Tensor forward(const torch::Tensor& input, ShapeTrace* trace = nullptr);
+  torch::Tensor forward(const torch::Tensor& input, ShapeTrace* trace);
+  torch::Tensor forward(const torch::Tensor& input) override { return forward(input, nullptr); }
 
-  UpsamplerConfig config;
   torch::nn::Conv1d conv0{nullptr}, conv2{nullptr}, glob{nullptr}, fp2{nullptr}, fp1{nullptr};
   EdgeConv ec1{nullptr}, ec2{nullptr}, exp{nullptr};
   torch::nn::Conv1d rec1{nullptr}, rec2{nullptr}, rec3{nullptr};
@@ -52,6 +53,7 @@ TORCH_MODULE(UpsamplerNet);
 /// The network's input for patches `pairs[index[0]], pairs[index[1]], ...`: B x n x input_channels(config),
 /// each row the pair's normalised input point p followed, for base interp, by its partner and, with
 /// sensor_features, by (s - p) / |s - p| and log |s - p| (s: the pair's sensor; 0, 0 when |s - p| < 1e-6).
+/// For the autoencoder (config.model fcae): B x 2n x 3, the pairs' targets (the patches to reconstruct).
 /// @throws std::invalid_argument naming the patch when base interp and a pair has no partner.
 torch::Tensor network_input(const UpsamplerConfig& config, const std::vector<PatchPair>& pairs,
                             const std::vector<std::size_t>& index);

@@ -1,0 +1,168 @@
+// The comparison networks (PU-Net, 3PU, PU-GAN, PointNetFCAE): shapes, parameter counts against the layer
+// lists written out by hand, a few optimiser steps that lower each published objective on a tiny batch,
+// checkpoint round trips through load_model, and the ball query against brute force.
+#include <gtest/gtest.h>
+
+#include <torch/torch.h>
+
+#include "pcdist/upsampler/checkpoint.hpp"
+#include "pcdist/upsampler/grouping.hpp"
+#include "pcdist/upsampler/network.hpp"
+#include "pcdist/upsampler/objective.hpp"
+#include "pcdist/upsampler/pugan.hpp"
+#include "support/run_cli.hpp"
+
+namespace pcdist::upsampler {
+namespace {
+
+using pcdist::testing::ScratchDir;
+
+UpsamplerConfig smoke(const std::string& model) {
+  auto c = config_by_name("smoke");
+  c.model = model;
+  return c;
+}
+
+/// A dense layer (1x1 convolution or linear) in -> out: weights and bias.
+std::int64_t dense(std::int64_t in, std::int64_t out) { return in * out + out; }
+/// self_attention.hpp's unit on c channels: query and key to c / 4, value to c, gamma.
+std::int64_t attention(std::int64_t c) { return 2 * dense(c, c / 4) + dense(c, c) + 1; }
+/// dense_features.hpp with its defaults: first 24, 2 blocks of compress 24 and 3 layers of growth 12.
+std::int64_t dense_features() {
+  const std::int64_t layers = dense(48, 12) + dense(60, 12) + dense(72, 12);
+  return dense(3, 24) + dense(24, 24) + layers + dense(60, 24) + layers;
+}
+
+TEST(Baselines, ShapesOfEveryModel) {
+  torch::manual_seed(0);
+  for (const std::string m : {"points", "punet", "3pu", "pugan", "fcae"}) {
+    const auto c = smoke(m);
+    const auto net = make_model(c);
+    const auto n = c.patch_points;
+    const auto input = torch::rand({2, m == "fcae" ? 2 * n : n, 3}) * 2 - 1;
+    const auto out = net->forward(input);
+    EXPECT_EQ(out.sizes(), (std::vector<std::int64_t>{2, 2 * n, 3})) << m;
+    EXPECT_TRUE(torch::isfinite(out).all().item<bool>()) << m;
+  }
+  EXPECT_THROW(make_model(smoke("pointnet++")), std::invalid_argument);
+  auto interp = smoke("punet");
+  interp.base = "interp";
+  EXPECT_THROW(make_model(interp), std::invalid_argument);
+  EXPECT_THROW(make_model(smoke("punet"))->forward(torch::rand({1, 64, 6})), std::invalid_argument);
+  EXPECT_THROW(make_model(smoke("fcae"))->forward(torch::rand({1, 64, 3})), std::invalid_argument);  // needs 2n points
+}
+
+TEST(Baselines, ParameterCountsMatchTheLayerLists) {
+  const std::int64_t punet = (dense(3, 16) + dense(16, 16) + dense(16, 32)) + (dense(35, 32) + dense(32, 32) + dense(32, 64)) +
+                             (dense(67, 64) + dense(64, 64) + dense(64, 128)) +
+                             (dense(131, 128) + dense(128, 128) + dense(128, 256)) +
+                             (dense(64, 32) + dense(128, 32) + dense(256, 32)) + 2 * (dense(131, 64) + dense(64, 32)) +
+                             dense(32, 32) + dense(32, 3);
+  EXPECT_EQ(parameter_count(*make_model(smoke("punet"))), punet);
+  const std::int64_t pu3 = dense_features() + dense(145, 64) + dense(64, 32) + dense(32, 3);
+  EXPECT_EQ(parameter_count(*make_model(smoke("3pu"))), pu3);
+  const std::int64_t up = attention(66) + dense(66, 64) + dense(64, 64);
+  const std::int64_t generator = dense_features() + dense(144, 64) + 2 * up + dense(128, 64) + dense(64, 64) + dense(64, 32) + dense(32, 3);
+  const std::int64_t critic = dense(3, 32) + dense(32, 64) + dense(128, 64) + attention(64) + dense(64, 128) + dense(128, 64) + dense(64, 1);
+  const auto gan = make_model(smoke("pugan"));
+  EXPECT_EQ(parameter_count(*gan), generator + critic);
+  ASSERT_NE(gan->discriminator(), nullptr);
+  EXPECT_EQ(parameter_count(*gan->discriminator()), critic);
+  std::int64_t g = 0;
+  for (const auto& p : gan->generator_parameters()) g += p.numel();
+  EXPECT_EQ(g, generator);
+  const auto n = smoke("fcae").patch_points;
+  EXPECT_EQ(parameter_count(*make_model(smoke("fcae"))),
+            dense(3, 64) + dense(64, 128) + dense(128, 128) + dense(128, 256) + dense(256, 256) + dense(256, 6 * n));
+}
+
+TEST(Baselines, OptimiserStepsLowerEachPublishedObjective) {
+  for (const std::string m : {"punet", "3pu", "pugan", "fcae"}) {
+    torch::manual_seed(3);
+    const auto c = smoke(m);
+    const auto net = make_model(c);
+    const auto n = c.patch_points;
+    const auto target = torch::rand({2, 2 * n, 3}) - 0.5;
+    const auto input = m == "fcae" ? target : target.narrow(1, 0, n);
+    LossOptions loss = training_loss(m == "fcae" ? "cd" : (published_loss(m) == "emd" ? "emd" : "cd"), c);
+    torch::optim::Adam adam(net->generator_parameters(), torch::optim::AdamOptions(3e-3));
+    double first = 0, last = 0;
+    for (int step = 0; step < 8; ++step) {
+      adam.zero_grad();
+      const auto o = generator_objective(*net, net->forward(input), target, loss);
+      o.total.backward();
+      adam.step();
+      (step == 0 ? first : last) = o.total.item<double>();
+      EXPECT_TRUE(std::isfinite(o.total.item<double>())) << m;
+    }
+    EXPECT_LT(last, first) << m;
+  }
+}
+
+TEST(Baselines, DiscriminatorStepSeparatesRealFromFake) {
+  torch::manual_seed(4);
+  const auto net = make_model(smoke("pugan"));
+  const auto n = net->config.patch_points;
+  const auto real = torch::rand({2, 2 * n, 3}) - 0.5;
+  const auto fake = net->forward(real.narrow(1, 0, n)).detach();
+  torch::optim::Adam adam(net->discriminator()->parameters(), torch::optim::AdamOptions(3e-3));
+  double first = 0, last = 0;
+  for (int step = 0; step < 10; ++step) {
+    adam.zero_grad();
+    const auto d = discriminator_objective(*net, fake, real);
+    d.backward();
+    adam.step();
+    (step == 0 ? first : last) = d.item<double>();
+  }
+  EXPECT_LT(last, first);
+  EXPECT_THROW(discriminator_objective(*make_model(smoke("punet")), fake, real), std::logic_error);
+}
+
+TEST(Baselines, CheckpointsRoundTripThroughLoadModel) {
+  ScratchDir dir("pcdist_baselines_ckpt");
+  for (const std::string m : {"punet", "3pu", "pugan", "fcae"}) {
+    torch::manual_seed(5);
+    const auto c = smoke(m);
+    const auto net = make_model(c);
+    torch::optim::Adam adam(net->generator_parameters(), torch::optim::AdamOptions(1e-3));
+    std::unique_ptr<torch::optim::Adam> critic;
+    if (net->discriminator()) critic = std::make_unique<torch::optim::Adam>(net->discriminator()->parameters(), torch::optim::AdamOptions(1e-3));
+    const auto path = dir.file(m + ".pt");
+    save_checkpoint(path, *net, &adam, CheckpointMeta{c, m == "fcae" ? "swd" : published_loss(m), 1, 2, 5, "sim:3"}, critic.get());
+    CheckpointMeta meta;
+    const auto back = load_model(path, &meta);
+    EXPECT_EQ(meta.config.model, m);
+    const auto a = net->named_parameters(), b = back->named_parameters();
+    ASSERT_EQ(a.size(), b.size()) << m;
+    for (const auto& item : a) EXPECT_TRUE(torch::equal(item.value(), b[item.key()])) << m << " " << item.key();
+    if (m == "pugan") EXPECT_NE(dynamic_cast<PuGanImpl*>(back.get()), nullptr);
+    auto other = smoke(m == "punet" ? "3pu" : "punet");
+    const auto wrong = make_model(other);
+    EXPECT_THROW(load_checkpoint(path, *wrong, nullptr), std::runtime_error) << m;
+  }
+}
+
+TEST(Grouping, BallQueryMatchesBruteForce) {
+  torch::manual_seed(6);
+  const auto xyz = torch::rand({2, 40, 3});
+  const auto centres = xyz.narrow(1, 0, 5);
+  const double radius = 0.3;
+  const std::int64_t k = 6;
+  const auto idx = ball_query(centres, xyz, radius, k);
+  ASSERT_EQ(idx.sizes(), (std::vector<std::int64_t>{2, 5, k}));
+  for (std::int64_t b = 0; b < 2; ++b)
+    for (std::int64_t m = 0; m < 5; ++m) {
+      std::vector<std::pair<double, std::int64_t>> d;
+      for (std::int64_t j = 0; j < 40; ++j) d.push_back({(xyz[b][j] - centres[b][m]).norm().item<double>(), j});
+      std::sort(d.begin(), d.end());
+      for (std::int64_t t = 0; t < k; ++t) {
+        const auto expected = d[static_cast<std::size_t>(t)].first <= radius ? d[static_cast<std::size_t>(t)].second : d[0].second;
+        EXPECT_EQ(idx[b][m][t].item<std::int64_t>(), expected) << b << " " << m << " " << t;
+      }
+    }
+  const auto rows = gather_rows(xyz, idx.select(2, 0));
+  EXPECT_TRUE(torch::equal(rows, centres));  // each centre is its own nearest point
+}
+
+}  // namespace
+}  // namespace pcdist::upsampler

@@ -1,0 +1,25 @@
+#include "pcdist/upsampler/patch_model.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "pcdist/upsampler/fcae.hpp"
+#include "pcdist/upsampler/network.hpp"
+#include "pcdist/upsampler/pu3.hpp"
+#include "pcdist/upsampler/pugan.hpp"
+#include "pcdist/upsampler/punet.hpp"
+
+namespace pcdist::upsampler {
+
+PatchModelPtr make_model(const UpsamplerConfig& config) {
+  if (config.model != "points" && (config.base != "duplicate" || config.sensor_features))
+    throw std::invalid_argument(fmt::format("make_model: model {} sees xyz only (base duplicate, no sensor features)", config.model));
+  if (config.model == "points") return std::make_shared<UpsamplerNetImpl>(config);
+  if (config.model == "punet") return std::make_shared<PuNetImpl>(config);
+  if (config.model == "3pu") return std::make_shared<Pu3Impl>(config);
+  if (config.model == "pugan") return std::make_shared<PuGanImpl>(config);
+  if (config.model == "fcae") return std::make_shared<PointNetFcaeImpl>(config);
+  throw std::invalid_argument(fmt::format("make_model: unknown model '{}' ({})", config.model, fmt::join(model_names(), ", ")));
+}
+
+}  // namespace pcdist::upsampler
