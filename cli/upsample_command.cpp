@@ -5,6 +5,7 @@
 //         [--log LOG.jsonl] [--loss-option NAME=VALUE ...] [--learning-rate LR] [--lr-schedule constant|cosine] [--fixed-directions]
 //         [--model points|ring|punet|3pu|pugan|fcae]
 //   run   --model MODEL.pt IN OUT          a whole low-resolution scan in, the 2x scan out
+//   export --model MODEL.pt --out OUT.pt    the model without its optimiser state
 //   eval  --model MODEL.pt [--data ...] [--split val|train|all] [--format json|text] [--out FILE]
 //   bench --config quick|paper [--model NAME] [--points 2048]   forward time per patch and model size
 
@@ -186,6 +187,12 @@ void run_model(const UpsampleArgs& a) {
   lidar::write_point_file(a.out_file, outf);
   fmt::print("run: {} ({} points, {} rings) -> {} ({} points, {} patches, {:.2f} s)\n", a.in, st.input_points, rings.rings,
              a.out_file, st.output_points, st.patches, st.seconds);
+}
+
+void export_model(const UpsampleArgs& a) {
+  if (a.model.empty() || a.out.empty()) throw UsageError("--model MODEL.pt and --out OUT.pt are required");
+  upsampler::export_model(a.model, a.out);
+  fmt::print("export: {} -> {} (parameters and header, no optimiser state)\n", a.model, a.out);
 }
 
 void eval(const UpsampleArgs& a) {
@@ -406,6 +413,11 @@ void add_upsample_command(CLI::App& app) {
   r->add_option("OUT", a->out_file, "Output scan (.bin .ply .pcd .xyz)");
   r->add_option("--threads", a->threads, "Threads (0: all cores)")->capture_default_str();
   r->callback([a] { run_model(*a); });
+
+  CLI::App* x_ = up->add_subcommand("export", "Copy a trained model without its optimiser state (for publishing)");
+  x_->add_option("--model", a->model, "Trained MODEL.pt");
+  x_->add_option("--out", a->out, "The copy");
+  x_->callback([a] { export_model(*a); });
 
   CLI::App* e = up->add_subcommand("eval", "Score a model on held-out patches: CD HD EMD SWD, fidelity, coverage");
   e->add_option("--model", a->model, "Trained MODEL.pt");

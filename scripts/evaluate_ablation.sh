@@ -9,7 +9,8 @@
 # Writes OUT_MD, OUT_MD with .json, and under OUT_MD without .md: eval/<method>[_patches].json (the evaluations)
 # and logs/<run>.pt.jsonl (the training logs of the models scored, copied: the tables read them from there).
 # Environment: PCDIST_BUILD_DIR, JOBS (default 2), PATCHES (default 8 per scan), PATCH_POINTS (default 8192),
-#   REUSE=1: keep the evaluations already in eval/ that are newer than their model (and the baselines'), score the rest.
+#   REUSE=1: keep the evaluations already in eval/ that are newer than their model (and the baselines'), score the rest;
+#   TABLE=0: score only (write eval/ and logs/, not the ablation tables: scripts/comparison.sh makes its own).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 pcdist=$(realpath "${PCDIST_BUILD_DIR:-build}/cli/pcdist")
@@ -65,6 +66,6 @@ for f in "$evals"/*.json; do  # REUSE=1 may have kept the evaluation of a model 
   m=$(basename "$f" .json); m=${m%_patches}
   printf '%s\n' "${methods[@]}" | grep -qx -- "$m" || rm -f "$f"
 done
-/usr/bin/python3 scripts/ablation_table.py --evals "$evals" --logs "$logs" \
+[[ ${TABLE:-1} == 1 ]] && /usr/bin/python3 scripts/ablation_table.py --evals "$evals" --logs "$logs" \
   --command "bash scripts/evaluate_ablation.sh $kitti $models $out_md" --out "$out_md" --json "${out_md%.md}.json"
-echo "== evaluate_ablation took $(( $(date +%s) - start )) s; wrote $out_md"
+echo "== evaluate_ablation took $(( $(date +%s) - start )) s; wrote ${out_md%.md}/eval"

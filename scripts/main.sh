@@ -62,9 +62,19 @@ if [[ -f "$kitti/000006.bin" ]]; then bash scripts/calibration.sh "$kitti"; else
 outputs+=("results/calibration{.json,.md,_whole.csv,_patches.csv}" "plots/calibration.png")
 
 if [[ -f "$kitti/000006.bin" ]]; then
-  step "upsamplers: the committed models (results/models: cd-, emd-, swd-trained networks, ring refiner) and the baselines on held-out KITTI scans (pcdist evaluate)"
+  step "upsamplers: the committed models (results/models: cd-, emd-, swd-trained networks, ring refiner, PU-Net, 3PU, PU-GAN) and the baselines on held-out KITTI scans (pcdist evaluate)"
   bash scripts/evaluate_ablation.sh "$kitti" results/models results/models_eval.md
   outputs+=("results/models_eval.{md,json}" "results/models_eval/{eval,logs}/")
+  step "the comparison table (seed 0) and its figure, from those evaluations (all seeds: bash scripts/comparison.sh)"
+  /usr/bin/python3 scripts/comparison_table.py --evals results/models_eval/eval --logs results/models_eval/logs \
+    --pcdist "$pcdist" --command "bash scripts/main.sh" --out results/comparison.md --json results/comparison.json
+  /usr/bin/python3 scripts/comparison_figure.py --work build/evaluate-ablation --scan 000006 \
+    --methods duplicate,interp,punet,3pu,pugan,cd,swd,ring --out plots/comparison.png
+  outputs+=("results/comparison.{md,json}" "plots/comparison.png")
+  step "the PointNet autoencoder (results/models/autoencoder: PointNetFCAE trained with cd, emd, swd) on held-out KITTI patches"
+  /usr/bin/python3 scripts/autoencoder.py --pcdist "$pcdist" --kitti "$kitti" --models results/models/autoencoder \
+    --out results/autoencoder.md --figure plots/autoencoder.png
+  outputs+=("results/autoencoder.{md,json}" "plots/autoencoder.png")
 else
   step "KITTI samples not found in $kitti: skipping the evaluation of the committed upsamplers (it needs the held-out scans)"
 fi

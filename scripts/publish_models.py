@@ -1,22 +1,33 @@
 #!/usr/bin/python3
-"""Copies the ablation's seed-0 models into results/models/ and writes results/models/README.md.
+"""Copies the seed-0 models into results/models/ and writes results/models/README.md.
 
-    /usr/bin/python3 scripts/publish_models.py [WORK]     (WORK default build/ablation-reference)
+    /usr/bin/python3 scripts/publish_models.py [ABLATION_WORK [COMPARISON_WORK]]
+    (defaults build/ablation-reference, build/comparison; the binary: PCDIST, default build/cli/pcdist)
 
-WORK/<name>-s0.pt (+ .pt.jsonl, the full training log) -> results/models/<name>.pt for cd, emd, swd (the
-reference network trained with each loss) and ring (the ring refiner). The README names, per model, the command
-that trained it, the code revision, data, seed, size and the training log, all read from the log's start line.
+ABLATION_WORK/<name>-s0.pt (+ .pt.jsonl, the full training log) -> results/models/<name>.pt for cd, emd, swd (the
+reference network trained with each loss) and ring (the ring refiner), copied as they are;
+COMPARISON_WORK/<name>-s0.pt -> results/models/<name>.pt for the baselines punet, 3pu, pugan and
+results/models/autoencoder/fcae-<loss>.pt for PointNetFCAE, through `pcdist upsample export` (no optimiser state).
+The README names, per model, the command that trained it, the code revision, data, seed, size and the training
+log, all read from the log's start line.
 """
 import json
 import os
 import shutil
+import subprocess
 import sys
 
-MODELS = {  # published name -> (run in WORK, the train_ablation.sh arguments that made it)
-    "cd": ("cd-s0", "--loss cd --seed 0"),
-    "emd": ("emd-s0", "--loss emd --seed 0"),
-    "swd": ("swd-s0", "--loss swd --seed 0"),
-    "ring": ("ring-s0", "--model ring --seed 0"),
+MODELS = {  # published name -> (which work folder, run in it, the training script's arguments that made it)
+    "cd": ("ablation", "cd-s0", "--loss cd --seed 0"),
+    "emd": ("ablation", "emd-s0", "--loss emd --seed 0"),
+    "swd": ("ablation", "swd-s0", "--loss swd --seed 0"),
+    "ring": ("ablation", "ring-s0", "--model ring --seed 0"),
+    "punet": ("comparison", "punet-s0", "--model punet --seed 0"),
+    "3pu": ("comparison", "3pu-s0", "--model 3pu --seed 0"),
+    "pugan": ("comparison", "pugan-s0", "--model pugan --seed 0"),
+    "autoencoder/fcae-cd": ("comparison", "fcae-cd-s0", "--model fcae --loss cd --seed 0"),
+    "autoencoder/fcae-emd": ("comparison", "fcae-emd-s0", "--model fcae --loss emd --seed 0"),
+    "autoencoder/fcae-swd": ("comparison", "fcae-swd-s0", "--model fcae --loss swd --seed 0"),
 }
 
 
@@ -30,36 +41,47 @@ def start_line(log):
 
 
 def main(argv):
-    work = argv[0] if argv else "build/ablation-reference"
+    works = {"ablation": argv[0] if argv else "build/ablation-reference",
+             "comparison": argv[1] if len(argv) > 1 else "build/comparison"}
+    scripts = {"ablation": "scripts/train_ablation.sh", "comparison": "scripts/train_comparison.sh"}
+    pcdist = os.environ.get("PCDIST", "build/cli/pcdist")
     out = "results/models"
-    os.makedirs(out, exist_ok=True)
+    os.makedirs(os.path.join(out, "autoencoder"), exist_ok=True)
     rows = []
-    for name, (run, args) in MODELS.items():
-        src = os.path.join(work, run + ".pt")
+    for name, (which, run, args) in MODELS.items():
+        src = os.path.join(works[which], run + ".pt")
         if not os.path.exists(src):
-            raise SystemExit(f"publish_models: {src} not found (train it: bash scripts/train_ablation.sh)")
-        shutil.copyfile(src, os.path.join(out, name + ".pt"))
-        shutil.copyfile(src + ".jsonl", os.path.join(out, name + ".pt.jsonl"))
+            raise SystemExit(f"publish_models: {src} not found (train it: bash {scripts[which]})")
+        dst = os.path.join(out, name + ".pt")
+        if which == "comparison":
+            subprocess.run([pcdist, "upsample", "export", "--model", src, "--out", dst], check=True, capture_output=True)
+        else:
+            shutil.copyfile(src, dst)
+        shutil.copyfile(src + ".jsonl", dst + ".jsonl")
         s = start_line(src + ".jsonl")
-        size = os.path.getsize(src) / 1e6
+        size = os.path.getsize(dst) / 1e6
         if name == "ring":
             what = f"ring refiner (hidden {s['options']['hidden']}, {s['options']['epochs']} epochs)"
             cmd = f"pcdist upsample train --model ring --data {s['data']} --seed {s['seed']} --threads 1 --out {name}.pt"
         else:
             c = s["config"]
-            what = (f"reference network, config `{c['name']}` ({c['patch_points']} -> {2 * c['patch_points']} points, "
+            arch = {"points": "reference network", "punet": "PU-Net", "3pu": "3PU (one 2x unit)", "pugan": "PU-GAN (generator and discriminator)",
+                    "fcae": "PointNetFCAE autoencoder"}[c.get("model", "points")]
+            what = (f"{arch}, config `{c['name']}` ({c['patch_points']} -> {2 * c['patch_points']} points, "
                     f"base {c['base']}, {c['epochs']} epochs), loss `{s['loss']}`")
             cmd = (f"pcdist upsample train --config {c['name']} --data {s['data']} --resume {args} --threads 1 "
                    f"--out {name}.pt")
         rows.append(f"| `{name}.pt` | {what} | `{cmd}` | `{s['revision']}` | `{s['data']}` | {size:.2f} MB |")
-    text = ["# Pretrained upsamplers (seed 0 of the loss ablation)", "",
-            f"Copied from `{work}` by `/usr/bin/python3 scripts/publish_models.py {work}` after "
-            "`bash scripts/train_ablation.sh` (which runs each command below, on one thread). Each `NAME.pt.jsonl` is the "
+    text = ["# Pretrained models (seed 0 of the loss ablation and of the comparison)", "",
+            f"Copied from `{works['ablation']}` and `{works['comparison']}` by `/usr/bin/python3 scripts/publish_models.py "
+            f"{works['ablation']} {works['comparison']}` after `bash scripts/train_ablation.sh` and "
+            "`bash scripts/train_comparison.sh` (which run each command below, on one thread; the comparison's models "
+            "through `pcdist upsample export`, without their optimiser state). Each `NAME.pt.jsonl` is the "
             "model's full training log (its first line: revision, configuration, data, seed). Held out from all "
             "training: KITTI 000006 and 000007 and simulated streets 7 and 8.", "",
             "```sh",
             "build/cli/pcdist decimate scan.bin low.bin                               # a 64-ring scan -> its even rings",
-            "build/cli/pcdist upsample run --model results/models/swd.pt low.bin out.bin  # any model here, no training",
+            "build/cli/pcdist upsample run --model results/models/swd.pt low.bin out.bin  # any upsampler here, no training",
             "```", "",
             "| file | model | command | revision | data | size |", "|---|---|---|---|---|---|"] + rows
     with open(os.path.join(out, "README.md"), "w") as f:

@@ -2,6 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <iterator>
+#include <string>
 #include <fstream>
 #include <vector>
 
@@ -102,6 +105,15 @@ TEST_F(UpsampleCommand, BaselinesTrainWithTheirPublishedLossAndRun) {
   const auto a = run_cli("upsample train --model fcae --loss swd --config smoke --data sim:3 --epochs 1 --out '" + file("ae.pt") + "'");
   ASSERT_EQ(a.exit_code, 0) << a.err;
   expect_bad("run --model '" + file("ae.pt") + "' '" + file("low.ply") + "' '" + file("o.ply") + "'", "is an autoencoder");
+  // export drops the optimiser state: a smaller file that upsamples exactly as the original
+  const auto x = run_cli("upsample export --model '" + file("3pu.pt") + "' --out '" + file("3pu_small.pt") + "'");
+  ASSERT_EQ(x.exit_code, 0) << x.err;
+  EXPECT_LT(std::filesystem::file_size(file("3pu_small.pt")), std::filesystem::file_size(file("3pu.pt")) / 2);
+  const auto r2 = run_cli("upsample run --model '" + file("3pu_small.pt") + "' '" + file("low.ply") + "' '" + file("up_3pu_small.ply") + "'");
+  ASSERT_EQ(r2.exit_code, 0) << r2.err;
+  std::ifstream fa(file("up_3pu.ply"), std::ios::binary), fb(file("up_3pu_small.ply"), std::ios::binary);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(fa), {}), std::string(std::istreambuf_iterator<char>(fb), {}));
+  expect_bad("export --model '" + file("3pu.pt") + "'", "--out OUT.pt are required");
   const auto b = run_cli("upsample bench --config smoke --model pugan --points 64 --repeats 1 --format json");
   ASSERT_EQ(b.exit_code, 0) << b.err;
   EXPECT_NE(b.out.find("\"model\": \"pugan\""), std::string::npos) << b.out;

@@ -1,11 +1,15 @@
 #include "pcdist/upsampler/evaluation.hpp"
 
+#include <algorithm>
 #include <filesystem>
+#include <limits>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
+#include "pcdist/evaluate/precision_recall.hpp"
 #include "pcdist/lidar/point_file.hpp"
+#include "pcdist/upsampler/baseline_losses.hpp"
 #include "pcdist/metrics/metric_spec.hpp"
 #include "pcdist/upsampler/checkpoint.hpp"
 #include "pcdist/upsampler/input_normalizer.hpp"
@@ -14,6 +18,28 @@
 #include "pcdist/upsampler/training.hpp"
 
 namespace pcdist::upsampler {
+
+namespace {
+struct LineRecall {
+  double f = 0, dropped = 0, kept = 0;
+};
+
+/// F-score and the recalls of the target's kept rows (0 .. n_kept-1) and dropped rows at tau, brute force.
+LineRecall fscore_and_line_recall(const Cloud& pred, const Cloud& target, Eigen::Index n_kept, double tau) {
+  std::vector<double> p2t(static_cast<std::size_t>(pred.rows()), std::numeric_limits<double>::infinity());
+  std::vector<double> t2p(static_cast<std::size_t>(target.rows()), std::numeric_limits<double>::infinity());
+  for (Eigen::Index i = 0; i < pred.rows(); ++i)
+    for (Eigen::Index j = 0; j < target.rows(); ++j) {
+      const double d = (pred.row(i) - target.row(j)).cast<double>().squaredNorm();
+      p2t[static_cast<std::size_t>(i)] = std::min(p2t[static_cast<std::size_t>(i)], d);
+      t2p[static_cast<std::size_t>(j)] = std::min(t2p[static_cast<std::size_t>(j)], d);
+    }
+  std::vector<char> dropped(static_cast<std::size_t>(target.rows()), 0), kept(static_cast<std::size_t>(target.rows()), 1);
+  for (Eigen::Index j = n_kept; j < target.rows(); ++j) dropped[static_cast<std::size_t>(j)] = 1, kept[static_cast<std::size_t>(j)] = 0;
+  return {evaluate::precision_recall(p2t, t2p, tau).f, evaluate::fraction_within(t2p, tau, &dropped).value_or(0.0),
+          evaluate::fraction_within(t2p, tau, &kept).value_or(0.0)};
+}
+}  // namespace
 
 PatchScores score_patch(const Cloud& pred, const Cloud& target, const Eigen::Vector3d& centre, double scale,
                         const BeamLines* beams) {
@@ -28,8 +54,16 @@ PatchScores score_patch(const Cloud& pred, const Cloud& target, const Eigen::Vec
   s.hd_m = s.hd * scale;
   s.emd_m = s.emd * scale;
   s.swd_m = s.swd * scale;
+  const InputNormalizer normalizer{centre, scale};
+  const auto lines = fscore_and_line_recall(normalizer.invert(pred), normalizer.invert(target), target.rows() / 2, 0.1);
+  s.f_01 = lines.f, s.kept_recall_01 = lines.kept, s.dropped_recall_01 = lines.dropped;
+  auto as_tensor = [](const Cloud& c) {
+    return torch::from_blob(const_cast<float*>(c.data()), {1, c.rows(), 3}, torch::kFloat);
+  };
+  s.uniform = uniform_loss(as_tensor(pred)).item<double>();
+  s.uniform_target = uniform_loss(as_tensor(target)).item<double>();
   if (beams) {
-    const auto f = scanline_fidelity(InputNormalizer{centre, scale}.invert(pred), *beams);
+    const auto f = scanline_fidelity(normalizer.invert(pred), *beams);
     s.fidelity = f.mean;
     s.off_line = f.off_line;
     s.coverage = coverage(pred, target);
@@ -41,7 +75,9 @@ namespace {
 nlohmann::json to_json(const PatchScores& s) {
   return {{"cd", s.cd},         {"hd", s.hd},         {"emd", s.emd},           {"swd", s.swd},
           {"cd_m2", s.cd_m},    {"hd_m", s.hd_m},     {"emd_m", s.emd_m},       {"swd_m", s.swd_m},
-          {"fidelity", s.fidelity}, {"off_line", s.off_line}, {"coverage", s.coverage}};
+          {"fidelity", s.fidelity}, {"off_line", s.off_line}, {"coverage", s.coverage},
+          {"f_0.1", s.f_01}, {"kept_recall_0.1", s.kept_recall_01}, {"dropped_recall_0.1", s.dropped_recall_01},
+          {"uniform", s.uniform}, {"uniform_target", s.uniform_target}};
 }
 
 void dump(const std::string& dir, const std::string& name, const Cloud& metres) {
@@ -96,6 +132,8 @@ nlohmann::json evaluate_model(const EvalOptions& o) {
     sum.cd += s.cd, sum.hd += s.hd, sum.emd += s.emd, sum.swd += s.swd;
     sum.cd_m += s.cd_m, sum.hd_m += s.hd_m, sum.emd_m += s.emd_m, sum.swd_m += s.swd_m;
     sum.fidelity += s.fidelity, sum.off_line += s.off_line, sum.coverage += s.coverage;
+    sum.f_01 += s.f_01, sum.kept_recall_01 += s.kept_recall_01, sum.dropped_recall_01 += s.dropped_recall_01;
+    sum.uniform += s.uniform, sum.uniform_target += s.uniform_target;
     if (!o.dump_dir.empty() && static_cast<int>(i) == o.dump_patch) {
       dump(o.dump_dir, "input", p.input_points);
       dump(o.dump_dir, "output", normalizer(p).invert(pred));
@@ -104,7 +142,8 @@ nlohmann::json evaluate_model(const EvalOptions& o) {
   }
   const double k = static_cast<double>(pairs.size());
   PatchScores mean{sum.cd / k,       sum.hd / k,       sum.emd / k,      sum.swd / k,      sum.cd_m / k,  sum.hd_m / k,
-                   sum.emd_m / k,    sum.swd_m / k,    sum.fidelity / k, sum.off_line / k, sum.coverage / k};
+                   sum.emd_m / k,    sum.swd_m / k,    sum.fidelity / k, sum.off_line / k, sum.coverage / k,
+                   sum.f_01 / k,     sum.kept_recall_01 / k, sum.dropped_recall_01 / k, sum.uniform / k, sum.uniform_target / k};
   // the ground truth's own fidelity (how well the fitted beams describe the real points)
   double gt_fidelity = 0;
   for (const auto& p : pairs)
@@ -135,7 +174,11 @@ nlohmann::json evaluate_model(const EvalOptions& o) {
                    "spacing): 0 on scan lines, 0.25 uniform, 0.5 half-way (lower is better)"},
       {"off_line", "fraction of output points more than 0.25 beam spacings from every scan line"},
       {"coverage", "fraction of target points with an output point within the target's median nearest-neighbour "
-                   "spacing (higher is better)"}};
+                   "spacing (higher is better)"},
+      {"f_0.1", "F-score at 0.1 m (metres)"},
+      {"kept_recall_0.1", "fraction of the target's kept-ring points with an output point within 0.1 m"},
+      {"dropped_recall_0.1", "fraction of the target's dropped-ring points with an output point within 0.1 m"},
+      {"uniform", "PU-GAN's uniform term of the output (normalised; uniform_target: of the target), lower = more uniform"}};
   return out;
 }
 

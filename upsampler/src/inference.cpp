@@ -105,6 +105,14 @@ Cloud upsample_scan(const std::string& model, const Cloud& scan, const std::vect
   return out;
 }
 
+void export_model(const std::string& checkpoint, const std::string& out) {
+  if (is_ring_refiner(checkpoint))
+    throw std::runtime_error(fmt::format("{}: a ring refiner checkpoint has no optimiser state to drop", checkpoint));
+  CheckpointMeta meta;
+  const PatchModelPtr net = load_model(checkpoint, &meta);
+  save_checkpoint(out, *net, nullptr, meta);
+}
+
 ForwardBenchmark benchmark_forward(const UpsamplerConfig& config, std::int64_t points, int repeats, int threads) {
   set_threads(threads);
   torch::manual_seed(0);
@@ -124,8 +132,9 @@ ForwardBenchmark benchmark_forward(const UpsamplerConfig& config, std::int64_t p
   b.config = config.name;
   b.points = points;
   b.seconds = t[t.size() / 2];
-  b.parameters = parameter_count(*net);
-  b.megabytes = parameter_megabytes(*net);
+  b.parameters = 0;  // what runs at inference: a GAN's discriminator does not
+  for (const auto& p : net->generator_parameters()) b.parameters += p.numel();
+  b.megabytes = static_cast<double>(b.parameters) * 4.0 / 1e6;
   b.threads = at::get_num_threads();
   return b;
 }

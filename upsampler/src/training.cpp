@@ -25,7 +25,6 @@
 #include "pcdist/upsampler/losses.hpp"
 #include "pcdist/upsampler/network.hpp"
 #include "pcdist/upsampler/objective.hpp"
-#include "pcdist/upsampler/baseline_losses.hpp"
 
 namespace pcdist::upsampler {
 
@@ -54,28 +53,6 @@ std::uint64_t mix(std::uint64_t a, std::uint64_t b) {
   return z ^ (z >> 31);
 }
 
-struct LineRecall {
-  double f = 0, dropped = 0, kept = 0;
-};
-
-/// F-score and the recall of the dropped-ring and of the kept-ring points at tau metres of one patch: pred
-/// and target in metres, the target's rows 0 .. n-1 its kept-ring points and n .. 2n-1 its dropped-ring
-/// points (lidar::Patch::full). Brute-force nearest neighbours.
-LineRecall fscore_and_line_recall(const Cloud& pred, const Cloud& target, Eigen::Index n_kept, double tau) {
-  std::vector<double> p2t(static_cast<std::size_t>(pred.rows()), std::numeric_limits<double>::infinity());
-  std::vector<double> t2p(static_cast<std::size_t>(target.rows()), std::numeric_limits<double>::infinity());
-  for (Eigen::Index i = 0; i < pred.rows(); ++i)
-    for (Eigen::Index j = 0; j < target.rows(); ++j) {
-      const double d = (pred.row(i) - target.row(j)).cast<double>().squaredNorm();
-      p2t[static_cast<std::size_t>(i)] = std::min(p2t[static_cast<std::size_t>(i)], d);
-      t2p[static_cast<std::size_t>(j)] = std::min(t2p[static_cast<std::size_t>(j)], d);
-    }
-  std::vector<char> dropped(static_cast<std::size_t>(target.rows()), 0), kept(static_cast<std::size_t>(target.rows()), 1);
-  for (Eigen::Index j = n_kept; j < target.rows(); ++j) dropped[static_cast<std::size_t>(j)] = 1, kept[static_cast<std::size_t>(j)] = 0;
-  return {evaluate::precision_recall(p2t, t2p, tau).f, evaluate::fraction_within(t2p, tau, &dropped).value_or(0.0),
-          evaluate::fraction_within(t2p, tau, &kept).value_or(0.0)};
-}
-
 }  // namespace
 
 nlohmann::json validate_pairs(PatchModel& net, const std::vector<PatchPair>& pairs, const LossOptions& loss) {
@@ -87,12 +64,8 @@ nlohmann::json validate_pairs(PatchModel& net, const std::vector<PatchPair>& pai
     const Cloud p = to_cloud(pred, 0);
     const auto s = score_patch(p, pairs[i].target, pairs[i].centre, pairs[i].scale, nullptr);
     cd += s.cd, hd += s.hd, emd += s.emd, swd += s.swd;
-    const InputNormalizer normalizer{pairs[i].centre, pairs[i].scale};
-    const auto r = fscore_and_line_recall(normalizer.invert(p), normalizer.invert(pairs[i].target), pairs[i].input.rows(), 0.1);
-    f += r.f, dropped += r.dropped, kept += r.kept;
-    const auto target = torch::from_blob(const_cast<float*>(pairs[i].target.data()), {1, pairs[i].target.rows(), 3}, torch::kFloat);
-    uniform += uniform_loss(pred).item<double>();
-    uniform_target += uniform_loss(target).item<double>();
+    f += s.f_01, dropped += s.dropped_recall_01, kept += s.kept_recall_01;
+    uniform += s.uniform, uniform_target += s.uniform_target;
     loss_sum += metric_loss(p, pairs[i].target, loss);
   }
   net.train();

@@ -24,6 +24,10 @@ struct PatchScores {
   double cd_m = 0, hd_m = 0, emd_m = 0, swd_m = 0;  ///< metres (cd: m^2 = cd * scale^2; others * scale; scale: the input's)
   double fidelity = 0, off_line = 0;                ///< scan-line fidelity (beams given), beam spacings
   double coverage = 0;                              ///< fraction of target points covered
+  /// At 0.1 m (in metres): F-score, and the recall of the target's kept-ring rows (0 .. n-1) and dropped-ring
+  /// rows (n .. 2n-1, lidar::Patch::full): the fraction of them with a predicted point within 0.1 m.
+  double f_01 = 0, kept_recall_01 = 0, dropped_recall_01 = 0;
+  double uniform = 0, uniform_target = 0;           ///< PU-GAN's uniform term (baseline_losses.hpp) of prediction and target
 };
 
 /// Scores a prediction against its target. cd squared; emd auction (relative gap 1e-3) with #pred = #target;
@@ -31,6 +35,7 @@ struct PatchScores {
 /// the others times scale; fidelity is measured on InputNormalizer{centre, scale}.invert(prediction).
 /// @param prediction, target normalised, #prediction = #target = 2n
 /// @param centre, scale the input's normaliser (PatchPair::centre, PatchPair::scale), metres
+/// F-score and line recalls by brute-force nearest neighbours in metres; uniform terms on the normalised clouds.
 /// @param beams if null, fidelity and coverage are not computed (validation during training)
 /// @throws std::invalid_argument from pcdist::metrics for empty, non-finite or unequal-size clouds
 PatchScores score_patch(const Cloud& prediction, const Cloud& target, const Eigen::Vector3d& centre, double scale,

@@ -42,10 +42,15 @@ struct ForwardBenchmark {
   std::string config;
   std::int64_t points = 0;       ///< input points per patch
   double seconds = 0.0;          ///< median forward time of one patch (no gradient)
-  std::int64_t parameters = 0;
+  std::int64_t parameters = 0;   ///< those inference uses (PatchModel::generator_parameters: a GAN's discriminator excluded)
   double megabytes = 0.0;        ///< float32 parameters, 10^6 bytes
   int threads = 0;
 };
+
+/// Copies a trained patch-model checkpoint without its optimiser state (what inference needs; a third of the
+/// size for Adam): the same header and parameters. @throws std::runtime_error naming the file when it is not
+/// a patch-model checkpoint (a ring refiner has no optimiser state to drop) or cannot be written.
+void export_model(const std::string& checkpoint, const std::string& out);
 
 /// Times the forward pass of a freshly initialised network of `config` on one `points`-point patch
 /// (median of `repeats` after one warm-up).

@@ -1,0 +1,124 @@
+#!/usr/bin/python3
+"""The PointNet autoencoder experiment (issue 12): PointNetFCAE trained with CD, EMD and SWD, scored on held-out KITTI.
+
+    /usr/bin/python3 scripts/autoencoder.py --pcdist BIN --kitti DIR --models DIR --out results/autoencoder.md \
+        --figure plots/autoencoder.png
+
+--models holds fcae-cd.pt, fcae-emd.pt, fcae-swd.pt (or fcae-<loss>-s0.pt), trained by scripts/train_comparison.sh
+(`pcdist upsample train --model fcae --loss L --config reference`: 2048-point patches in, 2048 points out). Each is
+scored by `pcdist upsample eval --data kitti:DIR --split val --patches 16` on the held-out scans 000006 and
+000007 (32 patches, the same for every model): CD, EMD, SWD (normalised patch units), F-score and the recall of the
+kept- and dropped-ring points at 0.1 m, scan-line fidelity, coverage, and PU-GAN's uniform term (the target's
+own value beside it). Intervals: 95 % percentile bootstrap over the patches (4000 resamples, seed 0); paired
+differences between losses on the same patches. The figure shows one held-out patch (eval's patch 0) and the
+three reconstructions, top-down.
+"""
+import argparse
+import json
+import os
+import subprocess
+import tempfile
+
+import numpy as np
+
+from table_support import revision
+
+LOSSES = ("cd", "emd", "swd")
+COLUMNS = [  # per-patch key, label, format, higher is better
+    ("cd", "CD", "{:.5f}", False), ("emd", "EMD", "{:.4f}", False), ("swd", "SWD", "{:.4f}", False),
+    ("f_0.1", "F@0.1 m", "{:.3f}", True), ("kept_recall_0.1", "kept R@0.1", "{:.3f}", True),
+    ("dropped_recall_0.1", "dropped R@0.1", "{:.3f}", True), ("fidelity", "fidelity (beam spacings)", "{:.3f}", False),
+    ("coverage", "coverage", "{:.3f}", True), ("uniform", "uniform term", "{:.2f}", False),
+]
+
+
+def interval(values, rng):
+    means = [np.mean(values[rng.integers(0, len(values), len(values))]) for _ in range(4000)]
+    return float(np.mean(values)), [float(np.percentile(means, 2.5)), float(np.percentile(means, 97.5))]
+
+
+def cell(mean_ci, fmt, signed=False):
+    f = ("{:+" + fmt[2:]) if signed else fmt
+    m, (lo, hi) = mean_ci
+    return f"{f.format(m)} [{f.format(lo)}, {f.format(hi)}]"
+
+
+def model_file(models, loss):
+    for name in (f"fcae-{loss}.pt", f"fcae-{loss}-s0.pt"):
+        if os.path.exists(os.path.join(models, name)):
+            return os.path.join(models, name)
+    raise SystemExit(f"autoencoder: no fcae-{loss}.pt in {models} (train it: bash scripts/train_comparison.sh)")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    for name in ("--pcdist", "--kitti", "--models", "--out", "--figure"):
+        ap.add_argument(name, required=True)
+    args = ap.parse_args()
+    evals, dumps = {}, {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for loss in LOSSES:
+            dump = os.path.join(tmp, loss)
+            out = subprocess.run([args.pcdist, "upsample", "eval", "--model", model_file(args.models, loss), "--data",
+                                  f"kitti:{args.kitti}", "--split", "val", "--patches", "16", "--format", "json",
+                                  "--dump", dump, "--dump-patch", "0", "--threads", "2"],
+                                 capture_output=True, text=True, check=True)
+            evals[loss] = json.loads(out.stdout)
+            dumps[loss] = {k: np.loadtxt(os.path.join(dump, k + ".xyz"), ndmin=2)[:, :3] for k in ("output", "target")}
+        draw(dumps, args.figure)
+    rng = np.random.default_rng(0)
+    per = {loss: {k: np.array([p[k] for p in evals[loss]["per_patch"]]) for k, *_ in COLUMNS + [("uniform_target",)]}
+           for loss in LOSSES}
+    n = len(per["cd"]["cd"])
+    summary = {loss: {k: interval(per[loss][k], rng) for k, *_ in COLUMNS} for loss in LOSSES}
+    target_uniform = interval(per["cd"]["uniform_target"], rng)
+    diffs = {f"{a} - cd": {k: interval(per[a][k] - per["cd"][k], rng) for k, *_ in COLUMNS} for a in ("emd", "swd")}
+    diffs["swd - emd"] = {k: interval(per["swd"][k] - per["emd"][k], rng) for k, *_ in COLUMNS}
+    rev = revision()
+    size = evals["cd"]["points_out"]
+    lines = ["# PointNetFCAE: what CD, EMD and SWD make an autoencoder reconstruct", "",
+             f"Made by `/usr/bin/python3 scripts/autoencoder.py --pcdist {args.pcdist} --kitti {args.kitti} --models "
+             f"{args.models} --out {args.out} --figure {args.figure}` at revision `{rev}`.", "",
+             f"PointNetFCAE (fcae.hpp: PointNet encoder to a 128-d code, fully connected decoder to {size} points) trained "
+             f"with each loss by the same protocol (config `reference`: 864 steps of 4 patches, KITTI 000000-000005 + "
+             f"simulated streets 1-6, seed 0), scored on {n} held-out patches of KITTI 000006 and 000007 ({size} points "
+             f"each: the kept rings are rows 0-{size // 2 - 1} of the target, the dropped rings {size // 2}-{size - 1}; CD, EMD, SWD in "
+             "normalised patch units, recalls in metres). Mean [95 % bootstrap interval over patches]. Higher is "
+             f"better for F, recalls, coverage; lower for the rest. The ground truth's own uniform term: "
+             f"{cell(target_uniform, '{:.2f}')}.", "",
+             "| loss | " + " | ".join(c[1] for c in COLUMNS) + " |", "|---|" + "---|" * len(COLUMNS)]
+    for loss in LOSSES:
+        lines.append(f"| {loss} | " + " | ".join(cell(summary[loss][k], f) for k, _, f, _ in COLUMNS) + " |")
+    lines += ["", "Paired differences (same patches):", "", "| difference | " + " | ".join(c[1] for c in COLUMNS) + " |",
+              "|---|" + "---|" * len(COLUMNS)]
+    for name, d in diffs.items():
+        lines.append(f"| {name} | " + " | ".join(cell(d[k], f, True) for k, _, f, _ in COLUMNS) + " |")
+    lines += ["", f"![reconstructions]({os.path.relpath(args.figure, os.path.dirname(args.out))})", ""]
+    with open(args.out, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    with open(os.path.splitext(args.out)[0] + ".json", "w") as f:
+        json.dump({"revision": rev, "patches": n, "summary": summary, "paired": diffs,
+                   "uniform_target": target_uniform}, f, indent=1)
+    print(f"autoencoder: wrote {args.out} and {args.figure}")
+
+
+def draw(dumps, out):
+    target = dumps["cd"]["target"]
+    centre, radius = target.mean(axis=0), np.max(np.linalg.norm(target[:, :2] - target[:, :2].mean(axis=0), axis=1))
+    panels = [("ground truth (the input)", target)] + [(f"{loss}-trained reconstruction", dumps[loss]["output"]) for loss in LOSSES]
+    with tempfile.TemporaryDirectory() as tmp:
+        script = ["set terminal pngcairo size 1680,440 font ',10'", f"set output '{out}'",
+                  f"set multiplot layout 1,4 title 'PointNetFCAE on a held-out KITTI patch ({len(target)} points, top-down, metres)'",
+                  "set size ratio -1", "unset key", "set tics font ',8'",
+                  f"set xrange [{centre[0] - radius:.2f}:{centre[0] + radius:.2f}]",
+                  f"set yrange [{centre[1] - radius:.2f}:{centre[1] + radius:.2f}]"]
+        for i, (name, cloud) in enumerate(panels):
+            data = os.path.join(tmp, f"{i}.txt")
+            np.savetxt(data, cloud, fmt="%.3f")
+            script += [f"set title '{name}'", f"plot '{data}' using 1:2 with points pt 7 ps 0.15 lc rgb '#1f4e79'"]
+        script.append("unset multiplot")
+        subprocess.run(["gnuplot"], input="\n".join(script), text=True, check=True)
+
+
+if __name__ == "__main__":
+    main()

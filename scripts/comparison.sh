@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# The comparison table with every seed (issue 12): scores the baselines trained by scripts/train_comparison.sh
+# (punet, 3pu, pugan: build/comparison/<model>-s<seed>.pt) and ours from the ablation (scripts/train_ablation.sh:
+# build/ablation-reference/{cd,swd,ring}-s<seed>.pt) on the held-out KITTI scans with scripts/evaluate_ablation.sh,
+# then writes the table (scripts/comparison_table.py).
+#   scripts/comparison.sh [KITTI_DIR]     (default ../shared/data/kitti)
+# Writes results/comparison_seeds.{md,json} and results/comparison_seeds/{eval,logs}/. (The main job writes
+# results/comparison.{md,json} and plots/comparison.png from the committed seed-0 models in results/models.)
+# Environment: PCDIST_BUILD_DIR, ABLATION (default build/ablation-reference), COMPARISON (default build/comparison).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+kitti=${1:-../shared/data/kitti}
+build=${PCDIST_BUILD_DIR:-build}
+ablation=${ABLATION:-build/ablation-reference}
+comparison=${COMPARISON:-build/comparison}
+models=build/comparison-models
+rm -rf "$models" && mkdir -p "$models"
+link() {  # link RUN.pt and its log into the models folder, when the run finished all its epochs
+  local src=$1
+  [[ -f $src && -f $src.jsonl ]] || return 0
+  grep -q '"epoch":12,' "$src.jsonl" || { [[ $src == */ring-* ]] || { echo "comparison: $src not finished, left out" >&2; return 0; }; }
+  ln -s "$(realpath "$src")" "$models/$(basename "$src")"
+  ln -s "$(realpath "$src.jsonl")" "$models/$(basename "$src").jsonl"
+}
+for f in "$ablation"/{cd,swd,ring}-s[0-9].pt "$comparison"/{punet,3pu,pugan}-s[0-9].pt; do link "$f"; done
+TABLE=0 bash scripts/evaluate_ablation.sh "$kitti" "$models" results/comparison_seeds.md
+/usr/bin/python3 scripts/comparison_table.py --evals results/comparison_seeds/eval --logs results/comparison_seeds/logs \
+  --pcdist "$build/cli/pcdist" --command "bash scripts/comparison.sh $kitti" \
+  --out results/comparison_seeds.md --json results/comparison_seeds.json
