@@ -115,15 +115,22 @@ double naive_repulsion(const Batch& x, std::int64_t k, double h) {
 }
 
 // `truncated`: how many nearest-neighbour terms fell beyond delta
-double naive_truncated_chamfer(const Batch& x, const Batch& y, double delta, int* truncated = nullptr) {
+double naive_truncated_chamfer(const Batch& x, const Batch& y, double delta, int* truncated = nullptr, bool relative = false) {
   double total = 0;
   int cut = 0;
   const auto one_side = [&](const Batch& from, const Batch& to, std::int64_t s) {
-    double sum = 0;
+    std::vector<double> nearest;
     for (std::int64_t i = 0; i < from.n; ++i) {
       double best = std::numeric_limits<double>::infinity();
       for (std::int64_t j = 0; j < to.n; ++j) best = std::min(best, std::pow(dist(from, s, i, to, j), 2));
-      if (best <= delta)
+      nearest.push_back(best);
+    }
+    double mean = 0;
+    for (const double d : nearest) mean += d / static_cast<double>(nearest.size());
+    const double threshold = relative ? delta * mean : delta;
+    double sum = 0;
+    for (const double best : nearest) {
+      if (best <= threshold)
         sum += best;
       else
         ++cut;
@@ -154,42 +161,50 @@ std::vector<std::int64_t> naive_fps(const Batch& x, std::int64_t s, std::int64_t
 
 struct UniformOracle {
   double value = 0;
-  std::size_t largest_ball = 0;
-  bool cap_reached = false;  // some ball held at least as many points as the implementation's cap K
+  std::size_t largest_ball = 0;  // the most points found within r_p of a seed
+  bool padded = false;           // some ball held fewer than n^ points (padded with its nearest point)
 };
 
+/// The released-code form of baseline_losses.hpp, written out: seeds by FPS, each ball the n^ nearest points
+/// within r_p padded with the nearest, the mean nearest-other-entry distance against sqrt(pi p / n^).
 UniformOracle naive_uniform(const Batch& x, std::int64_t m, const std::vector<double>& fractions) {
   UniformOracle o;
+  if (m == 0) m = std::max<std::int64_t>(1, x.n / 20);
   for (std::int64_t s = 0; s < x.b; ++s) {
     const auto seeds = naive_fps(x, s, m);
     double patch = 0;
+    int used = 0;
     for (const double p : fractions) {
-      const double r = std::sqrt(p), expected = static_cast<double>(x.n) * p;
-      const auto cap = std::min(x.n, static_cast<std::int64_t>(std::ceil(3.0 * expected)) + 8);
+      const auto count = std::min(x.n, std::max<std::int64_t>(2, static_cast<std::int64_t>(std::floor(static_cast<double>(x.n) * p))));
+      ++used;
+      const double r = std::sqrt(p), spacing = std::sqrt(std::numbers::pi * p / static_cast<double>(count));
       double sum = 0;
       for (const std::int64_t seed : seeds) {
+        std::vector<std::pair<double, std::int64_t>> by_distance;
+        for (std::int64_t i = 0; i < x.n; ++i) by_distance.push_back({dist(x, s, i, x, seed), i});
+        std::sort(by_distance.begin(), by_distance.end());
         std::vector<std::int64_t> ball;
-        for (std::int64_t i = 0; i < x.n; ++i)
-          if (dist(x, s, i, x, seed) <= r) ball.push_back(i);
-        const double size = static_cast<double>(ball.size());
-        o.largest_ball = std::max(o.largest_ball, ball.size());
-        o.cap_reached = o.cap_reached || static_cast<std::int64_t>(ball.size()) >= cap;
-        const double imbalance = (size - expected) * (size - expected) / expected;
-        double clutter = 0;
-        if (ball.size() >= 2) {
-          const double spacing = std::sqrt(2.0 * std::numbers::pi * r * r / (size * std::sqrt(3.0)));
-          for (const std::int64_t a : ball) {
-            double nearest = std::numeric_limits<double>::infinity();
-            for (const std::int64_t c : ball)
-              if (c != a) nearest = std::min(nearest, dist(x, s, a, x, c));
-            clutter += (nearest - spacing) * (nearest - spacing) / spacing;
-          }
+        std::size_t inside = 0;
+        for (const auto& [d, i] : by_distance)
+          if (d <= r) ++inside;
+        o.largest_ball = std::max(o.largest_ball, inside);
+        for (std::int64_t t = 0; t < count; ++t) {
+          const auto& [d, i] = by_distance[static_cast<std::size_t>(t)];
+          ball.push_back(d <= r ? i : by_distance[0].second);
         }
-        sum += imbalance * clutter;
+        o.padded = o.padded || static_cast<std::int64_t>(inside) < count;
+        double mean = 0;
+        for (std::size_t a = 0; a < ball.size(); ++a) {
+          double nearest = std::numeric_limits<double>::infinity();
+          for (std::size_t c = 0; c < ball.size(); ++c)
+            if (c != a) nearest = std::min(nearest, std::sqrt(std::pow(dist(x, s, ball[a], x, ball[c]), 2) + 1e-12));
+          mean += nearest / static_cast<double>(ball.size());
+        }
+        sum += (mean - spacing) * (mean - spacing) / spacing;
       }
-      patch += sum / static_cast<double>(m);
+      patch += std::pow(100.0 * p, 2) * sum / static_cast<double>(m);
     }
-    o.value += patch / static_cast<double>(fractions.size());
+    o.value += patch / static_cast<double>(used);
   }
   o.value /= static_cast<double>(x.b);
   return o;
@@ -294,6 +309,17 @@ TEST(BaselineLosses, TruncatedChamferHandComputedOutlier) {
   EXPECT_NEAR(truncated_chamfer(further, q, 0.05).item<double>(), 0.03, 1e-7);  // the outlier adds nothing
 }
 
+TEST(BaselineLosses, RelativeTruncationMatchesNaiveLoops) {
+  // clustered predictions against a spread target: some far points on both sides exceed 2x the mean
+  const auto x = clustered_points(2, 30, 21, 0.05), y = ball_points(2, 26, 22);
+  int cut = 0;
+  const double expected = naive_truncated_chamfer(x, y, 2.0, &cut, /*relative=*/true);
+  EXPECT_GT(cut, 0);
+  expect_relative(truncated_chamfer(tensor(x), tensor(y), 2.0, /*relative=*/true).item<double>(), expected);
+  expect_gradient(x, [&](const torch::Tensor& t) { return truncated_chamfer(t, tensor(y), 2.0, true); },
+                  [&](const Batch& z) { return naive_truncated_chamfer(z, y, 2.0, nullptr, true); });
+}
+
 TEST(BaselineLosses, TruncatedChamferGradientMatchesFiniteDifferences) {
   const auto x = ball_points(2, 20, 6), y = ball_points(2, 24, 7);
   expect_gradient(x, [&](const torch::Tensor& t) { return truncated_chamfer(t, tensor(y), 0.05); },
@@ -311,18 +337,20 @@ TEST(BaselineLosses, UniformMatchesNaiveLoops) {
   const std::vector<Case> cases = {
       {disk_points(2, 40, 8), 8, {0.05, 0.1, 0.2}},
       {disk_points(2, 200, 9), 16, {0.004, 0.006, 0.008, 0.010, 0.012}},
-      {clustered_points(2, 30, 10, 0.05), 30, {0.01, 0.03}},  // every point a seed
+      {clustered_points(2, 30, 10, 0.05), 30, {0.1, 0.3}},  // every point a seed
   };
+  bool padded = false;
   for (const auto& c : cases) {
     const auto o = naive_uniform(c.x, c.seeds, c.fractions);
-    ASSERT_FALSE(o.cap_reached);  // S_j not truncated by the implementation's cap
+    padded = padded || o.padded;
     EXPECT_GE(o.largest_ball, 3u);
     EXPECT_GT(o.value, 0.0);
     expect_relative(uniform_loss(tensor(c.x), c.seeds, c.fractions).item<double>(), o.value);
   }
-  const auto x = disk_points(2, 200, 9);
+  EXPECT_TRUE(padded);  // the padding rule is exercised
+  const auto x = disk_points(1, 600, 12);
   expect_relative(uniform_loss(tensor(x)).item<double>(),
-                  naive_uniform(x, 32, {0.004, 0.006, 0.008, 0.010, 0.012}).value);  // the defaults
+                  naive_uniform(x, 0, {0.004, 0.006, 0.008, 0.010, 0.012}).value);  // the defaults: N / 20 seeds
 }
 
 TEST(BaselineLosses, UniformGradientMatchesFiniteDifferences) {
@@ -338,7 +366,7 @@ TEST(BaselineLosses, GradientsFiniteForDuplicatePoints) {
   x[0][4][1] = 0.1f;
   x[0][5][2] = 0.5f;  // points 0, 1, 2 coincide
   x.requires_grad_(true);
-  (repulsion_loss(x, 2, 0.03) + uniform_loss(x, 3, {0.05, 0.2})).backward();
+  (repulsion_loss(x, 2, 0.03) + uniform_loss(x, 3, {0.4, 0.6})).backward();
   EXPECT_TRUE(torch::isfinite(x.grad()).all().item<bool>());
 }
 
@@ -360,7 +388,7 @@ TEST(BaselineLosses, DoubleInputGivesFloatScalar) {
   const std::vector<std::pair<torch::Tensor, torch::Tensor>> results = {
       {repulsion_loss(f), repulsion_loss(d)},
       {truncated_chamfer(f, f.flip(1) * 0.9, 0.1), truncated_chamfer(d, d.flip(1) * 0.9, 0.1)},
-      {uniform_loss(f, 8, {0.05}), uniform_loss(d, 8, {0.05})},
+      {uniform_loss(f, 8, {0.1}), uniform_loss(d, 8, {0.1})},
       {lsgan_generator_loss(f), lsgan_generator_loss(d)},
       {lsgan_discriminator_loss(f, f), lsgan_discriminator_loss(d, d)},
   };
@@ -403,7 +431,8 @@ TEST(BaselineLosses, UniformRejectsBadInputs) {
   const auto x = torch::rand({2, 10, 3});
   expect_invalid([&] { uniform_loss(torch::rand({1, 2, 10, 3})); }, "uniform_loss", "points");
   expect_invalid([&] { uniform_loss(torch::rand({2, 10, 2}), 4); }, "uniform_loss", "points");
-  expect_invalid([&] { uniform_loss(x, 0); }, "uniform_loss", "seeds");
+  expect_invalid([&] { uniform_loss(x, -1); }, "uniform_loss", "seeds");
+  expect_invalid([&] { uniform_loss(torch::rand({1, 1, 3})); }, "uniform_loss", "N >= 2");
   expect_invalid([&] { uniform_loss(x, 11); }, "uniform_loss", "seeds");
   expect_invalid([&] { uniform_loss(x, 4, {}); }, "uniform_loss", "fractions");
   expect_invalid([&] { uniform_loss(x, 4, {0.0}); }, "uniform_loss", "fractions");

@@ -135,7 +135,9 @@ TEST(Baselines, CheckpointsRoundTripThroughLoadModel) {
     const auto a = net->named_parameters(), b = back->named_parameters();
     ASSERT_EQ(a.size(), b.size()) << m;
     for (const auto& item : a) EXPECT_TRUE(torch::equal(item.value(), b[item.key()])) << m << " " << item.key();
-    if (m == "pugan") EXPECT_NE(dynamic_cast<PuGanImpl*>(back.get()), nullptr);
+    if (m == "pugan") {
+      EXPECT_NE(dynamic_cast<PuGanImpl*>(back.get()), nullptr);
+    }
     auto other = smoke(m == "punet" ? "3pu" : "punet");
     const auto wrong = make_model(other);
     EXPECT_THROW(load_checkpoint(path, *wrong, nullptr), std::runtime_error) << m;

@@ -75,7 +75,7 @@ torch::Tensor repulsion_loss(const torch::Tensor& points, std::int64_t k, double
   return (-torch::sqrt(d2 + kSqrtEpsilon) * torch::exp(-d2 / (h * h))).mean();
 }
 
-torch::Tensor truncated_chamfer(const torch::Tensor& prediction, const torch::Tensor& target, double delta) {
+torch::Tensor truncated_chamfer(const torch::Tensor& prediction, const torch::Tensor& target, double delta, bool relative) {
   constexpr const char* fn = "truncated_chamfer";
   const auto x = checked_points(prediction, fn, "prediction");
   const auto y = checked_points(target, fn, "target");
@@ -90,9 +90,10 @@ torch::Tensor truncated_chamfer(const torch::Tensor& prediction, const torch::Te
     x_to_y = d.argmin(2);
     y_to_x = d.argmin(1);
   }
-  const auto side = [delta](const torch::Tensor& from, const torch::Tensor& to, const torch::Tensor& nearest) {
+  const auto side = [delta, relative](const torch::Tensor& from, const torch::Tensor& to, const torch::Tensor& nearest) {
     const auto d2 = (from - gather_points(to, nearest)).pow(2).sum(2);  // B x |from|
-    return (d2 * (d2.detach() <= delta).to(d2.dtype())).mean(1);
+    const auto threshold = relative ? delta * d2.detach().mean(1, /*keepdim=*/true) : torch::full({1, 1}, delta, d2.options());
+    return (d2 * (d2.detach() <= threshold).to(d2.dtype())).mean(1);
   };
   return (side(x, y, x_to_y) + side(y, x, y_to_x)).mean();
 }
@@ -101,7 +102,9 @@ torch::Tensor uniform_loss(const torch::Tensor& points, std::int64_t seeds, cons
   constexpr const char* fn = "uniform_loss";
   const auto p = checked_points(points, fn, "points");
   const auto b = p.size(0), n = p.size(1);
-  if (seeds < 1 || seeds > n) fail(fn, fmt::format("seeds must be in [1, N], got {} for N = {}", seeds, n));
+  if (n < 2) fail(fn, fmt::format("points must hold N >= 2 points per patch, got {}", n));
+  if (seeds == 0) seeds = std::max<std::int64_t>(1, n / 20);
+  if (seeds < 1 || seeds > n) fail(fn, fmt::format("seeds must be 0 or in [1, N], got {} for N = {}", seeds, n));
   if (fractions.empty()) fail(fn, "fractions must not be empty");
   for (const double f : fractions)
     if (!(f > 0.0 && f < 1.0)) fail(fn, fmt::format("fractions must each lie in (0, 1), got {}", f));
@@ -117,33 +120,28 @@ torch::Tensor uniform_loss(const torch::Tensor& points, std::int64_t seeds, cons
     seed_distance = selection_distances(gather_points(p, index.to(p.device())), p);
   }
   auto total = torch::zeros({}, p.options());
+  int used = 0;
   for (const double f : fractions) {
-    const double expected = static_cast<double>(n) * f;  // n^
-    const auto cap = std::min(n, static_cast<std::int64_t>(std::ceil(3.0 * expected)) + 8);  // K (header)
-    torch::Tensor ball, member, count, partner;  // B x M x K, B x M x K, B x M, B x M x K
+    const auto count = std::min(n, std::max<std::int64_t>(2, static_cast<std::int64_t>(std::floor(static_cast<double>(n) * f))));  // n^
+    torch::Tensor group, partner;  // B x M x n^ (point indices), B x M x n^ (nearest other entry)
     {
       torch::NoGradGuard no_grad;
-      const auto [dist, idx] = seed_distance.topk(cap, /*dim=*/2, /*largest=*/false, /*sorted=*/true);
-      ball = idx;
-      member = dist <= std::sqrt(f);
-      count = member.sum(2);
-      const auto g = gather_points(p.detach(), ball).reshape({b * seeds, cap, 3});
-      auto d = selection_distances(g, g).view({b, seeds, cap, cap});
-      d.masked_fill_(~(member.unsqueeze(3) & member.unsqueeze(2)), std::numeric_limits<float>::infinity());
+      const auto [dist, idx] = seed_distance.topk(count, /*dim=*/2, /*largest=*/false, /*sorted=*/true);
+      group = torch::where(dist <= std::sqrt(f), idx, idx.select(2, 0).unsqueeze(2).expand_as(idx));
+      const auto g = gather_points(p.detach(), group).reshape({b * seeds, count, 3});
+      auto d = selection_distances(g, g).view({b, seeds, count, count});
       d.diagonal(0, 2, 3).fill_(std::numeric_limits<float>::infinity());
-      partner = d.argmin(3);  // nearest other member (meaningless, and masked below, for non-members)
+      partner = d.argmin(3);
     }
-    const auto g = gather_points(p, ball);  // B x M x K x 3
+    const auto g = gather_points(p, group);  // B x M x n^ x 3
     const auto nearest = g.gather(2, partner.unsqueeze(3).expand({-1, -1, -1, 3}));
-    const auto dk = torch::sqrt((g - nearest).pow(2).sum(3) + kSqrtEpsilon);
-    const auto size = count.to(torch::kFloat);
-    const auto spacing = torch::sqrt(size.reciprocal() * (2.0 * std::numbers::pi * f / std::sqrt(3.0))).unsqueeze(2);
-    const auto keep = (member & (count >= 2).unsqueeze(2)).to(torch::kFloat);
-    const auto clutter = ((dk - spacing).pow(2) / spacing * keep).sum(2);
-    const auto imbalance = (size - expected).pow(2) / expected;
-    total = total + (imbalance * clutter).mean();
+    const auto dk = torch::sqrt((g - nearest).pow(2).sum(3) + kSqrtEpsilon);  // B x M x n^
+    const double spacing = std::sqrt(std::numbers::pi * f / static_cast<double>(count));
+    const auto per_ball = (dk.mean(2) - spacing).pow(2) / spacing;  // B x M
+    total = total + std::pow(100.0 * f, 2) * per_ball.mean();
+    ++used;
   }
-  return total / static_cast<double>(fractions.size());
+  return total / static_cast<double>(used);
 }
 
 torch::Tensor lsgan_generator_loss(const torch::Tensor& fake_scores) {

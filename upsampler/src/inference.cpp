@@ -67,7 +67,13 @@ Cloud upsample_scan(const std::string& model, const Cloud& scan, const std::vect
     }
     patches.push_back(std::move(members));
   }
+  // Which patch's output a point of the result comes from. Row-tied models (output row 2j + s derived from
+  // input point j: points, 3pu) keep rows 2j, 2j + 1 of the patch that owns input point j. PU-Net and PU-GAN
+  // regress absolute coordinates under EMD, which ignores row order: an output row is kept by the patch that
+  // owns the input point nearest to it, so overlapping patches neither leave holes nor double points.
+  const bool row_tied = meta.config.model == "points" || meta.config.model == "3pu";
   Cloud out(2 * N, 3);
+  std::vector<Eigen::Vector3f> merged;
   torch::NoGradGuard no_grad;
   const int batch = 8;
   for (std::size_t p0 = 0; p0 < patches.size(); p0 += batch) {
@@ -88,6 +94,19 @@ Cloud upsample_scan(const std::string& model, const Cloud& scan, const std::vect
     const auto pred = net->forward(torch::cat(rows, 0));
     for (std::size_t p = p0; p < p1; ++p) {
       const Cloud metres = normalizers[p - p0].invert(to_cloud(pred, static_cast<std::int64_t>(p - p0)));
+      if (!row_tied) {
+        for (Eigen::Index r = 0; r < metres.rows(); ++r) {
+          Eigen::Index nearest = 0;
+          float best = std::numeric_limits<float>::infinity();
+          for (Eigen::Index j = 0; j < n; ++j) {
+            const float dj = (scan.row(patches[p][static_cast<std::size_t>(j)]) - metres.row(r)).squaredNorm();
+            if (dj < best) best = dj, nearest = j;
+          }
+          if (owner[static_cast<std::size_t>(patches[p][static_cast<std::size_t>(nearest)])] == static_cast<int>(p))
+            merged.emplace_back(metres.row(r).transpose());
+        }
+        continue;
+      }
       for (Eigen::Index j = 0; j < n; ++j) {
         const Eigen::Index m = patches[p][static_cast<std::size_t>(j)];
         if (owner[static_cast<std::size_t>(m)] != static_cast<int>(p)) continue;
@@ -95,6 +114,10 @@ Cloud upsample_scan(const std::string& model, const Cloud& scan, const std::vect
         out.row(2 * m + 1) = metres.row(2 * j + 1);
       }
     }
+  }
+  if (!row_tied) {
+    out.resize(static_cast<Eigen::Index>(merged.size()), 3);
+    for (std::size_t r = 0; r < merged.size(); ++r) out.row(static_cast<Eigen::Index>(r)) = merged[r].transpose();
   }
   if (stats) {
     stats->patches = static_cast<int>(patches.size());

@@ -14,7 +14,7 @@ Objective generator_objective(PatchModel& model, const torch::Tensor& prediction
   };
   const auto& m = model.config.model;
   if (m == "3pu") {
-    add("truncated_cd", 1.0, truncated_chamfer(prediction, target, kTruncationDelta));
+    add("truncated_cd", 1.0, truncated_chamfer(prediction, target, kCounterOutlierFactor, /*relative=*/true));
     return o;
   }
   add(loss.metric, 1.0, point_cloud_loss(prediction, target, loss));

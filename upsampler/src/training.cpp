@@ -140,7 +140,7 @@ TrainSummary train_upsampler(const TrainOptions& o) {
   torch::manual_seed(o.seed);
   const PatchModelPtr net = make_model(config);
   torch::optim::Adam adam(net->generator_parameters(), torch::optim::AdamOptions(config.learning_rate));
-  std::unique_ptr<torch::optim::Adam> critic_adam;  // a GAN's discriminator: its own optimiser, the same schedule
+  std::unique_ptr<torch::optim::Adam> critic_adam;  // a GAN's discriminator: its own optimiser, a tenth of the learning rate
   if (net->discriminator())
     critic_adam = std::make_unique<torch::optim::Adam>(net->discriminator()->parameters(), torch::optim::AdamOptions(config.learning_rate));
   CheckpointMeta meta{config, o.loss, 0, 0, o.seed, o.data.describe(), o.loss_options, code_revision(), 0.0};
@@ -206,12 +206,14 @@ TrainSummary train_upsampler(const TrainOptions& o) {
       for (auto& group : adam.param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
       const auto prediction = net->forward(input);
       if (critic_adam) {  // the discriminator's step on this batch, then the generator's against it
-        for (auto& group : critic_adam->param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+        for (auto& group : critic_adam->param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(0.1 * lr);
         critic_adam->zero_grad();
         const auto critic_value = discriminator_objective(*net, prediction, target);
         critic_value.backward();
         critic_adam->step();
         critic_sum += critic_value.item<double>();
+        if (!std::isfinite(critic_sum))
+          throw std::runtime_error(fmt::format("train: the discriminator's loss is {} at step {} (epoch {})", critic_sum, meta.step, epoch + 1));
       }
       adam.zero_grad();
       const auto objective = generator_objective(*net, prediction, target, loss);

@@ -29,21 +29,27 @@ torch::Tensor repulsion_loss(const torch::Tensor& points, std::int64_t k = 4, do
 ///   xi(d) = d if d <= delta else 0
 /// so a far outlier (a prediction further than sqrt(delta) from the target, or a target point no
 /// prediction reaches) contributes neither value nor gradient.
-/// @param prediction B x M x 3, @param target B x K x 3, M, K >= 1, @param delta > 0 (squared distance)
-torch::Tensor truncated_chamfer(const torch::Tensor& prediction, const torch::Tensor& target, double delta);
+/// With `relative`, the threshold of each side of each patch is delta times that side's mean squared nearest
+/// distance (3PU's counter-outlier rule: an outlier is far relative to the patch's own spacing).
+/// @param prediction B x M x 3, @param target B x K x 3, M, K >= 1, @param delta > 0 (squared distance, or a
+///   factor when relative)
+torch::Tensor truncated_chamfer(const torch::Tensor& prediction, const torch::Tensor& target, double delta,
+                                bool relative = false);
 
-/// PU-GAN's uniform term of one patch P (N points), over the area fractions `fractions` (p):
-///   seeds: M points of P by farthest point sampling (first index 0);
-///   for each p and seed j: S_j = points of P within r_p = sqrt(p) of seed j (the seed included),
-///     n^ = N p (expected count), U_imb(S_j) = (|S_j| - n^)^2 / n^,
-///     d_k = distance of the k-th point of S_j to its nearest other point of S_j,
-///     d^ = sqrt(2 pi r_p^2 / (|S_j| sqrt(3))) (the spacing of |S_j| points on a hexagonal grid of a disk of radius r_p),
-///     U_clutter(S_j) = sum_k (d_k - d^)^2 / d^ (0 when |S_j| < 2);
-///   L_uni(P) = sum_p (1/M) sum_j U_imb(S_j) U_clutter(S_j) / |fractions|
-/// S_j is searched among the K = min(N, ceil(3 n^) + 8) points nearest to seed j (cost O(M (N + K^2)) per
-/// patch and fraction), so the cap truncates S_j to its K nearest members when more than K points fall in the ball.
-/// @param points B x N x 3, @param seeds 1 <= M <= N, @param fractions each in (0, 1)
-torch::Tensor uniform_loss(const torch::Tensor& points, std::int64_t seeds = 32,
+/// PU-GAN's uniform term of one patch P (N points), over the area fractions `fractions` (p), as PU-GAN's
+/// released training code computes it (the paper's formula, with an imbalance factor and a sum over each
+/// ball, differs in scale: the published weight lambda_uni = 10 belongs to this form):
+///   seeds: M points of P by farthest point sampling (first index 0); M = `seeds`, or floor(N / 20) (at least 1)
+///     when `seeds` is 0;
+///   for each p, n^ = floor(N p) (at least 2, at most N: PU-GAN's patches are large enough never to need the
+///     bounds), and each seed j: S_j = the n^ points of P nearest to seed j within
+///     r_p = sqrt(p), padded with the nearest one to n^ entries when fewer lie in the ball (a padded entry is
+///     a duplicate, at distance 0 from its copy: a sparse ball is penalised through its short distances);
+///     d_k = distance of entry k of S_j to its nearest other entry, L = sqrt(pi r_p^2 / n^) (the spacing of n^
+///     points on a square grid of the disk), U_j = (mean_k d_k - L)^2 / L;
+///   L_uni(P) = mean over the p of (100 p)^2 mean_j U_j.
+/// @param points B x N x 3, N >= 2, @param seeds 0 or 1 <= M <= N, @param fractions each in (0, 1)
+torch::Tensor uniform_loss(const torch::Tensor& points, std::int64_t seeds = 0,
                            const std::vector<double>& fractions = {0.004, 0.006, 0.008, 0.010, 0.012});
 
 /// The least-squares GAN objectives (Mao et al., ICCV 2017), on discriminator scores (any shape, mean over

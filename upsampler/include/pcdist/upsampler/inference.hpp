@@ -25,7 +25,10 @@ struct UpsampleStats {
 /// nearest to it, and its two outputs (network rows 2j, 2j+1 of its position j) are taken from that patch
 /// only. Output rows 2i, 2i+1 come from input row i: exactly 2 N points. For N = n the one patch is the
 /// whole scan in its order, so the output is what `eval` predicts for a pair with these input points.
-/// A ring-refiner checkpoint (ring_refiner.hpp) is run by refine_scan instead: N + new points, not 2N.
+/// PU-Net and PU-GAN (absolute coordinates, rows not tied to input points): each output point is kept by the
+/// patch that owns its nearest input point, so the result has about, not exactly, 2 N points.
+/// An autoencoder (fcae) is refused. A ring-refiner checkpoint (ring_refiner.hpp) is run by refine_scan
+/// instead: N + new points, not 2N.
 /// A model of base interp gets each point's interp partner (interp_partners, dataset.hpp) computed on the
 /// whole scan, as in training.
 /// @param scan N by 3, metres, N >= n

@@ -4,10 +4,12 @@
 /// input's normalised frame):
 ///   points, fcae  the loss metric (losses.hpp), any metric of metric_specs()
 ///   punet         EMD + 0.01 L_rep (k 4, h 0.03): PU-Net's alpha = 0.01 and h = 0.03
-///   3pu           the counter-outlier Chamfer distance, delta = kTruncationDelta
-///   pugan         EMD + 0.1 L_uni + 0.01 L_rep + 0.005 L_gan: PU-GAN's lambda_rec 100, lambda_uni 10,
-///                 lambda_gan 0.5 divided by 100, plus PU-Net's repulsion
-/// (baseline_losses.hpp for the terms). A GAN also has the discriminator's objective, minimised in its own step.
+///   3pu           the counter-outlier Chamfer distance, relative threshold kCounterOutlierFactor
+///   pugan         EMD + 0.1 L_uni + 0.01 L_rep + 0.005 L_gan: PU-GAN's lambda_rec 100, lambda_uni 10 (for the
+///                 uniform term of its released code, baseline_losses.hpp), lambda_gan 0.5, divided by 100;
+///                 the repulsion is PU-Net's (PU-GAN's code uses a hinge form at weight 1 / 100 of EMD's)
+/// (baseline_losses.hpp for the terms). A GAN also has the discriminator's objective, minimised in its own step
+/// (training.cpp: one discriminator step per generator step, at a tenth of the learning rate, as PU-GAN).
 
 #include <map>
 #include <string>
@@ -19,10 +21,12 @@
 
 namespace pcdist::upsampler {
 
-/// 3PU's truncation threshold in squared normalised units: a prediction farther than 0.1 patch radii
-/// from every target point (or a target point that far from every prediction) is an outlier. 3PU states
-/// no value for lidar patches; this one is an assumption, fixed before any training.
-inline constexpr double kTruncationDelta = 0.01;
+/// 3PU's counter-outlier threshold, relative (truncated_chamfer): a point whose squared nearest distance
+/// exceeds this factor times its side's mean is an outlier. 3PU's released training code sets the factor per
+/// 2x level, large for the first; one 2x unit here uses 100, so only gross outliers are cut. (A first run with
+/// an absolute threshold of 0.01 squared patch radii cut the dropped-ring targets, whose distance to the kept
+/// rings is 0.14-0.2 patch radii, and was stopped after 5 of 12 epochs; it is not in the results.)
+inline constexpr double kCounterOutlierFactor = 100.0;
 
 struct Objective {
   torch::Tensor total;                  ///< what the generator's optimiser minimises (0-dim)
