@@ -9,7 +9,7 @@
 
 #include <fmt/format.h>
 
-#include "pcdist/upsampler/fps.hpp"
+#include "pcdist/upsampler/grouping.hpp"
 
 namespace pcdist::upsampler {
 namespace {
@@ -108,17 +108,7 @@ torch::Tensor uniform_loss(const torch::Tensor& points, std::int64_t seeds, cons
   if (fractions.empty()) fail(fn, "fractions must not be empty");
   for (const double f : fractions)
     if (!(f > 0.0 && f < 1.0)) fail(fn, fmt::format("fractions must each lie in (0, 1), got {}", f));
-  torch::Tensor seed_distance;  // B x M x N
-  {
-    torch::NoGradGuard no_grad;
-    const auto host = p.detach().to(torch::kCPU).contiguous();
-    auto index = torch::empty({b, seeds}, torch::kLong);
-    for (std::int64_t s = 0; s < b; ++s) {
-      const auto chosen = farthest_point_sampling(host[s].data_ptr<float>(), n, seeds, 0);
-      std::copy(chosen.begin(), chosen.end(), index[s].data_ptr<std::int64_t>());
-    }
-    seed_distance = selection_distances(gather_points(p, index.to(p.device())), p);
-  }
+  const auto seed_distance = selection_distances(gather_points(p, sample_farthest(p.to(torch::kCPU), seeds).to(p.device())), p);  // B x M x N
   auto total = torch::zeros({}, p.options());
   int used = 0;
   for (const double f : fractions) {

@@ -1,12 +1,9 @@
 #include "pcdist/upsampler/fcae.hpp"
+#include "pcdist/upsampler/pointwise.hpp"
 
 #include <fmt/format.h>
 
 namespace pcdist::upsampler {
-namespace {
-torch::nn::Conv1d pointwise(std::int64_t in, std::int64_t out) { return torch::nn::Conv1d(torch::nn::Conv1dOptions(in, out, 1)); }
-}  // namespace
-
 PointNetFcaeImpl::PointNetFcaeImpl(const UpsamplerConfig& c) : PatchModel(c) {
   if (c.patch_points < 1) throw std::invalid_argument("pcdist::upsampler::PointNetFcae: patch_points must be >= 1");
   enc1 = register_module("enc1", pointwise(3, 64));

@@ -1,4 +1,5 @@
 #include "pcdist/upsampler/network.hpp"
+#include "pcdist/upsampler/pointwise.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,9 +12,6 @@
 
 namespace pcdist::upsampler {
 namespace {
-torch::nn::Conv1d pointwise(std::int64_t in, std::int64_t out) {
-  return torch::nn::Conv1d(torch::nn::Conv1dOptions(in, out, 1));
-}
 std::vector<std::int64_t> shape(const torch::Tensor& t) { return t.sizes().vec(); }
 }  // namespace
 

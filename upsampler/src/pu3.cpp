@@ -1,10 +1,7 @@
 #include "pcdist/upsampler/pu3.hpp"
+#include "pcdist/upsampler/pointwise.hpp"
 
 namespace pcdist::upsampler {
-namespace {
-torch::nn::Conv1d pointwise(std::int64_t in, std::int64_t out) { return torch::nn::Conv1d(torch::nn::Conv1dOptions(in, out, 1)); }
-}  // namespace
-
 Pu3Impl::Pu3Impl(const UpsamplerConfig& c) : PatchModel(c) {
   features = register_module("features", DenseFeatures(DenseFeaturesOptions{}));
   expand1 = register_module("expand1", pointwise(features->out_channels + 1, 64));

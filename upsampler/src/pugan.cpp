@@ -1,8 +1,8 @@
 #include "pcdist/upsampler/pugan.hpp"
+#include "pcdist/upsampler/pointwise.hpp"
 
 namespace pcdist::upsampler {
 namespace {
-torch::nn::Conv1d pointwise(std::int64_t in, std::int64_t out) { return torch::nn::Conv1d(torch::nn::Conv1dOptions(in, out, 1)); }
 constexpr std::int64_t kChannels = 64;
 }  // namespace
 

@@ -1,4 +1,5 @@
 #include "pcdist/upsampler/punet.hpp"
+#include "pcdist/upsampler/pointwise.hpp"
 
 #include <fmt/format.h>
 
@@ -7,8 +8,6 @@
 
 namespace pcdist::upsampler {
 namespace {
-torch::nn::Conv1d pointwise(std::int64_t in, std::int64_t out) { return torch::nn::Conv1d(torch::nn::Conv1dOptions(in, out, 1)); }
-torch::nn::Conv2d shared(std::int64_t in, std::int64_t out) { return torch::nn::Conv2d(torch::nn::Conv2dOptions(in, out, 1)); }
 constexpr std::array<std::array<std::int64_t, 3>, 4> kSaWidths{{{16, 16, 32}, {32, 32, 64}, {64, 64, 128}, {128, 128, 256}}};
 constexpr std::int64_t kFpWidth = 32, kBranchHidden = 64, kBranchOut = 32, kRecHidden = 32;
 }  // namespace
@@ -19,7 +18,7 @@ PuNetImpl::PuNetImpl(const UpsamplerConfig& c) : PatchModel(c) {
     std::vector<torch::nn::Conv2d> mlp;
     std::int64_t width = 3 + in;
     for (std::size_t j = 0; j < 3; ++j) {
-      mlp.push_back(register_module(fmt::format("sa{}_{}", l + 1, j), shared(width, kSaWidths[l][j])));
+      mlp.push_back(register_module(fmt::format("sa{}_{}", l + 1, j), pointwise_grouped(width, kSaWidths[l][j])));
       width = kSaWidths[l][j];
     }
     sa.push_back(std::move(mlp));

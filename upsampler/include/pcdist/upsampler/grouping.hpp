@@ -19,9 +19,10 @@ torch::Tensor gather_rows(const torch::Tensor& rows, const torch::Tensor& index)
 /// @return B x C x M x k.
 torch::Tensor gather_columns(const torch::Tensor& features, const torch::Tensor& index);
 
-/// Ball query as PointNet++ samples it: for each centre, its k nearest points of `xyz`;
-/// neighbours farther than `radius` are replaced by the nearest one (so every group has k members, and a
-/// sparse region repeats its nearest point instead of reaching far away).
+/// Ball query: for each centre, its k nearest points of `xyz`; neighbours farther than `radius` are replaced
+/// by the nearest one (so every group has k members, and a sparse region repeats its nearest point instead of
+/// reaching far away). PointNet++ takes the first k points within the radius in index order instead, padded
+/// with the first; nearest-first makes the group independent of the point order.
 /// @param centres B x M x 3, @param xyz B x N x 3, k capped at N @return B x M x k (long)
 torch::Tensor ball_query(const torch::Tensor& centres, const torch::Tensor& xyz, double radius, std::int64_t k);
 

@@ -11,9 +11,10 @@
 ///              Down: each point's 2 copies side by side (B x 128 x N), pointwise [64, 64]
 ///   regression pointwise [32, 3] (PU-GAN: [64, 3]): absolute coordinates (PU-GAN generates extra points and
 ///              keeps r N by FPS; here exactly 2N)
-/// Discriminator (PU-GAN: widths twice these)
-///   pointwise [32, 64]; max-pool, the global feature ++ each point's; pointwise 64; self-attention;
-///   pointwise 128; max-pool; linear [64, 1]: one score per patch (no sigmoid: LSGAN)
+/// Discriminator
+///   pointwise [32, 64]; max-pool, the global feature ++ each point's; pointwise 64 (PU-GAN: none, the
+///   attention sees the 128 channels); self-attention; pointwise 128 (PU-GAN: [128, 256]); max-pool;
+///   linear [64, 1] (PU-GAN: [256, 1]): one score per patch (no sigmoid: LSGAN)
 /// Its published objective is LSGAN + EMD + uniform (+ repulsion), objective.hpp.
 
 #include "pcdist/upsampler/dense_features.hpp"
