@@ -64,25 +64,27 @@ upsampler::DataSpec data_spec(const std::string& text) {
   }
 }
 
+/// The flags every `train` shares: --epochs >= 0, --threads >= 0, --learning-rate in (0, 1) when given.
+void check_training_flags(const UpsampleArgs& a) {
+  if (a.epochs < 0) throw UsageError(fmt::format("--epochs must be >= 0, got {}", a.epochs));
+  if (a.train_threads < 0) throw UsageError(fmt::format("--threads must be >= 0, got {}", a.train_threads));
+  if (a.learning_rate != 0 && !(a.learning_rate > 0 && a.learning_rate < 1))
+    throw UsageError(fmt::format("--learning-rate must be in (0, 1), got {}", a.learning_rate));
+}
+
 /// `train --model ring`: the ring refiner (ring_refiner.hpp), which has its own loss and schedule.
 void train_ring(const UpsampleArgs& a, const CLI::App& cmd) {
   for (const char* flag : {"--loss", "--config", "--loss-option", "--lr-schedule", "--base", "--fixed-directions", "--resume", "--force"})
     if (cmd.count(flag) > 0)
       throw UsageError(fmt::format("{} does not apply to --model ring (its loss is the Huber distance to the dropped "
                                    "rings; it trains in about a minute, so it does not resume)", flag));
-  if (a.epochs < 0) throw UsageError(fmt::format("--epochs must be >= 0, got {}", a.epochs));
-  if (a.train_threads < 0) throw UsageError(fmt::format("--threads must be >= 0, got {}", a.train_threads));
   upsampler::RingRefinerOptions o;
   o.data = data_spec(a.data);
   o.out = a.out;
   o.log = a.log;
   o.seed = a.seed;
   if (a.epochs > 0) o.epochs = a.epochs;
-  if (a.learning_rate != 0) {
-    if (!(a.learning_rate > 0 && a.learning_rate < 1))
-      throw UsageError(fmt::format("--learning-rate must be in (0, 1), got {}", a.learning_rate));
-    o.learning_rate = a.learning_rate;
-  }
+  if (a.learning_rate != 0) o.learning_rate = a.learning_rate;
   o.threads = a.train_threads;
   o.progress = [](const std::string& line) { fmt::print(stderr, "{}\n", line); };
   const auto s = upsampler::train_ring_refiner(o);
@@ -94,6 +96,7 @@ void train_ring(const UpsampleArgs& a, const CLI::App& cmd) {
 
 void train(const UpsampleArgs& a, const CLI::App& cmd) {
   if (a.out.empty()) throw UsageError("--out MODEL.pt is required");
+  check_training_flags(a);
   if (a.network == "ring") return train_ring(a, cmd);
   const auto models = upsampler::model_names();
   if (std::find(models.begin(), models.end(), a.network) == models.end())
@@ -118,7 +121,6 @@ void train(const UpsampleArgs& a, const CLI::App& cmd) {
                                    a.network, published));
     o.loss = published;
   }
-  if (a.epochs < 0) throw UsageError(fmt::format("--epochs must be >= 0, got {}", a.epochs));
   const auto& spec = metrics::find_metric(o.loss);
   for (const auto& item : a.loss_options) {
     const auto eq = item.find('=');
@@ -139,18 +141,13 @@ void train(const UpsampleArgs& a, const CLI::App& cmd) {
       throw UsageError(fmt::format("--lr-schedule must be constant or cosine, got '{}'", a.lr_schedule));
     o.config.lr_schedule = a.lr_schedule;
   }
-  if (a.learning_rate != 0) {
-    if (!(a.learning_rate > 0 && a.learning_rate < 1))
-      throw UsageError(fmt::format("--learning-rate must be in (0, 1), got {}", a.learning_rate));
-    o.config.learning_rate = a.learning_rate;
-  }
+  if (a.learning_rate != 0) o.config.learning_rate = a.learning_rate;
   if (a.fixed_directions) o.config.redraw_directions = false;
   if (!a.base.empty()) {
     if (a.base != "duplicate" && a.base != "interp") throw UsageError(fmt::format("--base must be duplicate or interp, got '{}'", a.base));
     o.config.base = a.base;
   }
   if (a.force && !a.resume) throw UsageError("--force only applies with --resume");
-  if (a.train_threads < 0) throw UsageError(fmt::format("--threads must be >= 0, got {}", a.train_threads));
   o.data = data_spec(a.data);
   o.out = a.out;
   o.log = a.log;

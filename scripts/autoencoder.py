@@ -93,7 +93,7 @@ def main():
               "|---|" + "---|" * len(COLUMNS)]
     for name, d in diffs.items():
         lines.append(f"| {name} | " + " | ".join(cell(d[k], f, True) for k, _, f, _ in COLUMNS) + " |")
-    lines += ["", f"![reconstructions]({os.path.relpath(args.figure, os.path.dirname(args.out))})", ""]
+    lines += ["", f"The reconstructions of one held-out patch: `{args.figure}`.", ""]
     with open(args.out, "w") as f:
         f.write("\n".join(lines) + "\n")
     with open(os.path.splitext(args.out)[0] + ".json", "w") as f:

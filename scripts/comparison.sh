@@ -15,10 +15,10 @@ ablation=${ABLATION:-build/ablation-reference}
 comparison=${COMPARISON:-build/comparison}
 models=build/comparison-models
 rm -rf "$models" && mkdir -p "$models"
-link() {  # link RUN.pt and its log into the models folder, when the run finished all its epochs
-  local src=$1
+link() {  # link RUN.pt and its log into the models folder (a run stopped early is scored at its last epoch;
+  local src=$1  # the table shows its steps)
   [[ -f $src && -f $src.jsonl ]] || return 0
-  grep -q '"epoch":12,' "$src.jsonl" || { [[ $src == */ring-* ]] || { echo "comparison: $src not finished, left out" >&2; return 0; }; }
+  grep -q '"epoch":12,' "$src.jsonl" || [[ $src == */ring-* ]] || echo "comparison: $src stopped before its last epoch" >&2
   ln -s "$(realpath "$src")" "$models/$(basename "$src")"
   ln -s "$(realpath "$src.jsonl")" "$models/$(basename "$src").jsonl"
 }

@@ -40,10 +40,10 @@ def bench(pcdist, model):
     return json.loads(out.stdout)
 
 
-def rows(summary, settings, timing, with_diff):
+def rows(summary, settings, timing, steps, with_diff):
     cols = [m for m in METRICS if m[0] in COLUMNS and any(m[0] in summary[s]["metrics"] for s in settings)]
-    lines = ["| method | seeds | parameters | forward s | " + " | ".join(c[1] for c in cols) + " |",
-             "|---|---|---|---|" + "---|" * len(cols)]
+    lines = ["| method | seeds | steps | parameters | forward s | " + " | ".join(c[1] for c in cols) + " |",
+             "|---|---|---|---|---|" + "---|" * len(cols)]
     for s in settings:
         row, t = summary[s], timing.get(s)
         cells = []
@@ -55,7 +55,7 @@ def rows(summary, settings, timing, with_diff):
             cells.append(text)
         params = f"{t['parameters']:,}" if t else "-"
         forward = f"{t['forward_seconds']:.3f}" if t else "-"
-        lines.append(f"| {METHODS[s][0]} | {','.join(map(str, row['seeds'])) or '-'} | {params} | {forward} | "
+        lines.append(f"| {METHODS[s][0]} | {','.join(map(str, row['seeds'])) or '-'} | {steps.get(s, '-')} | {params} | {forward} | "
                      + " | ".join(cells) + " |")
     return lines
 
@@ -79,6 +79,12 @@ def main():
             timing[s] = {"parameters": b["parameters"], "megabytes": b["megabytes"], "forward_seconds": b["forward_seconds"]}
     runs = sorted({RUN_FILES[(s, seed)] for s in settings for seed in whole[s] if seed >= 0})
     train = {r: training_stats(args.logs, r) for r in runs}
+    steps = {}  # per setting: its runs' optimisation steps ("a-b" when they differ)
+    for s in settings:
+        counts = sorted({train[RUN_FILES[(s, seed)]]["steps"] for seed in whole[s] if seed >= 0
+                         and train.get(RUN_FILES[(s, seed)])})
+        if counts:
+            steps[s] = str(counts[0]) if len(counts) == 1 else f"{counts[0]}-{counts[-1]}"
     rev = revision()
     scans = sorted(next(iter(whole["interp"].values())).keys())
     n_patches = sp["interp"]["units"]
@@ -88,7 +94,8 @@ def main():
              "(`pcdist upsample run`, whole-scan tiling of 1024-point patches), scored against the full scan with "
              "`pcdist evaluate`. Every network was trained by the same protocol: config `reference`, the same data "
              "(KITTI 000000-000005 + simulated streets 1-6), 864 optimisation steps of 4 patches (1024 -> 2048 points), "
-             "Adam 1e-3 with cosine decay, each with its own published objective (scripts/train_comparison.sh; ours: "
+             "Adam 1e-3 with cosine decay over the 864 steps, each with its own published objective; a run stopped "
+             "earlier by the time budget shows its steps (column `steps`) and is not comparable in budget (scripts/train_comparison.sh; ours: "
              "scripts/train_ablation.sh). Metres. Each cell: mean over seeds and held-out units with its 95 % two-way "
              "bootstrap interval; Δ: the paired difference to interp. Parameters: those used at inference (PU-GAN's "
              "discriminator excluded); forward s: one 1024-point patch, one CPU thread, median of 5 "
@@ -96,9 +103,9 @@ def main():
     if missing:
         lines += [f"Not in this table (no evaluation found): {', '.join(missing)}.", ""]
     lines += [f"## The paper's protocol: 8192-point patches ({n_patches} held-out patches)", ""]
-    lines += rows(sp, settings, timing, True)
+    lines += rows(sp, settings, timing, steps, True)
     lines += ["", "## Whole scans", ""]
-    lines += rows(sw, settings, timing, True)
+    lines += rows(sw, settings, timing, steps, True)
     lines += ["", "## Beside the paper's numbers (8192-point patches)", "",
               "The paper's values are copied from its table; ours are the patch-protocol means above. We assume the "
               "paper reports metres on unnormalised patches: its CD and EMD have the magnitude of ours in metres "
@@ -127,7 +134,7 @@ def main():
     with open(args.json, "w") as f:
         json.dump({"revision": rev, "command": args.command, "held_out": scans, "patches": n_patches,
                    "methods": {s: METHODS[s][0] for s in settings}, "whole": sw, "patches_8192": sp,
-                   "timing": timing, "training": train, "paper": PAPER}, f, indent=1)
+                   "timing": timing, "steps": steps, "training": train, "paper": PAPER}, f, indent=1)
     print(f"comparison_table: wrote {args.out} and {args.json}")
 
 

@@ -102,6 +102,15 @@ TEST_F(UpsampleCommand, BaselinesTrainWithTheirPublishedLossAndRun) {
   EXPECT_NE(t.out.find("model 3pu loss cd"), std::string::npos) << t.out;
   const auto r = run_cli("upsample run --model '" + file("3pu.pt") + "' '" + file("low.ply") + "' '" + file("up_3pu.ply") + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  // PU-Net's rows are not tied to input points: the whole scan is merged by nearest input point
+  const auto pn = run_cli("upsample train --model punet --config smoke --data sim:3 --epochs 1 --out '" + file("punet.pt") + "'");
+  ASSERT_EQ(pn.exit_code, 0) << pn.err;
+  const auto rp = run_cli("upsample run --model '" + file("punet.pt") + "' '" + file("low.ply") + "' '" + file("up_punet.xyz") + "'");
+  ASSERT_EQ(rp.exit_code, 0) << rp.err;
+  const auto low = lidar::read_point_file(file("low.ply")), up = lidar::read_point_file(file("up_punet.xyz"));
+  EXPECT_GT(up.points.rows(), low.points.rows());
+  EXPECT_LE(up.points.rows(), 2 * low.points.rows());
+  EXPECT_TRUE(up.points.allFinite());
   const auto a = run_cli("upsample train --model fcae --loss swd --config smoke --data sim:3 --epochs 1 --out '" + file("ae.pt") + "'");
   ASSERT_EQ(a.exit_code, 0) << a.err;
   expect_bad("run --model '" + file("ae.pt") + "' '" + file("low.ply") + "' '" + file("o.ply") + "'", "is an autoencoder");

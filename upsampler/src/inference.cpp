@@ -12,6 +12,7 @@
 
 #include "pcdist/metrics/validation.hpp"
 #include "pcdist/upsampler/checkpoint.hpp"
+#include "pcdist/upsampler/fps.hpp"
 #include "pcdist/upsampler/input_normalizer.hpp"
 #include "pcdist/upsampler/losses.hpp"
 #include "pcdist/upsampler/network.hpp"
@@ -115,9 +116,16 @@ Cloud upsample_scan(const std::string& model, const Cloud& scan, const std::vect
       }
     }
   }
-  if (!row_tied) {
-    out.resize(static_cast<Eigen::Index>(merged.size()), 3);
-    for (std::size_t r = 0; r < merged.size(); ++r) out.row(static_cast<Eigen::Index>(r)) = merged[r].transpose();
+  if (!row_tied) {  // more than 2 N kept (a patch's points crowd its owned centre): farthest point sampling to 2 N
+    Cloud all(static_cast<Eigen::Index>(merged.size()), 3);
+    for (std::size_t r = 0; r < merged.size(); ++r) all.row(static_cast<Eigen::Index>(r)) = merged[r].transpose();
+    if (all.rows() <= 2 * N) {
+      out = std::move(all);
+    } else {
+      const auto keep = farthest_point_sampling(all, 2 * N, 0);
+      out.resize(2 * N, 3);
+      for (Eigen::Index r = 0; r < 2 * N; ++r) out.row(r) = all.row(keep[static_cast<std::size_t>(r)]);
+    }
   }
   if (stats) {
     stats->patches = static_cast<int>(patches.size());

@@ -26,7 +26,8 @@ struct UpsampleStats {
 /// only. Output rows 2i, 2i+1 come from input row i: exactly 2 N points. For N = n the one patch is the
 /// whole scan in its order, so the output is what `eval` predicts for a pair with these input points.
 /// PU-Net and PU-GAN (absolute coordinates, rows not tied to input points): each output point is kept by the
-/// patch that owns its nearest input point, so the result has about, not exactly, 2 N points.
+/// patch that owns its nearest input point, and when more than 2 N are kept, farthest point sampling keeps
+/// 2 N of them (PU-GAN's own way of fixing the count); at most 2 N points.
 /// An autoencoder (fcae) is refused. A ring-refiner checkpoint (ring_refiner.hpp) is run by refine_scan
 /// instead: N + new points, not 2N.
 /// A model of base interp gets each point's interp partner (interp_partners, dataset.hpp) computed on the
