@@ -28,7 +28,7 @@ COLUMNS = [  # per-patch key, label, format, higher is better
     ("cd", "CD", "{:.5f}", False), ("emd", "EMD", "{:.4f}", False), ("swd", "SWD", "{:.4f}", False),
     ("f_0.1", "F@0.1 m", "{:.3f}", True), ("kept_recall_0.1", "kept R@0.1", "{:.3f}", True),
     ("dropped_recall_0.1", "dropped R@0.1", "{:.3f}", True), ("fidelity", "fidelity (beam spacings)", "{:.3f}", False),
-    ("coverage", "coverage", "{:.3f}", True), ("uniform", "uniform term", "{:.2f}", False),
+    ("coverage", "coverage", "{:.3f}", True), ("uniform", "uniform term", "{:.4f}", False),
 ]
 
 
@@ -85,7 +85,7 @@ def main():
              f"each: the kept rings are rows 0-{size // 2 - 1} of the target, the dropped rings {size // 2}-{size - 1}; CD, EMD, SWD in "
              "normalised patch units, recalls in metres). Mean [95 % bootstrap interval over patches]. Higher is "
              f"better for F, recalls, coverage; lower for the rest. The ground truth's own uniform term: "
-             f"{cell(target_uniform, '{:.2f}')}.", "",
+             f"{cell(target_uniform, '{:.4f}')}.", "",
              "| loss | " + " | ".join(c[1] for c in COLUMNS) + " |", "|---|" + "---|" * len(COLUMNS)]
     for loss in LOSSES:
         lines.append(f"| {loss} | " + " | ".join(cell(summary[loss][k], f) for k, _, f, _ in COLUMNS) + " |")

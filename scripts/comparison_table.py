@@ -83,7 +83,9 @@ def main():
     for s in settings:
         counts = sorted({train[RUN_FILES[(s, seed)]]["steps"] for seed in whole[s] if seed >= 0
                          and train.get(RUN_FILES[(s, seed)])})
-        if counts:
+        if s == "ring":  # trained by its own schedule (40 epochs of per-point samples), not 864 patch steps
+            steps[s] = "own schedule"
+        elif counts:
             steps[s] = str(counts[0]) if len(counts) == 1 else f"{counts[0]}-{counts[-1]}"
     rev = revision()
     scans = sorted(next(iter(whole["interp"].values())).keys())

@@ -40,6 +40,15 @@ def start_line(log):
     raise SystemExit(f"publish_models: {log} has no start line")
 
 
+def last_epoch(log):
+    """The last epoch a training log records as finished (0 if none)."""
+    done = 0
+    with open(log) as f:
+        for line in f:
+            done = max(done, json.loads(line).get("epoch", 0))
+    return done
+
+
 def main(argv):
     works = {"ablation": argv[0] if argv else "build/ablation-reference",
              "comparison": argv[1] if len(argv) > 1 else "build/comparison"}
@@ -67,8 +76,10 @@ def main(argv):
             c = s["config"]
             arch = {"points": "reference network", "punet": "PU-Net", "3pu": "3PU (one 2x unit)", "pugan": "PU-GAN (generator and discriminator)",
                     "fcae": "PointNetFCAE autoencoder"}[c.get("model", "points")]
+            done = last_epoch(src + ".jsonl")
+            epochs = f"{c['epochs']} epochs" if done >= c["epochs"] else f"stopped after {done} of {c['epochs']} epochs"
             what = (f"{arch}, config `{c['name']}` ({c['patch_points']} -> {2 * c['patch_points']} points, "
-                    f"base {c['base']}, {c['epochs']} epochs), loss `{s['loss']}`")
+                    f"base {c['base']}, {epochs}), loss `{s['loss']}`")
             cmd = (f"pcdist upsample train --config {c['name']} --data {s['data']} --resume {args} --threads 1 "
                    f"--out {name}.pt")
         rows.append(f"| `{name}.pt` | {what} | `{cmd}` | `{s['revision']}` | `{s['data']}` | {size:.2f} MB |")
