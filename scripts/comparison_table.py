@@ -111,8 +111,9 @@ def main():
     lines += ["", "## Beside the paper's numbers (8192-point patches)", "",
               "The paper's values are copied from its table; ours are the patch-protocol means above. We assume the "
               "paper reports metres on unnormalised patches: its CD and EMD have the magnitude of ours in metres "
-              "(interp: CD 0.04 m², EMD 0.18 m), which no unit-sphere normalisation would give. Its SWD is 20-30x "
-              "ours and cannot be reconciled with ours (p = 1, mean over 100 directions): it is not comparable, and "
+              "(interp: CD 0.04 m², EMD 0.18 m), which no unit-sphere normalisation would give. Its SWD is 10-70x "
+              "ours, by a ratio that differs per method, and cannot be reconciled with ours (p = 1, mean over 100 "
+              "directions): it is not comparable, and "
               "neither are the absolute values in general (other KITTI scans, the paper's full-width networks trained "
               "for 2000 epochs on a GPU, its own EMD and SWD implementations). What can be compared is the ranking.", "",
               "| method | paper CD | paper HD | paper EMD | paper SWD | here CD (m²) | here HD (m) | here EMD (m) | here SWD (m) |",
