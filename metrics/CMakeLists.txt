@@ -17,6 +17,10 @@ target_link_libraries(pcdist_metrics
     $<BUILD_INTERFACE:pcdist_arch> $<BUILD_INTERFACE:pcdist_warnings>)
 # the source list, for the gate's valgrind-runnable copy of this library (bench/gate)
 set(PCDIST_METRICS_SOURCES ${PCDIST_METRICS_SOURCES} PARENT_SCOPE)
+# The auction computes every cost alike on every CPU (same bids on scalar, AVX2 and AVX-512 kernels):
+# no contraction of its scalar a * b + c into fused multiply-adds (GCC contracts by default).
+set(PCDIST_AUCTION_FP_OPTIONS -ffp-contract=off PARENT_SCOPE)
+set_source_files_properties(src/auction_emd.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 # Sinkhorn's streaming log-sum-exp is throughput-bound vector arithmetic: with AVX-512 available
 # (-march=native here), full 512-bit vectors instead of GCC's default 256-bit preference make it
 # ~1.25x faster (measured at N = 4096, one thread). Harmless where 512-bit vectors do not exist.

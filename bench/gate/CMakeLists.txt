@@ -13,6 +13,8 @@ target_compile_options(pcdist_metrics_gate PUBLIC -march=${PCDIST_GATE_ARCH})
 target_compile_definitions(pcdist_metrics_gate PUBLIC ${PCDIST_EIGEN_ABI_DEFINITIONS})  # as pcdist::metrics
 target_link_libraries(pcdist_metrics_gate PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE nanoflann::nanoflann fmt::fmt pcdist_warnings)
+set_source_files_properties(${PROJECT_SOURCE_DIR}/metrics/src/auction_emd.cpp PROPERTIES COMPILE_OPTIONS
+  "${PCDIST_AUCTION_FP_OPTIONS}")  # as in pcdist::metrics (metrics/CMakeLists.txt)
 add_executable(pcdist_gate_probe probe.cpp)
 target_include_directories(pcdist_gate_probe PRIVATE ${PCDIST_VALGRIND_INCLUDE})
 target_link_libraries(pcdist_gate_probe PRIVATE pcdist_metrics_gate pcdist_warnings)

@@ -7,7 +7,7 @@
 #include <string_view>
 #include <vector>
 
-#if defined(__AVX2__) && defined(__FMA__)
+#ifdef __AVX2__
 #include <immintrin.h>
 #define PCDIST_AUCTION_AVX2 1
 #endif
@@ -30,9 +30,13 @@
 // - costs on the fly from a centred structure-of-arrays copy of Y; the bid scan (best and second best
 //   of c_ij + p_j over all j) runs in float (AVX-512 16 lanes / AVX2 8 lanes / scalar), with a double
 //   fallback when eps gets below what float prices can resolve;
-// - from 512 points (AVX-512 builds) Y is split into kd-tree leaves with boxes and minimum prices, and
-//   the scan skips leaves whose bound dist(q, box) + min price cannot beat the second best (exact;
-//   2-3x fewer cost evaluations on uniform and scan-line clouds; turned off when it prunes little);
+// - the same answer on every CPU: every kernel computes c_ij bit for bit alike (d^2 = (dx^2 + dy^2) + dz^2
+//   without fused multiply-adds, this file is built with -ffp-contract=off; a correctly rounded sqrt),
+//   and ties go to the lowest slot, so the scalar, AVX2 and AVX-512 scans return identical bids;
+// - from 512 points Y is split into kd-tree leaves with boxes and minimum prices, and the scan skips
+//   leaves whose bound dist(q, box) + min price cannot beat the second best (exact, so the bids are those
+//   of the full scan; 2-3x fewer cost evaluations on uniform and scan-line clouds; turned off when it
+//   prunes little), on every kernel;
 // - between phases prices are kept and only persons that violate eps-CS for the new eps are released
 //   (a person's best value can only rise while it holds its object, so the others stay happy);
 // - after each phase one full scan computes the dual lower bound
@@ -63,8 +67,13 @@ void validate_options(const AuctionEmdOptions& o) {
         fmt::format("{}: epsilon_factor must be in (0, 1), got {}", kName, o.epsilon_factor));
   }
   if (o.max_bids < 0) {
-    throw std::invalid_argument(fmt::format("{}: max_bids must be >= 0 (0 = unlimited), got {}", kName, o.max_bids));
+    throw std::invalid_argument(fmt::format("{}: max_bids must be >= 0 (0 = the default budget), got {}", kName, o.max_bids));
   }
+}
+
+/// The bid budget over all phases: max_bids, or kDefaultBidsPerPoint per point when it is 0.
+std::int64_t bid_budget(const AuctionEmdOptions& o, Eigen::Index n) {
+  return o.max_bids > 0 ? o.max_bids : kDefaultBidsPerPoint * static_cast<std::int64_t>(n);
 }
 
 /// Where the clouds live: the common centre and bounds used for the rounding margins.
@@ -130,7 +139,26 @@ Bid<T> scan_scalar(const T* yx, const T* yy, const T* yz, const T* p, std::int32
   return {arg, best, second};
 }
 
+/// Folds the bid of a further group of objects into `into` (a lower slot wins a tie, as in one scan).
+template <typename T>
+void merge_bid(Bid<T>& into, const Bid<T>& more) {
+  if (more.w1 < into.w1 || (more.w1 == into.w1 && more.j < into.j)) {
+    into.w2 = std::min({into.w1, into.w2, more.w2});
+    into.w1 = more.w1;
+    into.j = more.j;
+  } else {
+    into.w2 = std::min(into.w2, more.w1);
+  }
+}
+
 #ifdef PCDIST_AUCTION_AVX2
+inline __m256 squared_norm(__m256 dx, __m256 dy, __m256 dz) {
+  return _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(dx, dx), _mm256_mul_ps(dy, dy)), _mm256_mul_ps(dz, dz));
+}
+inline __m256d squared_norm(__m256d dx, __m256d dy, __m256d dz) {
+  return _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), _mm256_mul_pd(dz, dz));
+}
+
 template <typename T>
 Bid<T> reduce_lanes(const T* best, const T* second, const std::int32_t* arg, int lanes) {
   int l = 0;
@@ -163,8 +191,8 @@ Bid<float> scan_avx2(const float* yx, const float* yy, const float* yz, const fl
     __m256 dy1 = _mm256_sub_ps(_mm256_loadu_ps(yy + j + 8), by);
     __m256 dz0 = _mm256_sub_ps(_mm256_loadu_ps(yz + j), bz);
     __m256 dz1 = _mm256_sub_ps(_mm256_loadu_ps(yz + j + 8), bz);
-    __m256 c0 = _mm256_fmadd_ps(dz0, dz0, _mm256_fmadd_ps(dy0, dy0, _mm256_mul_ps(dx0, dx0)));
-    __m256 c1 = _mm256_fmadd_ps(dz1, dz1, _mm256_fmadd_ps(dy1, dy1, _mm256_mul_ps(dx1, dx1)));
+    __m256 c0 = squared_norm(dx0, dy0, dz0);
+    __m256 c1 = squared_norm(dx1, dy1, dz1);
     if constexpr (!Squared) {
       c0 = _mm256_sqrt_ps(c0);
       c1 = _mm256_sqrt_ps(c1);
@@ -194,29 +222,26 @@ Bid<float> scan_avx2(const float* yx, const float* yy, const float* yz, const fl
 }
 
 #ifdef __AVX512F__
-/// float, 2 x 16 lanes (AVX-512); sqrt from rsqrt14 plus one Newton step (error ~2 ulp, inside the
-/// rounding margin); count is a multiple of 32.
+inline __m512 squared_norm(__m512 dx, __m512 dy, __m512 dz) {
+  return _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(dx, dx), _mm512_mul_ps(dy, dy)), _mm512_mul_ps(dz, dz));
+}
+
+/// float, 2 x 16 lanes (AVX-512); count is a multiple of 32.
 template <bool Squared>
 Bid<float> scan_avx512(const float* yx, const float* yy, const float* yz, const float* p, std::int32_t count,
                        float qx, float qy, float qz) {
   const __m512 bx = _mm512_set1_ps(qx), by = _mm512_set1_ps(qy), bz = _mm512_set1_ps(qz);
   const __m512 inf = _mm512_set1_ps(std::numeric_limits<float>::infinity());
-  const __m512 tiny = _mm512_set1_ps(1e-30f), half = _mm512_set1_ps(0.5f);
   __m512 best0 = inf, best1 = inf, sec0 = inf, sec1 = inf;
   __m512i arg0 = _mm512_setzero_si512(), arg1 = _mm512_setzero_si512();
   __m512i idx0 = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
   __m512i idx1 = _mm512_add_epi32(idx0, _mm512_set1_epi32(16));
   const __m512i step = _mm512_set1_epi32(32);
-  const auto root = [&](__m512 d2) {
+  const auto root = [](__m512 d2) {
     if constexpr (Squared) {
       return d2;
     } else {
-      d2 = _mm512_max_ps(d2, tiny);
-      const __m512 r = _mm512_rsqrt14_ps(d2);
-      const __m512 s = _mm512_mul_ps(d2, r);            // ~sqrt(d2)
-      const __m512 h = _mm512_mul_ps(half, r);          // ~1 / (2 sqrt(d2))
-      const __m512 e = _mm512_fnmadd_ps(s, s, d2);      // d2 - s^2
-      return _mm512_fmadd_ps(h, e, s);                  // s + (d2 - s^2) / (2 s)
+      return _mm512_sqrt_ps(d2);
     }
   };
   for (std::int32_t j = 0; j < count; j += 32) {
@@ -226,8 +251,8 @@ Bid<float> scan_avx512(const float* yx, const float* yy, const float* yz, const 
     const __m512 dy1 = _mm512_sub_ps(_mm512_loadu_ps(yy + j + 16), by);
     const __m512 dz0 = _mm512_sub_ps(_mm512_loadu_ps(yz + j), bz);
     const __m512 dz1 = _mm512_sub_ps(_mm512_loadu_ps(yz + j + 16), bz);
-    const __m512 c0 = root(_mm512_fmadd_ps(dz0, dz0, _mm512_fmadd_ps(dy0, dy0, _mm512_mul_ps(dx0, dx0))));
-    const __m512 c1 = root(_mm512_fmadd_ps(dz1, dz1, _mm512_fmadd_ps(dy1, dy1, _mm512_mul_ps(dx1, dx1))));
+    const __m512 c0 = root(squared_norm(dx0, dy0, dz0));
+    const __m512 c1 = root(squared_norm(dx1, dy1, dz1));
     const __m512 v0 = _mm512_add_ps(c0, _mm512_loadu_ps(p + j));
     const __m512 v1 = _mm512_add_ps(c1, _mm512_loadu_ps(p + j + 16));
     const __mmask16 lt0 = _mm512_cmp_ps_mask(v0, best0, _CMP_LT_OQ);
@@ -270,8 +295,8 @@ Bid<double> scan_avx2(const double* yx, const double* yy, const double* yz, cons
     __m256d dy1 = _mm256_sub_pd(_mm256_loadu_pd(yy + j + 4), by);
     __m256d dz0 = _mm256_sub_pd(_mm256_loadu_pd(yz + j), bz);
     __m256d dz1 = _mm256_sub_pd(_mm256_loadu_pd(yz + j + 4), bz);
-    __m256d c0 = _mm256_fmadd_pd(dz0, dz0, _mm256_fmadd_pd(dy0, dy0, _mm256_mul_pd(dx0, dx0)));
-    __m256d c1 = _mm256_fmadd_pd(dz1, dz1, _mm256_fmadd_pd(dy1, dy1, _mm256_mul_pd(dx1, dx1)));
+    __m256d c0 = squared_norm(dx0, dy0, dz0);
+    __m256d c1 = squared_norm(dx1, dy1, dz1);
     if constexpr (!Squared) {
       c0 = _mm256_sqrt_pd(c0);
       c1 = _mm256_sqrt_pd(c1);
@@ -311,8 +336,9 @@ class Auction {
  public:
   /// Objects live in "slots": tree order with each leaf padded to kLeafPad (padding slots have price
   /// +inf), or the input order padded to kPad when there is no tree.
-  Auction(const Cloud& x, const Cloud& y, const Geometry& g, bool use_tree)
-      : n_(static_cast<std::int32_t>(x.rows())) {
+  /// scalar: the portable scalar kernels instead of the SIMD ones (same bids; AuctionEmdOptions::scalar_kernel).
+  Auction(const Cloud& x, const Cloud& y, const Geometry& g, bool use_tree, bool scalar)
+      : n_(static_cast<std::int32_t>(x.rows())), scalar_(scalar) {
     std::vector<double> cy(static_cast<std::size_t>(3 * n_));
     for (std::int32_t i = 0; i < n_; ++i)
       for (int k = 0; k < 3; ++k) cy[static_cast<std::size_t>(3 * i + k)] = static_cast<double>(y(i, k)) - g.centre[k];
@@ -427,20 +453,45 @@ class Auction {
     refresh_leaf_minima();
   }
 
+  /// Best and second best of c + p over all objects (pruned by the leaves when there is a tree).
   Bid<T> scan(std::int32_t i) {
     const auto u = static_cast<std::size_t>(i);
+    if (use_tree_) {
 #if defined(PCDIST_AUCTION_AVX2) && defined(__AVX512F__)
-    if constexpr (std::is_same_v<T, float>) {
-      if (use_tree_) return tree_scan(px_[u], py_[u], pz_[u]);
-      return scan_avx512<Squared>(yx_.data(), yy_.data(), yz_.data(), price_.data(), count_, px_[u], py_[u], pz_[u]);
+      if constexpr (std::is_same_v<T, float>) {
+        if (!scalar_) return tree_scan_avx512(px_[u], py_[u], pz_[u]);
+      }
+#endif
+      return tree_scan(px_[u], py_[u], pz_[u]);
     }
+    return scan_slots(0, count_, px_[u], py_[u], pz_[u]);
+  }
+
+  /// The bid scan over slots [begin, end) (a multiple of kLeafPad long; of kPad for the whole range).
+  Bid<T> scan_slots(std::int32_t begin, std::int32_t end, T qx, T qy, T qz) const {
+    const auto b = static_cast<std::size_t>(begin);
+    const T *x = yx_.data() + b, *y = yy_.data() + b, *z = yz_.data() + b, *p = price_.data() + b;
+    Bid<T> bid;
+    if (scalar_) {
+      bid = scan_scalar<T, Squared>(x, y, z, p, end - begin, qx, qy, qz);
+    } else {
+#if defined(PCDIST_AUCTION_AVX2) && defined(__AVX512F__)
+      if constexpr (std::is_same_v<T, float>) {
+        if ((end - begin) % 32 == 0) {
+          bid = scan_avx512<Squared>(x, y, z, p, end - begin, qx, qy, qz);
+          bid.j += begin;
+          return bid;
+        }
+      }
 #endif
 #ifdef PCDIST_AUCTION_AVX2
-    return scan_avx2<Squared>(yx_.data(), yy_.data(), yz_.data(), price_.data(), count_, px_[u], py_[u], pz_[u]);
+      bid = scan_avx2<Squared>(x, y, z, p, end - begin, qx, qy, qz);
 #else
-    return scan_scalar<T, Squared>(yx_.data(), yy_.data(), yz_.data(), price_.data(), count_, px_[u], py_[u],
-                                   pz_[u]);
+      bid = scan_scalar<T, Squared>(x, y, z, p, end - begin, qx, qy, qz);
 #endif
+    }
+    bid.j += begin;
+    return bid;
   }
 
   T cost(std::int32_t i, std::int32_t slot) const {
@@ -453,7 +504,7 @@ class Auction {
   /// Bids until every person is assigned. False if the bid budget ran out first.
   bool run_phase(T eps, std::int64_t& bids, std::int64_t max_bids) {
     while (!queue_.empty()) {
-      if (max_bids > 0 && bids >= max_bids) return false;
+      if (bids >= max_bids) return false;
       const std::int32_t i = queue_.back();
       queue_.pop_back();
       const auto u = static_cast<std::size_t>(i);
@@ -628,11 +679,43 @@ class Auction {
     leaf_min_[l] = m;
   }
 
+  /// A lower bound of c(q, y) + p for every object of leaf l: (dist(q, box) [squared] + min price),
+  /// shrunk by 64 ulps against rounding, so a leaf whose bound exceeds the second best holds no better
+  /// object. Computed alike (no fused multiply-add) by both tree scans.
+  T leaf_bound(std::size_t l, T qx, T qy, T qz) const {
+    const T gx = std::max(T(0), std::max(leaf_lo_[0][l] - qx, qx - leaf_hi_[0][l]));
+    const T gy = std::max(T(0), std::max(leaf_lo_[1][l] - qy, qy - leaf_hi_[1][l]));
+    const T gz = std::max(T(0), std::max(leaf_lo_[2][l] - qz, qz - leaf_hi_[2][l]));
+    T d = gx * gx + gy * gy + gz * gz;
+    if constexpr (!Squared) d = std::sqrt(d);
+    return (d + leaf_min_[l]) * (T(1) - T(64) * std::numeric_limits<T>::epsilon());
+  }
+
+  /// Best and second best of c + p by branch and bound over the leaves: leaves in increasing order of
+  /// their bound, each scanned with scan_slots, until the next bound is above the second best so far.
+  /// The same bid as the full scan (leaves with bound == second best are scanned, so ties too).
+  Bid<T> tree_scan(T qx, T qy, T qz) {
+    ++queries_;
+    const std::size_t leaves = leaf_begin_.size();
+    const T inf = std::numeric_limits<T>::infinity();
+    for (std::size_t l = 0; l < leaves; ++l) lb_[l] = leaf_bound(l, qx, qy, qz);
+    Bid<T> bid{-1, inf, inf};
+    for (;;) {
+      std::size_t pick = 0;
+      for (std::size_t l = 1; l < leaves; ++l) {
+        if (lb_[l] < lb_[pick]) pick = l;
+      }
+      if (!(lb_[pick] < inf && lb_[pick] <= bid.w2)) break;
+      lb_[pick] = inf;
+      scanned_ += leaf_end_[pick] - leaf_begin_[pick];
+      merge_bid(bid, scan_slots(leaf_begin_[pick], leaf_end_[pick], qx, qy, qz));
+    }
+    return bid;
+  }
+
 #if defined(PCDIST_AUCTION_AVX2) && defined(__AVX512F__)
-  /// Best and second best of c + p by branch and bound over the leaves: a leaf is skipped once
-  /// dist(q, leaf box) + min price in the leaf (a lower bound of every value in it, shrunk by a few
-  /// ulps against rounding) is >= the second best found so far. Same result as the full scan.
-  Bid<float> tree_scan(float qx, float qy, float qz) {
+  /// tree_scan with the bounds and the running best / second best in AVX-512 registers (same bid).
+  Bid<float> tree_scan_avx512(float qx, float qy, float qz) {
     ++queries_;
     const std::size_t lcount = leaf_min_.size();
     const __m512 bx = _mm512_set1_ps(qx), by = _mm512_set1_ps(qy), bz = _mm512_set1_ps(qz);
@@ -645,24 +728,23 @@ class Auction {
                                                           _mm512_sub_ps(by, _mm512_loadu_ps(&leaf_hi_[1][l]))));
       const __m512 gz = _mm512_max_ps(zero, _mm512_max_ps(_mm512_sub_ps(_mm512_loadu_ps(&leaf_lo_[2][l]), bz),
                                                           _mm512_sub_ps(bz, _mm512_loadu_ps(&leaf_hi_[2][l]))));
-      __m512 d = _mm512_fmadd_ps(gz, gz, _mm512_fmadd_ps(gy, gy, _mm512_mul_ps(gx, gx)));
+      __m512 d = squared_norm(gx, gy, gz);
       if constexpr (!Squared) d = _mm512_sqrt_ps(d);
       const __m512 lb = _mm512_mul_ps(_mm512_add_ps(d, _mm512_loadu_ps(&leaf_min_[l])), shrink);
       _mm512_storeu_ps(&lb_[l], lb);
     }
     const float inf = std::numeric_limits<float>::infinity();
     const __m512 vinf = _mm512_set1_ps(inf);
-    const __m512 tiny = _mm512_set1_ps(1e-30f), half = _mm512_set1_ps(0.5f);
     const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
     __m512 best = vinf, sec = vinf;
     __m512i arg = _mm512_setzero_si512();
-    float w2 = inf;  // an upper bound of the second best so far: enough for safe pruning
+    float w2 = inf;  // the second best so far
     for (;;) {
-      // the leaf with the smallest lower bound
+      // the leaf with the smallest lower bound (the first one on ties)
       __m512 mv = _mm512_loadu_ps(&lb_[0]);
       for (std::size_t l = 16; l < lcount; l += 16) mv = _mm512_min_ps(mv, _mm512_loadu_ps(&lb_[l]));
       const float lbest = _mm512_reduce_min_ps(mv);
-      if (!(lbest < w2)) break;
+      if (!(lbest < inf && lbest <= w2)) break;
       std::size_t pick = 0;
       for (std::size_t l = 0; l < lcount; l += 16) {
         const __mmask16 hit = _mm512_cmp_ps_mask(_mm512_loadu_ps(&lb_[l]), _mm512_set1_ps(lbest), _CMP_EQ_OQ);
@@ -678,18 +760,16 @@ class Auction {
         const __m512 dx = _mm512_sub_ps(_mm512_loadu_ps(yx_.data() + j), bx);
         const __m512 dy = _mm512_sub_ps(_mm512_loadu_ps(yy_.data() + j), by);
         const __m512 dz = _mm512_sub_ps(_mm512_loadu_ps(yz_.data() + j), bz);
-        __m512 c = _mm512_fmadd_ps(dz, dz, _mm512_fmadd_ps(dy, dy, _mm512_mul_ps(dx, dx)));
-        if constexpr (!Squared) {
-          c = _mm512_max_ps(c, tiny);
-          const __m512 r = _mm512_rsqrt14_ps(c);
-          const __m512 sq = _mm512_mul_ps(c, r);
-          c = _mm512_fmadd_ps(_mm512_mul_ps(half, r), _mm512_fnmadd_ps(sq, sq, c), sq);
-        }
+        __m512 c = squared_norm(dx, dy, dz);
+        if constexpr (!Squared) c = _mm512_sqrt_ps(c);
         const __m512 v = _mm512_add_ps(c, _mm512_loadu_ps(price_.data() + j));
-        const __mmask16 lt = _mm512_cmp_ps_mask(v, best, _CMP_LT_OQ);
+        const __m512i idx = _mm512_add_epi32(lane, _mm512_set1_epi32(j));
+        // leaves come in bound order, not slot order: on a tie the lower slot wins, as in one scan
+        const __mmask16 eq = _mm512_cmp_ps_mask(v, best, _CMP_EQ_OQ);
+        const __mmask16 take = _mm512_cmp_ps_mask(v, best, _CMP_LT_OQ) | _mm512_mask_cmplt_epi32_mask(eq, idx, arg);
         sec = _mm512_min_ps(sec, _mm512_max_ps(best, v));
         best = _mm512_min_ps(best, v);
-        arg = _mm512_mask_mov_epi32(arg, lt, _mm512_add_epi32(lane, _mm512_set1_epi32(j)));
+        arg = _mm512_mask_mov_epi32(arg, take, idx);
       }
       // second best over lanes: min(all lane seconds, all lane bests but the smallest one)
       const float b1 = _mm512_reduce_min_ps(best);
@@ -708,6 +788,7 @@ class Auction {
 #endif
 
   std::int32_t n_, count_ = 0;
+  bool scalar_ = false;
   std::vector<T> yx_, yy_, yz_, price_;  // objects by slot, structure of arrays
   std::vector<T> px_, py_, pz_;          // persons
   std::vector<std::int32_t> object_of_, slot_of_, slots_;
@@ -742,8 +823,9 @@ Stage run_stage(Auction<T, Squared>& auction, const Cloud& x, const Cloud& y, co
   const GroundCost cost = Squared ? GroundCost::squared_euclidean : GroundCost::euclidean;
   constexpr bool is_float = std::is_same_v<T, float>;
   constexpr int kMaxPhases = 200;
+  const std::int64_t budget = bid_budget(o, x.rows());
   for (;;) {
-    const bool complete = auction.run_phase(static_cast<T>(eps), out.bids, o.max_bids);
+    const bool complete = auction.run_phase(static_cast<T>(eps), out.bids, budget);
     ++out.phases;
     out.epsilon = eps;
     if (!complete) auction.complete_greedily();
@@ -754,7 +836,7 @@ Stage run_stage(Auction<T, Squared>& auction, const Cloud& x, const Cloud& y, co
     out.value = assignment::assignment_value(x, y, out.assignment, cost);
     out.gap = std::clamp(out.value - dual + margin, 0.0, out.value);
     if (!complete) {
-      out.status = Status::max_iterations;
+      out.status = Status::max_bids;
       return Stage::budget;
     }
     const double target = o.relative_gap * out.value;
@@ -773,7 +855,9 @@ Stage run_stage(Auction<T, Squared>& auction, const Cloud& x, const Cloud& y, co
           return Stage::need_double;
         }
       }
-      return Stage::done;  // as precise as double allows; gap_bound stays honest
+      // the gap target is not met: as precise as double allows, or out of phases (gap_bound stays honest)
+      out.status = out.phases >= kMaxPhases ? Status::max_iterations : Status::precision_limit;
+      return Stage::done;
     }
     if constexpr (is_float) {
       if (o.relative_gap > 0.0 && margin > 0.25 * target) {
@@ -798,11 +882,11 @@ Outcome solve(const Cloud& x, const Cloud& y, const AuctionEmdOptions& o) {
   }
   double eps = g.cost_scale / 8.0;  // first phase: coarse, cheap (few bids per person)
   const bool tree = x.rows() >= 512;  // leaf pruning pays off from a few hundred points
-  Auction<float, Squared> single(x, y, g, tree);
+  Auction<float, Squared> single(x, y, g, tree, o.scalar_kernel);
   const Stage stage = run_stage(single, x, y, o, eps, out);
   if (stage != Stage::need_double && o.keep_prices) out.prices = single.prices();
   if (stage == Stage::need_double) {
-    Auction<double, Squared> precise(x, y, g, false);
+    Auction<double, Squared> precise(x, y, g, false, o.scalar_kernel);
     precise.take_state(single);
     double margin = 0.0;
     precise.normalise_prices();
@@ -850,11 +934,13 @@ MetricSpec auction_emd_spec() {
                 .help = "auction stop: guaranteed gap bound <= this fraction of the value", .minimum = 0.0,
                 .minimum_exclusive = true},
                {.name = "max_bids", .cli_flag = "emd-max-bids", .type = OptionType::integer,
-                .default_value = std::int64_t{0}, .help = "auction bid budget over all phases (0: unlimited)",
+                .default_value = std::int64_t{0},
+                .help = fmt::format("auction bid budget over all phases (0: {} per point); status max_bids when it runs out",
+                                    kDefaultBidsPerPoint),
                 .minimum = 0.0}};
   s.evaluator = [](const Cloud& x, const Cloud& y, const MetricOptions& o, GradientRequest g) {
     const double gap = o.real("relative_gap");
-    const std::int64_t max_bids = o.integer("max_bids");
+    const std::int64_t max_bids = o.integer("max_bids");  // reported as the budget that applied
     const auto r = auction_emd(x, y, {.relative_gap = gap, .max_bids = max_bids, .compute_gradient = g.x || g.y,
                                       .keep_assignment = g.y});
     MetricOutput out{.value = r.value, .status = r.status};
@@ -863,7 +949,7 @@ MetricSpec auction_emd_spec() {
       out.gradient_y = CloudGradient::Zero(y.rows(), 3);
       for (Eigen::Index i = 0; i < x.rows(); ++i) out.gradient_y.row(r.assignment[static_cast<std::size_t>(i)]) = -r.gradient.row(i);
     }
-    out.params = {{"relative_gap", gap},          {"max_bids", max_bids},         {"algorithm", std::string("auction")},
+    out.params = {{"relative_gap", gap},          {"max_bids", bid_budget({.max_bids = max_bids}, x.rows())},         {"algorithm", std::string("auction")},
                   {"cost", std::string("euclidean")}, {"epsilon", r.epsilon},     {"gap_bound", r.gap_bound},
                   {"bids", r.bids},               {"phases", std::int64_t{r.iterations}}};
     return out;

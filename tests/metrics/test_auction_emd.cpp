@@ -11,11 +11,13 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "pcdist/metrics/emd_exact.hpp"
+#include "pcdist/metrics/metric_spec.hpp"
 #include "support/clouds.hpp"
 
 namespace {
@@ -127,7 +129,7 @@ TEST(AuctionEmd, FinalEpsilonStopsTheScaling) {
   EXPECT_EQ(a.status, Status::converged);
 }
 
-// A tiny bid budget: status max_iterations, still a bijection, and the reported bound is honest.
+// A tiny bid budget: status max_bids, still a bijection, and the reported bound is honest.
 TEST(AuctionEmd, BidBudgetReturnsAValidBijection) {
   const Cloud x = t::clustered_cloud(300, 8), y = t::clustered_cloud(300, 9);
   const double exact = emd_exact(x, y).value;
@@ -136,11 +138,81 @@ TEST(AuctionEmd, BidBudgetReturnsAValidBijection) {
     o.max_bids = budget;
     o.keep_assignment = true;
     const auto a = auction_emd(x, y, o);
-    EXPECT_EQ(a.status, Status::max_iterations) << budget;
+    EXPECT_EQ(a.status, Status::max_bids) << budget;
     EXPECT_LE(a.bids, budget);
     ASSERT_TRUE(is_permutation(a.assignment, 300)) << budget;
     EXPECT_NEAR(mean_cost(x, y, a.assignment, GroundCost::euclidean), a.value, 1e-12);
     expect_bracketed(a, exact, "budget " + std::to_string(budget));
+  }
+}
+
+// The default budget (max_bids = 0) is finite, kDefaultBidsPerPoint x n, and it is the one that applies:
+// the metric reports it, and a run whose own need exceeds a budget of that form stops exactly at it.
+std::int64_t integer_param(const pcdist::metrics::MetricOutput& out, const std::string& name) {
+  for (const auto& p : out.params) {
+    if (p.name == name) return std::get<std::int64_t>(p.value);
+  }
+  ADD_FAILURE() << "no parameter " << name;
+  return -1;
+}
+
+TEST(AuctionEmd, DefaultBidBudgetIsFinite) {
+  const Cloud x = t::clustered_cloud(200, 21), y = t::clustered_cloud(200, 22);
+  const auto spec = pcdist::metrics::auction_emd_spec();
+  const auto out = spec.evaluate(x, y);
+  EXPECT_EQ(integer_param(out, "max_bids"), pcdist::metrics::kDefaultBidsPerPoint * 200);
+  EXPECT_EQ(out.status, Status::converged);
+  const auto given = spec.evaluate(x, y, spec.resolve({{"max_bids", std::int64_t{1234}}}));
+  EXPECT_EQ(integer_param(given, "max_bids"), 1234);
+  AuctionEmdOptions o;
+  o.relative_gap = 1e-7;
+  o.max_bids = std::int64_t{1} << 40;
+  const auto unbounded = auction_emd(x, y, o);
+  ASSERT_EQ(unbounded.status, Status::converged);
+  o.max_bids = unbounded.bids / 2;
+  const auto capped = auction_emd(x, y, o);
+  EXPECT_EQ(capped.status, Status::max_bids);
+  EXPECT_EQ(capped.bids, unbounded.bids / 2);
+  expect_bracketed(capped, emd_exact(x, y).value, "half the bids it needs");
+}
+
+// A gap target below what double prices can resolve: not "converged" but precision_limit, with an
+// honest bound (the same bracket).
+TEST(AuctionEmd, UnreachableGapReportsPrecisionLimit) {
+  const Cloud x = t::uniform_cloud(64, 31), y = t::uniform_cloud(64, 32);
+  AuctionEmdOptions o;
+  o.relative_gap = 1e-300;
+  o.max_bids = std::int64_t{1} << 40;
+  const auto a = auction_emd(x, y, o);
+  EXPECT_EQ(a.status, Status::precision_limit);
+  EXPECT_GT(a.gap_bound, o.relative_gap * a.value);
+  expect_bracketed(a, emd_exact(x, y).value, "precision limit");
+}
+
+// The same answer on every CPU: the portable scalar kernels and this build's SIMD kernels (AVX-512 or
+// AVX2 with -march=native, the tree's pruned scans from 512 points) place the same bids, so the
+// assignment, bid count and value are identical, on every cloud kind, both costs, with and without the
+// kd-tree layout, and with duplicate points (exact ties between objects).
+TEST(AuctionEmd, ScalarKernelPlacesTheSameBids) {
+  for (const int kind : {0, 1, 2}) {
+    for (const Eigen::Index n : {Eigen::Index{300}, Eigen::Index{1500}}) {
+      Cloud x = make_cloud(kind, n, 40 + static_cast<std::uint64_t>(kind)), y = make_cloud(kind, n, 50);
+      y.bottomRows(n / 10) = y.topRows(n / 10);  // duplicates: ties in c_ij + p_j
+      for (const GroundCost cost : {GroundCost::euclidean, GroundCost::squared_euclidean}) {
+        AuctionEmdOptions o;
+        o.cost = cost;
+        o.keep_assignment = true;
+        const auto simd = auction_emd(x, y, o);
+        o.scalar_kernel = true;
+        const auto scalar = auction_emd(x, y, o);
+        const std::string what = "kind " + std::to_string(kind) + " n " + std::to_string(n);
+        EXPECT_EQ(simd.assignment, scalar.assignment) << what;
+        EXPECT_EQ(simd.bids, scalar.bids) << what;
+        EXPECT_EQ(simd.value, scalar.value) << what;
+        EXPECT_EQ(simd.gap_bound, scalar.gap_bound) << what;
+        EXPECT_EQ(simd.status, Status::converged) << what;
+      }
+    }
   }
 }
 

@@ -12,6 +12,10 @@
 
 namespace pcdist::metrics {
 
+/// The default bid budget per point (max_bids = 0): the auction needs ~40 per point on KITTI crops at
+/// the default gap (35-45 measured at 1024-16384 points), so this stops only runs ~100x off the usual.
+inline constexpr std::int64_t kDefaultBidsPerPoint = 5000;
+
 struct AuctionEmdOptions {
   GroundCost cost = GroundCost::euclidean;
   /// Stop once the guaranteed gap bound is at most this fraction of the value (per-point cost).
@@ -20,8 +24,12 @@ struct AuctionEmdOptions {
   double final_epsilon = 0.0;
   /// Epsilon is multiplied by this after each scaling phase, in (0, 1).
   double epsilon_factor = 0.2;
-  /// Total bid budget over all phases; exhausted -> Status::max_iterations (0 = unlimited).
+  /// Total bid budget over all phases; exhausted -> Status::max_bids and a greedy completion (a valid
+  /// bijection with an honest gap_bound). 0: the default, kDefaultBidsPerPoint x n (always finite).
   std::int64_t max_bids = 0;
+  /// Portable scalar bid kernels instead of the SIMD ones: the same bids and result on every CPU (the
+  /// tests compare the two; only slower).
+  bool scalar_kernel = false;
   bool compute_gradient = false;  ///< fill AuctionEmdResult::gradient
   bool keep_assignment = false;   ///< fill AuctionEmdResult::assignment
   bool keep_prices = false;       ///< fill AuctionEmdResult::prices
@@ -29,6 +37,8 @@ struct AuctionEmdOptions {
 
 struct AuctionEmdResult {
   double value = 0.0;  ///< (1/n) sum_i c(x_i, y_phi(i))
+  /// converged: gap_bound <= relative_gap x value (or epsilon <= final_epsilon); max_bids: the budget ran
+  /// out; max_iterations: 200 phases; precision_limit: double prices cannot resolve a smaller epsilon.
   Status status = Status::converged;
   int iterations = 0;      ///< epsilon-scaling phases run
   std::int64_t bids = 0;   ///< bids placed over all phases
@@ -47,7 +57,8 @@ struct AuctionEmdResult {
 /// @return value, the bijection, epsilon, bid count and the bound value <= optimum + epsilon;
 ///   gradient row i: (x_i - y_phi(i)) / (n ||x_i - y_phi(i)||) (euclidean) or 2 (x_i - y_phi(i)) / n.
 /// @throws std::invalid_argument on empty clouds, NaN/Inf, #X != #Y, or bad options
-/// @note O(n^2) memory-free bids (costs computed on the fly); single thread.
+/// @note O(n^2) memory-free bids (costs computed on the fly); single thread. The same assignment on every
+///   CPU (scalar, AVX2 and AVX-512 kernels compute every cost alike).
 ///   Bertsekas, "The auction algorithm: a distributed relaxation method for the assignment problem",
 ///   Annals of Operations Research 1988; Bertsekas & Castanon 1989 (epsilon scaling).
 AuctionEmdResult auction_emd(const Cloud& x, const Cloud& y, const AuctionEmdOptions& options = {});
