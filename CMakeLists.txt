@@ -11,11 +11,19 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
-# Instruction set: "native" by default (the auction's bid scan is ~5x faster with AVX-512 than with
-# AVX2 on this project's machines). valgrind cannot execute AVX-512, so the instruction-count gate
-# links its own copy of the metrics built for PCDIST_GATE_ARCH (bench/gate/CMakeLists.txt).
-set(PCDIST_ARCH "native" CACHE STRING "Value for -march= (empty: compiler default)")
+# Instruction set: -march=${PCDIST_MARCH} for every target: native (default: the machine that builds
+# it), x86-64-v3 (AVX2, the portable build CI also tests), x86-64, or empty for the compiler's default
+# (any other CPU family: no x86 flag is forced). The metrics give the same answer on each (the auction's
+# kernels compute costs alike; tests/metrics/test_auction_emd.cpp). valgrind cannot execute AVX-512, so
+# the instruction-count gate links its own copy of the metrics built for PCDIST_GATE_ARCH (x86 only).
+set(PCDIST_MARCH "native" CACHE STRING "Value for -march=: native, x86-64-v3, x86-64, or empty (compiler default)")
 set(PCDIST_GATE_ARCH "x86-64-v3" CACHE STRING "-march= of the gate's metrics copy (must run under valgrind)")
+# Sanitizers for a checking build, e.g. -DPCDIST_SANITIZE=address,undefined (CI runs the unit tests once so)
+set(PCDIST_SANITIZE "" CACHE STRING "Value for -fsanitize= on every target (empty: none)")
+if(PCDIST_SANITIZE)
+  add_compile_options(-fsanitize=${PCDIST_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${PCDIST_SANITIZE})
+endif()
 option(PCDIST_BUILD_TESTS "Build pcdist_tests" ON)
 option(PCDIST_BUILD_BENCH "Build pcdist_bench (Google Benchmark)" ON)
 option(PCDIST_WERROR "Treat warnings as errors" OFF)
@@ -35,8 +43,14 @@ target_compile_options(pcdist_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshad
 # value any ISA picks (no smaller fixed value pins the heap alignment), an AVX-512 build keeps today's
 # alignment, and code built for any -march (a consumer of the installed package) agrees with the library.
 add_library(pcdist_arch INTERFACE)
-if(PCDIST_ARCH)
-  target_compile_options(pcdist_arch INTERFACE -march=${PCDIST_ARCH})
+if(PCDIST_MARCH)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=${PCDIST_MARCH} pcdist_march_supported_${PCDIST_MARCH})
+  if(NOT pcdist_march_supported_${PCDIST_MARCH})
+    message(FATAL_ERROR "PCDIST_MARCH=${PCDIST_MARCH}: the compiler rejects -march=${PCDIST_MARCH} "
+      "(use native, x86-64-v3, x86-64, or empty for the compiler's default)")
+  endif()
+  target_compile_options(pcdist_arch INTERFACE -march=${PCDIST_MARCH})
 endif()
 set(PCDIST_EIGEN_ABI_DEFINITIONS EIGEN_MAX_ALIGN_BYTES=64 EIGEN_MAX_STATIC_ALIGN_BYTES=64)
 
@@ -65,6 +79,7 @@ if(PCDIST_WITH_TORCH AND NOT Torch_FOUND)
 endif()
 message(STATUS "pcdist: PCDIST_WITH_TORCH=${PCDIST_WITH_TORCH}")
 
+add_subdirectory(build_info)
 add_subdirectory(metrics)
 add_subdirectory(lidar)
 add_subdirectory(perturb)
@@ -83,8 +98,13 @@ if(PCDIST_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
-# After enable_testing(): the gate's ctest tests live there.
-add_subdirectory(bench/gate)
+# After enable_testing(): the gate's ctest tests live there. x86 only (its copy is built for PCDIST_GATE_ARCH),
+# and not in a sanitizer build (valgrind and the sanitizers' runtimes do not mix).
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$" AND NOT PCDIST_SANITIZE)
+  add_subdirectory(bench/gate)
+else()
+  message(STATUS "pcdist: the instruction-count gate is not built (${CMAKE_SYSTEM_PROCESSOR}, PCDIST_SANITIZE='${PCDIST_SANITIZE}')")
+endif()
 if(PCDIST_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
