@@ -7,7 +7,8 @@ if(NOT PCDIST_WITH_TORCH)
 endif()
 add_executable(pcdist ${PCDIST_CLI_SOURCES})
 target_link_libraries(pcdist PRIVATE pcdist::metrics pcdist::metrics_json pcdist::lidar pcdist::perturb pcdist::evaluate pcdist::sensitivity
-  $<$<BOOL:${PCDIST_WITH_TORCH}>:pcdist::upsampler> CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json pcdist_arch
+  $<$<BOOL:${PCDIST_WITH_TORCH}>:pcdist::upsampler> pcdist::build_info CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
+  OpenMP::OpenMP_CXX pcdist_arch
   pcdist_warnings)
 if(PCDIST_WITH_TORCH)
   target_compile_definitions(pcdist PRIVATE PCDIST_WITH_TORCH)

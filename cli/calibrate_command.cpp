@@ -18,6 +18,7 @@
 #include "pcdist/evaluate/patch_regions.hpp"
 #include "pcdist/lidar/point_file.hpp"
 #include "pcdist/lidar/rings.hpp"
+#include "pcdist/provenance.hpp"
 #include "usage_error.hpp"
 
 namespace pcdist::cli {
@@ -85,6 +86,7 @@ void run(const CalibrateArgs& a) {
               {"ot_points", a.ot_points}};
   std::ofstream f(a.out);
   if (!f) throw UsageError(fmt::format("--out {}: cannot open for writing", a.out));
+  out["provenance"] = provenance(a.seed);
   f << out.dump(1) << "\n";
   if (!f) throw UsageError(fmt::format("--out {}: write failed", a.out));
   fmt::print(stderr, "calibrate: {} scans x {} cases -> {}\n", names.size(), cases.size(), a.out);

@@ -22,5 +22,7 @@ void add_upsample_command(CLI::App& app);
 void add_upsample_baseline_command(CLI::App& app);
 void add_evaluate_command(CLI::App& app);
 void add_calibrate_command(CLI::App& app);
+/// `version [--json]`: revision and build (the provenance object).
+void add_version_command(CLI::App& app);
 
 }  // namespace pcdist::cli

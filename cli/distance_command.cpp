@@ -12,6 +12,7 @@
 #include "metric_flags.hpp"
 #include "metric_runner.hpp"
 #include "pcdist/lidar/point_file.hpp"
+#include "pcdist/provenance.hpp"
 #include "subsample.hpp"
 #include "usage_error.hpp"
 
@@ -118,6 +119,7 @@ void run(const DistanceArgs& args) {
     out["b"] = {{"path", b.path}, {"points", b.cloud.rows()}};
     out["metrics"] = nlohmann::json::object();
     for (const auto& r : reports) out["metrics"][r.name] = to_json(r);
+    out["provenance"] = provenance(std::stoull(args.metric_flags.raw("seed").value_or("0")));
     std::cout << out.dump(2) << '\n';
   } else {
     print_table(a, b, reports);

@@ -23,6 +23,7 @@
 #include "pcdist/evaluate/scan_evaluation.hpp"
 #include "pcdist/lidar/point_file.hpp"
 #include "pcdist/lidar/rings.hpp"
+#include "pcdist/provenance.hpp"
 #include "usage_error.hpp"
 
 namespace pcdist::cli {
@@ -294,6 +295,7 @@ void run(const EvaluateArgs& a) {
     if (!a.label.empty()) out["method"] = a.label;
   }
   out["conventions"] = evaluate::conventions(options, split_method, masking);
+  out["provenance"] = provenance(a.seed);
   if (a.format == "json") {
     emit(a, out.dump(2) + "\n");
     return;

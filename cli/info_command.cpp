@@ -17,6 +17,7 @@
 #include "commands.hpp"
 #include "pcdist/lidar/point_file.hpp"
 #include "pcdist/lidar/rings.hpp"
+#include "pcdist/provenance.hpp"
 #include "usage_error.hpp"
 
 namespace pcdist::cli {
@@ -123,6 +124,7 @@ void run(const InfoArgs& args) {
       }
       out["command"] = "pcdist info FILE... --format json" + (args.beams.empty() ? std::string() : " --beams " + args.beams);
     }
+    out["provenance"] = provenance();
     std::cout << out.dump(2) << '\n';
   } else {
     for (std::size_t k = 0; k < all.size(); ++k) {

@@ -12,9 +12,11 @@
 #include <fmt/format.h>
 
 #include "commands.hpp"
+#include "pcdist/provenance.hpp"
 #include "usage_error.hpp"
 
 int main(int argc, char** argv) {
+  pcdist::record_command_line(argc, argv);  // for the `provenance` of every JSON written
   CLI::App app{"pcdist: point-cloud distances (CD, HD, EMD, Sinkhorn, SWD, SGW), perturbations, lidar data"};
   app.require_subcommand(1);
   // one line on stderr (CLI11's own messages add a second "Run with --help" line)
@@ -38,6 +40,7 @@ int main(int argc, char** argv) {
   pcdist::cli::add_upsample_baseline_command(app);
   pcdist::cli::add_evaluate_command(app);
   pcdist::cli::add_calibrate_command(app);
+  pcdist::cli::add_version_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -15,6 +15,7 @@
 #include "pcdist/lidar/patches.hpp"
 #include "pcdist/lidar/point_file.hpp"
 #include "pcdist/lidar/rings.hpp"
+#include "pcdist/provenance.hpp"
 #include "usage_error.hpp"
 
 namespace pcdist::cli {
@@ -84,6 +85,7 @@ void run(const PatchesArgs& args) {
                                 {"full_index", p.full_index}});
   }
   std::ofstream json(std::filesystem::path(args.out) / "patches.json");
+  index["provenance"] = provenance(args.seed);
   json << index.dump(2) << '\n';
   if (!json) throw std::runtime_error(fmt::format("{}: cannot write patches.json", args.out));
   fmt::print(stderr, "patches: {} pairs of {} / {} points -> {}\n", patches.size(), args.points, 2 * args.points, args.out);

@@ -21,6 +21,7 @@
 #include "pcdist/lidar/point_file.hpp"
 #include "pcdist/lidar/render.hpp"
 #include "pcdist/lidar/simulator.hpp"
+#include "pcdist/provenance.hpp"
 #include "usage_error.hpp"
 
 namespace pcdist::cli {
@@ -199,6 +200,7 @@ void run(const ScanstatsArgs& a) {
   const fs::path base = fs::path(a.results) / "sim_vs_kitti";
   {
     std::ofstream out(base.string() + ".json");
+    j["provenance"] = provenance(a.first_seed);
     out << j.dump(2) << '\n';
     if (!out) throw std::runtime_error(fmt::format("{}.json: cannot write", base.string()));
   }

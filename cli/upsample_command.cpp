@@ -31,6 +31,7 @@
 #include "pcdist/upsampler/inference.hpp"
 #include "pcdist/upsampler/training.hpp"
 #include "pcdist/upsampler/ring_refiner.hpp"
+#include "pcdist/provenance.hpp"
 #include "usage_error.hpp"
 
 namespace pcdist::cli {
@@ -209,6 +210,7 @@ void eval(const UpsampleArgs& a) {
   auto j = upsampler::evaluate_model(o);
   std::string text;
   if (a.format == "json") {
+    j["provenance"] = provenance();
     text = j.dump(2) + "\n";
   } else {
     const auto& v = j["overall"];
@@ -250,7 +252,8 @@ void bench(const UpsampleArgs& a) {
   if (a.format == "json") {
     fmt::print("{}\n", nlohmann::json{{"config", b.config}, {"model", c.model}, {"points", b.points}, {"forward_seconds", b.seconds},
                                       {"parameters", b.parameters}, {"megabytes", b.megabytes}, {"threads", b.threads},
-                                      {"paper_forward_seconds_gpu", 0.2}, {"paper_megabytes", 22}}
+                                      {"paper_forward_seconds_gpu", 0.2}, {"paper_megabytes", 22},
+                                      {"provenance", provenance()}}
                                 .dump(2));
   } else {
     fmt::print("bench: config {} model {} ({} parameters, {:.2f} MB): forward {:.3f} s per {}-point patch on {} CPU threads "
@@ -347,6 +350,7 @@ void ablation(const AblationArgs& a) {
   }
   out["inference"] = {{"per_2048_point_patch", bench}, {"paper", {{"forward_seconds_gpu", 0.2}, {"megabytes", 22}}}};
   std::filesystem::create_directories(std::filesystem::path(a.json).parent_path());
+  out["provenance"] = provenance(a.seed);
   std::ofstream(a.json) << out.dump(2) << '\n';
 
   std::string md = fmt::format(

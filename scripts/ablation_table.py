@@ -23,7 +23,7 @@ import re
 
 import numpy as np
 
-from table_support import get, revision
+from table_support import get, provenance, revision
 
 METRICS = [  # key, label, path in a scan's (or patch's) evaluation, format, higher is better
     ("f", "F@0.1", ("fscore", "0.1", "f"), "{:.3f}", True),
@@ -261,7 +261,7 @@ def main():
     with open(args.out, "w") as f:
         f.write("\n".join(lines) + "\n")
     with open(args.json, "w") as f:
-        json.dump({"revision": rev, "command": args.command, "whole": sw, "patches": sp, "comparisons": comparisons,
+        json.dump({"revision": rev, "command": args.command, "provenance": provenance(seed=0), "whole": sw, "patches": sp, "comparisons": comparisons,
                    "training": train, "reading": verdict}, f, indent=1)
     print(f"wrote {args.out} {args.json}")
 

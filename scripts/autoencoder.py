@@ -21,7 +21,7 @@ import tempfile
 
 import numpy as np
 
-from table_support import revision
+from table_support import provenance, revision
 
 LOSSES = ("cd", "emd", "swd")
 COLUMNS = [  # per-patch key, label, format, higher is better
@@ -97,7 +97,7 @@ def main():
     with open(args.out, "w") as f:
         f.write("\n".join(lines) + "\n")
     with open(os.path.splitext(args.out)[0] + ".json", "w") as f:
-        json.dump({"revision": rev, "patches": n, "summary": summary, "paired": diffs,
+        json.dump({"revision": rev, "provenance": provenance(seed=0), "patches": n, "summary": summary, "paired": diffs,
                    "uniform_target": target_uniform}, f, indent=1)
     print(f"autoencoder: wrote {args.out} and {args.figure}")
 

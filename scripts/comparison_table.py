@@ -15,7 +15,7 @@ import json
 import subprocess
 
 from ablation_table import METRICS, RUN_FILES, fmt_interval, load, summarise, training_stats
-from table_support import revision
+from table_support import provenance, revision
 
 # setting -> (row label, architecture for `pcdist upsample bench`, the paper's row)
 METHODS = {
@@ -135,7 +135,7 @@ def main():
     with open(args.out, "w") as f:
         f.write("\n".join(lines) + "\n")
     with open(args.json, "w") as f:
-        json.dump({"revision": rev, "command": args.command, "held_out": scans, "patches": n_patches,
+        json.dump({"revision": rev, "command": args.command, "provenance": provenance(seed=0), "held_out": scans, "patches": n_patches,
                    "methods": {s: METHODS[s][0] for s in settings}, "whole": sw, "patches_8192": sp,
                    "timing": timing, "steps": steps, "training": train, "paper": PAPER}, f, indent=1)
     print(f"comparison_table: wrote {args.out} and {args.json}")

@@ -1,5 +1,8 @@
-"""Shared by the scripts that write results tables: the revision a table names, and JSON lookups."""
+"""Shared by the scripts that write results tables: the revision a table names, provenance, JSON lookups."""
+import json
+import os
 import subprocess
+import sys
 
 
 def revision():
@@ -9,6 +12,23 @@ def revision():
                               check=True).stdout.strip()
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
+
+
+def provenance(pcdist="build/cli/pcdist", seed=None):
+    """The `provenance` object of a results JSON written by a script: the build of the pcdist binary that
+    made the numbers (`pcdist version --json`: revision, compiler, build_type, march, cxx_flags, threads),
+    with this working tree's revision, this script's command line and its seed."""
+    out = {}
+    try:
+        out = json.loads(subprocess.run([pcdist, "version", "--json"], capture_output=True, text=True,
+                                        check=True).stdout)
+    except (OSError, subprocess.CalledProcessError, ValueError):
+        out = {"binary": "unavailable: " + pcdist}
+    out["binary_revision"] = out.get("revision")
+    out["revision"] = revision()
+    out["seed"] = seed
+    out["command"] = [os.path.relpath(sys.argv[0])] + sys.argv[1:]
+    return out
 
 
 def get(tree, path):

@@ -30,6 +30,9 @@ from scipy.optimize import linear_sum_assignment
 from scipy.spatial import cKDTree
 from scipy.spatial.distance import cdist, directed_hausdorff
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts"))
+from table_support import provenance  # noqa: E402  (scripts/, not a package)
+
 SINKHORN_EPS = 0.01      # absolute, squared-distance units, for unit-cube clouds (DESIGN.md table);
                          # other inputs get the same eps relative to their squared bbox diagonal (unit cube: 3)
 SINKHORN_TOL = 1e-5      # pcdist: L1 column-marginal error; POT: L2 (stopThr) -- POT's is the looser one
@@ -209,7 +212,7 @@ def main():
                    cpus=os.cpu_count(), sinkhorn_epsilon=SINKHORN_EPS, sinkhorn_tolerance=SINKHORN_TOL,
                    repeats=args.repeats)
     with open(os.path.join(args.out, "comparison.json"), "w") as f:
-        json.dump(dict(context=context, rows=rows), f, indent=1)
+        json.dump(dict(context=context, provenance=provenance(args.pcdist), rows=rows), f, indent=1)
     with open(os.path.join(args.out, "comparison.md"), "w") as f:
         f.write(f"Made by `/usr/bin/python3 bench/reference/compare.py` (POT {ot.__version__}, scipy {scipy.__version__}, "
                 f"{os.cpu_count()} cores; medians of {args.repeats} runs, one run where a call exceeds 20 s).\n\n")

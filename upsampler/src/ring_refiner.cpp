@@ -16,6 +16,7 @@
 
 #include "pcdist/lidar/decimation.hpp"
 #include "pcdist/metrics/nearest_neighbors.hpp"
+#include "pcdist/provenance.hpp"
 #include "pcdist/upsampler/checkpoint.hpp"
 #include "pcdist/upsampler/training.hpp"
 
@@ -249,6 +250,7 @@ RingRefinerSummary train_ring_refiner(const RingRefinerOptions& o) {
   if (!log) throw std::runtime_error(fmt::format("{}: cannot write the log", o.log.empty() ? o.out + ".jsonl" : o.log));
   auto start = meta.provenance;
   start["event"] = "start";
+  start["provenance"] = provenance(o.seed);
   start["train_samples"] = train.features.rows();
   start["val_samples"] = val.features.rows();
   start["train_scans"] = split.train.size();

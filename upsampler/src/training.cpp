@@ -17,6 +17,8 @@
 #include <fmt/ranges.h>
 #include <omp.h>
 
+#include "pcdist/build_info.hpp"
+#include "pcdist/provenance.hpp"
 #include "pcdist/evaluate/precision_recall.hpp"
 #include "pcdist/metrics_json/spec_json.hpp"
 #include "pcdist/upsampler/checkpoint.hpp"
@@ -27,6 +29,8 @@
 #include "pcdist/upsampler/objective.hpp"
 
 namespace pcdist::upsampler {
+
+const char* code_revision() { return build_info::revision(); }
 
 void set_threads(int threads) {
   const int n = threads > 0 ? threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
@@ -152,6 +156,7 @@ TrainSummary train_upsampler(const TrainOptions& o) {
                        {"train_scans", split.train.size()}, {"val_scans", split.val.size()},
                        {"train_patches_per_epoch", fixed_train.size()}, {"val_patches", val.size()},
                        {"threads", at::get_num_threads()}};
+  start["provenance"] = provenance(o.seed);
   start["loss_options"] = nlohmann::json::object();
   for (const auto& [k, v] : loss.options) start["loss_options"][k] = metrics::to_json(v);
   if (o.resume && std::filesystem::exists(o.out)) {

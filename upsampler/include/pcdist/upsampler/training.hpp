@@ -15,8 +15,8 @@
 
 namespace pcdist::upsampler {
 
-/// The git revision the library was built from (`git describe --always --dirty`, refreshed at every build;
-/// "unknown" outside a checkout). Checkpoints record it.
+/// The git revision the library was built from: pcdist::build_info::revision() (`git describe --always
+/// --dirty`, refreshed at every build; "unknown" outside a checkout). Checkpoints record it.
 const char* code_revision();
 
 struct TrainOptions {
