@@ -21,6 +21,7 @@
 #include "pcdist/lidar/point_file.hpp"
 #include "pcdist/lidar/rings.hpp"
 #include "support/run_cli.hpp"
+#include "support/kitti.hpp"
 
 namespace pcdist::testing {
 namespace {
@@ -29,12 +30,6 @@ const std::vector<std::string> kFormats = {"bin", "ply", "pcd", "xyz"};
 
 std::string quoted(const std::string& path) { return "'" + path + "'"; }
 
-std::filesystem::path kitti_scan() {
-  const char* env = std::getenv("PCDIST_KITTI_DIR");
-  const std::filesystem::path dir =
-      env ? std::filesystem::path(env) : std::filesystem::path(PCDIST_SOURCE_DIR) / ".." / "shared" / "data" / "kitti";
-  return dir / "000000.bin";
-}
 
 /// `pcdist ARGS`, which must exit 0; its stdout parsed as JSON when `json`.
 nlohmann::json run_ok(const std::string& args, bool json = true) {
@@ -139,11 +134,8 @@ TEST_F(FileRoundTrip, DecimatedSimulatedScanInEveryFormat) { check_round_trips(f
 // upsample run once, from the KITTI layout (.bin), to keep the test short; the simulated scan covers
 // every format.
 TEST_F(FileRoundTrip, DecimatedKittiScanInEveryFormat) {
-  const auto scan = kitti_scan();
-  if (!std::filesystem::exists(scan)) {
-    GTEST_SKIP() << "KITTI sample scans not found at " << scan.parent_path().string()
-                 << " (set PCDIST_KITTI_DIR to the folder holding 000000.bin)";
-  }
+  const auto scan = pcdist::testing::kitti_dir() / "000000.bin";
+  PCDIST_REQUIRE_KITTI("000000.bin");
   make_files(scan.string(), "kitti", {"bin"});
   check_round_trips(scan.string(), "kitti", {"bin"});
 }

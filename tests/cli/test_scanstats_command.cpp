@@ -8,19 +8,14 @@
 #include <nlohmann/json.hpp>
 
 #include "support/run_cli.hpp"
+#include "support/kitti.hpp"
 
 namespace pcdist::testing {
 namespace {
 
-std::filesystem::path kitti_folder() {
-  if (const char* env = std::getenv("PCDIST_KITTI_DIR")) return env;
-  return std::filesystem::path(PCDIST_SOURCE_DIR) / ".." / "shared" / "data" / "kitti";
-}
-
 TEST(ScanstatsCommand, WritesComparableStatistics) {
-  const auto kitti = kitti_folder();
-  if (!std::filesystem::exists(kitti / "000000.bin"))
-    GTEST_SKIP() << "KITTI sample scans not found at " << kitti.string() << " (set PCDIST_KITTI_DIR)";
+  const auto kitti = pcdist::testing::kitti_dir();
+  PCDIST_REQUIRE_KITTI("000000.bin");
   ScratchDir dir{"pcdist_scanstats"};
   const CliRun run = run_cli("scanstats --kitti '" + kitti.string() + "' --seeds 2 --results '" + dir.path.string() + "'");
   ASSERT_EQ(run.exit_code, 0) << run.err;

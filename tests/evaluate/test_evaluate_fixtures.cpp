@@ -21,7 +21,7 @@ nlohmann::json fixture() {
 
 TEST(EvaluateFixtures, KittiPairsAgreeWithScipy) {
   const auto gt_path = testing::kitti_scan("000006.bin"), next_path = testing::kitti_scan("000007.bin");
-  if (gt_path.empty() || next_path.empty()) GTEST_SKIP() << "KITTI 000006/000007 not found in " << testing::kitti_dir();
+  PCDIST_REQUIRE_KITTI("000006.bin", "000007.bin");
   const auto f = fixture();
   const Cloud gt = lidar::read_cloud(gt_path);
   const auto ring = lidar::rings_from_firing_order(gt).ring;

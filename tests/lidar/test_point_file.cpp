@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "lidar/test_point_file_support.hpp"
+#include "support/kitti.hpp"
 
 namespace pcdist::lidar {
 namespace {
@@ -253,18 +254,10 @@ TEST(PointFileBin, NanCoordinateNamesThePointIndex) {
 
 // ---- real KITTI scans --------------------------------------------------------------------------
 
-std::filesystem::path kitti_dir() {
-  if (const char* env = std::getenv("PCDIST_KITTI_DIR")) return env;
-  return std::filesystem::path(PCDIST_SOURCE_DIR) / ".." / "shared" / "data" / "kitti";
-}
-
 TEST(PointFileKitti, ScanHasSizeOver16PointsAndTheRawFirstPoint) {
-  const auto dir = kitti_dir();
+  const auto dir = pcdist::testing::kitti_dir();
   const auto path = dir / "000000.bin";
-  if (!std::filesystem::exists(path)) {
-    GTEST_SKIP() << "KITTI sample scans not found at " << dir.string()
-                 << " (set PCDIST_KITTI_DIR to the folder holding 000000.bin)";
-  }
+  PCDIST_REQUIRE_KITTI("000000.bin");
   const auto size = std::filesystem::file_size(path);
   const PointFile f = read_point_file(path);
   EXPECT_EQ(static_cast<std::uintmax_t>(f.points.rows()), size / 16);
@@ -281,10 +274,8 @@ TEST(PointFileKitti, ScanHasSizeOver16PointsAndTheRawFirstPoint) {
 }
 
 TEST(PointFileKitti, EveryScanReads) {
-  const auto dir = kitti_dir();
-  if (!std::filesystem::is_directory(dir)) {
-    GTEST_SKIP() << "KITTI sample scans not found at " << dir.string() << " (set PCDIST_KITTI_DIR)";
-  }
+  const auto dir = pcdist::testing::kitti_dir();
+  PCDIST_REQUIRE_KITTI("000000.bin");
   int count = 0;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     if (entry.path().extension() != ".bin") continue;
@@ -292,7 +283,7 @@ TEST(PointFileKitti, EveryScanReads) {
     EXPECT_EQ(static_cast<std::uintmax_t>(c.rows()), entry.file_size() / 16) << entry.path();
     ++count;
   }
-  if (count == 0) GTEST_SKIP() << "no .bin scans in " << dir.string();
+  EXPECT_EQ(count, 8) << "the eight KITTI sample scans in " << dir.string();
 }
 
 }  // namespace

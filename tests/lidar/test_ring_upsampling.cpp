@@ -20,6 +20,7 @@
 #include "pcdist/lidar/decimation.hpp"
 #include "pcdist/lidar/point_file.hpp"
 #include "pcdist/lidar/rings.hpp"
+#include "support/kitti.hpp"
 
 namespace pcdist::lidar {
 namespace {
@@ -367,11 +368,6 @@ TEST(RingUpsampling, BadInputThrowsNamingTheFunction) {
 
 // ---- real KITTI scans --------------------------------------------------------------------------
 
-std::filesystem::path kitti_dir() {
-  if (const char* env = std::getenv("PCDIST_KITTI_DIR")) return env;
-  return std::filesystem::path(PCDIST_SOURCE_DIR) / ".." / "shared" / "data" / "kitti";
-}
-
 /// Fraction of `truth` points with a point of `cloud` within `radius` (brute force).
 double recall_within(const Cloud& truth, const Cloud& cloud, double radius) {
   Eigen::Index hit = 0;
@@ -388,8 +384,8 @@ double recall_within(const Cloud& truth, const Cloud& cloud, double radius) {
 // points of the real scan that get an output point within 0.1 m: interp must recover more of them
 // than duplicating the input does. Fractions are printed (measured values in the README).
 TEST(RingUpsampling, InterpRecoversMoreDroppedRingPointsThanDuplicateOnKitti) {
-  const auto dir = kitti_dir();
-  if (!std::filesystem::exists(dir / "000006.bin")) GTEST_SKIP() << "KITTI sample scans not found at " << dir.string() << " (set PCDIST_KITTI_DIR)";
+  const auto dir = pcdist::testing::kitti_dir();
+  PCDIST_REQUIRE_KITTI("000006.bin", "000007.bin");
   for (const char* name : {"000006.bin", "000007.bin"}) {
     const PointFile file = read_point_file(dir / name);
     const auto rings = rings_from_firing_order(file.points);

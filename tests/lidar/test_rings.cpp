@@ -13,6 +13,7 @@
 
 #include "pcdist/lidar/point_file.hpp"
 #include "pcdist/lidar/rings.hpp"
+#include "support/kitti.hpp"
 
 namespace pcdist::lidar {
 namespace {
@@ -118,18 +119,14 @@ TEST(Rings, ErrorsAndRingColumn) {
   EXPECT_THROW(parse_ring_source("sideways"), std::invalid_argument);
 }
 
-std::filesystem::path kitti_dir() {
-  if (const char* d = std::getenv("PCDIST_KITTI_DIR")) return d;
-  return std::filesystem::path(PCDIST_SOURCE_DIR) / ".." / "shared" / "data" / "kitti";
-}
-
 // Real scans: firing order finds 46-47 rings (of 64; the front crop hides the lowest beams),
 // every ring is a line z = h + r tan(e) (rms < 2 cm; typically 0.3 mm), and calibrated elevation binning puts at least
 // 99.9% of the points on the same beam (measured: >= 0.9999 on each scan; the threshold leaves
 // room for a few boundary points, naive sensor-frame binning reaches only 2-21%).
 TEST(Rings, RealKittiScansOrderAndElevationAgree) {
-  const auto dir = kitti_dir();
-  if (!std::filesystem::exists(dir / "000000.bin")) GTEST_SKIP() << "KITTI sample scans not found in " << dir << " (set PCDIST_KITTI_DIR)";
+  const auto dir = pcdist::testing::kitti_dir();
+  PCDIST_REQUIRE_KITTI("000000.bin", "000001.bin", "000002.bin", "000003.bin", "000004.bin", "000005.bin",
+                       "000006.bin", "000007.bin");
   for (int f = 0; f < 8; ++f) {
     const auto path = dir / (std::string("00000") + std::to_string(f) + ".bin");
     const Cloud scan = read_cloud(path);

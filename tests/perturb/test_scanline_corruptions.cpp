@@ -18,6 +18,7 @@
 #include "pcdist/lidar/point_file.hpp"
 #include "pcdist/lidar/rings.hpp"
 #include "pcdist/perturb/scanline_corruptions.hpp"
+#include "support/kitti.hpp"
 
 namespace pcdist::testing {
 namespace {
@@ -306,11 +307,6 @@ TEST(ScanlineCorruptions, ErrorsNameTheFunction) {
                   {"pcdist::perturb::local_beam_spacing", "finite"});
 }
 
-std::filesystem::path kitti_dir() {
-  if (const char* env = std::getenv("PCDIST_KITTI_DIR")) return env;
-  return std::filesystem::path(PCDIST_SOURCE_DIR) / ".." / "shared" / "data" / "kitti";
-}
-
 // A real scan, rings from the firing order (47 rings, the last one a single point; s_b 0.31-0.60
 // deg): every corruption keeps the count (remove_ring: minus
 // that ring) and stays finite, and shift_rings(0.5) moves each odd-ring point by the chord
@@ -319,8 +315,8 @@ std::filesystem::path kitti_dir() {
 // 7.6e-6 m, at most sqrt(3) ulp on the displacement: 2e-5 m) plus 1e-4 relative for the
 // chord-arc difference (s^2 / 96 ~ 1e-6) and the rounding of rho.
 TEST(ScanlineCorruptions, KittiScanKeepsCountsAndShiftsByHalfASpacing) {
-  const auto path = kitti_dir() / "000006.bin";
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "KITTI scan not found at " << path << " (set PCDIST_KITTI_DIR)";
+  const auto path = pcdist::testing::kitti_dir() / "000006.bin";
+  PCDIST_REQUIRE_KITTI("000006.bin");
   const Cloud scan = lidar::read_cloud(path);
   const auto rings = lidar::rings_from_firing_order(scan);
   const auto& ring = rings.ring;

@@ -54,6 +54,17 @@ class UpdateReadme(unittest.TestCase):
         self.assertIn("results/gone.md", r.stderr)
         self.assertEqual(self.readme(), original)
 
+    def test_fills_bench_readme_too(self):
+        os.makedirs(os.path.join(self.root, "bench"))
+        self.write("results/m.md", "| x |\n")
+        self.write("README.md", "top\n")
+        self.write("bench/README.md", "<!-- BEGIN include results/m.md -->\n<!-- END include -->\n")
+        r = run(self.root)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(os.path.join(self.root, "bench", "README.md")) as f:
+            self.assertEqual(f.read(), "<!-- BEGIN include results/m.md -->\n| x |\n<!-- END include -->\n")
+        self.assertEqual(self.readme(), "top\n")
+
     def test_bad_arguments_exit_2(self):
         r = subprocess.run([sys.executable, SCRIPT, "--nope"], capture_output=True, text=True)
         self.assertEqual(r.returncode, 2)

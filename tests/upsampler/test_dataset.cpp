@@ -11,6 +11,7 @@
 #include "pcdist/lidar/ring_upsampling.hpp"
 #include "pcdist/upsampler/dataset.hpp"
 #include "pcdist/upsampler/input_normalizer.hpp"
+#include "support/kitti.hpp"
 
 namespace pcdist::upsampler {
 namespace {
@@ -150,10 +151,9 @@ TEST(Dataset, TargetPointsDoNotReachTheInput) {
 }
 
 TEST(Dataset, KittiFolderSplit) {
-  const std::filesystem::path dir = std::filesystem::path(PCDIST_SOURCE_DIR) / "../../shared/data/kitti";
-  const std::filesystem::path alt = "/work/shared/data/kitti";
-  const auto use = std::filesystem::exists(dir / "000000.bin") ? dir : alt;
-  if (!std::filesystem::exists(use / "000007.bin")) GTEST_SKIP() << "KITTI sample scans not found at " << use;
+  PCDIST_REQUIRE_KITTI("000000.bin", "000001.bin", "000002.bin", "000003.bin", "000004.bin", "000005.bin",
+                       "000006.bin", "000007.bin");
+  const auto use = pcdist::testing::kitti_dir();
   const auto split = load_scans(parse_data_spec("kitti:" + use.string()));
   ASSERT_EQ(split.train.size(), 6u);
   ASSERT_EQ(split.val.size(), 2u);
