@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Copies generated results into README.md, so no number in it is typed by hand.
+"""Copies generated results into README.md and bench/README.md, so no number in them is typed by hand.
 
 Every block
     <!-- BEGIN include results/some/table.md -->
@@ -25,7 +25,17 @@ def main(argv):
     elif argv:
         print("usage: update_readme.py [--root DIR]", file=sys.stderr)
         return 2
-    readme = os.path.join(root, "README.md")
+    status = 0
+    for name in ("README.md", os.path.join("bench", "README.md")):
+        readme = os.path.join(root, name)
+        if os.path.exists(readme) or name == "README.md":
+            status = max(status, update(root, name))
+    return status
+
+
+def update(root, name):
+    """Fills the include blocks of root/name; 2 (and the file unchanged) when an included file is missing."""
+    readme = os.path.join(root, name)
     text = open(readme).read()
     missing = []
 
@@ -39,13 +49,12 @@ def main(argv):
 
     new = BLOCK.sub(fill, text)
     if missing:
-        print(f"update_readme: missing {', '.join(missing)}: run the command that writes it", file=sys.stderr)
+        print(f"update_readme: missing {', '.join(missing)} (in {name}): run the command that writes it", file=sys.stderr)
         return 2
     if new != text:
         open(readme, "w").write(new)
-        print("update_readme: README.md updated")
+        print(f"update_readme: {name} updated")
     return 0
-
 
 if __name__ == "__main__":
     sys.exit(main(sys.argv[1:]))
