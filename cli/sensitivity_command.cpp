@@ -32,6 +32,7 @@ struct SensitivityArgs {
   std::string metrics = "all";
   std::string out, csv;
   std::uint64_t seed = 0;
+  std::string sinkhorn = "debiased";  // the sweep's Sinkhorn value: debiased S_eps or biased <P_eps, C>
   MetricFlags metric_flags;  // --projections, --p, --epsilon, --emd-gap, ... over the sweep's overrides
   std::string input_format = "auto";
   int fields = 4;
@@ -57,6 +58,11 @@ sensitivity::SweepOptions sweep_options(const SensitivityArgs& a) {
       throw;
     }
   }
+  try {
+    sensitivity::set_sinkhorn_variant(o, a.sinkhorn);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
   return o;
 }
 
@@ -67,9 +73,9 @@ std::string command_line(const SensitivityArgs& a, const sensitivity::SweepOptio
                               a.simulate ? std::string("--simulate") : fmt::format("--input '{}'", a.input));
   if (!a.simulate && a.input_format != "auto") s += " --input-format " + a.input_format;
   if (!a.simulate && a.fields != 4) s += fmt::format(" --fields {}", a.fields);
-  s += fmt::format(" --points {} --levels {} --max {} --repeats {} --metrics {} --seed {}{}", a.points, a.levels,
-                   sensitivity::effective_max_level(o), a.repeats, fmt::join(o.metrics, ","), a.seed,
-                   a.metric_flags.given_text());
+  s += fmt::format(" --points {} --levels {} --max {} --repeats {} --metrics {} --seed {} --sinkhorn {}{}", a.points,
+                   a.levels, sensitivity::effective_max_level(o), a.repeats, fmt::join(o.metrics, ","), a.seed,
+                   a.sinkhorn, a.metric_flags.given_text());
   s += fmt::format(" --out '{}'", a.out);
   if (!a.csv.empty()) s += fmt::format(" --csv '{}'", a.csv);
   return s;
@@ -169,9 +175,14 @@ void add_sensitivity_command(CLI::App& app) {
   cmd->add_option("--out", args->out, "JSON output file (required)");
   cmd->add_option("--csv", args->csv, "CSV output file, one row per level (for plots/sensitivity.gp)");
   cmd->add_option("--seed", args->seed, "Seed for the scan, the patch, the perturbations and projections")->capture_default_str();
+  cmd->add_option("--sinkhorn", args->sinkhorn,
+                  "Sinkhorn's value: debiased (S_eps = OT_eps(X',X) - (OT_eps(X',X') + OT_eps(X,X))/2, 0 at X' = X) "
+                  "or biased (<P_eps, C>, > 0 at X' = X)")
+      ->capture_default_str();
   // every metric option from the specs (sinkhorn's relative epsilon defaults to 1e-2 here, for speed);
-  // --seed is the sweep's own (the swd/sgw seeds derive from it per repeat)
-  args->metric_flags.add_to(cmd, {"seed"});
+  // --seed is the sweep's own (the swd/sgw seeds derive from it per repeat), and --sinkhorn replaces
+  // the metric's --debiased
+  args->metric_flags.add_to(cmd, {"seed", "debiased"});
   cmd->add_option("--input-format", args->input_format, "Input format: auto, bin, ply, pcd, xyz, npy")->capture_default_str();
   cmd->add_option("--fields", args->fields, "Floats per point in .bin files")->capture_default_str();
   cmd->callback([args] { run(*args); });

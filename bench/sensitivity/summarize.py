@@ -30,9 +30,12 @@ def main(folder):
         sys.exit(f"summarize: no sensitivity JSON in {folder}")
     print("Made by `bash scripts/sensitivity.sh` (`bench/sensitivity/summarize.py`).")
     print()
+    variants = sorted({d["params"].get("sinkhorn") or "biased" for _, d in runs if "sinkhorn" in d["metrics"]})
     print("**First-level response**: normalised gain (mu_1 - mu_0) / (max mu - mu_0) at the first non-zero level;")
     print("higher = reacts more strongly to the smallest perturbation (the paper's claim for SWD). "
-          "**first**: the metric with the largest value.")
+          "**first**: the metric with the largest value. It depends on each sweep's range (`--max`): see "
+          "`ranking_vs_range.md`. Sinkhorn: " + " and ".join(variants) +
+          (" (the divergence S_eps, 0 at no perturbation)" if variants == ["debiased"] else "") + ".")
     print()
     names = [m for m in ORDER if any(m in d["metrics"] for _, d in runs)]
     print("| run | perturbation | input | N | seed | L | first level | " + " | ".join(names) + " | first |")

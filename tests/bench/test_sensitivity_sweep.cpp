@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "pcdist/metrics/sinkhorn.hpp"
+#include "pcdist/perturb/perturbation.hpp"
 #include "pcdist/perturb/rotation.hpp"
 #include "pcdist/sensitivity/input.hpp"
 #include "pcdist/sensitivity/sweep.hpp"
@@ -37,13 +38,72 @@ TEST(SensitivitySweep, RotationByZeroAndFullTurnGivesZeroForEveryMetric) {
     for (const double deg : {0.0, 360.0}) {
       const Cloud y = perturb::rotate(x, {.degrees = deg});
       const double v = spec.evaluate(y, x, options).value;
-      if (name == "sinkhorn") {
-        // <P_eps, C> is biased: at Y = X it is the entropic blur, not 0. A full turn gives that value.
-        EXPECT_NEAR(v, spec.evaluate(x, x, options).value, 1e-6 * std::max(1.0, v)) << deg;
-      } else {
-        EXPECT_LE(std::abs(v), 1e-5) << name << " at " << deg << " deg";
-      }
+      // the sweep's Sinkhorn is the debiased divergence, 0 at Y = X like every other metric
+      EXPECT_LE(std::abs(v), 1e-5) << name << " at " << deg << " deg";
     }
+  }
+}
+
+// The sweep's Sinkhorn by default: S_eps(X', X) = OT_eps(X', X) - (OT_eps(X', X') + OT_eps(X, X)) / 2.
+// Oracles: S_eps(X, X) = 0 by definition (level 0 of jitter is X' = X), and at a non-zero level the
+// three entropic OT values solved separately here with the sweep's absolute eps (1e-2 x the squared
+// bounding-box diagonal of X' u X, computed here); the biased variant is <P_eps, C>(X, X) > 0 at level 0.
+TEST(SensitivitySweep, SinkhornIsDebiasedByDefaultAndBiasedOnRequest) {
+  const Cloud x = scanline_cloud(200, 4);
+  SweepOptions o;
+  o.perturbation = "jitter";
+  o.levels = 3;
+  o.max_level = 0.05;
+  o.repeats = 2;
+  o.metrics = {"sinkhorn", "cd"};
+  o.seed = 11;
+  const auto r = sensitivity::run_sweep(x, {}, o);
+  EXPECT_EQ(sensitivity::sinkhorn_variant(r), "debiased");
+  const auto& s = r.curves[0];
+  ASSERT_EQ(s.metric, "sinkhorn");
+  ASSERT_GT(s.mean[2], 0.0);
+  // S_eps(X, X) = 0 up to the solver tolerance (the self problems take their own iterations)
+  for (int rep = 0; rep < 2; ++rep) EXPECT_LE(std::abs(s.values[0][rep]), 1e-6 * s.mean[2]) << "S_eps(X, X) = 0";
+  EXPECT_LE(std::abs(s.normalized[0]), 1e-6);
+  EXPECT_NEAR(*s.indices.first_response, *s.indices.first_gain, 1e-5);  // mu_0 = 0: the two indices agree
+  for (int rep = 0; rep < 2; ++rep) {
+    const Cloud y = perturb::apply_perturbation("jitter", x, 0.05, sensitivity::perturbation_seed(11, rep), {});
+    Cloud both(x.rows() + y.rows(), 3);
+    both << y, x;
+    const double diag2 = (both.colwise().maxCoeff() - both.colwise().minCoeff()).cast<double>().squaredNorm();
+    metrics::SinkhornOptions so;
+    so.epsilon = 1e-2 * diag2;
+    const double ot_yx = metrics::sinkhorn(y, x, so).regularized_value;
+    const double ot_yy = metrics::sinkhorn(y, y, so).regularized_value;
+    const double ot_xx = metrics::sinkhorn(x, x, so).regularized_value;
+    const double expected = ot_yx - (ot_yy + ot_xx) / 2;
+    EXPECT_GT(expected, 0.0);
+    EXPECT_NEAR(s.values[2][rep], expected, 1e-3 * expected) << "repeat " << rep;
+  }
+  const auto j = sensitivity::sweep_json(r, x.rows(), {"test:scanline", "pcdist sensitivity ...", {}});
+  EXPECT_EQ(j["params"]["sinkhorn"], "debiased");
+  EXPECT_EQ(j["params"]["metric_settings"]["sinkhorn"]["debiased"], true);
+
+  sensitivity::set_sinkhorn_variant(o, "biased");
+  const auto b = sensitivity::run_sweep(x, {}, o);
+  EXPECT_EQ(sensitivity::sinkhorn_variant(b), "biased");
+  metrics::SinkhornOptions so;
+  so.relative_epsilon = 1e-2;
+  const double blur = metrics::sinkhorn(x, x, so).value;  // <P_eps, C>(X, X): the bias
+  EXPECT_GT(blur, 0.0);
+  EXPECT_NEAR(b.curves[0].mean[0], blur, 1e-9 * blur);
+  EXPECT_GT(b.curves[0].normalized[0], 0.1);  // the biased curve starts far from 0
+  EXPECT_EQ(b.curves[1].values, r.curves[1].values);  // the other metrics are unchanged
+  EXPECT_EQ(sensitivity::sweep_json(b, x.rows(), {"t", "c", {}})["params"]["sinkhorn"], "biased");
+
+  o.metrics = {"cd"};  // no Sinkhorn curve: nothing to name
+  EXPECT_EQ(sensitivity::sinkhorn_variant(sensitivity::run_sweep(x, {}, o)), "");
+  EXPECT_FALSE(sensitivity::sweep_json(sensitivity::run_sweep(x, {}, o), x.rows(), {"t", "c", {}})["params"].contains("sinkhorn"));
+  try {
+    sensitivity::set_sinkhorn_variant(o, "unbiased");
+    ADD_FAILURE() << "no error for an unknown variant";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "--sinkhorn: unknown variant 'unbiased' (debiased, biased)");
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 
 #include <nlohmann/json.hpp>
@@ -60,6 +61,29 @@ TEST_F(SensitivityCommand, FileInputWithRingColumnRunsRingDropout) {
   EXPECT_EQ(j["levels"].back(), 0.75);  // the default --max
 }
 
+// The sweep's Sinkhorn: the debiased divergence by default (0 at level 0: S_eps(X, X) = 0 by definition),
+// the biased <P_eps, C> with --sinkhorn biased (> 0 at level 0); the JSON and the command line name it.
+TEST_F(SensitivityCommand, SinkhornVariantIsNamedInTheJson) {
+  const std::string base = "sensitivity --perturbation jitter --simulate --points 300 --levels 3 --max 0.05 "
+                           "--repeats 2 --metrics sinkhorn,cd --seed 2 --out '" + json + "'";
+  for (const std::string variant : {"", "debiased", "biased"}) {
+    const CliRun run = run_cli(base + (variant.empty() ? "" : " --sinkhorn " + variant));
+    ASSERT_EQ(run.exit_code, 0) << variant << ": " << run.err;
+    const auto j = nlohmann::json::parse(slurp(json));
+    const std::string expected = variant.empty() ? "debiased" : variant;
+    EXPECT_EQ(j["params"]["sinkhorn"], expected);
+    EXPECT_EQ(j["params"]["metric_settings"]["sinkhorn"]["debiased"], expected == "debiased");
+    EXPECT_NE(j["command"].get<std::string>().find("--sinkhorn " + expected), std::string::npos) << j["command"];
+    const auto mean = j["metrics"]["sinkhorn"]["mean"].get<std::vector<double>>();
+    ASSERT_GT(mean[2], 0.0);
+    if (expected == "debiased") {
+      EXPECT_LE(std::abs(mean[0]), 1e-6 * mean[2]);  // S_eps(X, X) = 0 up to the solver tolerance
+    } else {
+      EXPECT_GT(mean[0], 0.1 * mean[2]);
+    }
+  }
+}
+
 TEST_F(SensitivityCommand, BadOptionsExitTwoWithOneLine) {
   const std::string out = " --out '" + json + "'";
   expect_bad("--perturbation jitter --simulate --levels -2" + out, "--levels must be >= 2, got -2");
@@ -78,6 +102,11 @@ TEST_F(SensitivityCommand, BadOptionsExitTwoWithOneLine) {
   expect_bad("--perturbation jitter --simulate --projections 0" + out, "--projections must be >= 1 and <= 2147483647, got 0 (swd)");
   expect_bad("--perturbation jitter --simulate --relative-epsilon 0" + out, "--relative-epsilon must be > 0, got 0 (sinkhorn)");
   expect_bad("--perturbation jitter --simulate --emd-gap x" + out, "--emd-gap: 'x' is not a number");
+  expect_bad("--perturbation jitter --simulate --sinkhorn unbiased" + out,
+             "--sinkhorn: unknown variant 'unbiased' (debiased, biased)");
+  const CliRun old_flag = run_cli("sensitivity --perturbation jitter --simulate --debiased true" + out);  // --sinkhorn replaces it
+  EXPECT_EQ(old_flag.exit_code, 2) << old_flag.err;
+  EXPECT_NE(old_flag.err.find("--debiased"), std::string::npos) << old_flag.err;
 }
 
 }  // namespace

@@ -51,6 +51,12 @@ nlohmann::json sweep_json(const SweepResult& r, Eigen::Index points, const Sweep
                    {"patch", context.patch},
                    {"metric_settings", metric_options_json(r.metric_options)},
                    {"seconds", r.seconds}};
+  if (const std::string variant = sinkhorn_variant(r); !variant.empty()) {
+    out["params"]["sinkhorn"] = variant;
+    out["params"]["sinkhorn_value"] = variant == "debiased"
+                                          ? "S_eps(X', X) = OT_eps(X', X) - (OT_eps(X', X') + OT_eps(X, X)) / 2 (0 at X' = X)"
+                                          : "<P_eps, C> (biased: > 0 at X' = X)";
+  }
   out["command"] = context.command;
   return out;
 }

@@ -56,7 +56,26 @@ double effective_max_level(const SweepOptions& o) {
   return o.max_level.value_or(perturb::perturbation_info(o.perturbation).default_max);
 }
 
-MetricOverrides sweep_metric_overrides() { return {{"sinkhorn", {{"relative_epsilon", 1e-2}}}}; }
+MetricOverrides sweep_metric_overrides() { return {{"sinkhorn", {{"relative_epsilon", 1e-2}, {"debiased", true}}}}; }
+
+const std::vector<std::string>& sinkhorn_variants() {
+  static const std::vector<std::string> names{"debiased", "biased"};
+  return names;
+}
+
+void set_sinkhorn_variant(SweepOptions& options, const std::string& variant) {
+  if (variant != "debiased" && variant != "biased") {
+    throw std::invalid_argument(
+        fmt::format("--sinkhorn: unknown variant '{}' ({})", variant, fmt::join(sinkhorn_variants(), ", ")));
+  }
+  options.metric_options["sinkhorn"]["debiased"] = variant == "debiased";
+}
+
+std::string sinkhorn_variant(const SweepResult& result) {
+  const auto it = result.metric_options.find("sinkhorn");
+  if (it == result.metric_options.end()) return "";
+  return it->second.boolean("debiased") ? "debiased" : "biased";
+}
 
 nlohmann::json metric_options_json(const std::map<std::string, metrics::MetricOptions>& options) {
   nlohmann::json out = nlohmann::json::object();

@@ -27,7 +27,10 @@ using MetricOverrides = std::map<std::string, std::map<std::string, metrics::Opt
 /// Sinkhorn's relative eps, 1e-2 (blur = 10 % of the bounding-box diagonal) instead of the metric's
 /// 1e-3. Measured on the default sweep (idle 2-core machine, 2026-12-13): jitter + rotation take
 /// 5 + 5 s at 1e-2 but 95 + 45 s at 1e-3, where Sinkhorn needs hundreds of iterations on jittered
-/// patches. The swd/sgw "seed" is set per repeat (metric_seed), whatever is given.
+/// patches. And Sinkhorn's debiased divergence S_eps(X', X) = OT_eps(X', X) - (OT_eps(X', X') +
+/// OT_eps(X, X)) / 2 (sinkhorn_variants(): "debiased") instead of the biased <P_eps, C>, which is
+/// far from 0 at X' = X, so its normalised curve starts high and says nothing about sensitivity.
+/// The swd/sgw "seed" is set per repeat (metric_seed), whatever is given.
 MetricOverrides sweep_metric_overrides();
 
 /// The resolved options of every metric of a sweep as JSON ({"swd": {"projections": 100, ...}, ...});
@@ -80,6 +83,17 @@ struct SweepResult {
   double seconds = 0.0;             ///< wall time
 };
 
+/// The Sinkhorn values a sweep can report: "debiased" (the divergence S_eps, 0 at X' = X; the
+/// default) and "biased" (<P_eps, C>, the metric's own default value).
+const std::vector<std::string>& sinkhorn_variants();
+
+/// Sets options.metric_options["sinkhorn"]["debiased"] for `variant`.
+/// @throws std::invalid_argument "--sinkhorn: unknown variant 'x' (debiased, biased)"
+void set_sinkhorn_variant(SweepOptions& options, const std::string& variant);
+
+/// "debiased" or "biased" from the resolved Sinkhorn options of a sweep, "" if it has no Sinkhorn curve.
+std::string sinkhorn_variant(const SweepResult& result);
+
 struct SweepProgress {
   int done = 0, total = 0;  ///< (level, repeat) jobs
   double elapsed_seconds = 0.0;
@@ -105,7 +119,8 @@ struct SweepContext {
 };
 
 /// {"perturbation", "input", "points", "levels", "metrics": {name: {"mean", "std", "normalized",
-///  "values" ([level][repeat]), "seconds"}}, "indices": {name: {...}}, "params": {...}, "command"}
+///  "values" ([level][repeat]), "seconds"}}, "indices": {name: {...}}, "params": {..., "sinkhorn": "debiased" or
+///  "biased" and "sinkhorn_value" (its definition) when a Sinkhorn curve is swept}, "command"}
 nlohmann::json sweep_json(const SweepResult& result, Eigen::Index points, const SweepContext& context);
 
 /// CSV, one row per level: level,<m>_mean,<m>_std,<m>_normalized for each metric in order, after one
