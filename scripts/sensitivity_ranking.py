@@ -22,6 +22,7 @@ Writes the sweeps' JSON into --work (scratch), the table --out (markdown), the p
 """
 import argparse
 import json
+import math
 import os
 import statistics
 import subprocess
@@ -90,11 +91,19 @@ def summary_rows(runs, source, family):
 
 
 def crossovers(rows, unit):
+    """Where the leader (in most patches) changes: the bracketing ranges, and the V where the medians of the two
+    leaders' nu_1 cross, interpolated linearly in log V between them."""
     out = []
     for a, b in zip(rows, rows[1:]):
         if a["majority"] != b["majority"]:
-            out.append(f"between {fmt(a['value'])} and {fmt(b['value'])} {unit} ({a['majority'].upper()} -> "
-                       f"{b['majority'].upper()})")
+            ma, mb = a["majority"], b["majority"]
+            da = a["stats"][ma][0] - a["stats"][mb][0]
+            db = b["stats"][ma][0] - b["stats"][mb][0]
+            at = ""
+            if da > 0 > db:
+                t = da / (da - db)
+                at = f", medians cross at ~{fmt(math.exp(math.log(a['value']) + t * (math.log(b['value']) - math.log(a['value']))))} {unit}"
+            out.append(f"between {fmt(a['value'])} and {fmt(b['value'])} {unit} ({ma.upper()} -> {mb.upper()}{at})")
     return out
 
 
@@ -150,17 +159,18 @@ def write_plot(args, runs, sources):
     panels = []
     for i, (source, family) in enumerate(blocks):
         xlabel = dict(FAMILIES)[family]
+        unit_name = "metres" if family == "metres" else "patch radii"
         plots = ", ".join(
             f"'{dat}' index {i * len(METRICS) + j} using ($1*{1.0 + 0.03 * (j - 2.5):.3f}):2:3:4 with yerrorlines "
             f"lw 2 pt 7 ps 0.7 lc {j + 1} title '{m.upper()}'" for j, m in enumerate(METRICS))
-        panels.append(f"set title '{source} patches ({POINTS} points), range in {family}'; set xlabel '{xlabel}'; "
+        panels.append(f"set title '{source} patches ({POINTS} points), range in {unit_name}'; set xlabel '{xlabel}'; "
                       f"plot {plots}")
     script = "\n".join([
         f"set terminal pngcairo size {600 * 2},{450 * len(sources)} enhanced font 'sans,10'",
         f"set output '{args.plot}'",
         f"set multiplot layout {len(sources)},2 title 'Jitter: first-level normalised response nu_1 = mu_1 / max mu "
         "(median, min-max over patches) against the sweep range V; first level = V / 20'",
-        "set logscale x", "set grid", "set key left top", "set yrange [0:*]",
+        "set logscale x", "set grid", "set key right top", "set yrange [0:*]", "set xrange [0.007:0.7]",
         "set ylabel 'nu_1'", *panels, "unset multiplot"])
     subprocess.run(["gnuplot"], input=script, text=True, check=True)
 
@@ -191,6 +201,7 @@ def main():
     # the issue's configuration: levels 0, 0.02, ..., 0.2 m (11 levels) on the held-out KITTI patches
     issue = [sweep(args, patch, "metres", 0.2, 0.2, levels=11, metrics=ALL_METRICS) for patch in patches(kitti) if patch["source"] == "KITTI"]
     seconds = time.time() - start
+    sweep_seconds = sum(r["seconds"] for r in runs + issue)
     sources = [s for s in ("simulated", "KITTI") if any(r["source"] == s for r in runs)]
     revision = subprocess.run(["git", "describe", "--always", "--dirty"], capture_output=True, text=True).stdout.strip()
 
@@ -199,7 +210,7 @@ def main():
         "# Which metric responds first to jitter, against the sweep range",
         "",
         f"Made by `bash scripts/sensitivity_ranking.sh` (`scripts/sensitivity_ranking.py`) at revision `{revision}`; "
-        f"{len(runs) + len(issue)} sweeps in {seconds:.0f} s{' (reused from ' + args.work + ')' if args.reuse else ''}.",
+        f"{len(runs) + len(issue)} sweeps, {sweep_seconds:.0f} s of sweep time (the sweeps' own `params.seconds`, summed).",
         "",
         f"**Sweeps**: `pcdist sensitivity --perturbation jitter --points {POINTS} --max V` with the sweep's other "
         f"defaults: 21 levels 0, V/20, ..., V (the first non-zero level is V/20), 3 repeats; metrics "
@@ -246,7 +257,7 @@ def main():
         f.write("\n".join(lines))
     with open(os.path.splitext(args.out)[0] + ".json", "w") as f:
         json.dump({"revision": revision, "made_by": "bash scripts/sensitivity_ranking.sh", "ranges": RANGES,
-                   "metrics": METRICS, "points": POINTS, "seconds": seconds,
+                   "metrics": METRICS, "points": POINTS, "sweep_seconds": sweep_seconds,
                    "crossovers": {f"{s} {fam}": c for (s, fam), c in crosses.items()}, "runs": runs,
                    "issue_configuration": issue}, f, indent=1)
     write_plot(args, runs, sources)
