@@ -44,6 +44,9 @@ fi
 step "sensitivity curves: jitter and rotation (the default sweep), real patches, further perturbations, robustness checks"
 bash scripts/sensitivity.sh
 outputs+=("results/sensitivity/*.{json,csv}, results/sensitivity/summary.md" "plots/sensitivity_*.png")
+step "sensitivity ranking: which metric responds first to jitter, against the sweep range (simulated and held-out KITTI patches)"
+bash scripts/sensitivity_ranking.sh
+outputs+=("results/sensitivity/ranking_vs_range.{md,json}" "plots/sensitivity_ranking_vs_range.png")
 
 step "benchmarks: a short Google Benchmark run (the full suite: bash scripts/bench.sh)"
 bash scripts/bench.sh --quick

@@ -207,7 +207,7 @@ def main():
 
     n = {s: len({r["patch"] for r in runs if r["source"] == s}) for s in sources}
     lines = [
-        "# Which metric responds first to jitter, against the sweep range",
+        "**Which metric responds first to jitter, against the sweep range**",
         "",
         f"Made by `bash scripts/sensitivity_ranking.sh` (`scripts/sensitivity_ranking.py`) at revision `{revision}`; "
         f"{len(runs) + len(issue)} sweeps, {sweep_seconds:.0f} s of sweep time (the sweeps' own `params.seconds`, summed).",
@@ -240,14 +240,14 @@ def main():
             rows = summary_rows(runs, source, family)
             body, unit = table(rows, family)
             crosses[(source, family)] = crossovers(rows, "m" if family == "metres" else "r")
-            lines += ["", f"## {source} patches, V in {'metres' if family == 'metres' else 'units of the patch radius r'}",
+            lines += ["", f"#### {source} patches, V in {'metres' if family == 'metres' else 'units of the patch radius r'}",
                       "", *body, "",
                       "Crossover (the leader changes): " + ("; ".join(crosses[(source, family)]) or "none in this range") + ".",
                       "", "| patch | r [m] | leader at " + ", ".join(fmt(v) for v in RANGES) +
                       f" {'m' if family == 'metres' else 'r'} | first change |", "|---|---|---|---|",
                       *patch_changes(runs, source, family, "m" if family == "metres" else "r")]
     if issue:
-        lines += ["", "## The issue's configuration: KITTI patches, levels 0, 0.02, ..., 0.2 m (`--levels 11 --max 0.2`)", "",
+        lines += ["", "#### The issue's configuration: KITTI patches, levels 0, 0.02, ..., 0.2 m (`--levels 11 --max 0.2`)", "",
                   "| patch | " + " | ".join(m.upper() for m in ALL_METRICS) + " | leader |",
                   "|---|" + "---|" * len(ALL_METRICS) + "---|"]
         lines += [f"| {r['patch']} | " + " | ".join(f"{r['first_response'][m]:.3f}" for m in ALL_METRICS) +
