@@ -210,7 +210,8 @@ def main():
         "**Which metric responds first to jitter, against the sweep range**",
         "",
         f"Made by `bash scripts/sensitivity_ranking.sh` (`scripts/sensitivity_ranking.py`) at revision `{revision}`; "
-        f"{len(runs) + len(issue)} sweeps, {sweep_seconds:.0f} s of sweep time (the sweeps' own `params.seconds`, summed).",
+        f"{len(runs) + len(issue)} sweeps, {sweep_seconds:.0f} s of sweep time (the sweeps' own `params.seconds`, summed)"
+        f"{'; the sweeps were read back (--reuse) from ' + args.work + ', written by an earlier run' if args.reuse else ''}.",
         "",
         f"**Sweeps**: `pcdist sensitivity --perturbation jitter --points {POINTS} --max V` with the sweep's other "
         f"defaults: 21 levels 0, V/20, ..., V (the first non-zero level is V/20), 3 repeats; metrics "
