@@ -217,14 +217,13 @@ def main():
         f"defaults: 21 levels 0, V/20, ..., V (the first non-zero level is V/20), 3 repeats; metrics "
         f"{', '.join(m.upper() for m in METRICS)} (`--metrics {','.join(METRICS)}`). Every metric is 0 at level 0, so the "
         "normalised curves start at 0. Sinkhorn is left out of the grid for time (with the debiased divergence, "
-        "three solves, it would be ~80 % of the cost); the sweeps of the issue's configuration at the end include it.",
+        "three solves, it is ~70 % of a sweep's metric time); the sweeps of the issue's configuration at the end include it.",
         "",
         "**First-responding metric (leader)** of a sweep: the metric with the largest first-level normalised "
         "response nu_1 = mu_1 / max_k mu_k (`first_response` in bench/sensitivity/INDICES.md; mu_k = mean over the "
         "repeats at level k; equal to `first_gain` here since mu_0 = 0). It says which metric has covered the "
-        "largest fraction of its range-V response at V/20, so it depends on V: each metric's curve has its own "
-        "shape (CD and HD saturate differently from EMD and SWD), and V sets both the first level and the "
-        "normaliser.",
+        "largest fraction of its range-V response at V/20, so it depends on V: the metrics' curves have "
+        "different shapes, and V sets both the first level and the normaliser.",
         "",
         "**Patches** (nothing tuned to them): " + "; ".join(
             f"{s}: {', '.join(dict.fromkeys(r['patch'] for r in runs if r['source'] == s))}" for s in sources) +
@@ -233,7 +232,7 @@ def main():
         "are not used here); the patch seed picks the centre. r = the patch radius (centre to farthest point).",
         "",
         "Each cell: nu_1 median [min, max] over the patches; in bold with (k) where that metric leads in k of "
-        f"the n patches. **leader**: the metric that leads in most patches (n = {', '.join(f'{n[s]} {s}' for s in sources)}).",
+        f"the n patches. **leader**: the metric that leads in most patches, ties broken by the larger median (n = {', '.join(f'{n[s]} {s}' for s in sources)}).",
     ]
     crosses = {}
     for source in sources:
