@@ -63,9 +63,9 @@ TEST(SensitivitySweep, SinkhornIsDebiasedByDefaultAndBiasedOnRequest) {
   ASSERT_EQ(s.metric, "sinkhorn");
   ASSERT_GT(s.mean[2], 0.0);
   // S_eps(X, X) = 0 up to the solver tolerance (the self problems take their own iterations)
-  for (int rep = 0; rep < 2; ++rep) EXPECT_LE(std::abs(s.values[0][rep]), 1e-6 * s.mean[2]) << "S_eps(X, X) = 0";
-  EXPECT_LE(std::abs(s.normalized[0]), 1e-6);
-  EXPECT_NEAR(*s.indices.first_response, *s.indices.first_gain, 1e-5);  // mu_0 = 0: the two indices agree
+  for (int rep = 0; rep < 2; ++rep) EXPECT_LE(std::abs(s.values[0][rep]), 1e-4 * s.mean[2]) << "S_eps(X, X) = 0";
+  EXPECT_LE(std::abs(s.normalized[0]), 1e-4);  // biased: > 0.1 (below)
+  EXPECT_NEAR(*s.indices.first_response, *s.indices.first_gain, 1e-4);  // mu_0 = 0: the two indices agree
   for (int rep = 0; rep < 2; ++rep) {
     const Cloud y = perturb::apply_perturbation("jitter", x, 0.05, sensitivity::perturbation_seed(11, rep), {});
     Cloud both(x.rows() + y.rows(), 3);

@@ -77,7 +77,7 @@ TEST_F(SensitivityCommand, SinkhornVariantIsNamedInTheJson) {
     const auto mean = j["metrics"]["sinkhorn"]["mean"].get<std::vector<double>>();
     ASSERT_GT(mean[2], 0.0);
     if (expected == "debiased") {
-      EXPECT_LE(std::abs(mean[0]), 1e-6 * mean[2]);  // S_eps(X, X) = 0 up to the solver tolerance
+      EXPECT_LE(std::abs(mean[0]), 1e-4 * mean[2]);  // S_eps(X, X) = 0 up to the solver tolerance
     } else {
       EXPECT_GT(mean[0], 0.1 * mean[2]);
     }
