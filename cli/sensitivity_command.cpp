@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <optional>
+#include <variant>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -32,7 +34,7 @@ struct SensitivityArgs {
   std::string metrics = "all";
   std::string out, csv;
   std::uint64_t seed = 0;
-  std::string sinkhorn = "debiased";  // the sweep's Sinkhorn value: debiased S_eps or biased <P_eps, C>
+  std::optional<std::string> sinkhorn;  // the sweep's Sinkhorn value: debiased S_eps (default) or biased <P_eps, C>
   MetricFlags metric_flags;  // --projections, --p, --epsilon, --emd-gap, ... over the sweep's overrides
   std::string input_format = "auto";
   int fields = 4;
@@ -40,6 +42,19 @@ struct SensitivityArgs {
 
 // Seed streams derived from --seed (the sweep's repeats use mix_seed(seed, 0 .. 2R-1)).
 constexpr std::uint64_t kPatchStream = 1'000'001;
+
+/// --sinkhorn, or the metric's own --debiased true|false (its spelling in `pcdist distance`), default debiased.
+/// @throws UsageError when both are given and disagree
+std::string sinkhorn_variant(const SensitivityArgs& a) {
+  const auto given = a.metric_flags.given_for(metrics::find_metric("sinkhorn"));
+  std::optional<std::string> from_flag;
+  if (const auto it = given.find("debiased"); it != given.end())
+    from_flag = std::get<bool>(it->second) ? "debiased" : "biased";
+  if (a.sinkhorn && from_flag && *a.sinkhorn != *from_flag) {
+    throw UsageError(fmt::format("--sinkhorn {} contradicts --debiased {}", *a.sinkhorn, *from_flag == "debiased"));
+  }
+  return a.sinkhorn.value_or(from_flag.value_or("debiased"));
+}
 
 sensitivity::SweepOptions sweep_options(const SensitivityArgs& a) {
   sensitivity::SweepOptions o;
@@ -59,7 +74,7 @@ sensitivity::SweepOptions sweep_options(const SensitivityArgs& a) {
     }
   }
   try {
-    sensitivity::set_sinkhorn_variant(o, a.sinkhorn);
+    sensitivity::set_sinkhorn_variant(o, sinkhorn_variant(a));
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
@@ -75,7 +90,7 @@ std::string command_line(const SensitivityArgs& a, const sensitivity::SweepOptio
   if (!a.simulate && a.fields != 4) s += fmt::format(" --fields {}", a.fields);
   s += fmt::format(" --points {} --levels {} --max {} --repeats {} --metrics {} --seed {} --sinkhorn {}{}", a.points,
                    a.levels, sensitivity::effective_max_level(o), a.repeats, fmt::join(o.metrics, ","), a.seed,
-                   a.sinkhorn, a.metric_flags.given_text());
+                   sinkhorn_variant(a), a.metric_flags.given_text());
   s += fmt::format(" --out '{}'", a.out);
   if (!a.csv.empty()) s += fmt::format(" --csv '{}'", a.csv);
   return s;
@@ -177,12 +192,11 @@ void add_sensitivity_command(CLI::App& app) {
   cmd->add_option("--seed", args->seed, "Seed for the scan, the patch, the perturbations and projections")->capture_default_str();
   cmd->add_option("--sinkhorn", args->sinkhorn,
                   "Sinkhorn's value: debiased (S_eps = OT_eps(X',X) - (OT_eps(X',X') + OT_eps(X,X))/2, 0 at X' = X) "
-                  "or biased (<P_eps, C>, > 0 at X' = X)")
-      ->capture_default_str();
+                  "or biased (<P_eps, C>, > 0 at X' = X); default debiased (--debiased true|false says the same)");
   // every metric option from the specs (sinkhorn's relative epsilon defaults to 1e-2 here, for speed);
-  // --seed is the sweep's own (the swd/sgw seeds derive from it per repeat), and --sinkhorn replaces
-  // the metric's --debiased
-  args->metric_flags.add_to(cmd, {"seed", "debiased"});
+  // --seed is the sweep's own (the swd/sgw seeds derive from it per repeat); the metric's --debiased is
+  // accepted too, as another spelling of --sinkhorn
+  args->metric_flags.add_to(cmd, {"seed"});
   cmd->add_option("--input-format", args->input_format, "Input format: auto, bin, ply, pcd, xyz, npy")->capture_default_str();
   cmd->add_option("--fields", args->fields, "Floats per point in .bin files")->capture_default_str();
   cmd->callback([args] { run(*args); });

@@ -62,15 +62,20 @@ TEST_F(SensitivityCommand, FileInputWithRingColumnRunsRingDropout) {
 }
 
 // The sweep's Sinkhorn: the debiased divergence by default (0 at level 0: S_eps(X, X) = 0 by definition),
-// the biased <P_eps, C> with --sinkhorn biased (> 0 at level 0); the JSON and the command line name it.
+// the biased <P_eps, C> with --sinkhorn biased or the metric's own --debiased false (> 0 at level 0); the
+// JSON and the command line name it.
 TEST_F(SensitivityCommand, SinkhornVariantIsNamedInTheJson) {
   const std::string base = "sensitivity --perturbation jitter --simulate --points 300 --levels 3 --max 0.05 "
                            "--repeats 2 --metrics sinkhorn,cd --seed 2 --out '" + json + "'";
-  for (const std::string variant : {"", "debiased", "biased"}) {
-    const CliRun run = run_cli(base + (variant.empty() ? "" : " --sinkhorn " + variant));
-    ASSERT_EQ(run.exit_code, 0) << variant << ": " << run.err;
+  const std::vector<std::pair<std::string, std::string>> cases{{"", "debiased"},
+                                                               {" --sinkhorn debiased", "debiased"},
+                                                               {" --sinkhorn biased", "biased"},
+                                                               {" --debiased false", "biased"},
+                                                               {" --debiased true --sinkhorn debiased", "debiased"}};
+  for (const auto& [flags, expected] : cases) {
+    const CliRun run = run_cli(base + flags);
+    ASSERT_EQ(run.exit_code, 0) << flags << ": " << run.err;
     const auto j = nlohmann::json::parse(slurp(json));
-    const std::string expected = variant.empty() ? "debiased" : variant;
     EXPECT_EQ(j["params"]["sinkhorn"], expected);
     EXPECT_EQ(j["params"]["metric_settings"]["sinkhorn"]["debiased"], expected == "debiased");
     EXPECT_NE(j["command"].get<std::string>().find("--sinkhorn " + expected), std::string::npos) << j["command"];
@@ -104,9 +109,8 @@ TEST_F(SensitivityCommand, BadOptionsExitTwoWithOneLine) {
   expect_bad("--perturbation jitter --simulate --emd-gap x" + out, "--emd-gap: 'x' is not a number");
   expect_bad("--perturbation jitter --simulate --sinkhorn unbiased" + out,
              "--sinkhorn: unknown variant 'unbiased' (debiased, biased)");
-  const CliRun old_flag = run_cli("sensitivity --perturbation jitter --simulate --debiased true" + out);  // --sinkhorn replaces it
-  EXPECT_EQ(old_flag.exit_code, 2) << old_flag.err;
-  EXPECT_NE(old_flag.err.find("--debiased"), std::string::npos) << old_flag.err;
+  expect_bad("--perturbation jitter --simulate --sinkhorn biased --debiased true" + out,
+             "--sinkhorn biased contradicts --debiased true");
 }
 
 }  // namespace
