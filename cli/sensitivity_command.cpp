@@ -17,6 +17,7 @@
 #include "pcdist/perturb/perturbation.hpp"
 #include "pcdist/perturb/random.hpp"
 #include "pcdist/sensitivity/input.hpp"
+#include "pcdist/provenance.hpp"
 #include "pcdist/sensitivity/sweep.hpp"
 #include "usage_error.hpp"
 
@@ -156,7 +157,9 @@ void run(const SensitivityArgs& a) {
                    {"centre", {centre(0), centre(1), centre(2)}},
                    {"radius", patch.radius},
                    {"rings", input.rings_source}};
-  json_out << sensitivity::sweep_json(result, patch.points.rows(), context).dump(2) << '\n';
+  auto sweep = sensitivity::sweep_json(result, patch.points.rows(), context);
+  sweep["provenance"] = provenance(a.seed);
+  json_out << sweep.dump(2) << '\n';
   if (!json_out) throw std::runtime_error(fmt::format("--out {}: write failed", a.out));
   if (csv_out.is_open()) {
     sensitivity::write_sweep_csv(result, command, csv_out);

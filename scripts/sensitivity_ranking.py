@@ -29,6 +29,9 @@ import subprocess
 import sys
 import time
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import table_support  # noqa: E402  (scripts/, not a package)
+
 RANGES = [0.01, 0.02, 0.05, 0.1, 0.2, 0.5]
 # Sinkhorn (the debiased divergence) is left out of the range grid for time (it is ~70 % of a sweep's cost, 3x for
 # the debiased value's three solves); it is quadratic in sigma at small jitter, so its nu_1 is the smallest of all
@@ -203,7 +206,7 @@ def main():
     seconds = time.time() - start
     sweep_seconds = sum(r["seconds"] for r in runs + issue)
     sources = [s for s in ("simulated", "KITTI") if any(r["source"] == s for r in runs)]
-    revision = subprocess.run(["git", "describe", "--always", "--dirty"], capture_output=True, text=True).stdout.strip()
+    revision = table_support.revision()
 
     n = {s: len({r["patch"] for r in runs if r["source"] == s}) for s in sources}
     lines = [
@@ -256,7 +259,7 @@ def main():
     with open(args.out, "w") as f:
         f.write("\n".join(lines))
     with open(os.path.splitext(args.out)[0] + ".json", "w") as f:
-        json.dump({"revision": revision, "made_by": "bash scripts/sensitivity_ranking.sh", "ranges": RANGES,
+        json.dump({"revision": revision, "provenance": table_support.provenance(args.pcdist), "made_by": "bash scripts/sensitivity_ranking.sh", "ranges": RANGES,
                    "metrics": METRICS, "points": POINTS, "sweep_seconds": sweep_seconds,
                    "crossovers": {f"{s} {fam}": c for (s, fam), c in crosses.items()}, "runs": runs,
                    "issue_configuration": issue}, f, indent=1)

@@ -78,5 +78,17 @@ TEST(Provenance, InfoPatchesAndEvaluateJson) {
   expect_provenance(nlohmann::json::parse(eval.out), {"evaluate", low, scan, "--format", "json", "--emd-points", "256", "--seed", "9"}, 9);
 }
 
+TEST(Provenance, SensitivityJson) {
+  ScratchDir dir("pcdist_provenance_sensitivity");
+  const std::string out = dir.file("sweep.json");
+  const CliRun run = run_cli("sensitivity --perturbation jitter --simulate --points 200 --levels 2 --max 0.05 --repeats 1 "
+                             "--metrics cd --seed 11 --out '" + out + "'");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  expect_provenance(nlohmann::json::parse(slurp(out)),
+                    {"sensitivity", "--perturbation", "jitter", "--simulate", "--points", "200", "--levels", "2", "--max",
+                     "0.05", "--repeats", "1", "--metrics", "cd", "--seed", "11", "--out", out},
+                    11);
+}
+
 }  // namespace
 }  // namespace pcdist::testing
