@@ -10,9 +10,10 @@ namespace pcdist::metrics {
 namespace {
 
 /// SplitMix64 (Steele, Lea, Flood 2014): a tiny, fully specified generator, so directions are
-/// identical on every standard library (std::normal_distribution is not).
+/// identical on every standard library (std::normal_distribution is not). Works on a state it
+/// does not own, so DirectionStream carries it across chunks.
 struct SplitMix64 {
-  std::uint64_t state;
+  std::uint64_t& state;
   std::uint64_t next() {
     std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
     z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
@@ -23,29 +24,41 @@ struct SplitMix64 {
   double uniform() { return (static_cast<double>(next() >> 11) + 1.0) * 0x1.0p-53; }
 };
 
+/// Row `l` of `directions` := the next direction of `rng`: four Box-Muller normals, the first
+/// three normalised; a zero vector (probability ~0) is redrawn.
+void next_direction(SplitMix64& rng, Directions& directions, Eigen::Index l) {
+  double norm = 0.0;
+  do {
+    double g[4];
+    for (int k = 0; k < 4; k += 2) {
+      const double r = std::sqrt(-2.0 * std::log(rng.uniform()));
+      const double a = 2.0 * std::numbers::pi * rng.uniform();
+      g[k] = r * std::cos(a);
+      g[k + 1] = r * std::sin(a);
+    }
+    for (int k = 0; k < 3; ++k) directions(l, k) = g[k];
+    norm = directions.row(l).norm();
+  } while (norm == 0.0);
+  directions.row(l) /= norm;
+}
+
 }  // namespace
+
+void DirectionStream::next(Directions& out, int count) {
+  if (count < 0) {
+    throw std::invalid_argument(fmt::format("pcdist::metrics::DirectionStream::next: count must be >= 0, got {}", count));
+  }
+  out.resize(count, 3);
+  SplitMix64 rng{state_};
+  for (int l = 0; l < count; ++l) next_direction(rng, out, l);
+}
 
 Directions random_directions(int count, std::uint64_t seed) {
   if (count <= 0) {
     throw std::invalid_argument(fmt::format("pcdist::metrics::random_directions: count must be > 0, got {}", count));
   }
-  SplitMix64 rng{seed};
-  Directions directions(count, 3);
-  for (int l = 0; l < count; ++l) {
-    double norm = 0.0;
-    do {  // Box-Muller pairs; a zero vector (probability ~0) is redrawn
-      double g[4];
-      for (int k = 0; k < 4; k += 2) {
-        const double r = std::sqrt(-2.0 * std::log(rng.uniform()));
-        const double a = 2.0 * std::numbers::pi * rng.uniform();
-        g[k] = r * std::cos(a);
-        g[k + 1] = r * std::sin(a);
-      }
-      for (int k = 0; k < 3; ++k) directions(l, k) = g[k];
-      norm = directions.row(l).norm();
-    } while (norm == 0.0);
-    directions.row(l) /= norm;
-  }
+  Directions directions;
+  DirectionStream(seed).next(directions, count);
   return directions;
 }
 

@@ -127,7 +127,9 @@ MetricOptions MetricSpec::resolve(const std::map<std::string, OptionValue>& give
 
 MetricOutput MetricSpec::evaluate(const Cloud& x, const Cloud& y, const MetricOptions& given,
                                   GradientRequest gradients) const {
-  return evaluator(x, y, resolve(given.values()), gradients);
+  MetricOptions resolved = resolve(given.values());
+  resolved.set_progress(given.progress());
+  return evaluator(x, y, resolved, gradients);
 }
 
 const MetricSpec& find_metric(std::string_view name) {

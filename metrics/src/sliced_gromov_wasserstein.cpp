@@ -72,56 +72,57 @@ double gw_cost_derivative(const PairedSums& s, double u, double v) {
 SlicedGromovWassersteinResult sliced_gromov_wasserstein(const Cloud& x, const Cloud& y,
                                                         const SlicedGromovWassersteinOptions& options) {
   require_equal_size_pair(x, y, kFunction);
-  const Directions theta = detail::resolve_directions(options.directions, options.projections, options.seed, kFunction);
-  const auto L = static_cast<int>(theta.rows());
+  detail::DirectionChunks chunks(options.directions, options.projections, options.seed, kFunction,
+                                 options.compute_gradient ? detail::DirectionChunks::kGradientChunk
+                                                          : detail::DirectionChunks::kValueChunk);
+  const int L = chunks.total();
   const auto n = static_cast<std::size_t>(x.rows());
 
-  std::vector<double> per_slice(L);
-  Eigen::MatrixXd coef;  // n by L: d C_l / d (x_k . theta_l)
-  if (options.compute_gradient) coef = Eigen::MatrixXd::Zero(x.rows(), L);
-
-#pragma omp parallel if (kParallelMinWork <= static_cast<double>(L) * static_cast<double>(x.rows() + y.rows()))
-  {
+  struct Workspace {
     detail::SortedProjection px, py;
-    std::vector<double> u(n), v(n), v_reversed(n);
-#pragma omp for schedule(static)
-    for (int l = 0; l < L; ++l) {
-      px.compute(x, theta.row(l).data());
-      py.compute(y, theta.row(l).data());
-      // centring: C is translation invariant and the power sums lose less precision
-      double mu = 0.0, mv = 0.0;
-      for (std::size_t r = 0; r < n; ++r) {
-        mu += px.value[r];
-        mv += py.value[r];
-      }
-      mu /= static_cast<double>(n);
-      mv /= static_cast<double>(n);
-      for (std::size_t r = 0; r < n; ++r) {
-        u[r] = px.sorted(r) - mu;
-        v[r] = py.sorted(r) - mv;
-        v_reversed[n - 1 - r] = v[r];
-      }
-      const PairedSums same = paired_sums(u, v);
-      const PairedSums flipped = paired_sums(u, v_reversed);
-      const double n2 = static_cast<double>(n) * static_cast<double>(n);
-      const double c_same = gw_cost_times_n2(same) / n2;
-      const double c_flipped = gw_cost_times_n2(flipped) / n2;
-      const bool use_same = c_same <= c_flipped;
-      per_slice[l] = use_same ? c_same : c_flipped;
-      if (options.compute_gradient) {
-        const PairedSums& s = use_same ? same : flipped;
-        const std::vector<double>& partner = use_same ? v : v_reversed;
-        double* c = coef.col(l).data();
-        for (std::size_t r = 0; r < n; ++r) c[px.order[r]] = gw_cost_derivative(s, u[r], partner[r]);
-      }
-    }
-  }
+    std::vector<double> u, v, v_reversed;
+  };
+  const bool parallel = kParallelMinWork <= static_cast<double>(L) * static_cast<double>(x.rows() + y.rows());
+  const detail::SlicedSum s = detail::sum_over_directions<Workspace>(
+      chunks, x.rows(), options.compute_gradient, parallel, options.progress,
+      [&](Workspace& w, const double* theta, double* coef) {
+        w.px.compute(x, theta);
+        w.py.compute(y, theta);
+        w.u.resize(n);
+        w.v.resize(n);
+        w.v_reversed.resize(n);
+        // centring: C is translation invariant and the power sums lose less precision
+        double mu = 0.0, mv = 0.0;
+        for (std::size_t r = 0; r < n; ++r) {
+          mu += w.px.value[r];
+          mv += w.py.value[r];
+        }
+        mu /= static_cast<double>(n);
+        mv /= static_cast<double>(n);
+        for (std::size_t r = 0; r < n; ++r) {
+          w.u[r] = w.px.sorted(r) - mu;
+          w.v[r] = w.py.sorted(r) - mv;
+          w.v_reversed[n - 1 - r] = w.v[r];
+        }
+        const PairedSums same = paired_sums(w.u, w.v);
+        const PairedSums flipped = paired_sums(w.u, w.v_reversed);
+        const double n2 = static_cast<double>(n) * static_cast<double>(n);
+        const double c_same = gw_cost_times_n2(same) / n2;
+        const double c_flipped = gw_cost_times_n2(flipped) / n2;
+        const bool use_same = c_same <= c_flipped;
+        if (coef) {
+          const PairedSums& chosen = use_same ? same : flipped;
+          const std::vector<double>& partner = use_same ? w.v : w.v_reversed;
+          for (std::size_t r = 0; r < n; ++r) coef[w.px.order[r]] = gw_cost_derivative(chosen, w.u[r], partner[r]);
+        }
+        return use_same ? c_same : c_flipped;
+      });
 
   SlicedGromovWassersteinResult result;
   result.iterations = L;
-  for (double c : per_slice) result.value += c;
-  result.value /= L;
-  if (options.compute_gradient) result.gradient = ((coef * theta) / L).cast<float>();
+  result.threads = s.threads;
+  result.value = s.sum / L;
+  if (options.compute_gradient) result.gradient = (s.gradient / L).cast<float>();
   return result;
 }
 
@@ -139,7 +140,8 @@ MetricSpec sliced_gromov_wasserstein_spec() {
   s.evaluator = [](const Cloud& x, const Cloud& y, const MetricOptions& o, GradientRequest g) {
     const SlicedGromovWassersteinOptions so{.projections = static_cast<int>(o.integer("projections")),
                                             .seed = static_cast<std::uint64_t>(o.integer("seed")),
-                                            .compute_gradient = g.x};
+                                            .compute_gradient = g.x,
+                                      .progress = o.progress()};
     const auto r = sliced_gromov_wasserstein(x, y, so);
     MetricOutput out{.value = r.value, .status = r.status};
     if (g.x) out.gradient_x = r.gradient;

@@ -56,37 +56,33 @@ SlicedWassersteinResult sliced_wasserstein(const Cloud& x, const Cloud& y, const
   if (options.p != 1 && options.p != 2) {
     throw std::invalid_argument(fmt::format("{}: p must be 1 or 2, got {}", kFunction, options.p));
   }
-  const Directions theta = detail::resolve_directions(options.directions, options.projections, options.seed, kFunction);
-  const auto L = static_cast<int>(theta.rows());
-  const Eigen::Index n = x.rows();
+  detail::DirectionChunks chunks(options.directions, options.projections, options.seed, kFunction,
+                                 options.compute_gradient ? detail::DirectionChunks::kGradientChunk
+                                                          : detail::DirectionChunks::kValueChunk);
+  const int L = chunks.total();
 
-  std::vector<double> per_slice(L);
-  Eigen::MatrixXd coef;  // n by L: d W_p^p(slice l) / d (x_k . theta_l)
-  if (options.compute_gradient) coef = Eigen::MatrixXd::Zero(n, L);
-
-#pragma omp parallel if (kParallelMinWork <= static_cast<double>(L) * static_cast<double>(x.rows() + y.rows()))
-  {
+  struct Workspace {
     detail::SortedProjection px, py;
-#pragma omp for schedule(static)
-    for (int l = 0; l < L; ++l) {
-      px.compute(x, theta.row(l).data());
-      py.compute(y, theta.row(l).data());
-      per_slice[l] = wasserstein_1d(px, py, options.p, options.compute_gradient ? coef.col(l).data() : nullptr);
-    }
-  }
-
-  double mean = 0.0;
-  for (double c : per_slice) mean += c;
-  mean /= L;
+  };
+  const bool parallel = kParallelMinWork <= static_cast<double>(L) * static_cast<double>(x.rows() + y.rows());
+  const detail::SlicedSum s = detail::sum_over_directions<Workspace>(
+      chunks, x.rows(), options.compute_gradient, parallel, options.progress,
+      [&](Workspace& w, const double* theta, double* coef) {
+        w.px.compute(x, theta);
+        w.py.compute(y, theta);
+        return wasserstein_1d(w.px, w.py, options.p, coef);
+      });
+  const double mean = s.sum / L;
 
   SlicedWassersteinResult result;
   result.iterations = L;
+  result.threads = s.threads;
   result.value = options.p == 1 ? mean : std::sqrt(mean);
   if (options.compute_gradient) {
     // p = 1: d/dX (1/L) sum_l W_1 ;  p = 2: d/dX sqrt(S) = dS/dX / (2 sqrt(S)), 0 at S = 0.
     double scale = 1.0 / L;
     if (options.p == 2) scale = result.value > 0.0 ? scale / (2.0 * result.value) : 0.0;
-    result.gradient = ((coef * theta) * scale).cast<float>();
+    result.gradient = (s.gradient * scale).cast<float>();
   }
   return result;
 }
@@ -108,7 +104,8 @@ MetricSpec sliced_wasserstein_spec() {
     const SlicedWassersteinOptions so{.projections = static_cast<int>(o.integer("projections")),
                                       .p = static_cast<int>(o.integer("p")),
                                       .seed = static_cast<std::uint64_t>(o.integer("seed")),
-                                      .compute_gradient = g.x};
+                                      .compute_gradient = g.x,
+                                      .progress = o.progress()};
     const auto r = sliced_wasserstein(x, y, so);
     MetricOutput out{.value = r.value, .status = r.status};
     if (g.x) out.gradient_x = r.gradient;

@@ -1,31 +1,43 @@
 #include "slicing.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
 #include "pcdist/metrics/argsort.hpp"
-#include "pcdist/metrics/directions.hpp"
 
 namespace pcdist::metrics::detail {
 
-Directions resolve_directions(const Directions& given, int projections, std::uint64_t seed,
-                              std::string_view function) {
+DirectionChunks::DirectionChunks(const Directions& given, int projections, std::uint64_t seed,
+                                 std::string_view function, int chunk_size)
+    : given_(given), stream_(seed), chunk_size_(chunk_size), total_(static_cast<int>(given.rows())) {
   if (given.rows() == 0) {
     if (projections <= 0) {
-      throw std::invalid_argument(fmt::format("{}: the number of projections must be > 0, got {}", function, projections));
+      throw std::invalid_argument(fmt::format("{}: projections must be > 0, got {}", function, projections));
     }
-    return random_directions(projections, seed);
+    total_ = projections;
   }
   for (Eigen::Index l = 0; l < given.rows(); ++l) {
     const double norm = given.row(l).norm();
     if (!std::isfinite(norm) || std::abs(norm - 1.0) > 1e-6) {
       throw std::invalid_argument(
-          fmt::format("{}: direction {} must be a finite unit vector, has norm {}", function, l, norm));
+          fmt::format("{}: directions: row {} must be a finite unit vector, has norm {}", function, l, norm));
     }
   }
-  return given;
+}
+
+bool DirectionChunks::next(Directions& chunk) {
+  if (done_ == total_) return false;
+  const int count = std::min(chunk_size_, total_ - done_);
+  if (given_.rows() == 0) {
+    stream_.next(chunk, count);
+  } else {
+    chunk = given_.middleRows(done_, count);
+  }
+  done_ += count;
+  return true;
 }
 
 void SortedProjection::compute(const Cloud& cloud, const double* theta) {

@@ -1,19 +1,48 @@
 #pragma once
-// Shared machinery of the sliced metrics (SWD, SGW): directions and sorted 1D projections.
+// Shared machinery of the sliced metrics (SWD, SGW): directions in fixed-size chunks, sorted 1D
+// projections, and the loop that sums a per-direction cost (and its gradient) chunk by chunk, so
+// memory does not depend on the number of projections L.
 
 #include <cstdint>
 #include <string_view>
 #include <vector>
 
+#include <omp.h>
+
 #include "pcdist/cloud.hpp"
+#include "pcdist/metrics/directions.hpp"
 #include "pcdist/metrics/metric_spec.hpp"
+#include "pcdist/metrics/progress.hpp"
 
 namespace pcdist::metrics::detail {
 
-/// The explicit directions if given (checked: finite, unit norm within 1e-6), otherwise
-/// random_directions(projections, seed). Throws std::invalid_argument naming `function`.
-Directions resolve_directions(const Directions& given, int projections, std::uint64_t seed,
-                              std::string_view function);
+/// The directions of one evaluation, handed out `chunk_size` at a time: the explicit `given` ones
+/// (checked up front: finite, unit norm within 1e-6) or, if `given` is empty,
+/// random_directions(projections, seed) generated chunk by chunk (DirectionStream), never all L at once.
+class DirectionChunks {
+ public:
+  /// Chunk sizes: for values alone 1024 directions (24 KB, and few synchronisations of the threads
+  /// per chunk); with a gradient 128, which bounds its n by 128 block of coefficients (1 KB per point).
+  static constexpr int kValueChunk = 1024;
+  static constexpr int kGradientChunk = 128;
+
+  /// @throws std::invalid_argument naming `function` and the parameter: projections <= 0 (when
+  ///   `given` is empty), a direction that is not a finite unit vector. `given` must outlive this.
+  DirectionChunks(const Directions& given, int projections, std::uint64_t seed, std::string_view function,
+                  int chunk_size);
+  [[nodiscard]] int total() const { return total_; }            ///< L
+  [[nodiscard]] int done() const { return done_; }              ///< directions handed out so far
+  [[nodiscard]] int chunk_size() const { return chunk_size_; }
+  /// The next min(chunk_size, L - done) directions into `chunk`; false (chunk untouched) once all L are out.
+  bool next(Directions& chunk);
+
+ private:
+  const Directions& given_;
+  DirectionStream stream_;
+  int chunk_size_;
+  int total_ = 0;
+  int done_ = 0;
+};
 
 /// The spec options both sliced metrics share: "projections" (L, default 100) and "seed".
 OptionSpec projections_option();
@@ -30,5 +59,53 @@ struct SortedProjection {
   void compute(const Cloud& cloud, const double* theta);
   [[nodiscard]] double sorted(std::size_t rank) const { return value[order[rank]]; }
 };
+
+/// What sum_over_directions returns.
+struct SlicedSum {
+  double sum = 0.0;           ///< sum_l c_l, added in the order l = 0, 1, ..., L - 1
+  Eigen::MatrixX3d gradient;  ///< sum_l g_l theta_l^T (n by 3), g_l = d c_l / d (X theta_l); empty without
+  int threads = 1;            ///< size of the OpenMP team that ran the slices
+};
+
+/// For every direction theta_l of `chunks` (l = 0..L-1), c_l = slice(workspace, theta_l, g_l) where
+/// slice writes d c_l / d (x_k . theta_l) to g_l[k] (k < n, zeroed before the call) when g_l is not null
+/// (only with `gradient`). The chunk's slices run in parallel over directions (OpenMP team of one
+/// Workspace each) if `parallel`; the sums are taken serially in l order, so the result depends neither
+/// on the thread count nor on the chunk size (the gradient up to the rounding of the blocked product).
+/// Memory: one chunk of directions and slice values, n by chunk_size coefficients with `gradient`.
+/// `progress(done, L)` is called after each chunk. Two barriers per chunk.
+template <class Workspace, class Slice>
+SlicedSum sum_over_directions(DirectionChunks& chunks, Eigen::Index n, bool gradient, bool parallel,
+                              const ProgressCallback& progress, const Slice& slice) {
+  SlicedSum out;
+  std::vector<double> value(static_cast<std::size_t>(chunks.chunk_size()));
+  Eigen::MatrixXd coef;  // n by chunk_size: column l = g_l of the current chunk
+  if (gradient) {
+    coef.resize(n, chunks.chunk_size());
+    out.gradient = Eigen::MatrixX3d::Zero(n, 3);
+  }
+  Directions theta;
+  bool more = chunks.next(theta);  // L >= 1: at least one chunk
+  if (more && gradient) coef.leftCols(theta.rows()).setZero();
+#pragma omp parallel if (parallel)
+  {
+    Workspace workspace;
+    if (omp_get_thread_num() == 0) out.threads = omp_get_num_threads();
+    while (more) {  // read by every thread after the barrier that ended the last write
+      const auto c = static_cast<int>(theta.rows());
+#pragma omp for schedule(static)
+      for (int l = 0; l < c; ++l) value[l] = slice(workspace, theta.row(l).data(), gradient ? coef.col(l).data() : nullptr);
+#pragma omp single
+      {
+        for (int l = 0; l < c; ++l) out.sum += value[l];
+        if (gradient) out.gradient.noalias() += coef.leftCols(c) * theta;
+        if (progress) progress(chunks.done(), chunks.total());
+        more = chunks.next(theta);
+        if (more && gradient) coef.leftCols(theta.rows()).setZero();
+      }  // implicit barrier: every thread sees the new chunk and `more`
+    }
+  }
+  return out;
+}
 
 }  // namespace pcdist::metrics::detail

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include "pcdist/metrics/directions.hpp"
 #include "support/clouds.hpp"
@@ -83,6 +85,50 @@ TEST(SlicedGromovWasserstein, GradientMatchesFiniteDifferences) {
   EXPECT_LT((analytic - fd).cwiseAbs().maxCoeff(), 2e-3 * fd.cwiseAbs().maxCoeff());
 }
 
+TEST(SlicedGromovWasserstein, ChunkedValueAndGradientAreTheUnchunkedSums) {
+  // Directions are consumed 1024 at a time (128 with the gradient); value and gradient must be
+  // (1/L) sum_l of the one-direction evaluations (L = 1: the slice itself), the value added in l order.
+  const Cloud x = uniform_cloud(25, 12), y = clustered_cloud(25, 13);
+  for (int L : {1, 128, 129, 300, 1025}) {
+    const Directions theta = random_directions(L, 6);
+    double sum = 0.0;
+    Eigen::MatrixXd gradient_sum = Eigen::MatrixXd::Zero(x.rows(), 3);
+    for (int l = 0; l < L; ++l) {
+      const auto one = sliced_gromov_wasserstein(x, y, {.directions = theta.row(l), .compute_gradient = true});
+      sum += one.value;
+      gradient_sum += one.gradient.cast<double>();
+    }
+    const auto r = sliced_gromov_wasserstein(x, y, {.projections = L, .seed = 6, .compute_gradient = true});
+    EXPECT_EQ(r.value, sum / L) << "L=" << L;
+    EXPECT_EQ(sliced_gromov_wasserstein(x, y, {.projections = L, .seed = 6}).value, r.value) << "L=" << L;
+    EXPECT_NEAR(r.value, oracle_sgw(x, y, theta), 1e-8 * r.value) << "L=" << L;
+    const Eigen::MatrixXd oracle = gradient_sum / L;
+    EXPECT_LT((r.gradient.cast<double>() - oracle).cwiseAbs().maxCoeff(), 1e-5 * oracle.cwiseAbs().maxCoeff()) << "L=" << L;
+  }
+}
+
+TEST(SlicedGromovWasserstein, SameResultOnOneAndTwoThreads) {
+  // 1200 points x 300 projections: above the parallel cut-off (2e5 projected points), three gradient chunks
+  const Cloud x = uniform_cloud(600, 14), y = clustered_cloud(600, 15);
+  const SlicedGromovWassersteinOptions o{.projections = 300, .compute_gradient = true};
+  omp_set_num_threads(1);
+  const auto one = sliced_gromov_wasserstein(x, y, o);
+  omp_set_num_threads(2);
+  const auto two = sliced_gromov_wasserstein(x, y, o);
+  omp_set_num_threads(omp_get_num_procs());
+  EXPECT_EQ(one.threads, 1);
+  EXPECT_EQ(two.threads, 2);  // the parallel path was taken
+  EXPECT_EQ(one.value, two.value);
+  EXPECT_EQ(one.gradient, two.gradient);
+}
+
+TEST(SlicedGromovWasserstein, ReportsProgressPerChunk) {
+  const Cloud x = uniform_cloud(20, 1), y = uniform_cloud(20, 2);
+  std::vector<std::int64_t> done;
+  sliced_gromov_wasserstein(x, y, {.projections = 1025, .progress = [&](std::int64_t d, std::int64_t) { done.push_back(d); }});
+  EXPECT_EQ(done, (std::vector<std::int64_t>{1024, 1025}));
+}
+
 TEST(SlicedGromovWasserstein, RejectsUnequalSizesAndBadOptions) {
   try {
     sliced_gromov_wasserstein(uniform_cloud(10, 1), uniform_cloud(11, 2));
@@ -90,8 +136,14 @@ TEST(SlicedGromovWasserstein, RejectsUnequalSizesAndBadOptions) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("sliced_gromov_wasserstein: needs clouds of equal size"), std::string::npos);
   }
-  EXPECT_THROW(sliced_gromov_wasserstein(uniform_cloud(10, 1), uniform_cloud(10, 2), {.projections = -1}),
-               std::invalid_argument);
+  try {
+    sliced_gromov_wasserstein(uniform_cloud(10, 1), uniform_cloud(10, 2), {.projections = -1});
+    FAIL();
+  } catch (const std::invalid_argument& e) {  // the library names itself and its parameter, no CLI flag
+    EXPECT_NE(std::string(e.what()).find("pcdist::metrics::sliced_gromov_wasserstein: projections must be > 0, got -1"),
+              std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).find("--"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

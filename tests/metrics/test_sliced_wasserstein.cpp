@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -77,14 +78,87 @@ TEST(SlicedWasserstein, PropertiesZeroSymmetryScalingSeed) {
 }
 
 TEST(SlicedWasserstein, SameResultOnOneAndTwoThreads) {
+  // 2000 points x 300 projections: above the parallel cut-off (2e5 projected points), three gradient chunks
   const Cloud x = uniform_cloud(1000, 9), y = uniform_cloud(1000, 10);
+  const SlicedWassersteinOptions o{.projections = 300, .compute_gradient = true};
+  const SlicedWassersteinOptions values_only{.projections = 300};  // one chunk of 1024
   omp_set_num_threads(1);
-  const auto one = sliced_wasserstein(x, y, {.compute_gradient = true});
+  const auto one = sliced_wasserstein(x, y, o);
+  const auto one_value = sliced_wasserstein(x, y, values_only);
   omp_set_num_threads(2);
-  const auto two = sliced_wasserstein(x, y, {.compute_gradient = true});
+  const auto two = sliced_wasserstein(x, y, o);
+  const auto two_value = sliced_wasserstein(x, y, values_only);
   omp_set_num_threads(omp_get_num_procs());
+  EXPECT_EQ(one.threads, 1);
+  EXPECT_EQ(two.threads, 2);  // the parallel path was taken
+  EXPECT_EQ(one_value.threads, 1);
+  EXPECT_EQ(two_value.threads, 2);
   EXPECT_EQ(one.value, two.value);
   EXPECT_EQ(one.gradient, two.gradient);
+  EXPECT_EQ(one_value.value, two_value.value);
+  EXPECT_EQ(one_value.value, one.value);
+}
+
+TEST(SlicedWasserstein, ChunkedValueIsTheUnchunkedSumForLBelowAndAboveAChunk) {
+  // Directions are generated and consumed 1024 at a time. The value must still be (1/L) sum_l W_1(l)
+  // added in l order, each W_1(l) from a one-direction evaluation (L = 1: the slice itself).
+  const Cloud x = uniform_cloud(40, 21), y = clustered_cloud(33, 22);
+  for (int L : {1, 1023, 1024, 1025, 2100}) {
+    const Directions theta = random_directions(L, 5);
+    double sum = 0.0;
+    for (int l = 0; l < L; ++l) sum += sliced_wasserstein(x, y, {.directions = theta.row(l)}).value;
+    const double streamed = sliced_wasserstein(x, y, {.projections = L, .seed = 5}).value;
+    EXPECT_EQ(streamed, sum / L) << "L=" << L;
+    EXPECT_EQ(sliced_wasserstein(x, y, {.directions = theta}).value, streamed) << "L=" << L;  // explicit, chunked too
+    EXPECT_NEAR(streamed, oracle_swd(x, y, theta, 1), 1e-6 * streamed) << "L=" << L;
+    const double p2 = sliced_wasserstein(x, y, {.projections = L, .p = 2, .seed = 5}).value;
+    EXPECT_NEAR(p2, oracle_swd(x, y, theta, 2), 1e-6 * p2) << "L=" << L;
+  }
+}
+
+TEST(SlicedWasserstein, ChunkedGradientIsTheMeanOfPerSliceGradients) {
+  // With the gradient, directions come 128 at a time: L = 300 spans three chunks. The value is the one
+  // without the gradient (1024 at a time) exactly, and the gradient accumulated per chunk equals the
+  // gradient assembled from one-direction evaluations: p = 1: (1/L) sum_l dW_1(l);
+  // p = 2: (1/L) sum_l dW_2^2(l) / (2 SWD), with dW_2^2(l) = 2 W_2(l) dW_2(l).
+  const Cloud x = uniform_cloud(30, 23);
+  const int L = 300;
+  const Directions theta = random_directions(L, 9);
+  for (const Cloud& y : {uniform_cloud(30, 24), uniform_cloud(21, 25)}) {
+    for (int p : {1, 2}) {
+      const auto r = sliced_wasserstein(x, y, {.projections = L, .p = p, .seed = 9, .compute_gradient = true});
+      EXPECT_EQ(r.value, sliced_wasserstein(x, y, {.projections = L, .p = p, .seed = 9}).value);
+      Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(x.rows(), 3);
+      for (int l = 0; l < L; ++l) {
+        const auto one = sliced_wasserstein(x, y, {.p = p, .directions = theta.row(l), .compute_gradient = true});
+        sum += (p == 1 ? 1.0 : 2.0 * one.value) * one.gradient.cast<double>();
+      }
+      const Eigen::MatrixXd oracle = p == 1 ? Eigen::MatrixXd(sum / L) : Eigen::MatrixXd(sum / L / (2.0 * r.value));
+      EXPECT_LT((r.gradient.cast<double>() - oracle).cwiseAbs().maxCoeff(), 1e-5 * oracle.cwiseAbs().maxCoeff())
+          << "p=" << p << " m=" << y.rows();
+    }
+  }
+}
+
+TEST(SlicedWasserstein, ReportsProgressPerChunkAndNeverPrints) {
+  const Cloud x = uniform_cloud(20, 1), y = uniform_cloud(20, 2);
+  std::vector<std::int64_t> done;
+  ::testing::internal::CaptureStderr();
+  ::testing::internal::CaptureStdout();
+  const auto record = [&](std::int64_t d, std::int64_t total) {
+    EXPECT_EQ(total, 2100);
+    done.push_back(d);
+  };
+  sliced_wasserstein(x, y, {.projections = 2100, .progress = record});
+  sliced_wasserstein(x, y, {.projections = 300});  // no callback: nothing reported, nothing printed
+  EXPECT_EQ(::testing::internal::GetCapturedStdout(), "");
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+  EXPECT_EQ(done, (std::vector<std::int64_t>{1024, 2048, 2100}));  // one call per chunk of directions
+  done.clear();
+  sliced_wasserstein(x, y, {.projections = 300, .compute_gradient = true, .progress = [&](std::int64_t d, std::int64_t) {
+                              done.push_back(d);
+                            }});
+  EXPECT_EQ(done, (std::vector<std::int64_t>{128, 256, 300}));  // gradient chunks
 }
 
 TEST(SlicedWasserstein, GradientMatchesFiniteDifferences) {
@@ -124,10 +198,11 @@ TEST(SlicedWasserstein, RejectsBadOptionsAndInput) {
     return std::string("no error");
   };
   EXPECT_NE(message({.p = 3}, x).find("sliced_wasserstein: p must be 1 or 2, got 3"), std::string::npos);
-  EXPECT_NE(message({.projections = 0}, x).find("number of projections must be > 0"), std::string::npos);
+  EXPECT_NE(message({.projections = 0}, x).find("pcdist::metrics::sliced_wasserstein: projections must be > 0, got 0"),
+            std::string::npos);
   Directions not_unit(1, 3);
   not_unit << 1, 1, 0;
-  EXPECT_NE(message({.directions = not_unit}, x).find("direction 0 must be a finite unit vector"), std::string::npos);
+  EXPECT_NE(message({.directions = not_unit}, x).find("sliced_wasserstein: directions: row 0 must be a finite unit vector"), std::string::npos);
   EXPECT_NE(message({}, Cloud(0, 3)).find("cloud X is empty"), std::string::npos);
 }
 

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "pcdist/cloud.hpp"
+#include "pcdist/metrics/progress.hpp"
 #include "pcdist/metrics/status.hpp"
 
 namespace pcdist::metrics {
@@ -40,7 +41,9 @@ struct OptionSpec {
   std::vector<std::string> choices;  ///< allowed values (choice: words; integer: decimal spellings)
 };
 
-/// Resolved option values of one metric, by OptionSpec::name (every option present after resolve()).
+/// Resolved option values of one metric, by OptionSpec::name (every option present after resolve()),
+/// and where a long evaluation reports progress (not an option value: not in values(), not validated,
+/// kept by MetricSpec::evaluate; the sliced metrics call it per chunk of projections, others never).
 class MetricOptions {
  public:
   MetricOptions() = default;
@@ -54,10 +57,13 @@ class MetricOptions {
   double real(std::string_view name) const;
   const std::string& word(std::string_view name) const;
   const std::map<std::string, OptionValue>& values() const { return values_; }
+  void set_progress(ProgressCallback progress) { progress_ = std::move(progress); }
+  const ProgressCallback& progress() const { return progress_; }
 
  private:
   const OptionValue& at(std::string_view name) const;
   std::map<std::string, OptionValue> values_;
+  ProgressCallback progress_;
 };
 
 /// Which gradients evaluate() fills: d value / d X, d value / d Y (each #cloud by 3).
@@ -101,7 +107,7 @@ struct MetricSpec {
   /// a real option). @throws std::invalid_argument "pcdist::metrics::<name>: option '<o>' ..." for an
   /// unknown name, a wrong type or a value out of range (the CLI maps option names to its flags).
   MetricOptions resolve(const std::map<std::string, OptionValue>& given) const;
-  /// evaluator(x, y, resolve(options.values()), gradients). @throws std::invalid_argument from resolve
+  /// evaluator(x, y, resolve(options.values()) with options.progress(), gradients). @throws std::invalid_argument from resolve
   /// and from the metric on bad input (empty, NaN/Inf, #X != #Y where equal_sizes).
   MetricOutput evaluate(const Cloud& x, const Cloud& y, const MetricOptions& options = {},
                         GradientRequest gradients = {}) const;

@@ -7,6 +7,7 @@
 #include "pcdist/cloud.hpp"
 #include "pcdist/metrics/status.hpp"
 #include "pcdist/metrics/metric_spec.hpp"
+#include "pcdist/metrics/progress.hpp"
 
 namespace pcdist::metrics {
 
@@ -15,12 +16,14 @@ struct SlicedGromovWassersteinOptions {
   std::uint64_t seed = 0;  ///< for random_directions(projections, seed)
   Directions directions{}; ///< explicit L by 3 unit directions; overrides projections/seed
   bool compute_gradient = false;
+  ProgressCallback progress{};  ///< called with (projections done, L) after each chunk of directions
 };
 
 struct SlicedGromovWassersteinResult {
   double value = 0.0;
   Status status = Status::converged;
   int iterations = 0;      ///< projections used (L)
+  int threads = 1;         ///< OpenMP threads that ran the projections (1 below the parallel cut-off)
   CloudGradient gradient;  ///< through the sorting permutations and the chosen branch, #X by 3
 };
 
@@ -29,7 +32,8 @@ struct SlicedGromovWassersteinResult {
 /// Evaluated in O(n) per projection after sorting through power sums of the centred projections.
 /// @param x  n by 3;  @param y  n by 3 (#X == #Y required). No root is taken.
 /// @throws std::invalid_argument on empty clouds, NaN/Inf, #X != #Y, L <= 0, bad directions
-/// @note translation invariant; scales as s^4. The identity/anti-identity choice is an upper bound
+/// @note memory O(n) whatever L (directions in chunks, as sliced_wasserstein); translation invariant;
+///   scales as s^4. The identity/anti-identity choice is an upper bound
 ///   of 1D GW for n > 6 (Beinert, Heiss, Steidl 2022).
 ///   Vayer, Flamary, Tavenard, Chapel, Courty, "Sliced Gromov-Wasserstein", NeurIPS 2019.
 SlicedGromovWassersteinResult sliced_gromov_wasserstein(const Cloud& x, const Cloud& y,

@@ -7,6 +7,7 @@
 #include "pcdist/cloud.hpp"
 #include "pcdist/metrics/status.hpp"
 #include "pcdist/metrics/metric_spec.hpp"
+#include "pcdist/metrics/progress.hpp"
 
 namespace pcdist::metrics {
 
@@ -16,12 +17,14 @@ struct SlicedWassersteinOptions {
   std::uint64_t seed = 0;    ///< for random_directions(projections, seed)
   Directions directions{};   ///< explicit L by 3 unit directions; overrides projections/seed
   bool compute_gradient = false;
+  ProgressCallback progress{};  ///< called with (projections done, L) after each chunk of directions
 };
 
 struct SlicedWassersteinResult {
   double value = 0.0;
   Status status = Status::converged;
   int iterations = 0;       ///< projections used (L)
+  int threads = 1;          ///< OpenMP threads that ran the projections (1 below the parallel cut-off)
   CloudGradient gradient;   ///< d value / d X through the sorting permutations, #X by 3
 };
 
@@ -31,7 +34,10 @@ struct SlicedWassersteinResult {
 /// W_p^p = int_0^1 |F_X^-1(t) - F_Y^-1(t)|^p dt (for n = m: (1/n) sum_i |x_(i) - y_(i)|^p).
 /// @param x  #X by 3 (gradient w.r.t. it);  @param y  #Y by 3 (#X != #Y allowed)
 /// @throws std::invalid_argument on empty clouds, NaN/Inf, p not in {1, 2}, L <= 0, bad directions
-/// @note O(L (n log n + m log m)); OpenMP over projections, result independent of thread count.
+/// @note O(L (n log n + m log m)) time; memory O(n + m) whatever L: directions are generated and
+///   consumed 1024 at a time (the value is the same as with all L at once), 128 at a time with the
+///   gradient, whose n by 128 block of coefficients is then the largest buffer.
+///   OpenMP over projections, result independent of thread count.
 ///   Rabin, Peyre, Delon, Bernot, "Wasserstein barycenter and its application to texture mixing",
 ///   SSVM 2011; Bonneel et al., "Sliced and Radon Wasserstein barycenters of measures", JMIV 2015.
 SlicedWassersteinResult sliced_wasserstein(const Cloud& x, const Cloud& y,
