@@ -1,4 +1,5 @@
 // `pcdist distance A B`: every requested metric between two point files, as a table or JSON.
+// A metric that runs long (swd/sgw with many projections) prints progress lines on stderr.
 
 #include <cstdio>
 #include <iostream>
@@ -12,6 +13,7 @@
 #include "metric_flags.hpp"
 #include "metric_runner.hpp"
 #include "pcdist/lidar/point_file.hpp"
+#include "progress_printer.hpp"
 #include "subsample.hpp"
 #include "usage_error.hpp"
 
@@ -109,7 +111,9 @@ void run(const DistanceArgs& args) {
       reports.push_back({.name = name, .skipped = true, .reason = reason});
       continue;
     }
-    reports.push_back(run_metric(spec, a.cloud, b.cloud, args.metric_flags.options_for(spec)));
+    metrics::MetricOptions options = args.metric_flags.options_for(spec);
+    options.set_progress(stderr_progress(fmt::format("pcdist distance: {}", name)));  // long swd/sgw runs
+    reports.push_back(run_metric(spec, a.cloud, b.cloud, options));
   }
 
   if (args.format == "json") {

@@ -58,8 +58,8 @@ int main(int argc, char** argv) {
       fmt::print(stderr, "{}: {}\n", who, e.what());
       return pcdist::cli::kExitBadInput;
     } catch (const std::bad_alloc&) {
-      fmt::print(stderr, "{}: internal error: out of memory (an option that scales memory, such as --projections, "
-                 "--points or --emd-points, may ask for more than this machine has)\n", who);
+      fmt::print(stderr, "{}: internal error: out of memory (an option that scales memory, such as --points, "
+                 "--levels or --emd-points, may ask for more than this machine has)\n", who);
       return pcdist::cli::kExitInternalError;
     } catch (const std::exception& e) {
       fmt::print(stderr, "{}: internal error: {}\n", who, e.what());
