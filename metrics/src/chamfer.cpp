@@ -38,6 +38,7 @@ ChamferResult chamfer(const Cloud& x, const Cloud& y, const ChamferOptions& opti
   result.forward = directed_mean(nn.x_to_y, options.squared);
   result.backward = directed_mean(nn.y_to_x, options.squared);
   result.value = result.forward + result.backward;
+  result.threads = nn.threads;
 
   if (options.compute_gradient) {
     result.gradient = CloudGradient::Zero(x.rows(), 3);

@@ -25,6 +25,7 @@ HausdorffResult hausdorff(const Cloud& x, const Cloud& y, const HausdorffOptions
   const Eigen::Index fx = arg_max(nn.x_to_y);
   const Eigen::Index by = arg_max(nn.y_to_x);
   HausdorffResult result;
+  result.threads = nn.threads;
   result.forward = std::sqrt(nn.x_to_y.squared_distance[fx]);
   result.backward = std::sqrt(nn.y_to_x.squared_distance[by]);
   if (result.forward >= result.backward) {

@@ -112,7 +112,8 @@ void scan_row_pair(const Cloud& x, Eigen::Index i0, Eigen::Index i1, const Padde
 
 /// One pass over all #X x #Y squared distances (float), keeping row and, optionally, column minima.
 /// Ties go to the lowest index in both directions, independent of the thread count.
-void brute_force(const Cloud& x, const Cloud& y, std::vector<std::int32_t>& row_index,
+/// @return the size of the OpenMP team that ran the pass
+int brute_force(const Cloud& x, const Cloud& y, std::vector<std::int32_t>& row_index,
                  std::vector<std::int32_t>* col_index) {
   const PaddedColumns cols(y);
   const Eigen::Index n = x.rows();
@@ -127,12 +128,14 @@ void brute_force(const Cloud& x, const Cloud& y, std::vector<std::int32_t>& row_
   // parallel region, whatever omp_get_max_threads says)
   std::vector<std::vector<float>> col_best;
   std::vector<std::vector<std::int32_t>> col_arg;
+  int threads = 1;
 
 #pragma omp parallel num_threads(requested)
   {
 #pragma omp single
     {
-      const auto team = static_cast<std::size_t>(omp_get_num_threads());
+      threads = omp_get_num_threads();
+      const auto team = static_cast<std::size_t>(threads);
       col_best.resize(want_cols ? team : 0);
       col_arg.resize(want_cols ? team : 0);
     }  // implicit barrier: the buffers exist before anyone uses them
@@ -177,6 +180,7 @@ void brute_force(const Cloud& x, const Cloud& y, std::vector<std::int32_t>& row_
       (*col_index)[j] = a;
     }
   }
+  return threads;
 }
 
 /// nanoflann dataset adaptor over a Cloud (no copy).
@@ -193,18 +197,24 @@ struct CloudAdaptor {
 using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, CloudAdaptor>,
                                                    CloudAdaptor, 3, std::uint32_t>;
 
-std::vector<std::int32_t> kd_tree_search(const Cloud& query, const Cloud& reference) {
+/// Nearest point of `reference` for every query point; `threads` receives the OpenMP team size.
+std::vector<std::int32_t> kd_tree_search(const Cloud& query, const Cloud& reference, int& threads) {
   CloudAdaptor adaptor{reference};
   KdTree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
   tree.buildIndex();
   std::vector<std::int32_t> index(query.rows());
-#pragma omp parallel for schedule(static)
-  for (Eigen::Index i = 0; i < query.rows(); ++i) {
-    std::uint32_t nearest = 0;
-    float dist = 0.0f;
-    const float point[3] = {query(i, 0), query(i, 1), query(i, 2)};
-    tree.knnSearch(point, 1, &nearest, &dist);
-    index[i] = static_cast<std::int32_t>(nearest);
+#pragma omp parallel
+  {
+#pragma omp single nowait
+    threads = omp_get_num_threads();
+#pragma omp for schedule(static)
+    for (Eigen::Index i = 0; i < query.rows(); ++i) {
+      std::uint32_t nearest = 0;
+      float dist = 0.0f;
+      const float point[3] = {query(i, 0), query(i, 1), query(i, 2)};
+      tree.knnSearch(point, 1, &nearest, &dist);
+      index[i] = static_cast<std::int32_t>(nearest);
+    }
   }
   return index;
 }
@@ -230,25 +240,33 @@ NearestNeighbors with_distances(std::vector<std::int32_t> index, const Cloud& qu
 
 NearestNeighbors nearest_neighbors(const Cloud& query, const Cloud& reference, NeighborSearch search) {
   std::vector<std::int32_t> index;
+  int threads = 1;
   if (use_brute_force(query, reference, search)) {
-    brute_force(query, reference, index, nullptr);
+    threads = brute_force(query, reference, index, nullptr);
   } else {
-    index = kd_tree_search(query, reference);
+    index = kd_tree_search(query, reference, threads);
   }
-  return with_distances(std::move(index), query, reference);
+  NearestNeighbors nn = with_distances(std::move(index), query, reference);
+  nn.threads = threads;
+  return nn;
 }
 
 BidirectionalNeighbors bidirectional_nearest_neighbors(const Cloud& x, const Cloud& y, NeighborSearch search) {
   BidirectionalNeighbors result;
   if (use_brute_force(x, y, search)) {
     std::vector<std::int32_t> forward, backward;
-    brute_force(x, y, forward, &backward);
+    const int threads = brute_force(x, y, forward, &backward);
     result.x_to_y = with_distances(std::move(forward), x, y);
     result.y_to_x = with_distances(std::move(backward), y, x);
+    result.x_to_y.threads = result.y_to_x.threads = threads;
   } else {
-    result.x_to_y = with_distances(kd_tree_search(x, y), x, y);
-    result.y_to_x = with_distances(kd_tree_search(y, x), y, x);
+    int forward_threads = 1, backward_threads = 1;
+    result.x_to_y = with_distances(kd_tree_search(x, y, forward_threads), x, y);
+    result.y_to_x = with_distances(kd_tree_search(y, x, backward_threads), y, x);
+    result.x_to_y.threads = forward_threads;
+    result.y_to_x.threads = backward_threads;
   }
+  result.threads = std::max(result.x_to_y.threads, result.y_to_x.threads);
   return result;
 }
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <omp.h>
 
 #include "pcdist/metrics/validation.hpp"
 #include "sinkhorn_kernel.hpp"
@@ -286,9 +287,10 @@ SelfSolution solve_self(const Points<T>& p, double eps, const SinkhornOptions& o
 }
 
 /// Soft-max barycentres (and mean costs) of q seen from every point of p under potential pot on q.
+/// `threads` (if given) receives the size of the OpenMP team that computed them.
 template <class T>
 std::vector<detail::Moments> soft_moments_all(const Points<T>& p, const Points<T>& q, const std::vector<double>& pot,
-                                              double eps) {
+                                              double eps, int* threads = nullptr) {
   const long n = p.size, m = q.size;
   const std::vector<T> col = column_offsets<T>(pot, eps);
   const detail::Columns<T> cols{q.x, q.y, q.z, col.data(), m};
@@ -297,6 +299,7 @@ std::vector<detail::Moments> soft_moments_all(const Points<T>& p, const Points<T
 #pragma omp parallel if (static_cast<std::int64_t>(n) * m >= kParallelMinWork)
   {
     std::vector<T> buf(static_cast<std::size_t>(m));
+    if (threads != nullptr && omp_get_thread_num() == 0) *threads = omp_get_num_threads();
 #pragma omp for schedule(static)
     for (long i = 0; i < n; ++i) {
       out[i] = detail::soft_moments(detail::Row<T>{p.x[i], p.y[i], p.z[i], l}, cols, buf.data());
@@ -324,7 +327,7 @@ SinkhornResult solve(const Cloud& x, const Cloud& y, const double centre[3], dou
   bool converged = pair.converged;
 
   // Plan rows: P_ij = (1/n) softmax_j(g_j/eps - C_ij/eps), i.e. the plan of (f, g) with f = softmin(g).
-  const auto xy = soft_moments_all(px, py, pair.g, eps);
+  const auto xy = soft_moments_all(px, py, pair.g, eps, &r.threads);
   double value = 0.0, mean_f = 0.0, mean_g = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     value += xy[i].cost;

@@ -4,6 +4,7 @@
 #include <numeric>
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include "support/clouds.hpp"
 #include "support/naive.hpp"
@@ -86,6 +87,20 @@ TEST(Chamfer, GradientMatchesFiniteDifferences) {
     const Eigen::MatrixXd analytic = r.gradient.cast<double>();
     EXPECT_LT((analytic - fd).cwiseAbs().maxCoeff(), 1e-4 * fd.cwiseAbs().maxCoeff()) << "squared=" << squared;
   }
+}
+
+TEST(Chamfer, SameResultOnOneAndTwoThreads) {
+  // 2100 x 2104 (padded) pairs: brute force, above its parallel cut-off (4e6 pairs)
+  const Cloud x = uniform_cloud(2100, 31), y = clustered_cloud(2100, 32);
+  omp_set_num_threads(1);
+  const auto one = chamfer(x, y, {.compute_gradient = true});
+  omp_set_num_threads(2);
+  const auto two = chamfer(x, y, {.compute_gradient = true});
+  omp_set_num_threads(omp_get_num_procs());
+  EXPECT_EQ(one.threads, 1);
+  EXPECT_EQ(two.threads, 2);  // the parallel path was taken
+  EXPECT_EQ(one.value, two.value);
+  EXPECT_EQ(one.gradient, two.gradient);
 }
 
 TEST(Chamfer, RejectsEmptyAndNonFiniteClouds) {

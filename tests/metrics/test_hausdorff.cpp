@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include "support/clouds.hpp"
 #include "support/naive.hpp"
@@ -67,6 +68,20 @@ TEST(Hausdorff, SubgradientMatchesFiniteDifferencesInBothDirections) {
     EXPECT_LT((r.gradient.cast<double>() - fd).cwiseAbs().maxCoeff(), 1e-3);
     EXPECT_NEAR(r.gradient.row(r.x_index).norm(), 1.0, 1e-6);  // unit vector at the attaining point
   }
+}
+
+TEST(Hausdorff, SameResultOnOneAndTwoThreads) {
+  // 2100 x 2104 (padded) pairs: brute force, above its parallel cut-off (4e6 pairs)
+  const Cloud x = uniform_cloud(2100, 31), y = clustered_cloud(2100, 32);
+  omp_set_num_threads(1);
+  const auto one = hausdorff(x, y, {.compute_gradient = true});
+  omp_set_num_threads(2);
+  const auto two = hausdorff(x, y, {.compute_gradient = true});
+  omp_set_num_threads(omp_get_num_procs());
+  EXPECT_EQ(one.threads, 1);
+  EXPECT_EQ(two.threads, 2);  // the parallel path was taken
+  EXPECT_EQ(one.value, two.value);
+  EXPECT_EQ(one.gradient, two.gradient);
 }
 
 TEST(Hausdorff, RejectsBadInput) {

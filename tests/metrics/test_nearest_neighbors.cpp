@@ -42,27 +42,42 @@ TEST(NearestNeighbors, LargerThanOneBlockOfColumns) {
 }
 
 TEST(NearestNeighbors, TiesGoToLowestIndexWhateverTheThreadCount) {
-  Cloud y(4, 3);
-  y << 1, 0, 0, -1, 0, 0, 0, 1, 0, 1, 0, 0;  // points 0 and 3 coincide; 0, 1, 2 equidistant from origin
-  Cloud x = Cloud::Zero(3, 3);
+  // Y: 1050 points, then the same 1050 again (every point tied with its copy); X: 2100 copies of one
+  // point (every y has 2100 tied nearest points). 2100 x 2104 pairs: above the parallel cut-off (4e6).
+  const Cloud half = uniform_cloud(1050, 11);
+  Cloud y(2100, 3);
+  y << half, half;
+  const Cloud x = Cloud::Constant(2100, 3, 0.5f);
+  Eigen::Index nearest = 0;  // oracle: the lowest index of the minimum over the first copy
+  for (Eigen::Index j = 1; j < half.rows(); ++j)
+    if ((half.row(j).array() - 0.5f).square().sum() < (half.row(nearest).array() - 0.5f).square().sum()) nearest = j;
   for (int threads : {1, 2}) {
     omp_set_num_threads(threads);
     const auto nn = bidirectional_nearest_neighbors(x, y, NeighborSearch::brute_force);
-    for (int i = 0; i < 3; ++i) EXPECT_EQ(nn.x_to_y.index[i], 0);
-    for (int j = 0; j < 4; ++j) EXPECT_EQ(nn.y_to_x.index[j], 0);  // all x coincide
+    EXPECT_EQ(nn.threads, threads);  // 2: the parallel path was taken
+    for (Eigen::Index i = 0; i < x.rows(); ++i) ASSERT_EQ(nn.x_to_y.index[i], nearest) << i;
+    for (Eigen::Index j = 0; j < y.rows(); ++j) ASSERT_EQ(nn.y_to_x.index[j], 0) << j;  // all x coincide
   }
   omp_set_num_threads(omp_get_num_procs());
 }
 
 TEST(NearestNeighbors, ResultIndependentOfThreadCount) {
-  const Cloud x = uniform_cloud(999, 5), y = uniform_cloud(1001, 6);
+  // 2100 x 2104 (padded) pairs: above the brute force's parallel cut-off (4e6 pairs)
+  const Cloud x = uniform_cloud(2099, 5), y = uniform_cloud(2101, 6);
   omp_set_num_threads(1);
   const auto one = bidirectional_nearest_neighbors(x, y, NeighborSearch::brute_force);
+  const auto kd_one = nearest_neighbors(x, y, NeighborSearch::kd_tree);
   omp_set_num_threads(2);
   const auto two = bidirectional_nearest_neighbors(x, y, NeighborSearch::brute_force);
+  const auto kd_two = nearest_neighbors(x, y, NeighborSearch::kd_tree);
   omp_set_num_threads(omp_get_num_procs());
+  EXPECT_EQ(one.threads, 1);
+  EXPECT_EQ(two.threads, 2);  // the parallel path was taken
+  EXPECT_EQ(kd_one.threads, 1);
+  EXPECT_EQ(kd_two.threads, 2);
   EXPECT_EQ(one.x_to_y.index, two.x_to_y.index);
   EXPECT_EQ(one.y_to_x.index, two.y_to_x.index);
+  EXPECT_EQ(kd_one.index, kd_two.index);
 }
 
 TEST(NearestNeighbors, WorksInsideAnOuterParallelRegion) {

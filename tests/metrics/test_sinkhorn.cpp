@@ -293,12 +293,13 @@ TEST(Sinkhorn, ThreadCountDoesNotChangeTheResult) {
   o.epsilon = 0.05;
   o.compute_gradient = true;
   o.debiased = true;
-  const int threads = omp_get_max_threads();
   omp_set_num_threads(1);
   const SinkhornResult one = sinkhorn(x, y, o);
-  omp_set_num_threads(std::max(2, threads));
+  omp_set_num_threads(2);
   const SinkhornResult many = sinkhorn(x, y, o);
-  omp_set_num_threads(threads);
+  omp_set_num_threads(omp_get_num_procs());
+  EXPECT_EQ(one.threads, 1);
+  EXPECT_EQ(many.threads, 2);  // the parallel path was taken
   EXPECT_EQ(one.value, many.value);
   EXPECT_EQ(one.divergence, many.divergence);
   EXPECT_EQ(one.iterations, many.iterations);

@@ -28,6 +28,7 @@ struct ChamferResult {
   std::vector<std::int32_t> nearest_in_y;  ///< #X entries (keep_indices)
   std::vector<std::int32_t> nearest_in_x;  ///< #Y entries (keep_indices)
   CloudGradient gradient;                  ///< d value / d X, #X by 3 (compute_gradient)
+  int threads = 1;  ///< OpenMP threads of the nearest-neighbour search (bidirectional_nearest_neighbors)
 };
 
 /// Chamfer distance CD(X, Y) = mean_x min_y d(x,y)^2 + mean_y min_x d(x,y)^2 (q = 2 by default,

@@ -30,6 +30,7 @@ struct HausdorffResult {
   std::vector<std::int32_t> nearest_in_y;  ///< #X entries (keep_indices)
   std::vector<std::int32_t> nearest_in_x;  ///< #Y entries (keep_indices)
   CloudGradient gradient;                  ///< #X by 3 (compute_gradient)
+  int threads = 1;  ///< OpenMP threads of the nearest-neighbour search (bidirectional_nearest_neighbors)
 };
 
 /// HD(X, Y) = max( max_x min_y d(x,y), max_y min_x d(x,y) ), d Euclidean, not squared.

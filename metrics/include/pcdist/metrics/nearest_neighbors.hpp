@@ -19,12 +19,14 @@ enum class NeighborSearch { automatic, kd_tree, brute_force };
 struct NearestNeighbors {
   std::vector<std::int32_t> index;
   std::vector<double> squared_distance;
+  int threads = 1;  ///< OpenMP threads that ran the search (1 below the brute force's parallel cut-off)
 };
 
 /// Both directions at once.
 struct BidirectionalNeighbors {
   NearestNeighbors x_to_y;  ///< #X entries: nearest point of Y for each point of X
   NearestNeighbors y_to_x;  ///< #Y entries: nearest point of X for each point of Y
+  int threads = 1;          ///< the larger of the two searches' thread counts
 };
 
 /// Nearest point of `reference` for every point of `query`.

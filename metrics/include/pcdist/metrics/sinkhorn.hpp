@@ -34,6 +34,7 @@ struct SinkhornResult {
   double marginal_error = 0.0;     ///< L1 error of the column marginal at exit
   Status status = Status::converged;
   int iterations = 0;              ///< Sinkhorn iterations, all stages together
+  int threads = 1;                 ///< OpenMP threads of the X-Y plan pass (1 below the parallel cut-off)
   Eigen::VectorXd f, g;            ///< dual potentials (keep_potentials)
   CloudGradient gradient;          ///< row i: 2 sum_j P_ij (x_i - y_j) (minus the X-X term when debiased)
 };
