@@ -12,6 +12,7 @@
 
 #include "commands.hpp"
 #include "metric_flags.hpp"
+#include "parameter_flags.hpp"
 #include "pcdist/perturb/perturbation.hpp"
 #include "pcdist/perturb/random.hpp"
 #include "pcdist/sensitivity/input.hpp"
@@ -39,6 +40,10 @@ struct SensitivityArgs {
 
 // Seed streams derived from --seed (the sweep's repeats use mix_seed(seed, 0 .. 2R-1)).
 constexpr std::uint64_t kPatchStream = 1'000'001;
+
+/// The sensitivity library's parameters (SweepOptions fields, cut_patch's points) -> this command's flags.
+const ParameterFlags kSweepFlags = {{"levels", "levels"},   {"repeats", "repeats"},           {"max_level", "max"},
+                                    {"metrics", "metrics"}, {"perturbation", "perturbation"}, {"points", "points"}};
 
 sensitivity::SweepOptions sweep_options(const SensitivityArgs& a) {
   sensitivity::SweepOptions o;
@@ -174,7 +179,13 @@ void add_sensitivity_command(CLI::App& app) {
   args->metric_flags.add_to(cmd, {"seed"});
   cmd->add_option("--input-format", args->input_format, "Input format: auto, bin, ply, pcd, xyz, npy")->capture_default_str();
   cmd->add_option("--fields", args->fields, "Floats per point in .bin files")->capture_default_str();
-  cmd->callback([args] { run(*args); });
+  cmd->callback([args] {
+    try {
+      run(*args);
+    } catch (const std::invalid_argument& e) {
+      throw with_flag(e, kSweepFlags);  // the library names SweepOptions fields; the user reads the flags
+    }
+  });
 }
 
 }  // namespace pcdist::cli

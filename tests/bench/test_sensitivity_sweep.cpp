@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
 #include <omp.h>
 
 #include <cmath>
@@ -57,6 +59,7 @@ TEST(SensitivitySweep, CurvesJsonSchemaAndDeterminism) {
   o.metrics = {"cd", "swd", "sgw", "emd"};
   o.seed = 3;
   int calls = 0;
+  omp_set_num_threads(2);  // 8 jobs on two threads; compared with one thread below
   const auto r = sensitivity::run_sweep(x, {}, o, [&](const sensitivity::SweepProgress& p) {
     ++calls;
     EXPECT_EQ(p.total, 8);
@@ -74,6 +77,8 @@ TEST(SensitivitySweep, CurvesJsonSchemaAndDeterminism) {
   omp_set_num_threads(1);
   const auto serial = sensitivity::run_sweep(x, {}, o);
   omp_set_num_threads(omp_get_num_procs());
+  EXPECT_EQ(r.threads, 2);  // the parallel path was taken
+  EXPECT_EQ(serial.threads, 1);
   for (std::size_t m = 0; m < r.curves.size(); ++m) EXPECT_EQ(serial.curves[m].values, r.curves[m].values);
 
   const auto j = sensitivity::sweep_json(r, x.rows(), {"test:scanline", "pcdist sensitivity ...", {}});
@@ -113,30 +118,31 @@ TEST(SensitivitySweep, BadOptionsNameTheOption) {
       ADD_FAILURE() << "no error for " << needle;
     } catch (const std::invalid_argument& e) {
       EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+      EXPECT_EQ(std::string(e.what()).find("--"), std::string::npos) << "names a CLI flag: " << e.what();
     }
   };
   SweepOptions o;
   o.metrics = {"cd"};
   o.levels = -3;
-  expect_message(o, "--levels must be >= 2, got -3");
+  expect_message(o, "pcdist::sensitivity::validate_sweep_options: levels must be >= 2, got -3");
   o.levels = 3;
   o.repeats = 0;
-  expect_message(o, "--repeats must be >= 1, got 0");
+  expect_message(o, "validate_sweep_options: repeats must be >= 1, got 0");
   o.repeats = 1;
   o.perturbation = "melt";
   expect_message(o, "unknown perturbation 'melt'");
   o.perturbation = "dropout";
   o.max_level = 1.0;
-  expect_message(o, "--max 1 out of range for dropout");
+  expect_message(o, "validate_sweep_options: max_level 1 out of range for dropout");
   o.perturbation = "jitter";
   o.max_level = -1.0;
-  expect_message(o, "--max must be a finite number > 0");
+  expect_message(o, "validate_sweep_options: max_level must be a finite number > 0");
   o.max_level.reset();
   o.metrics = {"cd", "bogus"};
-  expect_message(o, "--metrics: unknown metric 'bogus'");
+  expect_message(o, "validate_sweep_options: metrics: unknown metric 'bogus'");
   o.metrics = {"cd"};
   o.perturbation = "ring_dropout";
-  expect_message(o, "needs one ring id per point");
+  expect_message(o, "pcdist::sensitivity::run_sweep: perturbation ring_dropout needs one ring id per point");
 }
 
 TEST(SensitivityInput, PatchIsTheNearestPointsToASeededCentre) {
@@ -155,7 +161,13 @@ TEST(SensitivityInput, PatchIsTheNearestPointsToASeededCentre) {
     if (!in[i]) {
       ASSERT_GE((scan.points.row(i) - centre).cast<double>().norm(), a.radius - 1e-9);
     }
-  EXPECT_THROW(sensitivity::cut_patch(scan, scan.points.rows() + 1, 0), std::invalid_argument);
+  try {
+    sensitivity::cut_patch(scan, scan.points.rows() + 1, 0);
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {  // names the function and parameter, not a CLI flag
+    EXPECT_EQ(std::string(e.what()).find(fmt::format("pcdist::sensitivity::cut_patch: points {}:", scan.points.rows() + 1)), 0u)
+        << e.what();
+  }
   EXPECT_THROW(sensitivity::cut_patch(scan, 0, 0), std::invalid_argument);
 }
 

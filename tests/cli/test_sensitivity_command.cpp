@@ -62,10 +62,12 @@ TEST_F(SensitivityCommand, FileInputWithRingColumnRunsRingDropout) {
 
 TEST_F(SensitivityCommand, BadOptionsExitTwoWithOneLine) {
   const std::string out = " --out '" + json + "'";
-  expect_bad("--perturbation jitter --simulate --levels -2" + out, "--levels must be >= 2, got -2");
+  // the library names its parameter (levels, max_level, points); the command maps them to its flags
+  expect_bad("--perturbation jitter --simulate --levels -2" + out,
+             "--levels must be >= 2, got -2 (pcdist::sensitivity::validate_sweep_options)");
   expect_bad("--perturbation jitter --simulate --repeats 0" + out, "--repeats must be >= 1, got 0");
   expect_bad("--perturbation wobble --simulate" + out, "unknown perturbation 'wobble'");
-  expect_bad("--perturbation jitter --input '" + xyz + "' --points 601" + out, "--points 601");
+  expect_bad("--perturbation jitter --input '" + xyz + "' --points 601" + out, "--points 601: the input");
   expect_bad("--perturbation jitter --simulate --metrics cd,xx" + out, "unknown metric 'xx'");
   expect_bad("--perturbation jitter --simulate --max -1" + out, "--max must be a finite number > 0");
   expect_bad("--perturbation dropout --simulate --max 1" + out, "--max 1 out of range for dropout");

@@ -36,11 +36,12 @@ SweepInput file_input(const std::filesystem::path& path, const lidar::ReadOption
   return out;
 }
 
-Patch cut_patch(const SweepInput& input, Eigen::Index count, std::uint64_t seed) {
+Patch cut_patch(const SweepInput& input, Eigen::Index points, std::uint64_t seed) {
   const Eigen::Index n = input.points.rows();
-  if (count < 1 || count > n) {
+  if (points < 1 || points > n) {
     throw std::invalid_argument(
-        fmt::format("--points {}: the input {} has {} points; choose between 1 and {}", count, input.name, n, n));
+        fmt::format("pcdist::sensitivity::cut_patch: points {}: the input {} has {} points; choose between 1 and {}",
+                    points, input.name, n, n));
   }
   perturb::Rng rng(seed);
   Patch patch;
@@ -51,12 +52,12 @@ Patch cut_patch(const SweepInput& input, Eigen::Index count, std::uint64_t seed)
   std::vector<Eigen::Index> rows(static_cast<std::size_t>(n));
   std::iota(rows.begin(), rows.end(), Eigen::Index{0});
   const auto closer = [&](Eigen::Index a, Eigen::Index b) { return d2[a] < d2[b] || (d2[a] == d2[b] && a < b); };
-  std::nth_element(rows.begin(), rows.begin() + (count - 1), rows.end(), closer);
-  patch.radius = std::sqrt(d2[rows[count - 1]]);
-  rows.resize(static_cast<std::size_t>(count));
+  std::nth_element(rows.begin(), rows.begin() + (points - 1), rows.end(), closer);
+  patch.radius = std::sqrt(d2[rows[points - 1]]);
+  rows.resize(static_cast<std::size_t>(points));
   std::sort(rows.begin(), rows.end());
-  patch.points.resize(count, 3);
-  for (Eigen::Index k = 0; k < count; ++k) patch.points.row(k) = input.points.row(rows[k]);
+  patch.points.resize(points, 3);
+  for (Eigen::Index k = 0; k < points; ++k) patch.points.row(k) = input.points.row(rows[k]);
   if (!input.rings.empty())
     for (const Eigen::Index r : rows) patch.rings.push_back(input.rings[r]);
   patch.source_rows = std::move(rows);

@@ -27,27 +27,29 @@ double seconds_since(Clock::time_point start) { return std::chrono::duration<dou
 
 }  // namespace
 
+constexpr const char* kValidate = "pcdist::sensitivity::validate_sweep_options";
+
 void validate_sweep_options(const SweepOptions& o) {
   const auto& info = perturb::perturbation_info(o.perturbation);  // throws "unknown perturbation ..."
-  if (o.levels < 2) throw std::invalid_argument(fmt::format("--levels must be >= 2, got {}", o.levels));
-  if (o.repeats < 1) throw std::invalid_argument(fmt::format("--repeats must be >= 1, got {}", o.repeats));
+  if (o.levels < 2) throw std::invalid_argument(fmt::format("{}: levels must be >= 2, got {}", kValidate, o.levels));
+  if (o.repeats < 1) throw std::invalid_argument(fmt::format("{}: repeats must be >= 1, got {}", kValidate, o.repeats));
   const double v = o.max_level.value_or(info.default_max);
-  if (!(std::isfinite(v) && v > 0.0)) throw std::invalid_argument(fmt::format("--max must be a finite number > 0, got {}", v));
+  if (!(std::isfinite(v) && v > 0.0)) throw std::invalid_argument(fmt::format("{}: max_level must be a finite number > 0, got {}", kValidate, v));
   const bool ok = info.level_limit_inclusive ? v <= info.level_limit : v < info.level_limit;
   if (!ok) {
-    throw std::invalid_argument(fmt::format("--max {} out of range for {} ({}): must be {} {}", v, info.name, info.level,
+    throw std::invalid_argument(fmt::format("{}: max_level {} out of range for {} ({}): must be {} {}", kValidate, v, info.name, info.level,
                                             info.level_limit_inclusive ? "<=" : "<", info.level_limit));
   }
-  if (o.metrics.empty()) throw std::invalid_argument("--metrics: empty list");
+  if (o.metrics.empty()) throw std::invalid_argument(fmt::format("{}: metrics: empty list", kValidate));
   for (const auto& m : o.metrics) {
     if (!metrics::is_metric(m)) {
       throw std::invalid_argument(
-          fmt::format("--metrics: unknown metric '{}' (known: {})", m, fmt::join(metrics::metric_names(), ", ")));
+          fmt::format("{}: metrics: unknown metric '{}' (known: {})", kValidate, m, fmt::join(metrics::metric_names(), ", ")));
     }
   }
   for (const auto& [name, given] : o.metric_options) {
     if (!metrics::is_metric(name))
-      throw std::invalid_argument(fmt::format("pcdist::sensitivity: options for unknown metric '{}'", name));
+      throw std::invalid_argument(fmt::format("{}: metric_options for unknown metric '{}'", kValidate, name));
     (void)metrics::find_metric(name).resolve(given);  // throws naming the metric and option
   }
 }
@@ -68,9 +70,9 @@ nlohmann::json metric_options_json(const std::map<std::string, metrics::MetricOp
 }
 
 std::vector<double> sweep_levels(int count, double max_level) {
-  if (count < 2) throw std::invalid_argument(fmt::format("--levels must be >= 2, got {}", count));
+  if (count < 2) throw std::invalid_argument(fmt::format("pcdist::sensitivity::sweep_levels: count must be >= 2, got {}", count));
   if (!(std::isfinite(max_level) && max_level > 0.0)) {
-    throw std::invalid_argument(fmt::format("--max must be a finite number > 0, got {}", max_level));
+    throw std::invalid_argument(fmt::format("pcdist::sensitivity::sweep_levels: max_level must be a finite number > 0, got {}", max_level));
   }
   std::vector<double> levels(static_cast<std::size_t>(count));
   for (int k = 0; k < count; ++k) levels[k] = max_level * double(k) / double(count - 1);
@@ -86,7 +88,7 @@ SweepResult run_sweep(const Cloud& patch, const std::vector<int>& rings, const S
   validate_sweep_options(o);
   metrics::require_valid_cloud(patch, "pcdist::sensitivity::run_sweep", "patch");
   if (perturb::perturbation_info(o.perturbation).needs_rings && rings.size() != static_cast<std::size_t>(patch.rows())) {
-    throw std::invalid_argument(fmt::format("--perturbation {} needs one ring id per point ({} ids for {} points)",
+    throw std::invalid_argument(fmt::format("pcdist::sensitivity::run_sweep: perturbation {} needs one ring id per point ({} ids for {} points)",
                                             o.perturbation, rings.size(), patch.rows()));
   }
   const auto start = Clock::now();
@@ -117,8 +119,11 @@ SweepResult run_sweep(const Cloud& patch, const std::vector<int>& rings, const S
   int done = 0;
   std::exception_ptr error;
 
+  int threads = 1;
 #pragma omp parallel
   {
+#pragma omp single nowait
+    threads = omp_get_num_threads();
     // Jobs are the parallel unit; the metrics run single-threaded inside them. Setting this thread's
     // nthreads-var also matters for correctness: metrics::brute_force sizes its per-thread buffers by
     // omp_get_max_threads(), which inside an (inactive) nested region would otherwise over-count.
@@ -170,6 +175,7 @@ SweepResult run_sweep(const Cloud& patch, const std::vector<int>& rings, const S
     result.curves.push_back(std::move(curve));
   }
   result.seconds = seconds_since(start);
+  result.threads = threads;
   return result;
 }
 

@@ -46,7 +46,7 @@ struct Patch {
 /// N points cut from the input deterministically: the N nearest points (ties by row) to a centre row
 /// drawn uniformly from the seed; the patch keeps the source's row order. The lidar patches API will
 /// replace this function's body.
-/// @throws std::invalid_argument if count < 1 or count > #points (message names both)
-Patch cut_patch(const SweepInput& input, Eigen::Index count, std::uint64_t seed);
+/// @throws std::invalid_argument "pcdist::sensitivity::cut_patch: points ..." if points < 1 or > #points
+Patch cut_patch(const SweepInput& input, Eigen::Index points, std::uint64_t seed);
 
 }  // namespace pcdist::sensitivity

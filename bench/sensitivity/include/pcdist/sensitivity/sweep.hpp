@@ -45,7 +45,8 @@ struct SweepOptions {
 };
 
 /// Checks the options alone (no input needed): known perturbation and metrics, K >= 2, R >= 1, V in
-/// the perturbation's range, metric settings. @throws std::invalid_argument naming the CLI option.
+/// the perturbation's range, metric settings. @throws std::invalid_argument naming the function and
+/// the SweepOptions field ("pcdist::sensitivity::validate_sweep_options: levels must be >= 2, got 1").
 void validate_sweep_options(const SweepOptions& options);
 
 /// The largest level the options ask for: max_level or the perturbation's default_max.
@@ -78,6 +79,7 @@ struct SweepResult {
   std::map<std::string, metrics::MetricOptions> metric_options;  ///< resolved, by metric name
   std::vector<MetricCurve> curves;  ///< in the order of SweepOptions::metrics
   double seconds = 0.0;             ///< wall time
+  int threads = 1;                  ///< OpenMP threads that ran the jobs (each job single-threaded)
 };
 
 struct SweepProgress {
@@ -86,7 +88,7 @@ struct SweepProgress {
 };
 using ProgressCallback = std::function<void(const SweepProgress&)>;
 
-/// Validates options (the messages name the CLI option: "--levels must be >= 2, got 1"), then for
+/// Validates options (validate_sweep_options), then for
 /// every (level k, repeat r) job: X' = apply_perturbation(X, l_k, perturbation_seed(seed, r)) and every
 /// metric(X', X) — X' is the "prediction", X the target — with metric_seed(seed, r).
 /// @param patch  N by 3; @param rings N ring ids (ring_dropout only; may be empty otherwise)
