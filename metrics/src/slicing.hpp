@@ -21,8 +21,8 @@ namespace pcdist::metrics::detail {
 /// random_directions(projections, seed) generated chunk by chunk (DirectionStream), never all L at once.
 class DirectionChunks {
  public:
-  /// Chunk sizes: for values alone 1024 directions (24 KB, and few synchronisations of the threads
-  /// per chunk); with a gradient 128, which bounds its n by 128 block of coefficients (1 KB per point).
+  /// Chunk sizes: for values alone 1024 directions (24 KB; one parallel region each, so few thread
+  /// synchronisations); with a gradient 128, bounding its n by 128 block of coefficients (1 KB per point).
   static constexpr int kValueChunk = 1024;
   static constexpr int kGradientChunk = 128;
 
@@ -69,11 +69,12 @@ struct SlicedSum {
 
 /// For every direction theta_l of `chunks` (l = 0..L-1), c_l = slice(workspace, theta_l, g_l) where
 /// slice writes d c_l / d (x_k . theta_l) to g_l[k] (k < n, zeroed before the call) when g_l is not null
-/// (only with `gradient`). The chunk's slices run in parallel over directions (OpenMP team of one
-/// Workspace each) if `parallel`; the sums are taken serially in l order, so the result depends neither
-/// on the thread count nor on the chunk size (the gradient up to the rounding of the blocked product).
+/// (only with `gradient`). Each chunk's slices run in one OpenMP parallel region over directions (a
+/// Workspace per thread) if `parallel`; the sums are taken serially in l order after it, so the result
+/// depends neither on the thread count nor on the chunk size (the gradient up to the rounding of the
+/// blocked product). With one chunk (L <= chunk size) this is one parallel loop, as without chunks.
 /// Memory: one chunk of directions and slice values, n by chunk_size coefficients with `gradient`.
-/// `progress(done, L)` is called after each chunk. Two barriers per chunk.
+/// `progress(done, L)` is called after each chunk.
 template <class Workspace, class Slice>
 SlicedSum sum_over_directions(DirectionChunks& chunks, Eigen::Index n, bool gradient, bool parallel,
                               const ProgressCallback& progress, const Slice& slice) {
@@ -85,25 +86,19 @@ SlicedSum sum_over_directions(DirectionChunks& chunks, Eigen::Index n, bool grad
     out.gradient = Eigen::MatrixX3d::Zero(n, 3);
   }
   Directions theta;
-  bool more = chunks.next(theta);  // L >= 1: at least one chunk
-  if (more && gradient) coef.leftCols(theta.rows()).setZero();
+  while (chunks.next(theta)) {
+    const auto c = static_cast<int>(theta.rows());
+    if (gradient) coef.leftCols(c).setZero();
 #pragma omp parallel if (parallel)
-  {
-    Workspace workspace;
-    if (omp_get_thread_num() == 0) out.threads = omp_get_num_threads();
-    while (more) {  // read by every thread after the barrier that ended the last write
-      const auto c = static_cast<int>(theta.rows());
+    {
+      Workspace workspace;
+      if (omp_get_thread_num() == 0) out.threads = omp_get_num_threads();
 #pragma omp for schedule(static)
       for (int l = 0; l < c; ++l) value[l] = slice(workspace, theta.row(l).data(), gradient ? coef.col(l).data() : nullptr);
-#pragma omp single
-      {
-        for (int l = 0; l < c; ++l) out.sum += value[l];
-        if (gradient) out.gradient.noalias() += coef.leftCols(c) * theta;
-        if (progress) progress(chunks.done(), chunks.total());
-        more = chunks.next(theta);
-        if (more && gradient) coef.leftCols(theta.rows()).setZero();
-      }  // implicit barrier: every thread sees the new chunk and `more`
     }
+    for (int l = 0; l < c; ++l) out.sum += value[l];
+    if (gradient) out.gradient.noalias() += coef.leftCols(c) * theta;
+    if (progress) progress(chunks.done(), chunks.total());
   }
   return out;
 }
