@@ -1,4 +1,5 @@
 // `pcdist distance A B`: every requested metric between two point files, as a table or JSON.
+// A metric that runs long (swd/sgw with many projections) prints progress lines on stderr.
 
 #include <cstdio>
 #include <iostream>
@@ -13,6 +14,7 @@
 #include "metric_runner.hpp"
 #include "pcdist/lidar/point_file.hpp"
 #include "pcdist/provenance.hpp"
+#include "progress_printer.hpp"
 #include "subsample.hpp"
 #include "usage_error.hpp"
 
@@ -110,7 +112,9 @@ void run(const DistanceArgs& args) {
       reports.push_back({.name = name, .skipped = true, .reason = reason});
       continue;
     }
-    reports.push_back(run_metric(spec, a.cloud, b.cloud, args.metric_flags.options_for(spec)));
+    metrics::MetricOptions options = args.metric_flags.options_for(spec);
+    options.set_progress(stderr_progress(fmt::format("pcdist distance: {}", name)));  // long swd/sgw runs
+    reports.push_back(run_metric(spec, a.cloud, b.cloud, options));
   }
 
   if (args.format == "json") {

@@ -91,10 +91,12 @@ TEST_F(SensitivityCommand, SinkhornVariantIsNamedInTheJson) {
 
 TEST_F(SensitivityCommand, BadOptionsExitTwoWithOneLine) {
   const std::string out = " --out '" + json + "'";
-  expect_bad("--perturbation jitter --simulate --levels -2" + out, "--levels must be >= 2, got -2");
+  // the library names its parameter (levels, max_level, points); the command maps them to its flags
+  expect_bad("--perturbation jitter --simulate --levels -2" + out,
+             "--levels must be >= 2, got -2 (pcdist::sensitivity::validate_sweep_options)");
   expect_bad("--perturbation jitter --simulate --repeats 0" + out, "--repeats must be >= 1, got 0");
   expect_bad("--perturbation wobble --simulate" + out, "unknown perturbation 'wobble'");
-  expect_bad("--perturbation jitter --input '" + xyz + "' --points 601" + out, "--points 601");
+  expect_bad("--perturbation jitter --input '" + xyz + "' --points 601" + out, "--points 601: the input");
   expect_bad("--perturbation jitter --simulate --metrics cd,xx" + out, "unknown metric 'xx'");
   expect_bad("--perturbation jitter --simulate --max -1" + out, "--max must be a finite number > 0");
   expect_bad("--perturbation dropout --simulate --max 1" + out, "--max 1 out of range for dropout");
@@ -108,7 +110,7 @@ TEST_F(SensitivityCommand, BadOptionsExitTwoWithOneLine) {
   expect_bad("--perturbation jitter --simulate --relative-epsilon 0" + out, "--relative-epsilon must be > 0, got 0 (sinkhorn)");
   expect_bad("--perturbation jitter --simulate --emd-gap x" + out, "--emd-gap: 'x' is not a number");
   expect_bad("--perturbation jitter --simulate --sinkhorn unbiased" + out,
-             "--sinkhorn: unknown variant 'unbiased' (debiased, biased)");
+             "--sinkhorn must be one of debiased, biased, got 'unbiased' (pcdist::sensitivity::set_sinkhorn_variant)");
   expect_bad("--perturbation jitter --simulate --sinkhorn biased --debiased true" + out,
              "--sinkhorn biased contradicts --debiased true");
 }
