@@ -13,9 +13,8 @@
 ///    assignment at these sizes costs >= ~1e-7 relative (one wrongly swapped pair among 4096).
 ///  - auction_emd is approximate by contract: exact <= value <= exact + gap_bound, each side with
 ///    kExact slack, and gap_bound <= relative_gap * value.
-///  - Sinkhorn defaults (float kernel, tolerance 1e-5 L1): kSinkhornDefault relative, from the
-///    measured error against POT (see the constant); at tolerance 1e-7 (still the float kernel)
-///    kSinkhornTight.
+///  - Sinkhorn defaults (float kernel, tolerance 1e-5 L1): kSinkhornDefault = 2e-4 relative; at
+///    tolerance 1e-7 (still the float kernel) kSinkhornTight = 1e-5; why at the constants. n = 1024 only.
 
 #include <gtest/gtest.h>
 
@@ -52,8 +51,15 @@ using nlohmann::json;
 namespace pm = pcdist::metrics;
 
 constexpr double kExact = 1e-9;
-constexpr double kSinkhornDefault = 2e-4;  // placeholder, set from measurement below
-constexpr double kSinkhornTight = 2e-6;    // placeholder, set from measurement below
+/// Sinkhorn at the defaults stops at an L1 column marginal error <= 1e-5 (rows exact); the value's error
+/// follows the marginal error, but not tightly: measured against POT (converged to < 1e-11) on the 1024
+/// pairs, |value - POT| / POT = 0.45 x (uniform) to 4.9 x (clustered) the marginal error reached at
+/// tolerance 1e-5 (4.4e-6, 4.9e-5), and 1.7 x to 19 x at tolerance 1e-7 (1.7e-7, 1.9e-6): the clustered
+/// pair converges slowly (POT needed 10k iterations, uniform 1.7k), so a small marginal error leaves more
+/// value error. Tolerances: kSinkhornDefault = 2e-4 (4x the worst measured), kSinkhornTight = 1e-5 (5x).
+/// Both are far below what a wrong eps does: the float path run at 1.01 x eps (tried locally) is off by 2.8e-3.
+constexpr double kSinkhornDefault = 2e-4;
+constexpr double kSinkhornTight = 1e-5;
 
 constexpr std::array<const char*, 9> kPairs = {
     "uniform_1024", "clustered_1024", "lidar_1024", "uniform_2048", "clustered_2048",
