@@ -14,7 +14,7 @@
 ///  - auction_emd is approximate by contract: exact <= value <= exact + gap_bound, each side with
 ///    kExact slack, and gap_bound <= relative_gap * value.
 ///  - Sinkhorn defaults (float kernel, tolerance 1e-5 L1): kSinkhornDefault = 2e-4 relative; at
-///    tolerance 1e-7 (still the float kernel) kSinkhornTight = 1e-5; why at the constants. n = 1024 only.
+///    tolerance 1e-7 (still the float kernel) kSinkhornTight = 1e-5; why at the constants. uniform_1024 and clustered_1024 only.
 
 #include <gtest/gtest.h>
 
@@ -71,8 +71,8 @@ constexpr std::array<const char*, 6> kUpTo2048 = {"uniform_1024", "clustered_102
                                                   "uniform_2048", "clustered_2048", "lidar_2048"};
 constexpr std::array<const char*, 3> kLarge = {"uniform_4096", "clustered_4096", "lidar_4096"};
 /// POT's log-domain Sinkhorn is the expensive oracle (~0.2 s per iteration at n = 1024 on the dev box):
-/// references exist for the n = 1024 pairs.
-constexpr Eigen::Index kSinkhornMaxN = 1024;
+/// references exist for these pairs only (lidar_1024 had not converged after > 10 CPU-minutes).
+const std::set<std::string> kSinkhornPairs = {"uniform_1024", "clustered_1024"};
 
 const std::string kDir = PCDIST_SOURCE_DIR "/tests/reference/fixtures/assignment_at_size";
 
@@ -213,8 +213,8 @@ TEST(AssignmentAtSizeFixtures, AllCommittedAndWellFormed) {
       EXPECT_LE(e.at("pot_relative_difference").get<double>(), 1e-12);
       EXPECT_LE(e.at("certified_gap").get<double>(), 1e-10 * e.at("value").get<double>()) << c.key;
     }
-    if (f->n() <= kSinkhornMaxN) {
-      ASSERT_TRUE(f->data.at("sinkhorn").is_object()) << "POT Sinkhorn reference missing";
+    EXPECT_EQ(f->data.at("sinkhorn").is_object(), kSinkhornPairs.count(name) == 1) << "POT Sinkhorn reference";
+    if (kSinkhornPairs.count(name) == 1 && f->data.at("sinkhorn").is_object()) {
       EXPECT_LT(f->data.at("sinkhorn").at("marginal_error_l1").get<double>(), 1e-11);
     }
   }

@@ -73,7 +73,9 @@ SCHEMA = "pcdist-assignment-fixture/1"
 SIZES = (1024, 2048, 4096)
 KINDS = ("uniform", "clustered", "lidar")
 RELATIVE_EPSILON = 1e-3  # pcdist SinkhornOptions::relative_epsilon default
-SINKHORN_MAX_N = 1024  # POT Sinkhorn only for n <= this: ~0.2 s per log-domain iteration at 1024 here
+# POT Sinkhorn references only for these pairs: ~0.2 s per log-domain iteration at n = 1024 on the dev box
+# (uniform_1024 1.7k iterations, clustered_1024 10k); lidar_1024 had not converged after > 10 CPU-minutes.
+SINKHORN_PAIRS = ("uniform_1024", "clustered_1024")
 SINKHORN_MAX_ITER = 20000
 VERSIONS = {
     "python": sys.version.split()[0],
@@ -266,7 +268,7 @@ def main(selected):
         fx["emd_exact"], secs = {}, {}
         for key, metric in (("euclidean", "euclidean"), ("squared_euclidean", "sqeuclidean")):
             fx["emd_exact"][key], secs[key] = emd_exact(X64, Y64, metric)
-        fx["sinkhorn"], t_sk = sinkhorn_default(X64, Y64) if n <= SINKHORN_MAX_N else (None, 0.0)
+        fx["sinkhorn"], t_sk = sinkhorn_default(X64, Y64) if name in SINKHORN_PAIRS else (None, 0.0)
         with open(os.path.join(OUT_DIR, name + ".json"), "w") as f:
             json.dump(fx, f, indent=2)
             f.write("\n")
