@@ -144,15 +144,17 @@ TEST_F(DistanceCommand, ExampleRunsWithoutFiles) {
 
 TEST_F(DistanceCommand, BadInputExitsTwoWithOneClearLine) {
   const std::string ab = "'" + a_xyz + "' '" + b_bin + "'";
-  expect_bad("'" + dir.file("missing.xyz") + "' '" + b_bin + "'", "missing.xyz");
+  // fmt, not "'" + temporary: GCC 12 -Wrestrict false positive on operator+(const char*, string&&) (GCC bug 105329)
+  const auto with_b = [&](const char* name) { return fmt::format("'{}' '{}'", dir.file(name), b_bin); };
+  expect_bad(with_b("missing.xyz"), "missing.xyz");
   std::ofstream(dir.file("bad.xyz")) << "0 0 0\n1 2 oops\n";
-  expect_bad("'" + dir.file("bad.xyz") + "' '" + b_bin + "'", "line 2");
+  expect_bad(with_b("bad.xyz"), "line 2");
   std::ofstream(dir.file("nan.xyz")) << "0 0 0\nnan 1 1\n";
-  expect_bad("'" + dir.file("nan.xyz") + "' '" + b_bin + "'", "nan.xyz");
+  expect_bad(with_b("nan.xyz"), "nan.xyz");
   std::ofstream(dir.file("short.bin"), std::ios::binary) << std::string(20, '\0');  // 20 is not a multiple of 16
-  expect_bad("'" + dir.file("short.bin") + "' '" + b_bin + "'", "short.bin");
+  expect_bad(with_b("short.bin"), "short.bin");
   std::ofstream(dir.file("empty.xyz")) << "# nothing\n";
-  expect_bad("'" + dir.file("empty.xyz") + "' '" + b_bin + "'", "empty.xyz");
+  expect_bad(with_b("empty.xyz"), "empty.xyz");
   // the flags come from the metric specs; their checks name the flag and the metric
   expect_bad(ab + " --epsilon -1", "--epsilon must be >= 0, got -1 (sinkhorn)");
   expect_bad(ab + " --epsilon abc", "--epsilon: 'abc' is not a number");
