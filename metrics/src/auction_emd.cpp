@@ -36,7 +36,7 @@
 // - from 512 points Y is split into kd-tree leaves with boxes and minimum prices, and the scan skips
 //   leaves whose bound dist(q, box) + min price cannot beat the second best (exact, so the bids are those
 //   of the full scan; 2-3x fewer cost evaluations on uniform and scan-line clouds; turned off when it
-//   prunes little), on every kernel;
+//   prunes little); AVX-512 from 512 points, the portable tree scan (AVX2, scalar) from 4096;
 // - between phases prices are kept and only persons that violate eps-CS for the new eps are released
 //   (a person's best value can only rise while it holds its object, so the others stay happy);
 // - after each phase one full scan computes the dual lower bound
@@ -462,7 +462,10 @@ class Auction {
         if (!scalar_) return tree_scan_avx512(px_[u], py_[u], pz_[u]);
       }
 #endif
-      return tree_scan(px_[u], py_[u], pz_[u]);
+      // the portable tree scan's per-leaf overhead pays off only on larger clouds (instruction counts
+      // of the x86-64-v3 gate build: +22 % at 1024 uniform points); below, the full scan of the same
+      // tree-ordered slots, which returns the same bid
+      if (n_ >= kPortablePruningFrom) return tree_scan(px_[u], py_[u], pz_[u]);
     }
     return scan_slots(0, count_, px_[u], py_[u], pz_[u]);
   }
@@ -635,6 +638,7 @@ class Auction {
 
  private:
   static constexpr std::int32_t kLeafSize = 64;  ///< leaves hold 33..64 objects
+  static constexpr std::int32_t kPortablePruningFrom = 4096;  ///< tree_scan from this many points
   static constexpr std::int32_t kLeafPad = 16;
 
   /// kd-tree leaves by median splits on the widest axis (only the leaves are kept).

@@ -190,12 +190,13 @@ TEST(AuctionEmd, UnreachableGapReportsPrecisionLimit) {
 }
 
 // The same answer on every CPU: the portable scalar kernels and this build's SIMD kernels (AVX-512 or
-// AVX2 with -march=native, the tree's pruned scans from 512 points) place the same bids, so the
+// AVX2 with -march=native, the tree's pruned scans) place the same bids, so the
 // assignment, bid count and value are identical, on every cloud kind, both costs, with and without the
 // kd-tree layout, and with duplicate points (exact ties between objects).
 TEST(AuctionEmd, ScalarKernelPlacesTheSameBids) {
   for (const int kind : {0, 1, 2}) {
-    for (const Eigen::Index n : {Eigen::Index{300}, Eigen::Index{1500}}) {
+    for (const Eigen::Index n : {Eigen::Index{300}, Eigen::Index{1500}, Eigen::Index{4200}}) {
+      if (n > 1500 && kind != 2) continue;  // the portable pruned scan (from 4096), once: scan lines
       Cloud x = make_cloud(kind, n, 40 + static_cast<std::uint64_t>(kind)), y = make_cloud(kind, n, 50);
       y.bottomRows(n / 10) = y.topRows(n / 10);  // duplicates: ties in c_ij + p_j
       for (const GroundCost cost : {GroundCost::euclidean, GroundCost::squared_euclidean}) {
