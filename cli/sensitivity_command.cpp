@@ -80,11 +80,7 @@ sensitivity::SweepOptions sweep_options(const SensitivityArgs& a) {
       throw;
     }
   }
-  try {
-    sensitivity::set_sinkhorn_variant(o, sinkhorn_variant(a));
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
-  }
+  sensitivity::set_sinkhorn_variant(o, sinkhorn_variant(a));  // its message maps to --sinkhorn (kSweepFlags)
   return o;
 }
 
