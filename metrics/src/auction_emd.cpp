@@ -702,12 +702,26 @@ class Auction {
     ++queries_;
     const std::size_t leaves = leaf_begin_.size();
     const T inf = std::numeric_limits<T>::infinity();
-    for (std::size_t l = 0; l < leaves; ++l) lb_[l] = leaf_bound(l, qx, qy, qz);
+    bool simd = false;  // the bounds and the pick in 8 lanes (AVX2 float), else one leaf at a time
+#ifdef PCDIST_AUCTION_AVX2
+    if constexpr (std::is_same_v<T, float>) simd = !scalar_;
+#endif
+#ifdef PCDIST_AUCTION_AVX2
+    if (simd) leaf_bounds_avx2(qx, qy, qz);
+#endif
+    if (!simd) {
+      for (std::size_t l = 0; l < leaves; ++l) lb_[l] = leaf_bound(l, qx, qy, qz);
+    }
     Bid<T> bid{-1, inf, inf};
     for (;;) {
       std::size_t pick = 0;
-      for (std::size_t l = 1; l < leaves; ++l) {
-        if (lb_[l] < lb_[pick]) pick = l;
+#ifdef PCDIST_AUCTION_AVX2
+      if (simd) pick = pick_leaf_avx2();
+#endif
+      if (!simd) {
+        for (std::size_t l = 1; l < leaves; ++l) {
+          if (lb_[l] < lb_[pick]) pick = l;
+        }
       }
       if (!(lb_[pick] < inf && lb_[pick] <= bid.w2)) break;
       lb_[pick] = inf;
@@ -716,6 +730,43 @@ class Auction {
     }
     return bid;
   }
+
+#ifdef PCDIST_AUCTION_AVX2
+  /// lb_[l] = leaf_bound(l, q) for every leaf (padding leaves: +inf), 8 at a time, the same arithmetic.
+  void leaf_bounds_avx2(T qx, T qy, T qz) {
+    if constexpr (std::is_same_v<T, float>) {
+      const __m256 bx = _mm256_set1_ps(qx), by = _mm256_set1_ps(qy), bz = _mm256_set1_ps(qz);
+      const __m256 zero = _mm256_setzero_ps();
+      const __m256 shrink = _mm256_set1_ps(1.0f - 64.0f * std::numeric_limits<float>::epsilon());
+      const auto gap = [&](const float* lo, const float* hi, __m256 q) {
+        return _mm256_max_ps(zero, _mm256_max_ps(_mm256_sub_ps(_mm256_loadu_ps(lo), q), _mm256_sub_ps(q, _mm256_loadu_ps(hi))));
+      };
+      for (std::size_t l = 0; l < lb_.size(); l += 8) {
+        __m256 d = squared_norm(gap(&leaf_lo_[0][l], &leaf_hi_[0][l], bx), gap(&leaf_lo_[1][l], &leaf_hi_[1][l], by),
+                                gap(&leaf_lo_[2][l], &leaf_hi_[2][l], bz));
+        if constexpr (!Squared) d = _mm256_sqrt_ps(d);
+        _mm256_storeu_ps(&lb_[l], _mm256_mul_ps(_mm256_add_ps(d, _mm256_loadu_ps(&leaf_min_[l])), shrink));
+      }
+    }
+  }
+
+  /// The leaf with the smallest lb_ (the first one on ties), 8 lanes at a time.
+  std::size_t pick_leaf_avx2() const {
+    if constexpr (std::is_same_v<T, float>) {
+      __m256 m = _mm256_loadu_ps(&lb_[0]);
+      for (std::size_t l = 8; l < lb_.size(); l += 8) m = _mm256_min_ps(m, _mm256_loadu_ps(&lb_[l]));
+      alignas(32) float lanes[8];
+      _mm256_store_ps(lanes, m);
+      const float lowest = *std::min_element(lanes, lanes + 8);
+      const __m256 target = _mm256_set1_ps(lowest);
+      for (std::size_t l = 0; l < lb_.size(); l += 8) {
+        const int hit = _mm256_movemask_ps(_mm256_cmp_ps(_mm256_loadu_ps(&lb_[l]), target, _CMP_EQ_OQ));
+        if (hit) return l + static_cast<std::size_t>(__builtin_ctz(static_cast<unsigned>(hit)));
+      }
+    }
+    return 0;  // all bounds NaN: cannot happen (finite clouds)
+  }
+#endif
 
 #if defined(PCDIST_AUCTION_AVX2) && defined(__AVX512F__)
   /// tree_scan with the bounds and the running best / second best in AVX-512 registers (same bid).
