@@ -32,8 +32,9 @@ option(PCDIST_BUILD_PYTHON "Build the Python extension pcdist._pcdist (pip insta
 add_library(pcdist_warnings INTERFACE)
 target_compile_options(pcdist_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
   -Wno-sign-conversion -Wno-missing-field-initializers
-  # GCC 12 false positives inside its own AVX-512 intrinsics headers as Eigen instantiates them
-  $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized> $<$<BOOL:${PCDIST_WERROR}>:-Werror>)
+  # GCC 12 false positives inside its own AVX-512 intrinsics headers as Eigen instantiates them, and in
+  # libstdc++ 12's operator+(const char*, std::string&&) at -O3 (-Wrestrict, GCC bug 105329)
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized -Wno-restrict> $<$<BOOL:${PCDIST_WERROR}>:-Werror>)
 # -march is a build detail, linked PRIVATE by every target, never exported. Left alone, Eigen 3.4 would
 # make it part of the ABI: EIGEN_MAX_STATIC_ALIGN_BYTES (alignment, hence layout, of fixed-size members)
 # and the heap alignment EIGEN_DEFAULT_ALIGN_BYTES = max(ISA ideal, EIGEN_MAX_ALIGN_BYTES) follow the

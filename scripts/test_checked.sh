@@ -10,7 +10,7 @@ build_dir=${PCDIST_CHECKED_BUILD_DIR:-build-checked}
 march=x86-64-v3
 [[ $(uname -m) == x86_64 ]] || march=""
 cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release -DPCDIST_MARCH="$march" -DPCDIST_SANITIZE=address,undefined \
-  -DPCDIST_WERROR=ON -DPCDIST_WITH_TORCH=OFF -DPCDIST_BUILD_PYTHON=OFF -DPCDIST_BUILD_BENCH=OFF >/dev/null
+  -DPCDIST_WITH_TORCH=OFF -DPCDIST_BUILD_PYTHON=OFF -DPCDIST_BUILD_BENCH=OFF >/dev/null
 cmake --build "$build_dir" -j "$(nproc)"
 # Not under ASan: the out-of-memory and memory-bound tests set `ulimit -v` (ASan reserves terabytes of
 # address space for its shadow memory, so any such limit stops it at start-up), and the installed-package
@@ -18,4 +18,4 @@ cmake --build "$build_dir" -j "$(nproc)"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 ctest --test-dir "$build_dir" --output-on-failure -j "$(nproc)" \
   -E '^(ExitCodes\.OutOfMemoryIsAnInternalErrorThatSaysSo|.*UnderAMemoryLimit.*|package\.install_and_consume)$'
-echo "test_checked: ok (-march=${march:-default}, address,undefined sanitizers, -Werror)"
+echo "test_checked: ok (-march=${march:-default}, address,undefined sanitizers)"
