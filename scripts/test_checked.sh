@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The second configuration CI builds and tests (.ci/run): portable -march=x86-64-v3 (AVX2, no AVX-512;
 # on other CPU families the compiler's default) with AddressSanitizer + UndefinedBehaviorSanitizer,
-# -Werror, without LibTorch, the Python extension and the benchmarks. Runs every C++ test of that build
+# without LibTorch, the Python extension and the benchmarks. Runs every C++ test of that build
 # except the three that cannot run under ASan (listed below). ~10 minutes on 2 cores.
 #   bash scripts/test_checked.sh          (build dir: $PCDIST_CHECKED_BUILD_DIR, default build-checked)
 set -euo pipefail
