@@ -17,5 +17,5 @@ cmake --build "$build_dir" -j "$(nproc)"
 # test builds a consumer without the sanitizer runtime.
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 ctest --test-dir "$build_dir" --output-on-failure -j "$(nproc)" \
-  -E '^(ExitCodes\.OutOfMemoryIsAnInternalErrorThatSaysSo|.*UnderAMemoryLimit.*|package\.install_and_consume)$'
+  -E '^(ExitCodes\.(OutOfMemoryIsAnInternalErrorThatSaysSo|HugeProjectionCountsRunInBoundedMemoryWithProgress)|package\.install_and_consume)$'
 echo "test_checked: ok (-march=${march:-default}, address,undefined sanitizers)"
