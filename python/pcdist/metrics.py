@@ -4,7 +4,7 @@ Each takes x (N, 3) and y (M, 3) array-likes of real numbers (read as float32, a
 metric's options as keywords (pcdist.metric_info(name)["options"]; checked by the C++ spec). It returns
 the value (a float) or, with details=True, (value, details): a dict with value, status, seconds (C++
 compute time), params (the options used) and what the metric's own C++ function keeps (listed per
-function). A metric that stops on its budget (status "max_iterations") warns (RuntimeWarning).
+function). A metric that stops on its budget (status "max_iterations", the auction's "max_bids") warns (RuntimeWarning).
 Bad input raises ValueError with the reason: shape, dtype, empty, NaN/Inf (naming the point), #x != #y
 for emd/emd_exact/sgw, unknown or out-of-range options.
 """

@@ -38,7 +38,7 @@ class _Call:
         stopped = sum(s != "converged" for s in statuses)
         if stopped:
             warnings.warn(f"{self.label}: {stopped} of {len(statuses)} pairs stopped before converging "
-                          "(status max_iterations); value and gradient are the last iterate's", RuntimeWarning,
+                          "(status max_iterations or max_bids); value and gradient are the last iterate's", RuntimeWarning,
                           stacklevel=5)
 
 

@@ -152,7 +152,7 @@ def test_sliced_details_are_the_directions(rng):
 
 def test_a_metric_that_runs_out_of_budget_warns(rng):
     x, y = cloud(rng, 200), cloud(rng, 200)
-    with pytest.warns(RuntimeWarning, match="pcdist.emd: stopped with status 'max_iterations'"):
+    with pytest.warns(RuntimeWarning, match="pcdist.emd: stopped with status 'max_bids'"):
         pcdist.emd(x, y, max_bids=10)
     with pytest.warns(RuntimeWarning, match="pcdist.sinkhorn: stopped"):
         pcdist.sinkhorn(x, y, max_iterations=1)

@@ -86,7 +86,7 @@ TEST(Network, RejectsBadInput) {
 TEST(Network, ParameterCount) {
   UpsamplerNet net(config_by_name("quick"));
   EXPECT_GT(parameter_count(*net), 1000);
-  EXPECT_NEAR(parameter_megabytes(*net), parameter_count(*net) * 4e-6, 1e-9);
+  EXPECT_NEAR(parameter_megabytes(*net), static_cast<double>(parameter_count(*net)) * 4e-6, 1e-9);
 }
 
 }  // namespace
