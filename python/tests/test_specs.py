@@ -39,7 +39,7 @@ def test_a_metric_without_options_and_one_with():
     assert emd["options"]["relative_gap"]["default"] == 1e-3
     assert emd["options"]["relative_gap"]["range"] == "> 0"
     assert emd["options"]["max_bids"] == {
-        "type": "integer", "default": 0, "help": "auction bid budget over all phases (0: unlimited)",
+        "type": "integer", "default": 0, "help": "auction bid budget over all phases (0: 5000 per point); status max_bids when it runs out",
         "cli_flag": "emd-max-bids", "minimum": 0.0, "maximum": None, "minimum_exclusive": False,
         "maximum_exclusive": False, "choices": [], "range": ">= 0"}
     assert not pcdist.metric_info("emd_exact")["in_default_set"]
