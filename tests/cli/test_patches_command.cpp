@@ -49,7 +49,16 @@ TEST_F(PatchesCommand, WritesAlignedDeterministicPairs) {
     ASSERT_EQ(run.exit_code, 0) << run.err;
   }
   const auto j = nlohmann::json::parse(slurp(std::filesystem::path(a) / "patches.json"));
-  EXPECT_EQ(j, nlohmann::json::parse(slurp(std::filesystem::path(b) / "patches.json")));
+  auto j_b = nlohmann::json::parse(slurp(std::filesystem::path(b) / "patches.json"));
+  // The runs differ only in --out, which the provenance's command line records; all else is identical.
+  auto without_command = [](nlohmann::json doc) {
+    EXPECT_TRUE(doc["provenance"].contains("command")) << doc.dump();
+    doc["provenance"].erase("command");
+    return doc;
+  };
+  EXPECT_NE(j["provenance"]["command"].dump().find(a), std::string::npos) << j["provenance"].dump();
+  EXPECT_NE(j_b["provenance"]["command"].dump().find(b), std::string::npos) << j_b["provenance"].dump();
+  EXPECT_EQ(without_command(j), without_command(j_b));
   ASSERT_EQ(j["patches"].size(), 3u);
   const auto input = lidar::read_point_file(scan);
   std::set<std::tuple<float, float, float>> scan_points;
