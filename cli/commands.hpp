@@ -22,6 +22,8 @@ void add_upsample_command(CLI::App& app);
 void add_upsample_baseline_command(CLI::App& app);
 void add_evaluate_command(CLI::App& app);
 void add_calibrate_command(CLI::App& app);
+/// `merge SHARDS...`: the shards of `evaluate --shard I/N` combined into the unsharded result.
+void add_merge_command(CLI::App& app);
 /// `version [--json]`: revision and build (the provenance object).
 void add_version_command(CLI::App& app);
 

@@ -23,7 +23,10 @@
 #include "pcdist/evaluate/scan_evaluation.hpp"
 #include "pcdist/lidar/point_file.hpp"
 #include "pcdist/lidar/rings.hpp"
+#include "evaluate_report.hpp"
 #include "pcdist/provenance.hpp"
+#include "result_journal.hpp"
+#include "shard.hpp"
 #include "usage_error.hpp"
 
 namespace pcdist::cli {
@@ -49,6 +52,7 @@ struct EvaluateArgs {
   std::string format = "table";
   std::string out;
   std::string label;
+  std::string shard;  // "I/N" (--shard)
 };
 
 std::vector<double> parse_taus(const std::string& text) {
@@ -174,60 +178,6 @@ std::vector<ScanFiles> pair_files(const EvaluateArgs& a) {
   return pairs;
 }
 
-std::string number(const json& j) {
-  if (j.is_null()) return "-";
-  return fmt::format("{:.4g}", j.get<double>());
-}
-
-/// The table's columns: (header, JSON pointer) pairs.
-std::vector<std::pair<std::string, json::json_pointer>> table_columns(const std::vector<double>& taus) {
-  std::vector<std::pair<std::string, json::json_pointer>> c = {
-      {"CD (m^2)", json::json_pointer("/cd")}, {"HD (m)", json::json_pointer("/hd")},
-      {"EMD (m)", json::json_pointer("/emd")}, {"SWD (m)", json::json_pointer("/swd")}};
-  for (double t : taus) c.emplace_back(fmt::format("F@{}", t), json::json_pointer("/fscore/" + evaluate::tau_key(t) + "/f"));
-  for (double t : taus)
-    c.emplace_back(fmt::format("dropped R@{}", t), json::json_pointer("/dropped_rings/recall/" + evaluate::tau_key(t)));
-  for (double t : taus)
-    c.emplace_back(fmt::format("kept R@{}", t), json::json_pointer("/kept_rings/recall/" + evaluate::tau_key(t)));
-  c.emplace_back("range MAE (m)", json::json_pointer("/range_mae"));
-  c.emplace_back("voxel IoU", json::json_pointer("/voxel/iou"));
-  c.emplace_back("balance kept", json::json_pointer("/ring_balance/kept"));
-  c.emplace_back("balance dropped", json::json_pointer("/ring_balance/dropped"));
-  return c;
-}
-
-std::string table_row(const std::string& name, const json& j, const std::vector<std::pair<std::string, json::json_pointer>>& cols) {
-  std::string row = "| " + name + " |";
-  for (const auto& [header, ptr] : cols) row += " " + (j.contains(ptr) ? number(j.at(ptr)) : std::string("-")) + " |";
-  return row + "\n";
-}
-
-std::string interval_row(const json& ci, const std::vector<std::pair<std::string, json::json_pointer>>& cols) {
-  std::string row = "| 95 % interval |";
-  for (const auto& [header, ptr] : cols) {
-    if (!ci.contains(ptr)) { row += " - |"; continue; }
-    const auto& v = ci.at(ptr);
-    row += fmt::format(" {} - {} |", number(v[0]), number(v[1]));
-  }
-  return row + "\n";
-}
-
-std::string table(const std::vector<json>& scans, const std::optional<evaluate::DatasetSummary>& summary,
-                  const std::vector<double>& taus) {
-  const auto cols = table_columns(taus);
-  std::string out = "| scan |";
-  for (const auto& c : cols) out += " " + c.first + " |";
-  out += "\n|---|";
-  for (std::size_t i = 0; i < cols.size(); ++i) out += "---|";
-  out += "\n";
-  for (const auto& s : scans) out += table_row(s["name"].get<std::string>(), s, cols);
-  if (summary) {
-    out += table_row(fmt::format("mean of {}", scans.size()), summary->mean, cols);
-    out += interval_row(summary->ci95, cols);
-  }
-  return out;
-}
-
 void emit(const EvaluateArgs& a, const std::string& text) {
   if (a.out.empty()) {
     fmt::print("{}", text);
@@ -239,7 +189,15 @@ void emit(const EvaluateArgs& a, const std::string& text) {
   if (!f) throw UsageError(fmt::format("--out {}: write failed", a.out));
 }
 
-void run(const EvaluateArgs& a) {
+/// Everything besides the data set's files and the shard that decides a scan's scores (the journal's header).
+json scoring_settings(const EvaluateArgs& a) {
+  return {{"keep", a.keep},       {"rings", a.rings},       {"tau", a.tau},
+          {"voxel", a.voxel},     {"patches", a.patches},   {"patch_points", a.patch_points},
+          {"margin", a.margin ? json(*a.margin) : json(nullptr)},
+          {"emd_points", a.emd_points}, {"projections", a.projections}, {"seed", a.seed}};
+}
+
+void run(const EvaluateArgs& a, bool format_given) {
   const bool dataset = !a.prediction_dir.empty() || !a.truth_dir.empty();
   if (dataset) {
     if (a.prediction_dir.empty() || a.truth_dir.empty()) throw UsageError("a data set needs both --pred-dir and --gt-dir");
@@ -247,10 +205,17 @@ void run(const EvaluateArgs& a) {
   } else {
     if (a.prediction.empty() || a.truth.empty()) throw UsageError("needs PRED GT (or --pred-dir P --gt-dir G)");
     if (!a.low_dir.empty()) throw UsageError("--low-dir needs --pred-dir/--gt-dir; for one pair use --low");
+    if (!a.shard.empty()) throw UsageError("--shard needs a data set (--pred-dir/--gt-dir)");
   }
+  const std::optional<Shard> shard = a.shard.empty() ? std::nullopt : std::optional(parse_shard(a.shard));
+  if (shard && format_given && a.format != "json")
+    throw UsageError(fmt::format("--shard writes the shard JSON that pcdist merge reads; --format {} does not apply", a.format));
   (void)lidar::parse_ring_source(a.rings);
   const auto options = evaluation_options(a);
-  const auto files = dataset ? pair_files(a) : std::vector<ScanFiles>{{fs::path(a.prediction).stem().string(), a.prediction, a.truth, a.low}};
+  const auto all_files = dataset ? pair_files(a) : std::vector<ScanFiles>{{fs::path(a.prediction).stem().string(), a.prediction, a.truth, a.low}};
+  std::vector<ScanFiles> files;
+  for (std::size_t k = 0; k < all_files.size(); ++k)
+    if (!shard || shard->owns(k)) files.push_back(all_files[k]);
   const std::string masking =
       a.patches == 0 ? std::string("nothing: whole scans")
                      : fmt::format("patch protocol: {} patches per scan of {} ground-truth points around seeded kept-ring "
@@ -262,15 +227,36 @@ void run(const EvaluateArgs& a) {
       a.low.empty() && a.low_dir.empty()
           ? fmt::format("ring-id parity: the {} ring ids of the ground truth are kept (as pcdist decimate --keep {})", a.keep, a.keep)
           : "from the low-resolution input: a ground-truth ring is kept when at least half its points are in the input";
+  const json conventions = evaluate::conventions(options, split_method, masking);
+  const json header = dataset_header(a.label.empty() ? fs::path(a.prediction_dir).filename().string() : a.label,
+                                     a.prediction_dir, a.truth_dir, a.low_dir, a.bootstrap, a.seed, conventions);
+
+  // a data set written to --out is resumable: finished scans are journalled in OUT.partial
+  std::optional<ResultJournal> journal;
+  if (dataset && !a.out.empty()) {
+    std::vector<std::string> names;
+    for (const auto& f : files) names.push_back(f.name + " " + f.prediction + " " + f.truth + " " + f.low);
+    journal.emplace(a.out, json{{"header", header},
+                                {"settings", scoring_settings(a)},
+                                {"shard", shard ? shard->to_json() : json(nullptr)},
+                                {"scans", names}});
+    if (!journal->finished().empty())
+      fmt::print(stderr, "evaluate: resuming {}: {} of {} scans already scored\n", journal->path(), journal->finished().size(), files.size());
+  }
   const bool tty = ::isatty(fileno(stderr)) != 0;
   std::vector<json> scans;
   for (std::size_t k = 0; k < files.size(); ++k) {
+    if (journal && journal->finished().contains(files[k].name)) {
+      scans.push_back(journal->finished().at(files[k].name));
+      continue;
+    }
     scans.push_back(evaluate_files(files[k], a, options));
+    if (journal) journal->append(scans.back());
     if (dataset) {
       const auto& s = scans.back();
       const std::string line = fmt::format("evaluate: [{}/{}] {}: F@{} {}, dropped R@{} {}", k + 1, files.size(), files[k].name,
-                                           options.taus.front(), number(s["fscore"][evaluate::tau_key(options.taus.front())]["f"]),
-                                           options.taus.front(), number(s["dropped_rings"]["recall"][evaluate::tau_key(options.taus.front())]));
+                                           options.taus.front(), table_number(s["fscore"][evaluate::tau_key(options.taus.front())]["f"]),
+                                           options.taus.front(), table_number(s["dropped_rings"]["recall"][evaluate::tau_key(options.taus.front())]));
       if (tty) fmt::print(stderr, "\r\033[K{}", line);
       else fmt::print(stderr, "{}\n", line);
     }
@@ -278,35 +264,33 @@ void run(const EvaluateArgs& a) {
   if (dataset && tty) fmt::print(stderr, "\n");
 
   json out;
-  std::optional<evaluate::DatasetSummary> summary;
-  if (dataset) {
-    summary = evaluate::summarize_scans(scans, a.bootstrap, a.seed);
-    out = {{"method", a.label.empty() ? fs::path(a.prediction_dir).filename().string() : a.label},
-           {"prediction_dir", a.prediction_dir},
-           {"truth_dir", a.truth_dir},
-           {"low_dir", a.low_dir.empty() ? json(nullptr) : json(a.low_dir)},
-           {"count", scans.size()},
-           {"mean", summary->mean},
-           {"ci95", summary->ci95},
-           {"interval", fmt::format("95 % percentile bootstrap over scans, {} resamples, seed {}", a.bootstrap, a.seed)},
+  if (shard) {
+    out = {{"kind", kEvaluateShardKind},
+           {"shard", shard->to_json()},
+           {"data_set_scans", all_files.size()},
+           {"header", header},
+           {"settings", scoring_settings(a)},
            {"scans", scans}};
+  } else if (dataset) {
+    out = dataset_report(header, scans);
   } else {
     out = scans.front();
     if (!a.label.empty()) out["method"] = a.label;
+    out["conventions"] = conventions;
   }
-  out["conventions"] = evaluate::conventions(options, split_method, masking);
   out["provenance"] = provenance(a.seed);
-  if (a.format == "json") {
+  if (a.format == "json" || shard) {
     emit(a, out.dump(2) + "\n");
-    return;
-  }
-  if (!dataset && a.patches > 0) {
+  } else if (!dataset && a.patches > 0) {
     std::vector<json> patches = out["patches"].get<std::vector<json>>();
     for (std::size_t i = 0; i < patches.size(); ++i) patches[i]["name"] = fmt::format("patch {}", i);
-    emit(a, table(patches, evaluate::DatasetSummary{out, out["patches_ci95"]}, options.taus));
-    return;
+    emit(a, evaluation_table(patches, evaluate::DatasetSummary{out, out["patches_ci95"]}, options.taus));
+  } else if (dataset) {
+    emit(a, dataset_table(out));
+  } else {
+    emit(a, evaluation_table(scans, std::nullopt, options.taus));
   }
-  emit(a, table(scans, summary, options.taus));
+  if (journal) journal->remove();
 }
 
 }  // namespace
@@ -334,10 +318,13 @@ void add_evaluate_command(CLI::App& app) {
   cmd->add_option("--projections", a->projections, "SWD directions")->capture_default_str();
   cmd->add_option("--seed", a->seed, "Seed of subsamples, SWD directions, patch centres and the bootstrap")->capture_default_str();
   cmd->add_option("--bootstrap", a->bootstrap, "Bootstrap resamples of the 95 % interval")->capture_default_str();
-  cmd->add_option("--format", a->format, "table or json")->capture_default_str();
+  CLI::Option* format = cmd->add_option("--format", a->format, "table or json")->capture_default_str();
   cmd->add_option("--out", a->out, "Write the report here instead of stdout");
   cmd->add_option("--label", a->label, "Name of the method in the JSON (default: the --pred-dir folder name)");
-  cmd->callback([a] { run(*a); });
+  cmd->add_option("--shard", a->shard,
+                  "I/N: score only the I-th of N parts of the data set (scans in file-name order, every N-th from the I-th) and "
+                  "write the shard JSON for `pcdist merge`");
+  cmd->callback([a, format] { run(*a, format->count() > 0); });
 }
 
 }  // namespace pcdist::cli

@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   pcdist::cli::add_upsample_baseline_command(app);
   pcdist::cli::add_evaluate_command(app);
   pcdist::cli::add_calibrate_command(app);
+  pcdist::cli::add_merge_command(app);
   pcdist::cli::add_version_command(app);
   try {
     app.parse(argc, argv);

@@ -74,6 +74,9 @@ if [[ -f "$kitti/000006.bin" ]]; then
   /usr/bin/python3 scripts/comparison_figure.py --work build/evaluate-ablation --scan 000006 \
     --methods duplicate,interp,punet,3pu,pugan,cd,swd,ring --out plots/comparison.png
   outputs+=("results/comparison.{md,json}" "plots/comparison.png")
+  step "what scoring a data set costs: pcdist evaluate on held-out KITTI and simulated full scans, 1 and 2 threads, 2 shards under GNU parallel"
+  /usr/bin/python3 scripts/evaluate_cost.py --pcdist "$pcdist" --kitti "$kitti"
+  outputs+=("results/evaluate_cost.{md,json}")
   step "the PointNet autoencoder (results/models/autoencoder: PointNetFCAE trained with cd, emd, swd) on held-out KITTI patches"
   /usr/bin/python3 scripts/autoencoder.py --pcdist "$pcdist" --kitti "$kitti" --models results/models/autoencoder \
     --out results/autoencoder.md --figure plots/autoencoder.png

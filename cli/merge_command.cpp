@@ -1,0 +1,105 @@
+// `pcdist merge SHARDS... [--out FILE] [--format json|table]`: the shards that `pcdist evaluate --shard I/N`
+// wrote, combined into exactly the result of the unsharded run (scans in file-name order, the mean and the
+// bootstrap interval recomputed over all of them).
+
+#include <algorithm>
+#include <fstream>
+#include <memory>
+#include <set>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "evaluate_report.hpp"
+#include "pcdist/provenance.hpp"
+#include "usage_error.hpp"
+
+namespace pcdist::cli {
+namespace {
+
+using nlohmann::json;
+
+struct MergeArgs {
+  std::vector<std::string> shards;
+  std::string out;
+  std::string format = "json";
+};
+
+json read_shard(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw UsageError(fmt::format("{}: cannot open", path));
+  json j = json::parse(in, nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded()) throw UsageError(fmt::format("{}: not JSON", path));
+  if (!j.is_object() || j.value("kind", "") != kEvaluateShardKind)
+    throw UsageError(fmt::format("{}: not a shard of pcdist evaluate --shard (no \"kind\": \"{}\")", path, kEvaluateShardKind));
+  return j;
+}
+
+/// Checks that the shards are the N parts of one run, each once. @throws UsageError naming the shard file
+void check_partition(const std::vector<json>& shards, const std::vector<std::string>& paths) {
+  const json& first = shards.front();
+  const int count = first["shard"]["count"].get<int>();
+  std::set<int> seen;
+  for (std::size_t s = 0; s < shards.size(); ++s) {
+    const json& j = shards[s];
+    for (const char* key : {"header", "settings", "data_set_scans"})
+      if (j[key] != first[key])
+        throw UsageError(fmt::format("{}: its \"{}\" differs from {}'s: shards of different runs", paths[s], key, paths.front()));
+    if (j["shard"]["count"].get<int>() != count)
+      throw UsageError(fmt::format("{}: shard of {} parts, {} is of {}", paths[s], j["shard"]["count"].get<int>(), paths.front(), count));
+    if (!seen.insert(j["shard"]["index"].get<int>()).second)
+      throw UsageError(fmt::format("{}: shard {}/{} given twice", paths[s], j["shard"]["index"].get<int>(), count));
+  }
+  if (static_cast<int>(seen.size()) != count) {
+    std::vector<int> missing;
+    for (int i = 1; i <= count; ++i)
+      if (!seen.contains(i)) missing.push_back(i);
+    throw UsageError(fmt::format("missing shard(s) {} of {}", fmt::join(missing, ", "), count));
+  }
+}
+
+void run(const MergeArgs& a) {
+  if (a.shards.empty()) throw UsageError("needs the shard files (SHARDS...)");
+  if (a.format != "json" && a.format != "table") throw UsageError(fmt::format("--format must be json or table, got '{}'", a.format));
+  std::vector<json> shards;
+  for (const auto& path : a.shards) shards.push_back(read_shard(path));
+  check_partition(shards, a.shards);
+
+  std::vector<json> scans;
+  for (const auto& j : shards)
+    for (const auto& s : j["scans"]) scans.push_back(s);
+  std::sort(scans.begin(), scans.end(), [](const json& x, const json& y) { return x["name"].get<std::string>() < y["name"].get<std::string>(); });
+  for (std::size_t i = 1; i < scans.size(); ++i)
+    if (scans[i]["name"] == scans[i - 1]["name"])
+      throw UsageError(fmt::format("scan {} is in two shards", scans[i]["name"].get<std::string>()));
+  const auto expected = shards.front()["data_set_scans"].get<std::size_t>();
+  if (scans.size() != expected)
+    throw UsageError(fmt::format("the shards hold {} scans, the data set has {}: an unfinished shard?", scans.size(), expected));
+
+  const json& header = shards.front()["header"];
+  json report = dataset_report(header, scans);
+  report["provenance"] = provenance(header["seed"].get<std::uint64_t>());
+  const std::string text = a.format == "json" ? report.dump(2) + "\n" : dataset_table(report);
+  if (a.out.empty()) {
+    fmt::print("{}", text);
+    return;
+  }
+  std::ofstream f(a.out);
+  if (!f) throw UsageError(fmt::format("--out {}: cannot open for writing", a.out));
+  f << text;
+  if (!f) throw UsageError(fmt::format("--out {}: write failed", a.out));
+}
+
+}  // namespace
+
+void add_merge_command(CLI::App& app) {
+  auto a = std::make_shared<MergeArgs>();
+  CLI::App* cmd = app.add_subcommand("merge", "Combine the shards of `pcdist evaluate --shard I/N` into the unsharded result");
+  cmd->add_option("SHARDS", a->shards, "The N shard JSON files, in any order");
+  cmd->add_option("--out", a->out, "Write the result here instead of stdout");
+  cmd->add_option("--format", a->format, "json (the data-set JSON of pcdist evaluate) or table")->capture_default_str();
+  cmd->callback([a] { run(*a); });
+}
+
+}  // namespace pcdist::cli

@@ -1,0 +1,158 @@
+// `pcdist evaluate --shard I/N` + `pcdist merge`: 1 and 3 shards give exactly the unsharded result; a killed
+// run resumes from its journal; GNU parallel runs the shards (scripts/parallel_evaluate.sh); errors.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "support/run_cli.hpp"
+
+namespace pcdist::testing {
+namespace {
+
+using nlohmann::json;
+
+class ShardMerge : public ::testing::Test {
+ protected:
+  static inline std::unique_ptr<ScratchDir> dir;
+  static inline std::string data;  // the evaluate options of the data set
+  static void SetUpTestSuite() {
+    dir = std::make_unique<ScratchDir>("pcdist_shard_merge");
+    for (const char* sub : {"gt", "pred"}) std::filesystem::create_directories(dir->path / sub);
+    // five scans: with 3 shards, shard 1 holds scans 1 and 4, shard 2 scans 2 and 5, shard 3 scan 3
+    for (int seed = 1; seed <= 5; ++seed) {
+      const std::string gt = dir->file("gt/scan" + std::to_string(seed) + ".ply");
+      ASSERT_EQ(run_cli("simulate --seed " + std::to_string(seed) + " --crop-kitti --out '" + gt + "'").exit_code, 0);
+      ASSERT_EQ(run_cli("decimate '" + gt + "' '" + dir->file("pred/scan" + std::to_string(seed) + ".ply") + "'").exit_code, 0);
+    }
+    data = "--pred-dir '" + dir->file("pred") + "' --gt-dir '" + dir->file("gt") + "' --emd-points 128 --projections 20 --bootstrap 200";
+  }
+  static void TearDownTestSuite() { dir.reset(); }
+  static void run_ok(const std::string& args) {
+    const CliRun run = run_cli(args);
+    ASSERT_EQ(run.exit_code, 0) << args << "\n" << run.err;
+  }
+  static json without_provenance(json j) {
+    EXPECT_TRUE(j.contains("provenance"));
+    j.erase("provenance");
+    return j;
+  }
+  static void expect_bad(const std::string& args, const std::string& needle) {
+    const CliRun run = run_cli(args);
+    EXPECT_EQ(run.exit_code, 2) << args << "\nstderr: " << run.err;
+    EXPECT_NE(run.err.find(needle), std::string::npos) << args << "\nstderr: " << run.err;
+    EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << run.err;
+  }
+};
+
+TEST_F(ShardMerge, OneAndThreeShardsGiveTheUnshardedResult) {
+  run_ok("evaluate " + data + " --out '" + dir->file("all.md") + "'");
+  run_ok("evaluate " + data + " --format json --out '" + dir->file("all.json") + "'");
+  for (int i = 1; i <= 3; ++i)
+    run_ok("evaluate " + data + " --shard " + std::to_string(i) + "/3 --out '" + dir->file("s" + std::to_string(i) + ".json") + "'");
+  run_ok("evaluate " + data + " --shard 1/1 --out '" + dir->file("one.json") + "'");
+
+  const auto shard2 = json::parse(slurp(dir->file("s2.json")));
+  EXPECT_EQ(shard2["kind"], "pcdist evaluate shard");
+  ASSERT_EQ(shard2["scans"].size(), 2u);
+  EXPECT_EQ(shard2["scans"][0]["name"], "scan2");
+  EXPECT_EQ(shard2["scans"][1]["name"], "scan5");
+  EXPECT_EQ(shard2["data_set_scans"], 5);
+
+  // shards in any order; tables byte-identical, JSON identical but for the provenance (another command)
+  const std::string three = "merge '" + dir->file("s3.json") + "' '" + dir->file("s1.json") + "' '" + dir->file("s2.json") + "'";
+  run_ok(three + " --format table --out '" + dir->file("m3.md") + "'");
+  run_ok(three + " --out '" + dir->file("m3.json") + "'");
+  run_ok("merge '" + dir->file("one.json") + "' --format table --out '" + dir->file("m1.md") + "'");
+  run_ok("merge '" + dir->file("one.json") + "' --out '" + dir->file("m1.json") + "'");
+  const std::string table = slurp(dir->file("all.md"));
+  EXPECT_NE(table.find("| mean of 5 |"), std::string::npos) << table;
+  EXPECT_EQ(slurp(dir->file("m3.md")), table);
+  EXPECT_EQ(slurp(dir->file("m1.md")), table);
+  const auto all = without_provenance(json::parse(slurp(dir->file("all.json"))));
+  EXPECT_EQ(without_provenance(json::parse(slurp(dir->file("m3.json")))), all);
+  EXPECT_EQ(without_provenance(json::parse(slurp(dir->file("m1.json")))), all);
+  EXPECT_EQ(slurp(dir->file("m3.json")).find("provenance") != std::string::npos, true);
+}
+
+// A run killed after its first scan resumes: the journalled scan is taken as it is (here marked, to show
+// it is not recomputed), a torn last line is dropped, the rest is scored; the journal is removed at the end.
+TEST_F(ShardMerge, KilledRunResumesFromItsJournal) {
+  const std::string out = dir->file("resume.json");
+  const std::string journal = out + ".partial";
+  // make the second scan unreadable: the run stops with exit 2 after journalling scan1
+  const std::string pred2 = dir->file("pred/scan2.ply");
+  std::filesystem::rename(pred2, dir->file("scan2.keep"));
+  { std::ofstream(pred2) << "not a ply file\n"; }
+  const CliRun failed = run_cli("evaluate " + data + " --format json --out '" + out + "'");
+  std::filesystem::rename(dir->file("scan2.keep"), pred2);
+  ASSERT_EQ(failed.exit_code, 2) << failed.err;
+  ASSERT_TRUE(std::filesystem::exists(journal));
+  std::vector<std::string> lines;
+  {
+    std::ifstream in(journal);
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+  }
+  ASSERT_EQ(lines.size(), 2u) << "header and scan1";
+  auto scan1 = json::parse(lines[1]);
+  ASSERT_EQ(scan1["name"], "scan1");
+  scan1["cd"] = 12345.0;  // a value no evaluation gives
+  {
+    std::ofstream rewrite(journal, std::ios::trunc);
+    rewrite << lines[0] << '\n' << scan1.dump() << '\n' << R"({"name": "scan2", "cd": 0.)";  // torn: killed mid-line
+  }
+  const CliRun resumed = run_cli("evaluate " + data + " --format json --out '" + out + "'");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find("1 of 5 scans already scored"), std::string::npos) << resumed.err;
+  EXPECT_FALSE(std::filesystem::exists(journal));
+  const auto j = json::parse(slurp(out));
+  ASSERT_EQ(j["scans"].size(), 5u);
+  EXPECT_EQ(j["scans"][0]["cd"], 12345.0);
+  EXPECT_LT(j["scans"][1]["cd"].get<double>(), 1.0);  // scan2 scored afresh
+
+  // a journal of other settings is refused, not mixed in
+  { std::ofstream(journal) << lines[0] << '\n'; }
+  expect_bad("evaluate " + data + " --voxel 0.2 --format json --out '" + out + "'", "an unfinished run with other settings");
+  std::filesystem::remove(journal);
+}
+
+TEST_F(ShardMerge, GnuParallelRunsTwoShards) {
+  ASSERT_EQ(std::system("command -v parallel >/dev/null"), 0) << "GNU parallel is missing: bash scripts/setup.sh installs it";
+  const std::string out = dir->file("parallel.json");
+  const std::string command = std::string("bash '") + PCDIST_SOURCE_DIR + "/scripts/parallel_evaluate.sh' --shards 2 --jobs 2 --out '" +
+                              out + "' --pcdist '" + PCDIST_CLI_PATH + "' -- " + data + " >'" + dir->file("parallel.log") + "' 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << slurp(dir->file("parallel.log"));
+  EXPECT_TRUE(std::filesystem::exists(out + ".shards/shard_1.json"));
+  EXPECT_TRUE(std::filesystem::exists(out + ".shards/shard_2.json"));
+  run_ok("evaluate " + data + " --format json --out '" + dir->file("unsharded.json") + "'");
+  EXPECT_EQ(without_provenance(json::parse(slurp(out))), without_provenance(json::parse(slurp(dir->file("unsharded.json")))));
+  // a rerun skips the finished shards (parallel --resume) and merges again
+  ASSERT_EQ(std::system(command.c_str()), 0) << slurp(dir->file("parallel.log"));
+  EXPECT_EQ(slurp(dir->file("parallel.log")).find("evaluate: ["), std::string::npos) << slurp(dir->file("parallel.log"));
+}
+
+TEST_F(ShardMerge, BadShardsExitTwoWithOneLine) {
+  expect_bad("evaluate " + data + " --shard 0/3", "--shard: '0/3' is not I/N");
+  expect_bad("evaluate " + data + " --shard 4/3", "is not I/N");
+  expect_bad("evaluate " + data + " --shard 1", "is not I/N");
+  expect_bad("evaluate " + data + " --shard a/b", "is not I/N");
+  expect_bad("evaluate " + data + " --shard 1/2 --format table", "--shard writes the shard JSON");
+  expect_bad("evaluate a.ply b.ply --shard 1/2", "--shard needs a data set");
+  const std::string s1 = dir->file("bad1.json"), s2 = dir->file("bad2.json"), other = dir->file("other.json");
+  run_ok("evaluate " + data + " --shard 1/2 --out '" + s1 + "'");
+  run_ok("evaluate " + data + " --shard 2/2 --out '" + s2 + "'");
+  run_ok("evaluate " + data + " --shard 2/2 --voxel 0.3 --out '" + other + "'");
+  expect_bad("merge", "needs the shard files");
+  expect_bad("merge '" + s1 + "'", "missing shard(s) 2 of 2");
+  expect_bad("merge '" + s1 + "' '" + s1 + "'", "given twice");
+  expect_bad("merge '" + s1 + "' '" + other + "'", "differs from");
+  expect_bad("merge '" + s1 + "' '" + dir->file("nowhere.json") + "'", "nowhere.json: cannot open");
+  expect_bad("merge '" + s1 + "' '" + dir->file("all.md") + "'", "not JSON");
+  run_ok("evaluate " + data + " --format json --out '" + dir->file("plain.json") + "'");
+  expect_bad("merge '" + dir->file("plain.json") + "'", "not a shard of pcdist evaluate --shard");
+  expect_bad("merge '" + s1 + "' '" + s2 + "' --format csv", "--format must be json or table");
+}
+
+}  // namespace
+}  // namespace pcdist::testing
