@@ -12,9 +12,6 @@
 
 namespace pcdist::cli {
 
-/// The "kind" of the JSON that `pcdist evaluate --shard I/N` writes.
-inline constexpr const char* kEvaluateShardKind = "pcdist evaluate shard";
-
 /// A data set's result without its scans: {"method", "prediction_dir", "truth_dir", "low_dir",
 /// "bootstrap", "seed", "conventions"} (what the scores and their interval depend on; a shard carries it).
 nlohmann::json dataset_header(const std::string& method, const std::string& prediction_dir, const std::string& truth_dir,

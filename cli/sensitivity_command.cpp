@@ -20,6 +20,7 @@
 #include "pcdist/sensitivity/input.hpp"
 #include "pcdist/provenance.hpp"
 #include "pcdist/sensitivity/sweep.hpp"
+#include "shard.hpp"
 #include "usage_error.hpp"
 
 namespace pcdist::cli {
@@ -40,6 +41,7 @@ struct SensitivityArgs {
   MetricFlags metric_flags;  // --projections, --p, --epsilon, --emd-gap, ... over the sweep's overrides
   std::string input_format = "auto";
   int fields = 4;
+  std::string shard;  // "I/N" (--shard)
 };
 
 // Seed streams derived from --seed (the sweep's repeats use mix_seed(seed, 0 .. 2R-1)).
@@ -81,10 +83,16 @@ sensitivity::SweepOptions sweep_options(const SensitivityArgs& a) {
     }
   }
   sensitivity::set_sinkhorn_variant(o, sinkhorn_variant(a));  // its message maps to --sinkhorn (kSweepFlags)
+  if (!a.shard.empty()) {
+    const Shard shard = parse_shard(a.shard);
+    o.shard_index = shard.index - 1;
+    o.shard_count = shard.count;
+  }
   return o;
 }
 
-/// The command line with the sweep's own options spelled out and the metric options that were given; the
+/// The command line that computes the sweep (without --shard, --out and --csv: the unsharded run's numbers, which
+/// `pcdist merge` of its shards reproduces) with the sweep's own options spelled out and the metric options that were given; the
 /// resolved value of every metric option is in the JSON's params.metric_settings, so it says how to rerun it.
 std::string command_line(const SensitivityArgs& a, const sensitivity::SweepOptions& o) {
   std::string s = fmt::format("pcdist sensitivity --perturbation {} {}", a.perturbation,
@@ -94,9 +102,7 @@ std::string command_line(const SensitivityArgs& a, const sensitivity::SweepOptio
   s += fmt::format(" --points {} --levels {} --max {} --repeats {} --metrics {} --seed {} --sinkhorn {}{}", a.points,
                    a.levels, sensitivity::effective_max_level(o), a.repeats, fmt::join(o.metrics, ","), a.seed,
                    sinkhorn_variant(a), a.metric_flags.given_text());
-  s += fmt::format(" --out '{}'", a.out);
-  if (!a.csv.empty()) s += fmt::format(" --csv '{}'", a.csv);
-  return s;
+  return s;  // without --out/--csv: where the results go is not part of them (the shards of one sweep write to different files)
 }
 
 std::ofstream open_output(const std::string& path, const char* option) {
@@ -117,6 +123,8 @@ void run(const SensitivityArgs& a) {
                                 : "needs an input: --input FILE or --simulate");
   }
   if (a.out.empty()) throw UsageError("--out FILE.json is required");
+  if (!a.shard.empty() && !a.csv.empty())
+    throw UsageError("--csv with --shard: a shard has no curves yet; `pcdist merge SHARDS... --format csv` writes the CSV");
   if (a.fields < 3) throw UsageError(fmt::format("--fields must be >= 3, got {}", a.fields));
   const sensitivity::SweepOptions options = sweep_options(a);
   sensitivity::validate_sweep_options(options);  // before any work: bad options fail fast
@@ -160,11 +168,15 @@ void run(const SensitivityArgs& a) {
                    {"radius", patch.radius},
                    {"rings", input.rings_source}};
   auto sweep = sensitivity::sweep_json(result, patch.points.rows(), context);
+  if (options.shard_count > 1 || !a.shard.empty()) {
+    sweep["kind"] = kSensitivityShardKind;
+    sweep["shard"] = Shard{options.shard_index + 1, options.shard_count}.to_json();
+  }
   sweep["provenance"] = provenance(a.seed);
   json_out << sweep.dump(2) << '\n';
   if (!json_out) throw std::runtime_error(fmt::format("--out {}: write failed", a.out));
   if (csv_out.is_open()) {
-    sensitivity::write_sweep_csv(result, command, csv_out);
+    sensitivity::write_sweep_csv(sweep, csv_out);
     if (!csv_out) throw std::runtime_error(fmt::format("--csv {}: write failed", a.csv));
   }
 
@@ -204,6 +216,9 @@ void add_sensitivity_command(CLI::App& app) {
   args->metric_flags.add_to(cmd, {"seed"});
   cmd->add_option("--input-format", args->input_format, "Input format: auto, bin, ply, pcd, xyz, npy")->capture_default_str();
   cmd->add_option("--fields", args->fields, "Floats per point in .bin files")->capture_default_str();
+  cmd->add_option("--shard", args->shard,
+                  "I/N: run only the I-th of N parts of the (level, repeat) jobs (job k R + r where (k R + r) mod N = I - 1) "
+                  "and write a shard JSON for `pcdist merge`");
   cmd->callback([args] {
     try {
       run(*args);

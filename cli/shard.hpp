@@ -21,6 +21,10 @@ struct Shard {
   [[nodiscard]] nlohmann::json to_json() const { return {{"index", index}, {"count", count}}; }
 };
 
+/// The "kind" of the shard JSON that `pcdist evaluate --shard I/N` and `pcdist sensitivity --shard I/N` write.
+inline constexpr const char* kEvaluateShardKind = "pcdist evaluate shard";
+inline constexpr const char* kSensitivityShardKind = "pcdist sensitivity shard";
+
 /// "I/N" with 1 <= I <= N. @throws UsageError "--shard: ..." naming the text and the expected form.
 Shard parse_shard(const std::string& text);
 

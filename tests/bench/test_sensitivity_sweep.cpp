@@ -158,7 +158,7 @@ TEST(SensitivitySweep, CurvesJsonSchemaAndDeterminism) {
   EXPECT_TRUE(j["params"]["metric_settings"].contains("swd"));
 
   std::ostringstream csv;
-  sensitivity::write_sweep_csv(r, "pcdist sensitivity ...", csv);
+  sensitivity::write_sweep_csv(j, csv);
   std::istringstream lines(csv.str());
   std::string line;
   std::getline(lines, line);
@@ -229,6 +229,51 @@ TEST(SensitivityInput, PatchIsTheNearestPointsToASeededCentre) {
         << e.what();
   }
   EXPECT_THROW(sensitivity::cut_patch(scan, 0, 0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace pcdist::testing
+
+namespace pcdist::testing {
+namespace {
+
+// Shards of a sweep merged are the unsharded sweep: every value, statistic and index (the oracle: the
+// unsharded run), whatever the shard order; timings aside. A missing or repeated shard is refused.
+TEST(SensitivitySweep, ShardsMergeIntoTheUnshardedSweep) {
+  const Cloud x = scanline_cloud(128, 6);
+  SweepOptions o;
+  o.perturbation = "jitter";
+  o.levels = 4;
+  o.max_level = 0.05;
+  o.repeats = 2;
+  o.metrics = {"cd", "swd", "hd"};
+  const sensitivity::SweepContext context{"test:scanline", "pcdist sensitivity ...", {}};
+  auto strip_seconds = [](nlohmann::json j) {
+    j["params"].erase("seconds");
+    for (auto& [name, curve] : j["metrics"].items()) curve.erase("seconds");
+    return j;
+  };
+  const auto whole = strip_seconds(sensitivity::sweep_json(sensitivity::run_sweep(x, {}, o), x.rows(), context));
+  std::vector<nlohmann::json> shards;
+  for (int s : {2, 0, 1}) {
+    o.shard_index = s;
+    o.shard_count = 3;
+    const auto r = sensitivity::run_sweep(x, {}, o);
+    // this shard's jobs (k R + r = 2k + r) have values, the others are NaN, no statistics yet
+    for (int k = 0; k < 4; ++k)
+      for (int rep = 0; rep < 2; ++rep) EXPECT_EQ(std::isnan(r.curves[0].values[k][rep]), (2 * k + rep) % 3 != s) << k << rep;
+    EXPECT_TRUE(r.curves[0].mean.empty());
+    shards.push_back(sensitivity::sweep_json(r, x.rows(), context));
+  }
+  EXPECT_EQ(strip_seconds(sensitivity::merge_sweep_shards(shards)), whole);
+
+  EXPECT_THROW(sensitivity::merge_sweep_shards({shards[0], shards[1]}), std::invalid_argument);             // a job in none
+  EXPECT_THROW(sensitivity::merge_sweep_shards({shards[0], shards[1], shards[2], shards[2]}), std::invalid_argument);  // in two
+  auto other = shards[2];
+  other["params"]["repeats"] = 3;
+  EXPECT_THROW(sensitivity::merge_sweep_shards({shards[0], shards[1], other}), std::invalid_argument);
+  o.shard_index = 3;
+  EXPECT_THROW(sensitivity::run_sweep(x, {}, o), std::invalid_argument);
 }
 
 }  // namespace

@@ -150,8 +150,41 @@ TEST_F(ShardMerge, BadShardsExitTwoWithOneLine) {
   expect_bad("merge '" + s1 + "' '" + dir->file("nowhere.json") + "'", "nowhere.json: cannot open");
   expect_bad("merge '" + s1 + "' '" + dir->file("all.md") + "'", "not JSON");
   run_ok("evaluate " + data + " --format json --out '" + dir->file("plain.json") + "'");
-  expect_bad("merge '" + dir->file("plain.json") + "'", "not a shard of pcdist evaluate --shard");
-  expect_bad("merge '" + s1 + "' '" + s2 + "' --format csv", "--format must be json or table");
+  expect_bad("merge '" + dir->file("plain.json") + "'", "not a shard of pcdist evaluate or sensitivity --shard");
+  expect_bad("merge '" + s1 + "' '" + s2 + "' --format xml", "--format must be json, table or csv");
+  expect_bad("merge '" + s1 + "' '" + s2 + "' --format csv", "--format csv does not apply to pcdist evaluate shards");
+}
+
+// A sensitivity sweep in 2 shards: the merged JSON is the unsharded one but for timings and provenance, the
+// CSV is byte-identical; a shard cannot write a CSV; shards of different sweeps or kinds are refused.
+TEST_F(ShardMerge, SensitivityShardsMergeIntoTheUnshardedSweep) {
+  const std::string sweep = "sensitivity --simulate --perturbation jitter --points 200 --levels 4 --repeats 2 --metrics cd,swd,hd";
+  run_ok(sweep + " --out '" + dir->file("sweep.json") + "' --csv '" + dir->file("sweep.csv") + "'");
+  for (int i = 1; i <= 2; ++i)
+    run_ok(sweep + " --shard " + std::to_string(i) + "/2 --out '" + dir->file("sweep" + std::to_string(i) + ".json") + "'");
+  const std::string shards = " '" + dir->file("sweep2.json") + "' '" + dir->file("sweep1.json") + "'";
+  run_ok("merge" + shards + " --out '" + dir->file("merged.json") + "'");
+  run_ok("merge" + shards + " --format csv --out '" + dir->file("merged.csv") + "'");
+  EXPECT_EQ(slurp(dir->file("merged.csv")), slurp(dir->file("sweep.csv")));
+  auto timeless = [](json j) {
+    j.erase("provenance");
+    j["params"].erase("seconds");
+    for (auto& [name, curve] : j["metrics"].items()) curve.erase("seconds");
+    return j;
+  };
+  const auto shard1 = json::parse(slurp(dir->file("sweep1.json")));
+  EXPECT_EQ(shard1["kind"], "pcdist sensitivity shard");
+  EXPECT_TRUE(shard1["metrics"]["cd"]["values"][0][1].is_null());  // job 1 (level 0, repeat 1) is shard 2's
+  EXPECT_EQ(timeless(json::parse(slurp(dir->file("merged.json")))), timeless(json::parse(slurp(dir->file("sweep.json")))));
+
+  expect_bad(sweep + " --shard 1/2 --out '" + dir->file("x.json") + "' --csv '" + dir->file("x.csv") + "'", "--csv with --shard");
+  expect_bad(sweep + " --shard 3/2 --out '" + dir->file("x.json") + "'", "--shard: '3/2' is not I/N");
+  run_ok(sweep + " --seed 1 --shard 2/2 --out '" + dir->file("sweep_other.json") + "'");
+  expect_bad("merge '" + dir->file("sweep1.json") + "' '" + dir->file("sweep_other.json") + "'", "not shards of one sweep");
+  expect_bad("merge '" + dir->file("sweep1.json") + "'", "missing shard(s) 2 of 2");
+  expect_bad("merge" + shards + " --format table", "--format table does not apply to pcdist sensitivity shards");
+  run_ok("evaluate " + data + " --shard 2/2 --out '" + dir->file("eval2.json") + "'");
+  expect_bad("merge '" + dir->file("sweep1.json") + "' '" + dir->file("eval2.json") + "'", "a pcdist evaluate shard");
 }
 
 }  // namespace

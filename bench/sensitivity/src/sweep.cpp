@@ -40,6 +40,9 @@ void validate_sweep_options(const SweepOptions& o) {
     throw std::invalid_argument(fmt::format("{}: max_level {} out of range for {} ({}): must be {} {}", kValidate, v, info.name, info.level,
                                             info.level_limit_inclusive ? "<=" : "<", info.level_limit));
   }
+  if (o.shard_count < 1 || o.shard_index < 0 || o.shard_index >= o.shard_count)
+    throw std::invalid_argument(fmt::format("{}: shard_index must be in 0 .. shard_count - 1 and shard_count >= 1, got {} of {}",
+                                            kValidate, o.shard_index, o.shard_count));
   if (o.metrics.empty()) throw std::invalid_argument(fmt::format("{}: metrics: empty list", kValidate));
   for (const auto& m : o.metrics) {
     if (!metrics::is_metric(m)) {
@@ -103,6 +106,23 @@ std::vector<double> sweep_levels(int count, double max_level) {
 std::uint64_t perturbation_seed(std::uint64_t seed, int repeat) { return perturb::mix_seed(seed, 2 * std::uint64_t(repeat)); }
 std::uint64_t metric_seed(std::uint64_t seed, int repeat) { return perturb::mix_seed(seed, 2 * std::uint64_t(repeat) + 1); }
 
+void summarize_curve(MetricCurve& curve, const std::vector<double>& levels, bool monotone_expected) {
+  curve.mean.clear();
+  curve.stddev.clear();
+  for (const auto& v : curve.values) {
+    const auto r_count = static_cast<double>(v.size());
+    double mean = 0.0;
+    for (const double x : v) mean += x;
+    mean /= r_count;
+    double ss = 0.0;
+    for (const double x : v) ss += (x - mean) * (x - mean);
+    curve.mean.push_back(mean);
+    curve.stddev.push_back(v.size() > 1 ? std::sqrt(ss / (r_count - 1)) : 0.0);
+  }
+  curve.normalized = normalize_by_max(curve.mean);
+  curve.indices = compute_indices(levels, curve.mean, curve.stddev, monotone_expected);
+}
+
 SweepResult run_sweep(const Cloud& patch, const std::vector<int>& rings, const SweepOptions& o,
                       const ProgressCallback& progress) {
   validate_sweep_options(o);
@@ -133,7 +153,8 @@ SweepResult run_sweep(const Cloud& patch, const std::vector<int>& rings, const S
   const auto m_count = static_cast<int>(o.metrics.size());
   const int jobs = k_count * r_count;
   // values[m][k][r]; seconds[job][m]
-  std::vector<std::vector<std::vector<double>>> values(m_count, std::vector<std::vector<double>>(k_count, std::vector<double>(r_count)));
+  std::vector<std::vector<std::vector<double>>> values(
+      m_count, std::vector<std::vector<double>>(k_count, std::vector<double>(r_count, std::numeric_limits<double>::quiet_NaN())));
   std::vector<std::vector<double>> seconds(jobs, std::vector<double>(m_count, 0.0));
   std::mutex mutex;
   int done = 0;
@@ -155,6 +176,7 @@ SweepResult run_sweep(const Cloud& patch, const std::vector<int>& rings, const S
         std::lock_guard lock(mutex);
         if (error) continue;
       }
+      if (job % o.shard_count != o.shard_index) continue;  // another shard's job
       const int k = job / r_count, r = job % r_count;
       const Cloud perturbed = perturb::apply_perturbation(o.perturbation, patch, result.levels[k], perturbation_seed(o.seed, r), rings);
       for (int m = 0; m < m_count; ++m) {
@@ -166,7 +188,7 @@ SweepResult run_sweep(const Cloud& patch, const std::vector<int>& rings, const S
       }
       std::lock_guard lock(mutex);
       ++done;
-      if (progress) progress({done, jobs, seconds_since(start)});
+      if (progress) progress({done, (jobs - o.shard_index + o.shard_count - 1) / o.shard_count, seconds_since(start)});
     } catch (...) {
       std::lock_guard lock(mutex);
       if (!error) error = std::current_exception();
@@ -179,18 +201,7 @@ SweepResult run_sweep(const Cloud& patch, const std::vector<int>& rings, const S
     MetricCurve curve;
     curve.metric = o.metrics[m];
     curve.values = values[m];
-    for (int k = 0; k < k_count; ++k) {
-      const auto& v = values[m][k];
-      double mean = 0.0;
-      for (const double x : v) mean += x;
-      mean /= double(r_count);
-      double ss = 0.0;
-      for (const double x : v) ss += (x - mean) * (x - mean);
-      curve.mean.push_back(mean);
-      curve.stddev.push_back(r_count > 1 ? std::sqrt(ss / double(r_count - 1)) : 0.0);
-    }
-    curve.normalized = normalize_by_max(curve.mean);
-    curve.indices = compute_indices(result.levels, curve.mean, curve.stddev, result.monotone_expected);
+    if (o.shard_count == 1) summarize_curve(curve, result.levels, result.monotone_expected);
     for (int job = 0; job < jobs; ++job) curve.seconds += seconds[job][m];
     result.curves.push_back(std::move(curve));
   }

@@ -45,6 +45,11 @@ struct SweepOptions {
   std::vector<std::string> metrics = metrics::default_metric_names();
   std::uint64_t seed = 0;
   MetricOverrides metric_options = sweep_metric_overrides();
+  /// A shard of the sweep: only the jobs (level k, repeat r) with (k R + r) mod shard_count == shard_index
+  /// run; the others' values stay NaN and, when shard_count > 1, the curves' statistics are left empty
+  /// (merge_sweep_shards completes them from all the shards).
+  int shard_index = 0;
+  int shard_count = 1;
 };
 
 /// Checks the options alone (no input needed): known perturbation and metrics, K >= 2, R >= 1, V in
@@ -71,6 +76,9 @@ struct MetricCurve {
   SensitivityIndices indices;
   double seconds = 0.0;  ///< compute time of this metric over the sweep, all threads summed
 };
+
+/// Fills curve.mean, stddev, normalized and indices from curve.values ([level][repeat], no NaN).
+void summarize_curve(MetricCurve& curve, const std::vector<double>& levels, bool monotone_expected);
 
 struct SweepResult {
   std::string perturbation;
@@ -125,8 +133,16 @@ struct SweepContext {
 ///  "biased" and "sinkhorn_value" (its definition) when a Sinkhorn curve is swept}, "command"}
 nlohmann::json sweep_json(const SweepResult& result, Eigen::Index points, const SweepContext& context);
 
-/// CSV, one row per level: level,<m>_mean,<m>_std,<m>_normalized for each metric in order, after one
-/// '#'-comment line with the command.
-void write_sweep_csv(const SweepResult& result, const std::string& command, std::ostream& out);
+/// The sweep JSONs of the shards of one sweep (run_sweep with shard_index 0 .. shard_count - 1, each
+/// given once, in any order) as the unsharded sweep's JSON: each job's values from the shard that ran it,
+/// statistics and indices recomputed, "seconds" summed over the shards (their timings are all that differs).
+/// Keys other than the sweep's ("provenance", "shard", "kind") are taken from the first shard.
+/// @throws std::invalid_argument "pcdist::sensitivity::merge_sweep_shards: ..." when they are not the
+///   shards of one sweep (a setting differs, a job is in none or in two)
+nlohmann::json merge_sweep_shards(const std::vector<nlohmann::json>& shards);
+
+/// CSV of a sweep JSON, one row per level: level,<m>_mean,<m>_std,<m>_normalized for each metric in the
+/// sweep's order ("metric_order"), after one '#'-comment line with its command.
+void write_sweep_csv(const nlohmann::json& sweep, std::ostream& out);
 
 }  // namespace pcdist::sensitivity
