@@ -1,7 +1,9 @@
 #include "pcdist/metrics/hausdorff.hpp"
 
+#include <algorithm>
 #include <cmath>
 
+#include "directed_hausdorff.hpp"
 #include "pcdist/metrics/validation.hpp"
 
 namespace pcdist::metrics {
@@ -16,27 +18,46 @@ Eigen::Index arg_max(const NearestNeighbors& nn) {
   return best;
 }
 
-}  // namespace
-
-HausdorffResult hausdorff(const Cloud& x, const Cloud& y, const HausdorffOptions& options) {
-  require_valid_pair(x, y, "pcdist::metrics::hausdorff");
+/// Both directed distances from every nearest neighbour (the full search: keep_indices, or a search named).
+HausdorffResult from_all_neighbours(const Cloud& x, const Cloud& y, const HausdorffOptions& options) {
   const BidirectionalNeighbors nn = bidirectional_nearest_neighbors(x, y, options.search);
-
   const Eigen::Index fx = arg_max(nn.x_to_y);
   const Eigen::Index by = arg_max(nn.y_to_x);
   HausdorffResult result;
   result.threads = nn.threads;
   result.forward = std::sqrt(nn.x_to_y.squared_distance[fx]);
   result.backward = std::sqrt(nn.y_to_x.squared_distance[by]);
-  if (result.forward >= result.backward) {
-    result.value = result.forward;
-    result.x_index = static_cast<std::int32_t>(fx);
-    result.y_index = nn.x_to_y.index[fx];
-  } else {
-    result.value = result.backward;
-    result.x_index = nn.y_to_x.index[by];
-    result.y_index = static_cast<std::int32_t>(by);
+  result.forward_pair = {static_cast<std::int32_t>(fx), nn.x_to_y.index[fx]};
+  result.backward_pair = {nn.y_to_x.index[by], static_cast<std::int32_t>(by)};
+  if (options.keep_indices) {
+    result.nearest_in_y = nn.x_to_y.index;
+    result.nearest_in_x = nn.y_to_x.index;
   }
+  return result;
+}
+
+/// Both directed distances by the early-break search (directed_hausdorff.hpp).
+HausdorffResult early_break(const Cloud& x, const Cloud& y) {
+  const EarlyBreakHausdorff h = early_break_hausdorff(x, y);
+  HausdorffResult result;
+  result.threads = h.threads;
+  result.forward = std::sqrt(h.forward.squared);
+  result.backward = std::sqrt(h.backward.squared);
+  result.forward_pair = {h.forward.from, h.forward.nearest};
+  result.backward_pair = {h.backward.nearest, h.backward.from};
+  return result;
+}
+
+}  // namespace
+
+HausdorffResult hausdorff(const Cloud& x, const Cloud& y, const HausdorffOptions& options) {
+  require_valid_pair(x, y, "pcdist::metrics::hausdorff");
+  const bool full = options.keep_indices || options.search != NeighborSearch::automatic;
+  HausdorffResult result = full ? from_all_neighbours(x, y, options) : early_break(x, y);
+  const bool forward_wins = result.forward >= result.backward;
+  result.value = forward_wins ? result.forward : result.backward;
+  result.x_index = forward_wins ? result.forward_pair[0] : result.backward_pair[0];
+  result.y_index = forward_wins ? result.forward_pair[1] : result.backward_pair[1];
 
   if (options.compute_gradient) {
     // d/dx_a ||x_a - y_b|| = (x_a - y_b) / ||x_a - y_b||, at the attaining pair only.
@@ -47,10 +68,6 @@ HausdorffResult hausdorff(const Cloud& x, const Cloud& y, const HausdorffOptions
         result.gradient(result.x_index, k) = static_cast<float>(diff / result.value);
       }
     }
-  }
-  if (options.keep_indices) {
-    result.nearest_in_y = nn.x_to_y.index;
-    result.nearest_in_x = nn.y_to_x.index;
   }
   return result;
 }

@@ -7,6 +7,8 @@
 #include <nanoflann.hpp>
 #include <omp.h>
 
+#include "simd_lanes.hpp"
+
 namespace pcdist::metrics {
 namespace {
 
@@ -25,46 +27,17 @@ double squared_distance(const Cloud& a, Eigen::Index i, const Cloud& b, Eigen::I
   return s;
 }
 
-// GCC/Clang vector extensions: 8 floats / 8 int32 (one AVX register), element-wise operators.
-using f32x8 = float __attribute__((vector_size(32)));
-using i32x8 = std::int32_t __attribute__((vector_size(32)));
-constexpr int kLanes = 8;
-
-f32x8 load(const float* p) {
-  f32x8 v;
-  __builtin_memcpy(&v, p, sizeof v);
-  return v;
-}
-i32x8 load(const std::int32_t* p) {
-  i32x8 v;
-  __builtin_memcpy(&v, p, sizeof v);
-  return v;
-}
-template <class V, class T>
-void store(T* p, const V& v) {
-  __builtin_memcpy(p, &v, sizeof v);
-}
-
-/// Y as structure of arrays, padded to a multiple of kLanes with far-away points.
-struct PaddedColumns {
-  std::vector<float> x, y, z;
-  explicit PaddedColumns(const Cloud& c) {
-    const Eigen::Index padded = (c.rows() + kLanes - 1) / kLanes * kLanes;
-    x.assign(padded, 1e18f);
-    y.assign(padded, 1e18f);
-    z.assign(padded, 1e18f);
-    for (Eigen::Index j = 0; j < c.rows(); ++j) {
-      x[j] = c(j, 0);
-      y[j] = c(j, 1);
-      z[j] = c(j, 2);
-    }
-  }
-};
+using simd::FloatLanes;
+using simd::IntLanes;
+using simd::kLanes;
+using simd::load;
+using simd::PaddedColumns;
+using simd::store;
 
 /// Running minimum of one query row over the lanes: best squared distance and its column.
 struct RowMin {
-  f32x8 best = std::numeric_limits<float>::infinity() - f32x8{};
-  i32x8 arg = i32x8{};
+  FloatLanes best = simd::broadcast(std::numeric_limits<float>::infinity());
+  IntLanes arg = IntLanes{};
   /// Folds the lanes into (value, index) already held for the row: smallest d, then lowest index.
   void reduce_into(float& value, std::int32_t& index) const {
     for (int l = 0; l < kLanes; ++l) {
@@ -81,17 +54,17 @@ struct RowMin {
 template <bool kColumns>
 void scan_row_pair(const Cloud& x, Eigen::Index i0, Eigen::Index i1, const PaddedColumns& cols, Eigen::Index j0,
                    Eigen::Index j1, RowMin& r0, RowMin& r1, float* col_best, std::int32_t* col_arg) {
-  const f32x8 ax = x(i0, 0) - f32x8{}, ay = x(i0, 1) - f32x8{}, az = x(i0, 2) - f32x8{};
-  const f32x8 bx = x(i1, 0) - f32x8{}, by = x(i1, 1) - f32x8{}, bz = x(i1, 2) - f32x8{};
-  const i32x8 ia = static_cast<std::int32_t>(i0) - i32x8{}, ib = static_cast<std::int32_t>(i1) - i32x8{};
-  i32x8 jv;
+  const FloatLanes ax = simd::broadcast(x(i0, 0)), ay = simd::broadcast(x(i0, 1)), az = simd::broadcast(x(i0, 2));
+  const FloatLanes bx = simd::broadcast(x(i1, 0)), by = simd::broadcast(x(i1, 1)), bz = simd::broadcast(x(i1, 2));
+  const IntLanes ia = simd::broadcast(static_cast<std::int32_t>(i0)), ib = simd::broadcast(static_cast<std::int32_t>(i1));
+  IntLanes jv;
   for (int l = 0; l < kLanes; ++l) jv[l] = static_cast<std::int32_t>(j0) + l;
   for (Eigen::Index j = j0; j < j1; j += kLanes, jv += kLanes) {
-    const f32x8 yx = load(&cols.x[j]), yy = load(&cols.y[j]), yz = load(&cols.z[j]);
-    f32x8 dx = ax - yx, dy = ay - yy, dz = az - yz;
-    const f32x8 da = dx * dx + dy * dy + dz * dz;
+    const FloatLanes yx = load(&cols.x[j]), yy = load(&cols.y[j]), yz = load(&cols.z[j]);
+    FloatLanes dx = ax - yx, dy = ay - yy, dz = az - yz;
+    const FloatLanes da = dx * dx + dy * dy + dz * dz;
     dx = bx - yx, dy = by - yy, dz = bz - yz;
-    const f32x8 db = dx * dx + dy * dy + dz * dz;
+    const FloatLanes db = dx * dx + dy * dy + dz * dz;
     auto better = da < r0.best;
     r0.best = better ? da : r0.best;
     r0.arg = better ? jv : r0.arg;
@@ -100,9 +73,9 @@ void scan_row_pair(const Cloud& x, Eigen::Index i0, Eigen::Index i1, const Padde
     r1.arg = better ? jv : r1.arg;
     if constexpr (kColumns) {
       const auto b_wins = db < da;  // ties keep the lower row i0
-      const f32x8 d = b_wins ? db : da;
-      const i32x8 who = b_wins ? ib : ia;
-      const f32x8 cb = load(col_best + j);
+      const FloatLanes d = b_wins ? db : da;
+      const IntLanes who = b_wins ? ib : ia;
+      const FloatLanes cb = load(col_best + j);
       const auto col_better = d < cb;
       store(col_best + j, col_better ? d : cb);
       store(col_arg + j, col_better ? who : load(col_arg + j));

@@ -40,9 +40,45 @@ TEST(Hausdorff, MatchesNaiveOracle) {
   };
   for (const auto& [x, y] : pairs) {
     const double oracle = std::max(naive_directed(x, y), naive_directed(y, x));
-    for (NeighborSearch search : {NeighborSearch::brute_force, NeighborSearch::kd_tree}) {
+    for (NeighborSearch search : {NeighborSearch::automatic, NeighborSearch::brute_force, NeighborSearch::kd_tree}) {
       EXPECT_NEAR(hausdorff(x, y, {.search = search}).value, oracle, 1e-9 * oracle);
     }
+  }
+}
+
+// The default early-break search (random visiting order, Morton-ordered Y, stop at the first y closer than
+// the running maximum) against the full brute-force pass: the same directed distances and attaining pairs,
+// on clouds with exact ties (duplicated points), a single point, identical clouds, disjoint clusters, a
+// near copy (tiny HD: the early break's worst case), and sizes across the parallel cut-off.
+TEST(Hausdorff, EarlyBreakSearchEqualsTheFullSearch) {
+  Cloud dup = uniform_cloud(300, 41);
+  dup.bottomRows(100) = dup.topRows(100);  // exact duplicates: equal nearest distances
+  Cloud far = clustered_cloud(400, 42);
+  far.col(0).array() += 50.0f;
+  const std::vector<std::pair<Cloud, Cloud>> pairs = {
+      {uniform_cloud(500, 1), uniform_cloud(400, 2)},
+      {dup, uniform_cloud(250, 43)},
+      {uniform_cloud(250, 44), dup},
+      {uniform_cloud(1, 45), uniform_cloud(37, 46)},
+      {scanline_cloud(700, 47), scanline_cloud(700, 47)},
+      {scanline_cloud(3000, 53), scanline_cloud(3000, 53).topRows(1500)},  // a subset: every Y -> X distance 0, all tied
+      {scanline_cloud(3000, 53).topRows(1500), scanline_cloud(3000, 53)},  // every distance 0: all tied
+      {scanline_cloud(2100, 48), jittered(scanline_cloud(2100, 48), 0.002f, 49)},
+      {clustered_cloud(300, 50), far},
+      {uniform_cloud(3000, 51), clustered_cloud(2500, 52)},
+  };
+  for (const auto& [x, y] : pairs) {
+    const HausdorffResult full = hausdorff(x, y, {.search = NeighborSearch::brute_force});
+    for (int threads : {1, 2}) {
+      omp_set_num_threads(threads);
+      const HausdorffResult fast = hausdorff(x, y);
+      EXPECT_EQ(fast.forward, full.forward) << x.rows() << " x " << y.rows();
+      EXPECT_EQ(fast.backward, full.backward) << x.rows() << " x " << y.rows();
+      EXPECT_EQ(fast.forward_pair, full.forward_pair) << x.rows() << " x " << y.rows();
+      EXPECT_EQ(fast.backward_pair, full.backward_pair) << x.rows() << " x " << y.rows();
+      EXPECT_EQ(fast.value, full.value);
+    }
+    omp_set_num_threads(omp_get_num_procs());
   }
 }
 
@@ -71,7 +107,7 @@ TEST(Hausdorff, SubgradientMatchesFiniteDifferencesInBothDirections) {
 }
 
 TEST(Hausdorff, SameResultOnOneAndTwoThreads) {
-  // 2100 x 2104 (padded) pairs: brute force, above its parallel cut-off (4e6 pairs)
+  // 2100 x 2100 pairs: above the early-break search's parallel cut-off (4e6 pairs)
   const Cloud x = uniform_cloud(2100, 31), y = clustered_cloud(2100, 32);
   omp_set_num_threads(1);
   const auto one = hausdorff(x, y, {.compute_gradient = true});

@@ -2,6 +2,7 @@
 /// @file hausdorff.hpp
 /// Symmetric Hausdorff distance (DESIGN.md section 4, `hd`).
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -15,6 +16,9 @@ namespace pcdist::metrics {
 struct HausdorffOptions {
   bool compute_gradient = false;  ///< fill HausdorffResult::gradient (a subgradient)
   bool keep_indices = false;      ///< fill the nearest-index vectors
+  /// automatic: the early-break search (Taha & Hanbury 2015; metrics/src/directed_hausdorff.hpp), or
+  /// every nearest neighbour when keep_indices; kd_tree / brute_force: every nearest neighbour by that
+  /// search (the validation paths). All give the same value and pair.
   NeighborSearch search = NeighborSearch::automatic;
 };
 
@@ -27,10 +31,12 @@ struct HausdorffResult {
   /// The pair that attains `value`: x_index in X, y_index in Y (its nearest partner).
   std::int32_t x_index = -1;
   std::int32_t y_index = -1;
+  std::array<std::int32_t, 2> forward_pair{-1, -1};   ///< (x, y) attaining `forward`
+  std::array<std::int32_t, 2> backward_pair{-1, -1};  ///< (x, y) attaining `backward`
   std::vector<std::int32_t> nearest_in_y;  ///< #X entries (keep_indices)
   std::vector<std::int32_t> nearest_in_x;  ///< #Y entries (keep_indices)
   CloudGradient gradient;                  ///< #X by 3 (compute_gradient)
-  int threads = 1;  ///< OpenMP threads of the nearest-neighbour search (bidirectional_nearest_neighbors)
+  int threads = 1;  ///< OpenMP threads of the search (the larger of the two directions)
 };
 
 /// HD(X, Y) = max( max_x min_y d(x,y), max_y min_x d(x,y) ), d Euclidean, not squared.
@@ -38,7 +44,9 @@ struct HausdorffResult {
 /// @return value, both directed distances, the attaining pair and optionally a subgradient:
 ///   (x_a - y_b) / d(x_a, y_b) in row a for the attaining pair (a, b), zero elsewhere.
 /// @throws std::invalid_argument on an empty cloud or a NaN/Inf coordinate
-/// @note exact; same search as chamfer. Not the PU-GAN evaluation (sum of squared maxima).
+/// @note exact. Without keep_indices an early-break search (O(n log n) in typical use, no full
+///   nearest-neighbour pass); with it, chamfer's search. Not the PU-GAN evaluation (sum of squared maxima).
+///   Taha, Hanbury, "An efficient algorithm for calculating the exact Hausdorff distance", TPAMI 2015.
 ///   Huttenlocher, Klanderman, Rucklidge, "Comparing images using the Hausdorff distance", TPAMI 1993.
 HausdorffResult hausdorff(const Cloud& x, const Cloud& y, const HausdorffOptions& options = {});
 
