@@ -1,6 +1,7 @@
 // Inputs and registration for pcdist_bench (see bench_common.hpp).
 #include "bench_common.hpp"
 
+#include <algorithm>
 #include <map>
 #include <mutex>
 #include <random>
@@ -34,6 +35,25 @@ std::pair<Cloud, Cloud> patch_pair(Eigen::Index n) {
   return {lidar::normalized(p.low, p), lidar::normalized(dropped, p)};
 }
 
+/// A seeded random subset of n rows of c (all of them, in order, when n >= its size).
+Cloud subset(const Cloud& c, Eigen::Index n, std::uint64_t seed) {
+  if (n >= c.rows()) return c;
+  std::vector<Eigen::Index> rows(static_cast<std::size_t>(c.rows()));
+  for (Eigen::Index i = 0; i < c.rows(); ++i) rows[i] = i;
+  std::mt19937_64 rng(seed);
+  for (Eigen::Index i = 0; i < n; ++i) std::swap(rows[i], rows[i + static_cast<Eigen::Index>(rng() % static_cast<std::uint64_t>(c.rows() - i))]);
+  Cloud out(n, 3);
+  for (Eigen::Index i = 0; i < n; ++i) out.row(i) = c.row(rows[i]);
+  return out;
+}
+
+std::pair<Cloud, Cloud> scan_pair(Eigen::Index n) {
+  static const lidar::Scan a = lidar::simulate_street(lidar::hdl64_sensor(), 3);
+  static const lidar::Scan b = lidar::simulate_street(lidar::hdl64_sensor(), 4);
+  const Eigen::Index size = std::min({n, a.points.rows(), b.points.rows()});
+  return {subset(a.points, size, 11), subset(b.points, size, 12)};
+}
+
 }  // namespace
 
 const std::pair<Cloud, Cloud>& clouds(Input input, Eigen::Index n) {
@@ -43,15 +63,17 @@ const std::pair<Cloud, Cloud>& clouds(Input input, Eigen::Index n) {
   const auto key = std::make_pair(static_cast<int>(input), n);
   auto it = cache.find(key);
   if (it == cache.end()) {
-    auto pair = input == Input::random ? std::make_pair(uniform_cloud(n, 1), uniform_cloud(n, 2)) : patch_pair(n);
+    auto pair = input == Input::random ? std::make_pair(uniform_cloud(n, 1), uniform_cloud(n, 2))
+                : input == Input::patch    ? patch_pair(n)
+                                           : scan_pair(n);
     it = cache.emplace(key, std::move(pair)).first;
   }
   return it->second;
 }
 
-std::vector<std::int64_t> sizes_up_to(std::int64_t max_n) {
+std::vector<std::int64_t> sizes_up_to(std::int64_t max_n, std::int64_t min_n) {
   std::vector<std::int64_t> sizes;
-  for (std::int64_t n = 256; n <= max_n; n *= 2) sizes.push_back(n);
+  for (std::int64_t n = min_n; n <= max_n; n *= 2) sizes.push_back(n);
   return sizes;
 }
 

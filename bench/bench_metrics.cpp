@@ -6,6 +6,9 @@
 //   emd_exact: to 2048, 1 thread (Jonker-Volgenant, O(N^3)), no gradient family;
 //   sinkhorn (default eps, ~200 iterations of O(N^2)): random to 8192 with 1 thread and 4096 with 2,
 //   patch to 2048; sinkhorn_gradient random to 2048; sinkhorn_debiased_gradient random to 1024, 1 thread.
+//   whole scans (input `scan`, N = 8192 .. 131072, 1 repetition): cd, hd, swd, sgw with 1 and 2 threads,
+//   emd (and no gradient) with 1; not sinkhorn or emd_exact (O(N^2) per iteration / O(N^3)).
+//   build/bench/pcdist_bench --benchmark_filter='/scan/' (scripts/bench_scan.sh: times, peak memory, plot)
 // Counters: every numeric parameter the metric reports (bids, phases, epsilon, marginal_error, ...;
 // "iterations" is renamed <metric>_iterations: that key is Google Benchmark's own in the JSON), value,
 // converged (1/0) and, where a gap bound is reported, gap_rel = gap_bound / value.
@@ -49,7 +52,18 @@ struct Run {
   std::vector<int> threads = {1, 2};
   std::vector<Input> inputs = {Input::random, Input::patch};
   std::int64_t max_n_2_threads = 0;
+  std::int64_t min_n = 256;
+  int repetitions = 0;
 };
+
+/// The whole-scan families of a metric (input scan, 8192 .. kWholeScan, one repetition: seconds each).
+std::vector<Run> scan_schedule(const std::string& metric) {
+  const std::vector<Input> scan = {Input::scan};
+  if (metric == "cd" || metric == "hd" || metric == "swd" || metric == "sgw")
+    return {{"", false, {}, bench::kWholeScan, {1, 2}, scan, 0, 8192, 1}};
+  if (metric == "emd") return {{"", false, {}, bench::kWholeScan, {1}, scan, 0, 8192, 1}};
+  return {};
+}
 
 std::vector<Run> schedule(const std::string& metric) {
   const std::vector<Input> random = {Input::random}, patch = {Input::patch};
@@ -65,9 +79,11 @@ std::vector<Run> schedule(const std::string& metric) {
 
 const bool registered = [] {
   for (const auto& spec : metric_specs()) {
-    for (const auto& run : schedule(spec.name)) {
-      bench::register_family({spec.name + run.suffix, bench::sizes_up_to(run.max_n), run.threads, run.inputs,
-                              timed(spec, spec.resolve(run.options), run.gradient), 0, run.max_n_2_threads});
+    auto runs = schedule(spec.name);
+    for (const auto& run : scan_schedule(spec.name)) runs.push_back(run);
+    for (const auto& run : runs) {
+      bench::register_family({spec.name + run.suffix, bench::sizes_up_to(run.max_n, run.min_n), run.threads, run.inputs,
+                              timed(spec, spec.resolve(run.options), run.gradient), run.repetitions, run.max_n_2_threads});
     }
   }
   return true;

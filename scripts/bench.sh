@@ -67,7 +67,8 @@ if [[ $mode == quick ]]; then
         --benchmark_min_time=0.05)
 else
   json=results/bench/benchmarks.json csv=results/bench/runtime.csv png=plots/runtime.png
-  args=(--benchmark_repetitions="${BENCH_REPETITIONS:-5}" --benchmark_min_time=0.1)
+  # the whole-scan families (input scan, seconds each) are scripts/bench_scan.py's
+  args=(--benchmark_filter=-/scan/ --benchmark_repetitions="${BENCH_REPETITIONS:-5}" --benchmark_min_time=0.1)
 fi
 "$build_dir/bench/pcdist_bench" "${args[@]}" --benchmark_display_aggregates_only=true \
   --benchmark_out="$json" --benchmark_out_format=json "$@"

@@ -66,6 +66,7 @@ TEST(Hausdorff, EarlyBreakSearchEqualsTheFullSearch) {
       {scanline_cloud(2100, 48), jittered(scanline_cloud(2100, 48), 0.002f, 49)},
       {clustered_cloud(300, 50), far},
       {uniform_cloud(3000, 51), clustered_cloud(2500, 52)},
+      {scanline_cloud(8192, 54), jittered(scanline_cloud(8192, 55), 0.01f, 56)},  // the whole-scan validation size
   };
   for (const auto& [x, y] : pairs) {
     const HausdorffResult full = hausdorff(x, y, {.search = NeighborSearch::brute_force});

@@ -1,0 +1,89 @@
+"""Whole-scan benchmarks: every metric that scales to full lidar scans (cd, hd, swd, sgw; emd one thread) on
+two simulated HDL-64E scans subsampled to N = 8192 .. 131072 (131072: the whole scans), one repetition each
+(`BM_<metric>/scan/threads:T/N:<N>` of pcdist_bench), then each metric's peak memory at the whole scans
+(`/usr/bin/time -v`, one process per metric). Writes results/bench/scan.{json,csv,md} and
+plots/runtime_scale.png.
+    /usr/bin/python3 scripts/bench_scan.py [--bench build/bench/pcdist_bench]"""
+import argparse
+import json
+import os
+import re
+import subprocess
+import sys
+
+sys.path.insert(0, os.path.dirname(__file__))
+import table_support  # noqa: E402
+
+METRICS = ["cd", "hd", "swd", "sgw", "emd"]
+NAME = re.compile(r"^BM_(\w+)/scan/threads:(\d+)/N:(\d+)")
+
+
+def peak_rss_mb(bench, benchmark_filter):
+    run = subprocess.run(["/usr/bin/time", "-v", bench, f"--benchmark_filter={benchmark_filter}", "--benchmark_min_time=0.01"],
+                         capture_output=True, text=True, env=dict(os.environ, OMP_WAIT_POLICY="passive"))
+    if run.returncode != 0:
+        sys.exit(f"bench_scan.py: {bench} --benchmark_filter={benchmark_filter} failed:\n{run.stderr}")
+    return int(re.search(r"Maximum resident set size \(kbytes\): (\d+)", run.stderr).group(1)) / 1024
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--bench", default="build/bench/pcdist_bench")
+    ap.add_argument("--out", default="results/bench/scan")
+    ap.add_argument("--png", default="plots/runtime_scale.png")
+    args = ap.parse_args()
+    raw = args.out + "_benchmark.json"
+    subprocess.run([args.bench, "--benchmark_filter=/scan/", "--benchmark_min_time=0.01", f"--benchmark_out={raw}",
+                    "--benchmark_out_format=json"], check=True, env=dict(os.environ, OMP_WAIT_POLICY="passive"))
+    doc = json.load(open(raw))
+    rows, fits = [], {}
+    for b in doc["benchmarks"]:
+        m = NAME.match(b["name"])
+        if not m:
+            continue
+        metric, threads, n = m.group(1), int(m.group(2)), int(m.group(3))
+        if b.get("aggregate_name") == "BigO" or b["name"].endswith("_BigO"):
+            fits[(metric, threads)] = b.get("big_o", "")
+            continue
+        if b.get("run_type") == "aggregate":
+            continue
+        rows.append({"metric": metric, "threads": threads, "n": n, "real_s": b["real_time"] / 1e3,
+                     "cpu_s": b["cpu_time"] / 1e3, "value": b.get("value")})
+    memory = {}
+    baseline = peak_rss_mb(args.bench, "^BM_cd/scan/threads:1/N:8192/")
+    for metric in METRICS:
+        memory[metric] = peak_rss_mb(args.bench, f"^BM_{metric}/scan/threads:1/N:131072/")
+    rev = table_support.revision()
+    os.makedirs(os.path.dirname(args.out), exist_ok=True)
+    with open(args.out + ".csv", "w") as f:
+        f.write("metric,threads,n,real_s,cpu_s\n")
+        for r in rows:
+            f.write(f"{r['metric']},{r['threads']},{r['n']},{r['real_s']:.6g},{r['cpu_s']:.6g}\n")
+    with open(args.out + ".json", "w") as f:
+        json.dump({"runs": rows, "peak_rss_mb_at_131072": memory, "peak_rss_mb_baseline": baseline,
+                   "context": doc.get("context"), "provenance": table_support.provenance()}, f, indent=2)
+    sizes = sorted({r["n"] for r in rows})
+    with open(args.out + ".md", "w") as f:
+        f.write(f"Made by `/usr/bin/python3 scripts/bench_scan.py` at revision `{rev}` (one repetition per cell, "
+                f"2-core shared machine): two simulated HDL-64E street scans (seeds 3 and 4), each a seeded random "
+                f"subset of N points; N = 131072 is the whole scans equalised to the smaller (127990 points). "
+                f"Wall seconds per call.\n\n")
+        f.write("| metric | threads | " + " | ".join(f"N = {n}" for n in sizes) + " |\n")
+        f.write("|---|---|" + "---|" * len(sizes) + "\n")
+        for metric in METRICS:
+            for threads in (1, 2):
+                cells = {r["n"]: r["real_s"] for r in rows if r["metric"] == metric and r["threads"] == threads}
+                if cells:
+                    f.write(f"| {metric} | {threads} | " + " | ".join(f"{cells[n]:.3g}" if n in cells else "-" for n in sizes) + " |\n")
+        f.write(f"\nPeak memory at the whole scans, one thread (`/usr/bin/time -v`, the whole benchmark process: both "
+                f"simulated scans and their subsets included; the same process running CD at 8192 points peaks at "
+                f"{baseline:.0f} MB):\n\n| metric | peak RSS (MB) | above the CD-at-8192 process (MB) |\n|---|---|---|\n")
+        for metric in METRICS:
+            f.write(f"| {metric} | {memory[metric]:.0f} | {memory[metric] - baseline:+.0f} |\n")
+    subprocess.run(["gnuplot", "-e", f"csv='{args.out}.csv'; png='{args.png}'; subtitle='revision {rev}'",
+                    "plots/runtime_scale.gp"], check=True)
+    print(f"bench_scan.py: wrote {args.out}.{{json,csv,md}}, {args.png}")
+
+
+if __name__ == "__main__":
+    main()
