@@ -214,8 +214,10 @@ def main():
     with open(os.path.join(args.out, "comparison.json"), "w") as f:
         json.dump(dict(context=context, provenance=provenance(args.pcdist), rows=rows), f, indent=1)
     with open(os.path.join(args.out, "comparison.md"), "w") as f:
-        f.write(f"Made by `/usr/bin/python3 bench/reference/compare.py` (POT {ot.__version__}, scipy {scipy.__version__}, "
-                f"{os.cpu_count()} cores; medians of {args.repeats} runs, one run where a call exceeds 20 s).\n\n")
+        threads = os.environ.get("OMP_NUM_THREADS", f"{os.cpu_count()} (all cores)")
+        f.write(f"Made by `/usr/bin/python3 bench/reference/compare.py` at revision `{provenance(args.pcdist)['revision']}` "
+                f"(POT {ot.__version__}, scipy {scipy.__version__}, {os.cpu_count()} cores, pcdist on {threads} thread(s); "
+                f"medians of {args.repeats} runs, one run where a call exceeds 20 s).\n\n")
         f.write("| input | N | metric | reference | reference s | pcdist s | speed-up | reference value | pcdist value | rel. diff |\n")
         f.write("|---|---|---|---|---|---|---|---|---|---|\n")
         for r in rows:
