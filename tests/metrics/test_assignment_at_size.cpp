@@ -72,7 +72,8 @@ constexpr std::array<const char*, 6> kUpTo2048 = {"uniform_1024", "clustered_102
 constexpr std::array<const char*, 3> kLarge = {"uniform_4096", "clustered_4096", "lidar_4096"};
 /// POT's log-domain Sinkhorn is the expensive oracle (~0.2 s per iteration at n = 1024 on the dev box):
 /// references exist for these pairs only (lidar_1024 had not converged after > 10 CPU-minutes).
-const std::set<std::string> kSinkhornPairs = {"uniform_1024", "clustered_1024"};
+constexpr std::array<const char*, 2> kSinkhornPairList = {"uniform_1024", "clustered_1024"};
+const std::set<std::string> kSinkhornPairs(kSinkhornPairList.begin(), kSinkhornPairList.end());
 
 const std::string kDir = PCDIST_SOURCE_DIR "/tests/reference/fixtures/assignment_at_size";
 
@@ -168,6 +169,8 @@ double assignment_cost(const Fixture& f, const std::vector<std::int32_t>& phi, p
 
 class AssignmentAtSize : public ::testing::TestWithParam<const char*> {};
 class AssignmentAtSizeCold : public ::testing::TestWithParam<const char*> {};
+/// The pairs with a POT Sinkhorn reference (kSinkhornPairList): no instance skips.
+class AssignmentAtSizeSinkhorn : public ::testing::TestWithParam<const char*> {};
 
 void check_emd_exact(const Fixture& f, bool warm) {
   for (const auto& c : kCosts) {
@@ -257,11 +260,11 @@ TEST_P(AssignmentAtSize, AuctionDefaultWithinGap) {
   }
 }
 
-TEST_P(AssignmentAtSize, SinkhornFloatKernelDefaults) {
+TEST_P(AssignmentAtSizeSinkhorn, FloatKernelDefaults) {
   const auto f = load(GetParam());
   if (!f) return;
   const json& ref = f->data.at("sinkhorn");
-  if (ref.is_null()) GTEST_SKIP() << f->name << ": no POT Sinkhorn reference at n = " << f->n();
+  ASSERT_TRUE(ref.is_object()) << f->name << ": listed in kSinkhornPairList but has no POT Sinkhorn reference";
   // The defaults this reference was made for (generate_assignment_fixtures.py): eps = 1e-3 x the
   // squared bbox diagonal, tolerance 1e-5, which metrics/src/sinkhorn.cpp runs on the float kernel.
   const pm::SinkhornOptions defaults;
@@ -296,3 +299,4 @@ std::string pair_name(const ::testing::TestParamInfo<const char*>& p) { return s
 INSTANTIATE_TEST_SUITE_P(Pairs, AssignmentAtSize, ::testing::ValuesIn(kPairs), pair_name);
 INSTANTIATE_TEST_SUITE_P(Pairs, AssignmentAtSizeCold, ::testing::ValuesIn(kUpTo2048), pair_name);
 INSTANTIATE_TEST_SUITE_P(Large, AssignmentAtSizeCold, ::testing::ValuesIn(kLarge), pair_name);
+INSTANTIATE_TEST_SUITE_P(Pairs, AssignmentAtSizeSinkhorn, ::testing::ValuesIn(kSinkhornPairList), pair_name);
