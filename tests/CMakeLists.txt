@@ -29,5 +29,8 @@ include(GoogleTest)
 gtest_discover_tests(pcdist_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=passive")
 # scripts/update_readme.py (the README's generated tables) on a scratch README
 add_test(NAME scripts.update_readme COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_update_readme.py)
+# a -DPCDIST_MARCH the compiler rejects is a configure error naming it
+add_test(NAME cmake.bad_march_is_a_configure_error
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cmake/test_bad_march.sh ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/bad-march)
 # cmake --install of this build, and a consumer project built against it (package.install_and_consume)
 add_subdirectory(package)

@@ -49,6 +49,14 @@ TEST(Provenance, VersionNamesTheBuild) {
   EXPECT_NE(line.out.find(v["revision"].get<std::string>()), std::string::npos) << line.out;
 }
 
+TEST(Provenance, VersionBadInputExitsTwoWithOneLine) {
+  for (const char* args : {"version --bogus", "version extra"}) {
+    const CliRun run = run_cli(args);
+    EXPECT_EQ(run.exit_code, 2) << args << "\n" << run.err;
+    EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << args << "\n" << run.err;
+  }
+}
+
 TEST(Provenance, DistanceJson) {
   const CliRun run = run_cli("distance --example --metric cd --format json --seed 7");
   ASSERT_EQ(run.exit_code, 0) << run.err;
