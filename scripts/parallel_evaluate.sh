@@ -36,7 +36,7 @@ mkdir -p "$dir"
 remote=()
 [[ -n $hosts ]] && remote=(--sshloginfile "$hosts" --workdir "$PWD")
 # one job per shard; {} is the shard index I; --halt: stop at the first failing shard
-parallel --jobs "$jobs" "${remote[@]}" --joblog "$dir/joblog" --resume --halt now,fail=1 \
+parallel --will-cite --jobs "$jobs" "${remote[@]}" --joblog "$dir/joblog" --resume --halt now,fail=1 \
   "$pcdist" evaluate "$@" --shard {}/"$shards" --out "$dir/shard_{}.json" ::: $(seq 1 "$shards")
 shard_files=()
 for i in $(seq 1 "$shards"); do shard_files+=("$dir/shard_$i.json"); done
