@@ -132,6 +132,21 @@ TEST_F(ShardMerge, GnuParallelRunsTwoShards) {
   EXPECT_EQ(slurp(dir->file("parallel.log")).find("evaluate: ["), std::string::npos) << slurp(dir->file("parallel.log"));
 }
 
+// scripts/slurm/evaluate.sbatch as two array tasks would run it (the SLURM_* variables set by hand; no
+// Slurm here), then merge: the unsharded result.
+TEST_F(ShardMerge, SlurmArrayScriptWritesTheShards) {
+  const std::string out = dir->file("slurm.json");
+  for (int task = 1; task <= 2; ++task) {
+    const std::string command = "SLURM_ARRAY_TASK_ID=" + std::to_string(task) + " SLURM_ARRAY_TASK_COUNT=2 PCDIST='" +
+                                PCDIST_CLI_PATH + "' bash '" + PCDIST_SOURCE_DIR + "/scripts/slurm/evaluate.sbatch' '" + out +
+                                "' " + data + " >'" + dir->file("slurm.log") + "' 2>&1";
+    ASSERT_EQ(std::system(command.c_str()), 0) << slurp(dir->file("slurm.log"));
+  }
+  run_ok("merge '" + out + ".shards/shard_1.json' '" + out + ".shards/shard_2.json' --out '" + out + "'");
+  run_ok("evaluate " + data + " --format json --out '" + dir->file("slurm_unsharded.json") + "'");
+  EXPECT_EQ(without_provenance(json::parse(slurp(out))), without_provenance(json::parse(slurp(dir->file("slurm_unsharded.json")))));
+}
+
 TEST_F(ShardMerge, BadShardsExitTwoWithOneLine) {
   expect_bad("evaluate " + data + " --shard 0/3", "--shard: '0/3' is not I/N");
   expect_bad("evaluate " + data + " --shard 4/3", "is not I/N");
