@@ -163,7 +163,8 @@ TEST_F(ShardMerge, BadShardsExitTwoWithOneLine) {
   expect_bad("merge '" + s1 + "' '" + s1 + "'", "given twice");
   expect_bad("merge '" + s1 + "' '" + other + "'", "differs from");
   expect_bad("merge '" + s1 + "' '" + dir->file("nowhere.json") + "'", "nowhere.json: cannot open");
-  expect_bad("merge '" + s1 + "' '" + dir->file("all.md") + "'", "not JSON");
+  { std::ofstream(dir->file("table.md")) << "| scan | CD |\n"; }  // each test runs alone under ctest: its own files
+  expect_bad("merge '" + s1 + "' '" + dir->file("table.md") + "'", "not JSON");
   run_ok("evaluate " + data + " --format json --out '" + dir->file("plain.json") + "'");
   expect_bad("merge '" + dir->file("plain.json") + "'", "not a shard of pcdist evaluate or sensitivity --shard");
   expect_bad("merge '" + s1 + "' '" + s2 + "' --format xml", "--format must be json, table or csv");
