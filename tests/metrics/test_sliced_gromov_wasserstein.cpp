@@ -64,7 +64,9 @@ TEST(SlicedGromovWasserstein, ReversedBranchIsChosenForMirroredClouds) {
 
 TEST(SlicedGromovWasserstein, PropertiesZeroSymmetryTranslationScaling) {
   const Cloud x = uniform_cloud(200, 8), y = clustered_cloud(200, 9);
-  EXPECT_EQ(sliced_gromov_wasserstein(x, x).value, 0.0);
+  // 0 up to rounding: the closed form cancels sums of powers (aa + bb - 2ab); the x86-64-v3 sanitized
+  // build (FMA contraction) gave 3.2e-18 where the native build gives exactly 0
+  EXPECT_NEAR(sliced_gromov_wasserstein(x, x).value, 0.0, 1e-12);
   const double base = sliced_gromov_wasserstein(x, y).value;
   EXPECT_NEAR(sliced_gromov_wasserstein(y, x).value, base, 1e-9 * base);
   Cloud shifted = y;
