@@ -2,7 +2,8 @@
 # The second configuration CI builds and tests (.ci/run): portable -march=x86-64-v3 (AVX2, no AVX-512;
 # on other CPU families the compiler's default) with AddressSanitizer + UndefinedBehaviorSanitizer,
 # without LibTorch, the Python extension and the benchmarks. Runs every C++ test of that build
-# except the three that cannot run under ASan (listed below). ~10 minutes on 2 cores.
+# except the three that cannot run under ASan (listed below). On 2 shared cores: ~20 min to build,
+# ~16 min of tests (2026-12-18).
 #   bash scripts/test_checked.sh          (build dir: $PCDIST_CHECKED_BUILD_DIR, default build-checked)
 set -euo pipefail
 cd "$(dirname "$0")/.."
