@@ -24,6 +24,7 @@
 #include "pcdist/lidar/point_file.hpp"
 #include "pcdist/lidar/rings.hpp"
 #include "evaluate_report.hpp"
+#include "output_text.hpp"
 #include "pcdist/provenance.hpp"
 #include "result_journal.hpp"
 #include "shard.hpp"
@@ -178,17 +179,6 @@ std::vector<ScanFiles> pair_files(const EvaluateArgs& a) {
   return pairs;
 }
 
-void emit(const EvaluateArgs& a, const std::string& text) {
-  if (a.out.empty()) {
-    fmt::print("{}", text);
-    return;
-  }
-  std::ofstream f(a.out);
-  if (!f) throw UsageError(fmt::format("--out {}: cannot open for writing", a.out));
-  f << text;
-  if (!f) throw UsageError(fmt::format("--out {}: write failed", a.out));
-}
-
 /// Everything besides the data set's files and the shard that decides a scan's scores (the journal's header).
 json scoring_settings(const EvaluateArgs& a) {
   return {{"keep", a.keep},       {"rings", a.rings},       {"tau", a.tau},
@@ -280,15 +270,15 @@ void run(const EvaluateArgs& a, bool format_given) {
   }
   out["provenance"] = provenance(a.seed);
   if (a.format == "json" || shard) {
-    emit(a, out.dump(2) + "\n");
+    write_output(a.out, out.dump(2) + "\n");
   } else if (!dataset && a.patches > 0) {
     std::vector<json> patches = out["patches"].get<std::vector<json>>();
     for (std::size_t i = 0; i < patches.size(); ++i) patches[i]["name"] = fmt::format("patch {}", i);
-    emit(a, evaluation_table(patches, evaluate::DatasetSummary{out, out["patches_ci95"]}, options.taus));
+    write_output(a.out, evaluation_table(patches, evaluate::DatasetSummary{out, out["patches_ci95"]}, options.taus));
   } else if (dataset) {
-    emit(a, dataset_table(out));
+    write_output(a.out, dataset_table(out));
   } else {
-    emit(a, evaluation_table(scans, std::nullopt, options.taus));
+    write_output(a.out, evaluation_table(scans, std::nullopt, options.taus));
   }
   if (journal) journal->remove();
 }

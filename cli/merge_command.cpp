@@ -14,6 +14,7 @@
 
 #include "commands.hpp"
 #include "evaluate_report.hpp"
+#include "output_text.hpp"
 #include "pcdist/provenance.hpp"
 #include "pcdist/sensitivity/sweep.hpp"
 #include "shard.hpp"
@@ -114,14 +115,7 @@ void run(const MergeArgs& a) {
     if (a.format == "csv") sensitivity::write_sweep_csv(sweep, csv);
     text = a.format == "json" ? sweep.dump(2) + "\n" : csv.str();
   }
-  if (a.out.empty()) {
-    fmt::print("{}", text);
-    return;
-  }
-  std::ofstream f(a.out);
-  if (!f) throw UsageError(fmt::format("--out {}: cannot open for writing", a.out));
-  f << text;
-  if (!f) throw UsageError(fmt::format("--out {}: write failed", a.out));
+  write_output(a.out, text);
 }
 
 }  // namespace
