@@ -19,6 +19,7 @@
 #include <fmt/format.h>
 
 #include "assignment_common.hpp"
+#include "auction_leaf_bounds.hpp"
 #include "pcdist/metrics/validation.hpp"
 
 // Forward auction (Bertsekas 1988) with epsilon scaling (Bertsekas & Castanon 1989), minimisation form.
@@ -33,10 +34,14 @@
 // - the same answer on every CPU: every kernel computes c_ij bit for bit alike (d^2 = (dx^2 + dy^2) + dz^2
 //   without fused multiply-adds, this file is built with -ffp-contract=off; a correctly rounded sqrt),
 //   and ties go to the lowest slot, so the scalar, AVX2 and AVX-512 scans return identical bids;
-// - from 512 points Y is split into kd-tree leaves with boxes and minimum prices, and the scan skips
-//   leaves whose bound dist(q, box) + min price cannot beat the second best (exact, so the bids are those
-//   of the full scan; 2-3x fewer cost evaluations on uniform and scan-line clouds; turned off when it
-//   prunes little); AVX-512 from 512 points, the portable tree scan (AVX2, scalar) from 4096;
+// - from 512 points Y is split into kd-tree leaves (65..128 objects) with boxes and minimum prices,
+//   grouped 16 to a block (auction_leaf_bounds.hpp), and the scan skips leaves whose bound
+//   dist(q, box) + min price cannot beat the second best (exact, so the bids are those of the full
+//   scan; turned off when it prunes little): the leaf of the person's last best object first, then
+//   the leaves whose bound is below that second best, in increasing order of bound. One bid costs
+//   O(#blocks + #leaves near q), not O(n): on two simulated whole scans (127990 points) 4200 of the
+//   128k objects are scanned per bid, and the solve took 20 s instead of 100 s (2026-12-18).
+//   AVX-512 from 512 points, the portable tree scan (AVX2, scalar) from 4096;
 // - between phases prices are kept and only persons that violate eps-CS for the new eps are released
 //   (a person's best value can only rise while it holds its object, so the others stay happy);
 // - after each phase one full scan computes the dual lower bound
@@ -387,29 +392,10 @@ class Auction {
         slots_.push_back(slot);
       }
       slot = begin + (slot - begin + pad - 1) / pad * pad;
-      if (use_tree) {
-        leaf_begin_.push_back(begin);
-        leaf_end_.push_back(slot);
-        for (int k = 0; k < 3; ++k) {
-          leaf_lo_[k].push_back(lo[k]);
-          leaf_hi_[k].push_back(hi[k]);
-        }
-        leaf_min_.push_back(T(0));
-      }
+      if (use_tree) bounds_.add_leaf(begin, slot, lo, hi);
     }
     use_tree_ = use_tree;
-    if (use_tree) {
-      leaf_of_slot_.assign(cnt, 0);
-      for (std::size_t l = 0; l < leaf_begin_.size(); ++l)
-        for (std::int32_t s = leaf_begin_[l]; s < leaf_end_[l]; ++s) leaf_of_slot_[static_cast<std::size_t>(s)] = static_cast<std::int32_t>(l);
-      const std::size_t lpad = (leaf_begin_.size() + 15) / 16 * 16;
-      for (int k = 0; k < 3; ++k) {
-        leaf_lo_[k].resize(lpad, T(0));
-        leaf_hi_[k].resize(lpad, T(0));
-      }
-      leaf_min_.resize(lpad, std::numeric_limits<T>::infinity());
-      lb_.resize(lpad);
-    }
+    if (use_tree) bounds_.finish(cnt);
     px_.resize(static_cast<std::size_t>(n_));
     py_ = px_;
     pz_ = px_;
@@ -424,6 +410,7 @@ class Auction {
     cache_w1_.assign(static_cast<std::size_t>(n_), T(0));
     cache_w2_ = cache_w1_;
     cache_p_ = cache_w1_;
+    hint_.assign(static_cast<std::size_t>(n_), -1);
     queue_.reserve(static_cast<std::size_t>(n_));
     for (std::int32_t i = n_; i-- > 0;) queue_.push_back(i);
     // Rounding margin per point for the dual bound: |c~ - c| (centring, differences, sqrt) and the
@@ -457,15 +444,26 @@ class Auction {
   Bid<T> scan(std::int32_t i) {
     const auto u = static_cast<std::size_t>(i);
     if (use_tree_) {
+      // the person's last best object: its leaf is scanned first (a good first second best)
+      const std::int32_t hint = hint_[u];
+      Bid<T> bid;
 #if defined(PCDIST_AUCTION_AVX2) && defined(__AVX512F__)
       if constexpr (std::is_same_v<T, float>) {
-        if (!scalar_) return tree_scan_avx512(px_[u], py_[u], pz_[u]);
+        if (!scalar_) {
+          bid = tree_scan_avx512(px_[u], py_[u], pz_[u], hint);
+          hint_[u] = bid.j;
+          return bid;
+        }
       }
 #endif
       // the portable tree scan's per-leaf overhead pays off only on larger clouds (instruction counts
       // of the x86-64-v3 gate build: +22 % at 1024 uniform points); below, the full scan of the same
       // tree-ordered slots, which returns the same bid
-      if (n_ >= kPortablePruningFrom) return tree_scan(px_[u], py_[u], pz_[u]);
+      if (n_ >= kPortablePruningFrom) {
+        bid = tree_scan(px_[u], py_[u], pz_[u], hint);
+        hint_[u] = bid.j;
+        return bid;
+      }
     }
     return scan_slots(0, count_, px_[u], py_[u], pz_[u]);
   }
@@ -523,7 +521,7 @@ class Auction {
       const auto j = static_cast<std::size_t>(b.j);
       const T old_price = price_[j];
       price_[j] += (w2 - b.w1) + eps;
-      if (use_tree_) raise_leaf_min(b.j, old_price);
+      if (use_tree_) bounds_.raised(b.j, old_price, price_);
       const std::int32_t previous = owner_[j];
       if (previous >= 0) {
         assigned_[static_cast<std::size_t>(previous)] = -1;
@@ -637,7 +635,9 @@ class Auction {
   const std::vector<std::int32_t>& queue() const { return queue_; }
 
  private:
-  static constexpr std::int32_t kLeafSize = 64;  ///< leaves hold 33..64 objects
+  /// Leaves hold 65..128 objects: measured faster than 33..64 on simulated scans (8192 points 0.17 vs
+  /// 0.20 s, 32768 points 1.7 vs 2.2 s; the per-leaf work outweighs the extra objects scanned).
+  static constexpr std::int32_t kLeafSize = 128;
   static constexpr std::int32_t kPortablePruningFrom = 4096;  ///< tree_scan from this many points
   static constexpr std::int32_t kLeafPad = 16;
 
@@ -667,149 +667,62 @@ class Auction {
   }
 
   void refresh_leaf_minima() {
-    for (std::size_t l = 0; l < leaf_begin_.size(); ++l) {
-      T m = std::numeric_limits<T>::infinity();
-      for (std::int32_t s = leaf_begin_[l]; s < leaf_end_[l]; ++s) m = std::min(m, price_[static_cast<std::size_t>(s)]);
-      leaf_min_[l] = m;
-    }
+    if (use_tree_) bounds_.refresh(price_);
   }
 
-  /// Prices only rise: the leaf minimum changes only if the raised price was the minimum.
-  void raise_leaf_min(std::int32_t slot, T old_price) {
-    const auto l = static_cast<std::size_t>(leaf_of_slot_[static_cast<std::size_t>(slot)]);
-    if (old_price > leaf_min_[l]) return;
-    T m = std::numeric_limits<T>::infinity();
-    for (std::int32_t s = leaf_begin_[l]; s < leaf_end_[l]; ++s) m = std::min(m, price_[static_cast<std::size_t>(s)]);
-    leaf_min_[l] = m;
+  /// The leaf scanned first: that of the hint slot (the person's last best object), else a guess.
+  std::size_t first_leaf(T qx, T qy, T qz, std::int32_t hint) const {
+    return hint >= 0 ? bounds_.leaf_of_slot(hint) : bounds_.likely_best_leaf(qx, qy, qz);
   }
 
-  /// A lower bound of c(q, y) + p for every object of leaf l: (dist(q, box) [squared] + min price),
-  /// shrunk by 64 ulps against rounding, so a leaf whose bound exceeds the second best holds no better
-  /// object. Computed alike (no fused multiply-add) by both tree scans.
-  T leaf_bound(std::size_t l, T qx, T qy, T qz) const {
-    const T gx = std::max(T(0), std::max(leaf_lo_[0][l] - qx, qx - leaf_hi_[0][l]));
-    const T gy = std::max(T(0), std::max(leaf_lo_[1][l] - qy, qy - leaf_hi_[1][l]));
-    const T gz = std::max(T(0), std::max(leaf_lo_[2][l] - qz, qz - leaf_hi_[2][l]));
-    T d = gx * gx + gy * gy + gz * gz;
-    if constexpr (!Squared) d = std::sqrt(d);
-    return (d + leaf_min_[l]) * (T(1) - T(64) * std::numeric_limits<T>::epsilon());
-  }
-
-  /// Best and second best of c + p by branch and bound over the leaves: leaves in increasing order of
-  /// their bound, each scanned with scan_slots, until the next bound is above the second best so far.
-  /// The same bid as the full scan (leaves with bound == second best are scanned, so ties too).
-  Bid<T> tree_scan(T qx, T qy, T qz) {
+  /// Best and second best of c + p by branch and bound over the leaves: a first leaf, then the leaves
+  /// whose bound is at most its second best (LeafBounds::candidates) in increasing order of bound, each
+  /// scanned with scan_slots, until the next bound is above the second best so far. The same bid as the
+  /// full scan (leaves with bound == second best are scanned, so ties too).
+  Bid<T> tree_scan(T qx, T qy, T qz, std::int32_t hint) {
     ++queries_;
-    const std::size_t leaves = leaf_begin_.size();
-    const T inf = std::numeric_limits<T>::infinity();
-    bool simd = false;  // the bounds and the pick in 8 lanes (AVX2 float), else one leaf at a time
-#ifdef PCDIST_AUCTION_AVX2
-    if constexpr (std::is_same_v<T, float>) simd = !scalar_;
-#endif
-#ifdef PCDIST_AUCTION_AVX2
-    if (simd) leaf_bounds_avx2(qx, qy, qz);
-#endif
-    if (!simd) {
-      for (std::size_t l = 0; l < leaves; ++l) lb_[l] = leaf_bound(l, qx, qy, qz);
-    }
-    Bid<T> bid{-1, inf, inf};
-    for (;;) {
-      std::size_t pick = 0;
-#ifdef PCDIST_AUCTION_AVX2
-      if (simd) pick = pick_leaf_avx2();
-#endif
-      if (!simd) {
-        for (std::size_t l = 1; l < leaves; ++l) {
-          if (lb_[l] < lb_[pick]) pick = l;
-        }
-      }
-      if (!(lb_[pick] < inf && lb_[pick] <= bid.w2)) break;
-      lb_[pick] = inf;
-      scanned_ += leaf_end_[pick] - leaf_begin_[pick];
-      merge_bid(bid, scan_slots(leaf_begin_[pick], leaf_end_[pick], qx, qy, qz));
+    const std::size_t first = first_leaf(qx, qy, qz, hint);
+    Bid<T> bid = scan_leaf(first, qx, qy, qz);
+    const auto& candidates = bounds_.candidates(qx, qy, qz, bid.w2, first);
+    for (std::size_t k = 0; k < candidates.size(); ++k) {
+      if (!(candidates[k].bound <= bid.w2)) break;
+      if (k + 1 < candidates.size()) prefetch_leaf(static_cast<std::size_t>(candidates[k + 1].leaf));
+      merge_bid(bid, scan_leaf(static_cast<std::size_t>(candidates[k].leaf), qx, qy, qz));
     }
     return bid;
   }
 
-#ifdef PCDIST_AUCTION_AVX2
-  /// lb_[l] = leaf_bound(l, q) for every leaf (padding leaves: +inf), 8 at a time, the same arithmetic.
-  void leaf_bounds_avx2(T qx, T qy, T qz) {
-    if constexpr (std::is_same_v<T, float>) {
-      const __m256 bx = _mm256_set1_ps(qx), by = _mm256_set1_ps(qy), bz = _mm256_set1_ps(qz);
-      const __m256 zero = _mm256_setzero_ps();
-      const __m256 shrink = _mm256_set1_ps(1.0f - 64.0f * std::numeric_limits<float>::epsilon());
-      const auto gap = [&](const float* lo, const float* hi, __m256 q) {
-        return _mm256_max_ps(zero, _mm256_max_ps(_mm256_sub_ps(_mm256_loadu_ps(lo), q), _mm256_sub_ps(q, _mm256_loadu_ps(hi))));
-      };
-      for (std::size_t l = 0; l < lb_.size(); l += 8) {
-        __m256 d = squared_norm(gap(&leaf_lo_[0][l], &leaf_hi_[0][l], bx), gap(&leaf_lo_[1][l], &leaf_hi_[1][l], by),
-                                gap(&leaf_lo_[2][l], &leaf_hi_[2][l], bz));
-        if constexpr (!Squared) d = _mm256_sqrt_ps(d);
-        _mm256_storeu_ps(&lb_[l], _mm256_mul_ps(_mm256_add_ps(d, _mm256_loadu_ps(&leaf_min_[l])), shrink));
-      }
+  /// Asks the cache for a leaf's coordinates and prices before they are scanned (the leaves of a scan
+  /// are scattered over the slots; without it every leaf starts with cache misses).
+  void prefetch_leaf(std::size_t leaf) const {
+    const auto s0 = static_cast<std::size_t>(bounds_.begin(leaf)), s1 = static_cast<std::size_t>(bounds_.end(leaf));
+    constexpr std::size_t kLine = 64 / sizeof(T);
+    for (std::size_t s = s0; s < s1; s += kLine) {
+      __builtin_prefetch(yx_.data() + s);
+      __builtin_prefetch(yy_.data() + s);
+      __builtin_prefetch(yz_.data() + s);
+      __builtin_prefetch(price_.data() + s);
     }
   }
 
-  /// The leaf with the smallest lb_ (the first one on ties), 8 lanes at a time.
-  std::size_t pick_leaf_avx2() const {
-    if constexpr (std::is_same_v<T, float>) {
-      __m256 m = _mm256_loadu_ps(&lb_[0]);
-      for (std::size_t l = 8; l < lb_.size(); l += 8) m = _mm256_min_ps(m, _mm256_loadu_ps(&lb_[l]));
-      alignas(32) float lanes[8];
-      _mm256_store_ps(lanes, m);
-      const float lowest = *std::min_element(lanes, lanes + 8);
-      const __m256 target = _mm256_set1_ps(lowest);
-      for (std::size_t l = 0; l < lb_.size(); l += 8) {
-        const int hit = _mm256_movemask_ps(_mm256_cmp_ps(_mm256_loadu_ps(&lb_[l]), target, _CMP_EQ_OQ));
-        if (hit) return l + static_cast<std::size_t>(__builtin_ctz(static_cast<unsigned>(hit)));
-      }
-    }
-    return 0;  // all bounds NaN: cannot happen (finite clouds)
+  Bid<T> scan_leaf(std::size_t leaf, T qx, T qy, T qz) {
+    scanned_ += bounds_.end(leaf) - bounds_.begin(leaf);
+    return scan_slots(bounds_.begin(leaf), bounds_.end(leaf), qx, qy, qz);
   }
-#endif
 
 #if defined(PCDIST_AUCTION_AVX2) && defined(__AVX512F__)
-  /// tree_scan with the bounds and the running best / second best in AVX-512 registers (same bid).
-  Bid<float> tree_scan_avx512(float qx, float qy, float qz) {
+  /// tree_scan with the running best / second best in AVX-512 registers (same bid).
+  Bid<float> tree_scan_avx512(float qx, float qy, float qz, std::int32_t hint) {
     ++queries_;
-    const std::size_t lcount = leaf_min_.size();
     const __m512 bx = _mm512_set1_ps(qx), by = _mm512_set1_ps(qy), bz = _mm512_set1_ps(qz);
-    const __m512 zero = _mm512_setzero_ps();
-    const __m512 shrink = _mm512_set1_ps(1.0f - 64.0f * std::numeric_limits<float>::epsilon());
-    for (std::size_t l = 0; l < lcount; l += 16) {
-      const __m512 gx = _mm512_max_ps(zero, _mm512_max_ps(_mm512_sub_ps(_mm512_loadu_ps(&leaf_lo_[0][l]), bx),
-                                                          _mm512_sub_ps(bx, _mm512_loadu_ps(&leaf_hi_[0][l]))));
-      const __m512 gy = _mm512_max_ps(zero, _mm512_max_ps(_mm512_sub_ps(_mm512_loadu_ps(&leaf_lo_[1][l]), by),
-                                                          _mm512_sub_ps(by, _mm512_loadu_ps(&leaf_hi_[1][l]))));
-      const __m512 gz = _mm512_max_ps(zero, _mm512_max_ps(_mm512_sub_ps(_mm512_loadu_ps(&leaf_lo_[2][l]), bz),
-                                                          _mm512_sub_ps(bz, _mm512_loadu_ps(&leaf_hi_[2][l]))));
-      __m512 d = squared_norm(gx, gy, gz);
-      if constexpr (!Squared) d = _mm512_sqrt_ps(d);
-      const __m512 lb = _mm512_mul_ps(_mm512_add_ps(d, _mm512_loadu_ps(&leaf_min_[l])), shrink);
-      _mm512_storeu_ps(&lb_[l], lb);
-    }
     const float inf = std::numeric_limits<float>::infinity();
     const __m512 vinf = _mm512_set1_ps(inf);
     const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
     __m512 best = vinf, sec = vinf;
     __m512i arg = _mm512_setzero_si512();
-    float w2 = inf;  // the second best so far
-    for (;;) {
-      // the leaf with the smallest lower bound (the first one on ties)
-      __m512 mv = _mm512_loadu_ps(&lb_[0]);
-      for (std::size_t l = 16; l < lcount; l += 16) mv = _mm512_min_ps(mv, _mm512_loadu_ps(&lb_[l]));
-      const float lbest = _mm512_reduce_min_ps(mv);
-      if (!(lbest < inf && lbest <= w2)) break;
-      std::size_t pick = 0;
-      for (std::size_t l = 0; l < lcount; l += 16) {
-        const __mmask16 hit = _mm512_cmp_ps_mask(_mm512_loadu_ps(&lb_[l]), _mm512_set1_ps(lbest), _CMP_EQ_OQ);
-        if (hit) {
-          pick = l + static_cast<std::size_t>(__builtin_ctz(hit));
-          break;
-        }
-      }
-      lb_[pick] = inf;
-      const std::int32_t s0 = leaf_begin_[pick], s1 = leaf_end_[pick];
+    // scans one leaf into the registers
+    const auto scan_leaf_in_registers = [&](std::size_t leaf) {
+      const std::int32_t s0 = bounds_.begin(leaf), s1 = bounds_.end(leaf);
       scanned_ += s1 - s0;
       for (std::int32_t j = s0; j < s1; j += 16) {
         const __m512 dx = _mm512_sub_ps(_mm512_loadu_ps(yx_.data() + j), bx);
@@ -826,12 +739,22 @@ class Auction {
         best = _mm512_min_ps(best, v);
         arg = _mm512_mask_mov_epi32(arg, take, idx);
       }
-      // second best over lanes: min(all lane seconds, all lane bests but the smallest one)
-      const float b1 = _mm512_reduce_min_ps(best);
-      const __mmask16 at = _mm512_cmp_ps_mask(best, _mm512_set1_ps(b1), _CMP_EQ_OQ);
-      const __mmask16 first = static_cast<__mmask16>(at & static_cast<__mmask16>(-static_cast<int>(at)));
-      const float others = _mm512_reduce_min_ps(_mm512_mask_mov_ps(best, first, vinf));
-      w2 = std::min(_mm512_reduce_min_ps(sec), others);
+    };
+    const std::size_t first = first_leaf(qx, qy, qz, hint);
+    scan_leaf_in_registers(first);
+    // the second best so far: min(all lane seconds, all lane bests but the smallest one)
+    const float b1 = _mm512_reduce_min_ps(best);
+    const __mmask16 at = _mm512_cmp_ps_mask(best, _mm512_set1_ps(b1), _CMP_EQ_OQ);
+    const __mmask16 lowest = static_cast<__mmask16>(at & static_cast<__mmask16>(-static_cast<int>(at)));
+    const float w2 = std::min(_mm512_reduce_min_ps(sec), _mm512_reduce_min_ps(_mm512_mask_mov_ps(best, lowest, vinf)));
+    for (const auto& c : bounds_.candidates(qx, qy, qz, w2, first)) {
+      // stop once the second best is below the bound: the second smallest of the lanes' bests and
+      // seconds is below it iff at least two of them are (no reduction across lanes per leaf)
+      const __m512 bound = _mm512_set1_ps(c.bound);
+      const int below = __builtin_popcount(_mm512_cmp_ps_mask(best, bound, _CMP_LT_OQ)) +
+                        __builtin_popcount(_mm512_cmp_ps_mask(sec, bound, _CMP_LT_OQ));
+      if (below >= 2) break;
+      scan_leaf_in_registers(static_cast<std::size_t>(c.leaf));
     }
     alignas(64) float bb[16], ss[16];
     alignas(64) std::int32_t aa[16];
@@ -850,9 +773,8 @@ class Auction {
   std::vector<std::int32_t> owner_, assigned_, queue_;  // owner_ by slot, assigned_ person -> slot
   std::vector<std::int32_t> cache_j_;
   std::vector<T> cache_w1_, cache_w2_, cache_p_;
-  // leaves of the kd-tree over Y (empty without a tree): slot ranges, boxes, minimum prices
-  std::vector<std::int32_t> leaf_begin_, leaf_end_, leaf_of_slot_;
-  std::vector<T> leaf_lo_[3], leaf_hi_[3], leaf_min_, lb_;
+  std::vector<std::int32_t> hint_;  // person -> slot of its last scanned best object (-1: none yet)
+  auction::LeafBounds<T, Squared> bounds_;  // leaves and blocks of the kd-tree over Y (without a tree: unused)
   bool use_tree_ = false;
   std::int64_t scanned_ = 0, queries_ = 0;  // slots scanned by tree_scan since the last phase end
   double cost_margin_ = 0.0, unit_ = 0.0, cost_scale_ = 0.0;
@@ -899,7 +821,13 @@ Stage run_stage(Auction<T, Squared>& auction, const Cloud& x, const Cloud& y, co
       return Stage::done;
     }
     double next = eps * o.epsilon_factor;
-    if (o.relative_gap > 0.0 && 0.5 * target < eps) next = std::max(next, 0.5 * target);
+    if (o.relative_gap > 0.0 && 0.5 * target < eps) {
+      // the gap bound is at most eps (+ rounding), so 0.5 target surely ends the run; the measured
+      // gap / eps of this phase predicts a larger eps that ends it too, with far fewer bids (a last
+      // phase's bids grow with the eps step; if the prediction fails, the next phase goes on as before)
+      const double predicted = 0.8 * target * eps / std::max(out.gap, 1e-300);
+      next = std::max({next, 0.5 * target, std::min(predicted, 0.5 * eps)});
+    }
     if (o.final_epsilon > 0.0) next = std::max(next, o.final_epsilon);
     const double resolution =
         32.0 * static_cast<double>(std::numeric_limits<T>::epsilon()) * (out.value + auction.max_price());

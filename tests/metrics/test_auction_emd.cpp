@@ -195,8 +195,10 @@ TEST(AuctionEmd, UnreachableGapReportsPrecisionLimit) {
 // kd-tree layout, and with duplicate points (exact ties between objects).
 TEST(AuctionEmd, ScalarKernelPlacesTheSameBids) {
   for (const int kind : {0, 1, 2}) {
-    for (const Eigen::Index n : {Eigen::Index{300}, Eigen::Index{1500}, Eigen::Index{4200}}) {
-      if (n > 1500 && kind != 2) continue;  // the portable pruned scan (from 4096), once: scan lines
+    for (const Eigen::Index n : {Eigen::Index{300}, Eigen::Index{1500}, Eigen::Index{3500}, Eigen::Index{4200}}) {
+      // scan lines only: 3500 (several leaf blocks, against the scalar full scan) and 4200 (the
+      // portable pruned scan, from 4096)
+      if (n > 1500 && kind != 2) continue;
       Cloud x = make_cloud(kind, n, 40 + static_cast<std::uint64_t>(kind)), y = make_cloud(kind, n, 50);
       y.bottomRows(n / 10) = y.topRows(n / 10);  // duplicates: ties in c_ij + p_j
       for (const GroundCost cost : {GroundCost::euclidean, GroundCost::squared_euclidean}) {
