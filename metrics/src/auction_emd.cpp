@@ -349,16 +349,10 @@ class Auction {
       for (int k = 0; k < 3; ++k) cy[static_cast<std::size_t>(3 * i + k)] = static_cast<double>(y(i, k)) - g.centre[k];
     std::vector<std::int32_t> order(static_cast<std::size_t>(n_));
     for (std::int32_t j = 0; j < n_; ++j) order[static_cast<std::size_t>(j)] = j;
-    std::vector<std::pair<std::int32_t, std::int32_t>> leaves;  // ranges of `order`
-    if (use_tree) {
-      build_leaves(cy, order, 0, n_, leaves);
-    } else {
-      leaves.emplace_back(0, n_);
-    }
-    const std::int32_t pad = use_tree ? kLeafPad : kPad;
-    count_ = 0;
-    for (const auto& [b, e] : leaves) count_ += (e - b + pad - 1) / pad * pad;
-    count_ = (count_ + kPad - 1) / kPad * kPad;
+    if (use_tree) auction::tree_order(cy, order, 0, n_);
+    // the tree layout: whole leaves (auction_leaf_bounds.hpp); else the input order padded to kPad
+    const std::int32_t pad = use_tree ? auction::kLeafSlots : kPad;
+    count_ = (n_ + pad - 1) / pad * pad;
     const auto cnt = static_cast<std::size_t>(count_);
     yx_.assign(cnt, T(0));
     yy_ = yx_;
@@ -367,35 +361,22 @@ class Auction {
     object_of_.assign(cnt, -1);
     slot_of_.assign(static_cast<std::size_t>(n_), -1);
     owner_.assign(cnt, -1);
-    std::int32_t slot = 0;
-    for (const auto& [b, e] : leaves) {
-      const std::int32_t begin = slot;
-      T lo[3], hi[3];
-      for (int k = 0; k < 3; ++k) {
-        lo[k] = std::numeric_limits<T>::infinity();
-        hi[k] = -lo[k];
-      }
-      for (std::int32_t r = b; r < e; ++r, ++slot) {
-        const std::int32_t j = order[static_cast<std::size_t>(r)];
-        const auto s = static_cast<std::size_t>(slot);
-        yx_[s] = static_cast<T>(cy[static_cast<std::size_t>(3 * j)]);
-        yy_[s] = static_cast<T>(cy[static_cast<std::size_t>(3 * j + 1)]);
-        yz_[s] = static_cast<T>(cy[static_cast<std::size_t>(3 * j + 2)]);
-        const T c[3] = {yx_[s], yy_[s], yz_[s]};
-        for (int k = 0; k < 3; ++k) {
-          lo[k] = std::min(lo[k], c[k]);
-          hi[k] = std::max(hi[k], c[k]);
-        }
-        price_[s] = T(0);
-        object_of_[s] = j;
-        slot_of_[static_cast<std::size_t>(j)] = slot;
-        slots_.push_back(slot);
-      }
-      slot = begin + (slot - begin + pad - 1) / pad * pad;
-      if (use_tree) bounds_.add_leaf(begin, slot, lo, hi);
+    for (std::int32_t slot = 0; slot < n_; ++slot) {
+      const std::int32_t j = order[static_cast<std::size_t>(slot)];
+      const auto s = static_cast<std::size_t>(slot);
+      yx_[s] = static_cast<T>(cy[static_cast<std::size_t>(3 * j)]);
+      yy_[s] = static_cast<T>(cy[static_cast<std::size_t>(3 * j + 1)]);
+      yz_[s] = static_cast<T>(cy[static_cast<std::size_t>(3 * j + 2)]);
+      price_[s] = T(0);
+      object_of_[s] = j;
+      slot_of_[static_cast<std::size_t>(j)] = slot;
+      slots_.push_back(slot);
     }
     use_tree_ = use_tree;
-    if (use_tree) bounds_.finish(cnt);
+    if (use_tree) {
+      bounds_.build(yx_, yy_, yz_, n_);
+      bounds_.refresh(price_);
+    }
     px_.resize(static_cast<std::size_t>(n_));
     py_ = px_;
     pz_ = px_;
@@ -635,36 +616,7 @@ class Auction {
   const std::vector<std::int32_t>& queue() const { return queue_; }
 
  private:
-  /// Leaves hold 65..128 objects: measured faster than 33..64 on simulated scans (8192 points 0.17 vs
-  /// 0.20 s, 32768 points 1.7 vs 2.2 s; the per-leaf work outweighs the extra objects scanned).
-  static constexpr std::int32_t kLeafSize = 128;
   static constexpr std::int32_t kPortablePruningFrom = 4096;  ///< tree_scan from this many points
-  static constexpr std::int32_t kLeafPad = 16;
-
-  /// kd-tree leaves by median splits on the widest axis (only the leaves are kept).
-  static void build_leaves(const std::vector<double>& c, std::vector<std::int32_t>& order, std::int32_t b,
-                           std::int32_t e, std::vector<std::pair<std::int32_t, std::int32_t>>& leaves) {
-    if (e - b <= kLeafSize) {
-      leaves.emplace_back(b, e);
-      return;
-    }
-    double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
-    for (std::int32_t r = b; r < e; ++r)
-      for (int k = 0; k < 3; ++k) {
-        const double v = c[static_cast<std::size_t>(3 * order[static_cast<std::size_t>(r)] + k)];
-        lo[k] = std::min(lo[k], v);
-        hi[k] = std::max(hi[k], v);
-      }
-    int axis = 0;
-    for (int k = 1; k < 3; ++k)
-      if (hi[k] - lo[k] > hi[axis] - lo[axis]) axis = k;
-    const std::int32_t mid = b + (e - b) / 2;
-    std::nth_element(order.begin() + b, order.begin() + mid, order.begin() + e, [&](std::int32_t p, std::int32_t q) {
-      return c[static_cast<std::size_t>(3 * p + axis)] < c[static_cast<std::size_t>(3 * q + axis)];
-    });
-    build_leaves(c, order, b, mid, leaves);
-    build_leaves(c, order, mid, e, leaves);
-  }
 
   void refresh_leaf_minima() {
     if (use_tree_) bounds_.refresh(price_);
@@ -675,39 +627,30 @@ class Auction {
     return hint >= 0 ? bounds_.leaf_of_slot(hint) : bounds_.likely_best_leaf(qx, qy, qz);
   }
 
-  /// Best and second best of c + p by branch and bound over the leaves: a first leaf, then the leaves
-  /// whose bound is at most its second best (LeafBounds::candidates) in increasing order of bound, each
-  /// scanned with scan_slots, until the next bound is above the second best so far. The same bid as the
-  /// full scan (leaves with bound == second best are scanned, so ties too).
+  /// Best and second best of c + p by branch and bound: a first leaf, then every block, leaf and chunk
+  /// whose bound is at most the second best so far (LeafBounds::visit_near_leaves), chunks scanned with
+  /// scan_slots. The same bid as the full scan (groups with bound == second best are scanned, so ties too).
   Bid<T> tree_scan(T qx, T qy, T qz, std::int32_t hint) {
     ++queries_;
     const std::size_t first = first_leaf(qx, qy, qz, hint);
-    Bid<T> bid = scan_leaf(first, qx, qy, qz);
-    const auto& candidates = bounds_.candidates(qx, qy, qz, bid.w2, first);
-    for (std::size_t k = 0; k < candidates.size(); ++k) {
-      if (!(candidates[k].bound <= bid.w2)) break;
-      if (k + 1 < candidates.size()) prefetch_leaf(static_cast<std::size_t>(candidates[k + 1].leaf));
-      merge_bid(bid, scan_leaf(static_cast<std::size_t>(candidates[k].leaf), qx, qy, qz));
-    }
+    Bid<T> bid{-1, std::numeric_limits<T>::infinity(), std::numeric_limits<T>::infinity()};
+    scan_leaf(first, qx, qy, qz, bid);
+    bounds_.visit_near_leaves(
+        qx, qy, qz, first, [&](T bound) { return bound <= bid.w2; },
+        [&](std::size_t leaf) { scan_leaf(leaf, qx, qy, qz, bid); });
     return bid;
   }
 
-  /// Asks the cache for a leaf's coordinates and prices before they are scanned (the leaves of a scan
-  /// are scattered over the slots; without it every leaf starts with cache misses).
-  void prefetch_leaf(std::size_t leaf) const {
-    const auto s0 = static_cast<std::size_t>(bounds_.begin(leaf)), s1 = static_cast<std::size_t>(bounds_.end(leaf));
-    constexpr std::size_t kLine = 64 / sizeof(T);
-    for (std::size_t s = s0; s < s1; s += kLine) {
-      __builtin_prefetch(yx_.data() + s);
-      __builtin_prefetch(yy_.data() + s);
-      __builtin_prefetch(yz_.data() + s);
-      __builtin_prefetch(price_.data() + s);
+  /// Folds the chunks of a leaf that may beat the second best into bid.
+  void scan_leaf(std::size_t leaf, T qx, T qy, T qz, Bid<T>& bid) {
+    alignas(64) T chunk_bound[16];
+    bounds_.chunk_bounds(leaf, qx, qy, qz, chunk_bound);
+    for (std::int32_t k = 0; k < auction::kChunksPerLeaf; ++k) {
+      if (!(chunk_bound[k] <= bid.w2)) continue;
+      const std::int32_t s0 = bounds_.begin(leaf) + k * auction::kChunk;
+      scanned_ += auction::kChunk;
+      merge_bid(bid, scan_slots(s0, s0 + auction::kChunk, qx, qy, qz));
     }
-  }
-
-  Bid<T> scan_leaf(std::size_t leaf, T qx, T qy, T qz) {
-    scanned_ += bounds_.end(leaf) - bounds_.begin(leaf);
-    return scan_slots(bounds_.begin(leaf), bounds_.end(leaf), qx, qy, qz);
   }
 
 #if defined(PCDIST_AUCTION_AVX2) && defined(__AVX512F__)
@@ -720,11 +663,21 @@ class Auction {
     const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
     __m512 best = vinf, sec = vinf;
     __m512i arg = _mm512_setzero_si512();
-    // scans one leaf into the registers
+    // whether the second best so far is below a bound: the second smallest of the lanes' bests and
+    // seconds is below it iff at least two of them are (no reduction across lanes)
+    const auto second_best_below = [&](float bound) {
+      const __m512 b = _mm512_set1_ps(bound);
+      return __builtin_popcount(_mm512_cmp_ps_mask(best, b, _CMP_LT_OQ)) +
+                 __builtin_popcount(_mm512_cmp_ps_mask(sec, b, _CMP_LT_OQ)) >= 2;
+    };
+    // scans the chunks of one leaf that may beat the second best into the registers
     const auto scan_leaf_in_registers = [&](std::size_t leaf) {
-      const std::int32_t s0 = bounds_.begin(leaf), s1 = bounds_.end(leaf);
-      scanned_ += s1 - s0;
-      for (std::int32_t j = s0; j < s1; j += 16) {
+      alignas(64) float chunk_bound[16];
+      bounds_.chunk_bounds(leaf, qx, qy, qz, chunk_bound);
+      for (std::int32_t k = 0; k < auction::kChunksPerLeaf; ++k) {
+        if (second_best_below(chunk_bound[k])) continue;
+        const std::int32_t j = bounds_.begin(leaf) + k * auction::kChunk;
+        scanned_ += auction::kChunk;
         const __m512 dx = _mm512_sub_ps(_mm512_loadu_ps(yx_.data() + j), bx);
         const __m512 dy = _mm512_sub_ps(_mm512_loadu_ps(yy_.data() + j), by);
         const __m512 dz = _mm512_sub_ps(_mm512_loadu_ps(yz_.data() + j), bz);
@@ -742,20 +695,8 @@ class Auction {
     };
     const std::size_t first = first_leaf(qx, qy, qz, hint);
     scan_leaf_in_registers(first);
-    // the second best so far: min(all lane seconds, all lane bests but the smallest one)
-    const float b1 = _mm512_reduce_min_ps(best);
-    const __mmask16 at = _mm512_cmp_ps_mask(best, _mm512_set1_ps(b1), _CMP_EQ_OQ);
-    const __mmask16 lowest = static_cast<__mmask16>(at & static_cast<__mmask16>(-static_cast<int>(at)));
-    const float w2 = std::min(_mm512_reduce_min_ps(sec), _mm512_reduce_min_ps(_mm512_mask_mov_ps(best, lowest, vinf)));
-    for (const auto& c : bounds_.candidates(qx, qy, qz, w2, first)) {
-      // stop once the second best is below the bound: the second smallest of the lanes' bests and
-      // seconds is below it iff at least two of them are (no reduction across lanes per leaf)
-      const __m512 bound = _mm512_set1_ps(c.bound);
-      const int below = __builtin_popcount(_mm512_cmp_ps_mask(best, bound, _CMP_LT_OQ)) +
-                        __builtin_popcount(_mm512_cmp_ps_mask(sec, bound, _CMP_LT_OQ));
-      if (below >= 2) break;
-      scan_leaf_in_registers(static_cast<std::size_t>(c.leaf));
-    }
+    bounds_.visit_near_leaves(
+        qx, qy, qz, first, [&](float bound) { return !second_best_below(bound); }, scan_leaf_in_registers);
     alignas(64) float bb[16], ss[16];
     alignas(64) std::int32_t aa[16];
     _mm512_store_ps(bb, best);
@@ -774,7 +715,7 @@ class Auction {
   std::vector<std::int32_t> cache_j_;
   std::vector<T> cache_w1_, cache_w2_, cache_p_;
   std::vector<std::int32_t> hint_;  // person -> slot of its last scanned best object (-1: none yet)
-  auction::LeafBounds<T, Squared> bounds_;  // leaves and blocks of the kd-tree over Y (without a tree: unused)
+  auction::LeafBounds<T, Squared> bounds_;  // chunks, leaves and blocks of the kd-tree over Y (unused without)
   bool use_tree_ = false;
   std::int64_t scanned_ = 0, queries_ = 0;  // slots scanned by tree_scan since the last phase end
   double cost_margin_ = 0.0, unit_ = 0.0, cost_scale_ = 0.0;
