@@ -34,14 +34,13 @@
 // - the same answer on every CPU: every kernel computes c_ij bit for bit alike (d^2 = (dx^2 + dy^2) + dz^2
 //   without fused multiply-adds, this file is built with -ffp-contract=off; a correctly rounded sqrt),
 //   and ties go to the lowest slot, so the scalar, AVX2 and AVX-512 scans return identical bids;
-// - from 512 points Y is split into kd-tree leaves (65..128 objects) with boxes and minimum prices,
-//   grouped 16 to a block (auction_leaf_bounds.hpp), and the scan skips leaves whose bound
-//   dist(q, box) + min price cannot beat the second best (exact, so the bids are those of the full
-//   scan; turned off when it prunes little): the leaf of the person's last best object first, then
-//   the leaves whose bound is below that second best, in increasing order of bound. One bid costs
-//   O(#blocks + #leaves near q), not O(n): on two simulated whole scans (127990 points) 4200 of the
-//   128k objects are scanned per bid, and the solve took 20 s instead of 100 s (2026-12-18).
-//   AVX-512 from 512 points, the portable tree scan (AVX2, scalar) from 4096;
+// - from 512 points Y is laid out in kd-tree order with boxes and minimum prices for every chunk (16
+//   slots), leaf (128) and block (2048) (auction_leaf_bounds.hpp), and the scan skips every group whose
+//   bound dist(q, box) + min price cannot beat the second best (exact, so the bids are those of the
+//   full scan; turned off when it prunes little), starting from the leaf of the person's last best
+//   object. One bid costs O(#blocks + the near groups), not O(n): on two simulated whole scans (127990
+//   points) 1390 of the 128k objects are read per bid, and a solve took 18 s instead of 100 s
+//   (2026-12-18). AVX-512 from 512 points, the portable tree scan (AVX2, scalar) from 4096;
 // - between phases prices are kept and only persons that violate eps-CS for the new eps are released
 //   (a person's best value can only rise while it holds its object, so the others stay happy);
 // - after each phase one full scan computes the dual lower bound
