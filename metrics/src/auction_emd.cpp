@@ -40,7 +40,11 @@
 //   full scan; turned off when it prunes little), starting from the leaf of the person's last best
 //   object. One bid costs O(#blocks + the near groups), not O(n): on two simulated whole scans (127990
 //   points) 1390 of the 128k objects are read per bid, and a solve took 18 s instead of 100 s
-//   (2026-12-18). AVX-512 from 512 points, the portable tree scan (AVX2, scalar) from 4096;
+//   (2026-12-18; 15.7 s with the persons in kd-tree order as well, below). AVX-512 from 512 points, the
+//   portable tree scan (AVX2, scalar) from 4096;
+// - persons are bid for in kd-tree order of X (the queue's near-by persons find their near objects in
+//   cache); bidding rounds over threads were measured slower (2.6 vs 1.6 s at 32768 points, one
+//   thread: a round's scattered persons lose that locality), so the auction stays single-threaded;
 // - between phases prices are kept and only persons that violate eps-CS for the new eps are released
 //   (a person's best value can only rise while it holds its object, so the others stay happy);
 // - after each phase one full scan computes the dual lower bound
@@ -376,14 +380,23 @@ class Auction {
       bounds_.build(yx_, yy_, yz_, n_);
       bounds_.refresh(price_);
     }
+    // persons in kd-tree order too (internal person k is x's row person_of_[k]): the queue then visits
+    // near persons one after the other, whose near objects are still in cache (measured: 16 % faster at
+    // 127990 points than the input order)
+    std::vector<double> cx(static_cast<std::size_t>(3 * n_));
+    for (std::int32_t i = 0; i < n_; ++i)
+      for (int k = 0; k < 3; ++k) cx[static_cast<std::size_t>(3 * i + k)] = static_cast<double>(x(i, k)) - g.centre[k];
+    person_of_.resize(static_cast<std::size_t>(n_));
+    for (std::int32_t i = 0; i < n_; ++i) person_of_[static_cast<std::size_t>(i)] = i;
+    auction::tree_order(cx, person_of_, 0, n_);
     px_.resize(static_cast<std::size_t>(n_));
     py_ = px_;
     pz_ = px_;
-    for (std::int32_t i = 0; i < n_; ++i) {
-      const auto u = static_cast<std::size_t>(i);
-      px_[u] = static_cast<T>(static_cast<double>(x(i, 0)) - g.centre[0]);
-      py_[u] = static_cast<T>(static_cast<double>(x(i, 1)) - g.centre[1]);
-      pz_[u] = static_cast<T>(static_cast<double>(x(i, 2)) - g.centre[2]);
+    for (std::size_t u = 0; u < px_.size(); ++u) {
+      const auto row = static_cast<std::size_t>(3 * person_of_[u]);
+      px_[u] = static_cast<T>(cx[row]);
+      py_[u] = static_cast<T>(cx[row + 1]);
+      pz_[u] = static_cast<T>(cx[row + 2]);
     }
     assigned_.assign(static_cast<std::size_t>(n_), -1);
     cache_j_.assign(static_cast<std::size_t>(n_), -1);
@@ -411,7 +424,7 @@ class Auction {
       price_[static_cast<std::size_t>(slot_of_[static_cast<std::size_t>(j)])] = static_cast<T>(other.price_of_object(j));
     }
     for (std::int32_t i = 0; i < n_; ++i) {
-      const std::int32_t j = phi[static_cast<std::size_t>(i)];
+      const std::int32_t j = phi[static_cast<std::size_t>(person_of_[static_cast<std::size_t>(i)])];
       assigned_[static_cast<std::size_t>(i)] = j < 0 ? -1 : slot_of_[static_cast<std::size_t>(j)];
       if (j >= 0) owner_[static_cast<std::size_t>(slot_of_[static_cast<std::size_t>(j)])] = i;
     }
@@ -604,11 +617,11 @@ class Auction {
   T price_of_object(std::int32_t j) const {
     return price_[static_cast<std::size_t>(slot_of_[static_cast<std::size_t>(j)])];
   }
-  /// phi: person -> object index in Y (-1 where unassigned).
+  /// phi: row of X -> row of Y (-1 where unassigned).
   std::vector<std::int32_t> assignment() const {
     std::vector<std::int32_t> phi(static_cast<std::size_t>(n_), -1);
-    for (std::size_t i = 0; i < phi.size(); ++i) {
-      if (assigned_[i] >= 0) phi[i] = object_of_[static_cast<std::size_t>(assigned_[i])];
+    for (std::size_t k = 0; k < phi.size(); ++k) {
+      if (assigned_[k] >= 0) phi[static_cast<std::size_t>(person_of_[k])] = object_of_[static_cast<std::size_t>(assigned_[k])];
     }
     return phi;
   }
@@ -708,7 +721,8 @@ class Auction {
   std::int32_t n_, count_ = 0;
   bool scalar_ = false;
   std::vector<T> yx_, yy_, yz_, price_;  // objects by slot, structure of arrays
-  std::vector<T> px_, py_, pz_;          // persons
+  std::vector<T> px_, py_, pz_;          // persons, in tree order
+  std::vector<std::int32_t> person_of_;  // internal person -> row of X
   std::vector<std::int32_t> object_of_, slot_of_, slots_;
   std::vector<std::int32_t> owner_, assigned_, queue_;  // owner_ by slot, assigned_ person -> slot
   std::vector<std::int32_t> cache_j_;
