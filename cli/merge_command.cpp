@@ -40,6 +40,24 @@ json read_shard(const std::string& path) {
   if (kind != kEvaluateShardKind && kind != kSensitivityShardKind)
     throw UsageError(fmt::format("{}: not a shard of pcdist evaluate or sensitivity --shard (no \"kind\": \"{}\" or \"{}\")", path,
                                  kEvaluateShardKind, kSensitivityShardKind));
+  // the keys merge reads (a hand-edited or truncated shard is refused here, naming the file and the key)
+  const auto require = [&](const json& parent, const char* key, bool ok, const char* what) {
+    if (!parent.contains(key) || !ok) throw UsageError(fmt::format("{}: a shard needs \"{}\" ({})", path, key, what));
+  };
+  require(j, "shard", j.contains("shard") && j["shard"].is_object(), "an object with integers index and count");
+  const json& shard = j["shard"];
+  for (const char* key : {"index", "count"})
+    require(shard, key, shard.contains(key) && shard[key].is_number_integer(), "an integer, in \"shard\"");
+  if (kind == kEvaluateShardKind) {
+    require(j, "header", j.contains("header") && j["header"].is_object(), "an object");
+    require(j["header"], "seed", j["header"].contains("seed") && j["header"]["seed"].is_number_unsigned(),
+            "an unsigned integer, in \"header\"");
+    require(j, "settings", true, "the run's settings");
+    require(j, "data_set_scans", j.contains("data_set_scans") && j["data_set_scans"].is_number_unsigned(), "an unsigned integer");
+    require(j, "scans", j.contains("scans") && j["scans"].is_array(), "an array");
+    for (const json& scan : j["scans"])
+      require(scan, "name", scan.is_object() && scan.contains("name") && scan["name"].is_string(), "a string, in each of \"scans\"");
+  }
   return j;
 }
 
@@ -87,6 +105,8 @@ json merge_evaluations(const std::vector<json>& shards, const std::vector<std::s
   return report;
 }
 
+std::string merged_text(const std::vector<json>& shards, const MergeArgs& a, bool evaluation);
+
 void run(const MergeArgs& a) {
   if (a.shards.empty()) throw UsageError("needs the shard files (SHARDS...)");
   if (a.format != "json" && a.format != "table" && a.format != "csv")
@@ -99,6 +119,17 @@ void run(const MergeArgs& a) {
     throw UsageError(fmt::format("--format {} does not apply to {}s ({})", a.format, shards.front()["kind"].get<std::string>(),
                                  evaluation ? "json or table" : "json or csv"));
 
+  std::string text;
+  try {
+    text = merged_text(shards, a, evaluation);
+  } catch (const json::exception& e) {  // a value of the wrong type deeper in a shard (hand-edited)
+    throw UsageError(fmt::format("a shard's content is malformed: {}", e.what()));
+  }
+  write_output(a.out, text);
+}
+
+/// The merged result as the text to write (the run's JSON, its table or its CSV).
+std::string merged_text(const std::vector<json>& shards, const MergeArgs& a, bool evaluation) {
   std::string text;
   if (evaluation) {
     const json report = merge_evaluations(shards, a.shards);
@@ -115,7 +146,7 @@ void run(const MergeArgs& a) {
     if (a.format == "csv") sensitivity::write_sweep_csv(sweep, csv);
     text = a.format == "json" ? sweep.dump(2) + "\n" : csv.str();
   }
-  write_output(a.out, text);
+  return text;
 }
 
 }  // namespace

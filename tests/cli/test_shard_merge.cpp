@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 
 #include "support/run_cli.hpp"
@@ -169,6 +170,25 @@ TEST_F(ShardMerge, BadShardsExitTwoWithOneLine) {
   expect_bad("merge '" + dir->file("plain.json") + "'", "not a shard of pcdist evaluate or sensitivity --shard");
   expect_bad("merge '" + s1 + "' '" + s2 + "' --format xml", "--format must be json, table or csv");
   expect_bad("merge '" + s1 + "' '" + s2 + "' --format csv", "--format csv does not apply to pcdist evaluate shards");
+  // well-formed JSON that is not a whole shard (hand-edited): exit 2 naming the file and the key
+  const auto edited = [&](const std::string& name, const std::function<void(json&)>& edit) {
+    json j = json::parse(slurp(s2));
+    edit(j);
+    std::ofstream(dir->file(name)) << j.dump();
+    return "merge '" + s1 + "' '" + dir->file(name) + "'";
+  };
+  expect_bad(edited("noshard.json", [](json& j) { j.erase("shard"); }), "noshard.json: a shard needs \"shard\"");
+  expect_bad(edited("noindex.json", [](json& j) { j["shard"]["index"] = "2"; }), "noindex.json: a shard needs \"index\"");
+  expect_bad(edited("noscans.json", [](json& j) { j.erase("scans"); }), "noscans.json: a shard needs \"scans\"");
+  expect_bad(edited("noname.json", [](json& j) { j["scans"][0].erase("name"); }), "noname.json: a shard needs \"name\"");
+  {  // a whole one-shard run whose header holds a value of the wrong type
+    json j = json::parse(slurp(s2));
+    j["shard"] = {{"index", 1}, {"count", 1}};
+    j["data_set_scans"] = j["scans"].size();
+    j["header"]["bootstrap"] = "many";
+    std::ofstream(dir->file("badvalue.json")) << j.dump();
+  }
+  expect_bad("merge '" + dir->file("badvalue.json") + "'", "a shard's content is malformed");
 }
 
 // A sensitivity sweep in 2 shards: the merged JSON is the unsharded one but for timings and provenance, the
