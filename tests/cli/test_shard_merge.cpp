@@ -6,6 +6,7 @@
 #include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <sys/wait.h>
 
 #include "support/run_cli.hpp"
 
@@ -135,6 +136,27 @@ TEST_F(ShardMerge, GnuParallelRunsTwoShards) {
 
 // scripts/slurm/evaluate.sbatch as two array tasks would run it (the SLURM_* variables set by hand; no
 // Slurm here), then merge: the unsharded result.
+// parallel_evaluate.sh's own usage errors: exit 2 with the reason, before any shard runs.
+TEST_F(ShardMerge, ParallelScriptUsageErrorsExitTwo) {
+  const std::string script = std::string("bash '") + PCDIST_SOURCE_DIR + "/scripts/parallel_evaluate.sh' ";
+  const auto expect_usage = [&](const std::string& args, const std::string& reason) {
+    const std::string log = dir->file("usage.log");
+    const int status = std::system((script + args + " >'" + log + "' 2>&1").c_str());
+    ASSERT_TRUE(WIFEXITED(status)) << args;
+    EXPECT_EQ(WEXITSTATUS(status), 2) << args;
+    const std::string err = slurp(log);
+    EXPECT_NE(err.find(reason), std::string::npos) << args << "\n" << err;
+    EXPECT_NE(err.find("usage: parallel_evaluate.sh"), std::string::npos) << err;
+  };
+  const std::string out = " --out '" + dir->file("never.json") + "'";
+  expect_usage("--shards 0" + out + " -- " + data, "--shards must be a count >= 1, got '0'");
+  expect_usage("--shards two" + out + " -- " + data, "--shards must be a count >= 1, got 'two'");
+  expect_usage("--shards 2 -- " + data, "--out RESULT.json is required");
+  expect_usage("--shards 2" + out, "no pcdist evaluate options after --");
+  expect_usage("--bogus 1", "unknown option --bogus");
+  EXPECT_FALSE(std::filesystem::exists(dir->file("never.json.shards")));
+}
+
 TEST_F(ShardMerge, SlurmArrayScriptWritesTheShards) {
   const std::string out = dir->file("slurm.json");
   for (int task = 1; task <= 2; ++task) {
