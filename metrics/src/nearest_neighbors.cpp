@@ -171,15 +171,24 @@ struct CloudAdaptor {
 using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, CloudAdaptor>,
                                                    CloudAdaptor, 3, std::uint32_t>;
 
-/// Nearest point of `reference` for every query point; `threads` receives the OpenMP team size.
+/// A kd-tree over a reference cloud (leaves of 16 points).
+struct ReferenceTree {
+  CloudAdaptor adaptor;
+  KdTree tree;
+  explicit ReferenceTree(const Cloud& reference)
+      : adaptor{reference}, tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16)) {
+    tree.buildIndex();
+  }
+  ReferenceTree(const ReferenceTree&) = delete;  // the tree points into adaptor
+  ReferenceTree& operator=(const ReferenceTree&) = delete;
+};
+
+/// Nearest point of the tree's reference for every query point; `threads` receives the OpenMP team size.
 /// The queries run in Morton order, so consecutive searches walk the same tree nodes (in cache):
 /// 20 % less time at 131072 points than the input order of a random subset (2026-12-18).
-std::vector<std::int32_t> kd_tree_search(const Cloud& query, const Cloud& reference, int& threads) {
-  CloudAdaptor adaptor{reference};
-  KdTree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
-  tree.buildIndex();
-  const std::vector<std::int32_t> order =
-      morton::MortonCloud::rows_of(morton::MortonCloud::sorted_keys(query, morton::MortonGrid(query, reference)));
+std::vector<std::int32_t> kd_tree_search(const Cloud& query, const ReferenceTree& reference, int& threads) {
+  const std::vector<std::int32_t> order = morton::MortonCloud::rows_of(
+      morton::MortonCloud::sorted_keys(query, morton::MortonGrid(query, reference.adaptor.cloud)));
   std::vector<std::int32_t> index(query.rows());
 #pragma omp parallel
   {
@@ -191,7 +200,7 @@ std::vector<std::int32_t> kd_tree_search(const Cloud& query, const Cloud& refere
       std::uint32_t nearest = 0;
       float dist = 0.0f;
       const float point[3] = {query(i, 0), query(i, 1), query(i, 2)};
-      tree.knnSearch(point, 1, &nearest, &dist);
+      reference.tree.knnSearch(point, 1, &nearest, &dist);
       index[i] = static_cast<std::int32_t>(nearest);
     }
   }
@@ -223,7 +232,7 @@ NearestNeighbors nearest_neighbors(const Cloud& query, const Cloud& reference, N
   if (use_brute_force(query, reference, search)) {
     threads = brute_force(query, reference, index, nullptr);
   } else {
-    index = kd_tree_search(query, reference, threads);
+    index = kd_tree_search(query, ReferenceTree(reference), threads);
   }
   NearestNeighbors nn = with_distances(std::move(index), query, reference);
   nn.threads = threads;
@@ -239,9 +248,18 @@ BidirectionalNeighbors bidirectional_nearest_neighbors(const Cloud& x, const Clo
     result.y_to_x = with_distances(std::move(backward), y, x);
     result.x_to_y.threads = result.y_to_x.threads = threads;
   } else {
+    // both trees at once (each build is serial: 10-17 ms at 131072 points)
+    std::unique_ptr<ReferenceTree> x_tree, y_tree;
+#pragma omp parallel sections
+    {
+#pragma omp section
+      y_tree = std::make_unique<ReferenceTree>(y);
+#pragma omp section
+      x_tree = std::make_unique<ReferenceTree>(x);
+    }
     int forward_threads = 1, backward_threads = 1;
-    result.x_to_y = with_distances(kd_tree_search(x, y, forward_threads), x, y);
-    result.y_to_x = with_distances(kd_tree_search(y, x, backward_threads), y, x);
+    result.x_to_y = with_distances(kd_tree_search(x, *y_tree, forward_threads), x, y);
+    result.y_to_x = with_distances(kd_tree_search(y, *x_tree, backward_threads), y, x);
     result.x_to_y.threads = forward_threads;
     result.y_to_x.threads = backward_threads;
   }
