@@ -27,7 +27,7 @@ set_source_files_properties(src/auction_emd.cpp PROPERTIES COMPILE_OPTIONS -ffp-
 include(CheckCXXCompilerFlag)
 check_cxx_compiler_flag(-mprefer-vector-width=512 PCDIST_HAS_PREFER_VECTOR_WIDTH)
 if(PCDIST_HAS_PREFER_VECTOR_WIDTH)
-  set_source_files_properties(src/sinkhorn.cpp PROPERTIES COMPILE_OPTIONS -mprefer-vector-width=512)
+  set_source_files_properties(src/sinkhorn.cpp src/sinkhorn_multiscale.cpp PROPERTIES COMPILE_OPTIONS -mprefer-vector-width=512)
 endif()
 
 # pcdist::metrics_json — JSON views of the metric specs (params, options) for callers that write JSON.

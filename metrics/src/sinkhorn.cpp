@@ -14,6 +14,7 @@
 
 #include "pcdist/metrics/validation.hpp"
 #include "sinkhorn_kernel.hpp"
+#include "sinkhorn_multiscale.hpp"
 
 // Implementation notes
 // --------------------
@@ -40,6 +41,19 @@
 //   floor just below), hence the tolerance condition; for eps' < 1e-3 the exponents reach 1/eps' > 1e3
 //   and float rounding of them (~1e-4 absolute) would become visible. eps' below 1e-12 is refused: the
 //   exponents would leave the range of the vectorised 2^x (and Sinkhorn would need ~1/eps' iterations).
+// * Solvers. dense evaluates every kernel entry in every soft-min; multiscale (sinkhorn_multiscale.hpp)
+//   sorts both clouds into voxel cells, anneals on the cell centroids while eps > 4 x the target, and
+//   then sums each row only over the cell blocks whose log-plan bound is >= -20 eps. Both run the same
+//   iteration (annealing, over-relaxation, stopping rule) through the operators below, so they stop
+//   at the same marginal error. automatic = multiscale from kSinkhornMultiscaleMinPoints = 8192 points:
+//   measured 2026-12-18 (2 threads on a shared 2-core machine, default eps), 4096 points: scan pair
+//   2.90 s multiscale vs 3.16 s dense, uniform 4.17 vs 4.18 s (a tie); 8192: scan 2.41 vs 4.47 s,
+//   uniform 1.70 vs 7.25 s; 1024: dense wins (0.08 vs 0.15 s uniform). On the simulated street scans the
+//   default eps (42 m^2, blur 6.5 m on a 200 m x 37 m box whose points crowd around the sensor) keeps
+//   ~95 % of the blocks: the entropic plan itself is that wide (at the dense optimum 93 % of the entries
+//   have f_i + g_j - C_ij >= -20 eps, 72 % >= -5 eps), so truncation cannot make it sparse there and
+//   the measured gain on scans is not from sparsity (not analysed further; wall times on the shared
+//   machine varied by up to 2x between runs). Uniform clouds keep ~27 % of the entries at 8192.
 // * Determinism. Every potential entry is computed by one thread from a full row; the only
 //   reductions (marginal error, value, dual objective) are serial sums over per-row results, so the
 //   result does not depend on the thread count.
@@ -71,6 +85,17 @@ void validate_options(const SinkhornOptions& o) {
         fmt::format("{}: max_iterations must be > 0, got {}", kFunction, o.max_iterations));
   }
   require_positive(o.tolerance, kFunction, "tolerance");
+  if (o.solver != SinkhornSolver::automatic && o.solver != SinkhornSolver::dense &&
+      o.solver != SinkhornSolver::multiscale) {
+    throw std::invalid_argument(fmt::format("{}: solver must be automatic, dense or multiscale, got the value {}",
+                                            kFunction, static_cast<int>(o.solver)));
+  }
+}
+
+/// automatic: dense below kSinkhornMultiscaleMinPoints points (the larger cloud), multiscale from there.
+SinkhornSolver resolved_solver(SinkhornSolver requested, Eigen::Index n, Eigen::Index m) {
+  if (requested != SinkhornSolver::automatic) return requested;
+  return std::max(n, m) >= kSinkhornMultiscaleMinPoints ? SinkhornSolver::multiscale : SinkhornSolver::dense;
 }
 
 /// A view of a cloud in normalised coordinates (structure of arrays).
@@ -186,21 +211,37 @@ struct PairSolution {
   bool converged = false;
 };
 
+/// The dense soft-min operators of one pair: every kernel entry, every call (O(n m)).
 template <class T>
-PairSolution solve_pair(const Points<T>& px, const Points<T>& py, double eps,
-                        const SinkhornOptions& o) {
+class DenseOperator {
+ public:
+  DenseOperator(const Points<T>& x, const Points<T>& y) : x_(x), y_(y) {}
+  /// g_j = softmin over X of f, for every y_j (the column update)
+  void softmin_y(const std::vector<double>& f, double e, std::vector<double>& g) { softmin(y_, x_, f, e, g, &to_y_); }
+  /// f_i = softmin over Y of g, for every x_i (self problems: Y = X, g = f)
+  void softmin_x(const std::vector<double>& g, double e, std::vector<double>& f) { softmin(x_, y_, g, e, f, &to_x_); }
+
+ private:
+  Points<T> x_, y_;
+  SoftminMemory<T> to_y_, to_x_;  // the two directions; used from the second call at the same eps
+};
+
+/// Sinkhorn with the operators of `op` (DenseOperator or detail::MultiscaleOperator) from the
+/// potentials (f, g) through the annealing `stages` (one iteration each) to the target eps.
+template <class Op>
+PairSolution solve_pair(Op& op, std::vector<double> f, std::vector<double> g, const std::vector<double>& stages,
+                        double eps, const SinkhornOptions& o) {
   PairSolution s;
-  s.f.assign(static_cast<std::size_t>(px.size), 0.0);
-  s.g.assign(static_cast<std::size_t>(py.size), 0.0);
+  s.f = std::move(f);
+  s.g = std::move(g);
   std::vector<double> g_new(s.g.size()), f_new(s.f.size());
-  SoftminMemory<T> to_y, to_x;  // the two directions: rows of Y (g) and rows of X (f)
-  for (double e : annealing_schedule(eps, o)) {
-    softmin(py, px, s.f, e, s.g);
-    softmin(px, py, s.g, e, s.f);
+  for (double e : stages) {
+    op.softmin_y(s.f, e, s.g);
+    op.softmin_x(s.g, e, s.f);
     ++s.iterations;
   }
-  softmin(py, px, s.f, eps, s.g, &to_y);
-  softmin(px, py, s.g, eps, s.f, &to_x);
+  op.softmin_y(s.f, eps, s.g);
+  op.softmin_x(s.g, eps, s.f);
   ++s.iterations;
   // Over-relaxed Sinkhorn at the target eps: f <- f + w (softmin(g) - f), likewise g (Thibault,
   // Chizat, Dossal, Papadakis 2021; Lehmann, von Renesse, Sambale, Uschmajew 2021). The first
@@ -213,7 +254,7 @@ PairSolution solve_pair(const Points<T>& px, const Points<T>& py, double eps,
   double omega = 1.0, probe_error = 0.0, best_error = std::numeric_limits<double>::infinity();
   bool pure = true;  // f == softmin(g) exactly
   for (int k = 1;; ++k) {
-    softmin(py, px, s.f, eps, g_new, &to_y);  // also tells the column marginal of (f, g)
+    op.softmin_y(s.f, eps, g_new);  // also tells the column marginal of (f, g)
     s.error = marginal_error(s.g, g_new, eps);
     if (pure && s.error <= o.tolerance) {
       s.converged = true;
@@ -230,12 +271,12 @@ PairSolution solve_pair(const Points<T>& px, const Points<T>& py, double eps,
     // Relax only while far from the tolerance; the last steps are plain.
     const double w = s.error > 10.0 * o.tolerance ? omega : 1.0;
     for (std::size_t j = 0; j < s.g.size(); ++j) s.g[j] += w * (g_new[j] - s.g[j]);
-    softmin(px, py, s.g, eps, f_new, &to_x);
+    op.softmin_x(s.g, eps, f_new);
     for (std::size_t i = 0; i < s.f.size(); ++i) s.f[i] += w * (f_new[i] - s.f[i]);
     pure = w == 1.0;
     ++s.iterations;
   }
-  if (!pure) softmin(px, py, s.g, eps, s.f, &to_x);  // budget exhausted while relaxed: rows exact again
+  if (!pure) op.softmin_x(s.g, eps, s.f);  // budget exhausted while relaxed: rows exact again
   return s;
 }
 
@@ -248,23 +289,24 @@ struct SelfSolution {
 };
 
 /// OT_eps(X, X) by the symmetric averaged iteration f <- (f + softmin(f)) / 2 (Feydy et al. 2019).
-template <class T>
-SelfSolution solve_self(const Points<T>& p, double eps, const SinkhornOptions& o) {
+/// `op` holds the operators of the pair (X, X); f starts the iteration, `stages` are the annealing stages.
+template <class Op>
+SelfSolution solve_self(Op& op, std::vector<double> f, const std::vector<double>& stages, double eps,
+                        const SinkhornOptions& o) {
   SelfSolution s;
-  const auto n = static_cast<std::size_t>(p.size);
-  s.f.assign(n, 0.0);
+  const auto n = f.size();
+  s.f = std::move(f);
   std::vector<double> t(n);
   auto average = [&] {
     for (std::size_t i = 0; i < n; ++i) s.f[i] = 0.5 * (s.f[i] + t[i]);
   };
-  for (double e : annealing_schedule(eps, o)) {
-    softmin(p, p, s.f, e, t);
+  for (double e : stages) {
+    op.softmin_x(s.f, e, t);
     average();
     ++s.iterations;
   }
-  SoftminMemory<T> memory;
   for (int k = 0;; ++k) {
-    softmin(p, p, s.f, eps, t, &memory);
+    op.softmin_x(s.f, eps, t);
     s.error = marginal_error(s.f, t, eps);  // row (= column) marginal error of the plan (f, f)
     if (s.error <= o.tolerance) {
       s.converged = true;
@@ -310,7 +352,7 @@ std::vector<detail::Moments> soft_moments_all(const Points<T>& p, const Points<T
 
 template <class T>
 SinkhornResult solve(const Cloud& x, const Cloud& y, const double centre[3], double scale, double eps_abs,
-                     const SinkhornOptions& o) {
+                     const SinkhornOptions& o, SinkhornSolver solver) {
   const double inv_scale = 1.0 / scale;
   const double scale2 = scale * scale;
   const double eps = eps_abs / scale2;  // normalised
@@ -321,13 +363,35 @@ SinkhornResult solve(const Cloud& x, const Cloud& y, const double centre[3], dou
 
   SinkhornResult r;
   r.epsilon = eps_abs;
-  PairSolution pair = solve_pair(px, py, eps, o);
+  r.solver = solver;
+  const std::vector<double> stages = annealing_schedule(eps, o);
+  const bool multiscale = solver == SinkhornSolver::multiscale;
+  // Everything below is in the input order of X and Y; the multiscale operators work in their
+  // voxel-sorted order and convert at the end.
+  PairSolution pair;
+  std::vector<detail::Moments> xy;
+  if (multiscale) {
+    const detail::CloudView<T> vx{px.x, px.y, px.z, px.size}, vy{py.x, py.y, py.z, py.size};
+    detail::MultiscaleOperator<T> op(vx, &vy, eps);
+    std::vector<double> f, g;
+    int coarse_iterations = 0;
+    const std::vector<double> fine = op.warm_start(stages, f, g, coarse_iterations);
+    pair = solve_pair(op, std::move(f), std::move(g), fine, eps, o);
+    pair.iterations += coarse_iterations;
+    xy = op.x_to_original(op.moments_x(pair.g, eps, &r.threads));
+    r.kernel_fraction = op.kernel_fraction();
+    pair.f = op.x_to_original(pair.f);
+    pair.g = op.y_to_original(pair.g);
+  } else {
+    DenseOperator<T> op(px, py);
+    pair = solve_pair(op, std::vector<double>(n, 0.0), std::vector<double>(m, 0.0), stages, eps, o);
+    // Plan rows: P_ij = (1/n) softmax_j(g_j/eps - C_ij/eps), i.e. the plan of (f, g) with f = softmin(g).
+    xy = soft_moments_all(px, py, pair.g, eps, &r.threads);
+  }
   r.iterations = pair.iterations;
   r.marginal_error = pair.error;
   bool converged = pair.converged;
 
-  // Plan rows: P_ij = (1/n) softmax_j(g_j/eps - C_ij/eps), i.e. the plan of (f, g) with f = softmin(g).
-  const auto xy = soft_moments_all(px, py, pair.g, eps, &r.threads);
   double value = 0.0, mean_f = 0.0, mean_g = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     value += xy[i].cost;
@@ -338,15 +402,32 @@ SinkhornResult solve(const Cloud& x, const Cloud& y, const double centre[3], dou
   // Row marginals are exact, so <P, 1> = 1 and the dual objective is <a, f> + <b, g>.
   r.regularized_value = scale2 * (mean_f / static_cast<double>(n) + mean_g / static_cast<double>(m));
 
+  // OT_eps(P, P) for the debiased divergence, with the plan's moments when the gradient needs them.
+  auto self_problem = [&](const Points<T>& p, bool want_moments, std::vector<detail::Moments>* moments) {
+    if (multiscale) {
+      const detail::CloudView<T> v{p.x, p.y, p.z, p.size};
+      detail::MultiscaleOperator<T> op(v, nullptr, eps);
+      std::vector<double> f, unused;
+      int coarse_iterations = 0;
+      const std::vector<double> fine = op.warm_start(stages, f, unused, coarse_iterations);
+      SelfSolution self = solve_self(op, std::move(f), fine, eps, o);
+      self.iterations += coarse_iterations;
+      if (want_moments) *moments = op.x_to_original(op.moments_x(self.f, eps));
+      return self;
+    }
+    DenseOperator<T> op(p, p);
+    SelfSolution self = solve_self(op, std::vector<double>(static_cast<std::size_t>(p.size), 0.0), stages, eps, o);
+    if (want_moments) *moments = soft_moments_all(p, p, self.f, eps);
+    return self;
+  };
   std::vector<detail::Moments> xx;
   if (o.debiased) {
-    const SelfSolution self_x = solve_self(px, eps, o);
-    const SelfSolution self_y = solve_self(py, eps, o);
+    const SelfSolution self_x = self_problem(px, o.compute_gradient, &xx);
+    const SelfSolution self_y = self_problem(py, false, nullptr);
     r.iterations += self_x.iterations + self_y.iterations;
     r.marginal_error = std::max({r.marginal_error, self_x.error, self_y.error});
     converged = converged && self_x.converged && self_y.converged;
     r.divergence = r.regularized_value - 0.5 * scale2 * (self_x.objective + self_y.objective);
-    if (o.compute_gradient) xx = soft_moments_all(px, px, self_x.f, eps);
   }
   r.status = converged ? Status::converged : Status::max_iterations;
 
@@ -374,6 +455,15 @@ SinkhornResult solve(const Cloud& x, const Cloud& y, const double centre[3], dou
 
 }  // namespace
 
+const char* to_string(SinkhornSolver solver) {
+  switch (solver) {
+    case SinkhornSolver::automatic: return "automatic";
+    case SinkhornSolver::dense: return "dense";
+    case SinkhornSolver::multiscale: return "multiscale";
+  }
+  return "unknown";
+}
+
 SinkhornResult sinkhorn(const Cloud& x, const Cloud& y, const SinkhornOptions& options) {
   require_valid_pair(x, y, kFunction);
   validate_options(options);
@@ -391,9 +481,11 @@ SinkhornResult sinkhorn(const Cloud& x, const Cloud& y, const SinkhornOptions& o
                              ? options.epsilon
                              : std::max(options.relative_epsilon * extent2, std::numeric_limits<double>::min());
 
+  const SinkhornSolver solver = resolved_solver(options.solver, x.rows(), y.rows());
   if (!(extent2 > 0.0)) {  // every point identical: C = 0, P = a b^T, everything is 0
     SinkhornResult r;
     r.epsilon = eps_abs;
+    r.solver = solver;
     if (options.compute_gradient) r.gradient = CloudGradient::Zero(x.rows(), 3);
     if (options.keep_potentials) {
       r.f = Eigen::VectorXd::Zero(x.rows());
@@ -412,14 +504,25 @@ SinkhornResult sinkhorn(const Cloud& x, const Cloud& y, const SinkhornOptions& o
         kFunction, eps_abs, relative, extent2, kMinRelativeEpsilon));
   }
   if (relative >= kFloatMinEpsilon && options.tolerance >= kFloatMinTolerance) {
-    return solve<float>(x, y, centre, scale, eps_abs, options);
+    return solve<float>(x, y, centre, scale, eps_abs, options, solver);
   }
-  return solve<double>(x, y, centre, scale, eps_abs, options);
+  return solve<double>(x, y, centre, scale, eps_abs, options, solver);
 }
 
 }  // namespace pcdist::metrics
 
 namespace pcdist::metrics {
+namespace {
+
+SinkhornSolver solver_from_word(const std::string& word) {
+  if (word == "dense") return SinkhornSolver::dense;
+  if (word == "multiscale") return SinkhornSolver::multiscale;
+  if (word == "automatic") return SinkhornSolver::automatic;
+  throw std::invalid_argument(
+      fmt::format("pcdist::metrics::sinkhorn_spec: solver must be automatic, dense or multiscale, got '{}'", word));
+}
+
+}  // namespace
 
 MetricSpec sinkhorn_spec() {
   MetricSpec s;
@@ -443,6 +546,11 @@ MetricSpec sinkhorn_spec() {
        .help = "report the debiased divergence S_eps (0 for X = Y)"},
       {.name = "regularized", .cli_flag = "regularized", .type = OptionType::boolean, .default_value = false,
        .help = "report OT_eps (the value whose gradient is returned) instead of <P_eps, C>"},
+      {.name = "solver", .cli_flag = "sinkhorn-solver", .type = OptionType::choice,
+       .default_value = std::string("automatic"),
+       .help = "dense (all n x m kernel entries), multiscale (truncated cell blocks), automatic (multiscale from "
+               "8192 points)",
+       .choices = {"automatic", "dense", "multiscale"}},
   };
   s.evaluator = [](const Cloud& x, const Cloud& y, const MetricOptions& o, GradientRequest g) {
     SinkhornOptions so;
@@ -451,6 +559,7 @@ MetricSpec sinkhorn_spec() {
     so.max_iterations = static_cast<int>(o.integer("max_iterations"));
     so.tolerance = o.real("tolerance");
     so.debiased = o.boolean("debiased");
+    so.solver = solver_from_word(o.word("solver"));
     so.compute_gradient = g.x;
     const bool regularized = o.boolean("regularized");
     const auto r = sinkhorn(x, y, so);
@@ -461,6 +570,7 @@ MetricSpec sinkhorn_spec() {
       // OT_eps and S_eps are symmetric in (X, Y): d/dY is d/dX of the swapped problem at the same epsilon
       SinkhornOptions swapped = so;
       swapped.epsilon = r.epsilon;
+      swapped.solver = r.solver;
       swapped.compute_gradient = true;
       auto ry = sinkhorn(y, x, swapped);
       out.gradient_y = std::move(ry.gradient);
@@ -475,6 +585,8 @@ MetricSpec sinkhorn_spec() {
                   {"regularized", regularized},
                   {"cost", std::string("squared_euclidean")},
                   {"iterations", std::int64_t{r.iterations}},
+                  {"solver", std::string(to_string(r.solver))},
+                  {"kernel_fraction", r.kernel_fraction},
                   {"marginal_error", r.marginal_error},
                   {"transport_value", r.value},
                   {"regularized_value", r.regularized_value}};

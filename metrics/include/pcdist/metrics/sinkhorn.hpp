@@ -10,6 +10,20 @@
 
 namespace pcdist::metrics {
 
+/// How the soft-min passes are evaluated (sinkhorn_multiscale.hpp). Both solve the same problem to the
+/// same tolerance; they differ only in which kernel entries they evaluate.
+enum class SinkhornSolver {
+  automatic,   ///< dense below kSinkhornMultiscaleMinPoints points (max(n, m)), multiscale from there on
+  dense,       ///< every entry of the n x m kernel, every iteration: O(n m) per iteration
+  multiscale,  ///< voxel-cell clustering, coarse annealing, then a block-sparse kernel truncated at e^-tau
+};
+
+/// automatic switches to multiscale at max(n, m) >= this (measured, sinkhorn.cpp: the crossover).
+inline constexpr long kSinkhornMultiscaleMinPoints = 8192;
+
+/// "automatic", "dense", "multiscale".
+const char* to_string(SinkhornSolver solver);
+
 struct SinkhornOptions {
   /// Absolute regulariser eps in squared-distance units; 0 = relative_epsilon * extent^2, where
   /// extent is the diagonal of the bounding box of X union Y (so the default is scale-free).
@@ -24,6 +38,7 @@ struct SinkhornOptions {
   bool debiased = false;         ///< also compute the debiased divergence S_eps
   bool compute_gradient = false; ///< gradient of regularized_value (or of divergence when debiased)
   bool keep_potentials = false;  ///< fill f and g
+  SinkhornSolver solver = SinkhornSolver::automatic;
 };
 
 struct SinkhornResult {
@@ -35,6 +50,10 @@ struct SinkhornResult {
   Status status = Status::converged;
   int iterations = 0;              ///< Sinkhorn iterations, all stages together
   int threads = 1;                 ///< OpenMP threads of the X-Y plan pass (1 below the parallel cut-off)
+  SinkhornSolver solver = SinkhornSolver::dense;  ///< the solver that ran (never automatic)
+  /// Fraction of the n x m kernel entries the X-Y plan pass evaluated (1 for dense; multiscale: the
+  /// kept cell blocks at the target eps).
+  double kernel_fraction = 1.0;
   Eigen::VectorXd f, g;            ///< dual potentials (keep_potentials)
   CloudGradient gradient;          ///< row i: 2 sum_j P_ij (x_i - y_j) (minus the X-X term when debiased)
 };
@@ -53,6 +72,10 @@ struct SinkhornResult {
 ///   iterations counts annealing stages and target iterations (plus both self problems when debiased);
 ///   status is max_iterations when the marginal error is above tolerance after max_iterations
 ///   target iterations (of any of the solves).
+///   solver multiscale (automatic from kSinkhornMultiscaleMinPoints points): the same problem and
+///   tolerance, but every soft-min runs only over the cell blocks whose log-plan bound
+///   f_a + g_b - min C_ab >= -tau eps (tau = 20; the neglected mass of a row is <= e^-tau of it);
+///   see sinkhorn_multiscale.hpp.
 /// @throws std::invalid_argument on empty clouds, NaN/Inf, epsilon < 0 or non-finite,
 ///   relative_epsilon <= 0, scaling_factor outside (0, 1), max_iterations <= 0, tolerance <= 0
 /// @note log-domain updates, O(n + m) memory (C never stored), O(n m) per iteration, OpenMP over
@@ -64,7 +87,7 @@ struct SinkhornResult {
 SinkhornResult sinkhorn(const Cloud& x, const Cloud& y, const SinkhornOptions& options = {});
 
 /// The metric_spec.hpp description of this metric (one entry of metric_specs()).
-/// sinkhorn: options epsilon, relative_epsilon, max_iterations, tolerance, debiased, regularized;
+/// sinkhorn: options epsilon, relative_epsilon, max_iterations, tolerance, debiased, regularized, solver;
 /// gradient_y by the solve with X and Y swapped at the same absolute epsilon.
 MetricSpec sinkhorn_spec();
 

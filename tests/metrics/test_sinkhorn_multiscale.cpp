@@ -1,0 +1,188 @@
+// Tests for the multiscale Sinkhorn solver (SinkhornSolver::multiscale): the oracle is the dense
+// solver of the same library at the same options (same eps, tolerance, uniform weights). Both stop at
+// the same L1 marginal error, so they agree to what that tolerance allows plus the truncation
+// (<= e^-20 of each row's mass); the contract is 1e-3 relative on the value.
+
+// GCC 12 reports false -Wmaybe-uninitialized inside Eigen's AVX-512 reductions.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+#include "pcdist/lidar/sensor.hpp"
+#include "pcdist/lidar/simulator.hpp"
+#include "pcdist/metrics/metric_spec.hpp"
+#include "pcdist/metrics/sinkhorn.hpp"
+#include "support/clouds.hpp"
+
+namespace {
+
+using pcdist::Cloud;
+using pcdist::metrics::sinkhorn;
+using pcdist::metrics::SinkhornOptions;
+using pcdist::metrics::SinkhornResult;
+using pcdist::metrics::SinkhornSolver;
+using pcdist::metrics::Status;
+using pcdist::testing::uniform_cloud;
+
+/// A seeded random subset of n points of a simulated HDL-64E street scan (metres, not normalised).
+Cloud scan_points(std::uint64_t seed, Eigen::Index n) {
+  static const auto a = pcdist::lidar::simulate_street(pcdist::lidar::hdl64_sensor(), 3).points;
+  static const auto b = pcdist::lidar::simulate_street(pcdist::lidar::hdl64_sensor(), 4).points;
+  const Cloud& c = seed % 2 == 1 ? a : b;
+  std::mt19937_64 rng(seed);
+  Cloud out(n, 3);
+  for (Eigen::Index i = 0; i < n; ++i) out.row(i) = c.row(static_cast<Eigen::Index>(rng() % static_cast<std::uint64_t>(c.rows())));
+  return out;
+}
+
+SinkhornOptions with_solver(SinkhornSolver solver) {
+  SinkhornOptions o;
+  o.solver = solver;
+  return o;
+}
+
+double relative(double a, double b) { return std::abs(a - b) / std::abs(b); }
+
+/// Relative L2 (Frobenius) difference of two gradients.
+double gradient_difference(const SinkhornResult& a, const SinkhornResult& b) {
+  return (a.gradient.cast<double>() - b.gradient.cast<double>()).norm() / b.gradient.cast<double>().norm();
+}
+
+struct Case {
+  std::string input;  // "uniform" or "scan"
+  Eigen::Index n;
+};
+
+class SinkhornMultiscaleVsDense : public ::testing::TestWithParam<Case> {};
+
+// value, regularized_value and the gradient against the dense solver; measured differences (this
+// machine, 2026-12-18) are printed by the test and stated in the report of the change.
+TEST_P(SinkhornMultiscaleVsDense, MatchesDense) {
+  const Case c = GetParam();
+  const Cloud x = c.input == "scan" ? scan_points(11, c.n) : uniform_cloud(c.n, 21);
+  const Cloud y = c.input == "scan" ? scan_points(12, c.n + c.n / 8) : uniform_cloud(c.n + c.n / 8, 22);
+  SinkhornOptions o = with_solver(SinkhornSolver::dense);
+  o.compute_gradient = true;
+  const SinkhornResult dense = sinkhorn(x, y, o);
+  o.solver = SinkhornSolver::multiscale;
+  const SinkhornResult ms = sinkhorn(x, y, o);
+  ASSERT_EQ(dense.status, Status::converged);
+  ASSERT_EQ(ms.status, Status::converged);
+  EXPECT_EQ(ms.solver, SinkhornSolver::multiscale);
+  EXPECT_EQ(dense.solver, SinkhornSolver::dense);
+  EXPECT_DOUBLE_EQ(ms.epsilon, dense.epsilon);
+  EXPECT_LE(ms.marginal_error, o.tolerance);
+  EXPECT_GT(ms.kernel_fraction, 0.0);
+  EXPECT_LE(ms.kernel_fraction, 1.0);
+  const double dv = relative(ms.value, dense.value), dr = relative(ms.regularized_value, dense.regularized_value);
+  const double dg = gradient_difference(ms, dense);
+  std::printf("  %s n=%ld: value %.9g vs %.9g (rel %.2e), regularized rel %.2e, gradient rel L2 %.2e, kept %.3f\n",
+              c.input.c_str(), static_cast<long>(c.n), ms.value, dense.value, dv, dr, dg, ms.kernel_fraction);
+  EXPECT_LT(dv, 1e-3);
+  EXPECT_LT(dr, 1e-3);
+  EXPECT_LT(dg, 1e-2);
+}
+
+INSTANTIATE_TEST_SUITE_P(Inputs, SinkhornMultiscaleVsDense,
+                         ::testing::Values(Case{"uniform", 1024}, Case{"uniform", 2048}, Case{"scan", 1024},
+                                           Case{"scan", 2048}),
+                         [](const auto& p) { return p.param.input + "_" + std::to_string(p.param.n); });
+
+TEST(SinkhornMultiscale, ThreadCountDoesNotChangeTheResult) {
+  const Cloud x = scan_points(13, 3000), y = scan_points(14, 2500);
+  SinkhornOptions o = with_solver(SinkhornSolver::multiscale);
+  o.compute_gradient = true;
+  o.keep_potentials = true;
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const SinkhornResult one = sinkhorn(x, y, o);
+  omp_set_num_threads(2);
+  const SinkhornResult two = sinkhorn(x, y, o);
+  omp_set_num_threads(before);
+  EXPECT_EQ(one.value, two.value);
+  EXPECT_EQ(one.regularized_value, two.regularized_value);
+  EXPECT_EQ(one.iterations, two.iterations);
+  EXPECT_TRUE(one.f == two.f);
+  EXPECT_TRUE(one.g == two.g);
+  EXPECT_TRUE(one.gradient == two.gradient);
+}
+
+TEST(SinkhornMultiscale, DebiasedDivergenceAndGradientMatchDense) {
+  const Cloud x = scan_points(15, 1500), y = scan_points(16, 1200);
+  SinkhornOptions o = with_solver(SinkhornSolver::dense);
+  o.debiased = true;
+  o.compute_gradient = true;
+  const SinkhornResult dense = sinkhorn(x, y, o);
+  o.solver = SinkhornSolver::multiscale;
+  const SinkhornResult ms = sinkhorn(x, y, o);
+  ASSERT_EQ(ms.status, Status::converged);
+  const double dd = relative(ms.divergence, dense.divergence), dg = gradient_difference(ms, dense);
+  std::printf("  debiased: divergence %.9g vs %.9g (rel %.2e), gradient rel L2 %.2e\n", ms.divergence,
+              dense.divergence, dd, dg);
+  EXPECT_LT(dd, 1e-3);
+  EXPECT_LT(dg, 1e-2);
+  EXPECT_EQ(ms.iterations > 0, true);
+}
+
+TEST(SinkhornMultiscale, DegenerateInputs) {
+  const SinkhornOptions o = with_solver(SinkhornSolver::multiscale);
+  // every point equal: the closed form (all zero), as the dense solver
+  const Cloud same = Cloud::Constant(50, 3, 2.5f);
+  const SinkhornResult r0 = sinkhorn(same, same, o);
+  EXPECT_EQ(r0.value, 0.0);
+  EXPECT_EQ(r0.iterations, 0);
+  EXPECT_EQ(r0.solver, SinkhornSolver::multiscale);
+  // one point against many, and tiny clouds with n != m: against dense
+  for (const auto& [n, m] : {std::pair<Eigen::Index, Eigen::Index>{1, 40}, {2, 3}, {40, 1}, {7, 300}}) {
+    const Cloud x = uniform_cloud(n, 31 + static_cast<std::uint64_t>(n)), y = uniform_cloud(m, 41 + static_cast<std::uint64_t>(m));
+    const SinkhornResult ms = sinkhorn(x, y, o);
+    const SinkhornResult dense = sinkhorn(x, y, with_solver(SinkhornSolver::dense));
+    ASSERT_EQ(ms.status, Status::converged) << n << " x " << m;
+    EXPECT_NEAR(ms.value, dense.value, 1e-3 * dense.value) << n << " x " << m;
+  }
+  // X = Y (a cloud against itself): dense and multiscale agree, debiased divergence ~ 0
+  const Cloud x = uniform_cloud(500, 51);
+  SinkhornOptions d = o;
+  d.debiased = true;
+  const SinkhornResult self = sinkhorn(x, x, d);
+  EXPECT_NEAR(self.divergence, 0.0, 1e-6 * self.regularized_value);
+}
+
+TEST(SinkhornMultiscale, AutomaticPicksBySize) {
+  const Cloud small = uniform_cloud(64, 61);
+  EXPECT_EQ(sinkhorn(small, small).solver, SinkhornSolver::dense);
+  EXPECT_STREQ(pcdist::metrics::to_string(SinkhornSolver::multiscale), "multiscale");
+}
+
+TEST(SinkhornMultiscale, BadOptionsNameTheFunctionAndReason) {
+  const Cloud x = uniform_cloud(20, 71);
+  SinkhornOptions o = with_solver(static_cast<SinkhornSolver>(7));
+  try {
+    sinkhorn(x, x, o);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("pcdist::metrics::sinkhorn"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("solver"), std::string::npos) << e.what();
+  }
+  o = with_solver(SinkhornSolver::multiscale);
+  o.scaling_factor = 1.0;
+  EXPECT_THROW(sinkhorn(x, x, o), std::invalid_argument);
+  // the spec's choice option refuses other words
+  const auto spec = pcdist::metrics::sinkhorn_spec();
+  EXPECT_THROW(spec.resolve({{"solver", std::string("sparse")}}), std::invalid_argument);
+  const auto resolved = spec.resolve({{"solver", std::string("multiscale")}});
+  const auto out = spec.evaluator(x, uniform_cloud(25, 72), resolved, {.x = true});
+  bool reported = false;
+  for (const auto& p : out.params)
+    if (p.name == "solver") reported = std::get<std::string>(p.value) == "multiscale";
+  EXPECT_TRUE(reported);
+}
+
+}  // namespace
