@@ -88,12 +88,32 @@ TEST_P(SinkhornMultiscaleVsDense, MatchesDense) {
   EXPECT_LT(dv, 1e-3);
   EXPECT_LT(dr, 1e-3);
   EXPECT_LT(dg, 1e-2);
+  // uniform clouds at the default eps: the truncation drops a large part of the kernel (measured 0.59
+  // at 1024, 0.48 at 2048); scans keep ~0.95 (their plan is that wide, sinkhorn.cpp)
+  if (c.input == "uniform") {
+    EXPECT_LT(ms.kernel_fraction, 0.7);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Inputs, SinkhornMultiscaleVsDense,
                          ::testing::Values(Case{"uniform", 1024}, Case{"uniform", 2048}, Case{"scan", 1024},
                                            Case{"scan", 2048}),
                          [](const auto& p) { return p.param.input + "_" + std::to_string(p.param.n); });
+
+// Without annealing the lists start from zero potentials (far from the optimum): the drift rule must
+// rebuild them until they cover the plan, and the result is dense's.
+TEST(SinkhornMultiscale, WithoutAnnealingMatchesDense) {
+  const Cloud x = uniform_cloud(600, 81), y = pcdist::testing::clustered_cloud(500, 82);
+  SinkhornOptions o = with_solver(SinkhornSolver::dense);
+  o.epsilon_scaling = false;
+  o.relative_epsilon = 1e-2;
+  const SinkhornResult dense = sinkhorn(x, y, o);
+  o.solver = SinkhornSolver::multiscale;
+  const SinkhornResult ms = sinkhorn(x, y, o);
+  ASSERT_EQ(ms.status, Status::converged);
+  EXPECT_LT(relative(ms.value, dense.value), 1e-4);
+  EXPECT_LT(relative(ms.regularized_value, dense.regularized_value), 1e-6);
+}
 
 TEST(SinkhornMultiscale, ThreadCountDoesNotChangeTheResult) {
   const Cloud x = scan_points(13, 3000), y = scan_points(14, 2500);
