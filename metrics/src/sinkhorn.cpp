@@ -45,15 +45,14 @@
 //   sorts both clouds into voxel cells, anneals on the cell centroids while eps > 4 x the target, and
 //   then sums each row only over the cell blocks whose log-plan bound is >= -20 eps. Both run the same
 //   iteration (annealing, over-relaxation, stopping rule) through the operators below, so they stop
-//   at the same marginal error. automatic = multiscale from kSinkhornMultiscaleMinPoints = 8192 points:
-//   measured 2026-12-18 (2 threads on a shared 2-core machine, default eps), 4096 points: scan pair
-//   2.90 s multiscale vs 3.16 s dense, uniform 4.17 vs 4.18 s (a tie); 8192: scan 2.41 vs 4.47 s,
-//   uniform 1.70 vs 7.25 s; 1024: dense wins (0.08 vs 0.15 s uniform). On the simulated street scans the
-//   default eps (42 m^2, blur 6.5 m on a 200 m x 37 m box whose points crowd around the sensor) keeps
-//   ~95 % of the blocks: the entropic plan itself is that wide (at the dense optimum 93 % of the entries
-//   have f_i + g_j - C_ij >= -20 eps, 72 % >= -5 eps), so truncation cannot make it sparse there and
-//   the measured gain on scans is not from sparsity (not analysed further; wall times on the shared
-//   machine varied by up to 2x between runs). Uniform clouds keep ~27 % of the entries at 8192.
+//   at the same marginal error. automatic = multiscale from kSinkhornMultiscaleMinPoints = 8192 points,
+//   the first size where it is not slower on either input (measured 2026-12-18, 2 threads, default eps,
+//   wall): 4096 uniform 0.60 s multiscale vs 0.55 s dense, scan pair 0.54 vs 0.49 s; 8192 uniform
+//   1.00 vs 2.07 s (29 % of the entries kept), scan 2.16 vs 2.28 s. On the simulated street scans the
+//   default eps (42 m^2, blur 6.5 m, on a 200 m x 37 m box whose points crowd around the sensor) keeps
+//   ~95 % of the entries: the entropic plan itself is that wide (at the dense optimum of 2048 points,
+//   93 % of the entries have f_i + g_j - C_ij >= -20 eps and 72 % >= -5 eps), so no truncation makes it
+//   sparse there and multiscale only matches dense; memory stays O(n + m + kept cell pairs).
 // * Determinism. Every potential entry is computed by one thread from a full row; the only
 //   reductions (marginal error, value, dual objective) are serial sums over per-row results, so the
 //   result does not depend on the thread count.

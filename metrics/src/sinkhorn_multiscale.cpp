@@ -150,6 +150,26 @@ std::vector<double> cell_max(const VoxelCloud<T>& c, const std::vector<double>& 
   return out;
 }
 
+/// The runs widened to whole SIMD vectors of `lanes` columns: lane_sum (sinkhorn_kernel.hpp) adds a
+/// run's last size % lanes terms one by one, each costing about a whole vector step, and runs here are
+/// a few dozen columns long. Each run grows at its end into the neighbouring columns (which only adds
+/// exact kernel entries) and runs that then touch or overlap merge; only a run that reaches the last
+/// column can keep a tail.
+std::vector<ColumnRange> padded_to_lanes(const std::vector<ColumnRange>& runs, long lanes, long columns) {
+  std::vector<ColumnRange> out;
+  out.reserve(runs.size());
+  for (ColumnRange r : runs) {
+    if (!out.empty() && r.begin <= out.back().end) {
+      r = {out.back().begin, std::max(r.end, out.back().end)};
+      out.pop_back();
+    }
+    const long length = (r.end - r.begin + lanes - 1) / lanes * lanes;
+    r.end = std::min(columns, r.begin + length);
+    out.push_back(r);
+  }
+  return out;
+}
+
 /// The kept column ranges of every row cell of `rows` against `cols` (header: the keep rule), from
 /// the row potential pr and the column potential pq at eps e.
 template <class T>
@@ -208,7 +228,7 @@ BlockLists build_lists(const VoxelCloud<T>& rows, const VoxelCloud<T>& cols, con
   for (long a = 0; a < rows.cells(); ++a) {
     lists.first.push_back(static_cast<long>(lists.ranges.size()));
     long length = 0;
-    for (const ColumnRange& range : local[a]) {
+    for (const ColumnRange& range : padded_to_lanes(local[a], static_cast<long>(64 / sizeof(T)), cols.size())) {
       lists.ranges.push_back(range);
       length += range.end - range.begin;
     }

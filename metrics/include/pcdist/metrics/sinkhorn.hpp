@@ -18,7 +18,8 @@ enum class SinkhornSolver {
   multiscale,  ///< voxel-cell clustering, coarse annealing, then a block-sparse kernel truncated at e^-tau
 };
 
-/// automatic switches to multiscale at max(n, m) >= this (measured, sinkhorn.cpp: the crossover).
+/// automatic switches to multiscale at max(n, m) >= this: the first size where it was not slower than
+/// dense on uniform clouds or lidar scans (measurements in sinkhorn.cpp).
 inline constexpr long kSinkhornMultiscaleMinPoints = 8192;
 
 /// "automatic", "dense", "multiscale".
