@@ -4,10 +4,11 @@
 //   default (cd, hd, swd, sgw): N = 256 .. 16384, 1 and 2 threads, random and patch inputs;
 //   emd, emd_gradient: to 8192, 1 thread (the auction is single-threaded);
 //   emd_exact: to 2048, 1 thread (Jonker-Volgenant, O(N^3)), no gradient family;
-//   sinkhorn (default eps, ~200 iterations of O(N^2)): random to 8192 with 1 thread and 4096 with 2,
+//   sinkhorn (default eps, ~200 iterations of O(N^2); the automatic solver, multiscale from 4096 points):
+//   random to 8192 with 1 thread and 4096 with 2,
 //   patch to 2048; sinkhorn_gradient random to 2048; sinkhorn_debiased_gradient random to 1024, 1 thread.
 //   whole scans (input `scan`, N = 8192 .. 131072, 1 repetition): cd, hd, swd, sgw with 1 and 2 threads,
-//   emd (and no gradient) with 1; sinkhorn (the automatic solver: multiscale from 8192 points) with 1 and 2
+//   emd (and no gradient) with 1; sinkhorn (the automatic solver: multiscale from 4096 points) with 1 and 2
 //   threads; not emd_exact (O(N^3)).
 //   build/bench/pcdist_bench --benchmark_filter='/scan/' (scripts/bench_scan.sh: times, peak memory, plot)
 // Counters: every numeric parameter the metric reports (bids, phases, epsilon, marginal_error, ...;

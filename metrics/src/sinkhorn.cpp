@@ -45,10 +45,12 @@
 //   sorts both clouds into voxel cells, anneals on the cell centroids while eps > 4 x the target, and
 //   then sums each row only over the cell blocks whose log-plan bound is >= -20 eps. Both run the same
 //   iteration (annealing, over-relaxation, stopping rule) through the operators below, so they stop
-//   at the same marginal error. automatic = multiscale from kSinkhornMultiscaleMinPoints = 8192 points,
-//   the first size where it is not slower on either input (measured 2026-12-18, 2 threads, default eps,
-//   wall): 4096 uniform 0.60 s multiscale vs 0.55 s dense, scan pair 0.54 vs 0.49 s; 8192 uniform
-//   1.00 vs 2.07 s (29 % of the entries kept), scan 2.16 vs 2.28 s. On the simulated street scans the
+//   at the same marginal error. automatic = multiscale from kSinkhornMultiscaleMinPoints = 4096 points,
+//   where it is clearly faster on uniform clouds and ties on scans; at 2048 it already wins a little on
+//   uniform clouds but loses a little on scans (measured 2026-12-18, 2 threads, default eps, wall,
+//   multiscale vs dense): 2048 uniform 0.14 vs 0.16 s, scan
+//   pair 0.10 vs 0.09 s; 4096 uniform 0.39 vs 0.57 s (44 % of the entries kept), scan 0.51 vs 0.49 s;
+//   8192 uniform 1.01 vs 2.11 s (29 % kept), scan 2.16 vs 2.30 s. On the simulated street scans the
 //   default eps (42 m^2, blur 6.5 m, on a 200 m x 37 m box whose points crowd around the sensor) keeps
 //   ~95 % of the entries: the entropic plan itself is that wide (at the dense optimum of 2048 points,
 //   93 % of the entries have f_i + g_j - C_ij >= -20 eps and 72 % >= -5 eps), so no truncation makes it
@@ -548,7 +550,7 @@ MetricSpec sinkhorn_spec() {
       {.name = "solver", .cli_flag = "sinkhorn-solver", .type = OptionType::choice,
        .default_value = std::string("automatic"),
        .help = "dense (all n x m kernel entries), multiscale (truncated cell blocks), automatic (multiscale from "
-               "8192 points)",
+               "4096 points)",
        .choices = {"automatic", "dense", "multiscale"}},
   };
   s.evaluator = [](const Cloud& x, const Cloud& y, const MetricOptions& o, GradientRequest g) {
@@ -584,7 +586,8 @@ MetricSpec sinkhorn_spec() {
                   {"regularized", regularized},
                   {"cost", std::string("squared_euclidean")},
                   {"iterations", std::int64_t{r.iterations}},
-                  {"solver", std::string(to_string(r.solver))},
+                  {"solver", o.word("solver")},
+                  {"solver_used", std::string(to_string(r.solver))},
                   {"kernel_fraction", r.kernel_fraction},
                   {"marginal_error", r.marginal_error},
                   {"transport_value", r.value},

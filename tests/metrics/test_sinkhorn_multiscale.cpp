@@ -199,10 +199,23 @@ TEST(SinkhornMultiscale, BadOptionsNameTheFunctionAndReason) {
   EXPECT_THROW(spec.resolve({{"solver", std::string("sparse")}}), std::invalid_argument);
   const auto resolved = spec.resolve({{"solver", std::string("multiscale")}});
   const auto out = spec.evaluator(x, uniform_cloud(25, 72), resolved, {.x = true});
-  bool reported = false;
-  for (const auto& p : out.params)
-    if (p.name == "solver") reported = std::get<std::string>(p.value) == "multiscale";
-  EXPECT_TRUE(reported);
+  std::string given, used;
+  for (const auto& p : out.params) {
+    if (p.name == "solver") given = std::get<std::string>(p.value);
+    if (p.name == "solver_used") used = std::get<std::string>(p.value);
+  }
+  EXPECT_EQ(given, "multiscale");
+  EXPECT_EQ(used, "multiscale");
+  // automatic is recorded as given, with the solver it chose next to it
+  const auto automatic = spec.evaluator(x, uniform_cloud(25, 72), spec.resolve({}), {});
+  for (const auto& p : automatic.params) {
+    if (p.name == "solver") {
+      EXPECT_EQ(std::get<std::string>(p.value), "automatic");
+    }
+    if (p.name == "solver_used") {
+      EXPECT_EQ(std::get<std::string>(p.value), "dense");
+    }
+  }
 }
 
 }  // namespace

@@ -20,7 +20,7 @@ enum class SinkhornSolver {
 
 /// automatic switches to multiscale at max(n, m) >= this: the first size where it was not slower than
 /// dense on uniform clouds or lidar scans (measurements in sinkhorn.cpp).
-inline constexpr long kSinkhornMultiscaleMinPoints = 8192;
+inline constexpr long kSinkhornMultiscaleMinPoints = 4096;
 
 /// "automatic", "dense", "multiscale".
 const char* to_string(SinkhornSolver solver);
@@ -73,14 +73,17 @@ struct SinkhornResult {
 ///   iterations counts annealing stages and target iterations (plus both self problems when debiased);
 ///   status is max_iterations when the marginal error is above tolerance after max_iterations
 ///   target iterations (of any of the solves).
-///   solver multiscale (automatic from kSinkhornMultiscaleMinPoints points): the same problem and
+///   solver multiscale (automatic from kSinkhornMultiscaleMinPoints = 4096 points): the same problem and
 ///   tolerance, but every soft-min runs only over the cell blocks whose log-plan bound
 ///   f_a + g_b - min C_ab >= -tau eps (tau = 20; the neglected mass of a row is <= e^-tau of it);
 ///   see sinkhorn_multiscale.hpp.
 /// @throws std::invalid_argument on empty clouds, NaN/Inf, epsilon < 0 or non-finite,
 ///   relative_epsilon <= 0, scaling_factor outside (0, 1), max_iterations <= 0, tolerance <= 0
-/// @note log-domain updates, O(n + m) memory (C never stored), O(n m) per iteration, OpenMP over
-///   rows (results independent of the thread count), over-relaxed at the target eps; thread safe.
+/// @note log-domain updates, over-relaxed at the target eps, OpenMP over rows (results independent of
+///   the thread count); thread safe. dense: O(n + m) memory (C never stored), O(n m) per iteration.
+///   multiscale: O(n + m + kept cell pairs) memory, O(kept entries) per iteration (kernel_fraction
+///   of n m: ~0.3 on 8192 uniform points, ~0.95 on lidar street scans at the default eps, whose
+///   entropic plan is that wide).
 ///   Cuturi, "Sinkhorn distances", NeurIPS 2013; Schmitzer, "Stabilized sparse scaling algorithms
 ///   for entropy regularized transport problems", SISC 2019; Feydy et al., "Interpolating between
 ///   optimal transport and MMD using Sinkhorn divergences", AISTATS 2019; Thibault et al.,
