@@ -8,8 +8,8 @@
 //   random to 8192 with 1 thread and 4096 with 2,
 //   patch to 2048; sinkhorn_gradient random to 2048; sinkhorn_debiased_gradient random to 1024, 1 thread.
 //   whole scans (input `scan`, N = 8192 .. 131072, 1 repetition): cd, hd, swd, sgw with 1 and 2 threads,
-//   emd (and no gradient) with 1; sinkhorn (the automatic solver: multiscale from 4096 points) with 1 and 2
-//   threads; not emd_exact (O(N^3)).
+//   emd (and no gradient) with 1; sinkhorn (the automatic solver: multiscale from 4096 points) to 32768
+//   with 1 and 2 threads; not emd_exact (O(N^3)).
 //   build/bench/pcdist_bench --benchmark_filter='/scan/' (scripts/bench_scan.sh: times, peak memory, plot)
 // Counters: every numeric parameter the metric reports (bids, phases, epsilon, marginal_error, ...;
 // "iterations" is renamed <metric>_iterations: that key is Google Benchmark's own in the JSON), value,
@@ -64,7 +64,9 @@ std::vector<Run> scan_schedule(const std::string& metric) {
   if (metric == "cd" || metric == "hd" || metric == "swd" || metric == "sgw")
     return {{"", false, {}, bench::kWholeScan, {1, 2}, scan, 0, 8192, 1}};
   if (metric == "emd") return {{"", false, {}, bench::kWholeScan, {1}, scan, 0, 8192, 1}};
-  if (metric == "sinkhorn") return {{"", false, {}, bench::kWholeScan, {1, 2}, scan, 0, 8192, 1}};
+  // sinkhorn to 32768 only: at the whole scans the plan is not sparse at the default eps (95 % of the
+  // kernel kept) and one call took 662 s on 2 threads (2026-12-18), too long for this schedule
+  if (metric == "sinkhorn") return {{"", false, {}, 32768, {1, 2}, scan, 0, 8192, 1}};
   return {};
 }
 

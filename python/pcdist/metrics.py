@@ -65,7 +65,9 @@ def sinkhorn(x, y, *, details=False, **options):
     """Entropic optimal transport, squared Euclidean cost, uniform weights: by default <P_eps, C> (POT's
     ot.sinkhorn2); regularized=True: OT_eps = <P, C> + eps KL(P | a b^T); debiased=True: the divergence
     S_eps = OT_eps(x, y) - (OT_eps(x, x) + OT_eps(y, y)) / 2. epsilon: absolute, in squared distance units
-    (0, the default: relative_epsilon x the squared bounding-box diagonal of x and y).
+    (0, the default: relative_epsilon x the squared bounding-box diagonal of x and y). solver: "dense" (every
+    kernel entry), "multiscale" (cell blocks; a row loses at most e^-20 of its mass; the same value to ~1e-6), or
+    "automatic" (the default: multiscale from 4096 points).
 
     details: epsilon (the absolute one used), iterations, marginal_error, transport_value,
     regularized_value, divergence (debiased), f (N,), g (M,): dual potentials with

@@ -93,17 +93,21 @@ TEST_F(DistanceCommand, EveryListedMetricAndOptionIsReachable) {
     EXPECT_EQ(j["metrics"][spec.name]["value"].get<double>(), spec.evaluate(a, b).value) << spec.name;
     for (const auto& o : spec.options) {
       // a non-default value of the option's type, which the metric records in its params
+      // (a choice: its last listed word that is not the default)
       std::string text = o.type == metrics::OptionType::boolean ? (std::get<bool>(o.default_value) ? "false" : "true")
                          : o.name == "p"                        ? "2"
                          : o.type == metrics::OptionType::integer ? "17"
-                                                                  : "0.25";
+                         : o.type == metrics::OptionType::choice
+                             ? (o.choices.back() == metrics::to_string(o.default_value) ? o.choices.front() : o.choices.back())
+                             : "0.25";
       const CliRun r = run_cli("distance '" + a_xyz + "' '" + b_bin + "' --metric " + spec.name + " --" + o.cli_flag + " " +
                                text + " --format json");
       ASSERT_EQ(r.exit_code, 0) << spec.name << " --" << o.cli_flag << ": " << r.err;
       const auto params = nlohmann::json::parse(r.out)["metrics"][spec.name]["params"];
       ASSERT_TRUE(params.contains(o.name)) << spec.name << "." << o.name;
       EXPECT_EQ(metrics::to_string(metrics::parse_option_value(o, text)),
-                params[o.name].is_boolean() ? (params[o.name].get<bool>() ? "true" : "false")
+                params[o.name].is_boolean()          ? (params[o.name].get<bool>() ? "true" : "false")
+                : params[o.name].is_string()         ? params[o.name].get<std::string>()
                 : params[o.name].is_number_integer() ? std::to_string(params[o.name].get<std::int64_t>())
                                                      : fmt::format("{}", params[o.name].get<double>()))
           << spec.name << "." << o.name;

@@ -27,7 +27,9 @@ TEST(MetricsCommand, JsonListsEverySpecWithItsOptions) {
     for (std::size_t k = 0; k < specs[i].options.size(); ++k) {
       const auto& o = specs[i].options[k];
       EXPECT_EQ(j[i]["options"][k]["flag"], "--" + o.cli_flag);
-      EXPECT_EQ(pcdist::metrics::to_string(pcdist::metrics::parse_option_value(o, j[i]["options"][k]["default"].dump())),
+      const auto& listed = j[i]["options"][k]["default"];  // a choice is listed as its word, the rest as JSON numbers
+      EXPECT_EQ(pcdist::metrics::to_string(
+                    pcdist::metrics::parse_option_value(o, listed.is_string() ? listed.get<std::string>() : listed.dump())),
                 pcdist::metrics::to_string(o.default_value))
           << o.name;
     }
