@@ -18,8 +18,8 @@ set key outside right top
 set grid xtics ytics mytics
 set xrange [7000:150000]
 set xtics (8192, 16384, 32768, 65536, 131072)
-metrics = "cd hd emd swd sgw"
-colors = "#1b9e77 #d95f02 #7570b3 #e6ab02 #000000"
+metrics = "cd hd emd swd sgw sinkhorn"
+colors = "#1b9e77 #d95f02 #7570b3 #e6ab02 #000000 #e7298a"
 # columns: metric, threads, N, real_s
 sel(m, t) = sprintf("< awk -F, '$1==\"%s\" && $2==%d {print $3\",\"$4}' %s", m, t, csv)
 plot for [i=1:words(metrics)] sel(word(metrics,i), 1) using 1:2 with linespoints lw 2 dt 1 \

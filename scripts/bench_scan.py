@@ -1,7 +1,7 @@
-"""Whole-scan benchmarks: every metric that scales to full lidar scans (cd, hd, swd, sgw; emd one thread) on
-two simulated HDL-64E scans subsampled to N = 8192 .. 131072 (131072: the whole scans), one repetition each
-(`BM_<metric>/scan/threads:T/N:<N>` of pcdist_bench), then each metric's peak memory at the whole scans
-(`/usr/bin/time -v`, one process per metric). Writes results/bench/scan.{json,csv,md} and
+"""Whole-scan benchmarks: every metric that scales to full lidar scans (cd, hd, swd, sgw; emd one thread;
+sinkhorn to 32768) on two simulated HDL-64E scans subsampled to N = 8192 .. 131072 (131072: the whole
+scans), one repetition each (`BM_<metric>/scan/threads:T/N:<N>` of pcdist_bench), then each metric's peak
+memory at its largest N (`/usr/bin/time -v`, one process per metric). Writes results/bench/scan.{json,csv,md} and
 plots/runtime_scale.png.
     /usr/bin/python3 scripts/bench_scan.py [--bench build/bench/pcdist_bench]"""
 import argparse
@@ -14,7 +14,7 @@ import sys
 sys.path.insert(0, os.path.dirname(__file__))
 import table_support  # noqa: E402
 
-METRICS = ["cd", "hd", "swd", "sgw", "emd"]
+METRICS = ["cd", "hd", "swd", "sgw", "emd", "sinkhorn"]
 NAME = re.compile(r"^BM_(\w+)/scan/threads:(\d+)/N:(\d+)")
 
 
@@ -49,10 +49,11 @@ def main():
             continue
         rows.append({"metric": metric, "threads": threads, "n": n, "real_s": b["real_time"] / 1e3,
                      "cpu_s": b["cpu_time"] / 1e3, "value": b.get("value")})
-    memory = {}
+    memory, largest = {}, {}
     baseline = peak_rss_mb(args.bench, "^BM_cd/scan/threads:1/N:8192/")
     for metric in METRICS:
-        memory[metric] = peak_rss_mb(args.bench, f"^BM_{metric}/scan/threads:1/N:131072/")
+        largest[metric] = max(r["n"] for r in rows if r["metric"] == metric)
+        memory[metric] = peak_rss_mb(args.bench, f"^BM_{metric}/scan/threads:1/N:{largest[metric]}/")
     rev = table_support.revision()
     os.makedirs(os.path.dirname(args.out), exist_ok=True)
     with open(args.out + ".csv", "w") as f:
@@ -60,7 +61,7 @@ def main():
         for r in rows:
             f.write(f"{r['metric']},{r['threads']},{r['n']},{r['real_s']:.6g},{r['cpu_s']:.6g}\n")
     with open(args.out + ".json", "w") as f:
-        json.dump({"runs": rows, "peak_rss_mb_at_131072": memory, "peak_rss_mb_baseline": baseline,
+        json.dump({"runs": rows, "peak_rss_mb": memory, "peak_rss_at_n": largest, "peak_rss_mb_baseline": baseline,
                    "context": doc.get("context"), "provenance": table_support.provenance()}, f, indent=2)
     sizes = sorted({r["n"] for r in rows})
     with open(args.out + ".md", "w") as f:
@@ -75,11 +76,12 @@ def main():
                 cells = {r["n"]: r["real_s"] for r in rows if r["metric"] == metric and r["threads"] == threads}
                 if cells:
                     f.write(f"| {metric} | {threads} | " + " | ".join(f"{cells[n]:.3g}" if n in cells else "-" for n in sizes) + " |\n")
-        f.write(f"\nPeak memory at the whole scans, one thread (`/usr/bin/time -v`, the whole benchmark process: both "
-                f"simulated scans and their subsets included; the same process running CD at 8192 points peaks at "
-                f"{baseline:.0f} MB):\n\n| metric | peak RSS (MB) | above the CD-at-8192 process (MB) |\n|---|---|---|\n")
+        f.write(f"\nPeak memory at each metric's largest N (the whole scans but for sinkhorn), one thread "
+                f"(`/usr/bin/time -v`, the whole benchmark process: both simulated scans and their subsets included; "
+                f"the same process running CD at 8192 points peaks at {baseline:.0f} MB):\n\n"
+                f"| metric | N | peak RSS (MB) | above the CD-at-8192 process (MB) |\n|---|---|---|---|\n")
         for metric in METRICS:
-            f.write(f"| {metric} | {memory[metric]:.0f} | {memory[metric] - baseline:+.0f} |\n")
+            f.write(f"| {metric} | {largest[metric]} | {memory[metric]:.0f} | {memory[metric] - baseline:+.0f} |\n")
     subprocess.run(["gnuplot", "-e", f"csv='{args.out}.csv'; png='{args.png}'; subtitle='revision {rev}'",
                     "plots/runtime_scale.gp"], check=True)
     print(f"bench_scan.py: wrote {args.out}.{{json,csv,md}}, {args.png}")
