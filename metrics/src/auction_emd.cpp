@@ -342,8 +342,8 @@ constexpr std::int32_t kPad = 32;  // object count is padded to a multiple of th
 template <typename T, bool Squared>
 class Auction {
  public:
-  /// Objects live in "slots": tree order with each leaf padded to kLeafPad (padding slots have price
-  /// +inf), or the input order padded to kPad when there is no tree.
+  /// Objects live in "slots": kd-tree order (auction::tree_order) padded to whole 128-slot leaves, or the
+  /// input order padded to kPad when there is no tree (padding slots have price +inf).
   /// scalar: the portable scalar kernels instead of the SIMD ones (same bids; AuctionEmdOptions::scalar_kernel).
   Auction(const Cloud& x, const Cloud& y, const Geometry& g, bool use_tree, bool scalar)
       : n_(static_cast<std::int32_t>(x.rows())), scalar_(scalar) {
@@ -461,7 +461,7 @@ class Auction {
     return scan_slots(0, count_, px_[u], py_[u], pz_[u]);
   }
 
-  /// The bid scan over slots [begin, end) (a multiple of kLeafPad long; of kPad for the whole range).
+  /// The bid scan over slots [begin, end) (a multiple of 16 long: a chunk, or the whole padded range).
   Bid<T> scan_slots(std::int32_t begin, std::int32_t end, T qx, T qy, T qz) const {
     const auto b = static_cast<std::size_t>(begin);
     const T *x = yx_.data() + b, *y = yy_.data() + b, *z = yz_.data() + b, *p = price_.data() + b;
