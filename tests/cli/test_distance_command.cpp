@@ -161,6 +161,8 @@ TEST_F(DistanceCommand, BadInputExitsTwoWithOneClearLine) {
   expect_bad(with_b("empty.xyz"), "empty.xyz");
   // the flags come from the metric specs; their checks name the flag and the metric
   expect_bad(ab + " --epsilon -1", "--epsilon must be >= 0, got -1 (sinkhorn)");
+  expect_bad(ab + " --metric sinkhorn --sinkhorn-solver fast",
+             "--sinkhorn-solver must be one of automatic, dense, multiscale, got 'fast' (sinkhorn)");
   expect_bad(ab + " --epsilon abc", "--epsilon: 'abc' is not a number");
   expect_bad(ab + " --projections 0", "--projections must be >= 1 and <= 2147483647, got 0 (swd)");
   expect_bad(ab + " --p 3", "--p must be one of 1, 2, got 3 (swd)");
