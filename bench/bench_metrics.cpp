@@ -2,13 +2,13 @@
 // metric is benchmarked without touching this file (it gets the default schedule). The schedule says
 // how far each family runs on this machine's budget:
 //   default (cd, hd, swd, sgw): N = 256 .. 16384, 1 and 2 threads, random and patch inputs;
-//   emd, emd_gradient: to 8192, 1 thread (the auction is single-threaded);
+//   emd, emd_gradient: to 8192, 1 thread (the default auction bids on one thread);
 //   emd_exact: to 2048, 1 thread (Jonker-Volgenant, O(N^3)), no gradient family;
 //   sinkhorn (default eps, ~200 iterations of O(N^2); the automatic solver, multiscale from 4096 points):
 //   random to 8192 with 1 thread and 4096 with 2,
 //   patch to 2048; sinkhorn_gradient random to 2048; sinkhorn_debiased_gradient random to 1024, 1 thread.
 //   whole scans (input `scan`, N = 8192 .. 131072, 1 repetition): cd, hd, swd, sgw with 1 and 2 threads,
-//   emd (and no gradient) with 1; sinkhorn (the automatic solver: multiscale from 4096 points) to 32768
+//   emd (and no gradient) with 1, emd_bidders2 (bidders = 2) with 2; sinkhorn (the automatic solver: multiscale from 4096 points) to 32768
 //   with 1 and 2 threads; not emd_exact (O(N^3)).
 //   build/bench/pcdist_bench --benchmark_filter='/scan/' (scripts/bench_scan.sh: times, peak memory, plot)
 // Counters: every numeric parameter the metric reports (bids, phases, epsilon, marginal_error, ...;
@@ -63,7 +63,10 @@ std::vector<Run> scan_schedule(const std::string& metric) {
   const std::vector<Input> scan = {Input::scan};
   if (metric == "cd" || metric == "hd" || metric == "swd" || metric == "sgw")
     return {{"", false, {}, bench::kWholeScan, {1, 2}, scan, 0, 8192, 1}};
-  if (metric == "emd") return {{"", false, {}, bench::kWholeScan, {1}, scan, 0, 8192, 1}};
+  // emd: the sequential auction on one thread, and two asynchronous bidders on two (bidders = 2)
+  if (metric == "emd")
+    return {{"", false, {}, bench::kWholeScan, {1}, scan, 0, 8192, 1},
+            {"_bidders2", false, {{"bidders", std::int64_t{2}}}, bench::kWholeScan, {2}, scan, 0, 8192, 1}};
   // sinkhorn to 32768 only: at the whole scans the plan is not sparse at the default eps (95 % of the
   // kernel kept) and one call took 662 s on 2 threads (2026-12-18), too long for this schedule
   if (metric == "sinkhorn") return {{"", false, {}, 32768, {1, 2}, scan, 0, 8192, 1}};

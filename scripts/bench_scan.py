@@ -1,4 +1,5 @@
-"""Whole-scan benchmarks: every metric that scales to full lidar scans (cd, hd, swd, sgw; emd one thread;
+"""Whole-scan benchmarks: every metric that scales to full lidar scans (cd, hd, swd, sgw; emd on one thread
+and with two asynchronous bidders on two, benchmark family emd_bidders2, tabulated as emd with 2 threads;
 sinkhorn to 32768) on two simulated HDL-64E scans subsampled to N = 8192 .. 131072 (131072: the whole
 scans), one repetition each (`BM_<metric>/scan/threads:T/N:<N>` of pcdist_bench), then each metric's peak
 memory at its largest N (`/usr/bin/time -v`, one process per metric). Writes results/bench/scan.{json,csv,md} and
@@ -15,6 +16,9 @@ sys.path.insert(0, os.path.dirname(__file__))
 import table_support  # noqa: E402
 
 METRICS = ["cd", "hd", "swd", "sgw", "emd", "sinkhorn"]
+# benchmark families shown as another metric's row: the auction with two bidders is "emd, 2 threads"
+ALIASES = {"emd_bidders2": "emd"}
+NOTES = {("emd", 2): " (bidders = 2)"}
 NAME = re.compile(r"^BM_(\w+)/scan/threads:(\d+)/N:(\d+)")
 
 
@@ -42,6 +46,7 @@ def main():
         if not m:
             continue
         metric, threads, n = m.group(1), int(m.group(2)), int(m.group(3))
+        metric = ALIASES.get(metric, metric)
         if b.get("aggregate_name") == "BigO" or b["name"].endswith("_BigO"):
             fits[(metric, threads)] = b.get("big_o", "")
             continue
@@ -75,7 +80,7 @@ def main():
             for threads in (1, 2):
                 cells = {r["n"]: r["real_s"] for r in rows if r["metric"] == metric and r["threads"] == threads}
                 if cells:
-                    f.write(f"| {metric} | {threads} | " + " | ".join(f"{cells[n]:.3g}" if n in cells else "-" for n in sizes) + " |\n")
+                    f.write(f"| {metric} | {threads}{NOTES.get((metric, threads), '')} | " + " | ".join(f"{cells[n]:.3g}" if n in cells else "-" for n in sizes) + " |\n")
         f.write(f"\nPeak memory at each metric's largest N (the whole scans but for sinkhorn), one thread "
                 f"(`/usr/bin/time -v`, the whole benchmark process: both simulated scans and their subsets included; "
                 f"the same process running CD at 8192 points peaks at {baseline:.0f} MB):\n\n"

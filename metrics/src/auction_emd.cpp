@@ -1,11 +1,16 @@
 #include "pcdist/metrics/auction_emd.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <stdexcept>
 #include <string_view>
+#include <thread>
 #include <vector>
+
+#include <omp.h>
 
 #ifdef __AVX2__
 #include <immintrin.h>
@@ -43,8 +48,16 @@
 //   (2026-12-18; 15.7 s with the persons in kd-tree order as well, below). AVX-512 from 512 points, the
 //   portable tree scan (AVX2, scalar) from 4096;
 // - persons are bid for in kd-tree order of X (the queue's near-by persons find their near objects in
-//   cache); bidding rounds over threads were measured slower (2.6 vs 1.6 s at 32768 points, one
-//   thread: a round's scattered persons lose that locality), so the auction stays single-threaded;
+//   cache); synchronous bidding rounds over threads were measured slower (2.6 vs 1.6 s at 32768 points,
+//   one thread: a round's scattered persons lose that locality), so by default the auction bids on one
+//   thread (the same assignment on every run);
+// - bidders > 1 (opt-in): asynchronous bidding (Bertsekas & Castanon 1991, run_phase_async), each
+//   thread bidding for the persons of its own region of the kd-tree order with prices it reads without
+//   waiting, committing a bid under the object's lock only while it is still valid; locality is kept, so
+//   two threads solved the whole scans in 8.6 s against 18.1 s on one (2026-12-21); which bids win
+//   depends on timing, so the assignment can differ between runs, within the same guarantee;
+// - the dual scan after each phase (below) runs on all OpenMP threads from 8192 points; it only reads
+//   prices, and its sum runs in person order afterwards (the same result on any thread count);
 // - between phases prices are kept and only persons that violate eps-CS for the new eps are released
 //   (a person's best value can only rise while it holds its object, so the others stay happy);
 // - after each phase one full scan computes the dual lower bound
@@ -74,12 +87,18 @@ void validate_options(const AuctionEmdOptions& o) {
     throw std::invalid_argument(
         fmt::format("{}: epsilon_factor must be in (0, 1), got {}", kName, o.epsilon_factor));
   }
+  if (o.bidders < 1) {
+    throw std::invalid_argument(fmt::format("{}: bidders must be >= 1, got {}", kName, o.bidders));
+  }
   if (o.max_bids < 0) {
     throw std::invalid_argument(fmt::format("{}: max_bids must be >= 0 (0 = the default budget), got {}", kName, o.max_bids));
   }
 }
 
 /// The bid budget over all phases: max_bids, or kDefaultBidsPerPoint per point when it is 0.
+/// Threads that bid at once: the option, at most the OpenMP threads available.
+int bidder_threads(const AuctionEmdOptions& o) { return std::max(1, std::min(o.bidders, omp_get_max_threads())); }
+
 std::int64_t bid_budget(const AuctionEmdOptions& o, Eigen::Index n) {
   return o.max_bids > 0 ? o.max_bids : kDefaultBidsPerPoint * static_cast<std::int64_t>(n);
 }
@@ -339,6 +358,25 @@ Bid<double> scan_avx2(const double* yx, const double* yy, const double* yz, cons
 
 constexpr std::int32_t kPad = 32;  // object count is padded to a multiple of this
 
+/// Spin-wait hint for a thread waiting on another (run_phase_async).
+inline void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#else
+  std::this_thread::yield();
+#endif
+}
+
+/// Work of the pruned scans (per thread, summed at a phase end): queries and slots read.
+struct ScanTally {
+  std::int64_t scanned = 0, queries = 0;
+  ScanTally& operator+=(const ScanTally& o) {
+    scanned += o.scanned;
+    queries += o.queries;
+    return *this;
+  }
+};
+
 template <typename T, bool Squared>
 class Auction {
  public:
@@ -434,7 +472,7 @@ class Auction {
   }
 
   /// Best and second best of c + p over all objects (pruned by the leaves when there is a tree).
-  Bid<T> scan(std::int32_t i) {
+  Bid<T> scan(std::int32_t i, ScanTally& tally) {
     const auto u = static_cast<std::size_t>(i);
     if (use_tree_) {
       // the person's last best object: its leaf is scanned first (a good first second best)
@@ -443,7 +481,7 @@ class Auction {
 #if defined(PCDIST_AUCTION_AVX2) && defined(__AVX512F__)
       if constexpr (std::is_same_v<T, float>) {
         if (!scalar_) {
-          bid = tree_scan_avx512(px_[u], py_[u], pz_[u], hint);
+          bid = tree_scan_avx512(px_[u], py_[u], pz_[u], hint, tally);
           hint_[u] = bid.j;
           return bid;
         }
@@ -453,7 +491,7 @@ class Auction {
       // of the x86-64-v3 gate build: +22 % at 1024 uniform points); below, the full scan of the same
       // tree-ordered slots, which returns the same bid
       if (n_ >= kPortablePruningFrom) {
-        bid = tree_scan(px_[u], py_[u], pz_[u], hint);
+        bid = tree_scan(px_[u], py_[u], pz_[u], hint, tally);
         hint_[u] = bid.j;
         return bid;
       }
@@ -507,7 +545,7 @@ class Auction {
       if (cj >= 0 && price_[static_cast<std::size_t>(cj)] == cache_p_[u]) {
         b = {cj, cache_w1_[u], cache_w2_[u]};  // still the best; the cached second best is a lower bound
       } else {
-        b = scan(i);
+        b = scan(i, tally_);
       }
       cache_j_[u] = -1;
       const T w2 = b.w2 < std::numeric_limits<T>::infinity() ? b.w2 : b.w1;
@@ -527,6 +565,67 @@ class Auction {
     return true;
   }
 
+  /// run_phase with `bidders` threads bidding at once (asynchronous auction, Bertsekas & Castanon 1991).
+  /// Thread t starts with the persons of its share of the kd-tree order (a region of space, so the
+  /// threads mostly bid for different objects). A bid is computed from prices read without waiting,
+  /// which can only be stale downwards, and committed under the object's lock only while the object is
+  /// still within eps / 2 of the second best seen; its new price w2 + eps - c_ij then keeps eps-CS (every
+  /// other price only rose since the scan), otherwise the person bids again. An evicted person joins the
+  /// evicting thread's queue; a thread out of persons gets half of another's queue (Bidder).
+  /// @note The phase ends with every person eps-happy, as run_phase, but which bids win depends on
+  ///   timing: the assignment can differ between runs (the gap guarantee does not). The scans read the
+  ///   prices and leaf minima as they are written by other threads (aligned 4/8-byte values, so never
+  ///   torn on x86-64; every value read is at most the current one, so the bounds stay lower bounds).
+  ///   Each thread reserves the budget kBudgetStride bids at a time, so the budget holds exactly.
+  bool run_phase_async(T eps, std::int64_t& bids, std::int64_t max_bids, int bidders) {
+    std::vector<Bidder> team(static_cast<std::size_t>(bidders));
+    std::atomic<std::int64_t> unassigned{static_cast<std::int64_t>(queue_.size())};
+    std::atomic<std::int64_t> unreserved{std::max<std::int64_t>(0, max_bids - bids)};  // bids left to hand out
+    std::atomic<bool> out_of_bids{false};
+    std::atomic<std::int64_t> placed{0};
+#pragma omp parallel num_threads(bidders)
+    {
+      // the persons split by the team that actually runs (smaller than asked for when nested); each
+      // thread pops from the back, as run_phase does
+#pragma omp single
+      {
+        const int size = omp_get_num_threads();
+        bidders_used_ = std::max(bidders_used_, size);
+        for (const std::int32_t i : queue_) team[static_cast<std::size_t>(static_cast<std::int64_t>(i) * size / n_)].queue.push_back(i);
+      }  // implicit barrier: every queue is filled before anyone bids
+      const auto t = static_cast<std::size_t>(omp_get_thread_num());
+      Bidder& me = team[t];
+      std::int64_t allowance = 0, mine = 0;  // bids reserved from the budget and not yet placed; placed
+      while (!out_of_bids.load(std::memory_order_relaxed)) {
+        if (allowance == 0 && (allowance = reserve(unreserved)) == 0) {
+          out_of_bids = true;
+          break;
+        }
+        if (me.queue.empty() && !me.unwrap()) {
+          if (unassigned.load(std::memory_order_acquire) == 0) break;
+          me.hungry.store(true, std::memory_order_relaxed);
+          cpu_relax();
+          continue;
+        }
+        share(team, t);
+        const std::int32_t i = me.queue.back();
+        me.queue.pop_back();
+        commit_bid(i, eps, me, unassigned);
+        --allowance;
+        ++mine;
+      }
+      placed.fetch_add(mine, std::memory_order_relaxed);
+    }
+    queue_.clear();
+    for (Bidder& b : team) {
+      queue_.insert(queue_.end(), b.queue.begin(), b.queue.end());
+      queue_.insert(queue_.end(), b.gift.begin(), b.gift.end());
+      tally_ += b.tally;
+    }
+    bids += placed.load();
+    return unassigned.load() == 0;
+  }
+
   /// Shifts prices so the smallest is 0 (changes nothing but keeps float prices small).
   void normalise_prices() {
     T lo = std::numeric_limits<T>::infinity();
@@ -534,26 +633,35 @@ class Auction {
     for (const std::int32_t s : slots_) price_[static_cast<std::size_t>(s)] -= lo;
     // The leaf bounds prune little when a person's near-best objects fill whole regions (far-apart
     // clusters): then the plain scan over all slots is cheaper.
-    if (use_tree_ && queries_ > 0 && static_cast<double>(scanned_) > 0.4 * static_cast<double>(queries_) * count_) {
+    if (use_tree_ && tally_.queries > 0 && static_cast<double>(tally_.scanned) > 0.4 * static_cast<double>(tally_.queries) * count_) {
       use_tree_ = false;
     }
-    scanned_ = queries_ = 0;
+    tally_ = {};
     refresh_leaf_minima();
   }
 
   /// Full scan with the current prices: caches every person's bid and returns the dual lower bound
   /// D~ / n = (1/n) (sum_i min_j (c~_ij + p_j) - sum_j p_j) and the rounding margin of it.
   double dual_scan(double& margin) {
-    double sum = 0.0;
+    // the scans are independent (prices are only read); the sum runs in person order afterwards, so
+    // the result does not depend on the thread count
+    const bool parallel = n_ >= kParallelDualScanFrom;
+    std::int64_t scanned = 0, queries = 0;
+#pragma omp parallel for schedule(static) reduction(+ : scanned, queries) if (parallel)
     for (std::int32_t i = 0; i < n_; ++i) {
       const auto u = static_cast<std::size_t>(i);
-      const Bid<T> b = scan(i);
+      ScanTally tally;
+      const Bid<T> b = scan(i, tally);
+      scanned += tally.scanned;
+      queries += tally.queries;
       cache_j_[u] = b.j;
       cache_w1_[u] = b.w1;
       cache_w2_[u] = b.w2 < std::numeric_limits<T>::infinity() ? b.w2 : b.w1;
       cache_p_[u] = price_[static_cast<std::size_t>(b.j)];
-      sum += static_cast<double>(b.w1);
     }
+    tally_ += ScanTally{scanned, queries};
+    double sum = 0.0;
+    for (std::size_t u = 0; u < cache_w1_.size(); ++u) sum += static_cast<double>(cache_w1_[u]);
     for (const std::int32_t s : slots_) sum -= static_cast<double>(price_[static_cast<std::size_t>(s)]);
     margin = cost_margin_ + 2.0 * unit_ * (cost_scale_ + max_price());
     return sum / static_cast<double>(n_);
@@ -626,9 +734,105 @@ class Auction {
     return phi;
   }
   const std::vector<std::int32_t>& queue() const { return queue_; }
+  /// The largest team that ran a phase (1 if run_phase_async never ran).
+  int bidders_used() const { return bidders_used_; }
 
  private:
   static constexpr std::int32_t kPortablePruningFrom = 4096;  ///< tree_scan from this many points
+  static constexpr std::int32_t kParallelDualScanFrom = 8192;  ///< dual_scan on all threads from this size
+
+  static constexpr std::int64_t kBudgetStride = 64;  ///< run_phase_async: bids per budget check
+  static constexpr std::int32_t kLocked = -2;        ///< owner_ value while a thread commits a bid
+
+  /// One bidding thread of run_phase_async. Its queue is its own (no lock: it pops and pushes at the
+  /// back). A thread out of persons raises `hungry`; a thread that sees it hands over the front half of
+  /// its queue (the persons it would bid for last) through the hungry one's `gift`, under `mutex`.
+  struct alignas(64) Bidder {
+    std::vector<std::int32_t> queue;
+    ScanTally tally;
+    alignas(64) std::atomic<bool> hungry{false};
+    std::atomic<bool> has_gift{false};
+    std::mutex mutex;  // guards gift
+    std::vector<std::int32_t> gift;
+
+    /// Called by another thread: moves the front half of `from` (that thread's queue) into gift.
+    void give(std::vector<std::int32_t>& from) {
+      const auto half = static_cast<std::ptrdiff_t>(from.size() / 2);
+      const std::lock_guard<std::mutex> lock(mutex);
+      gift.insert(gift.end(), from.begin(), from.begin() + half);
+      from.erase(from.begin(), from.begin() + half);
+      has_gift.store(true, std::memory_order_release);
+      hungry.store(false, std::memory_order_relaxed);
+    }
+    /// Takes the gifts that arrived into the (empty) queue. @return whether there were any
+    bool unwrap() {
+      if (!has_gift.load(std::memory_order_acquire)) return false;
+      const std::lock_guard<std::mutex> lock(mutex);
+      queue.swap(gift);
+      gift.clear();
+      has_gift.store(false, std::memory_order_relaxed);
+      return !queue.empty();
+    }
+  };
+
+  /// Hands half of team[t]'s queue to every hungry thread (while it has two persons or more).
+  static void share(std::vector<Bidder>& team, std::size_t t) {
+    for (std::size_t k = 0; k < team.size(); ++k) {
+      if (k != t && team[t].queue.size() >= 2 && team[k].hungry.load(std::memory_order_relaxed)) team[k].give(team[t].queue);
+    }
+  }
+
+  /// Takes up to kBudgetStride bids from the budget left. @return how many (0: the budget is spent)
+  static std::int64_t reserve(std::atomic<std::int64_t>& unreserved) {
+    std::int64_t left = unreserved.load(std::memory_order_relaxed);
+    while (left > 0 && !unreserved.compare_exchange_weak(left, left - std::min(left, kBudgetStride), std::memory_order_relaxed)) {
+    }
+    return std::min(std::max<std::int64_t>(left, 0), kBudgetStride);
+  }
+
+  /// Person i bids until one bid is committed (run_phase_async).
+  void commit_bid(std::int32_t i, T eps, Bidder& me, std::atomic<std::int64_t>& unassigned) {
+    const auto u = static_cast<std::size_t>(i);
+    for (;;) {
+      Bid<T> b;
+      const std::int32_t cj = cache_j_[u];
+      if (cj >= 0 && std::atomic_ref<T>(price_[static_cast<std::size_t>(cj)]).load(std::memory_order_relaxed) == cache_p_[u]) {
+        b = {cj, cache_w1_[u], cache_w2_[u]};
+      } else {
+        b = scan(i, me.tally);
+      }
+      cache_j_[u] = -1;
+      const T w2 = b.w2 < std::numeric_limits<T>::infinity() ? b.w2 : b.w1;
+      const auto j = static_cast<std::size_t>(b.j);
+      const T c = cost(i, b.j);
+      std::atomic_ref<std::int32_t> owner(owner_[j]);
+      std::int32_t previous = owner.load(std::memory_order_relaxed);
+      while (previous == kLocked ||
+             !owner.compare_exchange_weak(previous, kLocked, std::memory_order_acquire, std::memory_order_relaxed)) {
+        if (previous == kLocked) {
+          cpu_relax();
+          previous = owner.load(std::memory_order_relaxed);
+        }
+      }
+      std::atomic_ref<T> price(price_[j]);
+      const T old_price = price.load(std::memory_order_relaxed);
+      if (!(c + old_price <= w2 + T(0.5) * eps)) {  // raised since the scan: no longer a best object
+        owner.store(previous, std::memory_order_release);
+        continue;
+      }
+      price.store((w2 - c) + eps, std::memory_order_relaxed);
+      if (use_tree_) bounds_.raised(b.j, old_price, price_);
+      assigned_[u] = b.j;
+      if (previous >= 0) {
+        assigned_[static_cast<std::size_t>(previous)] = -1;
+        me.queue.push_back(previous);
+      } else {
+        unassigned.fetch_sub(1, std::memory_order_release);
+      }
+      owner.store(i, std::memory_order_release);
+      return;
+    }
+  }
 
   void refresh_leaf_minima() {
     if (use_tree_) bounds_.refresh(price_);
@@ -642,33 +846,33 @@ class Auction {
   /// Best and second best of c + p by branch and bound: a first leaf, then every block, leaf and chunk
   /// whose bound is at most the second best so far (LeafBounds::visit_near_leaves), chunks scanned with
   /// scan_slots. The same bid as the full scan (groups with bound == second best are scanned, so ties too).
-  Bid<T> tree_scan(T qx, T qy, T qz, std::int32_t hint) {
-    ++queries_;
+  Bid<T> tree_scan(T qx, T qy, T qz, std::int32_t hint, ScanTally& tally) {
+    ++tally.queries;
     const std::size_t first = first_leaf(qx, qy, qz, hint);
     Bid<T> bid{-1, std::numeric_limits<T>::infinity(), std::numeric_limits<T>::infinity()};
-    scan_leaf(first, qx, qy, qz, bid);
+    scan_leaf(first, qx, qy, qz, bid, tally);
     bounds_.visit_near_leaves(
         qx, qy, qz, first, [&](T bound) { return bound <= bid.w2; },
-        [&](std::size_t leaf) { scan_leaf(leaf, qx, qy, qz, bid); });
+        [&](std::size_t leaf) { scan_leaf(leaf, qx, qy, qz, bid, tally); });
     return bid;
   }
 
   /// Folds the chunks of a leaf that may beat the second best into bid.
-  void scan_leaf(std::size_t leaf, T qx, T qy, T qz, Bid<T>& bid) {
+  void scan_leaf(std::size_t leaf, T qx, T qy, T qz, Bid<T>& bid, ScanTally& tally) {
     alignas(64) T chunk_bound[16];
     bounds_.chunk_bounds(leaf, qx, qy, qz, chunk_bound);
     for (std::int32_t k = 0; k < auction::kChunksPerLeaf; ++k) {
       if (!(chunk_bound[k] <= bid.w2)) continue;
       const std::int32_t s0 = bounds_.begin(leaf) + k * auction::kChunk;
-      scanned_ += auction::kChunk;
+      tally.scanned += auction::kChunk;
       merge_bid(bid, scan_slots(s0, s0 + auction::kChunk, qx, qy, qz));
     }
   }
 
 #if defined(PCDIST_AUCTION_AVX2) && defined(__AVX512F__)
   /// tree_scan with the running best / second best in AVX-512 registers (same bid).
-  Bid<float> tree_scan_avx512(float qx, float qy, float qz, std::int32_t hint) {
-    ++queries_;
+  Bid<float> tree_scan_avx512(float qx, float qy, float qz, std::int32_t hint, ScanTally& tally) {
+    ++tally.queries;
     const __m512 bx = _mm512_set1_ps(qx), by = _mm512_set1_ps(qy), bz = _mm512_set1_ps(qz);
     const float inf = std::numeric_limits<float>::infinity();
     const __m512 vinf = _mm512_set1_ps(inf);
@@ -689,7 +893,7 @@ class Auction {
       for (std::int32_t k = 0; k < auction::kChunksPerLeaf; ++k) {
         if (second_best_below(chunk_bound[k])) continue;
         const std::int32_t j = bounds_.begin(leaf) + k * auction::kChunk;
-        scanned_ += auction::kChunk;
+        tally.scanned += auction::kChunk;
         const __m512 dx = _mm512_sub_ps(_mm512_loadu_ps(yx_.data() + j), bx);
         const __m512 dy = _mm512_sub_ps(_mm512_loadu_ps(yy_.data() + j), by);
         const __m512 dz = _mm512_sub_ps(_mm512_loadu_ps(yz_.data() + j), bz);
@@ -730,7 +934,8 @@ class Auction {
   std::vector<std::int32_t> hint_;  // person -> slot of its last scanned best object (-1: none yet)
   auction::LeafBounds<T, Squared> bounds_;  // chunks, leaves and blocks of the kd-tree over Y (unused without)
   bool use_tree_ = false;
-  std::int64_t scanned_ = 0, queries_ = 0;  // slots scanned by tree_scan since the last phase end
+  int bidders_used_ = 1;
+  ScanTally tally_;  // tree_scan's work since the last phase end (all threads)
   double cost_margin_ = 0.0, unit_ = 0.0, cost_scale_ = 0.0;
 };
 
@@ -743,6 +948,7 @@ struct Outcome {
   std::int64_t bids = 0;
   Status status = Status::converged;
   std::vector<double> prices;  // of the auction that ran last
+  int bidders = 1;             // the largest team of threads that bid
 };
 
 enum class Stage { done, budget, need_double };
@@ -755,8 +961,10 @@ Stage run_stage(Auction<T, Squared>& auction, const Cloud& x, const Cloud& y, co
   constexpr bool is_float = std::is_same_v<T, float>;
   constexpr int kMaxPhases = 200;
   const std::int64_t budget = bid_budget(o, x.rows());
+  const int bidders = bidder_threads(o);
   for (;;) {
-    const bool complete = auction.run_phase(static_cast<T>(eps), out.bids, budget);
+    const bool complete = bidders > 1 ? auction.run_phase_async(static_cast<T>(eps), out.bids, budget, bidders)
+                                      : auction.run_phase(static_cast<T>(eps), out.bids, budget);
     ++out.phases;
     out.epsilon = eps;
     if (!complete) auction.complete_greedily();
@@ -822,6 +1030,7 @@ Outcome solve(const Cloud& x, const Cloud& y, const AuctionEmdOptions& o) {
   Auction<float, Squared> single(x, y, g, tree, o.scalar_kernel);
   const Stage stage = run_stage(single, x, y, o, eps, out);
   if (stage != Stage::need_double && o.keep_prices) out.prices = single.prices();
+  out.bidders = single.bidders_used();
   if (stage == Stage::need_double) {
     Auction<double, Squared> precise(x, y, g, false, o.scalar_kernel);
     precise.take_state(single);
@@ -831,6 +1040,7 @@ Outcome solve(const Cloud& x, const Cloud& y, const AuctionEmdOptions& o) {
     precise.release_unhappy(eps);
     run_stage(precise, x, y, o, eps, out);
     if (o.keep_prices) out.prices = precise.prices();
+    out.bidders = std::max(out.bidders, precise.bidders_used());
   }
   return out;
 }
@@ -851,6 +1061,7 @@ AuctionEmdResult auction_emd(const Cloud& x, const Cloud& y, const AuctionEmdOpt
   result.bids = out.bids;
   result.epsilon = out.epsilon;
   result.gap_bound = out.gap;
+  result.bidders = out.bidders;
   if (options.compute_gradient) result.gradient = assignment::assignment_gradient(x, y, out.assignment, options.cost);
   if (options.keep_assignment) result.assignment = std::move(out.assignment);
   if (options.keep_prices) result.prices = std::move(out.prices);
@@ -874,12 +1085,17 @@ MetricSpec auction_emd_spec() {
                 .default_value = std::int64_t{0},
                 .help = fmt::format("auction bid budget over all phases (0: {} per point); status max_bids when it runs out",
                                     kDefaultBidsPerPoint),
-                .minimum = 0.0}};
+                .minimum = 0.0},
+               {.name = "bidders", .cli_flag = "emd-bidders", .type = OptionType::integer, .default_value = std::int64_t{1},
+                .help = "threads that bid at once (at most the OpenMP threads); > 1 is faster on large clouds, but "
+                        "the assignment can differ between runs within the gap bound",
+                .minimum = 1.0}};
   s.evaluator = [](const Cloud& x, const Cloud& y, const MetricOptions& o, GradientRequest g) {
     const double gap = o.real("relative_gap");
     const std::int64_t max_bids = o.integer("max_bids");  // reported as the budget that applied
-    const auto r = auction_emd(x, y, {.relative_gap = gap, .max_bids = max_bids, .compute_gradient = g.x || g.y,
-                                      .keep_assignment = g.y});
+    const auto r = auction_emd(x, y, {.relative_gap = gap, .max_bids = max_bids,
+                                      .bidders = static_cast<int>(o.integer("bidders")),
+                                      .compute_gradient = g.x || g.y, .keep_assignment = g.y});
     MetricOutput out{.value = r.value, .status = r.status};
     if (g.x) out.gradient_x = r.gradient;
     if (g.y) {
@@ -888,7 +1104,8 @@ MetricSpec auction_emd_spec() {
     }
     out.params = {{"relative_gap", gap},          {"max_bids", bid_budget({.max_bids = max_bids}, x.rows())},         {"algorithm", std::string("auction")},
                   {"cost", std::string("euclidean")}, {"epsilon", r.epsilon},     {"gap_bound", r.gap_bound},
-                  {"bids", r.bids},               {"phases", std::int64_t{r.iterations}}};
+                  {"bids", r.bids},               {"phases", std::int64_t{r.iterations}},
+                  {"bidders", o.integer("bidders")},  {"bidders_used", std::int64_t{r.bidders}}};
     return out;
   };
   return s;

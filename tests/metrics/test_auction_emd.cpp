@@ -15,6 +15,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include "pcdist/metrics/emd_exact.hpp"
 #include "pcdist/metrics/metric_spec.hpp"
@@ -94,6 +95,84 @@ TEST(AuctionEmd, BracketsTheExactValue) {
         EXPECT_GE(a.iterations, n > 1 ? 1 : 0) << what;
       }
     }
+  }
+}
+
+// Asynchronous bidding (bidders = 2): whichever bids win, the phase ends eps-happy, so the result is a
+// bijection bracketing the exact value within the same guarantee, in float and (through the precision
+// stage of a tight gap) double prices, with and without the kd-tree layout (from 512 points).
+TEST(AuctionEmd, AsyncBiddersBracketTheExactValue) {
+  omp_set_num_threads(2);
+  std::uint64_t seed = 500;
+  for (const GroundCost cost : {GroundCost::euclidean, GroundCost::squared_euclidean}) {
+    for (const Eigen::Index n : {3, 100, 700, 2500}) {
+      for (int kind = 0; kind < 3; ++kind) {
+        if (n == 2500 && kind != 2) continue;  // keep it fast
+        const Cloud x = make_cloud(kind, n, seed), y = make_cloud(kind, n, seed + 1000);
+        ++seed;
+        for (const double gap : {1e-3, 1e-6}) {
+          AuctionEmdOptions o;
+          o.cost = cost;
+          o.relative_gap = gap;
+          o.bidders = 2;
+          o.keep_assignment = true;
+          const auto a = auction_emd(x, y, o);
+          const std::string what = "n=" + std::to_string(n) + " kind=" + std::to_string(kind) +
+                                   " cost=" + std::to_string(static_cast<int>(cost)) + " gap=" + std::to_string(gap);
+          EXPECT_EQ(a.bidders, 2) << what;
+          ASSERT_TRUE(is_permutation(a.assignment, n)) << what;
+          EXPECT_NEAR(mean_cost(x, y, a.assignment, cost), a.value, 1e-12 * (1.0 + a.value)) << what;
+          EmdExactOptions eo;
+          eo.cost = cost;
+          expect_bracketed(a, emd_exact(x, y, eo).value, what);
+          EXPECT_TRUE(a.status == Status::converged || a.status == Status::precision_limit) << what;
+          if (gap == 1e-3) {
+            EXPECT_LE(a.gap_bound, 1e-3 * a.value) << what;
+          }
+        }
+      }
+    }
+  }
+  omp_set_num_threads(omp_get_num_procs());
+}
+
+// The budget holds exactly with two bidders (each reserves bids before placing them), and the
+// greedy completion still gives a valid bijection.
+TEST(AuctionEmd, AsyncBiddersKeepTheBidBudget) {
+  omp_set_num_threads(2);
+  const Cloud x = t::scanline_cloud(1500, 40), y = t::scanline_cloud(1500, 41);
+  const double exact = emd_exact(x, y).value;
+  for (const std::int64_t budget : {1, 1499, 5000}) {
+    const auto a = auction_emd(x, y, {.max_bids = budget, .bidders = 2, .keep_assignment = true});
+    EXPECT_EQ(a.status, Status::max_bids) << budget;
+    EXPECT_LE(a.bids, budget);
+    ASSERT_TRUE(is_permutation(a.assignment, 1500)) << budget;
+    expect_bracketed(a, exact, "budget " + std::to_string(budget));
+  }
+  omp_set_num_threads(omp_get_num_procs());
+}
+
+// One OpenMP thread (or a nested, serialised team): bidders is capped to the threads there are, and
+// with one thread the result is the sequential auction's, bit for bit. Inside an outer parallel region
+// the team of two bidders has one thread, which must serve the other's queue too.
+TEST(AuctionEmd, AsyncBiddersOnOneThread) {
+  const Cloud x = t::clustered_cloud(1200, 42), y = t::clustered_cloud(1200, 43);
+  omp_set_num_threads(1);
+  const auto sequential = auction_emd(x, y, {.keep_assignment = true});
+  const auto capped = auction_emd(x, y, {.bidders = 2, .keep_assignment = true});
+  EXPECT_EQ(capped.bidders, 1);
+  EXPECT_EQ(capped.assignment, sequential.assignment);
+  EXPECT_EQ(capped.bids, sequential.bids);
+  omp_set_num_threads(2);
+  std::vector<pcdist::metrics::AuctionEmdResult> inner(2);
+#pragma omp parallel num_threads(2)
+  inner[static_cast<std::size_t>(omp_get_thread_num())] = auction_emd(x, y, {.bidders = 2, .keep_assignment = true});
+  omp_set_num_threads(omp_get_num_procs());
+  const double exact = emd_exact(x, y).value;
+  for (const auto& a : inner) {
+    ASSERT_TRUE(is_permutation(a.assignment, 1200));
+    expect_bracketed(a, exact, "nested");
+    EXPECT_EQ(a.status, Status::converged);
   }
 }
 
@@ -336,6 +415,7 @@ TEST(AuctionEmd, RejectsBadInputAndOptions) {
   with([](AuctionEmdOptions& o) { o.epsilon_factor = 1.0; }, "epsilon_factor");
   with([](AuctionEmdOptions& o) { o.epsilon_factor = 1.5; }, "epsilon_factor");
   with([](AuctionEmdOptions& o) { o.max_bids = -1; }, "max_bids");
+  with([](AuctionEmdOptions& o) { o.bidders = 0; }, "bidders");
 }
 
 }  // namespace

@@ -30,6 +30,11 @@ struct AuctionEmdOptions {
   /// Portable scalar bid kernels instead of the SIMD ones: the same bids and result on every CPU (the
   /// tests compare the two; only slower).
   bool scalar_kernel = false;
+  /// Threads that bid at once (at most the OpenMP threads). 1: the sequential (Gauss-Seidel) auction,
+  /// the same assignment on every run. > 1: asynchronous bidding by regions of space (whole simulated
+  /// scans: 8.6 s on 2 threads against 18.1 s on one, 2026-12-21); the gap guarantee holds, but the
+  /// assignment and value can differ between runs within it.
+  int bidders = 1;
   bool compute_gradient = false;  ///< fill AuctionEmdResult::gradient
   bool keep_assignment = false;   ///< fill AuctionEmdResult::assignment
   bool keep_prices = false;       ///< fill AuctionEmdResult::prices
@@ -45,6 +50,7 @@ struct AuctionEmdResult {
   double epsilon = 0.0;    ///< epsilon of the last phase
   /// Guaranteed: value - gap_bound <= exact EMD <= value (gap_bound = final epsilon, per point).
   double gap_bound = 0.0;
+  int bidders = 1;         ///< the most threads that bid at once (AuctionEmdOptions::bidders, as the team ran)
   std::vector<std::int32_t> assignment;  ///< phi: X index -> Y index, a bijection (keep_assignment)
   /// Final object prices p_j in cost units (keep_prices): every person i is assigned within epsilon of
   /// min_j c(x_i, y_j) + p_j, so v_j = -p_j are near-optimal column potentials (emd_exact starts from them).
@@ -57,8 +63,11 @@ struct AuctionEmdResult {
 /// @return value, the bijection, epsilon, bid count and the bound value <= optimum + epsilon;
 ///   gradient row i: (x_i - y_phi(i)) / (n ||x_i - y_phi(i)||) (euclidean) or 2 (x_i - y_phi(i)) / n.
 /// @throws std::invalid_argument on empty clouds, NaN/Inf, #X != #Y, or bad options
-/// @note O(n^2) memory-free bids (costs computed on the fly); single thread. The same assignment on every
-///   CPU (scalar, AVX2 and AVX-512 kernels compute every cost alike).
+/// @note O(n^2) memory-free bids (costs computed on the fly); bids on one thread unless options.bidders
+///   > 1, the dual bound after each phase on all OpenMP threads. With one bidder the same assignment on
+///   every CPU and thread count (scalar, AVX2 and AVX-512 kernels compute every cost alike).
+///   Bertsekas & Castanon, "Parallel synchronous and asynchronous implementations of the auction
+///   algorithm", Parallel Computing 1991 (bidders > 1).
 ///   Bertsekas, "The auction algorithm: a distributed relaxation method for the assignment problem",
 ///   Annals of Operations Research 1988; Bertsekas & Castanon 1989 (epsilon scaling).
 AuctionEmdResult auction_emd(const Cloud& x, const Cloud& y, const AuctionEmdOptions& options = {});
