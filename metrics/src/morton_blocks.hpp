@@ -6,7 +6,8 @@
 // distance, nearest first, skipping every box farther than the nearest point found: exact, like a
 // kd-tree query, with the common case in a few contiguous blocks. Used by the early-break Hausdorff
 // search. (As a plain nearest-neighbour search for Chamfer it measured slower than the brute-force pass
-// up to 4096 points and than nanoflann's kd-tree at 16384, one thread: it pays off only with the early break.)
+// up to 4096 points and than nanoflann's kd-tree at 16384, one thread: it pays off only with the early break;
+// morton_block_search.hpp searches 8 queries at a time instead.)
 
 #include <algorithm>
 #include <array>

@@ -7,14 +7,19 @@
 #include <nanoflann.hpp>
 #include <omp.h>
 
+#include "morton_block_search.hpp"
 #include "morton_blocks.hpp"
 #include "simd_lanes.hpp"
 
 namespace pcdist::metrics {
 namespace {
 
-// Brute force is faster than the kd-tree up to about this many pairs (bench/bench_metrics.cpp).
-constexpr double kBruteForceMaxPairs = 3.0e7;
+// `automatic`: brute force up to this many pairs, the Morton block search up to the next, then the
+// kd-tree. Measured one thread, 2026-12-21 (both directions): uniform 256^2 0.015 ms brute force vs
+// 0.031 blocks, 1024^2 0.19 vs 0.15; uniform / KITTI patch 4096^2 2.8 ms brute force, 3.3-3.4 kd-tree,
+// 1.1-1.2 blocks; simulated scans 32768^2 36 ms kd-tree vs 32 blocks, whole scans (~129k) 139 vs 234.
+constexpr double kBruteForceMaxPairs = 4.0e5;
+constexpr double kMortonBlocksMaxPairs = 1.5e9;
 // Y is processed in blocks that stay in L1 together with their running column minima.
 constexpr Eigen::Index kBlock = 1024;
 constexpr double kParallelMinPairs = 4.0e6;
@@ -207,11 +212,16 @@ std::vector<std::int32_t> kd_tree_search(const Cloud& query, const ReferenceTree
   return index;
 }
 
-bool use_brute_force(const Cloud& a, const Cloud& b, NeighborSearch search) {
-  if (search == NeighborSearch::automatic) {
-    return static_cast<double>(a.rows()) * static_cast<double>(b.rows()) <= kBruteForceMaxPairs;
-  }
-  return search == NeighborSearch::brute_force;
+bool parallel_blocks(const Cloud& a, const Cloud& b) {
+  return static_cast<double>(a.rows()) * static_cast<double>(b.rows()) >= kParallelMinPairs;
+}
+
+/// The search `automatic` stands for at these sizes (else `search` itself).
+NeighborSearch resolve(const Cloud& a, const Cloud& b, NeighborSearch search) {
+  if (search != NeighborSearch::automatic) return search;
+  const double pairs = static_cast<double>(a.rows()) * static_cast<double>(b.rows());
+  if (pairs <= kBruteForceMaxPairs) return NeighborSearch::brute_force;
+  return pairs <= kMortonBlocksMaxPairs ? NeighborSearch::morton_blocks : NeighborSearch::kd_tree;
 }
 
 NearestNeighbors with_distances(std::vector<std::int32_t> index, const Cloud& query, const Cloud& reference) {
@@ -229,7 +239,10 @@ NearestNeighbors with_distances(std::vector<std::int32_t> index, const Cloud& qu
 NearestNeighbors nearest_neighbors(const Cloud& query, const Cloud& reference, NeighborSearch search) {
   std::vector<std::int32_t> index;
   int threads = 1;
-  if (use_brute_force(query, reference, search)) {
+  const NeighborSearch method = resolve(query, reference, search);
+  if (method == NeighborSearch::morton_blocks) {
+    index = morton::block_nearest(query, reference, parallel_blocks(query, reference), threads);
+  } else if (method == NeighborSearch::brute_force) {
     threads = brute_force(query, reference, index, nullptr);
   } else {
     index = kd_tree_search(query, ReferenceTree(reference), threads);
@@ -241,7 +254,13 @@ NearestNeighbors nearest_neighbors(const Cloud& query, const Cloud& reference, N
 
 BidirectionalNeighbors bidirectional_nearest_neighbors(const Cloud& x, const Cloud& y, NeighborSearch search) {
   BidirectionalNeighbors result;
-  if (use_brute_force(x, y, search)) {
+  const NeighborSearch method = resolve(x, y, search);
+  if (method == NeighborSearch::morton_blocks) {
+    morton::BlockNeighbors both = morton::block_nearest_both(x, y, parallel_blocks(x, y));
+    result.x_to_y = with_distances(std::move(both.x_to_y), x, y);
+    result.y_to_x = with_distances(std::move(both.y_to_x), y, x);
+    result.x_to_y.threads = result.y_to_x.threads = both.threads;
+  } else if (method == NeighborSearch::brute_force) {
     std::vector<std::int32_t> forward, backward;
     const int threads = brute_force(x, y, forward, &backward);
     result.x_to_y = with_distances(std::move(forward), x, y);

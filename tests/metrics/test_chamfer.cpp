@@ -44,7 +44,7 @@ TEST(Chamfer, MatchesNaiveOracleOnRandomClusteredAndScanlineClouds) {
   };
   for (const auto& [x, y] : pairs) {
     for (bool squared : {true, false}) {
-      for (NeighborSearch search : {NeighborSearch::brute_force, NeighborSearch::kd_tree}) {
+      for (NeighborSearch search : {NeighborSearch::brute_force, NeighborSearch::kd_tree, NeighborSearch::morton_blocks}) {
         const double oracle = naive_chamfer(x, y, squared);
         EXPECT_NEAR(chamfer(x, y, {.squared = squared, .search = search}).value, oracle, 1e-9 * oracle);
       }

@@ -1,5 +1,8 @@
 #include "pcdist/metrics/nearest_neighbors.hpp"
 
+#include <utility>
+#include <vector>
+
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -25,12 +28,62 @@ void expect_exact(const NearestNeighbors& nn, const Cloud& query, const Cloud& r
 TEST(NearestNeighbors, BruteForceAndKdTreeMatchNaiveSearch) {
   const Cloud x = uniform_cloud(700, 1);
   const Cloud y = uniform_cloud(333, 2);  // not a multiple of the SIMD width: padding is exercised
-  for (NeighborSearch search : {NeighborSearch::brute_force, NeighborSearch::kd_tree, NeighborSearch::automatic}) {
+  for (NeighborSearch search : {NeighborSearch::brute_force, NeighborSearch::kd_tree, NeighborSearch::morton_blocks,
+                                NeighborSearch::automatic}) {
     const BidirectionalNeighbors nn = bidirectional_nearest_neighbors(x, y, search);
     expect_exact(nn.x_to_y, x, y);
     expect_exact(nn.y_to_x, y, x);
     expect_exact(nearest_neighbors(x, y, search), x, y);
   }
+}
+
+/// The block search must return exactly the brute force's rows (same float distances, same ties).
+void expect_same_as_brute_force(const Cloud& x, const Cloud& y) {
+  const auto oracle = bidirectional_nearest_neighbors(x, y, NeighborSearch::brute_force);
+  const auto blocks = bidirectional_nearest_neighbors(x, y, NeighborSearch::morton_blocks);
+  EXPECT_EQ(blocks.x_to_y.index, oracle.x_to_y.index);
+  EXPECT_EQ(blocks.y_to_x.index, oracle.y_to_x.index);
+  EXPECT_EQ(nearest_neighbors(x, y, NeighborSearch::morton_blocks).index, oracle.x_to_y.index);
+}
+
+TEST(NearestNeighbors, MortonBlocksEqualBruteForce) {
+  // sizes around the 8-point blocks and the groups (partial last blocks, a 1-point reference)
+  for (const auto& [n, m] : std::vector<std::pair<Eigen::Index, Eigen::Index>>{{1, 1}, {1, 9}, {9, 1}, {7, 8}, {17, 63}, {700, 333}, {3000, 2999}}) {
+    SCOPED_TRACE(::testing::Message() << n << " x " << m);
+    expect_same_as_brute_force(uniform_cloud(n, 21 + n), uniform_cloud(m, 22 + m));
+  }
+  // far-apart clusters (boxes of several groups), scan lines (thin, elongated blocks), a scaled cloud
+  expect_same_as_brute_force(testing::clustered_cloud(2000, 23), testing::clustered_cloud(1500, 24));
+  expect_same_as_brute_force(testing::scanline_cloud(2500, 25), testing::scanline_cloud(2500, 26));
+  expect_same_as_brute_force(uniform_cloud(1000, 27, 50.0f), uniform_cloud(1200, 28, 50.0f));
+}
+
+TEST(NearestNeighbors, MortonBlocksTiesAndDuplicatesGoToTheLowestRow) {
+  // Y twice over (every nearest point tied with its copy), X on a coarse grid of Y's points and all
+  // of X one point for the other direction: ties everywhere, the lowest row must win
+  const Cloud half = uniform_cloud(600, 29);
+  Cloud y(1200, 3);
+  y << half, half;
+  Cloud x(900, 3);
+  for (Eigen::Index i = 0; i < x.rows(); ++i) x.row(i) = half.row((i * 7) % half.rows());
+  expect_same_as_brute_force(x, y);
+  expect_same_as_brute_force(Cloud::Constant(300, 3, 0.25f), y);
+  const auto nn = bidirectional_nearest_neighbors(x, y, NeighborSearch::morton_blocks);
+  for (Eigen::Index i = 0; i < x.rows(); ++i) ASSERT_EQ(nn.x_to_y.index[i], (i * 7) % half.rows()) << i;
+}
+
+TEST(NearestNeighbors, MortonBlocksIndependentOfThreadCount) {
+  const Cloud x = testing::scanline_cloud(4099, 30), y = testing::scanline_cloud(4093, 31);  // parallel sizes
+  omp_set_num_threads(1);
+  const auto one = bidirectional_nearest_neighbors(x, y, NeighborSearch::morton_blocks);
+  omp_set_num_threads(2);
+  const auto two = bidirectional_nearest_neighbors(x, y, NeighborSearch::morton_blocks);
+  omp_set_num_threads(omp_get_num_procs());
+  EXPECT_EQ(one.threads, 1);
+  EXPECT_EQ(two.threads, 2);
+  EXPECT_EQ(one.x_to_y.index, two.x_to_y.index);
+  EXPECT_EQ(one.y_to_x.index, two.y_to_x.index);
+  expect_exact(two.x_to_y, x, y);
 }
 
 TEST(NearestNeighbors, LargerThanOneBlockOfColumns) {

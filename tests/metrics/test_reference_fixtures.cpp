@@ -154,12 +154,13 @@ const char* search_name(pm::NeighborSearch s) {
     case pm::NeighborSearch::automatic: return "automatic";
     case pm::NeighborSearch::kd_tree: return "kd_tree";
     case pm::NeighborSearch::brute_force: return "brute_force";
+    case pm::NeighborSearch::morton_blocks: return "morton_blocks";
   }
   return "?";
 }
 
-constexpr std::array<pm::NeighborSearch, 3> kSearches = {
-    pm::NeighborSearch::automatic, pm::NeighborSearch::kd_tree, pm::NeighborSearch::brute_force};
+constexpr std::array<pm::NeighborSearch, 4> kSearches = {pm::NeighborSearch::automatic, pm::NeighborSearch::kd_tree,
+                                                         pm::NeighborSearch::brute_force, pm::NeighborSearch::morton_blocks};
 
 struct CostCase {
   pm::GroundCost cost;

@@ -1,7 +1,8 @@
 #pragma once
 /// @file nearest_neighbors.hpp
-/// Exact nearest neighbours between two clouds: a nanoflann kd-tree, or a blocked brute force
-/// that computes both directions from one pass over the #X x #Y distances (faster below ~10^7 pairs).
+/// Exact nearest neighbours between two clouds: a blocked brute force that computes both directions
+/// from one pass over the #X x #Y distances, a Morton block search (8 queries at a time against the boxes
+/// of 8-point blocks in Morton order, morton_block_search.hpp), or a nanoflann kd-tree.
 
 #include <cstdint>
 #include <vector>
@@ -10,12 +11,13 @@
 
 namespace pcdist::metrics {
 
-/// Which exact search to use. `automatic` picks brute force when #X * #Y is small.
-enum class NeighborSearch { automatic, kd_tree, brute_force };
+/// Which exact search to use. `automatic`: brute force up to 4e5 pairs #X * #Y (~630 points each), the
+/// Morton blocks up to 1.5e9 (~39k each), the kd-tree beyond (where each was measured fastest).
+enum class NeighborSearch { automatic, kd_tree, brute_force, morton_blocks };
 
 /// For each query point: the index of its nearest reference point and the squared distance
-/// (recomputed in double from the coordinates). Brute force breaks ties (equal float32 squared
-/// distances) by the lowest index; the kd-tree returns one of the tied points.
+/// (recomputed in double from the coordinates). Brute force and the Morton blocks break ties (equal
+/// float32 squared distances) by the lowest index, alike; the kd-tree returns one of the tied points.
 struct NearestNeighbors {
   std::vector<std::int32_t> index;
   std::vector<double> squared_distance;
