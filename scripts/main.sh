@@ -53,8 +53,9 @@ bash scripts/bench.sh --quick
 outputs+=("results/bench/benchmarks_quick.json" "plots/runtime_quick.png")
 
 if /usr/bin/python3 -c "import ot, scipy" 2>/dev/null; then
-  step "side by side with POT and scipy (same inputs, one run)"
-  /usr/bin/python3 bench/reference/compare.py --pcdist "$pcdist" --out results/reference
+  step "side by side with POT and scipy (same inputs, one run; pcdist through its Python package, installed in build/venv)"
+  bash scripts/install_python.sh
+  "$(realpath -m "${PCDIST_VENV:-build/venv}")/bin/python" bench/reference/compare.py --pcdist "$pcdist" --out results/reference
   outputs+=("results/reference/comparison.{json,md}")
 else
   step "python3-pot / python3-scipy not installed: skipping the reference comparison (bash scripts/setup.sh installs them)"

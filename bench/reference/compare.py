@@ -1,15 +1,19 @@
 #!/usr/bin/python3
 """Side-by-side timing and value check of pcdist against POT 0.8.2 / scipy on the same inputs.
 
-Run with Debian's Python (python3-pot, python3-scipy):
-    /usr/bin/python3 bench/reference/compare.py --pcdist build/cli/pcdist --out results/reference
+Run with the Python of the installed pcdist package (scripts/test_python.sh's venv: Debian's python3 with
+its python3-pot and python3-scipy, and pcdist):
+    build/venv/bin/python bench/reference/compare.py --pcdist build/cli/pcdist --out results/reference
 
 For every input (uniform unit-cube clouds; real KITTI patches when ../shared/data/kitti exists,
 else the synthetic scan-line patch) and size N, both sides get the identical float32 clouds.
-pcdist is timed by the `seconds` field of `pcdist distance --format json` (the metric's own compute
-time, file reading excluded); the references by time.perf_counter around the call (matrix building
-included, as a user would call them). Medians over --repeats runs; a reference call that takes more
-than 20 s is run once.
+Both are timed alike: time.perf_counter around the call in this process, medians over --repeats runs
+(the references with their matrix building, pcdist.distance with its NumPy conversion, as a user would
+call them; a call that takes more than 20 s is run once). The speed-up is their ratio. For comparison
+the table also gives the CLI's own figure: the `seconds` field of `pcdist distance --format json` in a
+fresh process per run (the metric's compute time, file reading excluded, but every run a first call:
+cold caches and page faults, which cost a sub-millisecond metric up to half its time).
+pcdist runs on PCDIST_THREADS threads (default 1); the references on their own defaults.
 
 Writes OUT/comparison.json and OUT/comparison.md.
 """
@@ -25,6 +29,7 @@ import time
 
 import numpy as np
 import ot
+import pcdist
 import scipy
 from scipy.optimize import linear_sum_assignment
 from scipy.spatial import cKDTree
@@ -88,7 +93,15 @@ def write_bin(path, cloud):
     rec.tofile(path)
 
 
-def pcdist_run(exe, a, b, metric, repeats, extra=()):
+def pcdist_call(x, y, metric, repeats, options):
+    """pcdist.distance timed as the references are: (median seconds, value)."""
+    seconds, value, _ = timed(lambda: pcdist.distance(metric, x, y, **options), repeats)
+    return seconds, value
+
+
+def pcdist_run(exe, a, b, metric, repeats, options):
+    """The CLI in a fresh process per run: (median of its `seconds` fields, value, status, params)."""
+    extra = [arg for name, v in options.items() for arg in (f"--{name}", repr(v))]
     times, value, status, params = [], None, None, None
     for _ in range(repeats):
         out = subprocess.run([exe, "distance", a, b, "--metric", metric, "--format", "json", *extra],
@@ -108,7 +121,7 @@ def sinkhorn_epsilon(x, y):
 
 
 def references(x, y, repeats, uniform):
-    """name -> (reference label, seconds, value, runs, pcdist metric, extra pcdist args)"""
+    """-> (pcdist metric, reference label, seconds, value, runs, pcdist options)"""
     xd, yd = x.astype(np.float64), y.astype(np.float64)
     eps = SINKHORN_EPS if uniform else sinkhorn_epsilon(x, y)
     n, m = len(xd), len(yd)
@@ -161,20 +174,19 @@ def references(x, y, repeats, uniform):
 
         return np.minimum(cost(u, v), cost(u, v[::-1])).mean()
 
-    rows = [("cd", "scipy cKDTree both ways (workers=-1)", ckdtree_cd, ()),
-            ("hd", "scipy cKDTree both ways (workers=-1)", ckdtree_hd, ()),
-            ("hd", "scipy directed_hausdorff both ways", scipy_hd, ()),
-            ("swd", f"ot.sliced_wasserstein_distance (L={PROJECTIONS}, p=1)", swd, ()),
-            ("sinkhorn", f"ot.sinkhorn2 sinkhorn_log (reg={eps:.4g})", sinkhorn,
-             ("--epsilon", repr(eps)))]
+    rows = [("cd", "scipy cKDTree both ways (workers=-1)", ckdtree_cd, {}),
+            ("hd", "scipy cKDTree both ways (workers=-1)", ckdtree_hd, {}),
+            ("hd", "scipy directed_hausdorff both ways", scipy_hd, {}),
+            ("swd", f"ot.sliced_wasserstein_distance (L={PROJECTIONS}, p=1)", swd, {}),
+            ("sinkhorn", f"ot.sinkhorn2 sinkhorn_log (reg={eps:.4g})", sinkhorn, {"epsilon": eps})]
     if n == m:
-        rows += [("emd", "ot.emd2 exact (numItermax=1e7)", emd2, ()),
-                 ("emd", "scipy linear_sum_assignment", lsa, ()),
-                 ("emd_exact", "ot.emd2 exact (numItermax=1e7)", emd2, ()),
-                 ("sgw", "NumPy closed form (Vayer 2019)", sgw_numpy, ())]
-    for metric, label, fn, extra in rows:
+        rows += [("emd", "ot.emd2 exact (numItermax=1e7)", emd2, {}),
+                 ("emd", "scipy linear_sum_assignment", lsa, {}),
+                 ("emd_exact", "ot.emd2 exact (numItermax=1e7)", emd2, {}),
+                 ("sgw", "NumPy closed form (Vayer 2019)", sgw_numpy, {})]
+    for metric, label, fn, options in rows:
         seconds, value, runs = timed(fn, repeats)
-        yield metric, label, seconds, value, runs, extra
+        yield metric, label, seconds, value, runs, options
 
 
 def main():
@@ -187,6 +199,9 @@ def main():
     ap.add_argument("--kitti", default=os.environ.get("PCDIST_KITTI_DIR", os.path.join(root, "../shared/data/kitti")))
     ap.add_argument("--out", default=os.path.join(root, "results/reference"))
     args = ap.parse_args()
+    threads = int(os.environ.get("PCDIST_THREADS", "1"))
+    pcdist.set_num_threads(threads)
+    os.environ["OMP_NUM_THREADS"] = str(threads)  # the CLI runs below
 
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
@@ -195,34 +210,39 @@ def main():
                 a, b = os.path.join(tmp, "a.bin"), os.path.join(tmp, "b.bin")
                 write_bin(a, x)
                 write_bin(b, y)
-                for metric, label, ref_s, ref_v, runs, extra in references(x, y, args.repeats, kind == "uniform"):
-                    ours_s, ours_v, status, params = pcdist_run(args.pcdist, a, b, metric, args.repeats, extra)
+                for metric, label, ref_s, ref_v, runs, options in references(x, y, args.repeats, kind == "uniform"):
+                    ours_s, ours_v = pcdist_call(x, y, metric, args.repeats, options)
+                    cli_s, cli_v, status, params = pcdist_run(args.pcdist, a, b, metric, args.repeats, options)
                     row = dict(input=kind, n=n, metric=metric, reference=label, reference_seconds=ref_s,
                                reference_value=ref_v, reference_runs=runs, pcdist_seconds=ours_s, pcdist_value=ours_v,
-                               pcdist_status=status, pcdist_params=params, speedup=ref_s / ours_s,
+                               pcdist_cli_seconds=cli_s, pcdist_cli_value=cli_v, pcdist_status=status,
+                               pcdist_params=params, speedup=ref_s / ours_s, cli_speedup=ref_s / cli_s,
                                relative_difference=(ours_v - ref_v) / abs(ref_v) if ref_v else 0.0)
                     rows.append(row)
                     print(f"{kind:>14} N={n:<5} {metric:<9} {label:<45} ref {ref_s:9.4f}s  pcdist {ours_s:9.4f}s "
-                          f"x{row['speedup']:7.1f}  rel.diff {row['relative_difference']:+.2e}", file=sys.stderr,
-                          flush=True)
+                          f"x{row['speedup']:7.1f} (CLI x{row['cli_speedup']:6.1f})  "
+                          f"rel.diff {row['relative_difference']:+.2e}", file=sys.stderr, flush=True)
 
     os.makedirs(args.out, exist_ok=True)
     context = dict(command=" ".join([os.path.relpath(sys.argv[0], root)] + sys.argv[1:]), python=platform.python_version(),
                    pot=ot.__version__, scipy=scipy.__version__, numpy=np.__version__, machine=platform.machine(),
                    cpus=os.cpu_count(), sinkhorn_epsilon=SINKHORN_EPS, sinkhorn_tolerance=SINKHORN_TOL,
-                   repeats=args.repeats)
+                   repeats=args.repeats, pcdist_threads=threads)
     with open(os.path.join(args.out, "comparison.json"), "w") as f:
         json.dump(dict(context=context, provenance=provenance(args.pcdist), rows=rows), f, indent=1)
     with open(os.path.join(args.out, "comparison.md"), "w") as f:
-        threads = os.environ.get("OMP_NUM_THREADS", f"{os.cpu_count()} (all cores)")
-        f.write(f"Made by `/usr/bin/python3 bench/reference/compare.py` at revision `{provenance(args.pcdist)['revision']}` "
+        f.write(f"Made by `bench/reference/compare.py` at revision `{provenance(args.pcdist)['revision']}` "
                 f"(POT {ot.__version__}, scipy {scipy.__version__}, {os.cpu_count()} cores, pcdist on {threads} thread(s); "
-                f"medians of {args.repeats} runs, one run where a call exceeds 20 s).\n\n")
-        f.write("| input | N | metric | reference | reference s | pcdist s | speed-up | reference value | pcdist value | rel. diff |\n")
-        f.write("|---|---|---|---|---|---|---|---|---|---|\n")
+                f"medians of {args.repeats} runs, one run where a call exceeds 20 s). Both sides are timed in one "
+                "Python process by the same timer (pcdist through its Python package); the CLI columns are the "
+                "`seconds` field of `pcdist distance` in a fresh process per run (every run a first call).\n\n")
+        f.write("| input | N | metric | reference | reference s | pcdist s | speed-up | pcdist CLI s | CLI speed-up "
+                "| reference value | pcdist value | rel. diff |\n")
+        f.write("|---|---|---|---|---|---|---|---|---|---|---|---|\n")
         for r in rows:
             f.write(f"| {r['input']} | {r['n']} | {r['metric']} | {r['reference']} | {r['reference_seconds']:.4g} | "
-                    f"{r['pcdist_seconds']:.4g} | {r['speedup']:.1f}x | {r['reference_value']:.6g} | "
+                    f"{r['pcdist_seconds']:.4g} | {r['speedup']:.1f}x | {r['pcdist_cli_seconds']:.4g} | "
+                    f"{r['cli_speedup']:.1f}x | {r['reference_value']:.6g} | "
                     f"{r['pcdist_value']:.6g} | {r['relative_difference']:+.2e} |\n")
         f.write("\nNotes: swd and sgw values differ by Monte Carlo error (different random directions, L = 100); "
                 "sinkhorn stops at the same tolerance number, measured in L1 by pcdist and in L2 by POT; "

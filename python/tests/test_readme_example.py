@@ -33,9 +33,10 @@ def test_readme_example_runs_and_fits_the_target():
     assert all(np.isfinite(float(line.split()[1])) for line in lines[1:])
 
 
-def test_readme_states_the_install_command_that_scripts_test_python_runs():
+def test_readme_states_the_install_command_that_scripts_install_python_runs():
     assert "python3 -m venv --system-site-packages V && V/bin/pip install --no-build-isolation --no-deps .\n" in \
         README.read_text()
-    script = (README.parent / "scripts" / "test_python.sh").read_text()
+    script = (README.parent / "scripts" / "install_python.sh").read_text()
     assert '/usr/bin/python3 -m venv --system-site-packages "$venv"' in script
     assert '"$venv/bin/pip" install --no-build-isolation --no-deps .' in script
+    assert "bash scripts/install_python.sh" in (README.parent / "scripts" / "test_python.sh").read_text()
