@@ -18,6 +18,22 @@ using simd::IntLanes;
 using simd::kLanes;
 using simd::load;
 
+// Lanes are read and written through arrays, not vector subscripts: GCC 12 with -fsanitize=shift,bounds
+// (scripts/test_checked.sh) miscompiled this file's subscripts of vector-extension values (wrong rows).
+template <class V, class T>
+std::array<T, kLanes> lanes_of(const V& v) {
+  std::array<T, kLanes> a;
+  __builtin_memcpy(a.data(), &v, sizeof v);
+  return a;
+}
+/// Bit l set: lane l of the comparison result v is true.
+unsigned lane_mask(const IntLanes& v) {
+  const auto a = lanes_of<IntLanes, std::int32_t>(v);
+  unsigned mask = 0;
+  for (int l = 0; l < kLanes; ++l) mask |= (a[static_cast<std::size_t>(l)] != 0 ? 1u : 0u) << l;
+  return mask;
+}
+
 /// Squared distance between two boxes (min xyz, max xyz), made a little smaller (relative 1e-5) so that
 /// rounding never lets a box look farther than a point pair inside them (as box_squared_distance).
 float box_box_squared_distance(const std::array<float, 6>& a, const std::array<float, 6>& b) {
@@ -87,11 +103,7 @@ struct QueryBlock {
       scan_fast(ref, blk);
     }
   }
-  [[nodiscard]] bool any_tied() const {
-    bool any = false;
-    for (int l = 0; l < kLanes; ++l) any |= tied[l] != 0;
-    return any;
-  }
+  [[nodiscard]] bool any_tied() const { return lane_mask(tied) != 0; }
   /// Whether some lane's point is nearer to `box` than (or as near as) its nearest so far.
   [[nodiscard]] bool may_improve(const std::array<float, 6>& box) const {
     const FloatLanes zero = FloatLanes{};
@@ -101,15 +113,11 @@ struct QueryBlock {
       return g > zero ? g : zero;
     };
     const FloatLanes gx = gap(x, box[0], box[3]), gy = gap(y, box[1], box[4]), gz = gap(z, box[2], box[5]);
-    const IntLanes hit = (gx * gx + gy * gy + gz * gz) * (1.0f - 1e-5f) <= best;
-    bool any = false;
-    for (int l = 0; l < kLanes; ++l) any |= hit[l] != 0;
-    return any;
+    return lane_mask((gx * gx + gy * gy + gz * gz) * (1.0f - 1e-5f) <= best) != 0;
   }
   [[nodiscard]] float largest_nearest() const {
-    float u = best[0];
-    for (int l = 1; l < kLanes; ++l) u = std::max(u, best[l]);
-    return u;
+    const auto b = lanes_of<FloatLanes, float>(best);
+    return *std::max_element(b.begin(), b.end());
   }
 };
 
@@ -137,10 +145,7 @@ struct BoxColumns {
       gap = gap > FloatLanes{} ? gap : FloatLanes{};
       d += gap * gap;
     }
-    const IntLanes near = d * (1.0f - 1e-5f) <= broadcast(bound);
-    unsigned mask = 0;
-    for (int l = 0; l < kLanes; ++l) mask |= (near[l] != 0 ? 1u : 0u) << l;
-    return mask;
+    return lane_mask(d * (1.0f - 1e-5f) <= broadcast(bound));
   }
 };
 
@@ -152,10 +157,10 @@ QueryBlock search_block(const MortonCloud& q, const MortonCloud& ref, const BoxC
   const Eigen::Index first = qb * kLanes, valid = std::min<Eigen::Index>(kLanes, q.points - first);
   const Eigen::Index blocks = ref.blocks();
   QueryBlock block{load(&q.cols.x[first]), load(&q.cols.y[first]), load(&q.cols.z[first]), {}, {}};
-  for (int l = 0; l < kLanes; ++l) {
-    block.best[l] = l < valid ? std::numeric_limits<float>::infinity() : -1.0f;
-    block.arg[l] = std::numeric_limits<std::int32_t>::max();
-  }
+  std::array<float, kLanes> best{};
+  for (int l = 0; l < kLanes; ++l) best[static_cast<std::size_t>(l)] = l < valid ? std::numeric_limits<float>::infinity() : -1.0f;
+  __builtin_memcpy(&block.best, best.data(), sizeof block.best);
+  block.arg = broadcast(std::numeric_limits<std::int32_t>::max());
   const std::uint32_t code = q.codes[static_cast<std::size_t>(first + valid / 2)];
   const Eigen::Index start = std::lower_bound(ref.codes.begin(), ref.codes.end(), code) - ref.codes.begin();
   const Eigen::Index b0 = std::min<Eigen::Index>(start / kLanes, blocks - 1);
@@ -194,7 +199,8 @@ std::vector<std::int32_t> search(const MortonCloud& q, const MortonCloud& ref, b
       QueryBlock block = search_block<false>(q, ref, boxes, qb);
       if (block.any_tied()) block = search_block<true>(q, ref, boxes, qb);  // equal distances: ties by row
       const Eigen::Index first = qb * kLanes, valid = std::min<Eigen::Index>(kLanes, q.points - first);
-      for (Eigen::Index l = 0; l < valid; ++l) index[static_cast<std::size_t>(q.rows[static_cast<std::size_t>(first + l)])] = block.arg[l];
+      const auto arg = lanes_of<IntLanes, std::int32_t>(block.arg);
+      for (Eigen::Index l = 0; l < valid; ++l) index[static_cast<std::size_t>(q.rows[static_cast<std::size_t>(first + l)])] = arg[static_cast<std::size_t>(l)];
     }
   }
   return index;
