@@ -167,6 +167,7 @@ TEST_F(DistanceCommand, BadInputExitsTwoWithOneClearLine) {
   expect_bad(ab + " --projections 0", "--projections must be >= 1 and <= 2147483647, got 0 (swd)");
   expect_bad(ab + " --p 3", "--p must be one of 1, 2, got 3 (swd)");
   expect_bad(ab + " --emd-gap 0", "--emd-gap must be > 0, got 0 (emd)");
+  expect_bad(ab + " --metric emd --emd-bidders 0", "--emd-bidders must be >= 1, got 0 (emd)");
   expect_bad(ab + " --debiased maybe", "--debiased: 'maybe' is not true or false");
   expect_bad(ab + " --metric cd,foo", "unknown metric 'foo'");
   expect_bad(ab + " --format yaml", "--format must be table or json");
