@@ -1,15 +1,19 @@
-# The `pcdist` command: one executable, one file per subcommand.
+# The `pcdist` command: one file per subcommand, in pcdist_cli_commands; main.cpp is the entry point.
+# `pcdist` links no LibTorch. With LibTorch, `pcdist-upsample` (upsample_main.cpp, upsample_command.cpp)
+# is built beside it and serves `pcdist upsample train|run|export|eval|bench|ablation` (main.cpp runs it).
 file(GLOB PCDIST_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-# Without LibTorch: no `upsample train|run|eval|bench|ablation` (upsample_command.cpp); main.cpp then adds a
-# bare `upsample` for the Torch-free `upsample baseline`.
-if(NOT PCDIST_WITH_TORCH)
-  list(REMOVE_ITEM PCDIST_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/upsample_command.cpp)
-endif()
-add_executable(pcdist ${PCDIST_CLI_SOURCES})
-target_link_libraries(pcdist PRIVATE pcdist::metrics pcdist::metrics_json pcdist::lidar pcdist::perturb pcdist::evaluate pcdist::sensitivity
-  $<$<BOOL:${PCDIST_WITH_TORCH}>:pcdist::upsampler> pcdist::build_info CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
-  OpenMP::OpenMP_CXX pcdist_arch
-  pcdist_warnings)
+list(REMOVE_ITEM PCDIST_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/upsample_main.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/upsample_command.cpp)
+add_library(pcdist_cli_commands STATIC ${PCDIST_CLI_SOURCES})
+target_include_directories(pcdist_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pcdist_cli_commands PUBLIC pcdist::metrics pcdist::metrics_json pcdist::lidar pcdist::perturb
+  pcdist::evaluate pcdist::sensitivity pcdist::build_info CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
+  OpenMP::OpenMP_CXX PRIVATE pcdist_arch pcdist_warnings)
+
+add_executable(pcdist main.cpp)
+target_link_libraries(pcdist PRIVATE pcdist_cli_commands pcdist_arch pcdist_warnings)
+
 if(PCDIST_WITH_TORCH)
-  target_compile_definitions(pcdist PRIVATE PCDIST_WITH_TORCH)
+  add_executable(pcdist-upsample upsample_main.cpp upsample_command.cpp)
+  target_link_libraries(pcdist-upsample PRIVATE pcdist_cli_commands pcdist::upsampler pcdist_arch pcdist_warnings)
 endif()

@@ -15,10 +15,10 @@ void add_simulate_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_scanstats_command(CLI::App& app);
 void add_sensitivity_command(CLI::App& app);
-/// `upsample train|run|eval|bench|ablation` (LibTorch; only in PCDIST_WITH_TORCH builds).
+/// `upsample train|run|export|eval|bench|ablation` (LibTorch): only in pcdist-upsample (upsample_main.cpp).
 void add_upsample_command(CLI::App& app);
-/// Adds `baseline` to the `upsample` subcommand: call after add_upsample_command (or, without LibTorch,
-/// after adding a bare `upsample`).
+/// Adds `baseline` to the `upsample` subcommand: call after add_upsample_command (or, in `pcdist`, after
+/// adding a bare `upsample`).
 void add_upsample_baseline_command(CLI::App& app);
 void add_evaluate_command(CLI::App& app);
 void add_calibrate_command(CLI::App& app);

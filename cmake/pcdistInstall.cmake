@@ -1,7 +1,8 @@
 # cmake --install <build> --prefix P: the three libraries a downstream project links (pcdist::metrics,
 # pcdist::lidar, pcdist::perturb, static unless BUILD_SHARED_LIBS), their public headers, the `pcdist`
-# command, and the config package P/lib/cmake/pcdist (find_package(pcdist CONFIG)). Nothing else is
-# exported: evaluate, sensitivity, the upsampler, tests and benchmarks are this project's own.
+# command (and pcdist-upsample beside it, with LibTorch), and the config package P/lib/cmake/pcdist
+# (find_package(pcdist CONFIG)). Nothing else is exported: evaluate, sensitivity, the upsampler, tests
+# and benchmarks are this project's own.
 # -march stays out (pcdist_arch is linked through $<BUILD_INTERFACE:...>); Eigen's alignment is fixed
 # by pcdist::metrics' PUBLIC definitions instead (top-level CMakeLists.txt).
 include(CMakePackageConfigHelpers)
@@ -17,6 +18,9 @@ foreach(lib metrics lidar perturb)
     FILES_MATCHING PATTERN "*.hpp")
 endforeach()
 install(TARGETS pcdist RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(PCDIST_WITH_TORCH)  # `pcdist upsample` runs it from the folder pcdist is in
+  install(TARGETS pcdist-upsample RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
 
 install(EXPORT pcdistTargets NAMESPACE pcdist:: DESTINATION ${PCDIST_INSTALL_CMAKEDIR})
 configure_package_config_file(${CMAKE_CURRENT_LIST_DIR}/pcdistConfig.cmake.in

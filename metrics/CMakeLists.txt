@@ -26,9 +26,12 @@ set_source_files_properties(src/auction_emd.cpp PROPERTIES COMPILE_OPTIONS -ffp-
 # ~1.25x faster (measured at N = 4096, one thread). Harmless where 512-bit vectors do not exist.
 include(CheckCXXCompilerFlag)
 check_cxx_compiler_flag(-mprefer-vector-width=512 PCDIST_HAS_PREFER_VECTOR_WIDTH)
+set(PCDIST_SINKHORN_VECTOR_OPTIONS "")
 if(PCDIST_HAS_PREFER_VECTOR_WIDTH)
-  set_source_files_properties(src/sinkhorn.cpp src/sinkhorn_multiscale.cpp PROPERTIES COMPILE_OPTIONS -mprefer-vector-width=512)
+  set(PCDIST_SINKHORN_VECTOR_OPTIONS -mprefer-vector-width=512)
+  set_source_files_properties(src/sinkhorn.cpp src/sinkhorn_multiscale.cpp PROPERTIES COMPILE_OPTIONS ${PCDIST_SINKHORN_VECTOR_OPTIONS})
 endif()
+set(PCDIST_SINKHORN_VECTOR_OPTIONS ${PCDIST_SINKHORN_VECTOR_OPTIONS} PARENT_SCOPE)  # for the gate's copy (bench/gate)
 
 # pcdist::metrics_json — JSON views of the metric specs (params, options) for callers that write JSON.
 add_library(pcdist_metrics_json json/spec_json.cpp)

@@ -1,22 +1,29 @@
 #!/usr/bin/env bash
-# The second configuration CI builds and tests (.ci/run): portable -march=x86-64-v3 (AVX2, no AVX-512;
-# on other CPU families the compiler's default) with AddressSanitizer + UndefinedBehaviorSanitizer,
-# without LibTorch, the Python extension and the benchmarks. Runs every C++ test of that build
-# except the three that cannot run under ASan (listed below). On 2 shared cores: ~20 min to build,
-# ~16 min of tests (2026-12-18).
+# The second configuration CI builds and tests (.ci/run): -march=native (the machine's own kernels: AVX-512
+# where it has them; the portable x86-64-v3 build is the first configuration's) at -O1, where
+# AddressSanitizer and UndefinedBehaviorSanitizer report most (nothing optimised away, and the stacks are
+# readable), with line tables (-g1), without LibTorch, the Python extension and the benchmarks. Runs
+# every C++ test of that build but the ones listed below: every Torch-free library (metrics, lidar,
+# perturb, evaluate, sensitivity) and the `pcdist` command under the sanitizers.
 #   bash scripts/test_checked.sh          (build dir: $PCDIST_CHECKED_BUILD_DIR, default build-checked)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build_dir=${PCDIST_CHECKED_BUILD_DIR:-build-checked}
-march=x86-64-v3
+march=native
 [[ $(uname -m) == x86_64 ]] || march=""
-cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release -DPCDIST_MARCH="$march" -DPCDIST_SANITIZE=address,undefined \
-  -DPCDIST_WITH_TORCH=OFF -DPCDIST_BUILD_PYTHON=OFF -DPCDIST_BUILD_BENCH=OFF >/dev/null
+options=(-DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O1 -g1 -DNDEBUG" -DPCDIST_MARCH="$march"
+  -DPCDIST_SANITIZE=address,undefined -DPCDIST_WITH_TORCH=OFF -DPCDIST_BUILD_PYTHON=OFF -DPCDIST_BUILD_BENCH=OFF
+  -DPCDIST_WERROR="${PCDIST_WERROR:-OFF}")
+if command -v ccache >/dev/null; then options+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
+cmake -S . -B "$build_dir" "${options[@]}" >/dev/null
 cmake --build "$build_dir" -j "$(nproc)"
-# Not under ASan: the out-of-memory and memory-bound tests set `ulimit -v` (ASan reserves terabytes of
-# address space for its shadow memory, so any such limit stops it at start-up), and the installed-package
-# test builds a consumer without the sanitizer runtime.
+# Not here:
+# - the out-of-memory and memory-bound tests set `ulimit -v` (ASan reserves terabytes of address space
+#   for its shadow memory, so any such limit stops it at start-up);
+# - the installed-package test builds a consumer without the sanitizer runtime;
+# - Large/AssignmentAtSizeCold.*: the cold-start exact EMD on the 4096-point fixtures, the same code as
+#   its 1024- and 2048-point instances, which run here (the first configuration runs all sizes).
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 ctest --test-dir "$build_dir" --output-on-failure -j "$(nproc)" \
-  -E '^(ExitCodes\.(OutOfMemoryIsAnInternalErrorThatSaysSo|HugeProjectionCountsRunInBoundedMemoryWithProgress)|package\.install_and_consume)$'
-echo "test_checked: ok (-march=${march:-default}, address,undefined sanitizers)"
+  -E '^(ExitCodes\.(OutOfMemoryIsAnInternalErrorThatSaysSo|HugeProjectionCountsRunInBoundedMemoryWithProgress)|package\.install_and_consume|Large/AssignmentAtSizeCold\..*)$'
+echo "test_checked: ok (-march=${march:-default} -O1, address,undefined sanitizers)"

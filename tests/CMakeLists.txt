@@ -1,36 +1,110 @@
-# pcdist_tests mirrors the source tree: tests/metrics/test_chamfer.cpp tests metrics/src/chamfer.cpp.
-file(GLOB_RECURSE PCDIST_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-# tests/package/consumer is a separate CMake project, built against the installed package (below)
-list(FILTER PCDIST_TEST_SOURCES EXCLUDE REGEX "/tests/package/")
-if(NOT PCDIST_WITH_TORCH)
-  # what needs LibTorch: the upsampler, `pcdist upsample train|run|...` and the round trip through `upsample run`
-  list(FILTER PCDIST_TEST_SOURCES EXCLUDE REGEX "/tests/(upsampler/|cli/test_upsample_command\\.cpp$|cli/test_file_roundtrip\\.cpp$)")
-endif()
-add_executable(pcdist_tests ${PCDIST_TEST_SOURCES})
-target_include_directories(pcdist_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pcdist_tests PRIVATE pcdist::metrics pcdist::lidar pcdist::perturb pcdist::evaluate pcdist::sensitivity
-  $<$<BOOL:${PCDIST_WITH_TORCH}>:pcdist::upsampler> GTest::gtest_main nlohmann_json::nlohmann_json fmt::fmt pcdist_arch
-  pcdist_warnings)
-target_compile_definitions(pcdist_tests PRIVATE
-  PCDIST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  PCDIST_CLI_PATH="$<TARGET_FILE:pcdist>")
-add_dependencies(pcdist_tests pcdist)
-# Only the upsampler tests that use LibTorch directly get the (large) torch precompiled header.
+# One GoogleTest executable per library, mirroring the source tree (tests/metrics/test_chamfer.cpp tests
+# metrics/src/chamfer.cpp), so that touching a library rebuilds and relinks only its own tests and those
+# of what depends on it, and only the tests that need LibTorch load it. Every ctest test carries labels
+# (`ctest -L unit`, `ctest -LE pipeline`, `ctest -L torch`):
+#   unit      a library's own functions (metrics, lidar, perturb, evaluate, sensitivity, upsampler)
+#   cli       the `pcdist` command: the options, errors and outputs of one command at a time
+#   pipeline  several commands in a row: files one writes read by the others, shards and merge, resume
+#   torch     needs LibTorch (the upsampler, `pcdist upsample`), beside one of the three above
+include(GoogleTest)
+
+# pcdist_add_tests(NAME LABELS ... LIBRARIES ... SOURCES ... [WHOLE_SUITES suite ...])
+# WHOLE_SUITES: suites whose shared fixture (SetUpTestSuite: files made by running pcdist) is the expensive
+# part run as one ctest test each, named after the suite, so the fixture is made once and not once per test.
+function(pcdist_add_tests name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "LABELS;LIBRARIES;SOURCES;WHOLE_SUITES")
+  add_executable(${name} ${arg_SOURCES})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE ${arg_LIBRARIES} GTest::gtest_main nlohmann_json::nlohmann_json fmt::fmt
+    pcdist_arch pcdist_warnings)
+  target_compile_definitions(${name} PRIVATE PCDIST_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PCDIST_CLI_PATH="$<TARGET_FILE:pcdist>")
+  add_dependencies(${name} pcdist)  # support/run_cli.hpp runs it
+  # passive: with ctest -j, busy-waiting OpenMP threads of parallel test processes starve each other
+  set(environment ENVIRONMENT "OMP_WAIT_POLICY=passive")
+  set(excluded "")
+  foreach(suite ${arg_WHOLE_SUITES})
+    add_test(NAME ${suite} COMMAND ${name} --gtest_filter=${suite}.*)
+    set_tests_properties(${suite} PROPERTIES TIMEOUT 600 LABELS "${arg_LABELS}" ${environment})
+    string(APPEND excluded "${suite}.*:")
+  endforeach()
+  set(filter "")
+  if(excluded)
+    set(filter TEST_FILTER "-${excluded}")
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 ${filter} TEST_LIST ${name}_discovered
+    PROPERTIES TIMEOUT 600 ${environment})
+  # the labels, a list, which the discovery's PROPERTIES would split: set by a script ctest reads after the
+  # discovered tests' own
+  set(label_script ${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake)
+  file(WRITE ${label_script} "foreach(test IN LISTS ${name}_discovered)\n"
+    "  set_tests_properties(\"\${test}\" PROPERTIES LABELS \"${arg_LABELS}\")\nendforeach()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${label_script})
+endfunction()
+
+# the sources of tests/DIR, but those named in the remaining arguments
+function(pcdist_test_sources out dir)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  foreach(excluded ${ARGN})
+    list(REMOVE_ITEM sources ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/${excluded})
+  endforeach()
+  set(${out} ${sources} PARENT_SCOPE)
+endfunction()
+
+pcdist_test_sources(metrics_tests metrics)
+pcdist_add_tests(pcdist_metrics_tests LABELS unit LIBRARIES pcdist::metrics pcdist::lidar SOURCES ${metrics_tests})
+pcdist_test_sources(lidar_tests lidar)
+pcdist_add_tests(pcdist_lidar_tests LABELS unit LIBRARIES pcdist::lidar SOURCES ${lidar_tests})
+pcdist_test_sources(perturb_tests perturb)
+pcdist_add_tests(pcdist_perturb_tests LABELS unit LIBRARIES pcdist::perturb SOURCES ${perturb_tests})
+pcdist_test_sources(evaluate_tests evaluate)
+pcdist_add_tests(pcdist_evaluate_tests LABELS unit LIBRARIES pcdist::evaluate SOURCES ${evaluate_tests})
+pcdist_test_sources(sensitivity_tests bench)  # pcdist::sensitivity lives in bench/sensitivity
+pcdist_add_tests(pcdist_sensitivity_tests LABELS unit LIBRARIES pcdist::sensitivity SOURCES ${sensitivity_tests})
+
+# tests/cli: the command, run as a program (support/run_cli.hpp); the torch ones need pcdist-upsample
+set(cli_pipelines test_shard_merge.cpp test_file_roundtrip.cpp)
+set(cli_torch test_upsample_command.cpp test_file_roundtrip.cpp)
+pcdist_test_sources(cli_tests cli ${cli_pipelines} ${cli_torch})
+pcdist_add_tests(pcdist_cli_tests LABELS cli LIBRARIES pcdist::lidar pcdist::metrics SOURCES ${cli_tests}
+  WHOLE_SUITES EvaluateCommand UpsampleBaselineCommand)
+# test_upsample_dispatch.cpp: what `pcdist upsample` must do with and without pcdist-upsample
+target_compile_definitions(pcdist_cli_tests PRIVATE PCDIST_WITH_TORCH=$<BOOL:${PCDIST_WITH_TORCH}>)
+pcdist_add_tests(pcdist_pipeline_tests LABELS pipeline LIBRARIES pcdist::lidar SOURCES cli/test_shard_merge.cpp
+  WHOLE_SUITES ShardMerge)
 if(PCDIST_WITH_TORCH)
-  target_precompile_headers(pcdist_tests PRIVATE <torch/torch.h>)
-  foreach(src ${PCDIST_TEST_SOURCES})
-    if(NOT src MATCHES "/tests/upsampler/test_(edge_conv|interpolation|network|losses|checkpoint|training|baselines|baseline_losses)\\.cpp$")
+  pcdist_add_tests(pcdist_upsample_cli_tests LABELS cli torch LIBRARIES pcdist::lidar SOURCES cli/test_upsample_command.cpp
+    WHOLE_SUITES UpsampleCommand)
+  pcdist_add_tests(pcdist_upsample_pipeline_tests LABELS pipeline torch LIBRARIES pcdist::lidar
+    SOURCES cli/test_file_roundtrip.cpp WHOLE_SUITES FileRoundTrip)
+  foreach(target pcdist_cli_tests pcdist_upsample_cli_tests pcdist_upsample_pipeline_tests)
+    add_dependencies(${target} pcdist-upsample)
+  endforeach()
+
+  # tests/upsampler; only the sources that use LibTorch directly get its (large) precompiled header
+  pcdist_test_sources(upsampler_tests upsampler)
+  pcdist_add_tests(pcdist_upsampler_tests LABELS unit torch LIBRARIES pcdist::upsampler SOURCES ${upsampler_tests})
+  target_precompile_headers(pcdist_upsampler_tests PRIVATE <torch/torch.h>)
+  foreach(src ${upsampler_tests})
+    if(NOT src MATCHES "/test_(edge_conv|interpolation|network|losses|checkpoint|training|baselines|baseline_losses)\\.cpp$")
       set_source_files_properties(${src} PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
     endif()
   endforeach()
+  add_dependencies(pcdist_upsampler_tests pcdist-upsample)  # some run `pcdist upsample train`
 endif()
-include(GoogleTest)
-# passive: with ctest -j, busy-waiting OpenMP threads of parallel test processes starve each other
-gtest_discover_tests(pcdist_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT "OMP_WAIT_POLICY=passive")
+
 # scripts/update_readme.py (the README's generated tables) on a scratch README
 add_test(NAME scripts.update_readme COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_update_readme.py)
 # a -DPCDIST_MARCH the compiler rejects is a configure error naming it
 add_test(NAME cmake.bad_march_is_a_configure_error
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cmake/test_bad_march.sh ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/bad-march)
+set_tests_properties(scripts.update_readme cmake.bad_march_is_a_configure_error PROPERTIES LABELS unit)
+# the core `pcdist` links no LibTorch (so no command but `upsample` loads it)
+set(upsample_executable "")
+if(PCDIST_WITH_TORCH)
+  set(upsample_executable $<TARGET_FILE:pcdist-upsample>)
+endif()
+add_test(NAME cli.core_links_no_torch
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_links_no_torch.sh $<TARGET_FILE:pcdist> ${upsample_executable})
+set_tests_properties(cli.core_links_no_torch PROPERTIES LABELS cli)
 # cmake --install of this build, and a consumer project built against it (package.install_and_consume)
 add_subdirectory(package)

@@ -2,4 +2,4 @@
 # tests/package/consumer against it, in a fresh CMake process without -march (test_install.sh).
 add_test(NAME package.install_and_consume
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install_test)
-set_tests_properties(package.install_and_consume PROPERTIES TIMEOUT 300 ENVIRONMENT "OMP_WAIT_POLICY=passive")
+set_tests_properties(package.install_and_consume PROPERTIES TIMEOUT 300 LABELS pipeline ENVIRONMENT "OMP_WAIT_POLICY=passive")
