@@ -4,7 +4,9 @@
 # AddressSanitizer and UndefinedBehaviorSanitizer report most (nothing optimised away, and the stacks are
 # readable), with line tables (-g1), without LibTorch, the Python extension and the benchmarks. Runs
 # every C++ test of that build but the ones listed below: every Torch-free library (metrics, lidar,
-# perturb, evaluate, sensitivity) and the `pcdist` command under the sanitizers.
+# perturb, evaluate, sensitivity) and the `pcdist` command under the sanitizers. Warnings are the first
+# configuration's to fail on (-Werror there): at -O1 with AVX-512, GCC 12 warns about its own intrinsics
+# headers as Eigen inlines them (-Wuninitialized on _mm512_undefined_pd).
 #   bash scripts/test_checked.sh          (build dir: $PCDIST_CHECKED_BUILD_DIR, default build-checked)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -12,8 +14,7 @@ build_dir=${PCDIST_CHECKED_BUILD_DIR:-build-checked}
 march=native
 [[ $(uname -m) == x86_64 ]] || march=""
 options=(-DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS_RELEASE=-O1 -g1 -DNDEBUG" -DPCDIST_MARCH="$march"
-  -DPCDIST_SANITIZE=address,undefined -DPCDIST_WITH_TORCH=OFF -DPCDIST_BUILD_PYTHON=OFF -DPCDIST_BUILD_BENCH=OFF
-  -DPCDIST_WERROR="${PCDIST_WERROR:-OFF}")
+  -DPCDIST_SANITIZE=address,undefined -DPCDIST_WITH_TORCH=OFF -DPCDIST_BUILD_PYTHON=OFF -DPCDIST_BUILD_BENCH=OFF)
 if command -v ccache >/dev/null; then options+=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
 cmake -S . -B "$build_dir" "${options[@]}" >/dev/null
 cmake --build "$build_dir" -j "$(nproc)"
