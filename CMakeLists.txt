@@ -15,16 +15,17 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # it), x86-64-v3 (AVX2, the portable build CI also tests), x86-64, or empty for the compiler's default
 # (any other CPU family: no x86 flag is forced). The metrics give the same answer on each (the auction's
 # kernels compute costs alike; tests/metrics/test_auction_emd.cpp). valgrind cannot execute AVX-512, so
-# the instruction-count gate links its own copy of the metrics built for PCDIST_GATE_ARCH (x86 only).
+# the instruction-count gate counts metrics built for PCDIST_GATE_ARCH (x86 only): this build's own when
+# PCDIST_MARCH is the same, else a copy (bench/gate/CMakeLists.txt).
 set(PCDIST_MARCH "native" CACHE STRING "Value for -march=: native, x86-64-v3, x86-64, or empty (compiler default)")
-set(PCDIST_GATE_ARCH "x86-64-v3" CACHE STRING "-march= of the gate's metrics copy (must run under valgrind)")
+set(PCDIST_GATE_ARCH "x86-64-v3" CACHE STRING "-march= of the metrics the gate counts (must run under valgrind)")
 # Sanitizers for a checking build, e.g. -DPCDIST_SANITIZE=address,undefined (CI runs the unit tests once so)
 set(PCDIST_SANITIZE "" CACHE STRING "Value for -fsanitize= on every target (empty: none)")
 if(PCDIST_SANITIZE)
   add_compile_options(-fsanitize=${PCDIST_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${PCDIST_SANITIZE})
 endif()
-option(PCDIST_BUILD_TESTS "Build pcdist_tests" ON)
+option(PCDIST_BUILD_TESTS "Build the GoogleTest executables (tests/) and their ctest tests" ON)
 option(PCDIST_BUILD_BENCH "Build pcdist_bench (Google Benchmark)" ON)
 option(PCDIST_WERROR "Treat warnings as errors" OFF)
 option(PCDIST_BUILD_PYTHON "Build the Python extension pcdist._pcdist (pip install . sets it)" OFF)

@@ -9,6 +9,8 @@ target_include_directories(pcdist_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(pcdist_cli_commands PUBLIC pcdist::metrics pcdist::metrics_json pcdist::lidar pcdist::perturb
   pcdist::evaluate pcdist::sensitivity pcdist::build_info CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
   OpenMP::OpenMP_CXX PRIVATE pcdist_arch pcdist_warnings)
+# the header-only libraries every command includes, parsed once (CLI11 alone is ~9 s of each file's compile)
+target_precompile_headers(pcdist_cli_commands PRIVATE <CLI/CLI.hpp> <fmt/format.h> <nlohmann/json.hpp> <Eigen/Core>)
 
 add_executable(pcdist main.cpp)
 target_link_libraries(pcdist PRIVATE pcdist_cli_commands pcdist_arch pcdist_warnings)

@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
     return pcdist::cli::kExitInternalError;
   }
   if (upsample && argc >= 3 && is_learned_subcommand(argv[2])) {
-    fmt::print(stderr, "pcdist upsample: `upsample {}` needs LibTorch, and this pcdist was built without it (no {} "
+    fmt::print(stderr, "pcdist upsample: `upsample {}` needs LibTorch: this pcdist was built without LibTorch (no {} "
                "beside it); `upsample baseline` is available\n", argv[2], kUpsampleExecutable);
     return pcdist::cli::kExitBadInput;
   }

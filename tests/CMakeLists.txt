@@ -8,12 +8,18 @@
 #   torch     needs LibTorch (the upsampler, `pcdist upsample`), beside one of the three above
 include(GoogleTest)
 
-# pcdist_add_tests(NAME LABELS ... LIBRARIES ... SOURCES ... [WHOLE_SUITES suite ...])
-# WHOLE_SUITES: suites whose shared fixture (SetUpTestSuite: files made by running pcdist) is the expensive
-# part run as one ctest test each, named after the suite, so the fixture is made once and not once per test.
+# pcdist_add_tests(NAME LABELS ... LIBRARIES ... SOURCES ... [PRECOMPILE header ...] [WHOLE_SUITES suite ...])
+# PRECOMPILE: the precompiled header (default: GoogleTest, Eigen, nlohmann/json, parsed once per executable
+# instead of once per source). WHOLE_SUITES: suites whose shared fixture (SetUpTestSuite: files made by
+# running pcdist) is the expensive part run as one ctest test each, named after the suite, so the fixture
+# is made once and not once per test.
 function(pcdist_add_tests name)
-  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "LABELS;LIBRARIES;SOURCES;WHOLE_SUITES")
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "LABELS;LIBRARIES;SOURCES;PRECOMPILE;WHOLE_SUITES")
   add_executable(${name} ${arg_SOURCES})
+  if(NOT arg_PRECOMPILE)
+    set(arg_PRECOMPILE <gtest/gtest.h> <Eigen/Core> <nlohmann/json.hpp>)
+  endif()
+  target_precompile_headers(${name} PRIVATE ${arg_PRECOMPILE})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${arg_LIBRARIES} GTest::gtest_main nlohmann_json::nlohmann_json fmt::fmt
     pcdist_arch pcdist_warnings)
@@ -82,8 +88,8 @@ if(PCDIST_WITH_TORCH)
 
   # tests/upsampler; only the sources that use LibTorch directly get its (large) precompiled header
   pcdist_test_sources(upsampler_tests upsampler)
-  pcdist_add_tests(pcdist_upsampler_tests LABELS unit torch LIBRARIES pcdist::upsampler SOURCES ${upsampler_tests})
-  target_precompile_headers(pcdist_upsampler_tests PRIVATE <torch/torch.h>)
+  pcdist_add_tests(pcdist_upsampler_tests LABELS unit torch LIBRARIES pcdist::upsampler SOURCES ${upsampler_tests}
+    PRECOMPILE <torch/torch.h> <gtest/gtest.h>)
   foreach(src ${upsampler_tests})
     if(NOT src MATCHES "/test_(edge_conv|interpolation|network|losses|checkpoint|training|baselines|baseline_losses)\\.cpp$")
       set_source_files_properties(${src} PROPERTIES SKIP_PRECOMPILE_HEADERS ON)

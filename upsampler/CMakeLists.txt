@@ -10,3 +10,6 @@ target_include_directories(pcdist_upsampler PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/i
 target_link_libraries(pcdist_upsampler PUBLIC pcdist::metrics pcdist::lidar pcdist::evaluate ${TORCH_LIBRARIES}
   PRIVATE pcdist::build_info pcdist::metrics_json fmt::fmt nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX pcdist_arch pcdist_warnings)
 target_precompile_headers(pcdist_upsampler PRIVATE <torch/torch.h>)
+# One compiler process per 6 sources (unity build): each loads the precompiled LibTorch header once instead
+# of six times. Names in a source's anonymous namespace must therefore differ from its batch-mates'.
+set_target_properties(pcdist_upsampler PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
