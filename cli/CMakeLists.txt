@@ -9,8 +9,10 @@ target_include_directories(pcdist_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(pcdist_cli_commands PUBLIC pcdist::metrics pcdist::metrics_json pcdist::lidar pcdist::perturb
   pcdist::evaluate pcdist::sensitivity pcdist::build_info CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
   OpenMP::OpenMP_CXX PRIVATE pcdist_arch pcdist_warnings)
-# the header-only libraries every command includes, parsed once (CLI11 alone is ~9 s of each file's compile)
-target_precompile_headers(pcdist_cli_commands PRIVATE <CLI/CLI.hpp> <fmt/format.h> <nlohmann/json.hpp> <Eigen/Core>)
+# One compiler process per 5 sources (unity build): CLI11, fmt, json and Eigen, which every command includes,
+# are parsed and instantiated once per batch (a 22-line source took 5 s alone). Names in a source's
+# anonymous namespace must therefore differ from its batch-mates', or be overloads (each command's `run`).
+set_target_properties(pcdist_cli_commands PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 5)
 
 add_executable(pcdist main.cpp)
 target_link_libraries(pcdist PRIVATE pcdist_cli_commands pcdist_arch pcdist_warnings)

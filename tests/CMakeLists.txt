@@ -8,18 +8,24 @@
 #   torch     needs LibTorch (the upsampler, `pcdist upsample`), beside one of the three above
 include(GoogleTest)
 
-# pcdist_add_tests(NAME LABELS ... LIBRARIES ... SOURCES ... [PRECOMPILE header ...] [WHOLE_SUITES suite ...])
-# PRECOMPILE: the precompiled header (default: GoogleTest, Eigen, nlohmann/json, parsed once per executable
-# instead of once per source). WHOLE_SUITES: suites whose shared fixture (SetUpTestSuite: files made by
-# running pcdist) is the expensive part run as one ctest test each, named after the suite, so the fixture
-# is made once and not once per test.
+# pcdist_add_tests(NAME LABELS ... LIBRARIES ... SOURCES ... [WHOLE_SUITES suite ...] [ONE_TEST_PER_SUITE])
+# WHOLE_SUITES: suites whose shared fixture (SetUpTestSuite: files made by running pcdist) is the expensive
+# part run as one ctest test each, named after the suite, so the fixture is made once and not once per test. ONE_TEST_PER_SUITE: every suite so (found in the sources' TEST and
+# TEST_F lines), for an executable whose start-up is the expensive part (loading LibTorch takes ~0.7 s).
 function(pcdist_add_tests name)
-  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "LABELS;LIBRARIES;SOURCES;PRECOMPILE;WHOLE_SUITES")
-  add_executable(${name} ${arg_SOURCES})
-  if(NOT arg_PRECOMPILE)
-    set(arg_PRECOMPILE <gtest/gtest.h> <Eigen/Core> <nlohmann/json.hpp>)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "ONE_TEST_PER_SUITE" "" "LABELS;LIBRARIES;SOURCES;WHOLE_SUITES")
+  if(arg_ONE_TEST_PER_SUITE)
+    foreach(src ${arg_SOURCES})
+      file(STRINGS ${src} lines REGEX "^TEST(_F)?\\([A-Za-z0-9_]+,")
+      foreach(line ${lines})
+        string(REGEX REPLACE "^TEST(_F)?\\(([A-Za-z0-9_]+),.*" "\\2" suite "${line}")
+        list(APPEND arg_WHOLE_SUITES ${suite})
+      endforeach()
+      set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${src})  # a new suite: reconfigure
+    endforeach()
+    list(REMOVE_DUPLICATES arg_WHOLE_SUITES)
   endif()
-  target_precompile_headers(${name} PRIVATE ${arg_PRECOMPILE})
+  add_executable(${name} ${arg_SOURCES})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${arg_LIBRARIES} GTest::gtest_main nlohmann_json::nlohmann_json fmt::fmt
     pcdist_arch pcdist_warnings)
@@ -36,6 +42,13 @@ function(pcdist_add_tests name)
   set(filter "")
   if(excluded)
     set(filter TEST_FILTER "-${excluded}")
+  endif()
+  if(arg_ONE_TEST_PER_SUITE)
+    # every suite the executable has is one of those found above (none is left unrun)
+    add_test(NAME ${name}.every_suite_runs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/support/every_suite_listed.sh
+      $<TARGET_FILE:${name}> ${arg_WHOLE_SUITES})
+    set_tests_properties(${name}.every_suite_runs PROPERTIES LABELS "${arg_LABELS}")
+    return()
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 ${filter} TEST_LIST ${name}_discovered
     PROPERTIES TIMEOUT 600 ${environment})
@@ -89,7 +102,8 @@ if(PCDIST_WITH_TORCH)
   # tests/upsampler; only the sources that use LibTorch directly get its (large) precompiled header
   pcdist_test_sources(upsampler_tests upsampler)
   pcdist_add_tests(pcdist_upsampler_tests LABELS unit torch LIBRARIES pcdist::upsampler SOURCES ${upsampler_tests}
-    PRECOMPILE <torch/torch.h> <gtest/gtest.h>)
+    ONE_TEST_PER_SUITE)
+  target_precompile_headers(pcdist_upsampler_tests PRIVATE <torch/torch.h>)
   foreach(src ${upsampler_tests})
     if(NOT src MATCHES "/test_(edge_conv|interpolation|network|losses|checkpoint|training|baselines|baseline_losses)\\.cpp$")
       set_source_files_properties(${src} PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
