@@ -10,8 +10,9 @@ include(GoogleTest)
 
 # pcdist_add_tests(NAME LABELS ... LIBRARIES ... SOURCES ... [WHOLE_SUITES suite ...] [ONE_TEST_PER_SUITE])
 # WHOLE_SUITES: suites whose shared fixture (SetUpTestSuite: files made by running pcdist) is the expensive
-# part run as one ctest test each, named after the suite, so the fixture is made once and not once per test. ONE_TEST_PER_SUITE: every suite so (found in the sources' TEST and
-# TEST_F lines), for an executable whose start-up is the expensive part (loading LibTorch takes ~0.7 s).
+# part run as one ctest test each, named after the suite, so the fixture is made once and not once per test.
+# ONE_TEST_PER_SUITE: every suite so (found in the sources' TEST and TEST_F lines), for an executable whose
+# start-up is the expensive part (loading LibTorch takes ~0.7 s).
 function(pcdist_add_tests name)
   cmake_parse_arguments(PARSE_ARGV 1 arg "ONE_TEST_PER_SUITE" "" "LABELS;LIBRARIES;SOURCES;WHOLE_SUITES")
   if(arg_ONE_TEST_PER_SUITE)
