@@ -32,4 +32,9 @@ cmake -S "$here/consumer" -B "$scratch/consumer-build" -DCMAKE_PREFIX_PATH="$scr
   || { cat "$scratch/configure.log"; fail "configuring the consumer"; }
 cmake --build "$scratch/consumer-build" -j2 || fail "building the consumer"
 "$scratch/consumer-build/pcdist_consumer" "$scratch" || fail "the consumer's checks"
+# the installed command, and its LibTorch half found beside it when this build has one
+"$scratch/prefix/bin/pcdist" version >/dev/null || fail "the installed pcdist"
+if [[ -x "$scratch/prefix/bin/pcdist-upsample" ]]; then
+  "$scratch/prefix/bin/pcdist" upsample --help | grep -q "train" || fail "the installed pcdist does not reach pcdist-upsample"
+fi
 echo "test_install: ok (installed to $scratch/prefix, consumer built without -march and passed)"
