@@ -7,7 +7,7 @@
 
 #include <unistd.h>
 
-#include <array>
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -24,8 +24,6 @@
 namespace {
 
 constexpr const char* kUpsampleExecutable = "pcdist-upsample";
-/// The subcommands of `pcdist upsample` that kUpsampleExecutable adds (upsample_command.cpp).
-constexpr std::array<std::string_view, 6> kLearnedSubcommands = {"train", "run", "export", "eval", "bench", "ablation"};
 
 /// kUpsampleExecutable in this executable's own folder, when it is there and executable.
 std::optional<std::filesystem::path> upsample_executable() {
@@ -38,9 +36,8 @@ std::optional<std::filesystem::path> upsample_executable() {
 }
 
 bool is_learned_subcommand(std::string_view word) {
-  for (const auto name : kLearnedSubcommands)
-    if (word == name) return true;
-  return false;
+  const auto& names = pcdist::cli::kLearnedUpsampleSubcommands;
+  return std::find(names.begin(), names.end(), word) != names.end();
 }
 
 }  // namespace
@@ -71,7 +68,7 @@ int main(int argc, char** argv) {
   pcdist::cli::add_scanstats_command(*app);
   pcdist::cli::add_sensitivity_command(*app);
   // `upsample baseline` runs here; the rest of `upsample` in kUpsampleExecutable, which `--help` lists
-  app->add_subcommand("upsample", learned ? "Reference lidar upsampler (LibTorch): train, run, eval, bench"
+  app->add_subcommand("upsample", learned ? pcdist::cli::kUpsampleDescription
                                           : "Non-learned ring upsampling (built without LibTorch: only `baseline`)")
       ->require_subcommand(1);
   pcdist::cli::add_upsample_baseline_command(*app);

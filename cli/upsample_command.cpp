@@ -384,7 +384,7 @@ void ablation(const AblationArgs& a) {
 
 void add_upsample_command(CLI::App& app) {
   auto a = std::make_shared<UpsampleArgs>();
-  CLI::App* up = app.add_subcommand("upsample", "Reference lidar upsampler (LibTorch): train, run, eval, bench");
+  CLI::App* up = app.add_subcommand("upsample", kUpsampleDescription);
   up->require_subcommand(1);
 
   CLI::App* t = up->add_subcommand("train", "Train the upsampler with one loss (checkpoint + JSON-lines log)");

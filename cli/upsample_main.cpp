@@ -10,9 +10,10 @@
 #include "commands.hpp"
 
 int main(int argc, char** argv) {
-  std::vector<char*> args(argv, argv + argc);
   static char upsample[] = "upsample";
-  if (argc >= 1 && (argc < 2 || std::string_view(argv[1]) != upsample)) args.insert(args.begin() + 1, upsample);
+  std::vector<char*> args(argv, argv + argc);
+  const bool from_pcdist = argc >= 2 && std::string_view(argv[1]) == upsample;
+  if (!from_pcdist && argc >= 1) args.insert(args.begin() + 1, upsample);  // run by hand
   args.push_back(nullptr);
   auto app = pcdist::cli::make_root_app();
   pcdist::cli::add_upsample_command(*app);
