@@ -31,7 +31,7 @@ bench::Body timed(const MetricSpec& spec, const MetricOptions& options, bool gra
   return [&spec, options, gradient](benchmark::State& state, const Cloud& x, const Cloud& y) {
     MetricOutput r;
     for (auto _ : state) {
-      r = spec.evaluator(x, y, options, {.x = gradient});
+      r = spec.evaluator(x, y, options, {.gradient_x = gradient});
       benchmark::DoNotOptimize(r.value);
     }
     for (const auto& p : r.params) {

@@ -55,16 +55,11 @@ metrics::MetricOptions MetricFlags::options_for(const metrics::MetricSpec& spec)
   const auto given = given_for(spec);
   try {
     return spec.resolve(given);
-  } catch (const std::invalid_argument& e) {
+  } catch (const metrics::OptionError& e) {
     // "pcdist::metrics::swd: option 'projections' must be >= 1, got 0" -> "--projections must be >= 1, got 0 (swd)"
-    const std::string what = e.what();
-    for (const auto& o : spec.options) {
-      const std::string key = fmt::format("option '{}' ", o.name);
-      const auto at = what.find(key);
-      if (at != std::string::npos)
-        throw UsageError(fmt::format("--{} {} ({})", o.cli_flag, what.substr(at + key.size()), spec.name));
-    }
-    throw UsageError(what);
+    const metrics::OptionSpec* o = spec.option(e.option());
+    if (o == nullptr) throw UsageError(e.what());
+    throw UsageError(fmt::format("--{} {} ({})", o->cli_flag, e.reason(), spec.name));
   }
 }
 

@@ -95,7 +95,7 @@ const std::map<std::string, Probe>& probes() {
       const MetricOptions options = s->resolve(in.options.values());  // resolved once, outside the count
       t[spec.name] = {in.x, in.y, [s, options](const Cloud& a, const Cloud& b) { return s->evaluator(a, b, options, {}).value; }};
       t[spec.name + "_gradient"] = {in.x, in.y, [s, options](const Cloud& a, const Cloud& b) {
-                                      return gsum(s->evaluator(a, b, options, {.x = true}).gradient_x);
+                                      return gsum(s->evaluator(a, b, options, {.gradient_x = true}).gradient_x);
                                     }};
     }
     const MetricSpec* emd = &find_metric("emd");

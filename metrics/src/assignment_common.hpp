@@ -52,4 +52,11 @@ inline CloudGradient assignment_gradient(const Cloud& x, const Cloud& y, const s
   return grad;
 }
 
+/// d/dY of the same value from its d/dX `gradient_x`: row phi(i) is -row i (c depends on x_i - y_phi(i)).
+inline CloudGradient gradient_of_targets(const CloudGradient& gradient_x, const std::vector<std::int32_t>& phi) {
+  CloudGradient grad(gradient_x.rows(), 3);
+  for (Eigen::Index i = 0; i < gradient_x.rows(); ++i) grad.row(phi[static_cast<std::size_t>(i)]) = -gradient_x.row(i);
+  return grad;
+}
+
 }  // namespace pcdist::metrics::assignment

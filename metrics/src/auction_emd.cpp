@@ -26,6 +26,7 @@
 #include "assignment_common.hpp"
 #include "auction_leaf_bounds.hpp"
 #include "pcdist/metrics/validation.hpp"
+#include "spec_output.hpp"
 
 // Forward auction (Bertsekas 1988) with epsilon scaling (Bertsekas & Castanon 1989), minimisation form.
 // Person i (a point of X) bids for the object j (a point of Y) minimising c_ij + p_j; the bid raises
@@ -1062,7 +1063,11 @@ AuctionEmdResult auction_emd(const Cloud& x, const Cloud& y, const AuctionEmdOpt
   result.epsilon = out.epsilon;
   result.gap_bound = out.gap;
   result.bidders = out.bidders;
-  if (options.compute_gradient) result.gradient = assignment::assignment_gradient(x, y, out.assignment, options.cost);
+  if (options.compute_gradient || options.compute_gradient_y) {
+    CloudGradient gx = assignment::assignment_gradient(x, y, out.assignment, options.cost);
+    if (options.compute_gradient_y) result.gradient_y = assignment::gradient_of_targets(gx, out.assignment);
+    if (options.compute_gradient) result.gradient = std::move(gx);
+  }
   if (options.keep_assignment) result.assignment = std::move(out.assignment);
   if (options.keep_prices) result.prices = std::move(out.prices);
   return result;
@@ -1090,22 +1095,22 @@ MetricSpec auction_emd_spec() {
                 .help = "threads that bid at once (at most the OpenMP threads); > 1 is faster on large clouds, but "
                         "the assignment can differ between runs within the gap bound",
                 .minimum = 1.0}};
-  s.evaluator = [](const Cloud& x, const Cloud& y, const MetricOptions& o, GradientRequest g) {
+  s.evaluator = [](const Cloud& x, const Cloud& y, const MetricOptions& o, EvaluationRequest request) {
     const double gap = o.real("relative_gap");
     const std::int64_t max_bids = o.integer("max_bids");  // reported as the budget that applied
-    const auto r = auction_emd(x, y, {.relative_gap = gap, .max_bids = max_bids,
-                                      .bidders = static_cast<int>(o.integer("bidders")),
-                                      .compute_gradient = g.x || g.y, .keep_assignment = g.y});
-    MetricOutput out{.value = r.value, .status = r.status};
-    if (g.x) out.gradient_x = r.gradient;
-    if (g.y) {
-      out.gradient_y = CloudGradient::Zero(y.rows(), 3);
-      for (Eigen::Index i = 0; i < x.rows(); ++i) out.gradient_y.row(r.assignment[static_cast<std::size_t>(i)]) = -r.gradient.row(i);
+    auto r = auction_emd(x, y, {.relative_gap = gap, .max_bids = max_bids,
+                                .bidders = static_cast<int>(o.integer("bidders")),
+                                .compute_gradient = request.gradient_x, .compute_gradient_y = request.gradient_y,
+                                .keep_assignment = request.details, .keep_prices = request.details});
+    MetricOutput out = detail::spec_output(
+        r, {{"relative_gap", gap},          {"max_bids", bid_budget({.max_bids = max_bids}, x.rows())},         {"algorithm", std::string("auction")},
+            {"cost", std::string("euclidean")}, {"epsilon", r.epsilon},     {"gap_bound", r.gap_bound},
+            {"bids", r.bids},               {"phases", std::int64_t{r.iterations}},
+            {"bidders", o.integer("bidders")},  {"bidders_used", std::int64_t{r.bidders}}});
+    if (request.details) {
+      out.details.indices = {{"assignment", std::move(r.assignment)}};
+      out.details.vectors = {{"prices", std::move(r.prices)}};
     }
-    out.params = {{"relative_gap", gap},          {"max_bids", bid_budget({.max_bids = max_bids}, x.rows())},         {"algorithm", std::string("auction")},
-                  {"cost", std::string("euclidean")}, {"epsilon", r.epsilon},     {"gap_bound", r.gap_bound},
-                  {"bids", r.bids},               {"phases", std::int64_t{r.iterations}},
-                  {"bidders", o.integer("bidders")},  {"bidders_used", std::int64_t{r.bidders}}};
     return out;
   };
   return s;

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "pcdist/metrics/validation.hpp"
+#include "spec_output.hpp"
 
 namespace pcdist::metrics {
 namespace {
@@ -40,22 +41,25 @@ ChamferResult chamfer(const Cloud& x, const Cloud& y, const ChamferOptions& opti
   result.value = result.forward + result.backward;
   result.threads = nn.threads;
 
-  if (options.compute_gradient) {
-    result.gradient = CloudGradient::Zero(x.rows(), 3);
-    const double wx = 1.0 / static_cast<double>(x.rows());
-    const double wy = 1.0 / static_cast<double>(y.rows());
-    for (Eigen::Index i = 0; i < x.rows(); ++i) {
-      add_pair_gradient(result.gradient, x, i, y, nn.x_to_y.index[i], nn.x_to_y.squared_distance[i],
-                        options.squared, wx);
-    }
-    for (Eigen::Index j = 0; j < y.rows(); ++j) {
-      add_pair_gradient(result.gradient, x, nn.y_to_x.index[j], y, j, nn.y_to_x.squared_distance[j],
-                        options.squared, wy);
-    }
-  }
+  // d/dp of both means, p a point of `a` (X for gradient, Y for gradient_y): its own nearest in `b`
+  // (nn_ab, weight 1/#a) and every point of `b` whose nearest it is (nn_ba, weight 1/#b).
+  auto gradient_of = [&](const Cloud& a, const Cloud& b, const NearestNeighbors& nn_ab, const NearestNeighbors& nn_ba) {
+    CloudGradient g = CloudGradient::Zero(a.rows(), 3);
+    const double wa = 1.0 / static_cast<double>(a.rows());
+    const double wb = 1.0 / static_cast<double>(b.rows());
+    for (Eigen::Index i = 0; i < a.rows(); ++i)
+      add_pair_gradient(g, a, i, b, nn_ab.index[i], nn_ab.squared_distance[i], options.squared, wa);
+    for (Eigen::Index j = 0; j < b.rows(); ++j)
+      add_pair_gradient(g, a, nn_ba.index[j], b, j, nn_ba.squared_distance[j], options.squared, wb);
+    return g;
+  };
+  if (options.compute_gradient) result.gradient = gradient_of(x, y, nn.x_to_y, nn.y_to_x);
+  if (options.compute_gradient_y) result.gradient_y = gradient_of(y, x, nn.y_to_x, nn.x_to_y);
   if (options.keep_indices) {
     result.nearest_in_y = nn.x_to_y.index;
     result.nearest_in_x = nn.y_to_x.index;
+    result.distances_x_to_y = nn.x_to_y.distance();
+    result.distances_y_to_x = nn.y_to_x.distance();
   }
   return result;
 }
@@ -71,26 +75,16 @@ MetricSpec chamfer_spec() {
   s.definition = "mean_x min_y d(x,y)^q + mean_y min_x d(x,y)^q, q = 2 (squared) or 1";
   s.options = {{.name = "squared", .cli_flag = "squared", .type = OptionType::boolean, .default_value = true,
                 .help = "true: squared distances (PyTorch3D, PU-GAN), m^2; false: plain distances, m"}};
-  s.evaluator = [](const Cloud& x, const Cloud& y, const MetricOptions& o, GradientRequest g) {
+  s.evaluator = [](const Cloud& x, const Cloud& y, const MetricOptions& o, EvaluationRequest request) {
     const bool squared = o.boolean("squared");
-    const auto r = chamfer(x, y, {.squared = squared, .compute_gradient = g.x, .keep_indices = g.y});
-    MetricOutput out{.value = r.value, .status = r.status};
-    if (g.x) out.gradient_x = r.gradient;
-    if (g.y) {
-      // d/dy_j of both means: the x whose nearest is y_j (forward term) and y_j's own nearest x (backward term).
-      const double nx = static_cast<double>(x.rows()), ny = static_cast<double>(y.rows());
-      Eigen::MatrixXd gy = Eigen::MatrixXd::Zero(y.rows(), 3);
-      auto add = [&](Eigen::Index j, Eigen::Index i, double weight) {
-        const Eigen::Vector3d d = (y.row(j) - x.row(i)).cast<double>().transpose();
-        const double n = d.norm();
-        const double scale = squared ? 2.0 : (n > 0.0 ? 1.0 / n : 0.0);
-        gy.row(j) += weight * scale * d.transpose();
-      };
-      for (Eigen::Index i = 0; i < x.rows(); ++i) add(r.nearest_in_y[static_cast<std::size_t>(i)], i, 1.0 / nx);
-      for (Eigen::Index j = 0; j < y.rows(); ++j) add(j, r.nearest_in_x[static_cast<std::size_t>(j)], 1.0 / ny);
-      out.gradient_y = gy.cast<float>();
+    auto r = chamfer(x, y, {.squared = squared, .compute_gradient = request.gradient_x,
+                            .compute_gradient_y = request.gradient_y, .keep_indices = request.details});
+    MetricOutput out = detail::spec_output(r, {{"squared", squared}, {"forward", r.forward}, {"backward", r.backward}});
+    if (request.details) {
+      out.details.indices = {{"nearest_in_y", std::move(r.nearest_in_y)}, {"nearest_in_x", std::move(r.nearest_in_x)}};
+      out.details.vectors = {{"distances_x_to_y", std::move(r.distances_x_to_y)},
+                             {"distances_y_to_x", std::move(r.distances_y_to_x)}};
     }
-    out.params = {{"squared", squared}, {"forward", r.forward}, {"backward", r.backward}};
     return out;
   };
   return s;

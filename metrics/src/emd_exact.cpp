@@ -13,6 +13,7 @@
 
 #include "assignment_common.hpp"
 #include "pcdist/metrics/validation.hpp"
+#include "spec_output.hpp"
 
 // Jonker-Volgenant (LAPJV, Computing 1987) for the dense n x n assignment problem, minimisation, costs
 // computed on the fly in double: column reduction with reduction transfer, then a shortest augmenting path (Dijkstra on reduced costs c_ij - v_j, with the
@@ -278,7 +279,11 @@ EmdExactResult emd_exact(const Cloud& x, const Cloud& y, const EmdExactOptions& 
   std::vector<std::int32_t> phi = options.cost == GroundCost::euclidean ? solve<false>(x, y, start, result.iterations)
                                                                         : solve<true>(x, y, start, result.iterations);
   result.value = assignment::assignment_value(x, y, phi, options.cost);
-  if (options.compute_gradient) result.gradient = assignment::assignment_gradient(x, y, phi, options.cost);
+  if (options.compute_gradient || options.compute_gradient_y) {
+    CloudGradient gx = assignment::assignment_gradient(x, y, phi, options.cost);
+    if (options.compute_gradient_y) result.gradient_y = assignment::gradient_of_targets(gx, phi);
+    if (options.compute_gradient) result.gradient = std::move(gx);
+  }
   if (options.keep_assignment) result.assignment = std::move(phi);
   return result;
 }
@@ -296,16 +301,16 @@ MetricSpec emd_exact_spec() {
   s.in_default_set = false;
   s.options = {{.name = "warm_start", .cli_flag = "emd-warm-start", .type = OptionType::boolean, .default_value = true,
                 .help = "start from the auction's prices (same optimum, shorter augmenting paths)"}};
-  s.evaluator = [](const Cloud& x, const Cloud& y, const MetricOptions& o, GradientRequest g) {
+  s.evaluator = [](const Cloud& x, const Cloud& y, const MetricOptions& o, EvaluationRequest request) {
     const bool warm = o.boolean("warm_start");
-    const auto r = emd_exact(x, y, {.compute_gradient = g.x || g.y, .keep_assignment = g.y, .warm_start = warm});
-    MetricOutput out{.value = r.value, .status = r.status};
-    if (g.x) out.gradient_x = r.gradient;
-    if (g.y) {
-      out.gradient_y = CloudGradient::Zero(y.rows(), 3);
-      for (Eigen::Index i = 0; i < x.rows(); ++i) out.gradient_y.row(r.assignment[static_cast<std::size_t>(i)]) = -r.gradient.row(i);
+    auto r = emd_exact(x, y, {.compute_gradient = request.gradient_x, .compute_gradient_y = request.gradient_y,
+                              .keep_assignment = request.details, .warm_start = warm});
+    MetricOutput out = detail::spec_output(
+        r, {{"warm_start", warm}, {"cost", std::string("euclidean")}, {"augmentations", std::int64_t{r.iterations}}});
+    if (request.details) {
+      out.details.scalars = {{"gap_bound", 0.0}};
+      out.details.indices = {{"assignment", std::move(r.assignment)}};
     }
-    out.params = {{"warm_start", warm}, {"cost", std::string("euclidean")}, {"augmentations", std::int64_t{r.iterations}}};
     return out;
   };
   return s;

@@ -5,6 +5,7 @@
 
 #include "directed_hausdorff.hpp"
 #include "pcdist/metrics/validation.hpp"
+#include "spec_output.hpp"
 
 namespace pcdist::metrics {
 namespace {
@@ -32,6 +33,8 @@ HausdorffResult from_all_neighbours(const Cloud& x, const Cloud& y, const Hausdo
   if (options.keep_indices) {
     result.nearest_in_y = nn.x_to_y.index;
     result.nearest_in_x = nn.y_to_x.index;
+    result.distances_x_to_y = nn.x_to_y.distance();
+    result.distances_y_to_x = nn.y_to_x.distance();
   }
   return result;
 }
@@ -59,16 +62,19 @@ HausdorffResult hausdorff(const Cloud& x, const Cloud& y, const HausdorffOptions
   result.x_index = forward_wins ? result.forward_pair[0] : result.backward_pair[0];
   result.y_index = forward_wins ? result.forward_pair[1] : result.backward_pair[1];
 
-  if (options.compute_gradient) {
-    // d/dx_a ||x_a - y_b|| = (x_a - y_b) / ||x_a - y_b||, at the attaining pair only.
-    result.gradient = CloudGradient::Zero(x.rows(), 3);
+  // d/dx_a ||x_a - y_b|| = (x_a - y_b) / ||x_a - y_b|| = -d/dy_b, at the attaining pair only.
+  auto unit_at = [&](Eigen::Index rows, Eigen::Index at, double sign) {
+    CloudGradient g = CloudGradient::Zero(rows, 3);
     if (result.value > 0.0) {
       for (int k = 0; k < 3; ++k) {
         const double diff = static_cast<double>(x(result.x_index, k)) - static_cast<double>(y(result.y_index, k));
-        result.gradient(result.x_index, k) = static_cast<float>(diff / result.value);
+        g(at, k) = static_cast<float>(sign * diff / result.value);
       }
     }
-  }
+    return g;
+  };
+  if (options.compute_gradient) result.gradient = unit_at(x.rows(), result.x_index, 1.0);
+  if (options.compute_gradient_y) result.gradient_y = unit_at(y.rows(), result.y_index, -1.0);
   return result;
 }
 
@@ -81,17 +87,16 @@ MetricSpec hausdorff_spec() {
   s.name = "hd";
   s.title = "Hausdorff distance";
   s.definition = "max(max_x min_y d(x,y), max_y min_x d(x,y)), d Euclidean, m";
-  s.evaluator = [](const Cloud& x, const Cloud& y, const MetricOptions&, GradientRequest g) {
-    const auto r = hausdorff(x, y, {.compute_gradient = g.x});
-    MetricOutput out{.value = r.value, .status = r.status};
-    if (g.x) out.gradient_x = r.gradient;
-    if (g.y) {
-      // the value is d(x_a, y_b) for the attaining pair: d/dy_b = (y_b - x_a) / d, zero elsewhere
-      out.gradient_y = CloudGradient::Zero(y.rows(), 3);
-      const Eigen::Vector3d d = (y.row(r.y_index) - x.row(r.x_index)).cast<double>().transpose();
-      if (d.norm() > 0.0) out.gradient_y.row(r.y_index) = (d / d.norm()).cast<float>().transpose();
+  s.evaluator = [](const Cloud& x, const Cloud& y, const MetricOptions&, EvaluationRequest request) {
+    auto r = hausdorff(x, y, {.compute_gradient = request.gradient_x, .compute_gradient_y = request.gradient_y,
+                              .keep_indices = request.details});
+    MetricOutput out = detail::spec_output(r, {{"forward", r.forward}, {"backward", r.backward}});
+    if (request.details) {
+      out.details.scalars = {{"x_index", std::int64_t{r.x_index}}, {"y_index", std::int64_t{r.y_index}}};
+      out.details.indices = {{"nearest_in_y", std::move(r.nearest_in_y)}, {"nearest_in_x", std::move(r.nearest_in_x)}};
+      out.details.vectors = {{"distances_x_to_y", std::move(r.distances_x_to_y)},
+                             {"distances_y_to_x", std::move(r.distances_y_to_x)}};
     }
-    out.params = {{"forward", r.forward}, {"backward", r.backward}};
     return out;
   };
   return s;

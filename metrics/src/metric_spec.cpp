@@ -24,9 +24,7 @@ std::string_view type_name(OptionType t) {
 
 /// Checks `v` against `o`; returns it in the option's own type (integer -> real where the option is real).
 OptionValue checked(const std::string& metric, const OptionSpec& o, const OptionValue& v) {
-  auto fail = [&](const std::string& why) {
-    return std::invalid_argument(fmt::format("pcdist::metrics::{}: option '{}' {}", metric, o.name, why));
-  };
+  auto fail = [&](const std::string& why) { return OptionError(metric, o.name, why); };
   switch (o.type) {
     case OptionType::boolean:
       if (!std::holds_alternative<bool>(v)) throw fail(fmt::format("must be {}, got {}", type_name(o.type), to_string(v)));
@@ -63,6 +61,21 @@ OptionValue checked(const std::string& metric, const OptionSpec& o, const Option
 }
 
 }  // namespace
+
+OptionError::OptionError(std::string metric, std::string option, std::string reason, std::string message)
+    : std::invalid_argument(message), metric_(std::move(metric)), option_(std::move(option)), reason_(std::move(reason)) {}
+
+OptionError::OptionError(std::string metric, std::string option, std::string reason)
+    : OptionError(metric, option, reason, fmt::format("pcdist::metrics::{}: option '{}' {}", metric, option, reason)) {}
+
+OptionError OptionError::unknown(const std::string& metric, const std::string& option, const std::string& known) {
+  const std::string reason = fmt::format("is unknown (options: {})", known.empty() ? std::string("none") : known);
+  OptionError e(metric, option, reason,
+                fmt::format("pcdist::metrics::{}: unknown option '{}' (options: {})", metric, option,
+                            known.empty() ? std::string("none") : known));
+  e.unknown_ = true;
+  return e;
+}
 
 const OptionValue& MetricOptions::at(std::string_view name) const {
   const auto it = values_.find(std::string(name));
@@ -117,8 +130,7 @@ MetricOptions MetricSpec::resolve(const std::map<std::string, OptionValue>& give
     if (o == nullptr) {
       std::vector<std::string> known;
       for (const auto& k : options) known.push_back(k.name);
-      throw std::invalid_argument(fmt::format("pcdist::metrics::{}: unknown option '{}' (options: {})", name, key,
-                                              known.empty() ? std::string("none") : fmt::format("{}", fmt::join(known, ", "))));
+      throw OptionError::unknown(name, key, fmt::format("{}", fmt::join(known, ", ")));
     }
     out.set(key, checked(name, *o, value));
   }
@@ -126,10 +138,10 @@ MetricOptions MetricSpec::resolve(const std::map<std::string, OptionValue>& give
 }
 
 MetricOutput MetricSpec::evaluate(const Cloud& x, const Cloud& y, const MetricOptions& given,
-                                  GradientRequest gradients) const {
+                                  EvaluationRequest request) const {
   MetricOptions resolved = resolve(given.values());
   resolved.set_progress(given.progress());
-  return evaluator(x, y, resolved, gradients);
+  return evaluator(x, y, resolved, request);
 }
 
 const MetricSpec& find_metric(std::string_view name) {

@@ -1,6 +1,7 @@
 #include "pcdist/metrics/nearest_neighbors.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <memory>
 
@@ -284,6 +285,12 @@ BidirectionalNeighbors bidirectional_nearest_neighbors(const Cloud& x, const Clo
   }
   result.threads = std::max(result.x_to_y.threads, result.y_to_x.threads);
   return result;
+}
+
+std::vector<double> NearestNeighbors::distance() const {
+  std::vector<double> d(squared_distance.size());
+  for (std::size_t i = 0; i < d.size(); ++i) d[i] = std::sqrt(squared_distance[i]);
+  return d;
 }
 
 }  // namespace pcdist::metrics

@@ -15,6 +15,7 @@
 #include "pcdist/metrics/validation.hpp"
 #include "sinkhorn_kernel.hpp"
 #include "sinkhorn_multiscale.hpp"
+#include "spec_output.hpp"
 
 // Implementation notes
 // --------------------
@@ -99,15 +100,6 @@ SinkhornSolver resolved_solver(SinkhornSolver requested, Eigen::Index n, Eigen::
   return std::max(n, m) >= kSinkhornMultiscaleMinPoints ? SinkhornSolver::multiscale : SinkhornSolver::dense;
 }
 
-/// A view of a cloud in normalised coordinates (structure of arrays).
-template <class T>
-struct Points {
-  const T* x;
-  const T* y;
-  const T* z;
-  long size;
-};
-
 /// A cloud in normalised coordinates, structure of arrays.
 template <class T>
 struct SoA {
@@ -120,7 +112,7 @@ struct SoA {
       z[i] = static_cast<T>((static_cast<double>(c(i, 2)) - centre[2]) * inv_scale);
     }
   }
-  [[nodiscard]] Points<T> view() const {
+  [[nodiscard]] detail::CloudView<T> view() const {
     return {x.data(), y.data(), z.data(), static_cast<long>(x.size())};
   }
 };
@@ -152,7 +144,7 @@ std::vector<T> column_offsets(const std::vector<double>& pot, double eps) {
 /// of the potential on q against uniform weights 1/|q|, for every point of p. With `memory` from
 /// the previous call of the same direction at the same eps, rows take the one-pass kernel.
 template <class T>
-void softmin(const Points<T>& p, const Points<T>& q, const std::vector<double>& pot, double eps,
+void softmin(const detail::CloudView<T>& p, const detail::CloudView<T>& q, const std::vector<double>& pot, double eps,
              std::vector<double>& out, SoftminMemory<T>* memory = nullptr) {
   const long n = p.size, m = q.size;
   std::vector<T> col = column_offsets<T>(pot, eps);
@@ -216,14 +208,14 @@ struct PairSolution {
 template <class T>
 class DenseOperator {
  public:
-  DenseOperator(const Points<T>& x, const Points<T>& y) : x_(x), y_(y) {}
+  DenseOperator(const detail::CloudView<T>& x, const detail::CloudView<T>& y) : x_(x), y_(y) {}
   /// g_j = softmin over X of f, for every y_j (the column update)
   void softmin_y(const std::vector<double>& f, double e, std::vector<double>& g) { softmin(y_, x_, f, e, g, &to_y_); }
   /// f_i = softmin over Y of g, for every x_i (self problems: Y = X, g = f)
   void softmin_x(const std::vector<double>& g, double e, std::vector<double>& f) { softmin(x_, y_, g, e, f, &to_x_); }
 
  private:
-  Points<T> x_, y_;
+  detail::CloudView<T> x_, y_;
   SoftminMemory<T> to_y_, to_x_;  // the two directions; used from the second call at the same eps
 };
 
@@ -332,7 +324,7 @@ SelfSolution solve_self(Op& op, std::vector<double> f, const std::vector<double>
 /// Soft-max barycentres (and mean costs) of q seen from every point of p under potential pot on q.
 /// `threads` (if given) receives the size of the OpenMP team that computed them.
 template <class T>
-std::vector<detail::Moments> soft_moments_all(const Points<T>& p, const Points<T>& q, const std::vector<double>& pot,
+std::vector<detail::Moments> soft_moments_all(const detail::CloudView<T>& p, const detail::CloudView<T>& q, const std::vector<double>& pot,
                                               double eps, int* threads = nullptr) {
   const long n = p.size, m = q.size;
   const std::vector<T> col = column_offsets<T>(pot, eps);
@@ -370,16 +362,16 @@ SinkhornResult solve(const Cloud& x, const Cloud& y, const double centre[3], dou
   // Everything below is in the input order of X and Y; the multiscale operators work in their
   // voxel-sorted order and convert at the end.
   PairSolution pair;
-  std::vector<detail::Moments> xy;
+  std::vector<detail::Moments> xy, yx;  // the plan's rows seen from X, its columns seen from Y (gradient_y)
   if (multiscale) {
-    const detail::CloudView<T> vx{px.x, px.y, px.z, px.size}, vy{py.x, py.y, py.z, py.size};
-    detail::MultiscaleOperator<T> op(vx, &vy, eps);
+    detail::MultiscaleOperator<T> op(px, &py, eps);
     std::vector<double> f, g;
     int coarse_iterations = 0;
     const std::vector<double> fine = op.warm_start(stages, f, g, coarse_iterations);
     pair = solve_pair(op, std::move(f), std::move(g), fine, eps, o);
     pair.iterations += coarse_iterations;
     xy = op.x_to_original(op.moments_x(pair.g, eps, &r.threads));
+    if (o.compute_gradient_y) yx = op.y_to_original(op.moments_y(pair.f, eps));
     r.kernel_fraction = op.kernel_fraction();
     pair.f = op.x_to_original(pair.f);
     pair.g = op.y_to_original(pair.g);
@@ -388,6 +380,7 @@ SinkhornResult solve(const Cloud& x, const Cloud& y, const double centre[3], dou
     pair = solve_pair(op, std::vector<double>(n, 0.0), std::vector<double>(m, 0.0), stages, eps, o);
     // Plan rows: P_ij = (1/n) softmax_j(g_j/eps - C_ij/eps), i.e. the plan of (f, g) with f = softmin(g).
     xy = soft_moments_all(px, py, pair.g, eps, &r.threads);
+    if (o.compute_gradient_y) yx = soft_moments_all(py, px, pair.f, eps);
   }
   r.iterations = pair.iterations;
   r.marginal_error = pair.error;
@@ -404,10 +397,9 @@ SinkhornResult solve(const Cloud& x, const Cloud& y, const double centre[3], dou
   r.regularized_value = scale2 * (mean_f / static_cast<double>(n) + mean_g / static_cast<double>(m));
 
   // OT_eps(P, P) for the debiased divergence, with the plan's moments when the gradient needs them.
-  auto self_problem = [&](const Points<T>& p, bool want_moments, std::vector<detail::Moments>* moments) {
+  auto self_problem = [&](const detail::CloudView<T>& p, bool want_moments, std::vector<detail::Moments>* moments) {
     if (multiscale) {
-      const detail::CloudView<T> v{p.x, p.y, p.z, p.size};
-      detail::MultiscaleOperator<T> op(v, nullptr, eps);
+      detail::MultiscaleOperator<T> op(p, nullptr, eps);
       std::vector<double> f, unused;
       int coarse_iterations = 0;
       const std::vector<double> fine = op.warm_start(stages, f, unused, coarse_iterations);
@@ -421,10 +413,10 @@ SinkhornResult solve(const Cloud& x, const Cloud& y, const double centre[3], dou
     if (want_moments) *moments = soft_moments_all(p, p, self.f, eps);
     return self;
   };
-  std::vector<detail::Moments> xx;
+  std::vector<detail::Moments> xx, yy;
   if (o.debiased) {
     const SelfSolution self_x = self_problem(px, o.compute_gradient, &xx);
-    const SelfSolution self_y = self_problem(py, false, nullptr);
+    const SelfSolution self_y = self_problem(py, o.compute_gradient_y, &yy);
     r.iterations += self_x.iterations + self_y.iterations;
     r.marginal_error = std::max({r.marginal_error, self_x.error, self_y.error});
     converged = converged && self_x.converged && self_y.converged;
@@ -432,21 +424,27 @@ SinkhornResult solve(const Cloud& x, const Cloud& y, const double centre[3], dou
   }
   r.status = converged ? Status::converged : Status::max_iterations;
 
-  if (o.compute_gradient) {
-    // d/dx_i: 2 sum_j P_ij (x_i - y_j) = (2/n)(x_i - ybar_i); debiased: minus 2 sum_k P^XX_ik (x_i - x_k)
-    // = (2/n)(xbar_i - ybar_i). Normalised gradients scale back by L.
-    r.gradient.resize(x.rows(), 3);
-    const double factor = 2.0 * scale / static_cast<double>(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      const double ox = o.debiased ? xx[i].bx : static_cast<double>(px.x[i]);
-      const double oy = o.debiased ? xx[i].by : static_cast<double>(px.y[i]);
-      const double oz = o.debiased ? xx[i].bz : static_cast<double>(px.z[i]);
+  // d/dp_i of the pair (p, q), p = X (rows of P) or Y (columns): 2 sum_j P_ij (p_i - q_j) = (2/#p)(p_i - qbar_i),
+  // qbar_i the soft barycentre pq[i]; debiased: minus 2 sum_k P^pp_ik (p_i - p_k), giving (2/#p)(pbar_i - qbar_i).
+  // Normalised gradients scale back by L.
+  auto gradient_of = [&](const detail::CloudView<T>& p, const std::vector<detail::Moments>& pq,
+                         const std::vector<detail::Moments>& pp) {
+    const auto rows = static_cast<std::size_t>(p.size);
+    CloudGradient grad(p.size, 3);
+    const double factor = 2.0 * scale / static_cast<double>(rows);
+    for (std::size_t i = 0; i < rows; ++i) {
+      const double ox = o.debiased ? pp[i].bx : static_cast<double>(p.x[i]);
+      const double oy = o.debiased ? pp[i].by : static_cast<double>(p.y[i]);
+      const double oz = o.debiased ? pp[i].bz : static_cast<double>(p.z[i]);
       const auto row = static_cast<Eigen::Index>(i);
-      r.gradient(row, 0) = static_cast<float>(factor * (ox - xy[i].bx));
-      r.gradient(row, 1) = static_cast<float>(factor * (oy - xy[i].by));
-      r.gradient(row, 2) = static_cast<float>(factor * (oz - xy[i].bz));
+      grad(row, 0) = static_cast<float>(factor * (ox - pq[i].bx));
+      grad(row, 1) = static_cast<float>(factor * (oy - pq[i].by));
+      grad(row, 2) = static_cast<float>(factor * (oz - pq[i].bz));
     }
-  }
+    return grad;
+  };
+  if (o.compute_gradient) r.gradient = gradient_of(px, xy, xx);
+  if (o.compute_gradient_y) r.gradient_y = gradient_of(py, yx, yy);
   if (o.keep_potentials) {
     r.f = scale2 * Eigen::Map<const Eigen::VectorXd>(pair.f.data(), static_cast<Eigen::Index>(n));
     r.g = scale2 * Eigen::Map<const Eigen::VectorXd>(pair.g.data(), static_cast<Eigen::Index>(m));
@@ -488,6 +486,7 @@ SinkhornResult sinkhorn(const Cloud& x, const Cloud& y, const SinkhornOptions& o
     r.epsilon = eps_abs;
     r.solver = solver;
     if (options.compute_gradient) r.gradient = CloudGradient::Zero(x.rows(), 3);
+    if (options.compute_gradient_y) r.gradient_y = CloudGradient::Zero(y.rows(), 3);
     if (options.keep_potentials) {
       r.f = Eigen::VectorXd::Zero(x.rows());
       r.g = Eigen::VectorXd::Zero(y.rows());
@@ -553,7 +552,7 @@ MetricSpec sinkhorn_spec() {
                "4096 points)",
        .choices = {"automatic", "dense", "multiscale"}},
   };
-  s.evaluator = [](const Cloud& x, const Cloud& y, const MetricOptions& o, GradientRequest g) {
+  s.evaluator = [](const Cloud& x, const Cloud& y, const MetricOptions& o, EvaluationRequest request) {
     SinkhornOptions so;
     so.epsilon = o.real("epsilon");
     so.relative_epsilon = o.real("relative_epsilon");
@@ -561,39 +560,34 @@ MetricSpec sinkhorn_spec() {
     so.tolerance = o.real("tolerance");
     so.debiased = o.boolean("debiased");
     so.solver = solver_from_word(o.word("solver"));
-    so.compute_gradient = g.x;
+    so.compute_gradient = request.gradient_x;
+    so.compute_gradient_y = request.gradient_y;
+    so.keep_potentials = request.details;
     const bool regularized = o.boolean("regularized");
-    const auto r = sinkhorn(x, y, so);
-    MetricOutput out{.value = so.debiased ? r.divergence : (regularized ? r.regularized_value : r.value),
-                     .status = r.status};
-    if (g.x) out.gradient_x = r.gradient;
-    if (g.y) {
-      // OT_eps and S_eps are symmetric in (X, Y): d/dY is d/dX of the swapped problem at the same epsilon
-      SinkhornOptions swapped = so;
-      swapped.epsilon = r.epsilon;
-      swapped.solver = r.solver;
-      swapped.compute_gradient = true;
-      auto ry = sinkhorn(y, x, swapped);
-      out.gradient_y = std::move(ry.gradient);
-      if (ry.status != Status::converged) out.status = ry.status;
-    }
-    out.params = {{"epsilon", r.epsilon},
-                  {"epsilon_source", std::string(so.epsilon > 0.0 ? "absolute" : "relative_epsilon * bbox_diagonal^2")},
-                  {"relative_epsilon", so.relative_epsilon},
-                  {"max_iterations", std::int64_t{so.max_iterations}},
-                  {"tolerance", so.tolerance},
-                  {"debiased", so.debiased},
-                  {"regularized", regularized},
-                  {"cost", std::string("squared_euclidean")},
-                  {"iterations", std::int64_t{r.iterations}},
-                  {"solver", o.word("solver")},
-                  {"solver_used", std::string(to_string(r.solver))},
-                  {"kernel_fraction", r.kernel_fraction},
-                  {"marginal_error", r.marginal_error},
-                  {"transport_value", r.value},
-                  {"regularized_value", r.regularized_value}};
+    auto r = sinkhorn(x, y, so);
+    MetricOutput out = detail::spec_output(
+        r, {{"epsilon", r.epsilon},
+            {"epsilon_source", std::string(so.epsilon > 0.0 ? "absolute" : "relative_epsilon * bbox_diagonal^2")},
+            {"relative_epsilon", so.relative_epsilon},
+            {"max_iterations", std::int64_t{so.max_iterations}},
+            {"tolerance", so.tolerance},
+            {"debiased", so.debiased},
+            {"regularized", regularized},
+            {"cost", std::string("squared_euclidean")},
+            {"iterations", std::int64_t{r.iterations}},
+            {"solver", o.word("solver")},
+            {"solver_used", std::string(to_string(r.solver))},
+            {"kernel_fraction", r.kernel_fraction},
+            {"marginal_error", r.marginal_error},
+            {"transport_value", r.value},
+            {"regularized_value", r.regularized_value}});
+    out.value = so.debiased ? r.divergence : (regularized ? r.regularized_value : r.value);
     if (so.debiased) out.params.push_back({"divergence", r.divergence});
     out.params.push_back({"gradient_of", std::string(so.debiased ? "divergence" : "regularized_value")});
+    if (request.details) {
+      out.details.vectors = {{"f", std::vector<double>(r.f.data(), r.f.data() + r.f.size())},
+                             {"g", std::vector<double>(r.g.data(), r.g.data() + r.g.size())}};
+    }
     return out;
   };
   return s;

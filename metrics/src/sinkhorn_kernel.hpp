@@ -20,6 +20,15 @@
 
 namespace pcdist::metrics::detail {
 
+/// A cloud in normalised coordinates, structure of arrays (a view), as both Sinkhorn solvers read it.
+template <class T>
+struct CloudView {
+  const T* x;
+  const T* y;
+  const T* z;
+  long size;
+};
+
 /// 2^t for t <= 0 (and small positive t), vectorisable: t = k + r with k = round(t) by the
 /// 1.5 x 2^M trick (M = mantissa bits: adding it rounds to an integer, and the integer sits in the
 /// low bits of the sum), 2^r on |r| <= 1/2 by a polynomial, times 2^k by adding k to the exponent
@@ -172,22 +181,25 @@ inline double log2_sum_exp2_below(const Row<T>& p, const Columns<T>& q, T shift)
 }
 
 /// Soft-max weighted moments of q seen from p: with w_k = 2^(s_k) / Z (Z normalises the weights
-/// to 1), returns sum_k w_k |p - q_k|^2 and the barycentre sum_k w_k q_k.
+/// to 1), sum_k w_k |p - q_k|^2 and the barycentre sum_k w_k q_k.
 struct Moments {
   double cost;
   double bx, by, bz;
 };
 
-template <class T>
-inline Moments soft_moments(const Row<T>& p, const Columns<T>& q, T* buf) {
-  const T mx = fill_exponents(p, q, buf);
+/// The unnormalised sums behind Moments, accumulated over one or more runs of columns.
+struct MomentSums {
   double sum = 0.0, cost = 0.0, bx = 0.0, by = 0.0, bz = 0.0;
-  const T* __restrict b = buf;
-  const T* __restrict qx = q.x;
-  const T* __restrict qy = q.y;
-  const T* __restrict qz = q.z;
-  for (long k0 = 0; k0 < q.size; k0 += kChunk) {
-    const long k1 = std::min(q.size, k0 + kChunk);
+  [[nodiscard]] Moments moments() const { return {cost / sum, bx / sum, by / sum, bz / sum}; }
+};
+
+/// Adds the run of `len` columns (coordinates qx, qy, qz; exponents b, log2 units, at most mx) seen
+/// from p: weights 2^(b_k - mx), in chunks of kChunk summed in T and carried in double.
+template <class T>
+inline void add_moments(const Row<T>& p, const T* __restrict qx, const T* __restrict qy, const T* __restrict qz,
+                        const T* __restrict b, long len, T mx, MomentSums& acc) {
+  for (long k0 = 0; k0 < len; k0 += kChunk) {
+    const long k1 = std::min(len, k0 + kChunk);
     T s = 0, c = 0, sx = 0, sy = 0, sz = 0;
 #pragma omp simd reduction(+ : s, c, sx, sy, sz)
     for (long k = k0; k < k1; ++k) {
@@ -201,13 +213,21 @@ inline Moments soft_moments(const Row<T>& p, const Columns<T>& q, T* buf) {
       sy += w * qy[k];
       sz += w * qz[k];
     }
-    sum += static_cast<double>(s);
-    cost += static_cast<double>(c);
-    bx += static_cast<double>(sx);
-    by += static_cast<double>(sy);
-    bz += static_cast<double>(sz);
+    acc.sum += static_cast<double>(s);
+    acc.cost += static_cast<double>(c);
+    acc.bx += static_cast<double>(sx);
+    acc.by += static_cast<double>(sy);
+    acc.bz += static_cast<double>(sz);
   }
-  return {cost / sum, bx / sum, by / sum, bz / sum};
+}
+
+/// Moments of every column of q seen from p (the dense plan row); buf holds q.size exponents.
+template <class T>
+inline Moments soft_moments(const Row<T>& p, const Columns<T>& q, T* buf) {
+  const T mx = fill_exponents(p, q, buf);
+  MomentSums acc;
+  add_moments(p, q.x, q.y, q.z, buf, q.size, mx, acc);
+  return acc.moments();
 }
 
 }  // namespace pcdist::metrics::detail

@@ -450,55 +450,45 @@ std::vector<Moments> MultiscaleOperator<T>::moments_x(const std::vector<double>&
     g_seen_ = pot;
   }
   refresh(e);
-  const VoxelCloud<T>& cols = cols_of_x();
+  return moments(x_, cols_of_x(), x_rows_, pot, e, threads);
+}
+
+template <class T>
+std::vector<Moments> MultiscaleOperator<T>::moments_y(const std::vector<double>& pot, double e) {
+  f_seen_ = pot;
+  refresh(e);
+  return moments(y_, x_, y_rows_, pot, e, nullptr);
+}
+
+template <class T>
+std::vector<Moments> MultiscaleOperator<T>::moments(const VoxelCloud<T>& rows, const VoxelCloud<T>& cols,
+                                                    const BlockLists& lists, const std::vector<double>& pot, double e,
+                                                    int* threads) const {
   std::vector<T> col(pot.size());
   const double l = std::numbers::log2e / e;
   for (std::size_t k = 0; k < pot.size(); ++k) col[k] = static_cast<T>(l * pot[k]);
-  std::vector<Moments> out(static_cast<std::size_t>(x_.size()));
-#pragma omp parallel if (x_rows_.entries >= kParallelMinWork)
+  std::vector<Moments> out(static_cast<std::size_t>(rows.size()));
+#pragma omp parallel if (lists.entries >= kParallelMinWork)
   {
     if (threads != nullptr && omp_get_thread_num() == 0) *threads = omp_get_num_threads();
     std::vector<T> buf;
 #pragma omp for schedule(dynamic, 4)
-    for (long a = 0; a < x_.cells(); ++a) {
-      buf.resize(static_cast<std::size_t>(x_rows_.length[a]));
-      const ColumnRange* r0 = x_rows_.ranges.data() + x_rows_.first[a];
-      const ColumnRange* r1 = x_rows_.ranges.data() + x_rows_.first[a + 1];
-      for (long i = x_.begin[a]; i < x_.begin[a + 1]; ++i) {
-        const Row<T> row{x_.x[i], x_.y[i], x_.z[i], static_cast<T>(l)};
+    for (long a = 0; a < rows.cells(); ++a) {
+      buf.resize(static_cast<std::size_t>(lists.length[a]));
+      const ColumnRange* r0 = lists.ranges.data() + lists.first[a];
+      const ColumnRange* r1 = lists.ranges.data() + lists.first[a + 1];
+      for (long i = rows.begin[a]; i < rows.begin[a + 1]; ++i) {
+        const Row<T> row{rows.x[i], rows.y[i], rows.z[i], static_cast<T>(l)};
         const T mx = gather_exponents(row, cols, col.data(), r0, r1, buf.data());
-        double sum = 0.0, cost = 0.0, bx = 0.0, by = 0.0, bz = 0.0;
+        MomentSums acc;
         long off = 0;
         for (const ColumnRange* r = r0; r != r1; ++r) {
-          const T* __restrict qx = cols.x.data() + r->begin;
-          const T* __restrict qy = cols.y.data() + r->begin;
-          const T* __restrict qz = cols.z.data() + r->begin;
-          const T* __restrict b = buf.data() + off;
           const long len = r->end - r->begin;
-          for (long k0 = 0; k0 < len; k0 += kChunk) {
-            const long k1 = std::min(len, k0 + kChunk);
-            T s = 0, c = 0, sx = 0, sy = 0, sz = 0;
-#pragma omp simd reduction(+ : s, c, sx, sy, sz)
-            for (long k = k0; k < k1; ++k) {
-              const T w = exp2_nonpositive(b[k] - mx);
-              const T dx = row.x - qx[k];
-              const T dy = row.y - qy[k];
-              const T dz = row.z - qz[k];
-              s += w;
-              c += w * (dx * dx + dy * dy + dz * dz);
-              sx += w * qx[k];
-              sy += w * qy[k];
-              sz += w * qz[k];
-            }
-            sum += static_cast<double>(s);
-            cost += static_cast<double>(c);
-            bx += static_cast<double>(sx);
-            by += static_cast<double>(sy);
-            bz += static_cast<double>(sz);
-          }
+          add_moments(row, cols.x.data() + r->begin, cols.y.data() + r->begin, cols.z.data() + r->begin,
+                      buf.data() + off, len, mx, acc);
           off += len;
         }
-        out[i] = {cost / sum, bx / sum, by / sum, bz / sum};
+        out[i] = acc.moments();
       }
     }
   }
@@ -520,6 +510,13 @@ std::vector<Moments> MultiscaleOperator<T>::x_to_original(const std::vector<Mome
 template <class T>
 std::vector<double> MultiscaleOperator<T>::y_to_original(const std::vector<double>& v) const {
   return permuted_back(v, cols_of_x().original);
+}
+
+template <class T>
+std::vector<Moments> MultiscaleOperator<T>::y_to_original(const std::vector<Moments>& v) const {
+  std::vector<Moments> out(v.size());
+  for (std::size_t s = 0; s < v.size(); ++s) out[static_cast<std::size_t>(y_.original[s])] = v[s];
+  return out;
 }
 
 template <class T>

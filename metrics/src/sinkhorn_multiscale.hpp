@@ -31,15 +31,6 @@
 
 namespace pcdist::metrics::detail {
 
-/// A cloud in normalised coordinates, structure of arrays (a view).
-template <class T>
-struct CloudView {
-  const T* x;
-  const T* y;
-  const T* z;
-  long size;
-};
-
 /// One cloud sorted by voxel: points of cell c are [begin[c], begin[c + 1]).
 template <class T>
 struct VoxelCloud {
@@ -99,11 +90,14 @@ class MultiscaleOperator {
   /// Soft-max moments of the columns seen from every (sorted) row of X under column potential pot,
   /// at e (the plan rows of (softmin(pot), pot)); `threads` receives the OpenMP team size.
   std::vector<Moments> moments_x(const std::vector<double>& pot, double e, int* threads = nullptr);
+  /// The same from every (sorted) point of Y under row potential pot on X (the plan's columns); not for self.
+  std::vector<Moments> moments_y(const std::vector<double>& pot, double e);
 
   /// v (sorted order of X or Y) in the input order.
   [[nodiscard]] std::vector<double> x_to_original(const std::vector<double>& v) const;
   [[nodiscard]] std::vector<Moments> x_to_original(const std::vector<Moments>& v) const;
   [[nodiscard]] std::vector<double> y_to_original(const std::vector<double>& v) const;
+  [[nodiscard]] std::vector<Moments> y_to_original(const std::vector<Moments>& v) const;
   /// Sorted coordinates of X (for the gradient).
   [[nodiscard]] const VoxelCloud<T>& x_cloud() const { return x_; }
   /// Kept entries / (n m) of the last X-row lists.
@@ -114,6 +108,8 @@ class MultiscaleOperator {
   void refresh(double e);
   void softmin(const VoxelCloud<T>& rows, const VoxelCloud<T>& cols, const BlockLists& lists,
                const std::vector<double>& pot, double e, std::vector<double>& out, RowMemory<T>& memory) const;
+  std::vector<Moments> moments(const VoxelCloud<T>& rows, const VoxelCloud<T>& cols, const BlockLists& lists,
+                               const std::vector<double>& pot, double e, int* threads) const;
 
   bool self_;
   double eps_;  // target eps (normalised)

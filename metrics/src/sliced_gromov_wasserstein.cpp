@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "pcdist/metrics/validation.hpp"
 #include "slicing.hpp"
+#include "spec_output.hpp"
 
 namespace pcdist::metrics {
 namespace {
@@ -67,14 +69,26 @@ double gw_cost_derivative(const PairedSums& s, double u, double v) {
   return 8.0 / (s.n * s.n) * (cubic - mixed);
 }
 
+/// The sums of (v, u): C is symmetric in u and v, so d C / d v_r = gw_cost_derivative(swapped(s), v_r, u_r).
+PairedSums swapped(const PairedSums& s) {
+  PairedSums t = s;
+  std::swap(t.su, t.sv);
+  std::swap(t.suu, t.svv);
+  std::swap(t.suuv, t.suvv);
+  std::swap(t.su3, t.sv3);
+  std::swap(t.su4, t.sv4);
+  return t;
+}
+
 }  // namespace
 
 SlicedGromovWassersteinResult sliced_gromov_wasserstein(const Cloud& x, const Cloud& y,
                                                         const SlicedGromovWassersteinOptions& options) {
   require_equal_size_pair(x, y, kFunction);
+  const bool any_gradient = options.compute_gradient || options.compute_gradient_y;
   detail::DirectionChunks chunks(options.directions, options.projections, options.seed, kFunction,
-                                 options.compute_gradient ? detail::DirectionChunks::kGradientChunk
-                                                          : detail::DirectionChunks::kValueChunk);
+                                 any_gradient ? detail::DirectionChunks::kGradientChunk
+                                              : detail::DirectionChunks::kValueChunk);
   const int L = chunks.total();
   const auto n = static_cast<std::size_t>(x.rows());
 
@@ -83,9 +97,11 @@ SlicedGromovWassersteinResult sliced_gromov_wasserstein(const Cloud& x, const Cl
     std::vector<double> u, v, v_reversed;
   };
   const bool parallel = kParallelMinWork <= static_cast<double>(L) * static_cast<double>(x.rows() + y.rows());
+  const detail::SlicedGradients gradients{.x_rows = options.compute_gradient ? x.rows() : 0,
+                                          .y_rows = options.compute_gradient_y ? y.rows() : 0};
   const detail::SlicedSum s = detail::sum_over_directions<Workspace>(
-      chunks, x.rows(), options.compute_gradient, parallel, options.progress,
-      [&](Workspace& w, const double* theta, double* coef) {
+      chunks, gradients, parallel, options.progress,
+      [&](Workspace& w, const double* theta, double* coef_x, double* coef_y) {
         w.px.compute(x, theta);
         w.py.compute(y, theta);
         w.u.resize(n);
@@ -110,10 +126,18 @@ SlicedGromovWassersteinResult sliced_gromov_wasserstein(const Cloud& x, const Cl
         const double c_same = gw_cost_times_n2(same) / n2;
         const double c_flipped = gw_cost_times_n2(flipped) / n2;
         const bool use_same = c_same <= c_flipped;
-        if (coef) {
-          const PairedSums& chosen = use_same ? same : flipped;
-          const std::vector<double>& partner = use_same ? w.v : w.v_reversed;
-          for (std::size_t r = 0; r < n; ++r) coef[w.px.order[r]] = gw_cost_derivative(chosen, w.u[r], partner[r]);
+        const PairedSums& chosen = use_same ? same : flipped;
+        const std::vector<double>& partner = use_same ? w.v : w.v_reversed;
+        if (coef_x) {
+          for (std::size_t r = 0; r < n; ++r) coef_x[w.px.order[r]] = gw_cost_derivative(chosen, w.u[r], partner[r]);
+        }
+        if (coef_y) {
+          // partner[r] is the projection of the point of Y at rank r (same) or n - 1 - r (flipped)
+          const PairedSums other = swapped(chosen);
+          for (std::size_t r = 0; r < n; ++r) {
+            const std::size_t rank = use_same ? r : n - 1 - r;
+            coef_y[w.py.order[rank]] = gw_cost_derivative(other, partner[r], w.u[r]);
+          }
         }
         return use_same ? c_same : c_flipped;
       });
@@ -123,6 +147,7 @@ SlicedGromovWassersteinResult sliced_gromov_wasserstein(const Cloud& x, const Cl
   result.threads = s.threads;
   result.value = s.sum / L;
   if (options.compute_gradient) result.gradient = (s.gradient / L).cast<float>();
+  if (options.compute_gradient_y) result.gradient_y = (s.gradient_y / L).cast<float>();
   return result;
 }
 
@@ -137,20 +162,16 @@ MetricSpec sliced_gromov_wasserstein_spec() {
   s.definition = "(1/L) sum_l min over identity / anti-identity matchings of the 1D GW cost, m^4";
   s.equal_sizes = true;
   s.options = {detail::projections_option(), detail::seed_option()};
-  s.evaluator = [](const Cloud& x, const Cloud& y, const MetricOptions& o, GradientRequest g) {
+  s.evaluator = [](const Cloud& x, const Cloud& y, const MetricOptions& o, EvaluationRequest request) {
     const SlicedGromovWassersteinOptions so{.projections = static_cast<int>(o.integer("projections")),
                                             .seed = static_cast<std::uint64_t>(o.integer("seed")),
-                                            .compute_gradient = g.x,
-                                      .progress = o.progress()};
-    const auto r = sliced_gromov_wasserstein(x, y, so);
-    MetricOutput out{.value = r.value, .status = r.status};
-    if (g.x) out.gradient_x = r.gradient;
-    if (g.y) {
-      auto swapped = so;
-      swapped.compute_gradient = true;
-      out.gradient_y = sliced_gromov_wasserstein(y, x, swapped).gradient;
-    }
-    out.params = {{"projections", std::int64_t{so.projections}}, {"seed", static_cast<std::int64_t>(so.seed)}};
+                                            .compute_gradient = request.gradient_x,
+                                            .compute_gradient_y = request.gradient_y,
+                                            .progress = o.progress()};
+    auto r = sliced_gromov_wasserstein(x, y, so);
+    MetricOutput out =
+        detail::spec_output(r, {{"projections", std::int64_t{so.projections}}, {"seed", static_cast<std::int64_t>(so.seed)}});
+    if (request.details) out.details.matrices = {{"directions", random_directions(so.projections, so.seed)}};
     return out;
   };
   return s;

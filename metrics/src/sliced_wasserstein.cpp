@@ -7,6 +7,7 @@
 
 #include "pcdist/metrics/validation.hpp"
 #include "slicing.hpp"
+#include "spec_output.hpp"
 
 namespace pcdist::metrics {
 namespace {
@@ -18,18 +19,22 @@ constexpr std::string_view kFunction = "pcdist::metrics::sliced_wasserstein";
 
 /// W_p^p between the uniform empirical measures of two sorted projections, integrating
 /// |F_X^-1(t) - F_Y^-1(t)|^p over t in [0, 1] segment by segment. Quantile breakpoints are i/n
-/// and j/m, compared exactly in integers (i m vs j n). If `coef` is given, coef[k] receives
-/// d W_p^p / d x_k for every point k of X (input order).
-double wasserstein_1d(const detail::SortedProjection& px, const detail::SortedProjection& py, int p, double* coef) {
+/// and j/m, compared exactly in integers (i m vs j n). If `coef_x` (`coef_y`) is given, it receives
+/// d W_p^p / d x_k for every point k of X (d / d y_k for Y), input order.
+double wasserstein_1d(const detail::SortedProjection& px, const detail::SortedProjection& py, int p, double* coef_x,
+                      double* coef_y) {
   const auto n = static_cast<std::int64_t>(px.order.size());
   const auto m = static_cast<std::int64_t>(py.order.size());
+  // d |diff|^p / d diff times the segment length; diff = x - y, so d / d y is its negative
+  auto derivative = [p](double diff, double len) { return p == 1 ? len * ((diff > 0.0) - (diff < 0.0)) : 2.0 * len * diff; };
   double cost = 0.0;
   if (n == m) {
     const double w = 1.0 / static_cast<double>(n);
     for (std::int64_t r = 0; r < n; ++r) {
       const double diff = px.sorted(r) - py.sorted(r);
       cost += p == 1 ? std::abs(diff) : diff * diff;
-      if (coef) coef[px.order[r]] = p == 1 ? w * ((diff > 0.0) - (diff < 0.0)) : 2.0 * w * diff;
+      if (coef_x) coef_x[px.order[r]] = derivative(diff, w);
+      if (coef_y) coef_y[py.order[r]] = -derivative(diff, w);
     }
     return cost * w;
   }
@@ -41,7 +46,8 @@ double wasserstein_1d(const detail::SortedProjection& px, const detail::SortedPr
     const double len = static_cast<double>(end - t) * unit;
     const double diff = px.sorted(i) - py.sorted(j);
     cost += (p == 1 ? std::abs(diff) : diff * diff) * len;
-    if (coef) coef[px.order[i]] += p == 1 ? len * ((diff > 0.0) - (diff < 0.0)) : 2.0 * len * diff;
+    if (coef_x) coef_x[px.order[i]] += derivative(diff, len);
+    if (coef_y) coef_y[py.order[j]] -= derivative(diff, len);
     t = end;
     if (next_x == end) ++i;
     if (next_y == end) ++j;
@@ -56,21 +62,24 @@ SlicedWassersteinResult sliced_wasserstein(const Cloud& x, const Cloud& y, const
   if (options.p != 1 && options.p != 2) {
     throw std::invalid_argument(fmt::format("{}: p must be 1 or 2, got {}", kFunction, options.p));
   }
+  const bool any_gradient = options.compute_gradient || options.compute_gradient_y;
   detail::DirectionChunks chunks(options.directions, options.projections, options.seed, kFunction,
-                                 options.compute_gradient ? detail::DirectionChunks::kGradientChunk
-                                                          : detail::DirectionChunks::kValueChunk);
+                                 any_gradient ? detail::DirectionChunks::kGradientChunk
+                                              : detail::DirectionChunks::kValueChunk);
   const int L = chunks.total();
 
   struct Workspace {
     detail::SortedProjection px, py;
   };
   const bool parallel = kParallelMinWork <= static_cast<double>(L) * static_cast<double>(x.rows() + y.rows());
+  const detail::SlicedGradients gradients{.x_rows = options.compute_gradient ? x.rows() : 0,
+                                          .y_rows = options.compute_gradient_y ? y.rows() : 0};
   const detail::SlicedSum s = detail::sum_over_directions<Workspace>(
-      chunks, x.rows(), options.compute_gradient, parallel, options.progress,
-      [&](Workspace& w, const double* theta, double* coef) {
+      chunks, gradients, parallel, options.progress,
+      [&](Workspace& w, const double* theta, double* coef_x, double* coef_y) {
         w.px.compute(x, theta);
         w.py.compute(y, theta);
-        return wasserstein_1d(w.px, w.py, options.p, coef);
+        return wasserstein_1d(w.px, w.py, options.p, coef_x, coef_y);
       });
   const double mean = s.sum / L;
 
@@ -78,12 +87,11 @@ SlicedWassersteinResult sliced_wasserstein(const Cloud& x, const Cloud& y, const
   result.iterations = L;
   result.threads = s.threads;
   result.value = options.p == 1 ? mean : std::sqrt(mean);
-  if (options.compute_gradient) {
-    // p = 1: d/dX (1/L) sum_l W_1 ;  p = 2: d/dX sqrt(S) = dS/dX / (2 sqrt(S)), 0 at S = 0.
-    double scale = 1.0 / L;
-    if (options.p == 2) scale = result.value > 0.0 ? scale / (2.0 * result.value) : 0.0;
-    result.gradient = (s.gradient * scale).cast<float>();
-  }
+  // p = 1: d (1/L) sum_l W_1 ;  p = 2: d sqrt(S) = dS / (2 sqrt(S)), 0 at S = 0.
+  double scale = 1.0 / L;
+  if (options.p == 2) scale = result.value > 0.0 ? scale / (2.0 * result.value) : 0.0;
+  if (options.compute_gradient) result.gradient = (s.gradient * scale).cast<float>();
+  if (options.compute_gradient_y) result.gradient_y = (s.gradient_y * scale).cast<float>();
   return result;
 }
 
@@ -100,22 +108,17 @@ MetricSpec sliced_wasserstein_spec() {
                {.name = "p", .cli_flag = "p", .type = OptionType::integer, .default_value = std::int64_t{1},
                 .help = "exponent: 1 (the paper's loss) or 2", .choices = {"1", "2"}},
                detail::seed_option()};
-  s.evaluator = [](const Cloud& x, const Cloud& y, const MetricOptions& o, GradientRequest g) {
+  s.evaluator = [](const Cloud& x, const Cloud& y, const MetricOptions& o, EvaluationRequest request) {
     const SlicedWassersteinOptions so{.projections = static_cast<int>(o.integer("projections")),
                                       .p = static_cast<int>(o.integer("p")),
                                       .seed = static_cast<std::uint64_t>(o.integer("seed")),
-                                      .compute_gradient = g.x,
+                                      .compute_gradient = request.gradient_x,
+                                      .compute_gradient_y = request.gradient_y,
                                       .progress = o.progress()};
-    const auto r = sliced_wasserstein(x, y, so);
-    MetricOutput out{.value = r.value, .status = r.status};
-    if (g.x) out.gradient_x = r.gradient;
-    if (g.y) {
-      auto swapped = so;
-      swapped.compute_gradient = true;
-      out.gradient_y = sliced_wasserstein(y, x, swapped).gradient;
-    }
-    out.params = {{"projections", std::int64_t{so.projections}}, {"p", std::int64_t{so.p}},
-                  {"seed", static_cast<std::int64_t>(so.seed)}};
+    auto r = sliced_wasserstein(x, y, so);
+    MetricOutput out = detail::spec_output(r, {{"projections", std::int64_t{so.projections}}, {"p", std::int64_t{so.p}},
+                                               {"seed", static_cast<std::int64_t>(so.seed)}});
+    if (request.details) out.details.matrices = {{"directions", random_directions(so.projections, so.seed)}};
     return out;
   };
   return s;

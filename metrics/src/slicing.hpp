@@ -62,42 +62,58 @@ struct SortedProjection {
 
 /// What sum_over_directions returns.
 struct SlicedSum {
-  double sum = 0.0;           ///< sum_l c_l, added in the order l = 0, 1, ..., L - 1
-  Eigen::MatrixX3d gradient;  ///< sum_l g_l theta_l^T (n by 3), g_l = d c_l / d (X theta_l); empty without
-  int threads = 1;            ///< size of the OpenMP team that ran the slices
+  double sum = 0.0;             ///< sum_l c_l, added in the order l = 0, 1, ..., L - 1
+  Eigen::MatrixX3d gradient;    ///< sum_l g_l theta_l^T (#X by 3), g_l = d c_l / d (X theta_l); empty without
+  Eigen::MatrixX3d gradient_y;  ///< sum_l h_l theta_l^T (#Y by 3), h_l = d c_l / d (Y theta_l); empty without
+  int threads = 1;              ///< size of the OpenMP team that ran the slices
 };
 
-/// For every direction theta_l of `chunks` (l = 0..L-1), c_l = slice(workspace, theta_l, g_l) where
-/// slice writes d c_l / d (x_k . theta_l) to g_l[k] (k < n, zeroed before the call) when g_l is not null
-/// (only with `gradient`). Each chunk's slices run in one OpenMP parallel region over directions (a
-/// Workspace per thread) if `parallel`; the sums are taken serially in l order after it, so the result
-/// depends neither on the thread count nor on the chunk size (the gradient up to the rounding of the
-/// blocked product). With one chunk (L <= chunk size) this is one parallel loop, as without chunks.
-/// Memory: one chunk of directions and slice values, n by chunk_size coefficients with `gradient`.
-/// `progress(done, L)` is called after each chunk.
+/// Which coefficient blocks sum_over_directions keeps: #X rows for d/dX, #Y rows for d/dY (0: none).
+struct SlicedGradients {
+  Eigen::Index x_rows = 0;
+  Eigen::Index y_rows = 0;
+};
+
+/// For every direction theta_l of `chunks` (l = 0..L-1), c_l = slice(workspace, theta_l, g_l, h_l) where
+/// slice writes d c_l / d (x_k . theta_l) to g_l[k] and d c_l / d (y_k . theta_l) to h_l[k] (zeroed
+/// before the call) when they are not null (only for the blocks asked for in `gradients`). Each chunk's
+/// slices run in one OpenMP parallel region over directions (a Workspace per thread) if `parallel`; the
+/// sums are taken serially in l order after it, so the result depends neither on the thread count nor
+/// on the chunk size (the gradients up to the rounding of the blocked product). With one chunk (L <=
+/// chunk size) this is one parallel loop, as without chunks. Memory: one chunk of directions and slice
+/// values, (#X + #Y) by chunk_size coefficients at most. `progress(done, L)` is called after each chunk.
 template <class Workspace, class Slice>
-SlicedSum sum_over_directions(DirectionChunks& chunks, Eigen::Index n, bool gradient, bool parallel,
+SlicedSum sum_over_directions(DirectionChunks& chunks, SlicedGradients gradients, bool parallel,
                               const ProgressCallback& progress, const Slice& slice) {
   SlicedSum out;
   std::vector<double> value(static_cast<std::size_t>(chunks.chunk_size()));
-  Eigen::MatrixXd coef;  // n by chunk_size: column l = g_l of the current chunk
-  if (gradient) {
-    coef.resize(n, chunks.chunk_size());
-    out.gradient = Eigen::MatrixX3d::Zero(n, 3);
+  const bool gx = gradients.x_rows > 0, gy = gradients.y_rows > 0;
+  Eigen::MatrixXd coef_x, coef_y;  // rows by chunk_size: column l = g_l (h_l) of the current chunk
+  if (gx) {
+    coef_x.resize(gradients.x_rows, chunks.chunk_size());
+    out.gradient = Eigen::MatrixX3d::Zero(gradients.x_rows, 3);
+  }
+  if (gy) {
+    coef_y.resize(gradients.y_rows, chunks.chunk_size());
+    out.gradient_y = Eigen::MatrixX3d::Zero(gradients.y_rows, 3);
   }
   Directions theta;
   while (chunks.next(theta)) {
     const auto c = static_cast<int>(theta.rows());
-    if (gradient) coef.leftCols(c).setZero();
+    if (gx) coef_x.leftCols(c).setZero();
+    if (gy) coef_y.leftCols(c).setZero();
 #pragma omp parallel if (parallel)
     {
       Workspace workspace;
       if (omp_get_thread_num() == 0) out.threads = omp_get_num_threads();
 #pragma omp for schedule(static)
-      for (int l = 0; l < c; ++l) value[l] = slice(workspace, theta.row(l).data(), gradient ? coef.col(l).data() : nullptr);
+      for (int l = 0; l < c; ++l)
+        value[l] = slice(workspace, theta.row(l).data(), gx ? coef_x.col(l).data() : nullptr,
+                         gy ? coef_y.col(l).data() : nullptr);
     }
     for (int l = 0; l < c; ++l) out.sum += value[l];
-    if (gradient) out.gradient.noalias() += coef.leftCols(c) * theta;
+    if (gx) out.gradient.noalias() += coef_x.leftCols(c) * theta;
+    if (gy) out.gradient_y.noalias() += coef_y.leftCols(c) * theta;
     if (progress) progress(chunks.done(), chunks.total());
   }
   return out;

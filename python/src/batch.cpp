@@ -18,7 +18,7 @@ namespace {
 /// @throws std::invalid_argument "pair b: <the metric's reason>" for the first failing pair (b = index)
 std::vector<metrics::MetricOutput> evaluate_pairs(const metrics::MetricSpec& spec, const std::vector<Cloud>& xs,
                                                   const std::vector<Cloud>& ys, const metrics::MetricOptions& options,
-                                                  metrics::GradientRequest gradients) {
+                                                  metrics::EvaluationRequest gradients) {
   const auto batch = static_cast<std::int64_t>(xs.size());
   std::vector<metrics::MetricOutput> outputs(xs.size());
   if (batch == 1) {
@@ -74,15 +74,15 @@ BatchResult run(const std::string& name, std::vector<Cloud> xs, std::vector<Clou
   py::gil_scoped_release release;
   const ThreadScope threads;
   const auto start = std::chrono::steady_clock::now();
-  r.outputs = evaluate_pairs(spec, xs, ys, o, {.x = gradient_x, .y = gradient_y});
+  r.outputs = evaluate_pairs(spec, xs, ys, o, {.gradient_x = gradient_x, .gradient_y = gradient_y});
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }
 
-std::vector<Cloud> to_clouds(const py::sequence& list, const std::string& label, std::string_view name) {
-  std::vector<Cloud> out;
+std::vector<PointRows> to_point_list(const py::sequence& list, const std::string& label, std::string_view name) {
+  std::vector<PointRows> out;
   out.reserve(list.size());
-  for (std::size_t b = 0; b < list.size(); ++b) out.push_back(to_cloud(list[b], label, fmt::format("{}[{}]", name, b)));
+  for (std::size_t b = 0; b < list.size(); ++b) out.push_back(to_points(list[b], label, fmt::format("{}[{}]", name, b)));
   return out;
 }
 
@@ -132,7 +132,8 @@ void register_batch(py::module_& m) {
       "evaluate_pairs",
       [](const std::string& name, const py::sequence& xs, const py::sequence& ys, const py::dict& options,
          bool gradient_x, bool gradient_y, const std::string& label) {
-        return run(name, to_clouds(xs, label, "x"), to_clouds(ys, label, "y"), options, gradient_x, gradient_y, label);
+        auto [cx, cy] = centred_pairs(to_point_list(xs, label, "x"), to_point_list(ys, label, "y"), label);
+        return run(name, std::move(cx), std::move(cy), options, gradient_x, gradient_y, label);
       },
       py::arg("name"), py::arg("xs"), py::arg("ys"), py::arg("options") = py::dict(), py::arg("gradient_x") = false,
       py::arg("gradient_y") = false, py::arg("label") = "pcdist.evaluate_pairs",
@@ -142,8 +143,8 @@ void register_batch(py::module_& m) {
       [](const std::string& name, py::handle x, py::handle x_lengths, py::handle y, py::handle y_lengths,
          const py::dict& options, bool gradient_x, bool gradient_y, const std::string& label) {
         py::ssize_t nx = 0, ny = 0;
-        auto xs = to_padded_clouds(x, x_lengths, label, "x", &nx);
-        auto ys = to_padded_clouds(y, y_lengths, label, "y", &ny);
+        auto [xs, ys] = centred_pairs(to_padded_points(x, x_lengths, label, "x", &nx),
+                                      to_padded_points(y, y_lengths, label, "y", &ny), label);
         BatchResult r = run(name, std::move(xs), std::move(ys), options, gradient_x, gradient_y, label);
         r.padded_x = nx;
         r.padded_y = ny;

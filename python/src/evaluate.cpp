@@ -40,14 +40,13 @@ void register_evaluate(py::module_& m) {
          bool gradient_y, const std::string& label) {
         const auto& spec = metrics::find_metric(name);
         Result r{.metric = spec.name};
-        const Cloud cx = to_cloud(x, label, "x");
-        const Cloud cy = to_cloud(y, label, "y");
+        const auto [cx, cy] = centred_pair(to_points(x, label, "x"), to_points(y, label, "y"));
         const metrics::MetricOptions o = to_options(options, label);
         {
           py::gil_scoped_release release;
           const ThreadScope threads;
           const auto start = std::chrono::steady_clock::now();
-          r.output = spec.evaluate(cx, cy, o, {.x = gradient_x, .y = gradient_y});
+          r.output = spec.evaluate(cx, cy, o, {.gradient_x = gradient_x, .gradient_y = gradient_y});
           r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         }
         return r;

@@ -138,15 +138,16 @@ TEST(MetricSpec, ParsesOptionTextByType) {
 
 /// Central differences of spec.evaluate in double around float coordinates (h = 1e-3, where float
 /// rounding of the coordinates stays below ~1e-4 of the difference).
-void expect_gradients_match_finite_differences(const std::string& name, const MetricOptions& options, double tol) {
+void expect_gradients_match_finite_differences(const std::string& name, const MetricOptions& options, double tol,
+                                               Eigen::Index y_points = 12) {
   const auto& spec = find_metric(name);
-  const Cloud x = uniform_cloud(12, 21), y = clustered_cloud(12, 22);
-  const auto out = spec.evaluate(x, y, options, {.x = true, .y = true});
+  const Cloud x = uniform_cloud(12, 21), y = clustered_cloud(y_points, 22);
+  const auto out = spec.evaluate(x, y, options, {.gradient_x = true, .gradient_y = true});
   ASSERT_EQ(out.gradient_x.rows(), x.rows()) << name;
   ASSERT_EQ(out.gradient_y.rows(), y.rows()) << name;
   const float h = 1e-3f;
   for (int side = 0; side < 2; ++side) {
-    for (Eigen::Index i = 0; i < 12; i += 5) {
+    for (Eigen::Index i = 0; i < std::min<Eigen::Index>(12, y_points); i += 5) {
       for (int d = 0; d < 3; ++d) {
         Cloud xp = x, xm = x, yp = y, ym = y;
         (side == 0 ? xp : yp)(i, d) += h;
@@ -167,12 +168,87 @@ TEST(MetricSpec, BothGradientsMatchFiniteDifferences) {
   expect_gradients_match_finite_differences("emd", opts({{"relative_gap", 1e-9}}), 1e-3);
   expect_gradients_match_finite_differences("emd_exact", {}, 1e-3);
   expect_gradients_match_finite_differences("swd", opts({{"projections", std::int64_t{30}}, {"seed", std::int64_t{3}}}), 1e-3);
+  expect_gradients_match_finite_differences("cd", {}, 1e-3, 9);
   expect_gradients_match_finite_differences("sgw", opts({{"projections", std::int64_t{30}}, {"seed", std::int64_t{3}}}), 1e-3);
   const auto sk = [](bool debiased) {
     return opts({{"epsilon", 0.05}, {"tolerance", 1e-10}, {"regularized", true}, {"debiased", debiased}});
   };
   expect_gradients_match_finite_differences("sinkhorn", sk(false), 2e-3);
   expect_gradients_match_finite_differences("sinkhorn", sk(true), 2e-3);
+  expect_gradients_match_finite_differences("sinkhorn", sk(true), 2e-3, 9);
+  auto multiscale = [&](bool debiased) {
+    auto o = sk(debiased);
+    o.set("solver", std::string("multiscale"));
+    return o;
+  };
+  expect_gradients_match_finite_differences("sinkhorn", multiscale(false), 2e-3, 9);
+  expect_gradients_match_finite_differences("sinkhorn", multiscale(true), 2e-3);
+}
+
+/// d/dY from the one solve equals d/dX of the problem with X and Y exchanged (OT_eps and S_eps are
+/// symmetric), on both Sinkhorn solvers and a cloud large enough for the multiscale blocks to matter.
+TEST(MetricSpec, SinkhornGradientYEqualsTheSwappedProblemsGradientX) {
+  const auto& spec = find_metric("sinkhorn");
+  const Cloud x = uniform_cloud(700, 31), y = clustered_cloud(500, 32);
+  for (const char* solver : {"dense", "multiscale"}) {
+    for (bool debiased : {false, true}) {
+      const MetricOptions o = opts({{"epsilon", 0.01}, {"tolerance", 1e-9}, {"regularized", true},
+                                    {"debiased", debiased}, {"solver", std::string(solver)}});
+      const auto both = spec.evaluate(x, y, o, {.gradient_x = true, .gradient_y = true});
+      const auto swapped = spec.evaluate(y, x, o, {.gradient_x = true});
+      ASSERT_EQ(both.gradient_y.rows(), y.rows());
+      const double scale = swapped.gradient_x.cast<double>().cwiseAbs().maxCoeff();
+      const double diff = (both.gradient_y.cast<double>() - swapped.gradient_x.cast<double>()).cwiseAbs().maxCoeff();
+      EXPECT_LE(diff, 1e-4 * scale) << solver << (debiased ? " debiased" : "");
+      EXPECT_NEAR(both.value, swapped.value, 1e-7 * std::abs(both.value)) << solver;
+    }
+  }
+}
+
+/// details asks the same computation for its by-products: the value, status and params do not change,
+/// and every option (here the Sinkhorn solver) reaches the solver.
+TEST(MetricSpec, DetailsLeaveTheValueAndParamsAsTheyAre) {
+  const Cloud x = uniform_cloud(40, 41), y = uniform_cloud(40, 42);
+  for (const auto& spec : metric_specs()) {
+    const auto plain = spec.evaluate(x, y);
+    const auto detailed = spec.evaluate(x, y, {}, {.details = true});
+    EXPECT_EQ(detailed.value, plain.value) << spec.name;
+    EXPECT_EQ(detailed.status, plain.status) << spec.name;
+    ASSERT_EQ(detailed.params.size(), plain.params.size()) << spec.name;
+    for (std::size_t k = 0; k < plain.params.size(); ++k) {
+      EXPECT_EQ(detailed.params[k].name, plain.params[k].name) << spec.name;
+      EXPECT_EQ(detailed.params[k].value, plain.params[k].value) << spec.name << " " << plain.params[k].name;
+    }
+    const auto& d = detailed.details;
+    EXPECT_FALSE(d.indices.empty() && d.vectors.empty() && d.matrices.empty()) << spec.name << " keeps nothing";
+    EXPECT_TRUE(plain.details.indices.empty() && plain.details.vectors.empty() && plain.details.matrices.empty());
+  }
+  for (const char* solver : {"dense", "multiscale"}) {
+    const auto out = find_metric("sinkhorn").evaluate(x, y, opts({{"solver", std::string(solver)}}), {.details = true});
+    const auto used = std::find_if(out.params.begin(), out.params.end(), [](const MetricParam& p) { return p.name == "solver_used"; });
+    ASSERT_NE(used, out.params.end());
+    EXPECT_EQ(std::get<std::string>(used->value), solver);
+  }
+}
+
+/// An option that fails validation says which option it was (the CLI names its flag from it).
+TEST(MetricSpec, OptionErrorsCarryTheOptionName) {
+  try {
+    (void)find_metric("swd").resolve({{"projections", std::int64_t{0}}});
+    FAIL() << "projections = 0 accepted";
+  } catch (const OptionError& e) {
+    EXPECT_EQ(e.metric(), "swd");
+    EXPECT_EQ(e.option(), "projections");
+    EXPECT_FALSE(e.is_unknown());
+    EXPECT_EQ(std::string(e.what()), "pcdist::metrics::swd: option 'projections' " + e.reason());
+  }
+  try {
+    (void)find_metric("cd").resolve({{"square", true}});
+    FAIL() << "unknown option accepted";
+  } catch (const OptionError& e) {
+    EXPECT_EQ(e.option(), "square");
+    EXPECT_TRUE(e.is_unknown());
+  }
 }
 
 TEST(MetricSpec, GradientsAreFilledOnlyWhenAsked) {
@@ -181,7 +257,7 @@ TEST(MetricSpec, GradientsAreFilledOnlyWhenAsked) {
     const auto none = spec.evaluate(x, y);
     EXPECT_EQ(none.gradient_x.rows(), 0) << spec.name;
     EXPECT_EQ(none.gradient_y.rows(), 0) << spec.name;
-    const auto only_y = spec.evaluate(x, y, {}, {.y = true});
+    const auto only_y = spec.evaluate(x, y, {}, {.gradient_y = true});
     EXPECT_EQ(only_y.gradient_x.rows(), 0) << spec.name;
     EXPECT_EQ(only_y.gradient_y.rows(), 20) << spec.name;
     EXPECT_EQ(only_y.value, none.value) << spec.name;

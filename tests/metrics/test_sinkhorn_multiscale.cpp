@@ -198,7 +198,7 @@ TEST(SinkhornMultiscale, BadOptionsNameTheFunctionAndReason) {
   const auto spec = pcdist::metrics::sinkhorn_spec();
   EXPECT_THROW(spec.resolve({{"solver", std::string("sparse")}}), std::invalid_argument);
   const auto resolved = spec.resolve({{"solver", std::string("multiscale")}});
-  const auto out = spec.evaluator(x, uniform_cloud(25, 72), resolved, {.x = true});
+  const auto out = spec.evaluator(x, uniform_cloud(25, 72), resolved, {.gradient_x = true});
   std::string given, used;
   for (const auto& p : out.params) {
     if (p.name == "solver") given = std::get<std::string>(p.value);

@@ -170,11 +170,19 @@ TEST(SlicedWasserstein, GradientMatchesFiniteDifferences) {
       const SlicedWassersteinOptions options{.projections = 50, .p = p, .seed = 3};
       SlicedWassersteinOptions with_gradient = options;
       with_gradient.compute_gradient = true;
-      const Eigen::MatrixXd analytic = sliced_wasserstein(x, y, with_gradient).gradient.cast<double>();
+      with_gradient.compute_gradient_y = true;
+      const auto r = sliced_wasserstein(x, y, with_gradient);
+      const Eigen::MatrixXd analytic = r.gradient.cast<double>();
       const Eigen::MatrixXd fd =
           finite_difference_gradient([&](const Cloud& c) { return sliced_wasserstein(c, y, options).value; }, x, 1e-5f);
       EXPECT_LT((analytic - fd).cwiseAbs().maxCoeff(), 2e-3 * fd.cwiseAbs().maxCoeff())
           << "p=" << p << " m=" << y.rows();
+      // d/dY from the same projections and sorts
+      const Eigen::MatrixXd analytic_y = r.gradient_y.cast<double>();
+      const Eigen::MatrixXd fd_y =
+          finite_difference_gradient([&](const Cloud& c) { return sliced_wasserstein(x, c, options).value; }, y, 1e-5f);
+      EXPECT_LT((analytic_y - fd_y).cwiseAbs().maxCoeff(), 2e-3 * fd_y.cwiseAbs().maxCoeff())
+          << "d/dY p=" << p << " m=" << y.rows();
     }
   }
 }

@@ -19,7 +19,7 @@ LossOptions training_loss(const std::string& metric, const UpsamplerConfig& conf
 }
 
 double metric_loss(const Cloud& x, const Cloud& y, const LossOptions& o, CloudGradient* gradient) {
-  auto r = metrics::find_metric(o.metric).evaluate(x, y, metrics::MetricOptions(o.options), {.x = gradient != nullptr});
+  auto r = metrics::find_metric(o.metric).evaluate(x, y, metrics::MetricOptions(o.options), {.gradient_x = gradient != nullptr});
   if (gradient) *gradient = std::move(r.gradient_x);
   return r.value;
 }

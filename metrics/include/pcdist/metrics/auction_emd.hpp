@@ -35,8 +35,9 @@ struct AuctionEmdOptions {
   /// scans: 8.6 s on 2 threads against 18.1 s on one, 2026-12-21); the gap guarantee holds, but the
   /// assignment and value can differ between runs within it.
   int bidders = 1;
-  bool compute_gradient = false;  ///< fill AuctionEmdResult::gradient
-  bool keep_assignment = false;   ///< fill AuctionEmdResult::assignment
+  bool compute_gradient = false;    ///< fill AuctionEmdResult::gradient (d/dX)
+  bool compute_gradient_y = false;  ///< fill AuctionEmdResult::gradient_y (d/dY)
+  bool keep_assignment = false;     ///< fill AuctionEmdResult::assignment
   bool keep_prices = false;       ///< fill AuctionEmdResult::prices
 };
 
@@ -56,10 +57,11 @@ struct AuctionEmdResult {
   /// min_j c(x_i, y_j) + p_j, so v_j = -p_j are near-optimal column potentials (emd_exact starts from them).
   std::vector<double> prices;
   CloudGradient gradient;                ///< d value / d X through the assignment, #X by 3
+  CloudGradient gradient_y;              ///< d value / d Y: row phi(i) = -gradient row i
 };
 
 /// EMD(X, Y) = (1/n) sum_i c(x_i, y_phi(i)), phi the bijection found by the auction.
-/// @param x  n by 3 (gradients w.r.t. it);  @param y  n by 3 (#X == #Y required)
+/// @param x  n by 3;  @param y  n by 3 (#X == #Y required)
 /// @return value, the bijection, epsilon, bid count and the bound value <= optimum + epsilon;
 ///   gradient row i: (x_i - y_phi(i)) / (n ||x_i - y_phi(i)||) (euclidean) or 2 (x_i - y_phi(i)) / n.
 /// @throws std::invalid_argument on empty clouds, NaN/Inf, #X != #Y, or bad options
@@ -73,7 +75,8 @@ struct AuctionEmdResult {
 AuctionEmdResult auction_emd(const Cloud& x, const Cloud& y, const AuctionEmdOptions& options = {});
 
 /// The metric_spec.hpp description of this metric (one entry of metric_specs()).
-/// emd: options relative_gap, max_bids; gradient_y row phi(i) = -gradient_x row i.
+/// emd: options relative_gap, max_bids, bidders; params with epsilon, gap_bound, bids, phases; details
+/// assignment, prices.
 MetricSpec auction_emd_spec();
 
 }  // namespace pcdist::metrics

@@ -14,7 +14,8 @@ namespace pcdist::metrics {
 
 struct EmdExactOptions {
   GroundCost cost = GroundCost::euclidean;
-  bool compute_gradient = false;
+  bool compute_gradient = false;    ///< fill EmdExactResult::gradient (d/dX)
+  bool compute_gradient_y = false;  ///< fill EmdExactResult::gradient_y (d/dY)
   bool keep_assignment = false;
   /// Start Jonker-Volgenant from the auction's final prices (near-optimal duals) instead of its column
   /// reduction: same optimum, much shorter augmenting paths on real-scan patches.
@@ -27,6 +28,7 @@ struct EmdExactResult {
   int iterations = 0;                    ///< augmenting paths
   std::vector<std::int32_t> assignment;  ///< optimal phi: X index -> Y index (keep_assignment)
   CloudGradient gradient;                ///< through the optimal assignment, #X by 3
+  CloudGradient gradient_y;              ///< row phi(i) = -gradient row i, #Y by 3
 };
 
 /// Exact EMD by a shortest-augmenting-path assignment solver (Jonker-Volgenant family), started by
@@ -39,7 +41,7 @@ struct EmdExactResult {
 EmdExactResult emd_exact(const Cloud& x, const Cloud& y, const EmdExactOptions& options = {});
 
 /// The metric_spec.hpp description of this metric (one entry of metric_specs()).
-/// emd_exact: option warm_start; gradient_y through the optimal assignment.
+/// emd_exact: option warm_start; params with augmentations; details gap_bound (0), assignment.
 MetricSpec emd_exact_spec();
 
 }  // namespace pcdist::metrics

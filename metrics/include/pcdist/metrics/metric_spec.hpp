@@ -1,8 +1,9 @@
 #pragma once
 /// @file metric_spec.hpp
 /// One self-describing specification per metric: its name, whether it needs equal sizes, its options
-/// (type, default, validation, JSON name, CLI flag, help) and `evaluate(X, Y, options, gradients)`
-/// returning the value, status, the gradients asked for and the parameters used. Every caller (the
+/// (type, default, validation, JSON name, CLI flag, help) and `evaluate(X, Y, options, request)`
+/// returning the value, status, the gradients asked for, the parameters used and, when asked, the
+/// metric's own by-products (nearest indices, the assignment, potentials, directions). Every caller (the
 /// CLI's `distance`, the sensitivity sweep, the upsampler's losses and evaluation, the instruction-count
 /// gate, the benchmarks and the Python binding) iterates over the one list, metric_specs().
 /// Adding a metric: its own files (header, source, `<name>_spec()` beside the metric) and one entry in
@@ -11,6 +12,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -66,10 +68,31 @@ class MetricOptions {
   ProgressCallback progress_;
 };
 
-/// Which gradients evaluate() fills: d value / d X, d value / d Y (each #cloud by 3).
-struct GradientRequest {
-  bool x = false;
-  bool y = false;
+/// An option that failed validation (MetricSpec::resolve): what() is
+/// "pcdist::metrics::<metric>: option '<option>' <reason>" (an unknown name: "... unknown option
+/// '<option>' (options: ...)"), and the parts are kept, so that a caller can name the option in its own
+/// terms (the CLI names its flag).
+class OptionError : public std::invalid_argument {
+ public:
+  OptionError(std::string metric, std::string option, std::string reason);
+  /// `option` is not an option of `metric`; `known` lists the options it has.
+  static OptionError unknown(const std::string& metric, const std::string& option, const std::string& known);
+  bool is_unknown() const { return unknown_; }
+  const std::string& metric() const { return metric_; }
+  const std::string& option() const { return option_; }
+  const std::string& reason() const { return reason_; }
+
+ private:
+  OptionError(std::string metric, std::string option, std::string reason, std::string message);
+  std::string metric_, option_, reason_;
+  bool unknown_ = false;
+};
+
+/// What evaluate() fills beyond the value, status and params.
+struct EvaluationRequest {
+  bool gradient_x = false;  ///< d value / d X, #X by 3
+  bool gradient_y = false;  ///< d value / d Y, #Y by 3 (from the same solve)
+  bool details = false;     ///< MetricOutput::details
 };
 
 /// A named parameter of a result: an option used or a solver diagnostic (epsilon, bids, iterations).
@@ -78,17 +101,27 @@ struct MetricParam {
   OptionValue value;
 };
 
+/// The by-products a metric computes on its way to the value (EvaluationRequest::details), by name.
+/// Each metric's header lists its own (e.g. cd: nearest_in_y, nearest_in_x, distances_x_to_y, ...).
+struct MetricDetails {
+  std::vector<MetricParam> scalars;                               ///< beyond params (hd: x_index, y_index)
+  std::map<std::string, std::vector<std::int32_t>> indices;       ///< index vectors (nearest, assignment)
+  std::map<std::string, std::vector<double>> vectors;             ///< per-point reals (distances, prices, f, g)
+  std::map<std::string, Directions> matrices;                     ///< L by 3 (the sliced metrics' directions)
+};
+
 struct MetricOutput {
   double value = 0.0;
   Status status = Status::converged;
-  CloudGradient gradient_x;  ///< #X by 3 when GradientRequest::x, else empty
-  CloudGradient gradient_y;  ///< #Y by 3 when GradientRequest::y, else empty
+  CloudGradient gradient_x;  ///< #X by 3 when EvaluationRequest::gradient_x, else empty
+  CloudGradient gradient_y;  ///< #Y by 3 when EvaluationRequest::gradient_y, else empty
   std::vector<MetricParam> params;  ///< the resolved options, then diagnostics, in a fixed order
+  MetricDetails details;            ///< when EvaluationRequest::details, else empty
 };
 
 /// The metric's own computation; options are resolved (every option present and valid).
 using MetricEvaluator =
-    std::function<MetricOutput(const Cloud& x, const Cloud& y, const MetricOptions& options, GradientRequest gradients)>;
+    std::function<MetricOutput(const Cloud& x, const Cloud& y, const MetricOptions& options, EvaluationRequest request)>;
 
 struct MetricSpec {
   std::string name;        ///< "cd" (DESIGN.md section 4)
@@ -104,13 +137,13 @@ struct MetricSpec {
   /// Every option at its default.
   MetricOptions defaults() const;
   /// Defaults overridden by `given`, each checked against its OptionSpec (an integer is accepted for
-  /// a real option). @throws std::invalid_argument "pcdist::metrics::<name>: option '<o>' ..." for an
-  /// unknown name, a wrong type or a value out of range (the CLI maps option names to its flags).
+  /// a real option). @throws OptionError "pcdist::metrics::<name>: option '<o>' ..." for an unknown
+  /// name, a wrong type or a value out of range.
   MetricOptions resolve(const std::map<std::string, OptionValue>& given) const;
-  /// evaluator(x, y, resolve(options.values()) with options.progress(), gradients). @throws std::invalid_argument from resolve
-  /// and from the metric on bad input (empty, NaN/Inf, #X != #Y where equal_sizes).
+  /// evaluator(x, y, resolve(options.values()) with options.progress(), request). @throws OptionError from
+  /// resolve, std::invalid_argument from the metric on bad input (empty, NaN/Inf, #X != #Y where equal_sizes).
   MetricOutput evaluate(const Cloud& x, const Cloud& y, const MetricOptions& options = {},
-                        GradientRequest gradients = {}) const;
+                        EvaluationRequest request = {}) const;
 };
 
 /// THE list, in report order: cd, hd, emd, emd_exact, sinkhorn, swd, sgw (metric_specs.cpp).

@@ -22,6 +22,8 @@ struct NearestNeighbors {
   std::vector<std::int32_t> index;
   std::vector<double> squared_distance;
   int threads = 1;  ///< OpenMP threads that ran the search (1 below the brute force's parallel cut-off)
+  /// sqrt(squared_distance), per query point.
+  [[nodiscard]] std::vector<double> distance() const;
 };
 
 /// Both directions at once.

@@ -37,7 +37,8 @@ struct SinkhornOptions {
   int max_iterations = 10000;
   double tolerance = 1e-5;       ///< stop when the L1 marginal error sum_j |P^T 1 - b|_j <= tolerance
   bool debiased = false;         ///< also compute the debiased divergence S_eps
-  bool compute_gradient = false; ///< gradient of regularized_value (or of divergence when debiased)
+  bool compute_gradient = false; ///< gradient of regularized_value (or of divergence when debiased), d/dX
+  bool compute_gradient_y = false;  ///< the same, d/dY, from the same solves
   bool keep_potentials = false;  ///< fill f and g
   SinkhornSolver solver = SinkhornSolver::automatic;
 };
@@ -57,6 +58,7 @@ struct SinkhornResult {
   double kernel_fraction = 1.0;
   Eigen::VectorXd f, g;            ///< dual potentials (keep_potentials)
   CloudGradient gradient;          ///< row i: 2 sum_j P_ij (x_i - y_j) (minus the X-X term when debiased)
+  CloudGradient gradient_y;        ///< row j: 2 sum_i P_ij (y_j - x_i) (minus the Y-Y term when debiased)
 };
 
 /// Entropic OT between uniform measures on X and Y with squared Euclidean cost.
@@ -70,6 +72,9 @@ struct SinkhornResult {
 ///   gradient of regularized_value, row i = 2 sum_j P_ij (x_i - y_j) (envelope theorem; NOT the
 ///   gradient of value = <P, C>, whose plan also moves); with debiased it is the gradient of
 ///   divergence, row i = 2 sum_j P^XY_ij (x_i - y_j) - 2 sum_k P^XX_ik (x_i - x_k).
+///   gradient_y (compute_gradient_y), #Y by 3, the same with the roles of X and Y exchanged, from the
+///   same solve: the columns of P normalised to b_j = 1/m (the plan of (softmin(g'), g') with
+///   g' = softmin(f), exact at convergence), and the Y-Y self problem when debiased.
 ///   iterations counts annealing stages and target iterations (plus both self problems when debiased);
 ///   status is max_iterations when the marginal error is above tolerance after max_iterations
 ///   target iterations (of any of the solves).
@@ -92,7 +97,8 @@ SinkhornResult sinkhorn(const Cloud& x, const Cloud& y, const SinkhornOptions& o
 
 /// The metric_spec.hpp description of this metric (one entry of metric_specs()).
 /// sinkhorn: options epsilon, relative_epsilon, max_iterations, tolerance, debiased, regularized, solver;
-/// gradient_y by the solve with X and Y swapped at the same absolute epsilon.
+/// params with epsilon, iterations, solver_used, marginal_error, transport_value, regularized_value;
+/// details f, g (the dual potentials, input order).
 MetricSpec sinkhorn_spec();
 
 }  // namespace pcdist::metrics

@@ -15,7 +15,8 @@ struct SlicedGromovWassersteinOptions {
   int projections = 100;   ///< L, used when `directions` is empty
   std::uint64_t seed = 0;  ///< for random_directions(projections, seed)
   Directions directions{}; ///< explicit L by 3 unit directions; overrides projections/seed
-  bool compute_gradient = false;
+  bool compute_gradient = false;    ///< fill the result's gradient (d/dX)
+  bool compute_gradient_y = false;  ///< fill its gradient_y (d/dY), from the same projections and sorts
   ProgressCallback progress{};  ///< called with (projections done, L) after each chunk of directions
 };
 
@@ -25,6 +26,7 @@ struct SlicedGromovWassersteinResult {
   int iterations = 0;      ///< projections used (L)
   int threads = 1;         ///< OpenMP threads that ran the projections (1 below the parallel cut-off)
   CloudGradient gradient;  ///< through the sorting permutations and the chosen branch, #X by 3
+  CloudGradient gradient_y;  ///< d value / d Y, #Y by 3
 };
 
 /// SGW(X, Y) = (1/L) sum_l min( C(sort x^l, sort y^l), C(sort x^l, reverse sort y^l) ),
@@ -40,7 +42,7 @@ SlicedGromovWassersteinResult sliced_gromov_wasserstein(const Cloud& x, const Cl
                                                         const SlicedGromovWassersteinOptions& options = {});
 
 /// The metric_spec.hpp description of this metric (one entry of metric_specs()).
-/// sgw: options projections, seed; gradient_y by the swapped evaluation.
+/// sgw: options projections, seed; details directions (L by 3).
 MetricSpec sliced_gromov_wasserstein_spec();
 
 }  // namespace pcdist::metrics

@@ -16,7 +16,8 @@ struct SlicedWassersteinOptions {
   int p = 1;                 ///< 1 or 2
   std::uint64_t seed = 0;    ///< for random_directions(projections, seed)
   Directions directions{};   ///< explicit L by 3 unit directions; overrides projections/seed
-  bool compute_gradient = false;
+  bool compute_gradient = false;    ///< fill the result's gradient (d/dX)
+  bool compute_gradient_y = false;  ///< fill its gradient_y (d/dY), from the same projections and sorts
   ProgressCallback progress{};  ///< called with (projections done, L) after each chunk of directions
 };
 
@@ -26,6 +27,7 @@ struct SlicedWassersteinResult {
   int iterations = 0;       ///< projections used (L)
   int threads = 1;          ///< OpenMP threads that ran the projections (1 below the parallel cut-off)
   CloudGradient gradient;   ///< d value / d X through the sorting permutations, #X by 3
+  CloudGradient gradient_y;  ///< d value / d Y, #Y by 3
 };
 
 /// p = 1: SWD = (1/L) sum_l W_1(theta_l # X, theta_l # Y);
@@ -44,7 +46,7 @@ SlicedWassersteinResult sliced_wasserstein(const Cloud& x, const Cloud& y,
                                            const SlicedWassersteinOptions& options = {});
 
 /// The metric_spec.hpp description of this metric (one entry of metric_specs()).
-/// swd: options projections, p, seed; gradient_y by the evaluation with X and Y swapped
+/// swd: options projections, p, seed; details directions (L by 3)
 /// (same directions; the metric is symmetric).
 MetricSpec sliced_wasserstein_spec();
 
