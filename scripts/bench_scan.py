@@ -15,7 +15,6 @@ import sys
 sys.path.insert(0, os.path.dirname(__file__))
 import table_support  # noqa: E402
 
-METRICS = ["cd", "hd", "swd", "sgw", "emd", "sinkhorn"]
 # benchmark families shown as another metric's row: the auction with two bidders is "emd, 2 threads"
 ALIASES = {"emd_bidders2": "emd"}
 NOTES = {("emd", 2): " (bidders = 2)"}
@@ -33,6 +32,7 @@ def peak_rss_mb(bench, benchmark_filter):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--bench", default="build/bench/pcdist_bench")
+    ap.add_argument("--pcdist", default="build/cli/pcdist", help="the binary that lists the metrics")
     ap.add_argument("--out", default="results/bench/scan")
     ap.add_argument("--png", default="plots/runtime_scale.png")
     args = ap.parse_args()
@@ -54,9 +54,14 @@ def main():
             continue
         rows.append({"metric": metric, "threads": threads, "n": n, "real_s": b["real_time"] / 1e3,
                      "cpu_s": b["cpu_time"] / 1e3, "value": b.get("value")})
+    # every metric pcdist lists that has whole-scan benchmarks, in report order
+    metrics = [m for m in table_support.metric_names(args.pcdist, every=True) if any(r["metric"] == m for r in rows)]
+    unknown = sorted({r["metric"] for r in rows} - set(metrics))
+    if unknown:
+        sys.exit(f"bench_scan.py: benchmarks of {', '.join(unknown)}, which `{args.pcdist} metrics` does not list")
     memory, largest = {}, {}
     baseline = peak_rss_mb(args.bench, "^BM_cd/scan/threads:1/N:8192/")
-    for metric in METRICS:
+    for metric in metrics:
         largest[metric] = max(r["n"] for r in rows if r["metric"] == metric)
         memory[metric] = peak_rss_mb(args.bench, f"^BM_{metric}/scan/threads:1/N:{largest[metric]}/")
     rev = table_support.revision()
@@ -76,7 +81,7 @@ def main():
                 f"Wall seconds per call.\n\n")
         f.write("| metric | threads | " + " | ".join(f"N = {n}" for n in sizes) + " |\n")
         f.write("|---|---|" + "---|" * len(sizes) + "\n")
-        for metric in METRICS:
+        for metric in metrics:
             for threads in (1, 2):
                 cells = {r["n"]: r["real_s"] for r in rows if r["metric"] == metric and r["threads"] == threads}
                 if cells:
@@ -85,7 +90,7 @@ def main():
                 f"(`/usr/bin/time -v`, the whole benchmark process: both simulated scans and their subsets included; "
                 f"the same process running CD at 8192 points peaks at {baseline:.0f} MB):\n\n"
                 f"| metric | N | peak RSS (MB) | above the CD-at-8192 process (MB) |\n|---|---|---|---|\n")
-        for metric in METRICS:
+        for metric in metrics:
             f.write(f"| {metric} | {largest[metric]} | {memory[metric]:.0f} | {memory[metric] - baseline:+.0f} |\n")
     subprocess.run(["gnuplot", "-e", f"csv='{args.out}.csv'; png='{args.png}'; subtitle='revision {rev}'",
                     "plots/runtime_scale.gp"], check=True)

@@ -36,8 +36,8 @@ RANGES = [0.01, 0.02, 0.05, 0.1, 0.2, 0.5]
 # Sinkhorn (the debiased divergence) is left out of the range grid for time (it is ~70 % of a sweep's cost, 3x for
 # the debiased value's three solves); it is quadratic in sigma at small jitter, so its nu_1 is the smallest of all
 # (checked, with every metric, by the issue-configuration sweeps below and by scripts/sensitivity.sh).
-METRICS = ["cd", "hd", "emd", "swd", "sgw"]
-ALL_METRICS = ["cd", "hd", "emd", "sinkhorn", "swd", "sgw"]
+ALL_METRICS = []  # what "all" means, in report order: `pcdist metrics --format json` (set in main)
+METRICS = []      # ALL_METRICS without sinkhorn
 POINTS = 1024
 SIM_STREETS = [7, 8, 9, 10]
 KITTI_SCANS = ["000006", "000007"]
@@ -56,7 +56,8 @@ def patches(kitti):
     return out
 
 
-def sweep(args, patch, family, value, vmax, levels=21, metrics=METRICS):
+def sweep(args, patch, family, value, vmax, levels=21, metrics=None):
+    metrics = metrics or METRICS
     path = os.path.join(args.work, f"{patch['tag']}_{family}{value:g}{'' if levels == 21 else f'_K{levels}'}.json")
     if not (args.reuse and os.path.exists(path)):
         cmd = [args.pcdist, "sensitivity", "--perturbation", "jitter", *patch["args"], "--points", str(POINTS),
@@ -187,6 +188,8 @@ def main():
     p.add_argument("--plot", default="plots/sensitivity_ranking_vs_range.png")
     p.add_argument("--reuse", action="store_true", help="read sweeps already in --work instead of rerunning them")
     args = p.parse_args()
+    ALL_METRICS[:] = table_support.metric_names(args.pcdist)
+    METRICS[:] = [m for m in ALL_METRICS if m != "sinkhorn"]
     os.makedirs(args.work, exist_ok=True)
     kitti = args.kitti if all(os.path.exists(os.path.join(args.kitti, s + ".bin")) for s in KITTI_SCANS) else None
     if not kitti:

@@ -6,12 +6,17 @@ import sys
 
 
 def revision():
-    """`git describe --always --dirty` of the working tree ("-dirty" when it has changes), or "unknown"."""
+    """The revision of the code a table comes from: `git describe --always`, with "-dirty" when the code
+    differs from it (uncommitted changes anywhere but results/ and plots/, which the commands rewrite as
+    they run), or "unknown" outside a git checkout."""
     try:
-        return subprocess.run(["git", "describe", "--always", "--dirty"], capture_output=True, text=True,
-                              check=True).stdout.strip()
+        described = subprocess.run(["git", "describe", "--always"], capture_output=True, text=True,
+                                   check=True).stdout.strip()
+        changes = subprocess.run(["git", "status", "--porcelain", "--", ".", ":(exclude)results", ":(exclude)plots"],
+                                 capture_output=True, text=True, check=True).stdout.strip()
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
+    return described + ("-dirty" if changes else "")
 
 
 def provenance(pcdist="build/cli/pcdist", seed=None):
@@ -29,6 +34,17 @@ def provenance(pcdist="build/cli/pcdist", seed=None):
     out["seed"] = seed
     out["command"] = [os.path.relpath(sys.argv[0])] + sys.argv[1:]
     return out
+
+
+def metric_names(pcdist="build/cli/pcdist", every=False):
+    """The metric names in report order as the binary lists them (`pcdist metrics --format json`): those
+    "all" means, or every one with every=True. Exits with the reason when the binary cannot say."""
+    try:
+        specs = json.loads(subprocess.run([pcdist, "metrics", "--format", "json"], capture_output=True, text=True,
+                                          check=True).stdout)
+    except (OSError, subprocess.CalledProcessError, ValueError) as e:
+        sys.exit(f"{os.path.basename(sys.argv[0])}: cannot list the metrics with `{pcdist} metrics --format json`: {e}")
+    return [s["name"] for s in specs if every or s["in_all"]]
 
 
 def get(tree, path):

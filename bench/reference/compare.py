@@ -223,6 +223,10 @@ def main():
                           f"x{row['speedup']:7.1f} (CLI x{row['cli_speedup']:6.1f})  "
                           f"rel.diff {row['relative_difference']:+.2e}", file=sys.stderr, flush=True)
 
+    # a metric of pcdist's list without a reference here is named, never dropped in silence
+    unreferenced = [m for m in pcdist.metric_names() if m not in {r["metric"] for r in rows}]
+    if unreferenced:
+        print(f"compare.py: no reference for {', '.join(unreferenced)}", file=sys.stderr)
     os.makedirs(args.out, exist_ok=True)
     context = dict(command=" ".join([os.path.relpath(sys.argv[0], root)] + sys.argv[1:]), python=platform.python_version(),
                    pot=ot.__version__, scipy=scipy.__version__, numpy=np.__version__, machine=platform.machine(),
@@ -247,6 +251,8 @@ def main():
         f.write("\nNotes: swd and sgw values differ by Monte Carlo error (different random directions, L = 100); "
                 "sinkhorn stops at the same tolerance number, measured in L1 by pcdist and in L2 by POT; "
                 "emd (auction) is within its reported gap bound of the exact value.\n")
+        if unreferenced:
+            f.write(f"\nNo reference for: {', '.join(unreferenced)}.\n")
 
 
 if __name__ == "__main__":

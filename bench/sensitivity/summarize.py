@@ -12,8 +12,6 @@ import json
 import os
 import sys
 
-ORDER = ["cd", "hd", "emd", "emd_exact", "sinkhorn", "swd", "sgw"]
-
 
 def fmt(v, digits=3):
     return "-" if v is None else f"{v:.{digits}g}"
@@ -37,7 +35,9 @@ def main(folder):
           "`ranking_vs_range.md`. Sinkhorn: " + " and ".join(variants) +
           (" (the divergence S_eps, 0 at no perturbation)" if variants == ["debiased"] else "") + ".")
     print()
-    names = [m for m in ORDER if any(m in d["metrics"] for _, d in runs)]
+    names = []  # every metric of any run, in the order the runs report them (pcdist's report order)
+    for _, d in runs:
+        names += [m for m in d["metrics"] if m not in names]
     print("| run | perturbation | input | N | seed | L | first level | " + " | ".join(names) + " | first |")
     print("|---|---|---|---|---|---|---|" + "---|" * len(names) + "---|")
     for name, d in runs:
