@@ -13,7 +13,8 @@ endif()
 find_package(PNG REQUIRED)  # render.cpp writes PNGs (libpng-dev)
 add_library(pcdist_lidar ${PCDIST_LIDAR_SOURCES})
 add_library(pcdist::lidar ALIAS pcdist_lidar)
-set_target_properties(pcdist_lidar PROPERTIES EXPORT_NAME lidar)
+# position independent: the Python extension (a shared module) links it for pcdist.io
+set_target_properties(pcdist_lidar PROPERTIES EXPORT_NAME lidar POSITION_INDEPENDENT_CODE ON)
 target_include_directories(pcdist_lidar PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(pcdist_lidar PUBLIC pcdist::metrics

@@ -11,5 +11,5 @@ find_package(pybind11 2.10 REQUIRED CONFIG)
 
 pybind11_add_module(_pcdist
   src/module.cpp src/arrays.cpp src/options.cpp src/evaluate.cpp src/batch.cpp src/details.cpp src/specs.cpp
-  src/threads.cpp)
-target_link_libraries(_pcdist PRIVATE pcdist::metrics fmt::fmt pcdist_warnings)
+  src/threads.cpp src/io.cpp)
+target_link_libraries(_pcdist PRIVATE pcdist::metrics pcdist::lidar fmt::fmt pcdist_warnings)

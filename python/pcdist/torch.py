@@ -8,8 +8,9 @@ Every function takes x and y as
   * a ragged batch: lists of (n_b, 3) and (m_b, 3) tensors;
 and reduction = "mean" (default) | "sum" | "none" (the (B,) values) over the pairs. A batch is evaluated
 in one C++ call, pairs in parallel (OpenMP; pcdist.set_num_threads), each metric single-threaded.
-float32 and float64 tensors (the result has the promoted dtype; the C++ reads float32 coordinates and
-accumulates in double; gradients come back in each input's dtype). CPU only: tensors on another device
+Floating-point tensors: float32 and float64, and float16 / bfloat16 read as float32 (the result has the
+promoted dtype; the C++ reads float32 coordinates and accumulates in double; gradients come back in each
+input's dtype). CPU only: tensors on another device
 raise ValueError (move them with .cpu(): autograd carries the gradient back). No double backward.
 
 Gradients are those of the value returned: subgradients where the metric is not differentiable (CD, HD
@@ -48,8 +49,7 @@ class _OnePair(_torch.autograd.Function):
     @staticmethod
     def forward(ctx, call, x, y):
         want_x, want_y = ctx.needs_input_grad[1], ctx.needs_input_grad[2]
-        r = _pcdist.evaluate(call.name, x.detach().numpy(), y.detach().numpy(), call.options, want_x, want_y,
-                             call.label)
+        r = _pcdist.evaluate(call.name, _as_numpy(x), _as_numpy(y), call.options, want_x, want_y, call.label)
         call.check([r.status])
         ctx.gradient_x = _torch.from_numpy(r.gradient_x).to(x.dtype) if want_x else None
         ctx.gradient_y = _torch.from_numpy(r.gradient_y).to(y.dtype) if want_y else None
@@ -69,8 +69,8 @@ class _PaddedPairs(_torch.autograd.Function):
     @staticmethod
     def forward(ctx, call, x, y):
         want_x, want_y = ctx.needs_input_grad[1], ctx.needs_input_grad[2]
-        r = _pcdist.evaluate_padded(call.name, x.detach().numpy(), call.x_lengths, y.detach().numpy(),
-                                    call.y_lengths, call.options, want_x, want_y, call.label)
+        r = _pcdist.evaluate_padded(call.name, _as_numpy(x), call.x_lengths, _as_numpy(y), call.y_lengths,
+                                    call.options, want_x, want_y, call.label)
         call.check(r.statuses)
         ctx.gradient_x = _torch.from_numpy(r.padded_gradient_x).to(x.dtype) if want_x else None
         ctx.gradient_y = _torch.from_numpy(r.padded_gradient_y).to(y.dtype) if want_y else None
@@ -92,9 +92,8 @@ class _ListPairs(_torch.autograd.Function):
         batch = len(clouds) // 2
         needs = ctx.needs_input_grad[1:]
         want_x, want_y = any(needs[:batch]), any(needs[batch:])
-        r = _pcdist.evaluate_pairs(call.name, [t.detach().numpy() for t in clouds[:batch]],
-                                   [t.detach().numpy() for t in clouds[batch:]], call.options, want_x, want_y,
-                                   call.label)
+        r = _pcdist.evaluate_pairs(call.name, [_as_numpy(t) for t in clouds[:batch]],
+                                   [_as_numpy(t) for t in clouds[batch:]], call.options, want_x, want_y, call.label)
         call.check(r.statuses)
         gradients = list(r.gradients_x) + list(r.gradients_y)
         ctx.batch = batch
@@ -115,9 +114,20 @@ def _check_tensor(t, label, name):
     if t.device.type != "cpu":
         raise ValueError(f"{label}: {name} is on device {t.device}, but pcdist runs on the CPU: pass {name}.cpu() "
                          "(autograd carries the gradient back to the device)")
-    if t.dtype not in (_torch.float32, _torch.float64):
-        raise ValueError(f"{label}: {name} must be float32 or float64, got {t.dtype}")
+    if t.dtype not in _FLOAT_DTYPES:
+        raise ValueError(f"{label}: {name} must be a floating-point tensor (float16, bfloat16, float32 or float64), "
+                         f"got {t.dtype}")
     return t
+
+
+# float16 and bfloat16 are read as float32 (what the C++ computes in anyway); values and gradients come back
+# in the inputs' dtypes
+_FLOAT_DTYPES = (_torch.float16, _torch.bfloat16, _torch.float32, _torch.float64)
+
+
+def _as_numpy(t):
+    t = t.detach()
+    return (t if t.dtype in (_torch.float32, _torch.float64) else t.to(_torch.float32)).numpy()
 
 
 def _as_list(t, lengths, label, name):
@@ -221,24 +231,29 @@ def emd(x, y, *, exact=False, x_lengths=None, y_lengths=None, reduction="mean", 
     return _evaluate(name, x, y, x_lengths, y_lengths, reduction, options, label)
 
 
-def _sinkhorn_options(options, label):
-    options = dict(options)
-    if options.get("regularized") is False and not options.get("debiased"):
-        raise ValueError(f"{label}: regularized=False (the transport cost <P_eps, C>) has no gradient here; the "
-                         "loss is OT_eps (regularized=True, the default) or the debiased divergence (debiased=True)")
-    options["regularized"] = True
+def _sinkhorn_options(options, label, x, y):
+    """pcdist.sinkhorn's quantity for pcdist.sinkhorn's options; refuses a gradient of <P_eps, C>."""
+    if options.get("regularized") or options.get("debiased"):
+        return options
+    tensors = [t for t in (list(x) if isinstance(x, (list, tuple)) else [x]) +
+               (list(y) if isinstance(y, (list, tuple)) else [y]) if isinstance(t, _torch.Tensor)]
+    if _torch.is_grad_enabled() and any(t.requires_grad for t in tensors):
+        raise ValueError(f"{label}: the default value <P_eps, C> (as pcdist.sinkhorn) has no gradient here; as a loss "
+                         "pass regularized=True (OT_eps = <P, C> + eps KL, whose gradient is returned) or debiased=True "
+                         "(the divergence S_eps)")
     return options
 
 
 def sinkhorn(x, y, *, x_lengths=None, y_lengths=None, reduction="mean", **options):
-    """Entropic OT as a loss. The value returned is the one whose gradient is returned: OT_eps(x, y) =
-    <P, C> + eps KL(P | a b^T) (regularized=True, forced here), or with debiased=True the divergence
-    S_eps = OT_eps(x, y) - (OT_eps(x, x) + OT_eps(y, y)) / 2 — not pcdist.sinkhorn's default <P_eps, C>,
-    whose gradient would also need the plan's derivative. The gradient holds eps fixed: pass an absolute
-    epsilon for an exact one (the default eps, relative to the bounding box of x and y, moves with the
-    points, and that dependence is not differentiated)."""
+    """Entropic OT, the same quantity as pcdist.sinkhorn for the same options: by default the transport
+    cost <P_eps, C> (POT's sinkhorn2), without a gradient. As a loss pass regularized=True, OT_eps(x, y) =
+    <P, C> + eps KL(P | a b^T), or debiased=True, S_eps = OT_eps(x, y) - (OT_eps(x, x) + OT_eps(y, y)) / 2:
+    the value returned is then the one whose gradient is returned (the gradient of <P, C> would also need
+    the plan's derivative). The gradient holds eps fixed: pass an absolute epsilon for an exact one (the
+    default eps, relative to the bounding box of x and y, moves with the points, and that dependence is not
+    differentiated)."""
     label = "pcdist.torch.sinkhorn"
-    return _evaluate("sinkhorn", x, y, x_lengths, y_lengths, reduction, _sinkhorn_options(options, label), label)
+    return _evaluate("sinkhorn", x, y, x_lengths, y_lengths, reduction, _sinkhorn_options(options, label, x, y), label)
 
 
 def swd(x, y, *, x_lengths=None, y_lengths=None, reduction="mean", **options):
@@ -257,10 +272,13 @@ def distance(name, x, y, *, x_lengths=None, y_lengths=None, reduction="mean", **
     """The metric `name` (pcdist.metric_names()) as a loss; for sinkhorn as pcdist.torch.sinkhorn."""
     label = f"pcdist.torch.distance({name!r})"
     if name == "sinkhorn":
-        options = _sinkhorn_options(options, label)
+        options = _sinkhorn_options(options, label, x, y)
     return _evaluate(name, x, y, x_lengths, y_lengths, reduction, options, label)
 
 
 for _function, _names in ((chamfer, ["cd"]), (hausdorff, ["hd"]), (emd, ["emd", "emd_exact"]),
                           (sinkhorn, ["sinkhorn"]), (swd, ["swd"]), (sgw, ["sgw"])):
     _function.__doc__ += "".join(f"\n\n    Options of {n}:\n{options_doc(n)}" for n in _names)
+
+
+from . import torch_nn as nn  # noqa: E402  (the loss modules; they call the functions above)

@@ -1,6 +1,8 @@
 // Array-likes in, clouds out; gradients back as NumPy arrays (binding.hpp).
 #include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -11,7 +13,7 @@
 namespace pcdist::python {
 namespace {
 
-using FloatArray = py::array_t<float, py::array::c_style | py::array::forcecast>;
+using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
 std::string shape_text(const py::array& a) {
   std::string s = "(";
@@ -38,27 +40,34 @@ py::array as_real_array(py::handle object, std::string_view label, std::string_v
   return array;
 }
 
-FloatArray as_float32(const py::array& array) {
-  auto f = FloatArray::ensure(array);
+DoubleArray as_float64(const py::array& array) {
+  auto f = DoubleArray::ensure(array);
   if (!f) throw py::error_already_set();
   return f;
 }
 
+/// min and max of every finite coordinate of `c` folded into lo / hi (NaN and Inf are the metric's to report).
+void add_to_box(const PointRows& c, double lo[3], double hi[3]) {
+  for (Eigen::Index i = 0; i < c.rows(); ++i)
+    for (int k = 0; k < 3; ++k)
+      if (std::isfinite(c(i, k))) lo[k] = std::min(lo[k], c(i, k)), hi[k] = std::max(hi[k], c(i, k));
+}
+
 }  // namespace
 
-Cloud to_cloud(py::handle object, std::string_view label, std::string_view name) {
+PointRows to_points(py::handle object, std::string_view label, std::string_view name) {
   const py::array array = as_real_array(object, label, name);
   if (array.ndim() != 2 || array.shape(1) != 3)
     throw std::invalid_argument(
         fmt::format("{}: {} must have shape (N, 3), got shape {}", label, name, shape_text(array)));
   if (array.shape(0) == 0) throw std::invalid_argument(fmt::format("{}: {} is empty (shape (0, 3))", label, name));
-  const FloatArray f = as_float32(array);
-  Cloud cloud(f.shape(0), 3);
-  std::memcpy(cloud.data(), f.data(), static_cast<std::size_t>(f.size()) * sizeof(float));
-  return cloud;
+  const DoubleArray f = as_float64(array);
+  PointRows points(f.shape(0), 3);
+  std::memcpy(points.data(), f.data(), static_cast<std::size_t>(f.size()) * sizeof(double));
+  return points;
 }
 
-std::vector<Cloud> to_padded_clouds(py::handle object, py::handle lengths_object, std::string_view label,
+std::vector<PointRows> to_padded_points(py::handle object, py::handle lengths_object, std::string_view label,
                                     std::string_view name, py::ssize_t* padded_rows) {
   const py::array array = as_real_array(object, label, name);
   if (array.ndim() != 3 || array.shape(2) != 3)
@@ -86,15 +95,50 @@ std::vector<Cloud> to_padded_clouds(py::handle object, py::handle lengths_object
       lengths[static_cast<std::size_t>(b)] = static_cast<py::ssize_t>(n);
     }
   }
-  const FloatArray f = as_float32(array);
-  std::vector<Cloud> clouds;
+  const DoubleArray f = as_float64(array);
+  std::vector<PointRows> clouds;
   clouds.reserve(static_cast<std::size_t>(batch));
   for (py::ssize_t b = 0; b < batch; ++b) {
-    Cloud c(lengths[static_cast<std::size_t>(b)], 3);
-    std::memcpy(c.data(), f.data() + b * rows * 3, static_cast<std::size_t>(c.size()) * sizeof(float));
+    PointRows c(lengths[static_cast<std::size_t>(b)], 3);
+    std::memcpy(c.data(), f.data() + b * rows * 3, static_cast<std::size_t>(c.size()) * sizeof(double));
     clouds.push_back(std::move(c));
   }
   return clouds;
+}
+
+std::pair<Cloud, Cloud> centred_pair(const PointRows& x, const PointRows& y) {
+  double lo[3], hi[3];
+  for (int k = 0; k < 3; ++k) lo[k] = std::numeric_limits<double>::infinity(), hi[k] = -lo[k];
+  add_to_box(x, lo, hi);
+  add_to_box(y, lo, hi);
+  Eigen::RowVector3d centre = Eigen::RowVector3d::Zero();
+  double extent2 = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    if (!(lo[k] <= hi[k])) continue;  // no finite coordinate
+    centre(k) = 0.5 * (lo[k] + hi[k]);
+    extent2 += (hi[k] - lo[k]) * (hi[k] - lo[k]);
+  }
+  // Shifted only when the pair sits farther from the origin than it is wide: only then do float32
+  // coordinates lose digits that its own distances need. A pair around the origin (sensor frame,
+  // normalised patches) is cast as it is, so its values equal the CLI's bit for bit.
+  if (centre.squaredNorm() <= extent2) centre.setZero();
+  return {(x.rowwise() - centre).cast<float>(), (y.rowwise() - centre).cast<float>()};
+}
+
+std::pair<std::vector<Cloud>, std::vector<Cloud>> centred_pairs(const std::vector<PointRows>& xs,
+                                                                const std::vector<PointRows>& ys,
+                                                                std::string_view label) {
+  if (xs.size() != ys.size())
+    throw std::invalid_argument(fmt::format("{}: x has {} clouds, y has {}", label, xs.size(), ys.size()));
+  std::pair<std::vector<Cloud>, std::vector<Cloud>> out;
+  out.first.reserve(xs.size());
+  out.second.reserve(ys.size());
+  for (std::size_t b = 0; b < xs.size(); ++b) {
+    auto [x, y] = centred_pair(xs[b], ys[b]);
+    out.first.push_back(std::move(x));
+    out.second.push_back(std::move(y));
+  }
+  return out;
 }
 
 py::object gradient_view(const CloudGradient& gradient, py::handle owner) {

@@ -5,6 +5,7 @@
 /// (pybind11's translation of std::invalid_argument) with the reason on bad input.
 
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <pybind11/numpy.h>
@@ -19,16 +20,28 @@ namespace py = pybind11;
 
 // arrays.cpp ---------------------------------------------------------------------------------------------
 
-/// An (N, 3) array-like (NumPy array, nested lists, anything numpy.asarray reads) of real numbers as a Cloud
-/// (float32 coordinates; float64 input is rounded). @throws std::invalid_argument "<label>: <name> ..." for
-/// another shape, a non-numeric dtype or no points. NaN/Inf are left to the metric's own check.
-Cloud to_cloud(py::handle array, std::string_view label, std::string_view name);
+/// Points as read from Python, in double (float32 and float64 arrays alike), before centring.
+using PointRows = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+
+/// An (N, 3) array-like (NumPy array, nested lists, anything numpy.asarray reads) of real numbers.
+/// @throws std::invalid_argument "<label>: <name> ..." for another shape, a non-numeric dtype or no points.
+/// NaN/Inf are left to the metric's own check.
+PointRows to_points(py::handle array, std::string_view label, std::string_view name);
 
 /// A (B, N, 3) array-like as B clouds, cloud b being rows [0, lengths[b]) of slice b; `lengths` None means
 /// every cloud has N points; *padded_rows = N. @throws std::invalid_argument for shapes, lengths outside [1, N] or of the
 /// wrong count.
-std::vector<Cloud> to_padded_clouds(py::handle array, py::handle lengths, std::string_view label,
-                                    std::string_view name, py::ssize_t* padded_rows);
+std::vector<PointRows> to_padded_points(py::handle array, py::handle lengths, std::string_view label,
+                                        std::string_view name, py::ssize_t* padded_rows);
+
+/// The pair as float32 clouds. When the pair sits farther from the origin than the diagonal of its common
+/// bounding box, both are first shifted by the box's centre, in double: every metric (and gradient, and
+/// by-product) is translation invariant, and a map-frame cloud at ~1e6 m keeps its centimetres, which
+/// float32 coordinates there would round to 6 cm. A pair around the origin is cast unshifted.
+std::pair<Cloud, Cloud> centred_pair(const PointRows& x, const PointRows& y);
+/// centred_pair of every (xs[b], ys[b]). @throws std::invalid_argument when the counts differ
+std::pair<std::vector<Cloud>, std::vector<Cloud>> centred_pairs(const std::vector<PointRows>& xs,
+                                                                const std::vector<PointRows>& ys, std::string_view label);
 
 /// A read-only-by-convention (rows, 3) float32 view of `gradient` kept alive by `owner`; None when empty.
 py::object gradient_view(const CloudGradient& gradient, py::handle owner);
@@ -38,9 +51,9 @@ py::object padded_gradients(const std::vector<metrics::MetricOutput>& outputs, b
 
 // options.cpp --------------------------------------------------------------------------------------------
 
-/// Keyword options {name: bool | int | float | str} as spec options; None values are skipped (the
-/// default applies). Validation against the spec is the spec's (MetricSpec::resolve).
-/// @throws std::invalid_argument for a value of another Python type
+/// Keyword options {name: bool | int | float | str} as spec options. Validation against the spec is the
+/// spec's (MetricSpec::resolve). @throws std::invalid_argument for None (never dropped: the default is
+/// asked for by leaving the keyword out) and for a value of another Python type
 metrics::MetricOptions to_options(const py::dict& options, std::string_view label);
 
 /// bool -> bool, int64 -> int, double -> float, string -> str.
@@ -71,5 +84,6 @@ void register_specs(py::module_& m);
 void register_evaluate(py::module_& m);
 void register_batch(py::module_& m);
 void register_details(py::module_& m);
+void register_io(py::module_& m);
 
 }  // namespace pcdist::python

@@ -2,10 +2,11 @@
 #include "binding.hpp"
 
 PYBIND11_MODULE(_pcdist, m) {
-  m.doc() = "pcdist C++ metrics (pcdist::metrics::metric_specs()); use the package `pcdist`, not this module";
+  m.doc() = "pcdist C++ metrics (pcdist::metrics::metric_specs()) and point files; use the package `pcdist`, not this module";
   pcdist::python::register_threads(m);
   pcdist::python::register_specs(m);
   pcdist::python::register_evaluate(m);
   pcdist::python::register_batch(m);
   pcdist::python::register_details(m);
+  pcdist::python::register_io(m);
 }

@@ -42,8 +42,12 @@ metrics::OptionValue to_option_value(py::handle value, std::string_view label, c
 metrics::MetricOptions to_options(const py::dict& options, std::string_view label) {
   metrics::MetricOptions out;
   for (const auto& [key, value] : options) {
-    if (value.is_none()) continue;
     const auto name = py::str(key).cast<std::string>();
+    // None is no value: a keyword given as None is refused, never dropped (a typo or another library's
+    // option would otherwise run with the defaults without a word)
+    if (value.is_none())
+      throw std::invalid_argument(fmt::format("{}: option '{}' = None is not a value (leave it out for its default)",
+                                              label, name));
     out.set(name, to_option_value(value, label, name));
   }
   return out;

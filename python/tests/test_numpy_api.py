@@ -77,8 +77,53 @@ def test_option_values_of_numpy_types_and_none(rng):
     assert pcdist.swd(x, y, projections=np.int64(20), seed=np.uint8(3), p=np.int32(2)) == swd
     assert pcdist.sinkhorn(x, y, epsilon=np.float32(0.5)) == pcdist.sinkhorn(x, y, epsilon=float(np.float32(0.5)))
     assert pcdist.chamfer(x, y, squared=np.bool_(False)) == pcdist.chamfer(x, y, squared=False)
-    assert pcdist.sinkhorn(x, y, epsilon=None) == pcdist.sinkhorn(x, y)  # None: the default
     assert pcdist.sinkhorn(x, y, epsilon=1) == pcdist.sinkhorn(x, y, epsilon=1.0)  # an int for a real option
+
+
+@pytest.mark.parametrize("name, options", [
+    ("sinkhorn", {"epsilon": None}), ("cd", {"squared": None}), ("cd", {"point_reduction": None}),
+    ("swd", {"projections": None}),
+])
+def test_a_keyword_given_as_none_is_refused(rng, name, options):
+    x, y = cloud(rng, 20), cloud(rng, 20)
+    key = next(iter(options))
+    with pytest.raises(ValueError, match=f"option '{key}' = None is not a value"):
+        pcdist.distance(name, x, y, **options)
+    with pytest.raises(ValueError, match=f"option '{key}' = None is not a value"):
+        pcdist.distance(name, x, y, details=True, **options)
+
+
+@pytest.mark.parametrize("name", pcdist.metric_names())
+def test_details_run_what_the_plain_call_runs(rng, name):
+    """Every option of every metric, at a value other than its default where it has one, gives the same
+    value with and without details=True, and details reports the option as used."""
+    x, y = cloud(rng, 64), cloud(rng, 64)
+    for key, info in pcdist.metric_info(name)["options"].items():
+        default = info["default"]
+        if isinstance(default, bool):
+            value = not default
+        elif key == "solver":
+            value = "dense"
+        elif key == "p":
+            value = 2
+        elif key in ("max_bids", "bidders"):
+            value = 4 if key == "bidders" else 100000
+        elif isinstance(default, int):
+            value = default + 3
+        elif key == "epsilon":
+            value = 0.05
+        else:
+            value = default * 2
+        plain = pcdist.distance(name, x, y, **{key: value})
+        value_d, d = pcdist.distance(name, x, y, details=True, **{key: value})
+        # asynchronous bidders may find another assignment, within the gap guarantee of the optimum
+        rel = 2 * d["params"]["relative_gap"] if key == "bidders" else 1e-12
+        assert value_d == pytest.approx(plain, rel=rel, abs=1e-15), (name, key)
+        assert d["params"][key] == value, (name, key)
+    if name == "sinkhorn":
+        for solver in ("dense", "multiscale"):
+            _, d = pcdist.sinkhorn(x, y, solver=solver, details=True)
+            assert d["solver_used"] == solver
 
 
 def test_options_change_the_value(rng):
@@ -196,3 +241,20 @@ def test_the_gil_is_released_while_the_metric_runs(rng):
         thread.join()
     assert d["seconds"] > 0.05, "the call was too short to tell"
     assert during > 1000, f"the counter moved {during} times during a {d['seconds']:.2f} s call: GIL held?"
+
+
+@pytest.mark.parametrize("name", pcdist.metric_names())
+def test_a_map_frame_cloud_gives_the_distances_of_the_same_cloud_at_the_origin(rng, name):
+    """Coordinates are centred in double before the float32 cast: at 1e6 m float32 would round them to
+    6 cm, but the pair shifted there keeps every distance of the pair at the origin."""
+    x, y = cloud(rng, 300) * 50.0, cloud(rng, 300) * 50.0  # a 50 m patch, in metres
+    shift = np.array([1.0e6, -2.0e6, 350.0])
+    at_origin = pcdist.distance(name, x, y)
+    far = pcdist.distance(name, x + shift, y + shift)
+    assert far == pytest.approx(at_origin, rel=1e-6, abs=1e-9)
+    # the torch path (padded batch and list) centres each pair alike
+    import torch
+    import pcdist.torch as pt
+    tx, ty = torch.tensor(x + shift), torch.tensor(y + shift)
+    assert pt.distance(name, tx[None], ty[None]).item() == pytest.approx(at_origin, rel=1e-6, abs=1e-9)
+    assert pt.distance(name, [tx], [ty]).item() == pytest.approx(at_origin, rel=1e-6, abs=1e-9)

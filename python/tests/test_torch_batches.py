@@ -12,7 +12,7 @@ from conftest import cloud
 RAGGED = [(30, 40), (50, 20), (10, 10), (45, 45)]
 EQUAL = [(30, 30), (50, 50), (10, 10), (45, 45)]
 # options that keep Sinkhorn fast and converged on these small clouds
-OPTIONS = {"sinkhorn": {"epsilon": 0.1}, "swd": {"projections": 30, "seed": 1}, "sgw": {"projections": 30}}
+OPTIONS = {"sinkhorn": {"epsilon": 0.1, "regularized": True}, "swd": {"projections": 30, "seed": 1}, "sgw": {"projections": 30}}
 
 
 def batch(rng, sizes, dtype=torch.float64):
@@ -53,7 +53,7 @@ def test_list_and_padded_batches_equal_the_loop(rng, name):
     # the one-pair path equals the NumPy API (same C++ call)
     for b in range(len(xs)):
         assert values[b] == pytest.approx(pcdist.distance(name, xs[b].detach().numpy(), ys[b].detach().numpy(),
-                                                          **({**options, "regularized": True} if name == "sinkhorn" else options)), rel=1e-12)
+                                                          **options), rel=1e-12)
     listed = pt.distance(name, xs, ys, reduction="none", **options)
     np.testing.assert_allclose(listed.detach().numpy(), values, rtol=1e-12)
     listed.sum().backward()
@@ -142,17 +142,26 @@ def test_only_the_inputs_that_require_grad_get_one(rng):
     assert pt.chamfer(x.detach(), y).requires_grad is False
 
 
-def test_sinkhorn_loss_is_the_value_whose_gradient_is_returned(rng):
+def test_sinkhorn_is_one_quantity_in_numpy_and_torch(rng):
+    """The same options give the same value in pcdist.sinkhorn and pcdist.torch.sinkhorn; the loss (the value
+    whose gradient is returned) is asked for explicitly, and a gradient of the default <P_eps, C> is refused."""
     x, y = (torch.tensor(cloud(rng, 30)) for _ in range(2))
     options = {"epsilon": 0.1, "tolerance": 1e-10}
-    assert pt.sinkhorn(x, y, **options).item() == pytest.approx(
-        pcdist.sinkhorn(x.numpy(), y.numpy(), regularized=True, **options), rel=1e-12)
-    assert pt.sinkhorn(x, y, debiased=True, **options).item() == pytest.approx(
-        pcdist.sinkhorn(x.numpy(), y.numpy(), debiased=True, **options), rel=1e-12)
-    with pytest.raises(ValueError, match=r"regularized=False \(the transport cost <P_eps, C>\) has no gradient here"):
-        pt.sinkhorn(x, y, regularized=False)
-    with pytest.raises(ValueError, match="regularized=False"):
-        pt.distance("sinkhorn", x, y, regularized=False)
+    for extra in ({}, {"regularized": True}, {"debiased": True}):
+        assert pt.sinkhorn(x, y, **options, **extra).item() == pytest.approx(
+            pcdist.sinkhorn(x.numpy(), y.numpy(), **options, **extra), rel=1e-12), extra
+        assert pt.distance("sinkhorn", x, y, **options, **extra).item() == pytest.approx(
+            pcdist.distance("sinkhorn", x.numpy(), y.numpy(), **options, **extra), rel=1e-12), extra
+    xg = x.clone().requires_grad_()
+    for call in (lambda: pt.sinkhorn(xg, y), lambda: pt.distance("sinkhorn", xg, y),
+                 lambda: pt.sinkhorn([xg], [y]), lambda: pt.sinkhorn(xg, y, regularized=False)):
+        with pytest.raises(ValueError, match=r"<P_eps, C> \(as pcdist.sinkhorn\) has no gradient here"):
+            call()
+    loss = pt.sinkhorn(xg, y, regularized=True, **options)
+    loss.backward()
+    assert xg.grad is not None and torch.isfinite(xg.grad).all()
+    with torch.no_grad():  # no gradient asked: the default value is fine
+        assert pt.sinkhorn(xg, y, **options).item() == pytest.approx(pcdist.sinkhorn(x.numpy(), y.numpy(), **options), rel=1e-12)
 
 
 def test_not_converged_warns_per_batch(rng):
@@ -165,7 +174,7 @@ def test_not_converged_warns_per_batch(rng):
     (lambda x, y: pt.chamfer(x.to("meta"), y), r"x is on device meta, but pcdist runs on the CPU: pass x.cpu\(\)"),
     (lambda x, y: pt.chamfer([x], [y.to("meta")]), r"y\[0\] is on device meta"),
     (lambda x, y: pt.chamfer(x, [y]), r"x must be a \(B, N, 3\) padded batch or a list of clouds when the other"),
-    (lambda x, y: pt.chamfer(x.long(), y), "x must be float32 or float64, got torch.int64"),
+    (lambda x, y: pt.chamfer(x.long(), y), r"x must be a floating-point tensor \(float16, bfloat16, float32 or float64\), got torch.int64"),
     (lambda x, y: pt.chamfer(x.numpy(), y), "x must be a torch.Tensor, got ndarray"),
     (lambda x, y: pt.chamfer(x[:, :2], y), r"x must have shape \(N, 3\), got \(10, 2\)"),
     (lambda x, y: pt.chamfer(x, y[None]), r"must both be \(N, 3\) clouds, both \(B, N, 3\) padded batches or lists"),
@@ -181,6 +190,7 @@ def test_not_converged_warns_per_batch(rng):
     (lambda x, y: pt.chamfer(x, y, x_lengths=[3]), "x_lengths is for padded"),
     (lambda x, y: pt.chamfer(x, y, reduction="max"), "reduction must be one of mean, sum, none, got 'max'"),
     (lambda x, y: pt.chamfer(x, y, square=True), "unknown option 'square'"),
+    (lambda x, y: pt.chamfer(x, y, point_reduction=None), "option 'point_reduction' = None is not a value"),
     (lambda x, y: pt.distance("nope", x, y), "unknown metric 'nope'"),
     (lambda x, y: pt.emd([x, x], [y, y[:5]]), r"pair 1: .*equal size.*10 and 5 points"),
     (lambda x, y: pt.chamfer([x, x, x], [y, y, torch.full_like(y, float("nan"))]), r"pair 2: .*cloud Y has a non-finite"),

@@ -57,7 +57,7 @@ def test_emd(rng, options):
 @pytest.mark.parametrize("debiased", [False, True])
 def test_sinkhorn(rng, debiased):
     x, y = general_position_pair(rng, 6, 5, lambda a, b: 1.0, 0.0)
-    check(lambda a, b: pt.sinkhorn(a, b, epsilon=0.1, tolerance=1e-12, debiased=debiased), x, y)
+    check(lambda a, b: pt.sinkhorn(a, b, epsilon=0.1, tolerance=1e-12, regularized=not debiased, debiased=debiased), x, y)
 
 
 @pytest.mark.parametrize("p", [1, 2])
