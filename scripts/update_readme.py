@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""Copies generated results into README.md and bench/README.md, so no number in them is typed by hand.
+"""Copies generated results into README.md, bench/README.md and the pages of docs/, so no number in them is
+typed by hand.
 
 Every block
     <!-- BEGIN include results/some/table.md -->
@@ -26,7 +27,9 @@ def main(argv):
         print("usage: update_readme.py [--root DIR]", file=sys.stderr)
         return 2
     status = 0
-    for name in ("README.md", os.path.join("bench", "README.md")):
+    docs = os.path.join(root, "docs")
+    pages = sorted(os.path.join("docs", f) for f in os.listdir(docs) if f.endswith(".md")) if os.path.isdir(docs) else []
+    for name in ["README.md", os.path.join("bench", "README.md")] + pages:
         readme = os.path.join(root, name)
         if os.path.exists(readme) or name == "README.md":
             status = max(status, update(root, name))

@@ -65,6 +65,19 @@ class UpdateReadme(unittest.TestCase):
             self.assertEqual(f.read(), "<!-- BEGIN include results/m.md -->\n| x |\n<!-- END include -->\n")
         self.assertEqual(self.readme(), "top\n")
 
+    def test_fills_the_docs_pages_too(self):
+        os.makedirs(os.path.join(self.root, "docs"))
+        self.write("results/m.md", "| y |\n")
+        self.write("README.md", "top\n")
+        self.write("docs/metrics.md", "# Metrics\n<!-- BEGIN include results/m.md -->\nold\n<!-- END include -->\n")
+        self.write("docs/notes.txt", "<!-- BEGIN include results/m.md -->\nold\n<!-- END include -->\n")  # not a page
+        r = run(self.root)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        with open(os.path.join(self.root, "docs", "metrics.md")) as f:
+            self.assertEqual(f.read(), "# Metrics\n<!-- BEGIN include results/m.md -->\n| y |\n<!-- END include -->\n")
+        with open(os.path.join(self.root, "docs", "notes.txt")) as f:
+            self.assertIn("old", f.read())
+
     def test_bad_arguments_exit_2(self):
         r = subprocess.run([sys.executable, SCRIPT, "--nope"], capture_output=True, text=True)
         self.assertEqual(r.returncode, 2)
