@@ -1,5 +1,7 @@
 cmake_minimum_required(VERSION 3.20)
-project(pcdist VERSION 0.1.0 LANGUAGES CXX)
+# the one source of the version: VERSION (CMake, the Python package and `pcdist --version` read it)
+file(STRINGS "${CMAKE_CURRENT_SOURCE_DIR}/VERSION" pcdist_version LIMIT_COUNT 1)
+project(pcdist VERSION ${pcdist_version} LANGUAGES CXX)
 
 # Release by default: the metrics are losses in a training loop and must be fast.
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

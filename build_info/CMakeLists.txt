@@ -1,4 +1,4 @@
-# pcdist::build_info — revision, compiler, build type, -march and flags of this build (build_info.hpp,
+# pcdist::build_info — version, revision, compiler, build type, -march and flags of this build (build_info.hpp,
 # regenerated at every build by cmake/build_info.cmake) and the `provenance` JSON object (provenance.hpp).
 string(TOUPPER "${CMAKE_BUILD_TYPE}" pcdist_build_type_upper)
 set(pcdist_flags "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${pcdist_build_type_upper}}")
@@ -13,6 +13,7 @@ set(pcdist_build_info_cpp ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp)
 add_custom_target(pcdist_build_info_source
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${pcdist_build_info_cpp}
     "-DCOMPILER=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}" -DBUILD_TYPE=${CMAKE_BUILD_TYPE}
+    -DVERSION=${PROJECT_VERSION}
     -DMARCH=${PCDIST_MARCH} "-DCXX_FLAGS=${pcdist_flags}" -P ${PROJECT_SOURCE_DIR}/cmake/build_info.cmake
   BYPRODUCTS ${pcdist_build_info_cpp} COMMENT "build facts (git revision) for provenance")
 add_library(pcdist_build_info STATIC ${pcdist_build_info_cpp} provenance.cpp)

@@ -5,18 +5,23 @@
 #include <new>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
 
+#include "pcdist/build_info.hpp"
 #include "pcdist/provenance.hpp"
+#include "metric_flags.hpp"
 #include "usage_error.hpp"
 
 namespace pcdist::cli {
 
 std::unique_ptr<CLI::App> make_root_app() {
   auto app = std::make_unique<CLI::App>(
-      "pcdist: point-cloud distances (CD, HD, EMD, Sinkhorn, SWD, SGW), perturbations, lidar data");
+      "pcdist: point-cloud distances (CD, HD, EMD, Sinkhorn, SWD, SGW), perturbations, lidar data", "pcdist");
   app->require_subcommand(1);
+  app->set_version_flag("--version", fmt::format("pcdist {} ({})", build_info::version(), build_info::revision()),
+                        "Print the version and revision, then exit");
   // one line on stderr (CLI11's own messages add a second "Run with --help" line)
   app->failure_message([](const CLI::App*, const CLI::Error& e) { return fmt::format("pcdist: {}\n", e.what()); });
   return app;
@@ -24,8 +29,16 @@ std::unique_ptr<CLI::App> make_root_app() {
 
 int run_app(CLI::App& app, int argc, char** argv) {
   record_command_line(argc, argv);  // for the `provenance` of every JSON written
+  if (argc <= 1) {  // `pcdist` alone: what it can do, not an error
+    fmt::print("{}", app.help());
+    return 0;
+  }
+  // boolean metric flags work as switches (`--debiased`) as well as with a value (`--debiased true`)
+  std::vector<std::string> words = with_switch_values(argc, argv);
+  std::vector<char*> args;
+  for (auto& w : words) args.push_back(w.data());
   try {
-    app.parse(argc, argv);
+    app.parse(static_cast<int>(args.size()), args.data());
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);  // prints help (code 0) or the parse error
     return code == 0 ? 0 : kExitBadInput;

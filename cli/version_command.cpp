@@ -18,8 +18,8 @@ void add_version_command(CLI::App& app) {
     if (*json) {
       fmt::print("{}\n", provenance().dump(2));
     } else {
-      fmt::print("pcdist {} ({}, {}, -march={})\n", build_info::revision(), build_info::compiler(), build_info::build_type(),
-                 *build_info::march() ? build_info::march() : "(compiler default)");
+      fmt::print("pcdist {} {} ({}, {}, -march={})\n", build_info::version(), build_info::revision(), build_info::compiler(),
+                 build_info::build_type(), *build_info::march() ? build_info::march() : "(compiler default)");
     }
   });
 }

@@ -9,12 +9,13 @@ ValueError with the reason. The GIL is released while the C++ runs. pcdist.torch
 torch.autograd Functions and pcdist.torch.nn the loss modules (import it explicitly; it imports torch);
 pcdist.io reads and writes point files.
 """
+from . import _pcdist
 from ._pcdist import BatchResult, Result, get_num_threads, random_directions, set_num_threads
 from .metrics import chamfer, distance, emd, evaluate, hausdorff, sgw, sinkhorn, swd
 from .specs import default_metric_names, metric_info, metric_names
 from . import io
 
-__version__ = "0.1.0"
+__version__ = _pcdist.__version__  # the file VERSION, through CMake
 
 __all__ = [
     "BatchResult", "Result", "chamfer", "io", "default_metric_names", "distance", "emd", "evaluate", "get_num_threads",

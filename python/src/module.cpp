@@ -3,6 +3,7 @@
 
 PYBIND11_MODULE(_pcdist, m) {
   m.doc() = "pcdist C++ metrics (pcdist::metrics::metric_specs()) and point files; use the package `pcdist`, not this module";
+  m.attr("__version__") = PCDIST_VERSION;
   pcdist::python::register_threads(m);
   pcdist::python::register_specs(m);
   pcdist::python::register_evaluate(m);

@@ -49,6 +49,23 @@ TEST(Provenance, VersionNamesTheBuild) {
   EXPECT_NE(line.out.find(v["revision"].get<std::string>()), std::string::npos) << line.out;
 }
 
+TEST(Provenance, DashDashVersionPrintsTheVersionFileAndTheRevision) {
+  std::string release = slurp(std::string(PCDIST_SOURCE_DIR) + "/VERSION");
+  release.erase(release.find_last_not_of(" \n") + 1);
+  const CliRun run = run_cli("--version");
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(run.out, "pcdist " + release + " (" + version()["revision"].get<std::string>() + ")\n");
+  EXPECT_NE(run_cli("version").out.find("pcdist " + release + " "), std::string::npos);
+}
+
+TEST(Provenance, PcdistAloneShowsWhatItCanDo) {
+  const CliRun run = run_cli("");
+  EXPECT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(run.err, "");
+  for (const char* command : {"distance", "evaluate", "metrics", "simulate", "upsample", "version"})
+    EXPECT_NE(run.out.find(command), std::string::npos) << command << " not listed:\n" << run.out;
+}
+
 TEST(Provenance, VersionBadInputExitsTwoWithOneLine) {
   for (const char* args : {"version --bogus", "version extra"}) {
     const CliRun run = run_cli(args);

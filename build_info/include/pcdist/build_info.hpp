@@ -5,8 +5,10 @@
 
 namespace pcdist::build_info {
 
-/// `git describe --always --dirty --abbrev=12` of the source tree at build time ("-dirty": uncommitted
-/// changes were built), or "unknown" outside a git checkout.
+/// The release version, from the file VERSION (e.g. "0.2.0").
+const char* version();
+/// `git describe --always --abbrev=12` of the source tree at build time, "-dirty" when uncommitted code
+/// (anything but results/ and plots/) was built, or "unknown" outside a git checkout.
 const char* revision();
 /// Compiler id and version, e.g. "GNU 12.2.0".
 const char* compiler();
