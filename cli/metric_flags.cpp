@@ -1,5 +1,7 @@
 #include "metric_flags.hpp"
 
+#include <algorithm>
+
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
@@ -22,7 +24,25 @@ std::string help_for(const std::string& flag) {
   return fmt::format("{}: {} (default {})", fmt::join(users, ", "), help, default_text);
 }
 
+bool is_boolean_word(const std::string& text) {
+  static const std::set<std::string> words = {"true", "false", "1", "0", "on", "off", "yes", "no"};
+  return words.count(text) > 0;
+}
+
 }  // namespace
+
+std::vector<std::string> with_switch_values(int argc, char** argv) {
+  std::set<std::string> switches;
+  for (const auto& spec : metrics::metric_specs())
+    for (const auto& o : spec.options)
+      if (o.type == metrics::OptionType::boolean) switches.insert("--" + o.cli_flag);
+  std::vector<std::string> out;
+  for (int i = 0; i < argc; ++i) {
+    out.emplace_back(argv[i]);
+    if (i > 0 && switches.count(out.back()) && (i + 1 == argc || !is_boolean_word(argv[i + 1]))) out.emplace_back("true");
+  }
+  return out;
+}
 
 void MetricFlags::add_to(CLI::App* command, const std::set<std::string>& skip) {
   for (const auto& spec : metrics::metric_specs()) {
@@ -31,7 +51,14 @@ void MetricFlags::add_to(CLI::App* command, const std::set<std::string>& skip) {
       values_[o.cli_flag] = std::nullopt;
     }
   }
-  for (auto& [flag, value] : values_) command->add_option("--" + flag, value, help_for(flag));
+  for (auto& [flag, value] : values_) {
+    const bool boolean = std::any_of(metrics::metric_specs().begin(), metrics::metric_specs().end(), [&](const auto& s) {
+      return std::any_of(s.options.begin(), s.options.end(), [&](const metrics::OptionSpec& o) {
+        return o.cli_flag == flag && o.type == metrics::OptionType::boolean;
+      });
+    });
+    command->add_option("--" + flag, value, help_for(flag) + (boolean ? "; alone, a switch: true" : ""));
+  }
 }
 
 std::map<std::string, metrics::OptionValue> MetricFlags::given_for(const metrics::MetricSpec& spec) const {

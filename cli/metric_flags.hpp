@@ -7,12 +7,18 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "pcdist/metrics/metric_spec.hpp"
 
 namespace pcdist::cli {
+
+/// The command line with "true" inserted after every boolean metric flag written as a switch, so that
+/// `--debiased` alone means `--debiased true`: a boolean flag takes the next word only when it is one of
+/// true/false/1/0/on/off/yes/no (so a switch before the input files leaves them alone). argv[0] kept.
+std::vector<std::string> with_switch_values(int argc, char** argv);
 
 class MetricFlags {
  public:

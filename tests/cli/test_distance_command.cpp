@@ -84,6 +84,26 @@ TEST_F(DistanceCommand, OptionsReachTheMetrics) {
   EXPECT_EQ(j["metrics"]["sinkhorn"]["params"]["epsilon"].get<double>(), 0.05);
 }
 
+TEST_F(DistanceCommand, BooleanFlagsAreSwitches) {
+  // `--debiased` alone is `--debiased true`, before or after the files; a boolean word after it is its value
+  auto value = [&](const std::string& args) {
+    const CliRun run = run_cli("distance " + args + " --metric sinkhorn --epsilon 0.05 --format json");
+    EXPECT_EQ(run.exit_code, 0) << args << "\n" << run.err;
+    const auto j = nlohmann::json::parse(run.out);
+    EXPECT_EQ(j["metrics"]["sinkhorn"]["params"]["debiased"].get<bool>(), args.find("false") == std::string::npos &&
+                                                                             args.find("debiased") != std::string::npos)
+        << args;
+    return j["metrics"]["sinkhorn"]["value"].get<double>();
+  };
+  const std::string ab = "'" + a_xyz + "' '" + b_bin + "'";
+  const double given = value(ab + " --debiased true");
+  EXPECT_EQ(value(ab + " --debiased"), given);
+  EXPECT_EQ(value("--debiased " + ab), given);
+  EXPECT_EQ(value(ab + " --debiased --p 2"), given);
+  EXPECT_EQ(value(ab + " --debiased false"), value(ab));
+  EXPECT_NE(given, value(ab));
+}
+
 TEST_F(DistanceCommand, EveryListedMetricAndOptionIsReachable) {
   // every spec of metric_specs() by --metric, with the value its spec gives; every option by its flag
   for (const auto& spec : metrics::metric_specs()) {
@@ -168,7 +188,8 @@ TEST_F(DistanceCommand, BadInputExitsTwoWithOneClearLine) {
   expect_bad(ab + " --p 3", "--p must be one of 1, 2, got 3 (swd)");
   expect_bad(ab + " --emd-gap 0", "--emd-gap must be > 0, got 0 (emd)");
   expect_bad(ab + " --metric emd --emd-bidders 0", "--emd-bidders must be >= 1, got 0 (emd)");
-  expect_bad(ab + " --debiased maybe", "--debiased: 'maybe' is not true or false");
+  // a boolean flag takes only a boolean word; anything else after it is a stray argument
+  expect_bad(ab + " --debiased maybe", "maybe");
   expect_bad(ab + " --metric cd,foo", "unknown metric 'foo'");
   expect_bad(ab + " --format yaml", "--format must be table or json");
   expect_bad(ab + " --equalize 500", "--equalize 500");
