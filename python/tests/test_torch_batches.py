@@ -209,7 +209,7 @@ def test_batch_values_do_not_depend_on_the_thread_count(rng):
     try:
         for n in (1, 2, 4):
             pcdist.set_num_threads(n)
-            results.append(pt.sinkhorn(xs, ys, epsilon=0.1, reduction="none").detach().numpy())
+            results.append(pt.sinkhorn(xs, ys, epsilon=0.1, regularized=True, reduction="none").detach().numpy())
     finally:
         pcdist.set_num_threads(0)
     np.testing.assert_array_equal(results[0], results[1])
