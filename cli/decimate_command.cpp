@@ -53,7 +53,7 @@ void add_decimate_command(CLI::App& app) {
   cmd->add_option("--keep", args->keep, "Rings to keep: even or odd")->capture_default_str();
   cmd->add_option("--rings", args->rings, "Ring ids from: auto (ring column, else firing order), column, order, elevation")
       ->capture_default_str();
-  cmd->add_option("--beams", args->beams, "Beam table for --rings elevation (hdl64, waymo64)")->capture_default_str();
+  cmd->add_option("--beams", args->beams, "Beam table for --rings elevation (hdl64, waymo64, hdl32)")->capture_default_str();
   cmd->add_option("--fields", args->fields, "Floats per point in .bin files, read and written (KITTI 4, nuScenes 5)")
       ->capture_default_str();
   cmd->callback([args] { run(*args); });

@@ -142,7 +142,7 @@ void add_info_command(CLI::App& app) {
   cmd->add_option("FILE", args->files, "Point files (.bin .ply .pcd .xyz .txt .npy)")->required();
   cmd->add_option("--format", args->format, "Output: table or json")->capture_default_str();
   cmd->add_option("--fields", args->fields, "Floats per point in .bin files (KITTI 4, nuScenes 5)")->capture_default_str();
-  cmd->add_option("--beams", args->beams, "Beam table (hdl64, waymo64): match rings to beams, compare with elevation binning");
+  cmd->add_option("--beams", args->beams, "Beam table (hdl64, waymo64, hdl32): match rings to beams, compare with elevation binning");
   cmd->callback([args] { run(*args); });
 }
 

@@ -72,7 +72,7 @@ void run(const SimulateArgs& a) {
 void add_simulate_command(CLI::App& app) {
   auto args = std::make_shared<SimulateArgs>();
   CLI::App* cmd = app.add_subcommand("simulate", "Simulate one lidar scan of a seeded procedural street");
-  cmd->add_option("--sensor", args->sensor, "Sensor: hdl64 (KITTI-like) or waymo64")->capture_default_str();
+  cmd->add_option("--sensor", args->sensor, "Sensor: hdl64 (KITTI-like), waymo64 or hdl32 (nuScenes-like, 32 beams)")->capture_default_str();
   cmd->add_option("--seed", args->seed, "Scene and noise seed")->capture_default_str();
   cmd->add_option("--out", args->out, "Output file: .bin (x y z intensity), .ply or .xyz (+ ring, column)");
   cmd->add_flag("--no-noise", args->no_noise, "Exact ranges (no Gaussian range noise)");

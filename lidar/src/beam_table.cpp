@@ -34,10 +34,18 @@ BeamTable waymo64() {
   return t;
 }
 
+BeamTable beam_table_of(const SensorModel& sensor) {
+  return {.name = sensor.name, .elevation_rad = sensor.elevation_rad, .columns = sensor.columns,
+          .mount_height_m = sensor.mount_height_m, .max_range_m = sensor.max_range_m};
+}
+
+BeamTable hdl32() { return beam_table_of(hdl32_sensor()); }
+
 BeamTable beam_table_by_name(std::string_view name) {
   if (name == "hdl64") return hdl64();
   if (name == "waymo64") return waymo64();
-  throw std::invalid_argument(fmt::format("beam table: unknown name '{}' (known: hdl64, waymo64)", name));
+  if (name == "hdl32") return hdl32();
+  throw std::invalid_argument(fmt::format("beam table: unknown name '{}' (known: hdl64, waymo64, hdl32)", name));
 }
 
 void validate_beam_table(const BeamTable& table) {

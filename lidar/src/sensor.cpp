@@ -45,12 +45,24 @@ SensorModel waymo64_sensor() {
   return s;
 }
 
-std::vector<std::string> sensor_names() { return {"hdl64", "waymo64"}; }
+SensorModel hdl32_sensor() {
+  SensorModel s;
+  s.name = "hdl32";
+  append_linspace_deg(s.elevation_rad, 10.67, -30.67, 32);  // 1.333 deg apart
+  s.columns = 1080;  // 1/3 deg: 20 Hz, as nuScenes records it
+  s.mount_height_m = 1.84;
+  s.range_noise_m = 0.02;
+  s.max_range_m = 100.0;
+  return s;
+}
+
+std::vector<std::string> sensor_names() { return {"hdl64", "waymo64", "hdl32"}; }
 
 SensorModel sensor_by_name(std::string_view name) {
   if (name == "hdl64") return hdl64_sensor();
   if (name == "waymo64") return waymo64_sensor();
-  throw std::invalid_argument(fmt::format("unknown sensor '{}' (hdl64, waymo64)", name));
+  if (name == "hdl32") return hdl32_sensor();
+  throw std::invalid_argument(fmt::format("unknown sensor '{}' (hdl64, waymo64, hdl32)", name));
 }
 
 void validate(const SensorModel& s) {

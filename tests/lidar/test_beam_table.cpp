@@ -33,6 +33,17 @@ TEST(BeamTable, Waymo64) {
   EXPECT_THROW(beam_table_by_name("vlp16"), std::invalid_argument);
 }
 
+TEST(BeamTable, Hdl32IsItsSensorsTable) {
+  const BeamTable t = beam_table_by_name("hdl32");
+  const SensorModel s = hdl32_sensor();
+  EXPECT_EQ(t.name, "hdl32");
+  EXPECT_EQ(t.elevation_rad, s.elevation_rad);
+  EXPECT_EQ(t.columns, 1080);
+  EXPECT_DOUBLE_EQ(t.mount_height_m, 1.84);
+  EXPECT_DOUBLE_EQ(t.max_range_m, 100.0);
+  EXPECT_NO_THROW(validate_beam_table(t));
+}
+
 TEST(BeamTable, NearestBeam) {
   const BeamTable t = hdl64();
   for (int b = 0; b < 64; ++b) EXPECT_EQ(nearest_beam(t, t.elevation_rad[b] + 1e-6), b);

@@ -36,6 +36,17 @@ TEST(Sensor, Waymo64) {
   EXPECT_NEAR(s.elevation_rad.back(), -17.6 * kDeg, 1e-12);
 }
 
+TEST(Sensor, Hdl32) {
+  // the HDL-32E's published geometry: 32 beams, +10.67 to -30.67 deg, 4/3 deg apart
+  const SensorModel s = hdl32_sensor();
+  ASSERT_EQ(s.beams(), 32);
+  EXPECT_NEAR(s.elevation_rad.front(), 10.67 * kDeg, 1e-12);
+  EXPECT_NEAR(s.elevation_rad.back(), -30.67 * kDeg, 1e-12);
+  for (int b = 1; b < 32; ++b) EXPECT_NEAR(s.elevation_rad[b - 1] - s.elevation_rad[b], 4.0 / 3.0 * kDeg, 1e-3 * kDeg) << b;
+  EXPECT_EQ(sensor_by_name("hdl32").columns, 1080);
+  EXPECT_NO_THROW(validate(s));
+}
+
 TEST(Sensor, ColumnsIncreaseInAzimuthOverOneTurn) {
   const SensorModel s = hdl64_sensor();
   EXPECT_NEAR(s.azimuth_of_column(0), std::numbers::pi / 2048, 1e-12);  // sweep starts facing forward

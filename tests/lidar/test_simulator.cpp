@@ -4,7 +4,10 @@
 
 #include <cmath>
 #include <map>
+#include <set>
+#include <vector>
 
+#include "pcdist/lidar/rings.hpp"
 #include "pcdist/lidar/simulator.hpp"
 
 namespace pcdist::lidar {
@@ -108,6 +111,23 @@ TEST(Simulator, WaymoSensorRespectsItsRange) {
   const Scan scan = simulate_street(s, 2);
   EXPECT_EQ(scan.rays, 64u * 2650u);
   EXPECT_LE(scan.points.rowwise().norm().maxCoeff(), 75.0f + 1e-3f);
+}
+
+TEST(Simulator, Hdl32ScanHasItsRingsInFiringOrder) {
+  // 32 rings of at most 1080 returns; the rings found from the point order are the simulator's beams
+  const SensorModel s = hdl32_sensor();
+  const Scan scan = simulate_street(s, 3);
+  EXPECT_EQ(scan.rays, 32u * 1080u);
+  EXPECT_LE(scan.points.rowwise().norm().maxCoeff(), 100.0f + 1e-3f);
+  const RingAssignment rings = assign_rings(scan.to_point_file(true), RingSource::firing_order, beam_table_of(s));
+  // oracle: the simulator's beam of each point, numbered among the beams that returned anything
+  const std::set<int> beams(scan.ring.begin(), scan.ring.end());
+  EXPECT_GE(beams.size(), 28u);  // a few top beams may see only sky
+  std::map<int, int> rank;
+  for (int b : beams) rank.emplace(b, static_cast<int>(rank.size()));
+  std::vector<int> expected;
+  for (int b : scan.ring) expected.push_back(rank.at(b));
+  EXPECT_EQ(rings.ring, expected);
 }
 
 }  // namespace

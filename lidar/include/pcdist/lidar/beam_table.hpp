@@ -1,11 +1,13 @@
 #pragma once
 /// @file beam_table.hpp
-/// Elevation tables of spinning multi-beam lidars (HDL-64E-like, Waymo-like): the rows of a range
+/// Elevation tables of spinning multi-beam lidars (HDL-64E-like, Waymo-like, HDL-32E-like): the rows of a range
 /// image, the beams of the simulator, the bins of elevation-based ring assignment.
 
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "pcdist/lidar/sensor.hpp"
 
 namespace pcdist::lidar {
 
@@ -33,8 +35,14 @@ BeamTable hdl64();
 /// mounted at 2.0 m, 75 m range.
 BeamTable waymo64();
 
-/// "hdl64" or "waymo64".
-/// @throws std::invalid_argument "beam table: unknown name '<name>' (known: hdl64, waymo64)".
+/// The rasterisation table of a simulator sensor: its elevations, columns, mount height and range.
+BeamTable beam_table_of(const SensorModel& sensor);
+
+/// HDL-32E-like: the table of hdl32_sensor() (32 beams +10.67 to -30.67 deg, 1080 columns, 1.84 m, 100 m).
+BeamTable hdl32();
+
+/// "hdl64", "waymo64" or "hdl32".
+/// @throws std::invalid_argument "beam table: unknown name '<name>' (known: hdl64, waymo64, hdl32)".
 BeamTable beam_table_by_name(std::string_view name);
 
 /// Throws std::invalid_argument "<table name>: <reason>" unless the table has at least one beam,

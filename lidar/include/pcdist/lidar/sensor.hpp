@@ -38,7 +38,11 @@ SensorModel hdl64_sensor();
 /// Waymo-like 64-beam top lidar: +2.4 to -17.6 deg (uniform), 2650 columns, 75 m, 2.2 m mount.
 SensorModel waymo64_sensor();
 
-/// "hdl64" or "waymo64". @throws std::invalid_argument "unknown sensor '<name>' (hdl64, waymo64)".
+/// Velodyne HDL-32E-like (nuScenes): 32 beams +10.67 to -30.67 deg, 1.333 deg apart; 1080 columns (1/3 deg,
+/// a 20 Hz sweep); 1.84 m mount; 2 cm noise; 100 m. A sensor the upsamplers never train on.
+SensorModel hdl32_sensor();
+
+/// "hdl64", "waymo64" or "hdl32". @throws std::invalid_argument "unknown sensor '<name>' (hdl64, waymo64, hdl32)".
 SensorModel sensor_by_name(std::string_view name);
 
 /// The names sensor_by_name accepts.
