@@ -6,3 +6,5 @@ add_library(pcdist::evaluate ALIAS pcdist_evaluate)
 target_include_directories(pcdist_evaluate PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(pcdist_evaluate PUBLIC pcdist::metrics pcdist::lidar pcdist::perturb nlohmann_json::nlohmann_json
   PRIVATE fmt::fmt pcdist_arch pcdist_warnings)
+# where data/splits.json is (splits.hpp: default_splits_path)
+target_compile_definitions(pcdist_evaluate PRIVATE PCDIST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
