@@ -13,6 +13,10 @@ promoted dtype; the C++ reads float32 coordinates and accumulates in double; gra
 input's dtype). CPU only: tensors on another device
 raise ValueError (move them with .cpu(): autograd carries the gradient back). No double backward.
 
+pcdist.torch.chamfer_distance is PyTorch3D's chamfer_distance (same arguments and return value:
+point_reduction, batch_reduction, weights, single_directional, per-point values), on pcdist's exact
+neighbours. pcdist.torch.nn holds the losses as modules.
+
 Gradients are those of the value returned: subgradients where the metric is not differentiable (CD, HD
 at ties of nearest neighbours, SWD/SGW at ties of projections, HD away from its attaining pair); EMD
 through the assignment found (the auction's is within gap_bound of optimal; exact=True: the optimal one).
@@ -217,6 +221,67 @@ def _reduce(values, reduction):
 def chamfer(x, y, *, x_lengths=None, y_lengths=None, reduction="mean", **options):
     """Chamfer distance (pcdist.chamfer) as a loss; gradients through the nearest neighbours."""
     return _evaluate("cd", x, y, x_lengths, y_lengths, reduction, options, "pcdist.torch.chamfer")
+
+
+def chamfer_distance(x, y, x_lengths=None, y_lengths=None, weights=None, batch_reduction="mean",
+                     point_reduction="mean", norm=2, single_directional=False):
+    """PyTorch3D's `pytorch3d.loss.chamfer_distance`, same arguments, semantics and return value
+    (loss, None), on pcdist's exact nearest neighbours. x (B, P1, 3), y (B, P2, 3) padded batches (or (P, 3)
+    clouds) with optional lengths (B,); weights (B,) per cloud; point_reduction "mean" | "sum" | None
+    (None: the per-point squared distances (B, P1) and (B, P2), zero in the padding, as a tuple, with
+    batch_reduction None); batch_reduction "mean" (over the clouds, or divided by weights.sum()) | "sum" |
+    None; single_directional: only the x -> y term. norm 2 (squared Euclidean) only: pcdist's neighbours are
+    Euclidean. The neighbours come from C++; the distances and their gradients are computed here by
+    autograd, so every reduction has its exact gradient."""
+    label = "pcdist.torch.chamfer_distance"
+    if norm != 2:
+        raise ValueError(f"{label}: norm must be 2 (squared Euclidean distances), got {norm!r}")
+    if point_reduction not in ("mean", "sum", None):
+        raise ValueError(f"{label}: point_reduction must be 'mean', 'sum' or None, got {point_reduction!r}")
+    if batch_reduction not in ("mean", "sum", None):
+        raise ValueError(f"{label}: batch_reduction must be 'mean', 'sum' or None, got {batch_reduction!r}")
+    if point_reduction is None and batch_reduction is not None:
+        raise ValueError(f"{label}: point_reduction=None gives per-point values: pass batch_reduction=None too")
+    _check_tensor(x, label, "x")
+    _check_tensor(y, label, "y")
+    if x.dim() == 2 and y.dim() == 2:
+        x, y = x[None], y[None]
+    if x.dim() != 3 or y.dim() != 3 or x.shape[2] != 3 or y.shape[2] != 3 or x.shape[0] != y.shape[0]:
+        raise ValueError(f"{label}: x and y must be (B, P, 3) batches of one size B, got {tuple(x.shape)} and "
+                         f"{tuple(y.shape)}")
+    batch = x.shape[0]
+    nx = [c.shape[0] for c in _as_list(x, x_lengths, label, "x")]
+    ny = [c.shape[0] for c in _as_list(y, y_lengths, label, "y")]
+    if weights is not None:
+        weights = _torch.as_tensor(weights, dtype=x.dtype)
+        if weights.shape != (batch,) or (weights < 0).any():
+            raise ValueError(f"{label}: weights must be ({batch},) and >= 0")
+    dtype = _promoted([x, y])
+    cham_x = _torch.zeros(batch, x.shape[1], dtype=dtype)
+    cham_y = _torch.zeros(batch, y.shape[1], dtype=dtype)
+    for b in range(batch):
+        xb, yb = x[b, :nx[b]], y[b, :ny[b]]
+        d = _pcdist.details("cd", _as_numpy(xb), _as_numpy(yb), {}, label)
+        near_y = _torch.from_numpy(d["nearest_in_y"].astype("int64"))
+        near_x = _torch.from_numpy(d["nearest_in_x"].astype("int64"))
+        cham_x[b, :nx[b]] = ((xb - yb[near_y]) ** 2).sum(-1).to(dtype)
+        cham_y[b, :ny[b]] = ((yb - xb[near_x]) ** 2).sum(-1).to(dtype)
+    if weights is not None:
+        cham_x = cham_x * weights.view(batch, 1)
+        cham_y = cham_y * weights.view(batch, 1)
+    if point_reduction is None:
+        return (cham_x, None if single_directional else cham_y), None
+    cham_x, cham_y = cham_x.sum(1), cham_y.sum(1)
+    if point_reduction == "mean":
+        cham_x = cham_x / _torch.tensor(nx, dtype=dtype)
+        cham_y = cham_y / _torch.tensor(ny, dtype=dtype)
+    cham = cham_x if single_directional else cham_x + cham_y
+    if batch_reduction == "sum":
+        cham = cham.sum()
+    elif batch_reduction == "mean":
+        divisor = weights.sum() if weights is not None else batch
+        cham = cham.sum() / divisor if float(divisor) > 0 else cham.sum() * 0.0
+    return cham, None
 
 
 def hausdorff(x, y, *, x_lengths=None, y_lengths=None, reduction="mean", **options):
