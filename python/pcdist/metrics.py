@@ -11,7 +11,7 @@ for emd/emd_exact/sgw, unknown or out-of-range options.
 import warnings
 
 from . import _pcdist
-from .specs import _spec, options_doc
+from .specs import _spec, options_doc, with_option_signature
 
 
 def _warn_status(label, status, stacklevel=4):
@@ -116,3 +116,4 @@ def evaluate(name, x, y, *, gradient_x=False, gradient_y=False, **options):
 for _function, _names in ((chamfer, ["cd"]), (hausdorff, ["hd"]), (emd, ["emd", "emd_exact"]),
                           (sinkhorn, ["sinkhorn"]), (swd, ["swd"]), (sgw, ["sgw"])):
     _function.__doc__ += "".join(f"\n    Options of {n}:\n{options_doc(n)}\n" for n in _names)
+    with_option_signature(_function, _names)

@@ -1,4 +1,6 @@
 """The metrics' self-descriptions, from the C++ metric_specs() (metrics/include/pcdist/metrics/metric_spec.hpp)."""
+import inspect
+
 from . import _pcdist
 
 _SPECS = {s["name"]: s for s in _pcdist.metric_specs()}
@@ -55,3 +57,23 @@ def options_doc(name):
         extra = f"; {o['range']}" if o["range"] else ""
         lines.append(f"    {option} ({o['type']}, default {o['default']!r}{extra}): {o['help']}")
     return "\n".join(lines) if lines else "    (none)"
+
+
+_ANNOTATIONS = {"boolean": bool, "integer": int, "real": float, "choice": str}
+
+
+def with_option_signature(function, names):
+    """Gives `function` (which takes **options) the signature help() and IDEs show: its own parameters, then
+    every option of the metrics `names` as a typed keyword with the spec's default (the C++ spec still
+    checks them). Returns the function."""
+    own = [p for p in inspect.signature(function).parameters.values() if p.kind != inspect.Parameter.VAR_KEYWORD]
+    seen = {p.name for p in own}
+    options = []
+    for name in names:
+        for option, o in metric_info(name)["options"].items():
+            if option not in seen:
+                seen.add(option)
+                options.append(inspect.Parameter(option, inspect.Parameter.KEYWORD_ONLY, default=o["default"],
+                                                 annotation=_ANNOTATIONS.get(o["type"], inspect.Parameter.empty)))
+    function.__signature__ = inspect.Signature(own + options)
+    return function

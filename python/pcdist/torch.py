@@ -27,7 +27,7 @@ import torch as _torch
 from torch.autograd.function import once_differentiable as _once_differentiable
 
 from . import _pcdist
-from .specs import _spec, options_doc
+from .specs import _spec, options_doc, with_option_signature
 
 _REDUCTIONS = ("mean", "sum", "none")
 
@@ -344,6 +344,7 @@ def distance(name, x, y, *, x_lengths=None, y_lengths=None, reduction="mean", **
 for _function, _names in ((chamfer, ["cd"]), (hausdorff, ["hd"]), (emd, ["emd", "emd_exact"]),
                           (sinkhorn, ["sinkhorn"]), (swd, ["swd"]), (sgw, ["sgw"])):
     _function.__doc__ += "".join(f"\n\n    Options of {n}:\n{options_doc(n)}" for n in _names)
+    with_option_signature(_function, _names)
 
 
 from . import torch_nn as nn  # noqa: E402  (the loss modules; they call the functions above)

@@ -76,3 +76,21 @@ def test_unknown_metric_lists_the_known_ones():
 def test_docstrings_list_the_options():
     assert "projections (integer, default 100" in pcdist.swd.__doc__
     assert "warm_start (boolean, default True)" in pcdist.emd.__doc__
+
+
+def test_the_functions_show_their_options_as_typed_keywords():
+    """help() and IDEs read __signature__: every option of the metric's spec is a keyword-only parameter with
+    the spec's default and its Python type."""
+    import inspect
+    import pcdist.torch as pt
+    kinds = {"boolean": bool, "integer": int, "real": float, "choice": str}
+    for function, names in ((pcdist.chamfer, ["cd"]), (pcdist.sinkhorn, ["sinkhorn"]), (pcdist.emd, ["emd", "emd_exact"]),
+                            (pcdist.swd, ["swd"]), (pt.chamfer, ["cd"]), (pt.sinkhorn, ["sinkhorn"]), (pt.sgw, ["sgw"])):
+        parameters = inspect.signature(function).parameters
+        assert list(parameters)[:2] == ["x", "y"]
+        for name in names:
+            for option, o in pcdist.metric_info(name)["options"].items():
+                p = parameters[option]
+                assert p.kind == inspect.Parameter.KEYWORD_ONLY and p.default == o["default"], (function, option)
+                assert p.annotation is kinds[o["type"]], (function, option)
+    assert "squared: bool = True" in str(inspect.signature(pcdist.chamfer))
