@@ -11,6 +11,7 @@ if(NOT PCDIST_LIDAR_SOURCES)
   return()
 endif()
 find_package(PNG REQUIRED)  # render.cpp writes PNGs (libpng-dev)
+find_package(liblzf CONFIG REQUIRED)  # format_pcd.cpp reads DATA binary_compressed (liblzf-dev)
 add_library(pcdist_lidar ${PCDIST_LIDAR_SOURCES})
 add_library(pcdist::lidar ALIAS pcdist_lidar)
 # position independent: the Python extension (a shared module) links it for pcdist.io
@@ -18,4 +19,4 @@ set_target_properties(pcdist_lidar PROPERTIES EXPORT_NAME lidar POSITION_INDEPEN
 target_include_directories(pcdist_lidar PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(pcdist_lidar PUBLIC pcdist::metrics
-  PRIVATE fmt::fmt PNG::PNG $<BUILD_INTERFACE:pcdist_arch> $<BUILD_INTERFACE:pcdist_warnings>)
+  PRIVATE fmt::fmt PNG::PNG liblzf::liblzf $<BUILD_INTERFACE:pcdist_arch> $<BUILD_INTERFACE:pcdist_warnings>)

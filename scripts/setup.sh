@@ -7,7 +7,7 @@ packages=(
   cmake g++ make git pkg-config
   libeigen3-dev libnanoflann-dev libfmt-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libbenchmark-dev libbenchmark-tools
-  gnuplot-nox valgrind libpng-dev parallel
+  gnuplot-nox valgrind libpng-dev liblzf-dev parallel
   libtorch-dev libopenblas0-pthread
   python3 python3-numpy python3-scipy python3-pot
   python3-dev python3-venv python3-setuptools python3-wheel python3-pytest pybind11-dev python3-torch

@@ -1,4 +1,5 @@
-// .pcd (Point Cloud Library): DATA ascii and binary; binary_compressed is reported as unsupported.
+// .pcd (Point Cloud Library): DATA ascii, binary and binary_compressed (PCL's LZF-compressed, field-major
+// layout, as ROS exports write it; decompressed by liblzf).
 // x y z must be F fields of COUNT 1; further fields become extras ("name", or "name_i" for COUNT > 1;
 // PCL's "_" padding fields are skipped). The writer writes DATA binary (exact and compact): x y z and
 // every extra as F 4 COUNT 1 fields, an unorganised cloud (WIDTH N, HEIGHT 1).
@@ -6,6 +7,8 @@
 #include <optional>
 #include <string>
 #include <vector>
+
+#include <lzf.h>
 
 #include "point_file_internal.hpp"
 
@@ -97,10 +100,8 @@ PointFile read_pcd(std::string_view data, std::string_view name) {
       (key == "WIDTH" ? width : key == "HEIGHT" ? height : points) = number(tok[1], ln, key);
     } else if (key == "DATA") {
       if (nv != 1) fail(name, line_pos(ln), "DATA needs one value");
-      if (tok[1] == "binary_compressed") {
-        fail(name, line_pos(ln), "DATA binary_compressed is not supported (convert to binary or ascii)");
-      }
-      if (tok[1] != "ascii" && tok[1] != "binary") fail(name, line_pos(ln), fmt::format("unknown DATA {}", quote(tok[1])));
+      if (tok[1] != "ascii" && tok[1] != "binary" && tok[1] != "binary_compressed")
+        fail(name, line_pos(ln), fmt::format("unknown DATA {}", quote(tok[1])));
       mode = std::string(tok[1]);
       data_line = ln;
     } else {
@@ -169,6 +170,46 @@ PointFile read_pcd(std::string_view data, std::string_view name) {
   const std::size_t columns = 3 + extra_names.size();
   std::vector<float> values;
   const std::size_t start = lines.offset();
+  if (mode == "binary_compressed") {
+    // uint32 compressed size, uint32 uncompressed size, then LZF data; uncompressed, field after field:
+    // all n values of field 0 (size x count bytes each), then all of field 1, ...
+    const std::size_t left = data.size() - start;
+    if (left < 8) fail(name, byte_pos(start), "binary_compressed data needs its two 4-byte sizes");
+    const auto u32 = [&](std::size_t at) {
+      std::uint32_t v = 0;
+      for (int b = 3; b >= 0; --b) v = (v << 8) | static_cast<unsigned char>(data[at + static_cast<std::size_t>(b)]);
+      return v;
+    };
+    const std::uint32_t packed = u32(start), unpacked = u32(start + 4);
+    if (packed > left - 8) {
+      fail(name, byte_pos(start), fmt::format("compressed size {} is more than the {} bytes that follow", packed, left - 8));
+    }
+    if (n > std::numeric_limits<std::uint32_t>::max() / stride || unpacked != n * stride) {
+      fail(name, byte_pos(start + 4),
+           fmt::format("uncompressed size {} is not POINTS {} x {} bytes per point", unpacked, n, stride));
+    }
+    const auto rows = static_cast<std::size_t>(n);
+    std::string raw(unpacked, '\0');
+    if (unpacked > 0 && lzf_decompress(data.data() + start + 8, packed, raw.data(), unpacked) != unpacked) {
+      fail(name, byte_pos(start + 8), "the LZF data does not decompress to the announced size (corrupt or truncated)");
+    }
+    std::vector<std::size_t> field_start(fields.size());  // byte where each field's block begins
+    for (std::size_t i = 0, at = 0; i < fields.size(); ++i) {
+      field_start[i] = at;
+      at += rows * fields[i].size * fields[i].count;
+    }
+    values.resize(rows * columns);
+    std::size_t v = 0;
+    for (std::size_t i = 0; i < fields.size(); ++i) {
+      const std::size_t record = fields[i].size * fields[i].count;
+      for (std::size_t c = 0; c < fields[i].count; ++c, ++v) {
+        if (column[v] == skip) continue;
+        const char* p = raw.data() + field_start[i] + c * fields[i].size;
+        for (std::size_t r = 0; r < rows; ++r) values[r * columns + column[v]] = load_scalar(p + r * record, scalar[v]);
+      }
+    }
+    return from_rows(values, rows, columns, std::move(extra_names));
+  }
   if (mode == "binary") {
     const std::size_t left = data.size() - start;
     if (n > left / stride) {

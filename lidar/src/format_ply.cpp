@@ -1,4 +1,4 @@
-// .ply: ascii and binary_little_endian; the "vertex" element's x y z (float/double) and further
+// .ply: ascii, binary_little_endian and binary_big_endian; the "vertex" element's x y z (float/double) and further
 // scalar properties (kept as extras). Elements before the vertices are skipped, those after ignored.
 #include <limits>
 #include <optional>
@@ -40,6 +40,7 @@ struct Element {
 
 struct Header {
   bool ascii = false;
+  bool big_endian = false;  // binary_big_endian
   std::vector<Element> elements;
   std::size_t data_start = 0;  // byte after "end_header\n"
   std::size_t lines = 0;       // header lines, for ascii line numbers
@@ -68,13 +69,16 @@ Header parse_header(std::string_view data, std::string_view name) {
     if (key == "end_header") break;
     if (key == "comment" || key == "obj_info") continue;
     if (key == "format") {
-      if (tok.size() != 3) fail(name, line_pos(ln), "expected 'format <ascii|binary_little_endian> 1.0'");
+      if (tok.size() != 3) {
+        fail(name, line_pos(ln), "expected 'format <ascii|binary_little_endian|binary_big_endian> 1.0'");
+      }
       if (tok[1] == "ascii") {
         h.ascii = true;
       } else if (tok[1] == "binary_little_endian") {
         h.ascii = false;
       } else if (tok[1] == "binary_big_endian") {
-        fail(name, line_pos(ln), "format binary_big_endian is not supported (only ascii and binary_little_endian)");
+        h.ascii = false;
+        h.big_endian = true;
       } else {
         fail(name, line_pos(ln), fmt::format("unknown PLY format {}", quote(tok[1])));
       }
@@ -120,7 +124,8 @@ Header parse_header(std::string_view data, std::string_view name) {
 }
 
 /// Skips `e` in binary data starting at `pos`; returns the byte after it.
-std::size_t skip_binary(std::string_view data, std::size_t pos, const Element& e, std::string_view name) {
+std::size_t skip_binary(std::string_view data, std::size_t pos, const Element& e, bool big_endian,
+                        std::string_view name) {
   std::size_t fixed = 0;
   bool lists = false;
   for (const auto& p : e.properties) {
@@ -146,7 +151,7 @@ std::size_t skip_binary(std::string_view data, std::size_t pos, const Element& e
         pos += need;
         continue;
       }
-      const float n = load_scalar(data.data() + pos, p.count_type);
+      const float n = load_scalar(data.data() + pos, p.count_type, big_endian);
       pos += need;
       if (n < 0.0f) fail(name, byte_pos(pos - need), fmt::format("negative list length in element '{}'", e.name));
       const auto items = static_cast<std::uint64_t>(n);
@@ -207,7 +212,7 @@ PointFile read_ply(std::string_view data, std::string_view name) {
   std::size_t rows = 0;
   if (!h.ascii) {
     std::size_t pos = h.data_start;
-    for (std::size_t i = 0; i < v; ++i) pos = skip_binary(data, pos, h.elements[i], name);
+    for (std::size_t i = 0; i < v; ++i) pos = skip_binary(data, pos, h.elements[i], h.big_endian, name);
     std::vector<std::size_t> offset(props);
     std::size_t stride = 0;
     for (std::size_t k = 0; k < props; ++k) {
@@ -228,7 +233,8 @@ PointFile read_ply(std::string_view data, std::string_view name) {
     const char* p = data.data() + pos;
     float* out = values.data();
     for (std::size_t i = 0; i < rows; ++i, p += stride, out += columns) {
-      for (std::size_t k = 0; k < props; ++k) out[column[k]] = load_scalar(p + offset[k], ve.properties[k].type);
+      for (std::size_t k = 0; k < props; ++k)
+        out[column[k]] = load_scalar(p + offset[k], ve.properties[k].type, h.big_endian);
     }
   } else {
     LineCursor lines(data, h.data_start);

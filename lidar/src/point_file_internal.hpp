@@ -162,6 +162,15 @@ inline float load_scalar(const char* p, Scalar s) {
   return 0.0f;
 }
 
+/// load_scalar of a value stored in `big_endian` or little-endian byte order.
+inline float load_scalar(const char* p, Scalar s, bool big_endian) {
+  if (!big_endian) return load_scalar(p, s);
+  char bytes[8];
+  const std::size_t n = scalar_size(s);
+  for (std::size_t i = 0; i < n; ++i) bytes[i] = p[n - 1 - i];
+  return load_scalar(bytes, s);
+}
+
 /// An ascii value of type `s` (integers must be integers in range), converted to float.
 inline bool parse_scalar(std::string_view token, Scalar s, float& value) {
   if (s == Scalar::f32) return parse_number(token, value);

@@ -1,9 +1,12 @@
 // Point files: hand-written .ply, .pcd and .npy files with known contents, and their error cases.
 #include <cstdint>
+#include <cstring>
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <lzf.h>
 
 #include "lidar/test_point_file_support.hpp"
 #include "pcdist/lidar/point_file.hpp"
@@ -101,6 +104,50 @@ TEST(PointFilePly, ReadsBinaryWithEveryTypeAndSkipsElementsBefore) {
   EXPECT_EQ(f.extras(1, 6), 0.5f);
 }
 
+/// `value`'s bytes, most significant first (a big-endian file's layout), appended to s.
+template <class T>
+void append_big_endian(std::string& s, T value) {
+  char bytes[sizeof(T)];
+  std::memcpy(bytes, &value, sizeof(T));
+  for (std::size_t i = sizeof(T); i-- > 0;) s += bytes[i];
+}
+
+TEST(PointFilePly, ReadsBinaryBigEndian) {
+  // every property type, a list-bearing element before the vertices; the bytes written here by hand
+  TempDir dir;
+  std::string s =
+      "ply\nformat binary_big_endian 1.0\n"
+      "element camera 1\nproperty list uint16 float k\n"
+      "element vertex 2\n"
+      "property double x\nproperty float y\nproperty float z\nproperty short c\nproperty uint g\nproperty uchar r\n"
+      "end_header\n";
+  append_big_endian(s, std::uint16_t{2});  // the camera's list: 2 floats
+  append_big_endian(s, 1.0f);
+  append_big_endian(s, 2.0f);
+  for (int i = 0; i < 2; ++i) {
+    append_big_endian(s, 1.25 + i);
+    append_big_endian(s, -2.5f - static_cast<float>(i));
+    append_big_endian(s, 1.0e6f);  // a map-frame height, all of its bytes matter
+    append_big_endian(s, std::int16_t(-300 - i));
+    append_big_endian(s, std::uint32_t(4000000000u));
+    s += static_cast<char>(7 + i);
+  }
+  write_bytes(dir / "be.ply", s);
+  const PointFile f = read_point_file(dir / "be.ply");
+  ASSERT_EQ(f.points.rows(), 2);
+  EXPECT_EQ(f.points(0, 0), 1.25f);
+  EXPECT_EQ(f.points(1, 0), 2.25f);
+  EXPECT_EQ(f.points(1, 1), -3.5f);
+  EXPECT_EQ(f.points(0, 2), 1.0e6f);
+  EXPECT_EQ(f.extra_names, (Names{"c", "g", "r"}));
+  EXPECT_EQ(f.extras(1, 0), -301.0f);
+  EXPECT_EQ(f.extras(0, 1), 4000000000.0f);
+  EXPECT_EQ(f.extras(1, 2), 8.0f);
+  // truncated: named like the little-endian reader names it
+  write_bytes(dir / "short.ply", s.substr(0, s.size() - 5));
+  expect_contains(error_of([&] { read_point_file(dir / "short.ply"); }), {"short.ply: byte ", "only"});
+}
+
 std::string binary_ply_header(int count) {
   return "ply\nformat binary_little_endian 1.0\nelement vertex " + std::to_string(count) +
          "\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
@@ -131,7 +178,6 @@ TEST(PointFilePly, MalformedHeadersNameTheLineAndReason) {
   const std::string fmt_line = "ply\nformat binary_little_endian 1.0\n";
   check(fmt_line + "element vertex 1\nproperty float128 x\nend_header\n",
         {"m.ply: line 4: ", "unknown property type", "'float128'"});
-  check("ply\nformat binary_big_endian 1.0\nend_header\n", {"m.ply: line 2: ", "binary_big_endian is not supported"});
   check(fmt_line + "element vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
                    "property list uchar int n\nend_header\n",
         {"m.ply: line 7: ", "list property 'n' on the vertex element is not supported"});
@@ -242,11 +288,75 @@ TEST(PointFilePcd, PointsCountTheDataDoesNotHoldIsAnError) {
                   {"wh.pcd: line 8: ", "POINTS 3 differs from WIDTH x HEIGHT = 3 x 2"});
 }
 
-TEST(PointFilePcd, CompressedIsNotSupported) {
+/// A DATA binary_compressed file as PCL writes it: the header, then uint32 compressed and uncompressed
+/// sizes and the LZF-compressed field-major block (every x, then every y, ...), built here by hand.
+std::string compressed_pcd(const std::string& header, const std::string& field_major) {
+  std::string packed(field_major.size() + 64, '\0');
+  const unsigned int size = lzf_compress(field_major.data(), static_cast<unsigned int>(field_major.size()), packed.data(),
+                                         static_cast<unsigned int>(packed.size()));
+  packed.resize(size);
+  std::string out = header;
+  for (std::uint32_t v : {static_cast<std::uint32_t>(size), static_cast<std::uint32_t>(field_major.size())})
+    for (int b = 0; b < 4; ++b) out += static_cast<char>((v >> (8 * b)) & 0xff);
+  return out + packed;
+}
+
+template <class T>
+std::string bytes_of(const std::vector<T>& values) {
+  return std::string(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T));
+}
+
+TEST(PointFilePcd, BinaryCompressedReadsAsPclWritesIt) {
+  // 300 points (long enough for LZF back-references): x y z float, intensity uint16, ring uint8, and a
+  // PCL padding field; field-major, as PCL's binary_compressed writer lays it out
+  const std::size_t n = 300;
+  std::vector<float> x(n), y(n), z(n);
+  std::vector<std::uint16_t> intensity(n);
+  std::vector<std::uint8_t> ring(n), pad(n, 0xAB);
+  for (std::size_t i = 0; i < n; ++i) {
+    x[i] = 0.5f * static_cast<float>(i);
+    y[i] = -2.0f + 0.01f * static_cast<float>(i % 17);
+    z[i] = 1.25f;
+    intensity[i] = static_cast<std::uint16_t>(i * 7 % 1000);
+    ring[i] = static_cast<std::uint8_t>(i % 32);
+  }
+  const std::string header = fmt::format(
+      "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z intensity ring _\nSIZE 4 4 4 2 1 1\nTYPE F F F U U U\nCOUNT 1 1 1 1 1 1\n"
+      "WIDTH {}\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS {}\nDATA binary_compressed\n", n, n);
   TempDir dir;
-  write_bytes(dir / "c.pcd", std::string(kPcdHead) + "WIDTH 1\nPOINTS 1\nDATA binary_compressed\n\x10\0\0\0");
-  expect_contains(error_of([&] { read_point_file(dir / "c.pcd"); }),
-                  {"c.pcd: line 7: ", "binary_compressed is not supported"});
+  write_bytes(dir / "c.pcd", compressed_pcd(header, bytes_of(x) + bytes_of(y) + bytes_of(z) + bytes_of(intensity) +
+                                                        bytes_of(ring) + bytes_of(pad)));
+  const PointFile f = read_point_file(dir / "c.pcd");
+  ASSERT_EQ(f.points.rows(), static_cast<Eigen::Index>(n));
+  ASSERT_EQ(f.extra_names, (std::vector<std::string>{"intensity", "ring"}));
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto r = static_cast<Eigen::Index>(i);
+    EXPECT_EQ(f.points(r, 0), x[i]);
+    EXPECT_EQ(f.points(r, 1), y[i]);
+    EXPECT_EQ(f.points(r, 2), z[i]);
+    EXPECT_EQ(f.extras(r, 0), static_cast<float>(intensity[i]));
+    EXPECT_EQ(f.extras(r, 1), static_cast<float>(ring[i]));
+  }
+}
+
+TEST(PointFilePcd, BadCompressedDataSaysWhatIsWrong) {
+  const std::string header = std::string(kPcdHead) + "WIDTH 2\nPOINTS 2\nDATA binary_compressed\n";
+  const std::string block = bytes_of(std::vector<float>{1, 2, 3, 4, 5, 6});
+  TempDir dir;
+  auto error = [&](const std::string& bytes) {
+    write_bytes(dir / "c.pcd", bytes);
+    return error_of([&] { read_point_file(dir / "c.pcd"); });
+  };
+  expect_contains(error(header + std::string("\x10\0\0", 3)), {"c.pcd: byte ", "needs its two 4-byte sizes"});
+  const std::string good = compressed_pcd(header, block);
+  expect_contains(error(good.substr(0, good.size() - 3)), {"c.pcd: byte ", "more than the"});
+  std::string wrong_size = good;
+  wrong_size[header.size() + 4] = 20;  // uncompressed 20 bytes, not 2 x 12
+  expect_contains(error(wrong_size), {"uncompressed size 20 is not POINTS 2 x 12 bytes per point"});
+  std::string corrupt = good;
+  for (std::size_t i = header.size() + 8; i < corrupt.size(); ++i) corrupt[i] = static_cast<char>(0xff);
+  expect_contains(error(corrupt), {"does not decompress to the announced size"});
+  EXPECT_NO_THROW(read_point_file((write_bytes(dir / "ok.pcd", good), dir / "ok.pcd")));
 }
 
 TEST(PointFilePcd, MalformedHeadersNameTheLineAndReason) {
