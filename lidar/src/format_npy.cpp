@@ -1,4 +1,4 @@
-// .npy (NumPy): format version 1.0 or 2.0, dtype '<f4' or '<f8', shape (N, K >= 3), C order.
+// .npy (NumPy): format version 1.0 or 2.0, dtype '<f4' or '<f8', shape (N, K) with 3 <= K <= 16, C order.
 #include <limits>
 #include <optional>
 #include <string>
@@ -7,6 +7,9 @@
 #include "point_file_internal.hpp"
 
 namespace pcdist::lidar::detail {
+
+/// The most columns a point array may have (x y z and up to 13 extras); wider arrays are range images.
+constexpr std::uint64_t kMaxNpyColumns = 16;
 
 namespace {
 
@@ -164,7 +167,14 @@ PointFile read_npy(std::string_view data, std::string_view name) {
     fail(name, byte_pos(start), fmt::format("shape {} is not (N, K) with K >= 3", shape_string(shape)));
   }
   const std::uint64_t rows = shape[0], cols = shape[1];
-  if (cols > 65536) fail(name, byte_pos(start), fmt::format("shape {}: more than 65536 columns", shape_string(shape)));
+  // A wide 2-D array is a range image (H x W, e.g. TULIP's 64 x 1024), not points: read as points it would
+  // give H "points" from its first three columns, with a distance and exit 0.
+  if (cols > kMaxNpyColumns) {
+    fail(name, byte_pos(start),
+         fmt::format("shape {} has {} columns: point arrays are (N, K) with 3 <= K <= {} (x y z and extras); a "
+                     "wider array looks like a range image (H x W), which is not read as points",
+                     shape_string(shape), cols, kMaxNpyColumns));
+  }
   const std::size_t data_start = start + header_len;
   const std::size_t left = data.size() - data_start;
   const std::size_t record = static_cast<std::size_t>(cols) * item;

@@ -432,6 +432,11 @@ TEST(PointFileNpy, UnsupportedHeadersNameTheReason) {
   check(npy("{'descr': '<f4', 'fortran_order': False, 'shape': (3, 2), }") + data, {"shape (3, 2)"});
   check(npy("{'descr': '<f4', 'fortran_order': False, 'shape': (2, 3, 1), }") + data, {"shape (2, 3, 1)"});
   check("NUMPY", {"m.npy: byte 0: ", "not a .npy file"});
+  // a TULIP-style 64 x 1024 range image is refused, not read as 64 points
+  check(npy("{'descr': '<f4', 'fortran_order': False, 'shape': (64, 1024), }") + std::string(64 * 1024 * 4, '\0'),
+        {"m.npy: byte 10: ", "shape (64, 1024) has 1024 columns", "looks like a range image"});
+  check(npy("{'descr': '<f4', 'fortran_order': False, 'shape': (2, 17), }") + std::string(2 * 17 * 4, '\0'),
+        {"has 17 columns"});
   std::string v3 = npy("{'descr': '<f4', 'fortran_order': False, 'shape': (1, 3), }", 2);
   v3[6] = 3;
   check(v3 + data, {"m.npy: byte 6: ", "version 3.0 is not supported"});
