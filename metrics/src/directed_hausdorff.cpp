@@ -10,6 +10,7 @@
 #include <omp.h>
 
 #include "morton_blocks.hpp"
+#include "parallel_policy.hpp"
 
 namespace pcdist::metrics {
 namespace {
@@ -18,8 +19,6 @@ using morton::MortonCloud;
 using morton::MortonGrid;
 using morton::Query;
 
-// Below this many x·y pairs, one thread (a parallel region costs more than the search).
-constexpr double kParallelMinPairs = 4.0e6;
 // Points searched first, in random order: their largest nearest distance is the first bound.
 constexpr Eigen::Index kProbes = 64;
 
@@ -122,7 +121,7 @@ EarlyBreakHausdorff early_break_hausdorff(const Cloud& x, const Cloud& y) {
   const MortonGrid grid(x, y);
   const MortonCloud mx(x, grid);
   const MortonCloud my(y, grid);
-  const bool parallel = static_cast<double>(x.rows()) * static_cast<double>(y.rows()) >= kParallelMinPairs;
+  const bool parallel = static_cast<double>(x.rows()) * static_cast<double>(y.rows()) >= parallel::kSearchMinPairs;
   DirectedSearch forward(mx, my), backward(my, mx);
   forward.run(parallel);
   backward.run(parallel);

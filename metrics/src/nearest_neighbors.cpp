@@ -9,6 +9,7 @@
 
 #include "morton_block_search.hpp"
 #include "morton_blocks.hpp"
+#include "parallel_policy.hpp"
 #include "simd_lanes.hpp"
 
 namespace pcdist::metrics {
@@ -22,7 +23,6 @@ constexpr double kBruteForceMaxPairs = 4.0e5;
 constexpr double kMortonBlocksMaxPairs = 1.5e9;
 // Y is processed in blocks that stay in L1 together with their running column minima.
 constexpr Eigen::Index kBlock = 1024;
-constexpr double kParallelMinPairs = 4.0e6;
 
 double squared_distance(const Cloud& a, Eigen::Index i, const Cloud& b, Eigen::Index j) {
   double s = 0.0;
@@ -102,7 +102,7 @@ int brute_force(const Cloud& x, const Cloud& y, std::vector<std::int32_t>& row_i
   std::vector<float> row_best(n, std::numeric_limits<float>::infinity());
   const bool want_cols = col_index != nullptr;
   // below ~4M pairs (~1 ms) a second thread costs more in start-up and barriers than it saves
-  const int requested = static_cast<double>(n) * static_cast<double>(m_padded) < kParallelMinPairs ? 1 : omp_get_max_threads();
+  const int requested = static_cast<double>(n) * static_cast<double>(m_padded) < parallel::kSearchMinPairs ? 1 : omp_get_max_threads();
   // per-thread column minima, sized by the team actually running (1 when called inside another
   // parallel region, whatever omp_get_max_threads says)
   std::vector<std::vector<float>> col_best;
@@ -213,7 +213,7 @@ std::vector<std::int32_t> kd_tree_search(const Cloud& query, const ReferenceTree
 }
 
 bool parallel_blocks(const Cloud& a, const Cloud& b) {
-  return static_cast<double>(a.rows()) * static_cast<double>(b.rows()) >= kParallelMinPairs;
+  return static_cast<double>(a.rows()) * static_cast<double>(b.rows()) >= parallel::kSearchMinPairs;
 }
 
 /// The search `automatic` stands for at these sizes (else `search` itself).

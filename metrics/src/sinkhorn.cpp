@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 #include <omp.h>
 
+#include "parallel_policy.hpp"
 #include "pcdist/metrics/validation.hpp"
 #include "sinkhorn_kernel.hpp"
 #include "sinkhorn_multiscale.hpp"
@@ -63,10 +64,6 @@ namespace pcdist::metrics {
 namespace {
 
 constexpr std::string_view kFunction = "pcdist::metrics::sinkhorn";
-// Below this many cost evaluations a pass runs serially: each pass is one parallel region, and
-// waking the second thread (OMP_WAIT_POLICY=passive) cost more than it saved up to 1024 x 1024
-// (bench, 2026-12-13: 1024 random points 0.126 s with 1 thread, 0.158 s with 2; 2048: 0.47 vs 0.35 s).
-constexpr std::int64_t kParallelMinWork = std::int64_t{1} << 21;
 constexpr double kFloatMinEpsilon = 1e-3;    // float kernel only for eps' >= this ...
 constexpr double kFloatMinTolerance = 1e-7;  // ... and a tolerance it can reach
 constexpr double kMinRelativeEpsilon = 1e-12;  // eps' below this is refused (see Precision)
@@ -167,7 +164,7 @@ void softmin(const Points<T>& p, const Points<T>& q, const std::vector<double>& 
   const detail::Columns<T> cols{q.x, q.y, q.z, col.data(), m};
   const auto l = static_cast<T>(std::numbers::log2e / eps);
   const double log2_m = std::log2(static_cast<double>(m));
-#pragma omp parallel if (static_cast<std::int64_t>(n) * m >= kParallelMinWork)
+#pragma omp parallel if (static_cast<std::int64_t>(n) * m >= parallel::kSinkhornMinKernelEntries)
   {
     std::vector<T> buf;
 #pragma omp for schedule(static)
@@ -339,7 +336,7 @@ std::vector<detail::Moments> soft_moments_all(const Points<T>& p, const Points<T
   const detail::Columns<T> cols{q.x, q.y, q.z, col.data(), m};
   const auto l = static_cast<T>(std::numbers::log2e / eps);
   std::vector<detail::Moments> out(static_cast<std::size_t>(n));
-#pragma omp parallel if (static_cast<std::int64_t>(n) * m >= kParallelMinWork)
+#pragma omp parallel if (static_cast<std::int64_t>(n) * m >= parallel::kSinkhornMinKernelEntries)
   {
     std::vector<T> buf(static_cast<std::size_t>(m));
     if (threads != nullptr && omp_get_thread_num() == 0) *threads = omp_get_num_threads();

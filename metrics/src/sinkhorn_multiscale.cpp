@@ -10,6 +10,8 @@
 
 #include <omp.h>
 
+#include "parallel_policy.hpp"
+
 namespace pcdist::metrics::detail {
 namespace {
 
@@ -25,8 +27,6 @@ constexpr double kTauKeep = 20.0;
 constexpr double kFineStagesFrom = 4.0;
 // At most 2^20 voxels per axis (keys fit in 60 bits); eps' >= 1e-12 gives h >= 5e-7, about 2^-21.
 constexpr std::int64_t kMaxVoxelsPerAxis = std::int64_t{1} << 20;
-// Passes with fewer kernel entries than this run serially (as the dense solver, sinkhorn.cpp).
-constexpr std::int64_t kParallelMinWork = std::int64_t{1} << 21;
 
 // Cells hold at least this many points on average (the side grows from kCellPerBlur sqrt(eps) until
 // they do): below it the column runs are too short for the SIMD kernel and the per-cell work
@@ -249,7 +249,7 @@ std::vector<double> coarse_softmin(const CloudView<T>& rows, const VoxelCloud<T>
   for (std::size_t b = 0; b < pot.size(); ++b) col[b] = static_cast<T>(l * pot[b] + static_cast<double>(cols.log2_weight[b]));
   const Columns<T> q{cols.cx.data(), cols.cy.data(), cols.cz.data(), col.data(), cols.cells()};
   std::vector<double> out(static_cast<std::size_t>(rows.size));
-#pragma omp parallel if (static_cast<std::int64_t>(rows.size) * cols.cells() >= kParallelMinWork)
+#pragma omp parallel if (static_cast<std::int64_t>(rows.size) * cols.cells() >= parallel::kSinkhornMinKernelEntries)
   {
     std::vector<T> buf(static_cast<std::size_t>(cols.cells()));
 #pragma omp for schedule(static)
@@ -379,7 +379,7 @@ void MultiscaleOperator<T>::softmin(const VoxelCloud<T>& rows, const VoxelCloud<
   const double log2_m = std::log2(static_cast<double>(cols.size()));
   out.resize(static_cast<std::size_t>(rows.size()));
   const T* c = col.data();
-#pragma omp parallel if (lists.entries >= kParallelMinWork)
+#pragma omp parallel if (lists.entries >= parallel::kSinkhornMinKernelEntries)
   {
     std::vector<T> buf;
 #pragma omp for schedule(dynamic, 4)
@@ -455,7 +455,7 @@ std::vector<Moments> MultiscaleOperator<T>::moments_x(const std::vector<double>&
   const double l = std::numbers::log2e / e;
   for (std::size_t k = 0; k < pot.size(); ++k) col[k] = static_cast<T>(l * pot[k]);
   std::vector<Moments> out(static_cast<std::size_t>(x_.size()));
-#pragma omp parallel if (x_rows_.entries >= kParallelMinWork)
+#pragma omp parallel if (x_rows_.entries >= parallel::kSinkhornMinKernelEntries)
   {
     if (threads != nullptr && omp_get_thread_num() == 0) *threads = omp_get_num_threads();
     std::vector<T> buf;

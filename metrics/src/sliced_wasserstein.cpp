@@ -5,14 +5,12 @@
 
 #include <fmt/format.h>
 
+#include "parallel_policy.hpp"
 #include "pcdist/metrics/validation.hpp"
 #include "slicing.hpp"
 
 namespace pcdist::metrics {
 namespace {
-
-// below this many projected points (~1 ms of work) one thread beats the parallel region's overhead
-constexpr double kParallelMinWork = 2.0e5;
 
 constexpr std::string_view kFunction = "pcdist::metrics::sliced_wasserstein";
 
@@ -64,7 +62,7 @@ SlicedWassersteinResult sliced_wasserstein(const Cloud& x, const Cloud& y, const
   struct Workspace {
     detail::SortedProjection px, py;
   };
-  const bool parallel = kParallelMinWork <= static_cast<double>(L) * static_cast<double>(x.rows() + y.rows());
+  const bool parallel = parallel::kSlicedMinProjectedPoints <= static_cast<double>(L) * static_cast<double>(x.rows() + y.rows());
   const detail::SlicedSum s = detail::sum_over_directions<Workspace>(
       chunks, x.rows(), options.compute_gradient, parallel, options.progress,
       [&](Workspace& w, const double* theta, double* coef) {
