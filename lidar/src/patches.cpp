@@ -8,16 +8,10 @@
 #include <fmt/format.h>
 
 #include "pcdist/metrics/validation.hpp"
+#include "pcdist/random.hpp"
 
 namespace pcdist::lidar {
 namespace {
-
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
 
 /// The n candidates nearest to `c` (ties: lower index), nearest first, and the largest distance.
 std::vector<Eigen::Index> nearest(const Cloud& scan, const std::vector<Eigen::Index>& candidates, Eigen::Index c,

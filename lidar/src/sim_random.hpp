@@ -1,26 +1,22 @@
 #pragma once
-// Portable seeded randomness for the simulator (splitmix64): the same seed gives the same scene and
-// scan with any standard library, compiler or thread count.
+// Portable seeded randomness for the simulator (SplitMix64, pcdist/random.hpp): the same seed gives
+// the same scene and scan with any standard library, compiler or thread count.
 
 #include <cmath>
 #include <cstdint>
 #include <numbers>
 
+#include "pcdist/random.hpp"
+
 namespace pcdist::lidar::detail {
 
-inline std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
-
+/// Draws of the simulator from SplitMix64 seeded with splitmix64(seed ^ 0x5EED5EED5EED) + gamma.
 class SimRng {
  public:
-  explicit SimRng(std::uint64_t seed) : state_(splitmix64(seed ^ 0x5EED5EED5EEDull)) {}
-  std::uint64_t next() { return splitmix64(state_ += 0x9E3779B97F4A7C15ull); }
+  explicit SimRng(std::uint64_t seed) : bits_(splitmix64(seed ^ 0x5EED5EED5EEDull) + SplitMix64::kGamma) {}
+  std::uint64_t next() { return bits_.next(); }
   /// uniform in [0, 1)
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+  double uniform() { return bits_.uniform(); }
   double uniform(double a, double b) { return a + (b - a) * uniform(); }
   bool chance(double p) { return uniform() < p; }
   int integer(int lo, int hi) { return lo + static_cast<int>(uniform() * (hi - lo + 1)); }  // [lo, hi]
@@ -30,7 +26,7 @@ class SimRng {
   }
 
  private:
-  std::uint64_t state_;
+  SplitMix64 bits_;
 };
 
 /// A stateless stream for one ray: SimRng(hash(seed, ring, column)).

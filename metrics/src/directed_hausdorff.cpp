@@ -11,6 +11,7 @@
 
 #include "morton_blocks.hpp"
 #include "parallel_policy.hpp"
+#include "pcdist/random.hpp"
 
 namespace pcdist::metrics {
 namespace {
@@ -23,18 +24,13 @@ using morton::Query;
 constexpr Eigen::Index kProbes = 64;
 
 
-/// A fixed pseudo-random order of n items (splitmix64 Fisher-Yates; it affects the work, never the result).
+/// A fixed pseudo-random order of n items (Fisher-Yates with SplitMix64; it affects the work, never the result).
 std::vector<std::int32_t> random_order(Eigen::Index n) {
   std::vector<std::int32_t> order(static_cast<std::size_t>(n));
   std::iota(order.begin(), order.end(), 0);
-  std::uint64_t state = 0x9E3779B97F4A7C15ull;
+  SplitMix64 rng(SplitMix64::kGamma);
   for (std::size_t i = order.size(); i > 1; --i) {
-    state += 0x9E3779B97F4A7C15ull;
-    std::uint64_t z = state;
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    z ^= z >> 31;
-    std::swap(order[i - 1], order[static_cast<std::size_t>(z % i)]);
+    std::swap(order[i - 1], order[static_cast<std::size_t>(rng.next() % i)]);
   }
   return order;
 }

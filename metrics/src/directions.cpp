@@ -9,21 +9,6 @@
 namespace pcdist::metrics {
 namespace {
 
-/// SplitMix64 (Steele, Lea, Flood 2014): a tiny, fully specified generator, so directions are
-/// identical on every standard library (std::normal_distribution is not). Works on a state it
-/// does not own, so DirectionStream carries it across chunks.
-struct SplitMix64 {
-  std::uint64_t& state;
-  std::uint64_t next() {
-    std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-    return z ^ (z >> 31);
-  }
-  /// uniform in (0, 1]
-  double uniform() { return (static_cast<double>(next() >> 11) + 1.0) * 0x1.0p-53; }
-};
-
 /// Row `l` of `directions` := the next direction of `rng`: four Box-Muller normals, the first
 /// three normalised; a zero vector (probability ~0) is redrawn.
 void next_direction(SplitMix64& rng, Directions& directions, Eigen::Index l) {
@@ -31,8 +16,8 @@ void next_direction(SplitMix64& rng, Directions& directions, Eigen::Index l) {
   do {
     double g[4];
     for (int k = 0; k < 4; k += 2) {
-      const double r = std::sqrt(-2.0 * std::log(rng.uniform()));
-      const double a = 2.0 * std::numbers::pi * rng.uniform();
+      const double r = std::sqrt(-2.0 * std::log(rng.uniform_positive()));
+      const double a = 2.0 * std::numbers::pi * rng.uniform_positive();
       g[k] = r * std::cos(a);
       g[k + 1] = r * std::sin(a);
     }
@@ -49,8 +34,7 @@ void DirectionStream::next(Directions& out, int count) {
     throw std::invalid_argument(fmt::format("pcdist::metrics::DirectionStream::next: count must be >= 0, got {}", count));
   }
   out.resize(count, 3);
-  SplitMix64 rng{state_};
-  for (int l = 0; l < count; ++l) next_direction(rng, out, l);
+  for (int l = 0; l < count; ++l) next_direction(rng_, out, l);
 }
 
 Directions random_directions(int count, std::uint64_t seed) {

@@ -3,28 +3,14 @@
 #include <cmath>
 
 namespace pcdist::perturb {
-namespace {
-
-constexpr std::uint64_t kGolden = 0x9E3779B97F4A7C15ull;
-
-std::uint64_t splitmix_finalise(std::uint64_t z) {
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-
-}  // namespace
 
 std::uint64_t mix_seed(std::uint64_t seed, std::uint64_t stream) {
-  return splitmix_finalise(seed + kGolden * (stream + 1));
+  return splitmix64_mix(seed + SplitMix64::kGamma * (stream + 1));
 }
 
-std::uint64_t Rng::next() {
-  state_ += kGolden;
-  return splitmix_finalise(state_);
-}
+std::uint64_t Rng::next() { return bits_.next(); }
 
-double Rng::uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+double Rng::uniform() { return bits_.uniform(); }
 
 std::uint64_t Rng::below(std::uint64_t count) {
   // rejection of the lowest 2^64 mod count values makes r % count exactly uniform

@@ -81,7 +81,7 @@ struct StreetOptions {
 /// A seeded street: cambered road with kerbs and sidewalks, building facades with gaps (yards, side
 /// streets) and recesses, hedges, parked and moving cars (body + cabin boxes), poles, trees (trunk +
 /// ellipsoid crown), pedestrians (cylinder + head). The sensor drives in the right lane.
-/// @param seed the same seed gives the same scene on any platform (own splitmix64 generator).
+/// @param seed the same seed gives the same scene on any platform (SplitMix64, pcdist/random.hpp).
 Scene make_street(std::uint64_t seed, const StreetOptions& options = {});
 
 /// An empty, infinite flat plane at z = 0 (the sensor at mount height above it).

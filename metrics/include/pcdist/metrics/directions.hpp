@@ -5,12 +5,14 @@
 #include <cstdint>
 
 #include "pcdist/cloud.hpp"
+#include "pcdist/random.hpp"
 
 namespace pcdist::metrics {
 
 /// `count` directions uniform on the unit sphere S^2: normalised standard Gaussian vectors
-/// from a SplitMix64-seeded generator. Same seed, same directions (for one build; compilers may
-/// contract the Box-Muller arithmetic differently under other flags). count by 3, 24 bytes each.
+/// from SplitMix64 (pcdist/random.hpp) seeded with `seed`. Same seed, same directions (for one build;
+/// compilers may contract the Box-Muller arithmetic differently under other flags). count by 3, 24
+/// bytes each.
 /// @throws std::invalid_argument if count <= 0
 Directions random_directions(int count, std::uint64_t seed);
 
@@ -19,13 +21,13 @@ Directions random_directions(int count, std::uint64_t seed);
 /// exactly random_directions(k1 + k2 + ..., seed) (same generator state carried across chunks).
 class DirectionStream {
  public:
-  explicit DirectionStream(std::uint64_t seed) : state_(seed) {}
+  explicit DirectionStream(std::uint64_t seed) : rng_(seed) {}
   /// Resizes `out` to count by 3 and fills it with the next `count` directions.
   /// @throws std::invalid_argument if count < 0
   void next(Directions& out, int count);
 
  private:
-  std::uint64_t state_;  ///< SplitMix64 state
+  SplitMix64 rng_;  ///< carried across chunks
 };
 
 }  // namespace pcdist::metrics

@@ -8,6 +8,8 @@
 
 #include <Eigen/Core>
 
+#include "pcdist/random.hpp"
+
 namespace pcdist::perturb {
 
 /// SplitMix64 finaliser of seed + golden-ratio * (stream + 1): independent seeds for (seed, stream)
@@ -15,11 +17,11 @@ namespace pcdist::perturb {
 /// generators", OOPSLA 2014.
 std::uint64_t mix_seed(std::uint64_t seed, std::uint64_t stream);
 
-/// A small deterministic generator (SplitMix64 state update).
+/// Distributions over SplitMix64 (pcdist/random.hpp) seeded with `seed`.
 /// @note not thread safe; perturbations draw serially, so results never depend on the thread count.
 class Rng {
  public:
-  explicit Rng(std::uint64_t seed) : state_(seed) {}
+  explicit Rng(std::uint64_t seed) : bits_(seed) {}
   /// next 64 random bits
   std::uint64_t next();
   /// uniform in [0, 1), 53 random bits
@@ -32,7 +34,7 @@ class Rng {
   Eigen::Vector3d unit_vector();
 
  private:
-  std::uint64_t state_;
+  SplitMix64 bits_;
   bool has_spare_ = false;
   double spare_ = 0.0;
 };
