@@ -72,6 +72,10 @@ endfunction()
 
 pcdist_test_sources(metrics_tests metrics)
 pcdist_add_tests(pcdist_metrics_tests LABELS unit LIBRARIES pcdist::metrics pcdist::lidar SOURCES ${metrics_tests})
+# the tests that include the auction's inline kernels are built with the auction's floating-point
+# options (metrics/CMakeLists.txt): the linker may take a kernel's one definition from either side
+set_source_files_properties(metrics/test_auction_bid_scan.cpp metrics/test_auction_leaf_bounds.cpp
+  PROPERTIES COMPILE_OPTIONS "${PCDIST_AUCTION_FP_OPTIONS}")
 pcdist_test_sources(lidar_tests lidar)
 pcdist_add_tests(pcdist_lidar_tests LABELS unit LIBRARIES pcdist::lidar SOURCES ${lidar_tests})
 pcdist_test_sources(perturb_tests perturb)

@@ -12,19 +12,12 @@
 
 #include <omp.h>
 
-#ifdef __AVX2__
-#include <immintrin.h>
-#define PCDIST_AUCTION_AVX2 1
-#endif
-#ifdef __AVX512F__
-// gcc 12 warns about the undefined upper halves inside its own AVX-512 headers (a false positive)
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
-
 #include <fmt/format.h>
 
 #include "assignment_common.hpp"
+#include "auction_bid_scan.hpp"
 #include "auction_leaf_bounds.hpp"
+#include "parallel_policy.hpp"
 #include "pcdist/metrics/validation.hpp"
 
 // Forward auction (Bertsekas 1988) with epsilon scaling (Bertsekas & Castanon 1989), minimisation form.
@@ -34,8 +27,8 @@
 //
 // Implementation choices:
 // - costs on the fly from a centred structure-of-arrays copy of Y; the bid scan (best and second best
-//   of c_ij + p_j over all j) runs in float (AVX-512 16 lanes / AVX2 8 lanes / scalar), with a double
-//   fallback when eps gets below what float prices can resolve;
+//   of c_ij + p_j over all j; the kernels in auction_bid_scan.hpp) runs in float (AVX-512 16 lanes /
+//   AVX2 8 lanes / scalar), with a double fallback when eps gets below what float prices can resolve;
 // - the same answer on every CPU: every kernel computes c_ij bit for bit alike (d^2 = (dx^2 + dy^2) + dz^2
 //   without fused multiply-adds, this file is built with -ffp-contract=off; a correctly rounded sqrt),
 //   and ties go to the lowest slot, so the scalar, AVX2 and AVX-512 scans return identical bids;
@@ -68,6 +61,11 @@
 
 namespace pcdist::metrics {
 namespace {
+
+using auction::Bid;
+using auction::merge_bid;
+using auction::reduce_lanes;
+using auction::ScanTally;
 
 constexpr std::string_view kName = "pcdist::metrics::auction_emd";
 
@@ -137,223 +135,6 @@ Geometry make_geometry(const Cloud& x, const Cloud& y, GroundCost cost) {
   return g;
 }
 
-template <typename T>
-struct Bid {
-  std::int32_t j = -1;  ///< best object
-  T w1;                 ///< best value c_ij + p_j
-  T w2;                 ///< second best value (+inf if there is none)
-};
-
-// ---- the bid scan: best and second best of c(q, y_j) + p_j over all (padded) objects ----------
-
-template <typename T, bool Squared>
-Bid<T> scan_scalar(const T* yx, const T* yy, const T* yz, const T* p, std::int32_t count, T qx, T qy, T qz) {
-  T best = std::numeric_limits<T>::infinity();
-  T second = best;
-  std::int32_t arg = 0;
-  for (std::int32_t j = 0; j < count; ++j) {
-    const T dx = yx[j] - qx, dy = yy[j] - qy, dz = yz[j] - qz;
-    const T d2 = dx * dx + dy * dy + dz * dz;
-    const T v = (Squared ? d2 : std::sqrt(d2)) + p[j];
-    if (v < best) {
-      second = best;
-      best = v;
-      arg = j;
-    } else if (v < second) {
-      second = v;
-    }
-  }
-  return {arg, best, second};
-}
-
-/// Folds the bid of a further group of objects into `into` (a lower slot wins a tie, as in one scan).
-template <typename T>
-void merge_bid(Bid<T>& into, const Bid<T>& more) {
-  if (more.w1 < into.w1 || (more.w1 == into.w1 && more.j < into.j)) {
-    into.w2 = std::min({into.w1, into.w2, more.w2});
-    into.w1 = more.w1;
-    into.j = more.j;
-  } else {
-    into.w2 = std::min(into.w2, more.w1);
-  }
-}
-
-#ifdef PCDIST_AUCTION_AVX2
-inline __m256 squared_norm(__m256 dx, __m256 dy, __m256 dz) {
-  return _mm256_add_ps(_mm256_add_ps(_mm256_mul_ps(dx, dx), _mm256_mul_ps(dy, dy)), _mm256_mul_ps(dz, dz));
-}
-inline __m256d squared_norm(__m256d dx, __m256d dy, __m256d dz) {
-  return _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy)), _mm256_mul_pd(dz, dz));
-}
-
-template <typename T>
-Bid<T> reduce_lanes(const T* best, const T* second, const std::int32_t* arg, int lanes) {
-  int l = 0;
-  for (int k = 1; k < lanes; ++k) {
-    if (best[k] < best[l] || (best[k] == best[l] && arg[k] < arg[l])) l = k;
-  }
-  T w2 = std::numeric_limits<T>::infinity();
-  for (int k = 0; k < lanes; ++k) {
-    w2 = std::min(w2, second[k]);
-    if (k != l) w2 = std::min(w2, best[k]);
-  }
-  return {arg[l], best[l], w2};
-}
-
-/// float, 2 x 8 lanes; count is a multiple of 16 (padding objects have price +inf).
-template <bool Squared>
-Bid<float> scan_avx2(const float* yx, const float* yy, const float* yz, const float* p, std::int32_t count,
-                     float qx, float qy, float qz) {
-  const __m256 bx = _mm256_set1_ps(qx), by = _mm256_set1_ps(qy), bz = _mm256_set1_ps(qz);
-  const __m256 inf = _mm256_set1_ps(std::numeric_limits<float>::infinity());
-  __m256 best0 = inf, best1 = inf, sec0 = inf, sec1 = inf;
-  __m256i arg0 = _mm256_setzero_si256(), arg1 = _mm256_setzero_si256();
-  __m256i idx0 = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-  __m256i idx1 = _mm256_setr_epi32(8, 9, 10, 11, 12, 13, 14, 15);
-  const __m256i step = _mm256_set1_epi32(16);
-  for (std::int32_t j = 0; j < count; j += 16) {
-    __m256 dx0 = _mm256_sub_ps(_mm256_loadu_ps(yx + j), bx);
-    __m256 dx1 = _mm256_sub_ps(_mm256_loadu_ps(yx + j + 8), bx);
-    __m256 dy0 = _mm256_sub_ps(_mm256_loadu_ps(yy + j), by);
-    __m256 dy1 = _mm256_sub_ps(_mm256_loadu_ps(yy + j + 8), by);
-    __m256 dz0 = _mm256_sub_ps(_mm256_loadu_ps(yz + j), bz);
-    __m256 dz1 = _mm256_sub_ps(_mm256_loadu_ps(yz + j + 8), bz);
-    __m256 c0 = squared_norm(dx0, dy0, dz0);
-    __m256 c1 = squared_norm(dx1, dy1, dz1);
-    if constexpr (!Squared) {
-      c0 = _mm256_sqrt_ps(c0);
-      c1 = _mm256_sqrt_ps(c1);
-    }
-    const __m256 v0 = _mm256_add_ps(c0, _mm256_loadu_ps(p + j));
-    const __m256 v1 = _mm256_add_ps(c1, _mm256_loadu_ps(p + j + 8));
-    const __m256 lt0 = _mm256_cmp_ps(v0, best0, _CMP_LT_OQ);
-    const __m256 lt1 = _mm256_cmp_ps(v1, best1, _CMP_LT_OQ);
-    sec0 = _mm256_min_ps(sec0, _mm256_max_ps(best0, v0));
-    sec1 = _mm256_min_ps(sec1, _mm256_max_ps(best1, v1));
-    best0 = _mm256_min_ps(best0, v0);
-    best1 = _mm256_min_ps(best1, v1);
-    arg0 = _mm256_castps_si256(_mm256_blendv_ps(_mm256_castsi256_ps(arg0), _mm256_castsi256_ps(idx0), lt0));
-    arg1 = _mm256_castps_si256(_mm256_blendv_ps(_mm256_castsi256_ps(arg1), _mm256_castsi256_ps(idx1), lt1));
-    idx0 = _mm256_add_epi32(idx0, step);
-    idx1 = _mm256_add_epi32(idx1, step);
-  }
-  alignas(32) float b[16], s[16];
-  alignas(32) std::int32_t a[16];
-  _mm256_store_ps(b, best0);
-  _mm256_store_ps(b + 8, best1);
-  _mm256_store_ps(s, sec0);
-  _mm256_store_ps(s + 8, sec1);
-  _mm256_store_si256(reinterpret_cast<__m256i*>(a), arg0);
-  _mm256_store_si256(reinterpret_cast<__m256i*>(a + 8), arg1);
-  return reduce_lanes<float>(b, s, a, 16);
-}
-
-#ifdef __AVX512F__
-inline __m512 squared_norm(__m512 dx, __m512 dy, __m512 dz) {
-  return _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(dx, dx), _mm512_mul_ps(dy, dy)), _mm512_mul_ps(dz, dz));
-}
-
-/// float, 2 x 16 lanes (AVX-512); count is a multiple of 32.
-template <bool Squared>
-Bid<float> scan_avx512(const float* yx, const float* yy, const float* yz, const float* p, std::int32_t count,
-                       float qx, float qy, float qz) {
-  const __m512 bx = _mm512_set1_ps(qx), by = _mm512_set1_ps(qy), bz = _mm512_set1_ps(qz);
-  const __m512 inf = _mm512_set1_ps(std::numeric_limits<float>::infinity());
-  __m512 best0 = inf, best1 = inf, sec0 = inf, sec1 = inf;
-  __m512i arg0 = _mm512_setzero_si512(), arg1 = _mm512_setzero_si512();
-  __m512i idx0 = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
-  __m512i idx1 = _mm512_add_epi32(idx0, _mm512_set1_epi32(16));
-  const __m512i step = _mm512_set1_epi32(32);
-  const auto root = [](__m512 d2) {
-    if constexpr (Squared) {
-      return d2;
-    } else {
-      return _mm512_sqrt_ps(d2);
-    }
-  };
-  for (std::int32_t j = 0; j < count; j += 32) {
-    const __m512 dx0 = _mm512_sub_ps(_mm512_loadu_ps(yx + j), bx);
-    const __m512 dx1 = _mm512_sub_ps(_mm512_loadu_ps(yx + j + 16), bx);
-    const __m512 dy0 = _mm512_sub_ps(_mm512_loadu_ps(yy + j), by);
-    const __m512 dy1 = _mm512_sub_ps(_mm512_loadu_ps(yy + j + 16), by);
-    const __m512 dz0 = _mm512_sub_ps(_mm512_loadu_ps(yz + j), bz);
-    const __m512 dz1 = _mm512_sub_ps(_mm512_loadu_ps(yz + j + 16), bz);
-    const __m512 c0 = root(squared_norm(dx0, dy0, dz0));
-    const __m512 c1 = root(squared_norm(dx1, dy1, dz1));
-    const __m512 v0 = _mm512_add_ps(c0, _mm512_loadu_ps(p + j));
-    const __m512 v1 = _mm512_add_ps(c1, _mm512_loadu_ps(p + j + 16));
-    const __mmask16 lt0 = _mm512_cmp_ps_mask(v0, best0, _CMP_LT_OQ);
-    const __mmask16 lt1 = _mm512_cmp_ps_mask(v1, best1, _CMP_LT_OQ);
-    sec0 = _mm512_min_ps(sec0, _mm512_max_ps(best0, v0));
-    sec1 = _mm512_min_ps(sec1, _mm512_max_ps(best1, v1));
-    best0 = _mm512_min_ps(best0, v0);
-    best1 = _mm512_min_ps(best1, v1);
-    arg0 = _mm512_mask_mov_epi32(arg0, lt0, idx0);
-    arg1 = _mm512_mask_mov_epi32(arg1, lt1, idx1);
-    idx0 = _mm512_add_epi32(idx0, step);
-    idx1 = _mm512_add_epi32(idx1, step);
-  }
-  alignas(64) float b[32], s[32];
-  alignas(64) std::int32_t a[32];
-  _mm512_store_ps(b, best0);
-  _mm512_store_ps(b + 16, best1);
-  _mm512_store_ps(s, sec0);
-  _mm512_store_ps(s + 16, sec1);
-  _mm512_store_si512(a, arg0);
-  _mm512_store_si512(a + 16, arg1);
-  return reduce_lanes<float>(b, s, a, 32);
-}
-#endif
-
-/// double, 4 lanes; count is a multiple of 16.
-template <bool Squared>
-Bid<double> scan_avx2(const double* yx, const double* yy, const double* yz, const double* p, std::int32_t count,
-                      double qx, double qy, double qz) {
-  const __m256d bx = _mm256_set1_pd(qx), by = _mm256_set1_pd(qy), bz = _mm256_set1_pd(qz);
-  const __m256d inf = _mm256_set1_pd(std::numeric_limits<double>::infinity());
-  __m256d best0 = inf, best1 = inf, sec0 = inf, sec1 = inf;
-  __m256d arg0 = _mm256_setzero_pd(), arg1 = _mm256_setzero_pd();  // indices as doubles (exact below 2^53)
-  __m256d idx0 = _mm256_setr_pd(0, 1, 2, 3), idx1 = _mm256_setr_pd(4, 5, 6, 7);
-  const __m256d step = _mm256_set1_pd(8);
-  for (std::int32_t j = 0; j < count; j += 8) {
-    __m256d dx0 = _mm256_sub_pd(_mm256_loadu_pd(yx + j), bx);
-    __m256d dx1 = _mm256_sub_pd(_mm256_loadu_pd(yx + j + 4), bx);
-    __m256d dy0 = _mm256_sub_pd(_mm256_loadu_pd(yy + j), by);
-    __m256d dy1 = _mm256_sub_pd(_mm256_loadu_pd(yy + j + 4), by);
-    __m256d dz0 = _mm256_sub_pd(_mm256_loadu_pd(yz + j), bz);
-    __m256d dz1 = _mm256_sub_pd(_mm256_loadu_pd(yz + j + 4), bz);
-    __m256d c0 = squared_norm(dx0, dy0, dz0);
-    __m256d c1 = squared_norm(dx1, dy1, dz1);
-    if constexpr (!Squared) {
-      c0 = _mm256_sqrt_pd(c0);
-      c1 = _mm256_sqrt_pd(c1);
-    }
-    const __m256d v0 = _mm256_add_pd(c0, _mm256_loadu_pd(p + j));
-    const __m256d v1 = _mm256_add_pd(c1, _mm256_loadu_pd(p + j + 4));
-    const __m256d lt0 = _mm256_cmp_pd(v0, best0, _CMP_LT_OQ);
-    const __m256d lt1 = _mm256_cmp_pd(v1, best1, _CMP_LT_OQ);
-    sec0 = _mm256_min_pd(sec0, _mm256_max_pd(best0, v0));
-    sec1 = _mm256_min_pd(sec1, _mm256_max_pd(best1, v1));
-    best0 = _mm256_min_pd(best0, v0);
-    best1 = _mm256_min_pd(best1, v1);
-    arg0 = _mm256_blendv_pd(arg0, idx0, lt0);
-    arg1 = _mm256_blendv_pd(arg1, idx1, lt1);
-    idx0 = _mm256_add_pd(idx0, step);
-    idx1 = _mm256_add_pd(idx1, step);
-  }
-  alignas(32) double b[8], s[8], af[8];
-  _mm256_store_pd(b, best0);
-  _mm256_store_pd(b + 4, best1);
-  _mm256_store_pd(s, sec0);
-  _mm256_store_pd(s + 4, sec1);
-  _mm256_store_pd(af, arg0);
-  _mm256_store_pd(af + 4, arg1);
-  std::int32_t a[8];
-  for (int k = 0; k < 8; ++k) a[k] = static_cast<std::int32_t>(af[k]);
-  return reduce_lanes<double>(b, s, a, 8);
-}
-#endif
-
 // ---- the auction state ------------------------------------------------------------------------
 
 constexpr std::int32_t kPad = 32;  // object count is padded to a multiple of this
@@ -366,16 +147,6 @@ inline void cpu_relax() {
   std::this_thread::yield();
 #endif
 }
-
-/// Work of the pruned scans (per thread, summed at a phase end): queries and slots read.
-struct ScanTally {
-  std::int64_t scanned = 0, queries = 0;
-  ScanTally& operator+=(const ScanTally& o) {
-    scanned += o.scanned;
-    queries += o.queries;
-    return *this;
-  }
-};
 
 template <typename T, bool Squared>
 class Auction {
@@ -502,35 +273,32 @@ class Auction {
   /// The bid scan over slots [begin, end) (a multiple of 16 long: a chunk, or the whole padded range).
   Bid<T> scan_slots(std::int32_t begin, std::int32_t end, T qx, T qy, T qz) const {
     const auto b = static_cast<std::size_t>(begin);
-    const T *x = yx_.data() + b, *y = yy_.data() + b, *z = yz_.data() + b, *p = price_.data() + b;
-    Bid<T> bid;
-    if (scalar_) {
-      bid = scan_scalar<T, Squared>(x, y, z, p, end - begin, qx, qy, qz);
-    } else {
-#if defined(PCDIST_AUCTION_AVX2) && defined(__AVX512F__)
-      if constexpr (std::is_same_v<T, float>) {
-        if ((end - begin) % 32 == 0) {
-          bid = scan_avx512<Squared>(x, y, z, p, end - begin, qx, qy, qz);
-          bid.j += begin;
-          return bid;
-        }
-      }
-#endif
-#ifdef PCDIST_AUCTION_AVX2
-      bid = scan_avx2<Squared>(x, y, z, p, end - begin, qx, qy, qz);
-#else
-      bid = scan_scalar<T, Squared>(x, y, z, p, end - begin, qx, qy, qz);
-#endif
-    }
+    Bid<T> bid = auction::scan_run<T, Squared>(yx_.data() + b, yy_.data() + b, yz_.data() + b, price_.data() + b,
+                                               end - begin, qx, qy, qz, scalar_);
     bid.j += begin;
     return bid;
   }
 
   T cost(std::int32_t i, std::int32_t slot) const {
     const auto a = static_cast<std::size_t>(i), b = static_cast<std::size_t>(slot);
-    const T dx = yx_[b] - px_[a], dy = yy_[b] - py_[a], dz = yz_[b] - pz_[a];
-    const T d2 = dx * dx + dy * dy + dz * dz;
-    return Squared ? d2 : std::sqrt(d2);
+    return auction::pair_cost<T, Squared>(yx_[b] - px_[a], yy_[b] - py_[a], yz_[b] - pz_[a]);
+  }
+
+  /// Person i's next bid, w2 its second best value (the best one if there is no other object): the bid
+  /// cached by the last dual_scan while the price of its best object is unchanged (the cached second
+  /// best is then a lower bound of the current one, so the bid is still valid), else a scan. Uses up
+  /// the cache entry. The price is read as a relaxed atomic: other bidders may be raising it.
+  Bid<T> next_bid(std::int32_t i, ScanTally& tally) {
+    const auto u = static_cast<std::size_t>(i);
+    const std::int32_t cj = cache_j_[u];
+    cache_j_[u] = -1;
+    if (cj >= 0 &&
+        std::atomic_ref<T>(price_[static_cast<std::size_t>(cj)]).load(std::memory_order_relaxed) == cache_p_[u]) {
+      return {cj, cache_w1_[u], cache_w2_[u]};
+    }
+    Bid<T> b = scan(i, tally);
+    if (!(b.w2 < std::numeric_limits<T>::infinity())) b.w2 = b.w1;
+    return b;
   }
 
   /// Bids until every person is assigned. False if the bid budget ran out first.
@@ -539,19 +307,10 @@ class Auction {
       if (bids >= max_bids) return false;
       const std::int32_t i = queue_.back();
       queue_.pop_back();
-      const auto u = static_cast<std::size_t>(i);
-      Bid<T> b;
-      const std::int32_t cj = cache_j_[u];
-      if (cj >= 0 && price_[static_cast<std::size_t>(cj)] == cache_p_[u]) {
-        b = {cj, cache_w1_[u], cache_w2_[u]};  // still the best; the cached second best is a lower bound
-      } else {
-        b = scan(i, tally_);
-      }
-      cache_j_[u] = -1;
-      const T w2 = b.w2 < std::numeric_limits<T>::infinity() ? b.w2 : b.w1;
+      const Bid<T> b = next_bid(i, tally_);
       const auto j = static_cast<std::size_t>(b.j);
       const T old_price = price_[j];
-      price_[j] += (w2 - b.w1) + eps;
+      price_[j] += (b.w2 - b.w1) + eps;
       if (use_tree_) bounds_.raised(b.j, old_price, price_);
       const std::int32_t previous = owner_[j];
       if (previous >= 0) {
@@ -559,7 +318,7 @@ class Auction {
         queue_.push_back(previous);
       }
       owner_[j] = i;
-      assigned_[u] = b.j;
+      assigned_[static_cast<std::size_t>(i)] = b.j;
       ++bids;
     }
     return true;
@@ -645,7 +404,7 @@ class Auction {
   double dual_scan(double& margin) {
     // the scans are independent (prices are only read); the sum runs in person order afterwards, so
     // the result does not depend on the thread count
-    const bool parallel = n_ >= kParallelDualScanFrom;
+    const bool parallel = n_ >= parallel::kAuctionDualScanMinPoints;
     std::int64_t scanned = 0, queries = 0;
 #pragma omp parallel for schedule(static) reduction(+ : scanned, queries) if (parallel)
     for (std::int32_t i = 0; i < n_; ++i) {
@@ -739,7 +498,6 @@ class Auction {
 
  private:
   static constexpr std::int32_t kPortablePruningFrom = 4096;  ///< tree_scan from this many points
-  static constexpr std::int32_t kParallelDualScanFrom = 8192;  ///< dual_scan on all threads from this size
 
   static constexpr std::int64_t kBudgetStride = 64;  ///< run_phase_async: bids per budget check
   static constexpr std::int32_t kLocked = -2;        ///< owner_ value while a thread commits a bid
@@ -794,15 +552,7 @@ class Auction {
   void commit_bid(std::int32_t i, T eps, Bidder& me, std::atomic<std::int64_t>& unassigned) {
     const auto u = static_cast<std::size_t>(i);
     for (;;) {
-      Bid<T> b;
-      const std::int32_t cj = cache_j_[u];
-      if (cj >= 0 && std::atomic_ref<T>(price_[static_cast<std::size_t>(cj)]).load(std::memory_order_relaxed) == cache_p_[u]) {
-        b = {cj, cache_w1_[u], cache_w2_[u]};
-      } else {
-        b = scan(i, me.tally);
-      }
-      cache_j_[u] = -1;
-      const T w2 = b.w2 < std::numeric_limits<T>::infinity() ? b.w2 : b.w1;
+      const Bid<T> b = next_bid(i, me.tally);
       const auto j = static_cast<std::size_t>(b.j);
       const T c = cost(i, b.j);
       std::atomic_ref<std::int32_t> owner(owner_[j]);
@@ -816,11 +566,11 @@ class Auction {
       }
       std::atomic_ref<T> price(price_[j]);
       const T old_price = price.load(std::memory_order_relaxed);
-      if (!(c + old_price <= w2 + T(0.5) * eps)) {  // raised since the scan: no longer a best object
+      if (!(c + old_price <= b.w2 + T(0.5) * eps)) {  // raised since the scan: no longer a best object
         owner.store(previous, std::memory_order_release);
         continue;
       }
-      price.store((w2 - c) + eps, std::memory_order_relaxed);
+      price.store((b.w2 - c) + eps, std::memory_order_relaxed);
       if (use_tree_) bounds_.raised(b.j, old_price, price_);
       assigned_[u] = b.j;
       if (previous >= 0) {
@@ -897,7 +647,7 @@ class Auction {
         const __m512 dx = _mm512_sub_ps(_mm512_loadu_ps(yx_.data() + j), bx);
         const __m512 dy = _mm512_sub_ps(_mm512_loadu_ps(yy_.data() + j), by);
         const __m512 dz = _mm512_sub_ps(_mm512_loadu_ps(yz_.data() + j), bz);
-        __m512 c = squared_norm(dx, dy, dz);
+        __m512 c = _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(dx, dx), _mm512_mul_ps(dy, dy)), _mm512_mul_ps(dz, dz));
         if constexpr (!Squared) c = _mm512_sqrt_ps(c);
         const __m512 v = _mm512_add_ps(c, _mm512_loadu_ps(price_.data() + j));
         const __m512i idx = _mm512_add_epi32(lane, _mm512_set1_epi32(j));

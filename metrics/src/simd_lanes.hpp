@@ -1,8 +1,9 @@
 #pragma once
 // Portable SIMD lanes through the GCC/Clang vector extensions (element-wise operators, no intrinsics):
-// 8 floats / int32, one AVX register (the compiler splits them on narrower targets). 16 lanes on AVX-512
-// builds measured no faster for the Chamfer pass (2.84 vs 2.67 ms at 4096 points, one thread), so every
-// build uses 8. Used by the brute-force nearest-neighbour pass and the early-break Hausdorff search.
+// Lanes<T, W> of any width; FloatLanes / IntLanes are 8 floats / int32, one AVX register (the compiler
+// splits them on narrower targets). 16 lanes on AVX-512 builds measured no faster for the Chamfer pass
+// (2.84 vs 2.67 ms at 4096 points, one thread), so it uses 8. Used by the brute-force nearest-neighbour
+// pass, the early-break Hausdorff search and the auction's bid kernel (auction_bid_scan.hpp).
 
 #include <cstdint>
 #include <limits>
@@ -12,9 +13,30 @@
 
 namespace pcdist::metrics::simd {
 
+/// W lanes of T as one vector (W sizeof(T) bytes: 32 for an AVX register, 64 for AVX-512).
+template <typename T, int W>
+struct LanesOf {
+  using type [[gnu::vector_size(sizeof(T) * W)]] = T;
+};
+template <typename T, int W>
+using Lanes = typename LanesOf<T, W>::type;
+
 inline constexpr int kLanes = 8;
-using FloatLanes = float __attribute__((vector_size(4 * kLanes)));
-using IntLanes = std::int32_t __attribute__((vector_size(4 * kLanes)));
+using FloatLanes = Lanes<float, kLanes>;
+using IntLanes = Lanes<std::int32_t, kLanes>;
+
+/// The lanes V at p (no alignment needed).
+template <class V, typename T>
+V load_lanes(const T* p) {
+  V v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return v;
+}
+/// Every lane of V equal to `value` (value - 0 keeps the sign of a zero).
+template <class V, typename T>
+V broadcast_lanes(T value) {
+  return value - V{};
+}
 
 inline FloatLanes load(const float* p) {
   FloatLanes v;
