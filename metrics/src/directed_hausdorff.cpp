@@ -10,6 +10,8 @@
 #include <omp.h>
 
 #include "morton_blocks.hpp"
+#include "parallel_policy.hpp"
+#include "pcdist/random.hpp"
 
 namespace pcdist::metrics {
 namespace {
@@ -18,24 +20,17 @@ using morton::MortonCloud;
 using morton::MortonGrid;
 using morton::Query;
 
-// Below this many x·y pairs, one thread (a parallel region costs more than the search).
-constexpr double kParallelMinPairs = 4.0e6;
 // Points searched first, in random order: their largest nearest distance is the first bound.
 constexpr Eigen::Index kProbes = 64;
 
 
-/// A fixed pseudo-random order of n items (splitmix64 Fisher-Yates; it affects the work, never the result).
+/// A fixed pseudo-random order of n items (Fisher-Yates with SplitMix64; it affects the work, never the result).
 std::vector<std::int32_t> random_order(Eigen::Index n) {
   std::vector<std::int32_t> order(static_cast<std::size_t>(n));
   std::iota(order.begin(), order.end(), 0);
-  std::uint64_t state = 0x9E3779B97F4A7C15ull;
+  SplitMix64 rng(SplitMix64::kGamma);
   for (std::size_t i = order.size(); i > 1; --i) {
-    state += 0x9E3779B97F4A7C15ull;
-    std::uint64_t z = state;
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    z ^= z >> 31;
-    std::swap(order[i - 1], order[static_cast<std::size_t>(z % i)]);
+    std::swap(order[i - 1], order[static_cast<std::size_t>(rng.next() % i)]);
   }
   return order;
 }
@@ -122,7 +117,7 @@ EarlyBreakHausdorff early_break_hausdorff(const Cloud& x, const Cloud& y) {
   const MortonGrid grid(x, y);
   const MortonCloud mx(x, grid);
   const MortonCloud my(y, grid);
-  const bool parallel = static_cast<double>(x.rows()) * static_cast<double>(y.rows()) >= kParallelMinPairs;
+  const bool parallel = static_cast<double>(x.rows()) * static_cast<double>(y.rows()) >= parallel::kSearchMinPairs;
   DirectedSearch forward(mx, my), backward(my, mx);
   forward.run(parallel);
   backward.run(parallel);

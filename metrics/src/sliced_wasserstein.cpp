@@ -5,15 +5,13 @@
 
 #include <fmt/format.h>
 
+#include "parallel_policy.hpp"
 #include "pcdist/metrics/validation.hpp"
 #include "slicing.hpp"
 #include "spec_output.hpp"
 
 namespace pcdist::metrics {
 namespace {
-
-// below this many projected points (~1 ms of work) one thread beats the parallel region's overhead
-constexpr double kParallelMinWork = 2.0e5;
 
 constexpr std::string_view kFunction = "pcdist::metrics::sliced_wasserstein";
 
@@ -71,7 +69,7 @@ SlicedWassersteinResult sliced_wasserstein(const Cloud& x, const Cloud& y, const
   struct Workspace {
     detail::SortedProjection px, py;
   };
-  const bool parallel = kParallelMinWork <= static_cast<double>(L) * static_cast<double>(x.rows() + y.rows());
+  const bool parallel = parallel::kSlicedMinProjectedPoints <= static_cast<double>(L) * static_cast<double>(x.rows() + y.rows());
   const detail::SlicedGradients gradients{.x_rows = options.compute_gradient ? x.rows() : 0,
                                           .y_rows = options.compute_gradient_y ? y.rows() : 0};
   const detail::SlicedSum s = detail::sum_over_directions<Workspace>(
