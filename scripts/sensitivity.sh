@@ -53,5 +53,5 @@ if [[ -f $kitti/000000.bin ]]; then
     --out "$out/check_kitti_jitter_n1024_seed1.json"
 fi
 
-/usr/bin/python3 bench/sensitivity/summarize.py "$out" > "$out/summary.md"
+/usr/bin/python3 sensitivity/summarize.py "$out" > "$out/summary.md"
 echo "sensitivity: wrote $out/*.json, $out/*.csv, $out/summary.md, plots/sensitivity_*.png"

@@ -9,7 +9,7 @@
 `pcdist sensitivity --perturbation jitter --points 1024 --max V --metrics cd,hd,emd,swd,sgw` (otherwise the
 sweep's defaults: 21 levels, so the first non-zero level is V / 20, 3 repeats; Sinkhorn, debiased, only in the
 issue's configuration --levels 11 --max 0.2 on the KITTI patches, for time) and reads
-each metric's `first_response` nu_1 = mu_1 / max_k mu_k (bench/sensitivity/INDICES.md). The leader of a
+each metric's `first_response` nu_1 = mu_1 / max_k mu_k (sensitivity/INDICES.md). The leader of a
 sweep is the metric with the largest nu_1. Two families of ranges: V in metres (0.01 ... 0.5), and V as a
 fraction f of the patch's radius (the distance from its centre to its farthest point), V = f r.
 
@@ -223,7 +223,7 @@ def main():
         "three solves, it is ~70 % of a sweep's metric time); the sweeps of the issue's configuration at the end include it.",
         "",
         "**First-responding metric (leader)** of a sweep: the metric with the largest first-level normalised "
-        "response nu_1 = mu_1 / max_k mu_k (`first_response` in bench/sensitivity/INDICES.md; mu_k = mean over the "
+        "response nu_1 = mu_1 / max_k mu_k (`first_response` in sensitivity/INDICES.md; mu_k = mean over the "
         "repeats at level k; equal to `first_gain` here since mu_0 = 0). It says which metric has covered the "
         "largest fraction of its range-V response at V/20, so it depends on V: the metrics' curves have "
         "different shapes, and V sets both the first level and the normaliser.",

@@ -78,7 +78,7 @@ pcdist_test_sources(perturb_tests perturb)
 pcdist_add_tests(pcdist_perturb_tests LABELS unit LIBRARIES pcdist::perturb SOURCES ${perturb_tests})
 pcdist_test_sources(evaluate_tests evaluate)
 pcdist_add_tests(pcdist_evaluate_tests LABELS unit LIBRARIES pcdist::evaluate SOURCES ${evaluate_tests})
-pcdist_test_sources(sensitivity_tests bench)  # pcdist::sensitivity lives in bench/sensitivity
+pcdist_test_sources(sensitivity_tests sensitivity)
 pcdist_add_tests(pcdist_sensitivity_tests LABELS unit LIBRARIES pcdist::sensitivity SOURCES ${sensitivity_tests})
 
 # tests/cli: the command, run as a program (support/run_cli.hpp); the torch ones need pcdist-upsample

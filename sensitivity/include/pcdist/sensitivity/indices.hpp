@@ -1,6 +1,6 @@
 #pragma once
 /// @file indices.hpp
-/// Sensitivity indices of one metric's response curve (bench/sensitivity/INDICES.md explains them).
+/// Sensitivity indices of one metric's response curve (sensitivity/INDICES.md explains them).
 ///
 /// Notation: levels l_0 = 0 < l_1 < ... < l_{K-1}; mu_k and s_k the mean and the sample standard
 /// deviation (denominator R - 1; 0 for R = 1) of the metric over the R repeats at level k;

@@ -1,10 +1,10 @@
 #!/usr/bin/python3
 """Markdown summary of sensitivity runs: which metric reacts first, and whether that holds up.
 
-    /usr/bin/python3 bench/sensitivity/summarize.py results/sensitivity > results/sensitivity/summary.md
+    /usr/bin/python3 sensitivity/summarize.py results/sensitivity > results/sensitivity/summary.md
 
 For every JSON written by `pcdist sensitivity` in the folder: the normalised gain at the first
-non-zero level (`first_gain`, see bench/sensitivity/INDICES.md) per metric, the metric with the
+non-zero level (`first_gain`, see sensitivity/INDICES.md) per metric, the metric with the
 largest one, and the level at which each metric reaches half its maximum gain.
 """
 import glob
@@ -28,7 +28,7 @@ def main(folder):
         runs.append((os.path.basename(path)[:-5], d))
     if not runs:
         sys.exit(f"summarize: no sensitivity JSON in {folder}")
-    print("Made by `bash scripts/sensitivity.sh` (`bench/sensitivity/summarize.py`).")
+    print("Made by `bash scripts/sensitivity.sh` (`sensitivity/summarize.py`).")
     print()
     variants = sorted({d["params"].get("sinkhorn") or "biased" for _, d in runs if "sinkhorn" in d["metrics"]})
     print("**First-level response**: normalised gain (mu_1 - mu_0) / (max mu - mu_0) at the first non-zero level;")
