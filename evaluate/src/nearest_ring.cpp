@@ -1,11 +1,8 @@
 #include "pcdist/evaluate/nearest_ring.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-
-#include <fmt/format.h>
 
 namespace pcdist::evaluate {
 
@@ -29,22 +26,6 @@ std::vector<int> nearest_rings(const Cloud& points, const std::vector<lidar::Rin
     out[static_cast<std::size_t>(i)] = best_ring;
   }
   return out;
-}
-
-std::vector<lidar::RingFit> fit_ring_ids(const Cloud& points, const std::vector<int>& ring) {
-  if (ring.size() != static_cast<std::size_t>(points.rows()))
-    throw std::invalid_argument(fmt::format("fit_ring_ids: {} ring ids for {} points", ring.size(), points.rows()));
-  lidar::RingAssignment a;
-  a.ring = ring;
-  int top = -1;
-  for (int r : ring) {
-    if (r < 0) throw std::invalid_argument(fmt::format("fit_ring_ids: negative ring id {}", r));
-    top = std::max(top, r);
-  }
-  a.rings = top + 1;
-  a.points.assign(static_cast<std::size_t>(a.rings), 0);
-  for (int r : ring) ++a.points[static_cast<std::size_t>(r)];
-  return lidar::fit_rings(points, a);
 }
 
 }  // namespace pcdist::evaluate

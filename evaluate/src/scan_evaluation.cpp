@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "pcdist/evaluate/nearest_ring.hpp"
+#include "pcdist/lidar/ring_fit.hpp"
 #include "pcdist/metrics/auction_emd.hpp"
 #include "pcdist/metrics/nearest_neighbors.hpp"
 #include "pcdist/metrics/sliced_wasserstein.hpp"
@@ -117,7 +118,7 @@ ScanEvaluation evaluate_scan(const Cloud& prediction, const Cloud& truth, const 
   }
 
   // rings: the prediction's points go to the nearest ground-truth line
-  const auto fits = fit_ring_ids(truth, truth_ring);
+  const auto fits = lidar::fit_ring_ids(truth, truth_ring, lidar::RingNumbering::by_id).fits;
   const auto prediction_ring = nearest_rings(prediction, fits);
   const auto rings = fits.size();
   e.truth_per_ring.assign(rings, 0);

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <numbers>
 #include <numeric>
 #include <optional>
@@ -10,7 +9,7 @@
 
 #include <fmt/format.h>
 
-#include "pcdist/lidar/rings.hpp"
+#include "pcdist/lidar/ring_fit.hpp"
 #include "pcdist/metrics/validation.hpp"
 
 namespace pcdist::lidar {
@@ -53,18 +52,12 @@ void validate(const Cloud& points, const std::vector<int>& ring, const RingUpsam
 
 /// The rings of the scan, top first (fitted elevation, descending), with output ids.
 std::vector<Ring> rings_of(const Cloud& points, const std::vector<int>& ring) {
-  std::map<int, Ring> by_id;
-  for (std::size_t i = 0; i < ring.size(); ++i) by_id[ring[i]].members.push_back(static_cast<Eigen::Index>(i));
-  std::vector<Ring> rings;
-  RingAssignment compact;  // ids 0 .. rings-1 for fit_rings
-  compact.ring.resize(ring.size());
-  for (auto& [id, r] : by_id) {
-    r.id = id;
-    for (const auto i : r.members) compact.ring[static_cast<std::size_t>(i)] = static_cast<int>(rings.size());
-    rings.push_back(std::move(r));
-  }
-  compact.rings = static_cast<int>(rings.size());
-  const auto fits = fit_rings(points, compact);
+  const FittedRingIds fitted = fit_ring_ids(points, ring, RingNumbering::present_ids);
+  std::vector<Ring> rings(fitted.ids.size());
+  for (std::size_t i = 0; i < ring.size(); ++i)
+    rings[static_cast<std::size_t>(fitted.index[i])].members.push_back(static_cast<Eigen::Index>(i));
+  for (std::size_t k = 0; k < rings.size(); ++k) rings[k].id = fitted.ids[k];
+  const auto& fits = fitted.fits;
   const bool one_parity = std::all_of(rings.begin(), rings.end(), [&](const Ring& r) { return r.id % 2 == rings.front().id % 2; });
   for (std::size_t k = 0; k < rings.size(); ++k) {
     Ring& r = rings[k];

@@ -7,17 +7,10 @@
 #include <fmt/format.h>
 
 #include "common.hpp"
-#include "pcdist/lidar/rings.hpp"
+#include "pcdist/lidar/ring_fit.hpp"
 
 namespace pcdist::perturb {
 namespace {
-
-/// The rings present in a scan, fitted (lidar::fit_rings) with ids compacted in ascending order.
-struct ScanRings {
-  std::vector<int> ids;              ///< distinct ids present, ascending
-  std::vector<int> index;            ///< per point: the position of its id in `ids`
-  std::vector<lidar::RingFit> fit;   ///< per entry of `ids`
-};
 
 void require_scan(const Cloud& points, const std::vector<int>& ring, const char* fn) {
   detail::require_cloud(points, fn);
@@ -31,36 +24,12 @@ void require_fraction(double fraction, const char* fn) {
                   fmt::format("fraction must be finite and >= 0, got {}", fraction));
 }
 
-std::vector<int> distinct_ids(const std::vector<int>& ring) {
-  std::vector<int> ids = ring;
-  std::sort(ids.begin(), ids.end());
-  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
-  return ids;
-}
-
-ScanRings fitted_rings(const Cloud& points, const std::vector<int>& ring) {
-  ScanRings scan;
-  scan.ids = distinct_ids(ring);
-  lidar::RingAssignment dense;
-  dense.rings = static_cast<int>(scan.ids.size());
-  dense.points.assign(scan.ids.size(), 0);
-  dense.ring.reserve(ring.size());
-  for (const int id : ring) {
-    const auto k = std::lower_bound(scan.ids.begin(), scan.ids.end(), id) - scan.ids.begin();
-    dense.ring.push_back(static_cast<int>(k));
-    ++dense.points[static_cast<std::size_t>(k)];
-  }
-  scan.fit = lidar::fit_rings(points, dense);
-  scan.index = std::move(dense.ring);
-  return scan;
-}
-
 /// s_b per entry of scan.ids; needs two rings.
-std::vector<double> spacing_of(const ScanRings& scan, const char* fn) {
+std::vector<double> spacing_of(const lidar::FittedRingIds& scan, const char* fn) {
   detail::require(scan.ids.size() >= 2, fn,
                   fmt::format("needs at least 2 distinct rings for a beam spacing, got {}", scan.ids.size()));
   std::vector<double> elevation;
-  for (const auto& f : scan.fit) elevation.push_back(f.elevation_rad);
+  for (const auto& f : scan.fits) elevation.push_back(f.elevation_rad);
   return local_beam_spacing(elevation);
 }
 
@@ -79,11 +48,11 @@ Eigen::RowVector3f moved_in_elevation(const Cloud& points, Eigen::Index i, doubl
 
 /// Every row moved by delta_of(i) about its ring's origin; rows with delta 0 are copied.
 template <class DeltaOfRow>
-CorruptedScan moved_scan(const Cloud& points, const std::vector<int>& ring, const ScanRings& scan, DeltaOfRow delta_of) {
+CorruptedScan moved_scan(const Cloud& points, const std::vector<int>& ring, const lidar::FittedRingIds& scan, DeltaOfRow delta_of) {
   CorruptedScan out{points, ring};
   for (Eigen::Index i = 0; i < points.rows(); ++i) {
     const double delta = delta_of(i);
-    if (delta != 0.0) out.points.row(i) = moved_in_elevation(points, i, scan.fit[scan.index[i]].offset_m, delta);
+    if (delta != 0.0) out.points.row(i) = moved_in_elevation(points, i, scan.fits[scan.index[i]].offset_m, delta);
   }
   return out;
 }
@@ -116,7 +85,7 @@ CorruptedScan elevation_jitter(const Cloud& points, const std::vector<int>& ring
   constexpr const char* fn = "pcdist::perturb::elevation_jitter";
   require_scan(points, ring, fn);
   require_fraction(fraction, fn);
-  const ScanRings scan = fitted_rings(points, ring);
+  const auto scan = lidar::fit_ring_ids(points, ring, lidar::RingNumbering::present_ids);
   const std::vector<double> spacing = spacing_of(scan, fn);
   Rng rng(seed);
   return moved_scan(points, ring, scan, [&](Eigen::Index i) { return fraction * spacing[scan.index[i]] * rng.normal(); });
@@ -125,7 +94,7 @@ CorruptedScan elevation_jitter(const Cloud& points, const std::vector<int>& ring
 CorruptedScan spread_between_lines(const Cloud& points, const std::vector<int>& ring, std::uint64_t seed) {
   constexpr const char* fn = "pcdist::perturb::spread_between_lines";
   require_scan(points, ring, fn);
-  const ScanRings scan = fitted_rings(points, ring);
+  const auto scan = lidar::fit_ring_ids(points, ring, lidar::RingNumbering::present_ids);
   const std::vector<double> spacing = spacing_of(scan, fn);
   Rng rng(seed);
   return moved_scan(points, ring, scan, [&](Eigen::Index i) { return spacing[scan.index[i]] * (rng.uniform() - 0.5); });
@@ -134,12 +103,12 @@ CorruptedScan spread_between_lines(const Cloud& points, const std::vector<int>& 
 int median_elevation_ring(const Cloud& points, const std::vector<int>& ring) {
   constexpr const char* fn = "pcdist::perturb::median_elevation_ring";
   require_scan(points, ring, fn);
-  const ScanRings scan = fitted_rings(points, ring);
+  const auto scan = lidar::fit_ring_ids(points, ring, lidar::RingNumbering::present_ids);
   std::vector<std::size_t> order(scan.ids.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
   // ids ascending already, so a stable sort breaks elevation ties by id
   std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return scan.fit[a].elevation_rad < scan.fit[b].elevation_rad; });
+                   [&](std::size_t a, std::size_t b) { return scan.fits[a].elevation_rad < scan.fits[b].elevation_rad; });
   return scan.ids[order[(order.size() - 1) / 2]];
 }
 
@@ -166,7 +135,7 @@ CorruptedScan shift_rings(const Cloud& points, const std::vector<int>& ring, con
   require_scan(points, ring, fn);
   require_fraction(fraction, fn);
   detail::require(static_cast<bool>(shifted), fn, "needs a ring predicate (got an empty std::function)");
-  const ScanRings scan = fitted_rings(points, ring);
+  const auto scan = lidar::fit_ring_ids(points, ring, lidar::RingNumbering::present_ids);
   const std::vector<double> spacing = spacing_of(scan, fn);
   std::vector<double> delta(scan.ids.size(), 0.0);
   for (std::size_t k = 0; k < scan.ids.size(); ++k)
