@@ -1,33 +1,28 @@
 // `pcdist evaluate PRED GT [--low LOW]` and `pcdist evaluate --pred-dir P --gt-dir G [--low-dir L]`: an upsampled
-// scan (or a data set of them) scored against the ground truth with the metrics of pcdist::evaluate
-// (evaluate/include/pcdist/evaluate/scan_evaluation.hpp), whole scans or the patch protocol, with 95 % bootstrap
-// intervals over scans.
+// scan (or a data set of them) scored against the ground truth by pcdist::evaluate (scan_evaluation.hpp,
+// dataset_evaluation.hpp), whole scans or the patch protocol, with 95 % bootstrap intervals over scans.
 
 #include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <map>
 #include <memory>
 #include <optional>
 #include <sstream>
+#include <utility>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "pcdist/evaluate/dataset_summary.hpp"
-#include "pcdist/evaluate/patch_regions.hpp"
-#include "pcdist/evaluate/scan_evaluation.hpp"
-#include "pcdist/lidar/point_file.hpp"
-#include "pcdist/lidar/rings.hpp"
-#include "evaluate_report.hpp"
 #include "output_text.hpp"
+#include "pcdist/evaluate/dataset_evaluation.hpp"
+#include "pcdist/evaluate/dataset_report.hpp"
+#include "pcdist/evaluate/dataset_summary.hpp"
+#include "pcdist/lidar/rings.hpp"
 #include "pcdist/provenance.hpp"
-#include "result_journal.hpp"
-#include "shard.hpp"
+#include "shard_flag.hpp"
 #include "usage_error.hpp"
 
 namespace pcdist::cli {
@@ -94,97 +89,36 @@ evaluate::EvaluationOptions evaluation_options(const EvaluateArgs& a) {
   return o;
 }
 
-struct ScanFiles {
-  std::string name, prediction, truth, low;  // low may be empty
-};
-
-/// One scan pair: whole-scan scores, or the mean over its patches (with the patches listed).
-json evaluate_files(const ScanFiles& f, const EvaluateArgs& a, const evaluate::EvaluationOptions& o) {
-  const auto prediction = lidar::read_cloud(f.prediction);
-  const auto truth_file = lidar::read_point_file(f.truth);
-  const auto truth_ring = lidar::assign_rings(truth_file, lidar::parse_ring_source(a.rings)).ring;
-  const auto split = f.low.empty()
-                         ? evaluate::split_by_parity(truth_ring, lidar::parse_keep_rings(a.keep))
-                         : evaluate::split_by_low(truth_file.points, truth_ring, lidar::read_cloud(f.low));
-  json result;
-  if (a.patches == 0) {
-    result = evaluate::to_json(evaluate::evaluate_scan(prediction, truth_file.points, truth_ring, split, o));
-  } else {
-    const double margin = a.margin ? *a.margin : *std::max_element(o.taus.begin(), o.taus.end());
-    const auto regions = evaluate::patch_regions(prediction, truth_file.points, split, a.patches, a.patch_points, margin, a.seed);
-    std::vector<json> per_patch;
-    for (const auto& r : regions) {
-      auto j = evaluate::to_json(evaluate::evaluate_scan(prediction, truth_file.points, truth_ring, split, o,
-                                                         {&r.prediction_scored, &r.truth_scored}));
-      j["centre"] = {r.centre.x(), r.centre.y(), r.centre.z()};
-      j["radius_m"] = r.radius_m;
-      per_patch.push_back(std::move(j));
-    }
-    const auto summary = evaluate::summarize_scans(per_patch, a.bootstrap, a.seed);
-    result = summary.mean;
-    result["patches"] = per_patch;
-    result["patches_ci95"] = summary.ci95;
-  }
-  result["name"] = f.name;
-  result["files"] = {{"prediction", f.prediction}, {"truth", f.truth}, {"low", f.low.empty() ? json(nullptr) : json(f.low)}};
-  result["points_in_files"] = {{"prediction", prediction.rows()}, {"truth", truth_file.points.rows()}};
-  result["ring_split"] = split.method;
-  return result;
+/// The data-set options of the flags (checked by evaluation_options).
+evaluate::DatasetOptions dataset_options(const EvaluateArgs& a) {
+  evaluate::DatasetOptions o;
+  o.scoring = evaluation_options(a);
+  o.rings = a.rings;
+  o.keep = a.keep;
+  o.patches = a.patches;
+  o.patch_points = a.patch_points;
+  o.margin_m = a.margin;
+  o.bootstrap = a.bootstrap;
+  return o;
 }
 
-bool is_point_file(const fs::path& p) {
-  try {
-    (void)lidar::format_from_path(p);
-    return true;
-  } catch (const std::invalid_argument&) {
-    return false;
-  }
-}
-
-/// stem -> path of the point files of a folder. @throws UsageError for a missing folder or two files of one stem.
-std::map<std::string, std::string> point_files_by_stem(const std::string& dir, const char* option) {
+/// The folders' scans; a folder error names its flag.
+std::vector<evaluate::ScanFiles> dataset_files(const EvaluateArgs& a) {
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) throw UsageError(fmt::format("{} {}: not a folder", option, dir));
-  std::map<std::string, std::string> out;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    if (!e.is_regular_file() || !is_point_file(e.path())) continue;
-    const auto stem = e.path().stem().string();
-    if (out.contains(stem))
-      throw UsageError(fmt::format("{} {}: two point files named {} ({} and {})", option, dir, stem, out[stem], e.path().string()));
-    out[stem] = e.path().string();
-  }
-  return out;
+  for (const auto& [dir, option] : {std::pair{a.prediction_dir, "--pred-dir"}, {a.truth_dir, "--gt-dir"}, {a.low_dir, "--low-dir"}})
+    if (!dir.empty() && !fs::is_directory(dir, ec)) throw UsageError(fmt::format("{} {}: not a folder", option, dir));
+  const auto files = evaluate::pair_dataset_files(a.prediction_dir, a.truth_dir, a.low_dir);
+  if (files.unpaired_truths > 0)
+    fmt::print(stderr, "evaluate: {} of {} ground-truth files in {} have no prediction and are not scored\n", files.unpaired_truths,
+               files.unpaired_truths + files.scans.size(), a.truth_dir);
+  return files.scans;
 }
 
-std::vector<ScanFiles> pair_files(const EvaluateArgs& a) {
-  const auto predictions = point_files_by_stem(a.prediction_dir, "--pred-dir");
-  const auto truths = point_files_by_stem(a.truth_dir, "--gt-dir");
-  const auto lows = a.low_dir.empty() ? std::map<std::string, std::string>{} : point_files_by_stem(a.low_dir, "--low-dir");
-  if (predictions.empty()) throw UsageError(fmt::format("--pred-dir {}: no point files", a.prediction_dir));
-  std::vector<ScanFiles> pairs;
-  for (const auto& [stem, path] : predictions) {
-    const auto t = truths.find(stem);
-    if (t == truths.end()) throw UsageError(fmt::format("--gt-dir {}: no ground truth named {} for {}", a.truth_dir, stem, path));
-    ScanFiles f{stem, path, t->second, ""};
-    if (!a.low_dir.empty()) {
-      const auto l = lows.find(stem);
-      if (l == lows.end()) throw UsageError(fmt::format("--low-dir {}: no low-resolution scan named {} for {}", a.low_dir, stem, path));
-      f.low = l->second;
-    }
-    pairs.push_back(std::move(f));
-  }
-  if (truths.size() > pairs.size())
-    fmt::print(stderr, "evaluate: {} of {} ground-truth files in {} have no prediction and are not scored\n",
-               truths.size() - pairs.size(), truths.size(), a.truth_dir);
-  return pairs;
-}
-
-/// Everything besides the data set's files and the shard that decides a scan's scores (the journal's header).
-json scoring_settings(const EvaluateArgs& a) {
-  return {{"keep", a.keep},       {"rings", a.rings},       {"tau", a.tau},
-          {"voxel", a.voxel},     {"patches", a.patches},   {"patch_points", a.patch_points},
-          {"margin", a.margin ? json(*a.margin) : json(nullptr)},
-          {"emd_points", a.emd_points}, {"projections", a.projections}, {"seed", a.seed}};
+/// "evaluate: [k/n] NAME: F@tau F, dropped R@tau R" for the first tau.
+std::string progress_line(std::size_t done, std::size_t total, const std::string& name, const json& scan, double tau) {
+  const std::string key = evaluate::tau_key(tau);
+  return fmt::format("evaluate: [{}/{}] {}: F@{} {}, dropped R@{} {}", done, total, name, tau, evaluate::table_number(scan["fscore"][key]["f"]),
+                     tau, evaluate::table_number(scan["dropped_rings"]["recall"][key]));
 }
 
 void run(const EvaluateArgs& a, bool format_given) {
@@ -197,89 +131,59 @@ void run(const EvaluateArgs& a, bool format_given) {
     if (!a.low_dir.empty()) throw UsageError("--low-dir needs --pred-dir/--gt-dir; for one pair use --low");
     if (!a.shard.empty()) throw UsageError("--shard needs a data set (--pred-dir/--gt-dir)");
   }
-  const std::optional<Shard> shard = a.shard.empty() ? std::nullopt : std::optional(parse_shard(a.shard));
+  const std::optional<evaluate::Shard> shard = a.shard.empty() ? std::nullopt : std::optional(parse_shard_flag(a.shard));
   if (shard && format_given && a.format != "json")
     throw UsageError(fmt::format("--shard writes the shard JSON that pcdist merge reads; --format {} does not apply", a.format));
   (void)lidar::parse_ring_source(a.rings);
-  const auto options = evaluation_options(a);
-  const auto all_files = dataset ? pair_files(a) : std::vector<ScanFiles>{{fs::path(a.prediction).stem().string(), a.prediction, a.truth, a.low}};
-  std::vector<ScanFiles> files;
-  for (std::size_t k = 0; k < all_files.size(); ++k)
-    if (!shard || shard->owns(k)) files.push_back(all_files[k]);
-  const std::string masking =
-      a.patches == 0 ? std::string("nothing: whole scans")
-                     : fmt::format("patch protocol: {} patches per scan of {} ground-truth points around seeded kept-ring "
-                                   "centres; scored: points closer than R - {} m to the centre (R = patch radius), "
-                                   "neighbours searched among all points",
-                                   a.patches, a.patch_points,
-                                   a.margin ? *a.margin : *std::max_element(options.taus.begin(), options.taus.end()));
-  const std::string split_method =
-      a.low.empty() && a.low_dir.empty()
-          ? fmt::format("ring-id parity: the {} ring ids of the ground truth are kept (as pcdist decimate --keep {})", a.keep, a.keep)
-          : "from the low-resolution input: a ground-truth ring is kept when at least half its points are in the input";
-  const json conventions = evaluate::conventions(options, split_method, masking);
-  const json header = dataset_header(a.label.empty() ? fs::path(a.prediction_dir).filename().string() : a.label,
-                                     a.prediction_dir, a.truth_dir, a.low_dir, a.bootstrap, a.seed, conventions);
+  const evaluate::DatasetOptions options = dataset_options(a);
+  const double first_tau = options.scoring.taus.front();
+  const json conventions = evaluate::dataset_conventions(options, !a.low.empty() || !a.low_dir.empty());
 
-  // a data set written to --out is resumable: finished scans are journalled in OUT.partial
-  std::optional<ResultJournal> journal;
-  if (dataset && !a.out.empty()) {
-    std::vector<std::string> names;
-    for (const auto& f : files) names.push_back(f.name + " " + f.prediction + " " + f.truth + " " + f.low);
-    journal.emplace(a.out, json{{"header", header},
-                                {"settings", scoring_settings(a)},
-                                {"shard", shard ? shard->to_json() : json(nullptr)},
-                                {"scans", names}});
-    if (!journal->finished().empty())
-      fmt::print(stderr, "evaluate: resuming {}: {} of {} scans already scored\n", journal->path(), journal->finished().size(), files.size());
-  }
-  const bool tty = ::isatty(fileno(stderr)) != 0;
-  std::vector<json> scans;
-  for (std::size_t k = 0; k < files.size(); ++k) {
-    if (journal && journal->finished().contains(files[k].name)) {
-      scans.push_back(journal->finished().at(files[k].name));
-      continue;
-    }
-    scans.push_back(evaluate_files(files[k], a, options));
-    if (journal) journal->append(scans.back());
-    if (dataset) {
-      const auto& s = scans.back();
-      const std::string line = fmt::format("evaluate: [{}/{}] {}: F@{} {}, dropped R@{} {}", k + 1, files.size(), files[k].name,
-                                           options.taus.front(), table_number(s["fscore"][evaluate::tau_key(options.taus.front())]["f"]),
-                                           options.taus.front(), table_number(s["dropped_rings"]["recall"][evaluate::tau_key(options.taus.front())]));
-      if (tty) fmt::print(stderr, "\r\033[K{}", line);
-      else fmt::print(stderr, "{}\n", line);
-    }
-  }
-  if (dataset && tty) fmt::print(stderr, "\n");
-
-  json out;
-  if (shard) {
-    out = {{"kind", kEvaluateShardKind},
-           {"shard", shard->to_json()},
-           {"data_set_scans", all_files.size()},
-           {"header", header},
-           {"settings", scoring_settings(a)},
-           {"scans", scans}};
-  } else if (dataset) {
-    out = dataset_report(header, scans);
-  } else {
-    out = scans.front();
+  if (!dataset) {
+    const evaluate::ScanFiles files{fs::path(a.prediction).stem().string(), a.prediction, a.truth, a.low};
+    json out = evaluate::evaluate_scan_files(files, options);
     if (!a.label.empty()) out["method"] = a.label;
     out["conventions"] = conventions;
+    out["provenance"] = provenance(a.seed);
+    if (a.format == "json") {
+      write_output(a.out, out.dump(2) + "\n");
+    } else if (a.patches > 0) {
+      std::vector<json> patches = out["patches"].get<std::vector<json>>();
+      for (std::size_t i = 0; i < patches.size(); ++i) patches[i]["name"] = fmt::format("patch {}", i);
+      write_output(a.out, evaluate::evaluation_table(patches, evaluate::DatasetSummary{out, out["patches_ci95"]}, options.scoring.taus));
+    } else {
+      write_output(a.out, evaluate::evaluation_table(std::vector<json>(1, out), std::nullopt, options.scoring.taus));
+    }
+    return;
   }
+
+  evaluate::DatasetRun dataset_run;
+  dataset_run.scans = dataset_files(a);
+  dataset_run.options = options;
+  dataset_run.shard = shard;
+  dataset_run.header = evaluate::dataset_header(a.label.empty() ? fs::path(a.prediction_dir).filename().string() : a.label, a.prediction_dir,
+                                        a.truth_dir, a.low_dir, a.bootstrap, a.seed, conventions);
+
+  // a data set written to --out is resumable: finished scans are journalled in OUT.partial
+  std::optional<evaluate::ResultJournal> journal;
+  if (!a.out.empty()) {
+    journal.emplace(a.out, evaluate::journal_header(dataset_run));
+    if (!journal->finished().empty())
+      fmt::print(stderr, "evaluate: resuming {}: {} of {} scans already scored\n", journal->path(), journal->finished().size(),
+                 evaluate::shard_scans(dataset_run).size());
+  }
+  const bool tty = ::isatty(fileno(stderr)) != 0;
+  const auto print_progress = [&](std::size_t done, std::size_t total, const evaluate::ScanFiles& f, const json& scan) {
+    const std::string line = progress_line(done, total, f.name, scan, first_tau);
+    if (tty) fmt::print(stderr, "\r\033[K{}", line);
+    else fmt::print(stderr, "{}\n", line);
+  };
+  const std::vector<json> scans = evaluate::evaluate_dataset_scans(dataset_run, journal ? &*journal : nullptr, print_progress);
+  if (tty) fmt::print(stderr, "\n");
+
+  json out = shard ? evaluate::shard_result(dataset_run, scans) : evaluate::dataset_report(dataset_run.header, scans);
   out["provenance"] = provenance(a.seed);
-  if (a.format == "json" || shard) {
-    write_output(a.out, out.dump(2) + "\n");
-  } else if (!dataset && a.patches > 0) {
-    std::vector<json> patches = out["patches"].get<std::vector<json>>();
-    for (std::size_t i = 0; i < patches.size(); ++i) patches[i]["name"] = fmt::format("patch {}", i);
-    write_output(a.out, evaluation_table(patches, evaluate::DatasetSummary{out, out["patches_ci95"]}, options.taus));
-  } else if (dataset) {
-    write_output(a.out, dataset_table(out));
-  } else {
-    write_output(a.out, evaluation_table(scans, std::nullopt, options.taus));
-  }
+  write_output(a.out, a.format == "json" || shard ? out.dump(2) + "\n" : evaluate::dataset_table(out));
   if (journal) journal->remove();
 }
 

@@ -20,7 +20,7 @@
 #include "pcdist/sensitivity/input.hpp"
 #include "pcdist/provenance.hpp"
 #include "pcdist/sensitivity/sweep.hpp"
-#include "shard.hpp"
+#include "shard_flag.hpp"
 #include "usage_error.hpp"
 
 namespace pcdist::cli {
@@ -84,7 +84,7 @@ sensitivity::SweepOptions sweep_options(const SensitivityArgs& a) {
   }
   sensitivity::set_sinkhorn_variant(o, sinkhorn_variant(a));  // its message maps to --sinkhorn (kSweepFlags)
   if (!a.shard.empty()) {
-    const Shard shard = parse_shard(a.shard);
+    const evaluate::Shard shard = parse_shard_flag(a.shard);
     o.shard_index = shard.index - 1;
     o.shard_count = shard.count;
   }
@@ -170,7 +170,7 @@ void run(const SensitivityArgs& a) {
   auto sweep = sensitivity::sweep_json(result, patch.points.rows(), context);
   if (options.shard_count > 1 || !a.shard.empty()) {
     sweep["kind"] = kSensitivityShardKind;
-    sweep["shard"] = Shard{options.shard_index + 1, options.shard_count}.to_json();
+    sweep["shard"] = evaluate::Shard{options.shard_index + 1, options.shard_count}.to_json();
   }
   sweep["provenance"] = provenance(a.seed);
   json_out << sweep.dump(2) << '\n';

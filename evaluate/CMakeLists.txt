@@ -1,5 +1,6 @@
 # pcdist::evaluate — scoring an upsampled scan against its ground truth (F-score, ring recall, range image,
-# voxels, bootstrap intervals). Torch-free: `pcdist evaluate` scores files written by any method.
+# voxels, bootstrap intervals), and data sets of them (paired files, resume journal, shards and their merge).
+# Torch-free: `pcdist evaluate` and `pcdist merge` score files written by any method.
 file(GLOB PCDIST_EVALUATE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(pcdist_evaluate ${PCDIST_EVALUATE_SOURCES})
 add_library(pcdist::evaluate ALIAS pcdist_evaluate)

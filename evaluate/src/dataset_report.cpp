@@ -1,10 +1,10 @@
-#include "evaluate_report.hpp"
+#include "pcdist/evaluate/dataset_report.hpp"
 
 #include <fmt/format.h>
 
 #include "pcdist/evaluate/scan_evaluation.hpp"
 
-namespace pcdist::cli {
+namespace pcdist::evaluate {
 namespace {
 
 using nlohmann::json;
@@ -14,11 +14,11 @@ using Columns = std::vector<std::pair<std::string, json::json_pointer>>;
 Columns table_columns(const std::vector<double>& taus) {
   Columns c = {{"CD (m^2)", json::json_pointer("/cd")}, {"HD (m)", json::json_pointer("/hd")},
                {"EMD (m)", json::json_pointer("/emd")}, {"SWD (m)", json::json_pointer("/swd")}};
-  for (double t : taus) c.emplace_back(fmt::format("F@{}", t), json::json_pointer("/fscore/" + evaluate::tau_key(t) + "/f"));
+  for (double t : taus) c.emplace_back(fmt::format("F@{}", t), json::json_pointer("/fscore/" + tau_key(t) + "/f"));
   for (double t : taus)
-    c.emplace_back(fmt::format("dropped R@{}", t), json::json_pointer("/dropped_rings/recall/" + evaluate::tau_key(t)));
+    c.emplace_back(fmt::format("dropped R@{}", t), json::json_pointer("/dropped_rings/recall/" + tau_key(t)));
   for (double t : taus)
-    c.emplace_back(fmt::format("kept R@{}", t), json::json_pointer("/kept_rings/recall/" + evaluate::tau_key(t)));
+    c.emplace_back(fmt::format("kept R@{}", t), json::json_pointer("/kept_rings/recall/" + tau_key(t)));
   c.emplace_back("range MAE (m)", json::json_pointer("/range_mae"));
   c.emplace_back("voxel IoU", json::json_pointer("/voxel/iou"));
   c.emplace_back("balance kept", json::json_pointer("/ring_balance/kept"));
@@ -66,7 +66,7 @@ json dataset_header(const std::string& method, const std::string& prediction_dir
 json dataset_report(const json& header, const std::vector<json>& scans) {
   const int bootstrap = header.at("bootstrap").get<int>();
   const auto seed = header.at("seed").get<std::uint64_t>();
-  const auto summary = evaluate::summarize_scans(scans, bootstrap, seed);
+  const auto summary = summarize_scans(scans, bootstrap, seed);
   return {{"method", header.at("method")},
           {"prediction_dir", header.at("prediction_dir")},
           {"truth_dir", header.at("truth_dir")},
@@ -79,7 +79,7 @@ json dataset_report(const json& header, const std::vector<json>& scans) {
           {"conventions", header.at("conventions")}};
 }
 
-std::string evaluation_table(const std::vector<json>& rows, const std::optional<evaluate::DatasetSummary>& summary,
+std::string evaluation_table(const std::vector<json>& rows, const std::optional<DatasetSummary>& summary,
                              const std::vector<double>& taus) {
   const auto cols = table_columns(taus);
   std::string out = "| scan |";
@@ -97,8 +97,8 @@ std::string evaluation_table(const std::vector<json>& rows, const std::optional<
 
 std::string dataset_table(const json& report) {
   return evaluation_table(report.at("scans").get<std::vector<json>>(),
-                          evaluate::DatasetSummary{report.at("mean"), report.at("ci95")},
+                          DatasetSummary{report.at("mean"), report.at("ci95")},
                           report.at("conventions").at("tau_m").get<std::vector<double>>());
 }
 
-}  // namespace pcdist::cli
+}  // namespace pcdist::evaluate

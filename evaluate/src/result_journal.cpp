@@ -1,16 +1,17 @@
-#include "result_journal.hpp"
+#include "pcdist/evaluate/result_journal.hpp"
 
 #include <filesystem>
+#include <stdexcept>
 #include <vector>
 
 #include <fmt/format.h>
 
-#include "usage_error.hpp"
-
-namespace pcdist::cli {
+namespace pcdist::evaluate {
 namespace {
 
 using nlohmann::json;
+
+constexpr const char* kClass = "pcdist::evaluate::ResultJournal";
 
 /// The top-level keys in which two headers differ, for the message.
 std::vector<std::string> differing_keys(const json& a, const json& b) {
@@ -32,8 +33,8 @@ ResultJournal::ResultJournal(const std::string& out, const json& header) : path_
     const json earlier = json::parse(line, nullptr, /*allow_exceptions=*/false);
     if (earlier.is_discarded() || earlier != header) {
       const auto keys = earlier.is_discarded() ? std::vector<std::string>{"(unreadable header)"} : differing_keys(earlier, header);
-      throw UsageError(fmt::format("{}: an unfinished run with other settings (differs in: {}); delete it to start over, or "
-                                   "choose another --out", path_, fmt::join(keys, ", ")));
+      throw std::runtime_error(fmt::format("{}: {}: an unfinished run with other settings (differs in: {}); delete it to "
+                                           "start over, or write the output elsewhere", kClass, path_, fmt::join(keys, ", ")));
     }
     while (std::getline(in, line)) {
       json item = json::parse(line, nullptr, false);
@@ -46,17 +47,17 @@ ResultJournal::ResultJournal(const std::string& out, const json& header) : path_
   }
   // rewrite: the header, then the complete items only, so that new lines follow a clean end
   file_.open(path_, std::ios::trunc);
-  if (!file_) throw UsageError(fmt::format("{}: cannot open for writing (the resume journal of --out)", path_));
+  if (!file_) throw std::runtime_error(fmt::format("{}: {}: cannot open for writing (the resume journal of {})", kClass, path_, out));
   file_ << header.dump() << '\n';
   for (const auto& l : kept_lines) file_ << l << '\n';
   file_.flush();
-  if (!file_) throw UsageError(fmt::format("{}: write failed", path_));
+  if (!file_) throw std::runtime_error(fmt::format("{}: {}: write failed", kClass, path_));
 }
 
 void ResultJournal::append(const json& item) {
   file_ << item.dump() << '\n';
   file_.flush();
-  if (!file_) throw std::runtime_error(fmt::format("{}: write failed", path_));
+  if (!file_) throw std::runtime_error(fmt::format("{}: {}: write failed", kClass, path_));
 }
 
 void ResultJournal::remove() {
@@ -65,4 +66,4 @@ void ResultJournal::remove() {
   std::filesystem::remove(path_, ec);
 }
 
-}  // namespace pcdist::cli
+}  // namespace pcdist::evaluate

@@ -1,6 +1,7 @@
 #pragma once
-// Resumable long runs: the finished items of a run are journalled next to its output file, so a run
-// that is killed (a time limit, a pre-empted node) and started again recomputes only what is missing.
+/// @file result_journal.hpp
+/// Resumable long runs: the finished items of a run are journalled next to its output file, so a run
+/// that is killed (a time limit, a pre-empted node) and started again recomputes only what is missing.
 
 #include <fstream>
 #include <map>
@@ -8,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace pcdist::cli {
+namespace pcdist::evaluate {
 
 /// OUT.partial, JSON lines: the first line is the run's header (everything that decides the results:
 /// options, inputs, shard), each further line one finished item, an object with a string "name".
@@ -16,7 +17,8 @@ class ResultJournal {
  public:
   /// Opens the journal of `out`, loading the items of an earlier run with an identical header (a torn
   /// last line, from a run killed while writing it, is dropped), or starts a new one.
-  /// @throws UsageError naming the journal when it holds a run with another header, or cannot be written
+  /// @throws std::runtime_error "pcdist::evaluate::ResultJournal: OUT.partial: ..." when the journal holds a run
+  ///   with another header (naming the keys that differ) or cannot be written
   ResultJournal(const std::string& out, const nlohmann::json& header);
 
   /// The items loaded from an earlier run, by name.
@@ -35,4 +37,4 @@ class ResultJournal {
   std::map<std::string, nlohmann::json> finished_;
 };
 
-}  // namespace pcdist::cli
+}  // namespace pcdist::evaluate

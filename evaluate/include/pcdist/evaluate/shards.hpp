@@ -1,14 +1,20 @@
 #pragma once
-// `--shard I/N`: one of N deterministic parts of a job (data-set scans by file name, sweep jobs by index),
-// for GNU parallel or a Slurm job array; `pcdist merge` puts the parts back together.
+/// @file shards.hpp
+/// A data-set evaluation in N deterministic parts (shards), for GNU parallel or a Slurm job array, and
+/// the parts put back together into exactly the result of the whole run.
+///
+/// A shard JSON: {"kind": kEvaluateShardKind, "shard": {"index", "count"}, "data_set_scans": the data
+/// set's scan count, "header": dataset_header, "settings": scoring_settings, "scans": the shard's scans}.
 
 #include <cstddef>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
-namespace pcdist::cli {
+namespace pcdist::evaluate {
 
+/// Shard I of N of a sorted work list.
 struct Shard {
   int index = 1;  ///< I, 1-based (GNU parallel's {#}, a Slurm array task id from 1)
   int count = 1;  ///< N >= 1
@@ -21,11 +27,34 @@ struct Shard {
   [[nodiscard]] nlohmann::json to_json() const { return {{"index", index}, {"count", count}}; }
 };
 
-/// The "kind" of the shard JSON that `pcdist evaluate --shard I/N` and `pcdist sensitivity --shard I/N` write.
+/// @throws std::invalid_argument "pcdist::evaluate::validate_shard: ..." unless 1 <= index <= count.
+void validate_shard(const Shard& shard);
+
+/// The "kind" of a data-set evaluation's shard JSON.
 inline constexpr const char* kEvaluateShardKind = "pcdist evaluate shard";
-inline constexpr const char* kSensitivityShardKind = "pcdist sensitivity shard";
 
-/// "I/N" with 1 <= I <= N. @throws UsageError "--shard: ..." naming the text and the expected form.
-Shard parse_shard(const std::string& text);
+/// Checks the keys every shard JSON has: a string "kind" and "shard", an object with integers "index" and "count".
+/// @param name the shard's name in messages (its file)
+/// @throws std::invalid_argument "NAME: a shard needs \"KEY\" (...)" naming the first key missing or of the wrong type
+void check_shard_keys(const nlohmann::json& shard, const std::string& name);
 
-}  // namespace pcdist::cli
+/// check_shard_keys and the keys merge_evaluation_shards reads: "header" (an object with an unsigned
+/// "seed", "bootstrap", "method", "prediction_dir", "truth_dir", "low_dir", "conventions"), "settings",
+/// "data_set_scans" (unsigned), "scans" (an array of objects with a string "name").
+/// @throws std::invalid_argument "NAME: a shard needs \"KEY\" (...)" naming the first key missing or of the wrong type
+void check_evaluation_shard_keys(const nlohmann::json& shard, const std::string& name);
+
+/// Checks that `shards` (each passed by check_shard_keys) are of one "kind" and are the N parts of a
+/// run, each once. @param names one per shard, for the messages
+/// @throws std::invalid_argument naming the shard at fault ("given twice", "missing shard(s) 2, 3 of 4", ...)
+void check_shard_partition(const std::vector<nlohmann::json>& shards, const std::vector<std::string>& names);
+
+/// The evaluation of a data set from all its shards: dataset_report of the scans of every shard, by
+/// name — exactly the unsharded run's report (the mean and the interval are recomputed over all scans).
+/// No provenance. Checks the keys (check_evaluation_shard_keys), the kind and the partition first.
+/// @param names one per shard, for the messages
+/// @throws std::invalid_argument "pcdist::evaluate::merge_evaluation_shards: ..." for shards of different
+///   runs (header, settings or data set differ), a scan in two shards, or fewer scans than the data set has
+nlohmann::json merge_evaluation_shards(const std::vector<nlohmann::json>& shards, const std::vector<std::string>& names);
+
+}  // namespace pcdist::evaluate
