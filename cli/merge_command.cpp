@@ -82,7 +82,7 @@ std::string merged_text(const std::vector<json>& shards, const MergeArgs& a, boo
     } catch (const std::invalid_argument& e) {
       throw UsageError(e.what());
     }
-    sweep["provenance"] = provenance(sweep["params"]["seed"].get<std::uint64_t>());
+    sweep["provenance"] = provenance(sweep.at("params").at("seed").get<std::uint64_t>());
     std::ostringstream csv;
     if (a.format == "csv") sensitivity::write_sweep_csv(sweep, csv);
     text = a.format == "json" ? sweep.dump(2) + "\n" : csv.str();

@@ -203,6 +203,9 @@ TEST_F(ShardMerge, BadShardsExitTwoWithOneLine) {
   expect_bad(edited("noindex.json", [](json& j) { j["shard"]["index"] = "2"; }), "noindex.json: a shard needs \"index\"");
   expect_bad(edited("noscans.json", [](json& j) { j.erase("scans"); }), "noscans.json: a shard needs \"scans\"");
   expect_bad(edited("noname.json", [](json& j) { j["scans"][0].erase("name"); }), "noname.json: a shard needs \"name\"");
+  // a key only the report reads (the bootstrap of the interval): still exit 2, naming the key
+  expect_bad(edited("nobootstrap.json", [](json& j) { j["header"].erase("bootstrap"); }),
+             "nobootstrap.json: a shard needs \"bootstrap\"");
   {  // a whole one-shard run whose header holds a value of the wrong type
     json j = json::parse(slurp(s2));
     j["shard"] = {{"index", 1}, {"count", 1}};
@@ -241,6 +244,13 @@ TEST_F(ShardMerge, SensitivityShardsMergeIntoTheUnshardedSweep) {
   expect_bad("merge '" + dir->file("sweep1.json") + "' '" + dir->file("sweep_other.json") + "'", "not shards of one sweep");
   expect_bad("merge '" + dir->file("sweep1.json") + "'", "missing shard(s) 2 of 2");
   expect_bad("merge" + shards + " --format table", "--format table does not apply to pcdist sensitivity shards");
+  // both shards without the sweep's seed (of the provenance): exit 2, naming the key
+  for (int i = 1; i <= 2; ++i) {
+    json j = json::parse(slurp(dir->file("sweep" + std::to_string(i) + ".json")));
+    j["params"].erase("seed");
+    std::ofstream(dir->file("sweep_noseed" + std::to_string(i) + ".json")) << j.dump();
+  }
+  expect_bad("merge '" + dir->file("sweep_noseed1.json") + "' '" + dir->file("sweep_noseed2.json") + "'", "'seed'");
   run_ok("evaluate " + data + " --shard 2/2 --out '" + dir->file("eval2.json") + "'");
   expect_bad("merge '" + dir->file("sweep1.json") + "' '" + dir->file("eval2.json") + "'", "a pcdist evaluate shard");
 }
