@@ -1,4 +1,4 @@
-#include "shard.hpp"
+#include "shard_flag.hpp"
 
 #include <charconv>
 
@@ -17,9 +17,9 @@ bool parse_int(const std::string& text, int& value) {
 
 }  // namespace
 
-Shard parse_shard(const std::string& text) {
+evaluate::Shard parse_shard_flag(const std::string& text) {
   const auto slash = text.find('/');
-  Shard s;
+  evaluate::Shard s;
   if (slash == std::string::npos || !parse_int(text.substr(0, slash), s.index) || !parse_int(text.substr(slash + 1), s.count) ||
       s.count < 1 || s.index < 1 || s.index > s.count) {
     throw UsageError(fmt::format("--shard: '{}' is not I/N with 1 <= I <= N (e.g. 2/8: the second of 8 shards)", text));
