@@ -65,7 +65,7 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 # LibTorch (Debian libtorch-dev) for the reference upsampler; its config lives under /usr/lib/<triplet>/cmake/Torch.
-# Optional: without it the upsampler, `pcdist upsample train|run|eval|bench|ablation` and their tests
+# Optional: without it the upsampler, `pcdist upsample train|run|export|eval|bench` and their tests
 # are not built (the default follows whether LibTorch is found on the first configure).
 if(NOT DEFINED PCDIST_WITH_TORCH)
   find_package(Torch QUIET)

@@ -1,6 +1,6 @@
 # The `pcdist` command: one file per subcommand, in pcdist_cli_commands; main.cpp is the entry point.
 # `pcdist` links no LibTorch. With LibTorch, `pcdist-upsample` (upsample_main.cpp, upsample_command.cpp)
-# is built beside it and serves `pcdist upsample train|run|export|eval|bench|ablation` (main.cpp runs it).
+# is built beside it and serves `pcdist upsample train|run|export|eval|bench` (main.cpp runs it).
 file(GLOB PCDIST_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(REMOVE_ITEM PCDIST_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/upsample_main.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/upsample_command.cpp)

@@ -18,13 +18,13 @@ void add_simulate_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_scanstats_command(CLI::App& app);
 void add_sensitivity_command(CLI::App& app);
-/// `upsample train|run|export|eval|bench|ablation` (LibTorch): only in pcdist-upsample (upsample_main.cpp).
+/// `upsample train|run|export|eval|bench` (LibTorch): only in pcdist-upsample (upsample_main.cpp).
 void add_upsample_command(CLI::App& app);
 /// The `upsample` subcommand's description and the subcommands add_upsample_command adds: `pcdist`
 /// (main.cpp) lists the one and recognises the others without linking them.
 inline constexpr const char* kUpsampleDescription = "Reference lidar upsampler (LibTorch): train, run, eval, bench";
-inline constexpr std::array<std::string_view, 6> kLearnedUpsampleSubcommands = {"train", "run",   "export",
-                                                                                 "eval",  "bench", "ablation"};
+inline constexpr std::array<std::string_view, 5> kLearnedUpsampleSubcommands = {"train", "run", "export", "eval",
+                                                                                 "bench"};
 /// Adds `baseline` to the `upsample` subcommand: call after add_upsample_command (or, in `pcdist`, after
 /// adding a bare `upsample`).
 void add_upsample_baseline_command(CLI::App& app);

@@ -1,4 +1,4 @@
-// pcdist-upsample — the LibTorch half of `pcdist upsample` (train, run, export, eval, bench, ablation; and
+// pcdist-upsample — the LibTorch half of `pcdist upsample` (train, run, export, eval, bench; and
 // baseline, so that its help lists every subcommand). `pcdist upsample ...` runs it in its own place with
 // the same arguments (main.cpp), so argv[1] is "upsample"; run by hand, `pcdist-upsample train ...` works
 // too. Exit codes as every pcdist command (app.hpp).

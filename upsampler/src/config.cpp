@@ -23,7 +23,7 @@ std::string parse_loss(std::string_view name) {
 UpsamplerConfig config_by_name(std::string_view name) {
   UpsamplerConfig c;
   if (name == "quick") {
-    // the defaults, with the epoch budget that keeps a whole cd/emd/swd `pcdist upsample ablation` well under
+    // the defaults, with the epoch budget that keeps training cd, emd and swd one after the other well under
     // 25 minutes on the project's 2-core machine (~4 s per epoch per loss, 30 steps of 8 patches)
     c.epochs = 40;
     return c;
