@@ -1,6 +1,6 @@
 # pcdist::upsampler — the reference lidar upsampler (LibTorch): network, losses over pcdist::metrics,
 # dataset, training, checkpoints, evaluation. Public headers that the CLI includes are torch-free
-# (config, dataset, training, evaluation, inference, fps, scanline_fidelity); only the sources and the
+# (config, dataset, runtime, training, evaluation, inference, fps, scanline_fidelity); only the sources and the
 # torch-facing headers (edge_conv, interpolation, network, losses, checkpoint) include <torch/torch.h>,
 # through one precompiled header.
 file(GLOB PCDIST_UPSAMPLER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)

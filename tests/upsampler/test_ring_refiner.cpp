@@ -12,6 +12,7 @@
 #include "pcdist/lidar/decimation.hpp"
 #include "pcdist/lidar/ring_upsampling.hpp"
 #include "pcdist/upsampler/ring_refiner.hpp"
+#include "pcdist/upsampler/runtime.hpp"
 #include "pcdist/upsampler/training.hpp"
 #include "support/run_cli.hpp"
 

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "pcdist/upsampler/checkpoint.hpp"
+#include "pcdist/upsampler/runtime.hpp"
 #include "pcdist/upsampler/training.hpp"
 #include "support/run_cli.hpp"
 

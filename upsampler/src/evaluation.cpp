@@ -15,7 +15,7 @@
 #include "pcdist/upsampler/input_normalizer.hpp"
 #include "pcdist/upsampler/losses.hpp"
 #include "pcdist/upsampler/network.hpp"
-#include "pcdist/upsampler/training.hpp"
+#include "pcdist/upsampler/runtime.hpp"
 
 namespace pcdist::upsampler {
 

@@ -18,7 +18,7 @@
 #include "pcdist/metrics/nearest_neighbors.hpp"
 #include "pcdist/provenance.hpp"
 #include "pcdist/upsampler/checkpoint.hpp"
-#include "pcdist/upsampler/training.hpp"
+#include "pcdist/upsampler/runtime.hpp"
 
 namespace pcdist::upsampler {
 namespace {

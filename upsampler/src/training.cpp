@@ -11,13 +11,9 @@
 #include <numeric>
 #include <random>
 #include <stdexcept>
-#include <thread>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
-#include <omp.h>
-
-#include "pcdist/build_info.hpp"
 #include "pcdist/provenance.hpp"
 #include "pcdist/evaluate/precision_recall.hpp"
 #include "pcdist/metrics_json/spec_json.hpp"
@@ -27,16 +23,9 @@
 #include "pcdist/upsampler/losses.hpp"
 #include "pcdist/upsampler/network.hpp"
 #include "pcdist/upsampler/objective.hpp"
+#include "pcdist/upsampler/runtime.hpp"
 
 namespace pcdist::upsampler {
-
-const char* code_revision() { return build_info::revision(); }
-
-void set_threads(int threads) {
-  const int n = threads > 0 ? threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  at::set_num_threads(n);
-  omp_set_num_threads(n);
-}
 
 namespace {
 

@@ -15,10 +15,6 @@
 
 namespace pcdist::upsampler {
 
-/// The git revision the library was built from: pcdist::build_info::revision() (`git describe --always
-/// --dirty`, refreshed at every build; "unknown" outside a checkout). Checkpoints record it.
-const char* code_revision();
-
 struct TrainOptions {
   UpsamplerConfig config = config_by_name("quick");
   std::string loss = "swd";  ///< a metric name (parse_loss)
@@ -66,8 +62,5 @@ struct TrainSummary {
 /// Deterministic per (seed, build, threads).
 /// @throws std::invalid_argument / std::runtime_error for bad options, data or a mismatching checkpoint.
 TrainSummary train_upsampler(const TrainOptions& options);
-
-/// Sets torch's intra-op threads (and OpenMP's) to `threads`, or to all cores for 0.
-void set_threads(int threads);
 
 }  // namespace pcdist::upsampler
