@@ -3,6 +3,7 @@
 // checkpoint round trips through load_model, and the ball query against brute force.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
 #include <torch/torch.h>
 
 #include "pcdist/upsampler/checkpoint.hpp"
@@ -50,6 +51,41 @@ TEST(Baselines, ShapesOfEveryModel) {
   EXPECT_THROW(make_model(interp), std::invalid_argument);
   EXPECT_THROW(make_model(smoke("punet"))->forward(torch::rand({1, 64, 6})), std::invalid_argument);
   EXPECT_THROW(make_model(smoke("fcae"))->forward(torch::rand({1, 64, 3})), std::invalid_argument);  // needs 2n points
+}
+
+// make_model builds exactly the configurations check_config accepts (and config_from_json reads back).
+TEST(Baselines, MakeModelRefusesWhatCheckConfigRefuses) {
+  std::vector<UpsamplerConfig> bad;
+  bad.push_back(smoke("pointnet++"));
+  for (const std::string m : {"punet", "3pu", "pugan", "fcae"}) {
+    auto interp = smoke(m);
+    interp.base = "interp";
+    bad.push_back(interp);
+    auto sensor = smoke(m);
+    sensor.sensor_features = true;
+    bad.push_back(sensor);
+  }
+  auto base = smoke("points");
+  base.base = "mean";
+  bad.push_back(base);
+  auto schedule = smoke("points");
+  schedule.lr_schedule = "step";
+  bad.push_back(schedule);
+  auto fraction = smoke("points");
+  fraction.lr_final_fraction = 0.0;
+  bad.push_back(fraction);
+  for (const auto& c : bad) {
+    EXPECT_THROW(check_config(c), std::invalid_argument) << to_json(c).dump();
+    EXPECT_THROW(make_model(c), std::invalid_argument) << to_json(c).dump();
+    EXPECT_THROW(config_from_json(to_json(c)), std::invalid_argument) << to_json(c).dump();
+  }
+  auto points = smoke("points");
+  points.base = "interp";
+  points.sensor_features = true;
+  for (const auto& c : {points, smoke("punet"), smoke("fcae")}) {
+    EXPECT_NO_THROW(check_config(c)) << to_json(c).dump();
+    EXPECT_NO_THROW((void)make_model(c)) << to_json(c).dump();
+  }
 }
 
 TEST(Baselines, ParameterCountsMatchTheLayerLists) {

@@ -108,7 +108,6 @@ double learning_rate_at(const UpsamplerConfig& c, std::int64_t step, std::int64_
   return low + (c.learning_rate - low) * 0.5 * (1.0 + std::cos(std::numbers::pi * t));
 }
 
-namespace {
 void check_config(const UpsamplerConfig& c) {
   const auto models = model_names();
   if (std::find(models.begin(), models.end(), c.model) == models.end())
@@ -122,7 +121,6 @@ void check_config(const UpsamplerConfig& c) {
   if (!(c.lr_final_fraction > 0.0 && c.lr_final_fraction <= 1.0))
     throw std::invalid_argument(fmt::format("upsampler config: lr_final_fraction must be in (0, 1], got {}", c.lr_final_fraction));
 }
-}  // namespace
 
 nlohmann::json to_json(const UpsamplerConfig& c) {
   return {{"name", c.name},

@@ -1,7 +1,8 @@
 #include "pcdist/upsampler/patch_model.hpp"
 
+#include <stdexcept>
+
 #include <fmt/format.h>
-#include <fmt/ranges.h>
 
 #include "pcdist/upsampler/fcae.hpp"
 #include "pcdist/upsampler/network.hpp"
@@ -12,14 +13,13 @@
 namespace pcdist::upsampler {
 
 PatchModelPtr make_model(const UpsamplerConfig& config) {
-  if (config.model != "points" && (config.base != "duplicate" || config.sensor_features))
-    throw std::invalid_argument(fmt::format("make_model: model {} sees xyz only (base duplicate, no sensor features)", config.model));
+  check_config(config);
   if (config.model == "points") return std::make_shared<UpsamplerNetImpl>(config);
   if (config.model == "punet") return std::make_shared<PuNetImpl>(config);
   if (config.model == "3pu") return std::make_shared<Pu3Impl>(config);
   if (config.model == "pugan") return std::make_shared<PuGanImpl>(config);
   if (config.model == "fcae") return std::make_shared<PointNetFcaeImpl>(config);
-  throw std::invalid_argument(fmt::format("make_model: unknown model '{}' ({})", config.model, fmt::join(model_names(), ", ")));
+  throw std::logic_error(fmt::format("make_model: model '{}' is in model_names() but has no network", config.model));
 }
 
 }  // namespace pcdist::upsampler

@@ -84,6 +84,11 @@ UpsamplerConfig config_by_name(std::string_view name);
 /// The names config_by_name accepts.
 std::vector<std::string> config_names();
 
+/// The rule every configuration obeys, for every architecture: model one of model_names(); a model other than
+/// points sees xyz only (base duplicate, no sensor features); base duplicate or interp; lr_schedule constant
+/// or cosine; lr_final_fraction in (0, 1]. @throws std::invalid_argument naming the field otherwise.
+void check_config(const UpsamplerConfig& config);
+
 /// JSON round trip (checkpoints, logs). from_json throws std::invalid_argument on a missing field (the
 /// fields added after the first checkpoints, base .. augment, default to the old behaviour) or a bad value.
 nlohmann::json to_json(const UpsamplerConfig& config);

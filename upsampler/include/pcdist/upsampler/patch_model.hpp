@@ -39,7 +39,7 @@ struct PatchModel : torch::nn::Module {
 using PatchModelPtr = std::shared_ptr<PatchModel>;
 
 /// The model `config.model` (one of model_names(), config.hpp) names, freshly initialised (from torch's global seed).
-/// @throws std::invalid_argument for an unknown model name or a bad configuration.
+/// @throws std::invalid_argument for a configuration check_config (config.hpp) refuses.
 PatchModelPtr make_model(const UpsamplerConfig& config);
 
 }  // namespace pcdist::upsampler
