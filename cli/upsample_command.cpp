@@ -57,11 +57,12 @@ std::vector<std::string> option_names(const metrics::MetricSpec& spec) {
   return names;
 }
 
+/// --data TEXT: parse_data_spec's message begins with the option's name, "data '...': expected ...".
 upsampler::DataSpec data_spec(const std::string& text) {
   try {
     return upsampler::parse_data_spec(text);
   } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
+    throw UsageError(fmt::format("--{}", e.what()));
   }
 }
 
@@ -93,6 +94,16 @@ void train_ring(const UpsampleArgs& a, const CLI::App& cmd) {
              "0.1 m of the dropped rings {:.3f} (interp {:.3f}), {:.1f} s -> {}\n",
              o.data.describe(), s.epochs, s.steps, s.train_samples, s.val_samples, s.val_within, s.val_within_interp,
              s.seconds, a.out);
+}
+
+/// train_upsampler, its refusal to resume in the flags' words.
+upsampler::TrainSummary train_with_flags(const upsampler::TrainOptions& o) {
+  try {
+    return upsampler::train_upsampler(o);
+  } catch (const upsampler::ResumeRefused& e) {
+    throw std::runtime_error(fmt::format("{}: cannot resume, the checkpoint differs from this run in {} (use --force to "
+                                         "resume anyway)", e.checkpoint, fmt::join(e.differences, "; ")));
+  }
 }
 
 void train(const UpsampleArgs& a, const CLI::App& cmd) {
@@ -162,7 +173,7 @@ void train(const UpsampleArgs& a, const CLI::App& cmd) {
     if (tty) fmt::print(stderr, "\r\033[K{}", line);
     else fmt::print(stderr, "{}\n", line);
   };
-  const auto s = upsampler::train_upsampler(o);
+  const auto s = train_with_flags(o);
   if (tty) fmt::print(stderr, "\n");
   const std::string losses = std::isnan(s.first_loss) ? fmt::format("nothing left to train, last loss {:.5f}", s.last_loss)
                                                      : fmt::format("loss {:.5f} -> {:.5f}", s.first_loss, s.last_loss);
@@ -200,6 +211,8 @@ void eval(const UpsampleArgs& a) {
   o.model = a.model;
   o.expect_config = a.expect_config;
   o.data = data_spec(a.data);
+  if (a.split != "val" && a.split != "train" && a.split != "all")
+    throw UsageError(fmt::format("--split must be val, train or all, got '{}'", a.split));
   o.split = a.split;
   o.patches_per_scan = a.patches;
   o.baseline = a.baseline;

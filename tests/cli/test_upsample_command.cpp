@@ -154,6 +154,10 @@ TEST_F(UpsampleCommand, BadInputs) {
   expect_bad("train --lr-schedule step --out '" + file("x.pt") + "'", "--lr-schedule must be constant or cosine");
   expect_bad("train --base mean --out '" + file("x.pt") + "'", "--base must be duplicate or interp");
   expect_bad("train --force --out '" + file("x.pt") + "'", "--force only applies with --resume");
+  // a resume the checkpoint's provenance refuses (another seed) names the flag that forces it; m.pt is unchanged
+  expect_bad("train --loss swd --config smoke --data sim:3 --epochs 2 --seed 2 --resume --out '" + file("m.pt") + "'",
+             "(use --force to resume anyway)");
+  expect_bad("eval --model '" + file("m.pt") + "' --data sim:3 --split test", "--split must be val, train or all, got 'test'");
   expect_bad("train --threads -1 --out '" + file("x.pt") + "'", "--threads must be >= 0");
   expect_bad("train --loss cd --loss-option squared --out '" + file("x.pt") + "'", "expected NAME=VALUE");
   expect_bad("train --loss cd --loss-option projections=5 --out '" + file("x.pt") + "'", "an option of cd");

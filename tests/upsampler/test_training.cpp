@@ -130,11 +130,13 @@ TEST(Training, ResumeChecksProvenance) {
   try {
     (void)train_upsampler(other);
     ADD_FAILURE() << "resume with another seed and loss option was accepted";
-  } catch (const std::runtime_error& e) {
+  } catch (const ResumeRefused& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find("seed: 3 vs 4"), std::string::npos) << what;
     EXPECT_NE(what.find("loss_options"), std::string::npos) << what;
-    EXPECT_NE(what.find("--force"), std::string::npos) << what;
+    EXPECT_NE(what.find("TrainOptions::force"), std::string::npos) << what;
+    EXPECT_EQ(e.checkpoint, other.out);
+    EXPECT_EQ(e.differences.size(), 2u) << what;
   }
   auto longer = o;
   longer.epochs = 2;  // the schedule is part of the configuration

@@ -33,9 +33,9 @@ int parse_sim_count(std::string_view text, std::string_view whole) {
     count = std::stoi(n, &used);
     if (used != n.size()) throw std::invalid_argument("trailing");
   } catch (const std::exception&) {
-    throw std::invalid_argument(fmt::format("--data '{}': expected sim:N with an integer N", whole));
+    throw std::invalid_argument(fmt::format("data '{}': expected sim:N with an integer N", whole));
   }
-  if (count < 2) throw std::invalid_argument(fmt::format("--data '{}': need at least 2 simulated scans", whole));
+  if (count < 2) throw std::invalid_argument(fmt::format("data '{}': need at least 2 simulated scans", whole));
   return count;
 }
 }  // namespace
@@ -55,11 +55,11 @@ DataSpec parse_data_spec(std::string_view text) {
       s.sim_scans = parse_sim_count(dir.substr(plus + 1), text);
       dir = dir.substr(0, plus);
     }
-    if (dir.empty()) throw std::invalid_argument(fmt::format("--data '{}': expected kitti:DIR", text));
+    if (dir.empty()) throw std::invalid_argument(fmt::format("data '{}': expected kitti:DIR", text));
     s.dir = std::string(dir);
     return s;
   }
-  throw std::invalid_argument(fmt::format("--data '{}': expected sim, sim:N, kitti:DIR or kitti:DIR+sim:N", text));
+  throw std::invalid_argument(fmt::format("data '{}': expected sim, sim:N, kitti:DIR or kitti:DIR+sim:N", text));
 }
 
 Cloud interp_partners(const Cloud& low, const std::vector<int>& ring) {

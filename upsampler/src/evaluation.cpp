@@ -93,13 +93,13 @@ InputNormalizer normalizer(const PatchPair& p) { return {p.centre, p.scale}; }
 nlohmann::json evaluate_model(const EvalOptions& o) {
   set_threads(o.threads);
   if (o.split != "val" && o.split != "train" && o.split != "all")
-    throw std::invalid_argument(fmt::format("--split must be val, train or all, got '{}'", o.split));
+    throw std::invalid_argument(fmt::format("evaluate_model: split must be val, train or all, got '{}'", o.split));
   PatchModelPtr net;
   CheckpointMeta meta;
   std::int64_t n = o.baseline_points;
   int per_scan = o.patches_per_scan > 0 ? o.patches_per_scan : 8;
   if (!o.baseline) {
-    if (o.model.empty()) throw std::invalid_argument("eval: --model MODEL.pt is required");
+    if (o.model.empty()) throw std::invalid_argument("evaluate_model: model (MODEL.pt) is required unless baseline");
     net = load_model(o.model, &meta, o.expect_config.empty() ? nullptr : &o.expect_config);
     n = meta.config.patch_points;
     if (o.patches_per_scan <= 0) per_scan = meta.config.val_patches_per_scan;

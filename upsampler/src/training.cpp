@@ -27,6 +27,12 @@
 
 namespace pcdist::upsampler {
 
+ResumeRefused::ResumeRefused(std::string checkpoint_path, std::vector<std::string> provenance_differences)
+    : std::runtime_error(fmt::format("{}: cannot resume, the checkpoint differs from this run in {} (TrainOptions::force "
+                                     "resumes anyway)", checkpoint_path, fmt::join(provenance_differences, "; "))),
+      checkpoint(std::move(checkpoint_path)),
+      differences(std::move(provenance_differences)) {}
+
 namespace {
 
 torch::Tensor stack_targets(const std::vector<PatchPair>& pairs, const std::vector<std::size_t>& idx) {
@@ -103,7 +109,7 @@ std::vector<PatchPair> epoch_pairs(const UpsamplerConfig& config, const ScanSpli
 }  // namespace
 
 TrainSummary train_upsampler(const TrainOptions& o) {
-  if (o.out.empty()) throw std::invalid_argument("train: --out MODEL.pt is required");
+  if (o.out.empty()) throw std::invalid_argument("train_upsampler: out (MODEL.pt) is required");
   const auto t0 = std::chrono::steady_clock::now();
   set_threads(o.threads);
   at::globalContext().setDeterministicAlgorithms(true, /*warn_only=*/false);
@@ -152,8 +158,7 @@ TrainSummary train_upsampler(const TrainOptions& o) {
     const auto old = read_checkpoint_meta(o.out);
     const auto differences = provenance_differences(old, meta);
     if (!differences.empty() && !o.force)
-      throw std::runtime_error(fmt::format("{}: cannot resume, the checkpoint differs from this run in {} (use --force to "
-                                           "resume anyway)", o.out, fmt::join(differences, "; ")));
+      throw ResumeRefused(o.out, differences);
     const auto loaded = load_checkpoint(o.out, *net, &adam, critic_adam.get());
     meta.epoch = loaded.epoch;
     meta.step = loaded.step;

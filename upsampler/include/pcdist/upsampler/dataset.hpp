@@ -30,7 +30,8 @@ struct DataSpec {
   [[nodiscard]] std::string describe() const;
 };
 
-/// "sim", "sim:N", "kitti:DIR" or "kitti:DIR+sim:N". @throws std::invalid_argument naming the value otherwise.
+/// "sim", "sim:N", "kitti:DIR" or "kitti:DIR+sim:N". @throws std::invalid_argument "data '<text>': expected ..."
+/// otherwise.
 DataSpec parse_data_spec(std::string_view text);
 
 /// A full-resolution scan with a ring id per point.

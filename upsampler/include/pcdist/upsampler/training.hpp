@@ -5,7 +5,9 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -35,6 +37,15 @@ struct TrainOptions {
   /// floating-point reduction order.
   int threads = 1;
   std::function<void(const std::string&)> progress;  ///< one line per epoch (and per validation)
+};
+
+/// What train_upsampler throws when it refuses to resume: the checkpoint's provenance differs from the run's
+/// (provenance_differences, checkpoint.hpp) and force is not set. what(): "<checkpoint>: cannot resume, the
+/// checkpoint differs from this run in <differences> (TrainOptions::force resumes anyway)".
+struct ResumeRefused : std::runtime_error {
+  ResumeRefused(std::string checkpoint, std::vector<std::string> differences);
+  std::string checkpoint;                ///< TrainOptions::out
+  std::vector<std::string> differences;  ///< "config.epochs: 8 vs 12", "seed: 3 vs 4", ...
 };
 
 struct TrainSummary {
