@@ -87,9 +87,7 @@ add_subdirectory(lidar)
 add_subdirectory(perturb)
 add_subdirectory(evaluate)
 add_subdirectory(bench/sensitivity)
-if(PCDIST_WITH_TORCH)
-  add_subdirectory(upsampler)
-endif()
+add_subdirectory(upsampler)  # the LibTorch part only with PCDIST_WITH_TORCH
 add_subdirectory(cli)
 add_subdirectory(python)  # empty unless PCDIST_BUILD_PYTHON
 # cmake --install: pcdist::metrics, pcdist::lidar, pcdist::perturb, their headers, the config package

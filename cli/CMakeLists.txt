@@ -7,7 +7,7 @@ list(REMOVE_ITEM PCDIST_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${CMAKE
 add_library(pcdist_cli_commands STATIC ${PCDIST_CLI_SOURCES})
 target_include_directories(pcdist_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pcdist_cli_commands PUBLIC pcdist::metrics pcdist::metrics_json pcdist::lidar pcdist::perturb
-  pcdist::evaluate pcdist::sensitivity pcdist::build_info CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
+  pcdist::evaluate pcdist::sensitivity pcdist::build_info pcdist::scan_upsampler CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
   OpenMP::OpenMP_CXX PRIVATE pcdist_arch pcdist_warnings)
 # One compiler process per 5 sources (unity build): CLI11, fmt, json and Eigen, which every command includes,
 # are parsed and instantiated once per batch (a 22-line source took 5 s alone). Names in a source's

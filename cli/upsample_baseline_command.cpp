@@ -1,5 +1,6 @@
 // `pcdist upsample baseline --method duplicate|interp|midpoint IN OUT [--beams none|hdl64] [--rings ...]`:
-// the non-learned rows of every upsampling table (lidar/ring_upsampling.hpp), on a whole low-resolution scan.
+// the non-learned rows of every upsampling table (RingBaselineUpsampler over lidar/ring_upsampling.hpp), on a
+// whole low-resolution scan.
 
 #include <memory>
 #include <numbers>
@@ -12,6 +13,7 @@
 #include "pcdist/lidar/point_file.hpp"
 #include "pcdist/lidar/ring_upsampling.hpp"
 #include "pcdist/lidar/rings.hpp"
+#include "pcdist/upsampler/ring_baseline_upsampler.hpp"
 #include "usage_error.hpp"
 
 namespace pcdist::cli {
@@ -77,7 +79,7 @@ void run(const BaselineArgs& a) {
   read.bin_fields = a.fields;
   const lidar::PointFile in = lidar::read_point_file(a.in, read);
   const auto rings = lidar::assign_rings(in, source, table);
-  const auto up = lidar::upsample_rings(in.points, rings.ring, o);
+  const auto up = upsampler::RingBaselineUpsampler(o).upsample_rings(in.points, rings.ring);
   lidar::WriteOptions write;
   write.bin_fields = a.fields;  // a .bin out has the layout of the .bin in (KITTI in, KITTI out)
   lidar::write_point_file(a.out, output_file(in, up), write);

@@ -29,8 +29,10 @@
 #include "pcdist/lidar/rings.hpp"
 #include "pcdist/upsampler/evaluation.hpp"
 #include "pcdist/upsampler/inference.hpp"
-#include "pcdist/upsampler/training.hpp"
+#include "pcdist/upsampler/open_upsampler.hpp"
 #include "pcdist/upsampler/ring_refiner.hpp"
+#include "pcdist/upsampler/runtime.hpp"
+#include "pcdist/upsampler/training.hpp"
 #include "pcdist/provenance.hpp"
 #include "usage_error.hpp"
 
@@ -190,9 +192,11 @@ void run_model(const UpsampleArgs& a) {
     throw std::runtime_error(fmt::format("{}: no scan lines found ({} ring from the firing order / ring column); "
                                          "run expects a low-resolution lidar scan",
                                          a.in, rings.rings));
+  upsampler::set_threads(a.threads);
+  const auto model = upsampler::open_upsampler(a.model);
   upsampler::UpsampleStats st;
   lidar::PointFile outf;
-  outf.points = upsampler::upsample_scan(a.model, file.points, rings.ring, &st, a.threads);
+  outf.points = model->upsample(file.points, rings.ring, &st);
   lidar::write_point_file(a.out_file, outf);
   fmt::print("run: {} ({} points, {} rings) -> {} ({} points, {} patches, {:.2f} s)\n", a.in, st.input_points, rings.rings,
              a.out_file, st.output_points, st.patches, st.seconds);

@@ -11,6 +11,9 @@
 
 #include "pcdist/lidar/decimation.hpp"
 #include "pcdist/lidar/ring_upsampling.hpp"
+#include "pcdist/upsampler/evaluation.hpp"
+#include "pcdist/upsampler/inference.hpp"
+#include "pcdist/upsampler/open_upsampler.hpp"
 #include "pcdist/upsampler/ring_refiner.hpp"
 #include "pcdist/upsampler/runtime.hpp"
 #include "pcdist/upsampler/training.hpp"
@@ -104,9 +107,34 @@ TEST(RingRefiner, TrainingMovesNewPointsOntoTheDroppedRings) {
   const double before = mean_distance_to_dropped(scan, interp.points, low.rows());
   const double after = mean_distance_to_dropped(scan, refined, low.rows());
   EXPECT_LT(after, before) << "interp " << before << " m, refined " << after << " m";
-  // and upsample_scan, the whole-scan entry point `pcdist upsample run` uses, dispatches to it
+  // and upsample_scan, the whole-scan entry point of a model file, dispatches to it
   const Cloud via_scan = upsample_scan(t.options.out, low, ring, nullptr, 1);
   EXPECT_TRUE(via_scan.isApprox(refined, 0.0));
+}
+
+TEST(RingRefiner, OpenUpsamplerGivesTheRefiner) {
+  const auto& t = trained();
+  const auto split = load_scans(parse_data_spec("sim:3"));
+  const auto [low, ring] = even_rings(split.val.front());
+  const auto refiner = open_upsampler(t.options.out);
+  UpsampleStats stats;
+  EXPECT_TRUE(refiner->upsample(low, ring, &stats).isApprox(refine_scan(t.options.out, low, ring), 0.0));
+  EXPECT_EQ(stats.patches, 1);
+  EXPECT_EQ(stats.input_points, low.rows());
+  const UpsamplerInfo info = refiner->info();
+  EXPECT_EQ(info.name, t.options.out);
+  EXPECT_EQ(info.epochs, 4);
+  EXPECT_FALSE(info.upsamples_pairs);
+  // evaluate_model scores n-point patches, which the refiner does not upsample
+  EvalOptions o;
+  o.model = t.options.out;
+  o.data = parse_data_spec("sim:3");
+  try {
+    (void)evaluate_model(o);
+    ADD_FAILURE() << "evaluate_model accepted a ring refiner";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("upsamples whole scans only"), std::string::npos) << e.what();
+  }
 }
 
 TEST(RingRefiner, SameSeedIsBitIdentical) {

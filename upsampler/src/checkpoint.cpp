@@ -10,7 +10,6 @@
 
 namespace pcdist::upsampler {
 namespace {
-constexpr const char* kMagic = "pcdist-upsampler-1";
 
 nlohmann::json loss_options_json(const std::map<std::string, metrics::OptionValue>& options) {
   nlohmann::json j = nlohmann::json::object();
@@ -19,7 +18,7 @@ nlohmann::json loss_options_json(const std::map<std::string, metrics::OptionValu
 }
 
 nlohmann::json meta_json(const CheckpointMeta& m) {
-  return {{"format", kMagic}, {"config", to_json(m.config)}, {"loss", m.loss},
+  return {{"format", kPatchModelFormat}, {"config", to_json(m.config)}, {"loss", m.loss},
           {"loss_options", loss_options_json(m.loss_options)}, {"epoch", m.epoch}, {"step", m.step},
           {"seed", m.seed}, {"data", m.data}, {"revision", m.revision}, {"last_loss", m.last_loss}};
 }
@@ -72,29 +71,39 @@ void save_checkpoint(const std::filesystem::path& path, PatchModel& net, torch::
   save_archive_atomically(path, archive);
 }
 
-namespace {
-torch::serialize::InputArchive open_archive(const std::filesystem::path& path) {
+std::string CheckpointFile::format() const {
+  return header.is_object() && header.contains("format") && header["format"].is_string() ? header["format"].get<std::string>()
+                                                                                         : std::string();
+}
+
+CheckpointFile open_checkpoint(const std::filesystem::path& path) {
   {
     std::ifstream probe(path, std::ios::binary);
     if (!probe) throw std::runtime_error(fmt::format("{}: cannot open", path.string()));
   }
-  torch::serialize::InputArchive archive;
+  CheckpointFile file;
+  file.path = path;
   try {
-    archive.load_from(path.string());
+    file.archive.load_from(path.string());
   } catch (const c10::Error& e) {
     throw std::runtime_error(fmt::format("{}: not a pcdist upsampler checkpoint ({})", path.string(),
                                          std::string(e.what_without_backtrace()).substr(0, 120)));
   }
-  return archive;
-}
-
-CheckpointMeta parse_meta(torch::serialize::InputArchive& archive, const std::filesystem::path& path) {
   c10::IValue v;
-  if (!archive.try_read("meta", v) || !v.isString())
+  if (!file.archive.try_read("meta", v) || !v.isString())
     throw std::runtime_error(fmt::format("{}: not a pcdist upsampler checkpoint (no header)", path.string()));
   try {
-    const auto j = nlohmann::json::parse(v.toStringRef());
-    if (j.at("format") != kMagic) throw std::invalid_argument("unknown format");
+    file.header = nlohmann::json::parse(v.toStringRef());
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(fmt::format("{}: bad checkpoint header: {}", path.string(), e.what()));
+  }
+  return file;
+}
+
+CheckpointMeta checkpoint_meta(const CheckpointFile& file) {
+  try {
+    const auto& j = file.header;
+    if (j.at("format") != kPatchModelFormat) throw std::invalid_argument("unknown format");
     CheckpointMeta m;
     m.config = config_from_json(j.at("config"));
     m.loss = parse_loss(j.at("loss").get<std::string>());
@@ -108,53 +117,67 @@ CheckpointMeta parse_meta(torch::serialize::InputArchive& archive, const std::fi
     m.last_loss = j.value("last_loss", 0.0);
     return m;
   } catch (const std::exception& e) {
-    throw std::runtime_error(fmt::format("{}: bad checkpoint header: {}", path.string(), e.what()));
+    throw std::runtime_error(fmt::format("{}: bad checkpoint header: {}", file.path.string(), e.what()));
   }
 }
-}  // namespace
 
-CheckpointMeta read_checkpoint_meta(const std::filesystem::path& path) {
-  auto archive = open_archive(path);
-  return parse_meta(archive, path);
-}
-
-CheckpointMeta load_checkpoint(const std::filesystem::path& path, PatchModel& net, torch::optim::Adam* optimizer,
-                               torch::optim::Adam* discriminator_optimizer) {
-  auto archive = open_archive(path);
-  const auto meta = parse_meta(archive, path);
+namespace {
+/// Loads the parameters (and optimiser states) of `file` into `net`, built with its configuration `meta`.
+void load_parameters(CheckpointFile& file, const CheckpointMeta& meta, PatchModel& net, torch::optim::Adam* optimizer,
+                     torch::optim::Adam* discriminator_optimizer) {
   if (!same_network(meta.config, net.config))
-    throw std::runtime_error(fmt::format("{}: model of configuration '{}' ({}), expected '{}' ({})", path.string(),
+    throw std::runtime_error(fmt::format("{}: model of configuration '{}' ({}), expected '{}' ({})", file.path.string(),
                                          meta.config.name, to_json(meta.config).dump(), net.config.name,
                                          to_json(net.config).dump()));
   try {
     torch::serialize::InputArchive model;
-    archive.read("model", model);
+    file.archive.read("model", model);
     net.load(model);
     if (optimizer) {
       torch::serialize::InputArchive opt;
-      if (archive.try_read("optimizer", opt)) optimizer->load(opt);
+      if (file.archive.try_read("optimizer", opt)) optimizer->load(opt);
     }
     if (discriminator_optimizer) {
       torch::serialize::InputArchive opt;
-      if (archive.try_read("discriminator_optimizer", opt)) discriminator_optimizer->load(opt);
+      if (file.archive.try_read("discriminator_optimizer", opt)) discriminator_optimizer->load(opt);
     }
   } catch (const c10::Error& e) {
-    throw std::runtime_error(fmt::format("{}: cannot load parameters: {}", path.string(),
+    throw std::runtime_error(fmt::format("{}: cannot load parameters: {}", file.path.string(),
                                          std::string(e.what_without_backtrace()).substr(0, 200)));
   }
+}
+}  // namespace
+
+CheckpointMeta read_checkpoint_meta(const std::filesystem::path& path) { return checkpoint_meta(open_checkpoint(path)); }
+
+CheckpointMeta load_checkpoint(const std::filesystem::path& path, PatchModel& net, torch::optim::Adam* optimizer,
+                               torch::optim::Adam* discriminator_optimizer) {
+  auto file = open_checkpoint(path);
+  return load_checkpoint(file, net, optimizer, discriminator_optimizer);
+}
+
+CheckpointMeta load_checkpoint(CheckpointFile& file, PatchModel& net, torch::optim::Adam* optimizer,
+                               torch::optim::Adam* discriminator_optimizer) {
+  const auto meta = checkpoint_meta(file);
+  load_parameters(file, meta, net, optimizer, discriminator_optimizer);
   return meta;
 }
 
-PatchModelPtr load_model(const std::filesystem::path& path, CheckpointMeta* meta_out, const std::string* expected) {
-  const auto meta = read_checkpoint_meta(path);
+PatchModelPtr load_model(CheckpointFile& file, CheckpointMeta* meta_out, const std::string* expected) {
+  const auto meta = checkpoint_meta(file);
   if (expected && meta.config.name != *expected)
-    throw std::runtime_error(fmt::format("{}: model of configuration '{}', expected '{}'", path.string(),
+    throw std::runtime_error(fmt::format("{}: model of configuration '{}', expected '{}'", file.path.string(),
                                          meta.config.name, *expected));
   PatchModelPtr net = make_model(meta.config);
-  load_checkpoint(path, *net, nullptr);
+  load_parameters(file, meta, *net, nullptr, nullptr);
   net->eval();
   if (meta_out) *meta_out = meta;
   return net;
+}
+
+PatchModelPtr load_model(const std::filesystem::path& path, CheckpointMeta* meta_out, const std::string* expected) {
+  auto file = open_checkpoint(path);
+  return load_model(file, meta_out, expected);
 }
 
 }  // namespace pcdist::upsampler

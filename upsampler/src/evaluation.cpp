@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -11,10 +12,9 @@
 #include "pcdist/lidar/point_file.hpp"
 #include "pcdist/upsampler/baseline_losses.hpp"
 #include "pcdist/metrics/metric_spec.hpp"
-#include "pcdist/upsampler/checkpoint.hpp"
 #include "pcdist/upsampler/input_normalizer.hpp"
-#include "pcdist/upsampler/losses.hpp"
-#include "pcdist/upsampler/network.hpp"
+#include "pcdist/upsampler/open_upsampler.hpp"
+#include "pcdist/upsampler/ring_baseline_upsampler.hpp"
 #include "pcdist/upsampler/runtime.hpp"
 
 namespace pcdist::upsampler {
@@ -94,16 +94,19 @@ nlohmann::json evaluate_model(const EvalOptions& o) {
   set_threads(o.threads);
   if (o.split != "val" && o.split != "train" && o.split != "all")
     throw std::invalid_argument(fmt::format("evaluate_model: split must be val, train or all, got '{}'", o.split));
-  PatchModelPtr net;
-  CheckpointMeta meta;
-  std::int64_t n = o.baseline_points;
-  int per_scan = o.patches_per_scan > 0 ? o.patches_per_scan : 8;
-  if (!o.baseline) {
-    if (o.model.empty()) throw std::invalid_argument("evaluate_model: model (MODEL.pt) is required unless baseline");
-    net = load_model(o.model, &meta, o.expect_config.empty() ? nullptr : &o.expect_config);
-    n = meta.config.patch_points;
-    if (o.patches_per_scan <= 0) per_scan = meta.config.val_patches_per_scan;
-  }
+  if (!o.baseline && o.model.empty()) throw std::invalid_argument("evaluate_model: model (MODEL.pt) is required unless baseline");
+  lidar::RingUpsampleOptions duplicate;
+  duplicate.method = lidar::UpsampleMethod::duplicate;
+  const std::unique_ptr<ScanUpsampler> upsampler =
+      o.baseline ? std::make_unique<RingBaselineUpsampler>(duplicate) : open_upsampler(o.model);
+  const UpsamplerInfo info = upsampler->info();
+  if (!o.baseline && !o.expect_config.empty() && info.config != o.expect_config)
+    throw std::runtime_error(fmt::format("{}: model of configuration '{}', expected '{}'", o.model, info.config, o.expect_config));
+  if (!info.upsamples_pairs)
+    throw std::invalid_argument(fmt::format("evaluate_model: {} upsamples whole scans only, not the n-point patches it scores",
+                                            info.name));
+  const std::int64_t n = info.patch_points > 0 ? info.patch_points : o.baseline_points;
+  const int per_scan = o.patches_per_scan > 0 ? o.patches_per_scan : info.val_patches_per_scan > 0 ? info.val_patches_per_scan : 8;
   const ScanSplit split = load_scans(o.data);
   std::vector<ScanData> scans;
   if (o.split != "val") scans.insert(scans.end(), split.train.begin(), split.train.end());
@@ -117,13 +120,7 @@ nlohmann::json evaluate_model(const EvalOptions& o) {
   torch::NoGradGuard no_grad;
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     const auto& p = pairs[i];
-    Cloud pred;
-    if (o.baseline) {
-      pred.resize(2 * p.input.rows(), 3);
-      for (Eigen::Index r = 0; r < p.input.rows(); ++r) pred.row(2 * r) = pred.row(2 * r + 1) = p.input.row(r);
-    } else {
-      pred = to_cloud(net->forward(network_input(meta.config, pairs, {i})), 0);
-    }
+    const Cloud pred = upsampler->upsample_pair(pairs, i);
     const auto s = score_patch(pred, p.target, p.centre, p.scale, &beams[static_cast<std::size_t>(p.scan)]);
     auto j = to_json(s);
     j["scan"] = scans[static_cast<std::size_t>(p.scan)].name;
@@ -149,10 +146,10 @@ nlohmann::json evaluate_model(const EvalOptions& o) {
   for (const auto& p : pairs)
     gt_fidelity += scanline_fidelity(normalizer(p).invert(p.target), beams[static_cast<std::size_t>(p.scan)]).mean;
   nlohmann::json out;
-  out["model"] = o.baseline ? std::string("baseline: input duplicated") : o.model;
-  out["loss"] = o.baseline ? std::string("none") : meta.loss;
-  out["config"] = o.baseline ? std::string("none") : meta.config.name;
-  out["epochs"] = meta.epoch;
+  out["model"] = info.name;
+  out["loss"] = info.loss;
+  out["config"] = info.config;
+  out["epochs"] = info.epochs;
   out["data"] = o.data.describe();
   out["split"] = o.split;
   out["scans"] = nlohmann::json::array();

@@ -1,146 +1,31 @@
 #include "pcdist/upsampler/inference.hpp"
-#include "pcdist/upsampler/ring_refiner.hpp"
 
 #include <algorithm>
 #include <chrono>
-#include <limits>
-#include <numeric>
-#include <random>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
-#include "pcdist/metrics/validation.hpp"
 #include "pcdist/upsampler/checkpoint.hpp"
-#include "pcdist/upsampler/fps.hpp"
-#include "pcdist/upsampler/input_normalizer.hpp"
-#include "pcdist/upsampler/losses.hpp"
 #include "pcdist/upsampler/network.hpp"
+#include "pcdist/upsampler/open_upsampler.hpp"
+#include "pcdist/upsampler/ring_refiner.hpp"
 #include "pcdist/upsampler/runtime.hpp"
 
 namespace pcdist::upsampler {
 
 Cloud upsample_scan(const std::string& model, const Cloud& scan, const std::vector<int>& ring, UpsampleStats* stats,
                     int threads) {
-  if (is_ring_refiner(model)) {
-    metrics::require_valid_cloud(scan, "pcdist::upsampler::upsample_scan", "scan");
-    return refine_scan(model, scan, ring, stats, threads);
-  }
-  const auto t0 = std::chrono::steady_clock::now();
   set_threads(threads);
-  CheckpointMeta meta;
-  const PatchModelPtr net = load_model(model, &meta);
-  if (meta.config.model == "fcae")
-    throw std::invalid_argument(fmt::format("pcdist::upsampler::upsample_scan: {} is an autoencoder (fcae), not an upsampler", model));
-  const Eigen::Index N = scan.rows(), n = meta.config.patch_points;
-  if (N < n)
-    throw std::runtime_error(fmt::format("scan has {} points, the model ({}) needs at least {}", N, model, n));
-  metrics::require_valid_cloud(scan, "pcdist::upsampler::upsample_scan", "scan");
-  const bool with_partner = meta.config.base == "interp";
-  if (with_partner && ring.size() != static_cast<std::size_t>(N))
-    throw std::invalid_argument(fmt::format("pcdist::upsampler::upsample_scan: the model ({}, base interp) needs a ring id per "
-                                            "point, got {} for {} points", model, ring.size(), N));
-  const Cloud partner = with_partner ? interp_partners(scan, ring) : Cloud();
-  // cover the scan with overlapping n-point patches
-  std::vector<Eigen::Index> order(static_cast<std::size_t>(N));
-  std::iota(order.begin(), order.end(), 0);
-  std::mt19937_64 rng(0);
-  std::shuffle(order.begin(), order.end(), rng);
-  std::vector<char> covered(static_cast<std::size_t>(N), 0);
-  std::vector<int> owner(static_cast<std::size_t>(N), -1);
-  std::vector<float> owner_d(static_cast<std::size_t>(N), std::numeric_limits<float>::infinity());
-  std::vector<std::vector<Eigen::Index>> patches;
-  std::vector<float> d(static_cast<std::size_t>(N));
-  std::vector<Eigen::Index> idx(static_cast<std::size_t>(N));
-  for (Eigen::Index c : order) {
-    if (covered[static_cast<std::size_t>(c)]) continue;
-    for (Eigen::Index i = 0; i < N; ++i) d[static_cast<std::size_t>(i)] = (scan.row(i) - scan.row(c)).squaredNorm();
-    std::iota(idx.begin(), idx.end(), 0);
-    std::nth_element(idx.begin(), idx.begin() + n - 1, idx.end(), [&](Eigen::Index a, Eigen::Index b) {
-      return d[static_cast<std::size_t>(a)] < d[static_cast<std::size_t>(b)] || (d[static_cast<std::size_t>(a)] == d[static_cast<std::size_t>(b)] && a < b);
-    });
-    std::vector<Eigen::Index> members(idx.begin(), idx.begin() + n);
-    std::sort(members.begin(), members.end());
-    const int id = static_cast<int>(patches.size());
-    for (Eigen::Index m : members) {
-      covered[static_cast<std::size_t>(m)] = 1;
-      if (d[static_cast<std::size_t>(m)] < owner_d[static_cast<std::size_t>(m)]) owner_d[static_cast<std::size_t>(m)] = d[static_cast<std::size_t>(m)], owner[static_cast<std::size_t>(m)] = id;
-    }
-    patches.push_back(std::move(members));
-  }
-  // Which patch's output a point of the result comes from. Row-tied models (output row 2j + s derived from
-  // input point j: points, 3pu) keep rows 2j, 2j + 1 of the patch that owns input point j. PU-Net and PU-GAN
-  // regress absolute coordinates under EMD, which ignores row order: an output row is kept by the patch that
-  // owns the input point nearest to it, so overlapping patches neither leave holes nor double points.
-  const bool row_tied = meta.config.model == "points" || meta.config.model == "3pu";
-  Cloud out(2 * N, 3);
-  std::vector<Eigen::Vector3f> merged;
-  torch::NoGradGuard no_grad;
-  const int batch = 8;
-  for (std::size_t p0 = 0; p0 < patches.size(); p0 += batch) {
-    const std::size_t p1 = std::min(patches.size(), p0 + batch);
-    std::vector<torch::Tensor> rows;
-    std::vector<InputNormalizer> normalizers;
-    for (std::size_t p = p0; p < p1; ++p) {
-      Cloud c(n, 3), c_partner(with_partner ? n : 0, 3);
-      for (Eigen::Index j = 0; j < n; ++j) {
-        const Eigen::Index m = patches[p][static_cast<std::size_t>(j)];
-        c.row(j) = scan.row(m);
-        if (with_partner) c_partner.row(j) = partner.row(m);
-      }
-      normalizers.push_back(normalizer_of(c));
-      const Eigen::Vector3f sensor = (-normalizers.back().centre / normalizers.back().scale).cast<float>();
-      rows.push_back(network_input(meta.config, normalizers.back().apply(c), normalizers.back().apply(c_partner), sensor));
-    }
-    const auto pred = net->forward(torch::cat(rows, 0));
-    for (std::size_t p = p0; p < p1; ++p) {
-      const Cloud metres = normalizers[p - p0].invert(to_cloud(pred, static_cast<std::int64_t>(p - p0)));
-      if (!row_tied) {
-        for (Eigen::Index r = 0; r < metres.rows(); ++r) {
-          Eigen::Index nearest = 0;
-          float best = std::numeric_limits<float>::infinity();
-          for (Eigen::Index j = 0; j < n; ++j) {
-            const float dj = (scan.row(patches[p][static_cast<std::size_t>(j)]) - metres.row(r)).squaredNorm();
-            if (dj < best) best = dj, nearest = j;
-          }
-          if (owner[static_cast<std::size_t>(patches[p][static_cast<std::size_t>(nearest)])] == static_cast<int>(p))
-            merged.emplace_back(metres.row(r).transpose());
-        }
-        continue;
-      }
-      for (Eigen::Index j = 0; j < n; ++j) {
-        const Eigen::Index m = patches[p][static_cast<std::size_t>(j)];
-        if (owner[static_cast<std::size_t>(m)] != static_cast<int>(p)) continue;
-        out.row(2 * m) = metres.row(2 * j);
-        out.row(2 * m + 1) = metres.row(2 * j + 1);
-      }
-    }
-  }
-  if (!row_tied) {  // more than 2 N kept (a patch's points crowd its owned centre): farthest point sampling to 2 N
-    Cloud all(static_cast<Eigen::Index>(merged.size()), 3);
-    for (std::size_t r = 0; r < merged.size(); ++r) all.row(static_cast<Eigen::Index>(r)) = merged[r].transpose();
-    if (all.rows() <= 2 * N) {
-      out = std::move(all);
-    } else {
-      const auto keep = farthest_point_sampling(all, 2 * N, 0);
-      out.resize(2 * N, 3);
-      for (Eigen::Index r = 0; r < 2 * N; ++r) out.row(r) = all.row(keep[static_cast<std::size_t>(r)]);
-    }
-  }
-  if (stats) {
-    stats->patches = static_cast<int>(patches.size());
-    stats->input_points = N;
-    stats->output_points = out.rows();
-    stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  }
-  return out;
+  return open_upsampler(model)->upsample(scan, ring, stats);
 }
 
 void export_model(const std::string& checkpoint, const std::string& out) {
-  if (is_ring_refiner(checkpoint))
+  auto file = open_checkpoint(checkpoint);
+  if (file.format() == kRingRefinerFormat)
     throw std::runtime_error(fmt::format("{}: a ring refiner checkpoint has no optimiser state to drop", checkpoint));
   CheckpointMeta meta;
-  const PatchModelPtr net = load_model(checkpoint, &meta);
+  const PatchModelPtr net = load_model(file, &meta);
   save_checkpoint(out, *net, nullptr, meta);
 }
 

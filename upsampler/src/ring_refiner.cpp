@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <numbers>
 #include <numeric>
 #include <random>
@@ -16,13 +17,13 @@
 
 #include "pcdist/lidar/decimation.hpp"
 #include "pcdist/metrics/nearest_neighbors.hpp"
+#include "pcdist/metrics/validation.hpp"
 #include "pcdist/provenance.hpp"
 #include "pcdist/upsampler/checkpoint.hpp"
 #include "pcdist/upsampler/runtime.hpp"
 
 namespace pcdist::upsampler {
 namespace {
-constexpr const char* kFormat = "pcdist-ring-refiner-1";
 constexpr double kMinRange = 0.1;  // metres: the clamp of the features' ranges
 constexpr double kWithin = 0.1;    // metres: the held-out score's threshold (the evaluation's 0.1 m)
 
@@ -57,7 +58,7 @@ struct RefinerMeta {
 
 void save(const std::filesystem::path& path, RefinerNet& net, const RefinerMeta& meta) {
   nlohmann::json j = meta.provenance;
-  j["format"] = kFormat;
+  j["format"] = kRingRefinerFormat;
   j["hidden"] = meta.hidden;
   j["feature_mean"] = meta.standardiser.mean;
   j["feature_scale"] = meta.standardiser.scale;
@@ -68,28 +69,10 @@ void save(const std::filesystem::path& path, RefinerNet& net, const RefinerMeta&
   save_archive_atomically(path, archive);
 }
 
-/// The header of a ring-refiner checkpoint; std::nullopt-like empty json when it is not one.
-nlohmann::json read_header(const std::string& path, torch::serialize::InputArchive& archive) {
-  {
-    std::ifstream probe(path, std::ios::binary);
-    if (!probe) throw std::runtime_error(fmt::format("{}: cannot open", path));
-  }
-  try {
-    archive.load_from(path);
-  } catch (const c10::Error&) {
-    return {};
-  }
-  c10::IValue v;
-  if (!archive.try_read("meta", v) || !v.isString()) return {};
-  const auto j = nlohmann::json::parse(v.toStringRef(), nullptr, false);
-  if (j.is_discarded() || !j.is_object() || j.value("format", "") != kFormat) return {};
-  return j;
-}
-
-RefinerNet load(const std::string& path, RefinerMeta& meta) {
-  torch::serialize::InputArchive archive;
-  const auto j = read_header(path, archive);
-  if (j.empty()) throw std::runtime_error(fmt::format("{}: not a pcdist ring-refiner checkpoint", path));
+RefinerNet load_refiner(CheckpointFile& file, RefinerMeta& meta) {
+  const std::string path = file.path.string();
+  if (file.format() != kRingRefinerFormat) throw std::runtime_error(fmt::format("{}: not a pcdist ring-refiner checkpoint", path));
+  const auto& j = file.header;
   try {
     meta.hidden = j.at("hidden").get<int>();
     meta.standardiser.mean = j.at("feature_mean").get<std::vector<float>>();
@@ -103,7 +86,7 @@ RefinerNet load(const std::string& path, RefinerMeta& meta) {
   RefinerNet net(meta.hidden);
   try {
     torch::serialize::InputArchive model;
-    archive.read("model", model);
+    file.archive.read("model", model);
     net->load(model);
   } catch (const c10::Error& e) {
     throw std::runtime_error(fmt::format("{}: cannot load parameters: {}", path,
@@ -321,34 +304,60 @@ RingRefinerSummary train_ring_refiner(const RingRefinerOptions& o) {
 
 bool is_ring_refiner(const std::string& path) {
   try {
-    torch::serialize::InputArchive archive;
-    return !read_header(path, archive).empty();
+    return open_checkpoint(path).format() == kRingRefinerFormat;
   } catch (const std::exception&) {
     return false;
   }
 }
 
+namespace {
+/// interp, then the refiner's offsets on the new points (file comment).
+class RingRefinerUpsampler final : public ScanUpsampler {
+ public:
+  explicit RingRefinerUpsampler(CheckpointFile& file) : name_(file.path.string()), net_(load_refiner(file, meta_)) {}
+
+  Cloud upsample(const Cloud& low, const std::vector<int>& ring, UpsampleStats* stats) const override {
+    const auto t0 = std::chrono::steady_clock::now();
+    metrics::require_valid_cloud(low, "pcdist::upsampler::ScanUpsampler::upsample", "scan");
+    const auto up = lidar::upsample_rings(low, ring);
+    Cloud out = up.points;
+    if (up.new_points > 0) {
+      torch::NoGradGuard no_grad;
+      const auto offsets = net_->forward(meta_.standardiser.apply(refiner_features(low, up))).contiguous();
+      const auto a = offsets.accessor<float, 2>();
+      for (Eigen::Index k = 0; k < up.new_points; ++k)
+        out.row(low.rows() + k) = apply_offset(up.points.row(low.rows() + k), a[k][0], a[k][1], a[k][2]);
+    }
+    if (stats) {
+      stats->patches = 1;
+      stats->input_points = low.rows();
+      stats->output_points = out.rows();
+      stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+    return out;
+  }
+
+  [[nodiscard]] UpsamplerInfo info() const override {
+    UpsamplerInfo i;
+    i.name = name_;
+    i.config = "ring_refiner";
+    i.epochs = meta_.provenance.value("epoch", 0);
+    return i;
+  }
+
+ private:
+  std::string name_;
+  RefinerMeta meta_;
+  mutable RefinerNet net_;  // forward is not const
+};
+}  // namespace
+
+std::unique_ptr<ScanUpsampler> load_ring_refiner(CheckpointFile& file) { return std::make_unique<RingRefinerUpsampler>(file); }
+
 Cloud refine_scan(const std::string& model, const Cloud& low, const std::vector<int>& ring, UpsampleStats* stats, int threads) {
-  const auto t0 = std::chrono::steady_clock::now();
   set_threads(threads);
-  RefinerMeta meta;
-  auto net = load(model, meta);
-  const auto up = lidar::upsample_rings(low, ring);
-  Cloud out = up.points;
-  if (up.new_points > 0) {
-    torch::NoGradGuard no_grad;
-    const auto offsets = net->forward(meta.standardiser.apply(refiner_features(low, up))).contiguous();
-    const auto a = offsets.accessor<float, 2>();
-    for (Eigen::Index k = 0; k < up.new_points; ++k)
-      out.row(low.rows() + k) = apply_offset(up.points.row(low.rows() + k), a[k][0], a[k][1], a[k][2]);
-  }
-  if (stats) {
-    stats->patches = 1;
-    stats->input_points = low.rows();
-    stats->output_points = out.rows();
-    stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  }
-  return out;
+  auto file = open_checkpoint(model);
+  return load_ring_refiner(file)->upsample(low, ring, stats);
 }
 
 }  // namespace pcdist::upsampler

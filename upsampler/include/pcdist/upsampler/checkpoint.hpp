@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
 #include <torch/torch.h>
 
 #include "pcdist/metrics/metric_spec.hpp"
@@ -35,6 +36,28 @@ struct CheckpointMeta {
 /// provenance.
 std::vector<std::string> provenance_differences(const CheckpointMeta& a, const CheckpointMeta& b);
 
+/// The "format" of a patch-model checkpoint's header.
+inline constexpr const char* kPatchModelFormat = "pcdist-upsampler-1";
+
+/// An opened checkpoint archive and its JSON header (the archive's "meta" string), read once. Every kind of
+/// model file of the suite (patch models, the ring refiner) is a torch archive with such a header.
+struct CheckpointFile {
+  std::filesystem::path path;
+  torch::serialize::InputArchive archive;
+  nlohmann::json header;
+  /// The header's "format" (kPatchModelFormat, kRingRefinerFormat of ring_refiner.hpp); "" when it has none.
+  [[nodiscard]] std::string format() const;
+};
+
+/// Opens `path` and parses its header. @throws std::runtime_error "<path>: cannot open", "<path>: not a pcdist
+/// upsampler checkpoint (...)" (not a torch archive, or no header), "<path>: bad checkpoint header: ..." (not
+/// JSON).
+CheckpointFile open_checkpoint(const std::filesystem::path& path);
+
+/// The patch-model header of an opened checkpoint. @throws std::runtime_error "<path>: bad checkpoint header:
+/// ..." for another format or a missing or bad field.
+CheckpointMeta checkpoint_meta(const CheckpointFile& file);
+
 /// Writes `archive` to `path` atomically (PATH.tmp, then rename: a crash leaves no half-written file).
 /// @throws std::runtime_error naming the file when it cannot be written.
 void save_archive_atomically(const std::filesystem::path& path, torch::serialize::OutputArchive& archive);
@@ -54,6 +77,9 @@ CheckpointMeta read_checkpoint_meta(const std::filesystem::path& path);
 /// configurations when they differ.
 CheckpointMeta load_checkpoint(const std::filesystem::path& path, PatchModel& net, torch::optim::Adam* optimizer,
                                torch::optim::Adam* discriminator_optimizer = nullptr);
+/// The same from an opened checkpoint (its archive is read, not reopened).
+CheckpointMeta load_checkpoint(CheckpointFile& file, PatchModel& net, torch::optim::Adam* optimizer,
+                               torch::optim::Adam* discriminator_optimizer = nullptr);
 
 /// A network built from the checkpoint's configuration (make_model: the model it names) with its
 /// parameters, in eval mode.
@@ -61,5 +87,7 @@ CheckpointMeta load_checkpoint(const std::filesystem::path& path, PatchModel& ne
 ///   is an error naming both).
 PatchModelPtr load_model(const std::filesystem::path& path, CheckpointMeta* meta = nullptr,
                         const std::string* expected = nullptr);
+/// The same from an opened checkpoint (its archive is read, not reopened).
+PatchModelPtr load_model(CheckpointFile& file, CheckpointMeta* meta = nullptr, const std::string* expected = nullptr);
 
 }  // namespace pcdist::upsampler

@@ -42,22 +42,24 @@ PatchScores score_patch(const Cloud& prediction, const Cloud& target, const Eige
                         const BeamLines* beams);
 
 struct EvalOptions {
-  std::string model;             ///< MODEL.pt; empty with baseline = true
+  std::string model;             ///< MODEL.pt (open_upsampler, open_upsampler.hpp); empty with baseline = true
   std::string expect_config;     ///< if set, the model must have this configuration
   DataSpec data;
   std::string split = "val";     ///< "val" (held-out scans), "train" or "all"
   int patches_per_scan = 0;      ///< 0: the model configuration's val_patches_per_scan
   std::uint64_t seed = 12345;    ///< patch draws (the same for every model)
-  bool baseline = false;         ///< score "input duplicated" (each input point twice) instead of a model
+  bool baseline = false;         ///< score "input duplicated" (RingBaselineUpsampler, duplicate) instead of a model
   std::int64_t baseline_points = 256;  ///< n for the baseline when no model gives it
   std::string dump_dir;          ///< if set: input_K / output_K / target_K .xyz (metres) of patch dump_patch
   int dump_patch = 0;
   int threads = 0;
 };
 
-/// Evaluates a model (or the baseline) on the patches of a split: make_pairs (dataset.hpp) draws the pairs,
-/// the network gets each pair's input (normalised by the input alone, as in `upsample run` and training) and
-/// its output is scored against the target normalised the same way. dump_dir: input.xyz holds the input's scan
+/// Evaluates a model (or the baseline) on the patches of a split: make_pairs (dataset.hpp) draws the pairs of
+/// the upsampler's n (UpsamplerInfo::patch_points; baseline_points for one of any n), its upsample_pair gets
+/// each pair's input (normalised by the input alone, as in `upsample run` and training) and its output is
+/// scored against the target normalised the same way. An upsampler of whole scans only (the ring refiner) is
+/// refused with std::invalid_argument. dump_dir: input.xyz holds the input's scan
 /// rows as they are, output.xyz and target.xyz are mapped back to metres with the input's normaliser.
 /// @return {"model", "loss", "config", "data", "split", "patches", "per_patch": [...], "overall": {mean of every
 ///   score}, "definitions": {...}}

@@ -1,6 +1,7 @@
 #pragma once
 /// @file inference.hpp
-/// Whole-scan upsampling with a trained model, and the forward-pass benchmark. Torch-free interface.
+/// Whole-scan upsampling with a trained model file, export, and the forward-pass benchmark. Torch-free
+/// interface.
 
 #include <cstdint>
 #include <string>
@@ -8,16 +9,13 @@
 
 #include "pcdist/cloud.hpp"
 #include "pcdist/upsampler/config.hpp"
+#include "pcdist/upsampler/scan_upsampler.hpp"
 
 namespace pcdist::upsampler {
 
-struct UpsampleStats {
-  int patches = 0;
-  std::int64_t input_points = 0, output_points = 0;
-  double seconds = 0.0;
-};
-
-/// Upsamples a whole low-resolution scan 2x. The scan is covered by patches of the model's n points (centre:
+/// Upsamples a whole low-resolution scan 2x with the model file `model`: set_threads(threads), then
+/// open_upsampler(model)->upsample(scan, ring, stats) (open_upsampler.hpp). A patch network
+/// (PatchNetworkUpsampler) tiles the scan as follows. The scan is covered by patches of the model's n points (centre:
 /// the next uncovered point in a seeded order, members: its n nearest points, in scan order), so patches
 /// overlap. Each patch is normalised by its own centroid and radius (normalizer_of, input_normalizer.hpp: the
 /// normalisation training and evaluation give the network) and run through the network, whose output is
@@ -28,17 +26,19 @@ struct UpsampleStats {
 /// PU-Net and PU-GAN (absolute coordinates, rows not tied to input points): each output point is kept by the
 /// patch that owns its nearest input point, and when more than 2 N are kept, farthest point sampling keeps
 /// 2 N of them (PU-GAN's own way of fixing the count); at most 2 N points.
-/// An autoencoder (fcae) is refused. A ring-refiner checkpoint (ring_refiner.hpp) is run by refine_scan
-/// instead: N + new points, not 2N.
+/// An autoencoder (fcae) is refused. A ring-refiner checkpoint (ring_refiner.hpp) upsamples as refine_scan
+/// does: N + new points, not 2N.
 /// A model of base interp gets each point's interp partner (interp_partners, dataset.hpp) computed on the
 /// whole scan, as in training.
 /// @param scan N by 3, metres, N >= n
 /// @param ring N ring ids (e.g. lidar::assign_rings), needed by base-interp models; may be empty otherwise
-/// @param stats if not null, receives patch and point counts and the wall time
+/// @param stats if not null, receives patch and point counts and the wall time of the upsampling (the
+///   model's loading excluded)
 /// @param threads torch / OpenMP threads (set_threads); 0: all cores
 /// @return 2N by 3, metres
 /// @throws std::runtime_error for a scan with fewer points than the model's patch size, or a model that
-///   cannot be loaded (checkpoint.hpp); std::invalid_argument naming upsample_scan for a non-finite scan
+///   cannot be loaded (checkpoint.hpp); std::invalid_argument naming ScanUpsampler::upsample for a
+///   non-finite scan
 Cloud upsample_scan(const std::string& model, const Cloud& scan, const std::vector<int>& ring, UpsampleStats* stats = nullptr,
                     int threads = 0);
 

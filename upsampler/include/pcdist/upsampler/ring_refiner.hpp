@@ -23,6 +23,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -31,11 +32,15 @@
 #include "pcdist/cloud.hpp"
 #include "pcdist/lidar/ring_upsampling.hpp"
 #include "pcdist/upsampler/dataset.hpp"
-#include "pcdist/upsampler/inference.hpp"
+#include "pcdist/upsampler/scan_upsampler.hpp"
 
 namespace pcdist::upsampler {
 
 inline constexpr int kRingRefinerFeatures = 7;
+/// The "format" of a ring-refiner checkpoint's header.
+inline constexpr const char* kRingRefinerFormat = "pcdist-ring-refiner-1";
+
+struct CheckpointFile;  // checkpoint.hpp
 using RefinerFeatures = Eigen::Matrix<float, Eigen::Dynamic, kRingRefinerFeatures, Eigen::RowMajor>;
 
 /// The features (file comment) of the new points of `up`, an interp upsampling of `low`: up.new_points rows,
@@ -87,8 +92,14 @@ RingRefinerSummary train_ring_refiner(const RingRefinerOptions& options);
 /// True when `path` is a ring-refiner checkpoint (false for anything else, including unreadable files).
 bool is_ring_refiner(const std::string& path);
 
-/// interp on `low` with `ring`, then the refiner's correction of every new point: N + new points by 3 (the
-/// input first, as lidar::upsample_rings orders them).
+/// The refiner of an opened checkpoint (checkpoint.hpp; what open_upsampler returns for one) as a
+/// ScanUpsampler: interp on the scan with its rings, then the refiner's correction of every new point:
+/// N + new points by 3 (the input first, as lidar::upsample_rings orders them); it takes whole scans only.
+/// @throws std::runtime_error naming the file when it is not a ring-refiner checkpoint or its header or
+///   parameters are bad.
+std::unique_ptr<ScanUpsampler> load_ring_refiner(CheckpointFile& file);
+
+/// set_threads(threads), then the refiner in file `model` (load_ring_refiner) on `low`.
 /// @throws std::runtime_error naming the file when it is not a ring-refiner checkpoint; what upsample_rings
 ///   throws for bad scans.
 Cloud refine_scan(const std::string& model, const Cloud& low, const std::vector<int>& ring, UpsampleStats* stats = nullptr,

@@ -27,7 +27,7 @@ struct TrainOptions {
   std::string out;             ///< MODEL.pt, rewritten atomically after every epoch
   std::string log;             ///< JSON-lines log; empty: out + ".jsonl"
   /// Continue from `out`. The checkpoint's provenance (configuration, loss and its options, seed, data,
-  /// code revision) must equal this run's, else the run is refused naming the differences, unless `force`.
+  /// code revision) must equal this run's, else the run is refused (ResumeRefused), unless `force`.
   bool resume = false;
   bool force = false;
   std::uint64_t seed = 0;      ///< initial weights, patch draws, augmentation, shuffling, SWD directions
