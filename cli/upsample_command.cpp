@@ -14,7 +14,6 @@
 #include <cstdio>
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <string>

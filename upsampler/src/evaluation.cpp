@@ -97,9 +97,9 @@ nlohmann::json evaluate_model(const EvalOptions& o) {
   if (!o.baseline && o.model.empty()) throw std::invalid_argument("evaluate_model: model (MODEL.pt) is required unless baseline");
   lidar::RingUpsampleOptions duplicate;
   duplicate.method = lidar::UpsampleMethod::duplicate;
-  const std::unique_ptr<ScanUpsampler> upsampler =
+  const std::unique_ptr<ScanUpsampler> model =
       o.baseline ? std::make_unique<RingBaselineUpsampler>(duplicate) : open_upsampler(o.model);
-  const UpsamplerInfo info = upsampler->info();
+  const UpsamplerInfo info = model->info();
   if (!o.baseline && !o.expect_config.empty() && info.config != o.expect_config)
     throw std::runtime_error(fmt::format("{}: model of configuration '{}', expected '{}'", o.model, info.config, o.expect_config));
   if (!info.upsamples_pairs)
@@ -120,7 +120,7 @@ nlohmann::json evaluate_model(const EvalOptions& o) {
   torch::NoGradGuard no_grad;
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     const auto& p = pairs[i];
-    const Cloud pred = upsampler->upsample_pair(pairs, i);
+    const Cloud pred = model->upsample_pair(pairs, i);
     const auto s = score_patch(pred, p.target, p.centre, p.scale, &beams[static_cast<std::size_t>(p.scan)]);
     auto j = to_json(s);
     j["scan"] = scans[static_cast<std::size_t>(p.scan)].name;
