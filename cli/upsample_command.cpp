@@ -14,7 +14,6 @@
 #include <cstdio>
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <string>
@@ -29,8 +28,10 @@
 #include "pcdist/lidar/rings.hpp"
 #include "pcdist/upsampler/evaluation.hpp"
 #include "pcdist/upsampler/inference.hpp"
-#include "pcdist/upsampler/training.hpp"
+#include "pcdist/upsampler/open_upsampler.hpp"
 #include "pcdist/upsampler/ring_refiner.hpp"
+#include "pcdist/upsampler/runtime.hpp"
+#include "pcdist/upsampler/training.hpp"
 #include "pcdist/provenance.hpp"
 #include "usage_error.hpp"
 
@@ -57,11 +58,12 @@ std::vector<std::string> option_names(const metrics::MetricSpec& spec) {
   return names;
 }
 
+/// --data TEXT: parse_data_spec's message begins with the option's name, "data '...': expected ...".
 upsampler::DataSpec data_spec(const std::string& text) {
   try {
     return upsampler::parse_data_spec(text);
   } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
+    throw UsageError(fmt::format("--{}", e.what()));
   }
 }
 
@@ -93,6 +95,16 @@ void train_ring(const UpsampleArgs& a, const CLI::App& cmd) {
              "0.1 m of the dropped rings {:.3f} (interp {:.3f}), {:.1f} s -> {}\n",
              o.data.describe(), s.epochs, s.steps, s.train_samples, s.val_samples, s.val_within, s.val_within_interp,
              s.seconds, a.out);
+}
+
+/// train_upsampler, its refusal to resume in the flags' words.
+upsampler::TrainSummary train_with_flags(const upsampler::TrainOptions& o) {
+  try {
+    return upsampler::train_upsampler(o);
+  } catch (const upsampler::ResumeRefused& e) {
+    throw std::runtime_error(fmt::format("{}: cannot resume, the checkpoint differs from this run in {} (use --force to "
+                                         "resume anyway)", e.checkpoint, fmt::join(e.differences, "; ")));
+  }
 }
 
 void train(const UpsampleArgs& a, const CLI::App& cmd) {
@@ -162,7 +174,7 @@ void train(const UpsampleArgs& a, const CLI::App& cmd) {
     if (tty) fmt::print(stderr, "\r\033[K{}", line);
     else fmt::print(stderr, "{}\n", line);
   };
-  const auto s = upsampler::train_upsampler(o);
+  const auto s = train_with_flags(o);
   if (tty) fmt::print(stderr, "\n");
   const std::string losses = std::isnan(s.first_loss) ? fmt::format("nothing left to train, last loss {:.5f}", s.last_loss)
                                                      : fmt::format("loss {:.5f} -> {:.5f}", s.first_loss, s.last_loss);
@@ -179,9 +191,11 @@ void run_model(const UpsampleArgs& a) {
     throw std::runtime_error(fmt::format("{}: no scan lines found ({} ring from the firing order / ring column); "
                                          "run expects a low-resolution lidar scan",
                                          a.in, rings.rings));
+  upsampler::set_threads(a.threads);
+  const auto model = upsampler::open_upsampler(a.model);
   upsampler::UpsampleStats st;
   lidar::PointFile outf;
-  outf.points = upsampler::upsample_scan(a.model, file.points, rings.ring, &st, a.threads);
+  outf.points = model->upsample(file.points, rings.ring, &st);
   lidar::write_point_file(a.out_file, outf);
   fmt::print("run: {} ({} points, {} rings) -> {} ({} points, {} patches, {:.2f} s)\n", a.in, st.input_points, rings.rings,
              a.out_file, st.output_points, st.patches, st.seconds);
@@ -200,6 +214,8 @@ void eval(const UpsampleArgs& a) {
   o.model = a.model;
   o.expect_config = a.expect_config;
   o.data = data_spec(a.data);
+  if (a.split != "val" && a.split != "train" && a.split != "all")
+    throw UsageError(fmt::format("--split must be val, train or all, got '{}'", a.split));
   o.split = a.split;
   o.patches_per_scan = a.patches;
   o.baseline = a.baseline;
@@ -260,124 +276,6 @@ void bench(const UpsampleArgs& a) {
                "(paper: 0.2 s on a GPU, 22 MB)\n",
                b.config, c.model, b.parameters, b.megabytes, b.seconds, b.points, b.threads);
   }
-}
-
-struct AblationArgs {
-  std::string data = "sim", work = "build/ablation", json = "results/ablation.json", md = "results/ablation.md";
-  std::string views = "results/ablation_views", losses = "cd,emd,swd", config = "quick";
-  std::uint64_t seed = 0;
-  int epochs = 0, threads = 0;
-};
-
-// Trains the same network with each loss (same seed, data, budget), evaluates each on the held-out scans and
-// writes the table (JSON + Markdown) and the views (input/output/target .xyz) of one held-out patch.
-void ablation(const AblationArgs& a) {
-  const auto spec = data_spec(a.data);
-  upsampler::UpsamplerConfig config;
-  try {
-    config = upsampler::config_by_name(a.config);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
-  }
-  std::vector<std::string> losses;
-  for (std::size_t p = 0; p <= a.losses.size();) {
-    const auto q = std::min(a.losses.find(',', p), a.losses.size());
-    losses.push_back(a.losses.substr(p, q - p));
-    p = q + 1;
-  }
-  for (const auto& l : losses) (void)upsampler::parse_loss(l);
-  std::filesystem::create_directories(a.work);
-  const bool tty = ::isatty(fileno(stderr)) != 0;
-  nlohmann::json out;
-  out["command"] = fmt::format("pcdist upsample ablation --data {} --seed {} --config {}{}", a.data, a.seed, a.config,
-                               a.epochs > 0 ? fmt::format(" --epochs {}", a.epochs) : "");
-  out["data"] = spec.describe();
-  out["seed"] = a.seed;
-  out["config"] = upsampler::to_json(config);
-  // the baseline first: it picks the patch shown in the figure (the closest held-out patch: smallest scale)
-  upsampler::EvalOptions eo;
-  eo.data = spec;
-  eo.threads = a.threads;
-  eo.baseline = true;
-  eo.baseline_points = config.patch_points;
-  eo.patches_per_scan = config.val_patches_per_scan;
-  auto base = upsampler::evaluate_model(eo);
-  int shown = 0;
-  for (std::size_t i = 0; i < base["per_patch"].size(); ++i)
-    if (base["per_patch"][i]["scale_m"].get<double>() < base["per_patch"][shown]["scale_m"].get<double>()) shown = static_cast<int>(i);
-  eo.dump_patch = shown;
-  eo.dump_dir = a.views + "/source";
-  base = upsampler::evaluate_model(eo);
-  std::filesystem::rename(a.views + "/source/output.xyz", a.views + "/source/duplicated.xyz");
-  out["shown_patch"] = shown;
-  out["ground_truth_fidelity"] = base["ground_truth_fidelity"];
-  nlohmann::json rows = nlohmann::json::array();
-  rows.push_back({{"loss", "none (input duplicated)"}, {"overall", base["overall"]}, {"train_seconds", 0}});
-  for (const auto& l : losses) {
-    upsampler::TrainOptions to;
-    to.config = config;
-    to.loss = upsampler::parse_loss(l);
-    to.data = spec;
-    to.out = (std::filesystem::path(a.work) / (l + ".pt")).string();
-    to.resume = true;  // an interrupted ablation continues; a finished model is kept
-    to.seed = a.seed;
-    to.epochs = a.epochs;
-    to.threads = a.threads;
-    to.progress = [tty, l](const std::string& line) {
-      if (tty) fmt::print(stderr, "\r\033[K[{}] {}", l, line);
-      else fmt::print(stderr, "[{}] {}\n", l, line);
-    };
-    const auto s = upsampler::train_upsampler(to);
-    if (tty) fmt::print(stderr, "\n");
-    eo.baseline = false;
-    eo.model = to.out;
-    eo.dump_dir = a.views + "/" + l;
-    const auto e = upsampler::evaluate_model(eo);
-    rows.push_back({{"loss", l}, {"overall", e["overall"]}, {"train_seconds", s.seconds}, {"epochs", s.epochs},
-                    {"steps", s.steps}, {"final_train_loss", s.last_loss}, {"model", to.out}});
-    fmt::print(stderr, "ablation: {} trained ({} epochs, {:.0f} s) and evaluated on {} patches\n", l, s.epochs, s.seconds,
-               e["patches"].get<int>());
-  }
-  out["rows"] = rows;
-  out["patches"] = base["patches"];
-  out["scans"] = base["scans"];
-  out["definitions"] = base["definitions"];
-  nlohmann::json bench = nlohmann::json::array();
-  for (const char* name : {"quick", "paper"}) {
-    const auto b = upsampler::benchmark_forward(upsampler::config_by_name(name), 2048, 3, a.threads);
-    bench.push_back({{"config", b.config}, {"points", b.points}, {"forward_seconds", b.seconds},
-                     {"parameters", b.parameters}, {"megabytes", b.megabytes}, {"threads", b.threads}});
-  }
-  out["inference"] = {{"per_2048_point_patch", bench}, {"paper", {{"forward_seconds_gpu", 0.2}, {"megabytes", 22}}}};
-  std::filesystem::create_directories(std::filesystem::path(a.json).parent_path());
-  out["provenance"] = provenance(a.seed);
-  std::ofstream(a.json) << out.dump(2) << '\n';
-
-  std::string md = fmt::format(
-      "# Loss ablation (written by `{}`)\n\n"
-      "The same network (config `{}`: {} -> {} points, C = {}, k = {}) trained with each loss, same seed, data and budget, "
-      "on {} (training scans), evaluated on {} held-out patches of {} ({}). Normalised patch units (metres in "
-      "`results/ablation.json`). Lower is better except coverage. Fidelity: mean distance of output points from the "
-      "nearest real scan line in beam spacings (0 on the lines, 0.25 uniform, 0.5 half-way; ground truth: {:.3f}).\n\n"
-      "| training loss | CD | HD | EMD | SWD | scan-line fidelity | coverage | train time |\n"
-      "|---|---|---|---|---|---|---|---|\n",
-      out["command"].get<std::string>(), config.name, config.patch_points, 2 * config.patch_points, config.channels,
-      config.k, spec.describe(), base["patches"].get<int>(), spec.describe(), base["scans"].dump(),
-      base["ground_truth_fidelity"].get<double>());
-  for (const auto& r : rows) {
-    const auto& v = r["overall"];
-    md += fmt::format("| {} | {:.5f} | {:.4f} | {:.4f} | {:.4f} | {:.3f} | {:.1f} % | {:.0f} s |\n", r["loss"].get<std::string>(),
-                      v["cd"].get<double>(), v["hd"].get<double>(), v["emd"].get<double>(), v["swd"].get<double>(),
-                      v["fidelity"].get<double>(), 100 * v["coverage"].get<double>(), r["train_seconds"].get<double>());
-  }
-  md += "\nForward pass per 2048-point patch on this CPU (" + std::to_string(bench[0]["threads"].get<int>()) +
-        " threads), fresh weights:\n\n| config | forward | parameters | size |\n|---|---|---|---|\n";
-  for (const auto& b : bench)
-    md += fmt::format("| {} | {:.3f} s | {} | {:.2f} MB |\n", b["config"].get<std::string>(), b["forward_seconds"].get<double>(),
-                      b["parameters"].get<std::int64_t>(), b["megabytes"].get<double>());
-  md += "| paper (GPU) | 0.2 s | | 22 MB |\n";
-  std::ofstream(a.md) << md;
-  fmt::print("{}", md);
 }
 
 }  // namespace
@@ -443,20 +341,6 @@ void add_upsample_command(CLI::App& app) {
   b->add_option("--format", a->format, "text or json")->capture_default_str();
   b->add_option("--threads", a->threads, "Threads (0: all cores)")->capture_default_str();
   b->callback([a] { bench(*a); });
-
-  auto ab = std::make_shared<AblationArgs>();
-  CLI::App* x = up->add_subcommand("ablation", "Train with cd, emd and swd (same seed, data, budget), evaluate, write the table");
-  x->add_option("--data", ab->data, "sim, sim:N or kitti:DIR (last 2 scans held out)")->capture_default_str();
-  x->add_option("--seed", ab->seed, "Seed of every run")->capture_default_str();
-  x->add_option("--epochs", ab->epochs, "Override the configuration's epochs");
-  x->add_option("--config", ab->config, "Configuration")->capture_default_str();
-  x->add_option("--losses", ab->losses, "Comma-separated losses")->capture_default_str();
-  x->add_option("--work", ab->work, "Folder for the models and logs")->capture_default_str();
-  x->add_option("--json", ab->json, "Table as JSON")->capture_default_str();
-  x->add_option("--md", ab->md, "Table as Markdown")->capture_default_str();
-  x->add_option("--views", ab->views, "Folder for the shown patch's clouds (source, each loss, truth)")->capture_default_str();
-  x->add_option("--threads", ab->threads, "Threads (0: all cores)")->capture_default_str();
-  x->callback([ab] { ablation(*ab); });
 }
 
 }  // namespace pcdist::cli

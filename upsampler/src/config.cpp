@@ -23,7 +23,7 @@ std::string parse_loss(std::string_view name) {
 UpsamplerConfig config_by_name(std::string_view name) {
   UpsamplerConfig c;
   if (name == "quick") {
-    // the defaults, with the epoch budget that keeps a whole cd/emd/swd `pcdist upsample ablation` well under
+    // the defaults, with the epoch budget that keeps training cd, emd and swd one after the other well under
     // 25 minutes on the project's 2-core machine (~4 s per epoch per loss, 30 steps of 8 patches)
     c.epochs = 40;
     return c;
@@ -108,7 +108,6 @@ double learning_rate_at(const UpsamplerConfig& c, std::int64_t step, std::int64_
   return low + (c.learning_rate - low) * 0.5 * (1.0 + std::cos(std::numbers::pi * t));
 }
 
-namespace {
 void check_config(const UpsamplerConfig& c) {
   const auto models = model_names();
   if (std::find(models.begin(), models.end(), c.model) == models.end())
@@ -122,7 +121,6 @@ void check_config(const UpsamplerConfig& c) {
   if (!(c.lr_final_fraction > 0.0 && c.lr_final_fraction <= 1.0))
     throw std::invalid_argument(fmt::format("upsampler config: lr_final_fraction must be in (0, 1], got {}", c.lr_final_fraction));
 }
-}  // namespace
 
 nlohmann::json to_json(const UpsamplerConfig& c) {
   return {{"name", c.name},

@@ -5,7 +5,9 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -14,10 +16,6 @@
 #include "pcdist/upsampler/dataset.hpp"
 
 namespace pcdist::upsampler {
-
-/// The git revision the library was built from: pcdist::build_info::revision() (`git describe --always
-/// --dirty`, refreshed at every build; "unknown" outside a checkout). Checkpoints record it.
-const char* code_revision();
 
 struct TrainOptions {
   UpsamplerConfig config = config_by_name("quick");
@@ -29,7 +27,7 @@ struct TrainOptions {
   std::string out;             ///< MODEL.pt, rewritten atomically after every epoch
   std::string log;             ///< JSON-lines log; empty: out + ".jsonl"
   /// Continue from `out`. The checkpoint's provenance (configuration, loss and its options, seed, data,
-  /// code revision) must equal this run's, else the run is refused naming the differences, unless `force`.
+  /// code revision) must equal this run's, else the run is refused (ResumeRefused), unless `force`.
   bool resume = false;
   bool force = false;
   std::uint64_t seed = 0;      ///< initial weights, patch draws, augmentation, shuffling, SWD directions
@@ -39,6 +37,15 @@ struct TrainOptions {
   /// floating-point reduction order.
   int threads = 1;
   std::function<void(const std::string&)> progress;  ///< one line per epoch (and per validation)
+};
+
+/// What train_upsampler throws when it refuses to resume: the checkpoint's provenance differs from the run's
+/// (provenance_differences, checkpoint.hpp) and force is not set. what(): "<checkpoint>: cannot resume, the
+/// checkpoint differs from this run in <differences> (TrainOptions::force resumes anyway)".
+struct ResumeRefused : std::runtime_error {
+  ResumeRefused(std::string checkpoint, std::vector<std::string> differences);
+  std::string checkpoint;                ///< TrainOptions::out
+  std::vector<std::string> differences;  ///< "config.epochs: 8 vs 12", "seed: 3 vs 4", ...
 };
 
 struct TrainSummary {
@@ -66,8 +73,5 @@ struct TrainSummary {
 /// Deterministic per (seed, build, threads).
 /// @throws std::invalid_argument / std::runtime_error for bad options, data or a mismatching checkpoint.
 TrainSummary train_upsampler(const TrainOptions& options);
-
-/// Sets torch's intra-op threads (and OpenMP's) to `threads`, or to all cores for 0.
-void set_threads(int threads);
 
 }  // namespace pcdist::upsampler
