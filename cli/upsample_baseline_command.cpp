@@ -71,7 +71,7 @@ void run(const BaselineArgs& a) {
   try {
     table = lidar::beam_table_by_name(with_table ? a.beams : "hdl64");
   } catch (const std::invalid_argument&) {
-    throw UsageError(fmt::format("--beams must be none, hdl64 or waymo64, got '{}'", a.beams));
+    throw UsageError(fmt::format("--beams must be none, hdl64, waymo64 or hdl32, got '{}'", a.beams));
   }
   if (with_table) o.beams = &table;
   (void)lidar::format_from_path(a.out);  // unknown output extension: fail before any work
@@ -102,7 +102,7 @@ void add_upsample_baseline_command(CLI::App& app) {
   cmd->add_option("IN", args->in, "Low-resolution scan (e.g. from `pcdist decimate`)")->required();
   cmd->add_option("OUT", args->out, "Output scan (.bin .ply .pcd .xyz): the input's extras and a ring column (.bin: --fields floats)")->required();
   cmd->add_option("--beams", args->beams,
-                  "none: new rings' elevations fitted from the scan; hdl64 or waymo64: from the table (ring ids must be the "
+                  "none: new rings' elevations fitted from the scan; hdl64, waymo64 or hdl32: from the table (ring ids must be the "
                   "original beam ids); also the table of --rings elevation (hdl64 when none)")
       ->capture_default_str();
   cmd->add_option("--rings", args->rings, "Ring ids from: auto (ring column, else firing order), column, order, elevation")

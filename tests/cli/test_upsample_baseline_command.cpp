@@ -89,7 +89,7 @@ TEST_F(UpsampleBaselineCommand, BadInputExitsTwoWithOneLine) {
   const std::string io = quoted("low.ply") + " " + quoted("o.ply");
   expect_bad("--method bicubic " + io, "--method");
   expect_bad("--method interp " + quoted("none.ply") + " " + quoted("o.ply"), "none.ply");
-  expect_bad("--method interp --beams hdl32 " + io, "--beams");
+  expect_bad("--method interp --beams vlp16 " + io, "--beams must be none, hdl64, waymo64 or hdl32, got 'vlp16'");
   expect_bad("--method interp --depth-tolerance 1.5 " + io, "--depth-tolerance");
   expect_bad("--method interp --azimuth-window 0 " + io, "--azimuth-window");
   expect_bad("--method interp --rings sideways " + io, "ring source");

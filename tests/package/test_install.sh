@@ -27,8 +27,10 @@ if grep -n -- "-march=" "$(dirname "$config")"/*.cmake; then fail "the installed
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 unset CXXFLAGS CPPFLAGS LDFLAGS CMAKE_PREFIX_PATH
+# the consumer asks for this tree's version (the file VERSION), as a downstream project pins its own
+version=$(head -n1 "$here/../../VERSION")
 cmake -S "$here/consumer" -B "$scratch/consumer-build" -DCMAKE_PREFIX_PATH="$scratch/prefix" \
-  -DCMAKE_BUILD_TYPE= -DCMAKE_CXX_FLAGS= "${launcher[@]}" >"$scratch/configure.log" \
+  -DPCDIST_REQUIRED_VERSION="${version%.*}" -DCMAKE_BUILD_TYPE= -DCMAKE_CXX_FLAGS= "${launcher[@]}" >"$scratch/configure.log" \
   || { cat "$scratch/configure.log"; fail "configuring the consumer"; }
 cmake --build "$scratch/consumer-build" -j2 || fail "building the consumer"
 "$scratch/consumer-build/pcdist_consumer" "$scratch" || fail "the consumer's checks"
