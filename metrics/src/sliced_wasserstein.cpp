@@ -17,8 +17,10 @@ constexpr std::string_view kFunction = "pcdist::metrics::sliced_wasserstein";
 
 /// W_p^p between the uniform empirical measures of two sorted projections, integrating
 /// |F_X^-1(t) - F_Y^-1(t)|^p over t in [0, 1] segment by segment. Quantile breakpoints are i/n
-/// and j/m, compared exactly in integers (i m vs j n). If `coef_x` (`coef_y`) is given, it receives
-/// d W_p^p / d x_k for every point k of X (d / d y_k for Y), input order.
+/// and j/m, compared exactly in integers (i m vs j n). With GX (GY), coef_x (coef_y) receives
+/// d W_p^p / d x_k for every point k of X (d / d y_k for Y), input order; the flags are template
+/// parameters so that the value-only loop carries no test for them.
+template <bool GX, bool GY>
 double wasserstein_1d(const detail::SortedProjection& px, const detail::SortedProjection& py, int p, double* coef_x,
                       double* coef_y) {
   const auto n = static_cast<std::int64_t>(px.order.size());
@@ -31,8 +33,8 @@ double wasserstein_1d(const detail::SortedProjection& px, const detail::SortedPr
     for (std::int64_t r = 0; r < n; ++r) {
       const double diff = px.sorted(r) - py.sorted(r);
       cost += p == 1 ? std::abs(diff) : diff * diff;
-      if (coef_x) coef_x[px.order[r]] = derivative(diff, w);
-      if (coef_y) coef_y[py.order[r]] = -derivative(diff, w);
+      if constexpr (GX) coef_x[px.order[r]] = derivative(diff, w);
+      if constexpr (GY) coef_y[py.order[r]] = -derivative(diff, w);
     }
     return cost * w;
   }
@@ -44,13 +46,22 @@ double wasserstein_1d(const detail::SortedProjection& px, const detail::SortedPr
     const double len = static_cast<double>(end - t) * unit;
     const double diff = px.sorted(i) - py.sorted(j);
     cost += (p == 1 ? std::abs(diff) : diff * diff) * len;
-    if (coef_x) coef_x[px.order[i]] += derivative(diff, len);
-    if (coef_y) coef_y[py.order[j]] -= derivative(diff, len);
+    if constexpr (GX) coef_x[px.order[i]] += derivative(diff, len);
+    if constexpr (GY) coef_y[py.order[j]] -= derivative(diff, len);
     t = end;
     if (next_x == end) ++i;
     if (next_y == end) ++j;
   }
   return cost;
+}
+
+/// wasserstein_1d for the coefficient blocks given (null: not asked for).
+double wasserstein_1d(const detail::SortedProjection& px, const detail::SortedProjection& py, int p, double* coef_x,
+                      double* coef_y) {
+  if (coef_x && coef_y) return wasserstein_1d<true, true>(px, py, p, coef_x, coef_y);
+  if (coef_x) return wasserstein_1d<true, false>(px, py, p, coef_x, coef_y);
+  if (coef_y) return wasserstein_1d<false, true>(px, py, p, coef_x, coef_y);
+  return wasserstein_1d<false, false>(px, py, p, coef_x, coef_y);
 }
 
 }  // namespace
