@@ -1,5 +1,5 @@
 // `pcdist upsample train|run|eval|bench`: the reference lidar upsampler (LibTorch) trained with one of the
-// metrics as its loss (DESIGN.md section 1; upsampler/).
+// metrics as its loss (the paper's network, docs/upsampling.md; upsampler/).
 //   train --loss METRIC (any of metric_specs()) --config reference|quick|paper|smoke
 //         [--data sim|sim:N|kitti:DIR|kitti:DIR+sim:N] --out MODEL.pt [--resume [--force]] [--epochs E] [--seed S]
 //         [--log LOG.jsonl] [--loss-option NAME=VALUE ...] [--learning-rate LR] [--lr-schedule constant|cosine] [--fixed-directions]

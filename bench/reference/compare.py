@@ -38,7 +38,7 @@ from scipy.spatial.distance import cdist, directed_hausdorff
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts"))
 from table_support import provenance  # noqa: E402  (scripts/, not a package)
 
-SINKHORN_EPS = 0.01      # absolute, squared-distance units, for unit-cube clouds (DESIGN.md table);
+SINKHORN_EPS = 0.01      # absolute, squared-distance units, for unit-cube clouds;
                          # other inputs get the same eps relative to their squared bbox diagonal (unit cube: 3)
 SINKHORN_TOL = 1e-5      # pcdist: L1 column-marginal error; POT: L2 (stopThr) -- POT's is the looser one
 PROJECTIONS = 100

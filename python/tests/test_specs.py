@@ -6,7 +6,7 @@ import pcdist
 from pcdist import _pcdist
 from conftest import cloud
 
-# The list DESIGN.md section 4 names, in report order (metric_spec.hpp: metric_specs()).
+# The list docs/metrics.md names, in report order (metric_spec.hpp: metric_specs()).
 EXPECTED = ["cd", "hd", "emd", "emd_exact", "sinkhorn", "swd", "sgw"]
 
 

@@ -15,7 +15,7 @@ namespace {
 
 using namespace pcdist::testing;
 
-/// DESIGN.md's definition evaluated literally in O(n^2): C(u, v) = (1/n^2) sum_{i,k} ((u_i - u_k)^2 - (v_i - v_k)^2)^2.
+/// docs/metrics.md's definition evaluated literally in O(n^2): C(u, v) = (1/n^2) sum_{i,k} ((u_i - u_k)^2 - (v_i - v_k)^2)^2.
 double brute_force_cost(const std::vector<double>& u, const std::vector<double>& v) {
   const auto n = static_cast<double>(u.size());
   double s = 0.0;

@@ -48,7 +48,7 @@ UpsamplerConfig config_by_name(std::string_view name) {
     return c;
   }
   if (name == "paper") {
-    // DESIGN.md section 1: 2048-point input patches, Adam, 2000 epochs on a 24 GB GPU. The paper does not
+    // The paper (docs/upsampling.md, "The paper's setup"): 2048-point input patches, Adam, 2000 epochs on a 24 GB GPU. The paper does not
     // list its widths; these are DGCNN-like (C = 128, global 512), documented, not run on this machine.
     c.name = "paper";
     c.patch_points = 2048;

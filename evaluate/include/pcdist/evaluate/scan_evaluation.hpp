@@ -1,6 +1,6 @@
 #pragma once
 /// @file scan_evaluation.hpp
-/// Every score of one upsampled scan against its ground truth, in metres (DESIGN.md section 5): the
+/// Every score of one upsampled scan against its ground truth, in metres (docs/evaluation.md): the
 /// distances (CD squared, HD, EMD, SWD), F-score per tau, recall on the ground truth's dropped and kept
 /// rings, the range-image MAE, voxel overlap and the number of points per ring. Nothing is normalised: all
 /// scores are in the sensor frame's metres, so no quantity of the ground truth is used to scale anything.

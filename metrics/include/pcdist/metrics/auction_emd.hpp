@@ -1,6 +1,6 @@
 #pragma once
 /// @file auction_emd.hpp
-/// Earth mover's distance by Bertsekas' forward auction with epsilon scaling (DESIGN.md `emd`).
+/// Earth mover's distance by Bertsekas' forward auction with epsilon scaling (docs/metrics.md, `emd`).
 
 #include <cstdint>
 #include <vector>

@@ -1,6 +1,6 @@
 #pragma once
 /// @file chamfer.hpp
-/// Chamfer distance (DESIGN.md section 4, `cd`).
+/// Chamfer distance (docs/metrics.md, `cd`).
 
 #include <cstdint>
 #include <vector>

@@ -1,6 +1,6 @@
 #pragma once
 /// @file emd_exact.hpp
-/// Exact EMD through an optimal assignment (DESIGN.md `emd_exact`), for validation.
+/// Exact EMD through an optimal assignment (docs/metrics.md, `emd_exact`), for validation.
 
 #include <cstdint>
 #include <vector>

@@ -5,7 +5,7 @@
 namespace pcdist::metrics {
 
 enum class GroundCost {
-  euclidean,          ///< c = ||x - y||_2 (DESIGN.md default for `emd`)
+  euclidean,          ///< c = ||x - y||_2 (the default of `emd`, docs/metrics.md)
   squared_euclidean,  ///< c = ||x - y||_2^2
 };
 

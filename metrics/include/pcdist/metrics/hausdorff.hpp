@@ -1,6 +1,6 @@
 #pragma once
 /// @file hausdorff.hpp
-/// Symmetric Hausdorff distance (DESIGN.md section 4, `hd`).
+/// Symmetric Hausdorff distance (docs/metrics.md, `hd`).
 
 #include <array>
 #include <cstdint>

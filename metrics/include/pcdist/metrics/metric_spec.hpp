@@ -124,7 +124,7 @@ using MetricEvaluator =
     std::function<MetricOutput(const Cloud& x, const Cloud& y, const MetricOptions& options, EvaluationRequest request)>;
 
 struct MetricSpec {
-  std::string name;        ///< "cd" (DESIGN.md section 4)
+  std::string name;        ///< "cd" (docs/metrics.md)
   std::string title;       ///< "Chamfer distance"
   std::string definition;  ///< the formula in one line
   bool equal_sizes = false;  ///< defined through a bijection: #X == #Y required

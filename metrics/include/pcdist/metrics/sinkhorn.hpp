@@ -1,6 +1,6 @@
 #pragma once
 /// @file sinkhorn.hpp
-/// Entropic optimal transport by log-domain Sinkhorn (DESIGN.md `sinkhorn`).
+/// Entropic optimal transport by log-domain Sinkhorn (docs/metrics.md, `sinkhorn`).
 
 #include <Eigen/Core>
 

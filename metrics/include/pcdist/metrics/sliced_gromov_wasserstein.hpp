@@ -1,6 +1,6 @@
 #pragma once
 /// @file sliced_gromov_wasserstein.hpp
-/// Sliced Gromov-Wasserstein discrepancy (DESIGN.md `sgw`).
+/// Sliced Gromov-Wasserstein discrepancy (docs/metrics.md, `sgw`).
 
 #include <cstdint>
 

@@ -1,6 +1,6 @@
 #pragma once
 /// @file sliced_wasserstein.hpp
-/// Sliced Wasserstein distance (DESIGN.md `swd`), the paper's loss at p = 1.
+/// Sliced Wasserstein distance (docs/metrics.md, `swd`), the paper's loss at p = 1.
 
 #include <cstdint>
 

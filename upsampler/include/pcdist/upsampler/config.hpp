@@ -25,7 +25,7 @@ struct UpsamplerConfig {
   /// The architecture (patch_model.hpp): points (the reference network), punet, 3pu, pugan, fcae. The
   /// widths below shape `points`; the baselines and fcae have their own published layer lists, reduced.
   std::string model = "points";
-  // --- network (DESIGN.md section 1) ---
+  // --- network (the paper's, docs/upsampling.md) ---
   std::int64_t patch_points = 256;  ///< n: input patch size; output and target have 2n points
   std::int64_t channels = 48;       ///< C: feature width of Ext and of Exp's output per point
   std::int64_t global_channels = 128; ///< width of the Linear + max-pool global feature

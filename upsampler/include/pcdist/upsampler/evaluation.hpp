@@ -1,6 +1,6 @@
 #pragma once
 /// @file evaluation.hpp
-/// Scoring upsampled patches: CD, HD, EMD, SWD (DESIGN.md section 4; pcdist::metrics, the same code as the
+/// Scoring upsampled patches: CD, HD, EMD, SWD (docs/metrics.md; pcdist::metrics, the same code as the
 /// losses), normalised and in metres, plus scan-line fidelity and coverage (scanline_fidelity.hpp).
 /// "Normalised" is the frame of the network's input: every patch (prediction and target alike) is mapped by
 /// its input's normaliser (input_normalizer.hpp: centroid and radius of the n input points, PatchPair's

@@ -1,6 +1,6 @@
 #pragma once
 /// @file network.hpp
-/// The reference upsampler network (DESIGN.md section 1), 2x: N input points -> 2N output points.
+/// The reference upsampler network (the paper's, docs/upsampling.md), 2x: N input points -> 2N output points.
 ///
 ///   Ext  conv0  Conv1d 3 -> C, ReLU                                   B x C x N      (f0)
 ///        ec1    EdgeConv C -> C (kNN in feature space)                 B x C x N      (f1, skip of level N)
