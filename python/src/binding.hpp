@@ -85,5 +85,6 @@ void register_evaluate(py::module_& m);
 void register_batch(py::module_& m);
 void register_details(py::module_& m);
 void register_io(py::module_& m);
+void register_evaluation(py::module_& m);
 
 }  // namespace pcdist::python

@@ -10,4 +10,5 @@ PYBIND11_MODULE(_pcdist, m) {
   pcdist::python::register_batch(m);
   pcdist::python::register_details(m);
   pcdist::python::register_io(m);
+  pcdist::python::register_evaluation(m);
 }

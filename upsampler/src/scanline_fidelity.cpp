@@ -7,18 +7,14 @@
 
 #include <fmt/format.h>
 
+#include "pcdist/lidar/ring_fit.hpp"
 #include "pcdist/lidar/rings.hpp"
 #include "pcdist/metrics/nearest_neighbors.hpp"
 
 namespace pcdist::upsampler {
 
 BeamLines beam_lines_from_scan(const Cloud& scan, const std::vector<int>& ring, int min_points) {
-  lidar::RingAssignment a;
-  a.ring = ring;
-  a.rings = ring.empty() ? 0 : *std::max_element(ring.begin(), ring.end()) + 1;
-  a.points.assign(static_cast<std::size_t>(a.rings), 0);
-  for (int r : ring) ++a.points[static_cast<std::size_t>(r)];
-  const auto fits = lidar::fit_rings(scan, a);
+  const auto fits = lidar::fit_ring_ids(scan, ring, lidar::RingNumbering::by_id).fits;
   std::vector<std::pair<double, double>> lines;
   for (const auto& f : fits)
     if (f.points >= min_points && std::isfinite(f.elevation_rad)) lines.emplace_back(f.elevation_rad, f.offset_m);
