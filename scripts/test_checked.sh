@@ -23,8 +23,10 @@ cmake --build "$build_dir" -j "$(nproc)"
 #   for its shadow memory, so any such limit stops it at start-up);
 # - the installed-package test builds a consumer without the sanitizer runtime;
 # - Large/AssignmentAtSizeCold.*: the cold-start exact EMD on the 4096-point fixtures, the same code as
-#   its 1024- and 2048-point instances, which run here (the first configuration runs all sizes).
+#   its 1024- and 2048-point instances, which run here (the first configuration runs all sizes);
+# - the clustered_1024 instance of AssignmentAtSizeSinkhorn.FloatKernelDefaults: 1431 iterations of the
+#   kernels its uniform_1024 instance runs here (69 s under the sanitizers; the first configuration runs it).
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 ctest --test-dir "$build_dir" --output-on-failure -j "$(nproc)" \
-  -E '^(ExitCodes\.(OutOfMemoryIsAnInternalErrorThatSaysSo|HugeProjectionCountsRunInBoundedMemoryWithProgress)|package\.install_and_consume|Large/AssignmentAtSizeCold\..*)$'
+  -E '^(ExitCodes\.(OutOfMemoryIsAnInternalErrorThatSaysSo|HugeProjectionCountsRunInBoundedMemoryWithProgress)|package\.install_and_consume|Large/AssignmentAtSizeCold\..*|Pairs/AssignmentAtSizeSinkhorn\.FloatKernelDefaults/clustered_1024 .*)$'
 echo "test_checked: ok (-march=${march:-default} -O1, address,undefined sanitizers)"

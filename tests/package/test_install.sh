@@ -34,9 +34,20 @@ cmake -S "$here/consumer" -B "$scratch/consumer-build" -DCMAKE_PREFIX_PATH="$scr
   || { cat "$scratch/configure.log"; fail "configuring the consumer"; }
 cmake --build "$scratch/consumer-build" -j2 || fail "building the consumer"
 "$scratch/consumer-build/pcdist_consumer" "$scratch" || fail "the consumer's checks"
+# the C++ example of examples/cpp, against the same install, on the ply the consumer wrote
+cmake -S "$here/../../examples/cpp" -B "$scratch/example-build" -DCMAKE_PREFIX_PATH="$scratch/prefix" \
+  -DPCDIST_REQUIRED_VERSION="${version%.*}" -DCMAKE_BUILD_TYPE= -DCMAKE_CXX_FLAGS= "${launcher[@]}" >"$scratch/example.log" \
+  || { cat "$scratch/example.log"; fail "configuring examples/cpp"; }
+cmake --build "$scratch/example-build" -j2 || fail "building examples/cpp"
+example_out=$("$scratch/example-build/pcdist_example" "$scratch/consumer_cloud.ply" "$scratch/consumer_cloud.ply") \
+  || fail "examples/cpp on two files"
+for metric in cd hd emd sinkhorn swd sgw; do
+  grep -q "^$metric " <<<"$example_out" || fail "examples/cpp printed no $metric: $example_out"
+done
+grep -q "^cd *0 " <<<"$example_out" || fail "examples/cpp: the Chamfer distance of a cloud to itself is not 0: $example_out"
 # the installed command, and its LibTorch half found beside it when this build has one
 "$scratch/prefix/bin/pcdist" version >/dev/null || fail "the installed pcdist"
 if [[ -x "$scratch/prefix/bin/pcdist-upsample" ]]; then
   "$scratch/prefix/bin/pcdist" upsample --help | grep -q "train" || fail "the installed pcdist does not reach pcdist-upsample"
 fi
-echo "test_install: ok (installed to $scratch/prefix, consumer built without -march and passed)"
+echo "test_install: ok (installed to $scratch/prefix, consumer and examples/cpp built without -march and passed)"
