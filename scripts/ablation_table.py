@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The loss-ablation tables (issue 11) from `pcdist evaluate` outputs and the training logs.
+"""The loss-ablation tables from `pcdist evaluate` outputs and the training logs.
 
     /usr/bin/python3 scripts/ablation_table.py --evals DIR --logs DIR --command C --out results/X.md --json results/X.json
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The comparison table with every seed (issue 12): scores the baselines trained by scripts/train_comparison.sh
+# The comparison table with every seed: scores the baselines trained by scripts/train_comparison.sh
 # (punet, 3pu, pugan: build/comparison/<model>-s<seed>.pt) and ours from the ablation (scripts/train_ablation.sh:
 # build/ablation-reference/{cd,swd,ring}-s<seed>.pt) on the held-out KITTI scans with scripts/evaluate_ablation.sh,
 # then writes the table (scripts/comparison_table.py).

@@ -1,14 +1,17 @@
 #!/usr/bin/python3
-"""The paper's comparison table (issue 12): PU-Net, 3PU, PU-GAN and ours next to the interp and duplicate baselines.
+"""The paper's comparison table: PU-Net, 3PU, PU-GAN and ours next to the interp and duplicate baselines.
 
     /usr/bin/python3 scripts/comparison_table.py --evals DIR --logs DIR --pcdist BIN --command C --out X.md --json X.json
+        [--timing-from EARLIER.json]
 
 --evals holds the `pcdist evaluate` outputs scripts/evaluate_ablation.sh writes (<method>.json: whole held-out
 scans; <method>_patches.json: the paper's protocol, 8192-point patches), methods named `<setting>` (a committed
 seed-0 model) or `<setting>-s<seed>`: cd and swd (the reference network trained with CD, the ablation's best loss,
 and with SWD), ring (the ring refiner), punet, 3pu, pugan. Forward time and parameters come from
-`pcdist upsample bench` (one 1024-point patch, one thread, median of 5). Statistics as scripts/ablation_table.py:
-mean over seeds and held-out units, 95 % two-way bootstrap intervals, paired differences to interp.
+`pcdist upsample bench` (one 1024-point patch, one thread, median of 5), or with --timing-from from the `timing`
+of an earlier table's JSON (to rebuild a committed table from its committed evaluations without timing anything
+again). Statistics as scripts/ablation_table.py: mean over seeds and held-out units, 95 % two-way bootstrap
+intervals, paired differences to interp.
 """
 import argparse
 import json
@@ -26,7 +29,7 @@ METHODS = {
     "pugan": ("PU-GAN (LSGAN + EMD + uniform + repulsion)", "pugan", "PU-GAN"),
     "cd": ("ours: reference network, CD (the ablation's best loss)", "points", None),
     "swd": ("ours: reference network, SWD (the paper's loss)", "points", "ours"),
-    "ring": ("ours: ring refiner (issue 11)", None, None),
+    "ring": ("ours: ring refiner", None, None),
 }
 # The paper's Table (2x on 8192-point KITTI patches): CD, HD, EMD, SWD.
 PAPER = {"PU-Net": (0.5272, 1.2627, 0.3851, 15.4002), "3PU": (0.1172, 0.4151, 0.2740, 5.2078),
@@ -64,6 +67,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     for name in ("--evals", "--logs", "--pcdist", "--command", "--out", "--json"):
         ap.add_argument(name, required=True)
+    ap.add_argument("--timing-from", help="take parameters and forward times from this earlier table's JSON")
     args = ap.parse_args()
     whole, patches = load(args.evals, False), load(args.evals, True)
     if "interp" not in whole:
@@ -72,11 +76,15 @@ def main():
     missing = [s for s in ("punet", "3pu", "pugan", "cd", "swd") if s not in whole]
     sw, sp = summarise({s: whole[s] for s in settings}), summarise({s: patches[s] for s in settings})
     timing = {}
+    earlier = json.load(open(args.timing_from)) if args.timing_from else None
     for s in settings:
         arch = METHODS[s][1]
-        if arch:
+        if arch and earlier is not None:
+            timing[s] = earlier["timing"][s]
+        elif arch:
             b = bench(args.pcdist, arch)
             timing[s] = {"parameters": b["parameters"], "megabytes": b["megabytes"], "forward_seconds": b["forward_seconds"]}
+    timed = (f" (these: from `{args.timing_from}`, made at revision `{earlier['revision']}`)" if earlier is not None else "")
     runs = sorted({RUN_FILES[(s, seed)] for s in settings for seed in whole[s] if seed >= 0})
     train = {r: training_stats(args.logs, r) for r in runs}
     steps = {}  # per setting: its runs' optimisation steps ("a-b" when they differ)
@@ -101,7 +109,7 @@ def main():
              "scripts/train_ablation.sh). Metres. Each cell: mean over seeds and held-out units with its 95 % two-way "
              "bootstrap interval; Δ: the paired difference to interp. Parameters: those used at inference (PU-GAN's "
              "discriminator excluded); forward s: one 1024-point patch, one CPU thread, median of 5 "
-             "(`pcdist upsample bench --config reference --model NAME --points 1024 --threads 1`).", ""]
+             f"(`pcdist upsample bench --config reference --model NAME --points 1024 --threads 1`){timed}.", ""]
     if missing:
         lines += [f"Not in this table (no evaluation found): {', '.join(missing)}.", ""]
     lines += [f"## The paper's protocol: 8192-point patches ({n_patches} held-out patches)", ""]

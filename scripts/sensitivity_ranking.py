@@ -1,14 +1,14 @@
 #!/usr/bin/python3
-"""Which metric responds first to jitter, as a function of the sweep range (issue 15, part 5).
+"""Which metric responds first to jitter, as a function of the sweep range.
 
     /usr/bin/python3 scripts/sensitivity_ranking.py [--pcdist build/cli/pcdist] [--kitti ../shared/data/kitti]
         [--work build/sensitivity-ranking] [--out results/sensitivity/ranking_vs_range.md]
-        [--plot plots/sensitivity_ranking_vs_range.png] [--reuse]
+        [--plot plots/sensitivity_ranking_vs_range.png] [--reuse | --from-json results/sensitivity/ranking_vs_range.json]
 
 (scripts/sensitivity_ranking.sh runs it with the defaults.) For every patch and every range V it runs
 `pcdist sensitivity --perturbation jitter --points 1024 --max V --metrics cd,hd,emd,swd,sgw` (otherwise the
 sweep's defaults: 21 levels, so the first non-zero level is V / 20, 3 repeats; Sinkhorn, debiased, only in the
-issue's configuration --levels 11 --max 0.2 on the KITTI patches, for time) and reads
+11-level sweep --levels 11 --max 0.2 on the KITTI patches, for time) and reads
 each metric's `first_response` nu_1 = mu_1 / max_k mu_k (sensitivity/INDICES.md). The leader of a
 sweep is the metric with the largest nu_1. Two families of ranges: V in metres (0.01 ... 0.5), and V as a
 fraction f of the patch's radius (the distance from its centre to its farthest point), V = f r.
@@ -18,7 +18,8 @@ from every training run) with patch seeds 0 and 1, and the simulated streets 7 a
 training run) and 9 and 10 (used by none). Without KITTI, only the simulated patches.
 
 Writes the sweeps' JSON into --work (scratch), the table --out (markdown), the per-sweep values next to it
-(--out with .json), and the figure --plot.
+(--out with .json), and the figure --plot (PNG, and an SVG beside it). --from-json rebuilds the table and the
+figure from the per-sweep values of an earlier run (the committed JSON) without running a sweep.
 """
 import argparse
 import json
@@ -35,7 +36,7 @@ import table_support  # noqa: E402  (scripts/, not a package)
 RANGES = [0.01, 0.02, 0.05, 0.1, 0.2, 0.5]
 # Sinkhorn (the debiased divergence) is left out of the range grid for time (it is ~70 % of a sweep's cost, 3x for
 # the debiased value's three solves); it is quadratic in sigma at small jitter, so its nu_1 is the smallest of all
-# (checked, with every metric, by the issue-configuration sweeps below and by scripts/sensitivity.sh).
+# (checked, with every metric, by the 11-level sweeps below and by scripts/sensitivity.sh).
 ALL_METRICS = []  # what "all" means, in report order: `pcdist metrics --format json` (set in main)
 METRICS = []      # ALL_METRICS without sinkhorn
 POINTS = 1024
@@ -147,6 +148,9 @@ def table(rows, family):
 
 
 def write_plot(args, runs, sources):
+    """The figure --plot (PNG) and an SVG beside it: nu_1 against the sweep range V, one panel per patch source
+    and range family; V is a continuous parameter, so each metric's medians are joined (bars: min-max)."""
+    os.makedirs(args.work, exist_ok=True)
     dat = os.path.join(args.work, "ranking_vs_range.dat")
     blocks = []
     with open(dat, "w") as f:
@@ -162,21 +166,25 @@ def write_plot(args, runs, sources):
                 blocks.append((source, family))
     panels = []
     for i, (source, family) in enumerate(blocks):
-        xlabel = dict(FAMILIES)[family]
+        xlabel = "sweep range V [m] (log scale)" if family == "metres" else "sweep range V / patch radius r (log scale)"
         unit_name = "metres" if family == "metres" else "patch radii"
         plots = ", ".join(
             f"'{dat}' index {i * len(METRICS) + j} using ($1*{1.0 + 0.03 * (j - 2.5):.3f}):2:3:4 with yerrorlines "
-            f"lw 2 pt 7 ps 0.7 lc {j + 1} title '{m.upper()}'" for j, m in enumerate(METRICS))
+            f"lw 2 pt marker('{m}') ps 1.0 lc rgb colour('{m}') title '{m.upper()}'" for j, m in enumerate(METRICS))
         panels.append(f"set title '{source} patches ({POINTS} points), range in {unit_name}'; set xlabel '{xlabel}'; "
                       f"plot {plots}")
-    script = "\n".join([
-        f"set terminal pngcairo size {600 * 2},{450 * len(sources)} enhanced font 'sans,10'",
-        f"set output '{args.plot}'",
-        f"set multiplot layout {len(sources)},2 title 'Jitter: first-level normalised response nu_1 = mu_1 / max mu "
-        "(median, min-max over patches) against the sweep range V; first level = V / 20'",
-        "set logscale x", "set grid", "set key right top", "set yrange [0:*]", "set xrange [0.007:0.7]",
-        "set ylabel 'nu_1'", *panels, "unset multiplot"])
-    subprocess.run(["gnuplot"], input=script, text=True, check=True)
+    body = [
+        "load 'plots/palette.gp'",
+        f"set multiplot layout {len(sources)},2 title 'Jitter: first-level normalised response ν₁ = μ₁ / "
+        "maxₖ μₖ (median over patches, bars: min-max) against the sweep range V; first level = V / 20'",
+        "set logscale x", "set grid", "set key right top box opaque", "set yrange [0:*]", "set xrange [0.007:0.7]",
+        "set ylabel 'ν₁ (unitless)'", *panels, "unset multiplot"]
+    for ext, term in (("png", "pngcairo"), ("svg", "svg")):
+        out = os.path.splitext(args.plot)[0] + "." + ext
+        extra = " background '#ffffff'" if ext == "svg" else ""
+        head = [f"set terminal {term} size {640 * 2},{480 * len(sources)} noenhanced font 'DejaVu Sans,10'{extra}",
+                f"set output '{out}'"]
+        subprocess.run(["gnuplot"], input="\n".join(head + body + ["unset output"]) + "\n", text=True, check=True)
 
 
 def main():
@@ -187,43 +195,64 @@ def main():
     p.add_argument("--out", default="results/sensitivity/ranking_vs_range.md")
     p.add_argument("--plot", default="plots/sensitivity_ranking_vs_range.png")
     p.add_argument("--reuse", action="store_true", help="read sweeps already in --work instead of rerunning them")
+    p.add_argument("--from-json", metavar="JSON",
+                   help="rebuild the table and the figure from the per-sweep values of an earlier run, running no sweep")
     args = p.parse_args()
-    ALL_METRICS[:] = table_support.metric_names(args.pcdist)
-    METRICS[:] = [m for m in ALL_METRICS if m != "sinkhorn"]
-    os.makedirs(args.work, exist_ok=True)
-    kitti = args.kitti if all(os.path.exists(os.path.join(args.kitti, s + ".bin")) for s in KITTI_SCANS) else None
-    if not kitti:
-        print(f"sensitivity_ranking: no KITTI {', '.join(KITTI_SCANS)} in {args.kitti}: simulated patches only",
-              file=sys.stderr)
     start = time.time()
-    runs = []
-    for patch in patches(kitti):
-        radius = None
-        for family, _ in FAMILIES:
-            for value in RANGES:
-                vmax = value if family == "metres" else value * radius
-                runs.append(sweep(args, patch, family, value, vmax))
-                radius = runs[-1]["radius_m"]
-    # the issue's configuration: levels 0, 0.02, ..., 0.2 m (11 levels) on the held-out KITTI patches
-    issue = [sweep(args, patch, "metres", 0.2, 0.2, levels=11, metrics=ALL_METRICS) for patch in patches(kitti) if patch["source"] == "KITTI"]
+    if args.from_json:
+        with open(args.from_json) as f:
+            earlier = json.load(f)
+        runs = earlier["runs"]
+        eleven = earlier.get("eleven_levels", earlier.get("issue_configuration", []))
+        METRICS[:] = earlier["metrics"]
+        ALL_METRICS[:] = list(eleven[0]["first_response"]) if eleven else METRICS
+        sweep_seconds = earlier["sweep_seconds"]
+        numbers_provenance = earlier.get("provenance", {"revision": earlier["revision"]})
+    else:
+        ALL_METRICS[:] = table_support.metric_names(args.pcdist)
+        METRICS[:] = [m for m in ALL_METRICS if m != "sinkhorn"]
+        os.makedirs(args.work, exist_ok=True)
+        kitti = args.kitti if all(os.path.exists(os.path.join(args.kitti, s + ".bin")) for s in KITTI_SCANS) else None
+        if not kitti:
+            print(f"sensitivity_ranking: no KITTI {', '.join(KITTI_SCANS)} in {args.kitti}: simulated patches only",
+                  file=sys.stderr)
+        runs = []
+        for patch in patches(kitti):
+            radius = None
+            for family, _ in FAMILIES:
+                for value in RANGES:
+                    vmax = value if family == "metres" else value * radius
+                    runs.append(sweep(args, patch, family, value, vmax))
+                    radius = runs[-1]["radius_m"]
+        # the 11-level sweep: levels 0, 0.02, ..., 0.2 m on the held-out KITTI patches, every metric
+        eleven = [sweep(args, patch, "metres", 0.2, 0.2, levels=11, metrics=ALL_METRICS) for patch in patches(kitti)
+                  if patch["source"] == "KITTI"]
+        sweep_seconds = sum(r["seconds"] for r in runs + eleven)
+        numbers_provenance = table_support.provenance(args.pcdist)
     seconds = time.time() - start
-    sweep_seconds = sum(r["seconds"] for r in runs + issue)
     sources = [s for s in ("simulated", "KITTI") if any(r["source"] == s for r in runs)]
     revision = table_support.revision()
+    if args.from_json:
+        origin = (f"; the table and figure rebuilt with `--from-json {args.from_json}` from the per-sweep values of the "
+                  f"run at revision `{numbers_provenance.get('revision')}`")
+    elif args.reuse:
+        origin = f"; the sweeps were read back (--reuse) from {args.work}, written by an earlier run"
+    else:
+        origin = ""
 
     n = {s: len({r["patch"] for r in runs if r["source"] == s}) for s in sources}
     lines = [
         "**Which metric responds first to jitter, against the sweep range**",
         "",
         f"Made by `bash scripts/sensitivity_ranking.sh` (`scripts/sensitivity_ranking.py`) at revision `{revision}`; "
-        f"{len(runs) + len(issue)} sweeps, {sweep_seconds:.0f} s of sweep time (the sweeps' own `params.seconds`, summed)"
-        f"{'; the sweeps were read back (--reuse) from ' + args.work + ', written by an earlier run' if args.reuse else ''}.",
+        f"{len(runs) + len(eleven)} sweeps, {sweep_seconds:.0f} s of sweep time (the sweeps' own `params.seconds`, summed)"
+        f"{origin}.",
         "",
         f"**Sweeps**: `pcdist sensitivity --perturbation jitter --points {POINTS} --max V` with the sweep's other "
         f"defaults: 21 levels 0, V/20, ..., V (the first non-zero level is V/20), 3 repeats; metrics "
         f"{', '.join(m.upper() for m in METRICS)} (`--metrics {','.join(METRICS)}`). Every metric is 0 at level 0, so the "
         "normalised curves start at 0. Sinkhorn is left out of the grid for time (with the debiased divergence, "
-        "three solves, it is ~70 % of a sweep's metric time); the sweeps of the issue's configuration at the end include it.",
+        "three solves, it is ~70 % of a sweep's metric time); the 11-level sweeps at the end include it.",
         "",
         "**First-responding metric (leader)** of a sweep: the metric with the largest first-level normalised "
         "response nu_1 = mu_1 / max_k mu_k (`first_response` in sensitivity/INDICES.md; mu_k = mean over the "
@@ -252,22 +281,22 @@ def main():
                       "", "| patch | r [m] | leader at " + ", ".join(fmt(v) for v in RANGES) +
                       f" {'m' if family == 'metres' else 'r'} | first change |", "|---|---|---|---|",
                       *patch_changes(runs, source, family, "m" if family == "metres" else "r")]
-    if issue:
-        lines += ["", "#### The issue's configuration: KITTI patches, levels 0, 0.02, ..., 0.2 m (`--levels 11 --max 0.2`)", "",
+    if eleven:
+        lines += ["", "#### The 11-level sweep, every metric: KITTI patches, levels 0, 0.02, ..., 0.2 m (`--levels 11 --max 0.2`)", "",
                   "| patch | " + " | ".join(m.upper() for m in ALL_METRICS) + " | leader |",
                   "|---|" + "---|" * len(ALL_METRICS) + "---|"]
         lines += [f"| {r['patch']} | " + " | ".join(f"{r['first_response'][m]:.3f}" for m in ALL_METRICS) +
-                  f" | {r['leader'].upper()} |" for r in issue]
+                  f" | {r['leader'].upper()} |" for r in eleven]
     lines += ["", f"Figure: `{args.plot}`. Per-sweep values and commands: `{os.path.splitext(args.out)[0]}.json`.", ""]
     with open(args.out, "w") as f:
         f.write("\n".join(lines))
     with open(os.path.splitext(args.out)[0] + ".json", "w") as f:
-        json.dump({"revision": revision, "provenance": table_support.provenance(args.pcdist), "made_by": "bash scripts/sensitivity_ranking.sh", "ranges": RANGES,
+        json.dump({"revision": revision, "provenance": numbers_provenance, "made_by": "bash scripts/sensitivity_ranking.sh", "ranges": RANGES,
                    "metrics": METRICS, "points": POINTS, "sweep_seconds": sweep_seconds,
                    "crossovers": {f"{s} {fam}": c for (s, fam), c in crosses.items()}, "runs": runs,
-                   "issue_configuration": issue}, f, indent=1)
+                   "eleven_levels": eleven}, f, indent=1)
     write_plot(args, runs, sources)
-    print(f"sensitivity_ranking: {len(runs) + len(issue)} sweeps in {seconds:.0f} s; wrote {args.out}, "
+    print(f"sensitivity_ranking: {len(runs) + len(eleven)} sweeps in {seconds:.0f} s; wrote {args.out}, "
           f"{os.path.splitext(args.out)[0]}.json, {args.plot}", file=sys.stderr)
 
 

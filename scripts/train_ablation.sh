@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The loss ablation at scale (issue 11): trains the reference upsampler (config `reference`: 1024 -> 2048-point
+# The loss ablation at scale: trains the reference upsampler (config `reference`: 1024 -> 2048-point
 # patches, residual on the interp baseline, KITTI + simulated scans, augmentation, cosine LR) with every loss
 # and seed, plus the SWD study, the paper's network (base duplicate) and the ring refiner (--model ring), JOBS runs
 # at a time on one thread each.

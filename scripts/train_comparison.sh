@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The comparison baselines (issue 12): PU-Net, 3PU and PU-GAN (pcdist upsample train --model punet|3pu|pugan, each
+# The comparison baselines: PU-Net, 3PU and PU-GAN (pcdist upsample train --model punet|3pu|pugan, each
 # with its published objective) and the PointNet autoencoder (--model fcae with cd, emd, swd), all in config
 # `reference`: the ablation's data (KITTI 000000-000005 + simulated streets 1-6; 000006-000007 and streets 7-8
 # held out), patches redrawn and augmented every epoch, batch 4, Adam 1e-3 with cosine decay, 12 epochs = 864
