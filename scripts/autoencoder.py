@@ -1,8 +1,8 @@
 #!/usr/bin/python3
-"""The PointNet autoencoder experiment (issue 12): PointNetFCAE trained with CD, EMD and SWD, scored on held-out KITTI.
+"""The PointNet autoencoder experiment: PointNetFCAE trained with CD, EMD and SWD, scored on held-out KITTI.
 
     /usr/bin/python3 scripts/autoencoder.py --pcdist BIN --kitti DIR --models DIR --out results/autoencoder.md \
-        --figure plots/autoencoder.png
+        --figure plots/autoencoder.png [--figure-only]
 
 --models holds fcae-cd.pt, fcae-emd.pt, fcae-swd.pt (or fcae-<loss>-s0.pt), trained by scripts/train_comparison.sh
 (`pcdist upsample train --model fcae --loss L --config reference`: 2048-point patches in, 2048 points out). Each is
@@ -11,7 +11,8 @@ scored by `pcdist upsample eval --data kitti:DIR --split val --patches 16` on th
 kept- and dropped-ring points at 0.1 m, scan-line fidelity, coverage, and PU-GAN's uniform term (the target's
 own value beside it). Intervals: 95 % percentile bootstrap over the patches (4000 resamples, seed 0); paired
 differences between losses on the same patches. The figure shows one held-out patch (eval's patch 0) and the
-three reconstructions, top-down.
+three reconstructions, top-down (a PNG and an SVG beside it). --figure-only draws the figure alone: the same
+evaluations (a few seconds per model), no table written.
 """
 import argparse
 import json
@@ -52,9 +53,13 @@ def model_file(models, loss):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    for name in ("--pcdist", "--kitti", "--models", "--out", "--figure"):
+    for name in ("--pcdist", "--kitti", "--models", "--figure"):
         ap.add_argument(name, required=True)
+    ap.add_argument("--out", help="the table (markdown; its JSON beside it); required unless --figure-only")
+    ap.add_argument("--figure-only", action="store_true", help="draw the figure, write no table")
     args = ap.parse_args()
+    if not args.out and not args.figure_only:
+        ap.error("--out is required unless --figure-only")
     evals, dumps = {}, {}
     with tempfile.TemporaryDirectory() as tmp:
         for loss in LOSSES:
@@ -66,6 +71,9 @@ def main():
             evals[loss] = json.loads(out.stdout)
             dumps[loss] = {k: np.loadtxt(os.path.join(dump, k + ".xyz"), ndmin=2)[:, :3] for k in ("output", "target")}
         draw(dumps, args.figure)
+    if args.figure_only:
+        print(f"autoencoder: wrote {args.figure} and its .svg")
+        return
     rng = np.random.default_rng(0)
     per = {loss: {k: np.array([p[k] for p in evals[loss]["per_patch"]]) for k, *_ in COLUMNS + [("uniform_target",)]}
            for loss in LOSSES}
@@ -103,21 +111,36 @@ def main():
 
 
 def draw(dumps, out):
+    """Top-down panels of the target and each reconstruction (x right, y up, metres; colour: height z in metres,
+    one scale and one colour bar for all), as out (PNG) and an SVG beside it."""
     target = dumps["cd"]["target"]
     centre, radius = target.mean(axis=0), np.max(np.linalg.norm(target[:, :2] - target[:, :2].mean(axis=0), axis=1))
+    z_lo, z_hi = np.percentile(target[:, 2], [2, 98])
     panels = [("ground truth (the input)", target)] + [(f"{loss}-trained reconstruction", dumps[loss]["output"]) for loss in LOSSES]
+    viridis = ("0 '#440154', 1 '#482878', 2 '#3E4A89', 3 '#31688E', 4 '#26828E', 5 '#1F9E89', 6 '#35B779', "
+               "7 '#6DCD59', 8 '#B4DE2C', 9 '#FDE725'")
+    width, height = 1800, 480
     with tempfile.TemporaryDirectory() as tmp:
-        script = ["set terminal pngcairo size 1680,440 font ',10'", f"set output '{out}'",
-                  f"set multiplot layout 1,4 title 'PointNetFCAE on a held-out KITTI patch ({len(target)} points, top-down, metres)'",
-                  "set size ratio -1", "unset key", "set tics font ',8'",
-                  f"set xrange [{centre[0] - radius:.2f}:{centre[0] + radius:.2f}]",
-                  f"set yrange [{centre[1] - radius:.2f}:{centre[1] + radius:.2f}]"]
+        body = [f"set multiplot layout 1,4 margins 0.04, {1 - 120 / width:.3f}, 0.12, 0.86 spacing 0.03 "
+                f"title 'PointNetFCAE on a held-out KITTI patch ({len(target)} points), top-down (x forward to the right, y left upwards)'",
+                "set size ratio -1", "unset key", "set tics font ',8'", f"set palette defined ({viridis})",
+                f"set xrange [{centre[0] - radius:.2f}:{centre[0] + radius:.2f}]",
+                f"set yrange [{centre[1] - radius:.2f}:{centre[1] + radius:.2f}]",
+                f"set cbrange [{z_lo:.2f}:{z_hi:.2f}]", "unset colorbox",
+                "set xlabel 'x [m]' offset 0,0.8 font ',9'", "set ylabel 'y [m]' offset 1.5,0 font ',9'"]
         for i, (name, cloud) in enumerate(panels):
             data = os.path.join(tmp, f"{i}.txt")
             np.savetxt(data, cloud, fmt="%.3f")
-            script += [f"set title '{name}'", f"plot '{data}' using 1:2 with points pt 7 ps 0.15 lc rgb '#1f4e79'"]
-        script.append("unset multiplot")
-        subprocess.run(["gnuplot"], input="\n".join(script), text=True, check=True)
+            if i == len(panels) - 1:
+                body += [f"set colorbox vertical user origin screen {1 - 95 / width:.3f}, screen 0.15 "
+                         "size screen 0.01, screen 0.7", "set cblabel 'height z [m]' font ',10'"]
+            body += [f"set title '{name}'", f"plot '{data}' using 1:2:3 with points pt 7 ps 0.3 lc palette"]
+        body.append("unset multiplot")
+        for ext, term in (("png", "pngcairo"), ("svg", "svg")):
+            path = os.path.splitext(out)[0] + "." + ext
+            extra = " background '#ffffff'" if ext == "svg" else ""
+            head = [f"set terminal {term} size {width},{height} noenhanced font 'DejaVu Sans,10'{extra}", f"set output '{path}'"]
+            subprocess.run(["gnuplot"], input="\n".join(head + body + ["unset output"]) + "\n", text=True, check=True)
 
 
 if __name__ == "__main__":

@@ -3,8 +3,9 @@ and with two asynchronous bidders on two, benchmark family emd_bidders2, tabulat
 sinkhorn to 32768) on two simulated HDL-64E scans subsampled to N = 8192 .. 131072 (131072: the whole
 scans), one repetition each (`BM_<metric>/scan/threads:T/N:<N>` of pcdist_bench), then each metric's peak
 memory at its largest N (`/usr/bin/time -v`, one process per metric). Writes results/bench/scan.{json,csv,md} and
-plots/runtime_scale.png.
-    /usr/bin/python3 scripts/bench_scan.py [--bench build/bench/pcdist_bench]"""
+plots/runtime_scale.{png,svg}.
+    /usr/bin/python3 scripts/bench_scan.py [--bench build/bench/pcdist_bench]
+    /usr/bin/python3 scripts/bench_scan.py --plot-only   # only the figures, from the committed scan.{json,csv}"""
 import argparse
 import json
 import os
@@ -35,7 +36,11 @@ def main():
     ap.add_argument("--pcdist", default="build/cli/pcdist", help="the binary that lists the metrics")
     ap.add_argument("--out", default="results/bench/scan")
     ap.add_argument("--png", default="plots/runtime_scale.png")
+    ap.add_argument("--plot-only", action="store_true", help="draw the figures from --out.{json,csv}; run nothing")
     args = ap.parse_args()
+    if args.plot_only:
+        plot(args, json.load(open(args.out + ".json"))["provenance"]["revision"])
+        return
     raw = args.out + "_benchmark.json"
     subprocess.run([args.bench, "--benchmark_filter=/scan/", "--benchmark_min_time=0.01", f"--benchmark_out={raw}",
                     "--benchmark_out_format=json"], check=True, env=dict(os.environ, OMP_WAIT_POLICY="passive"))
@@ -92,9 +97,14 @@ def main():
                 f"| metric | N | peak RSS (MB) | above the CD-at-8192 process (MB) |\n|---|---|---|---|\n")
         for metric in metrics:
             f.write(f"| {metric} | {largest[metric]} | {memory[metric]:.0f} | {memory[metric] - baseline:+.0f} |\n")
+    plot(args, rev)
+    print(f"bench_scan.py: wrote {args.out}.{{json,csv,md}}, {args.png}")
+
+
+def plot(args, rev):
+    """plots/runtime_scale.gp on --out.csv: the PNG and the SVG beside it."""
     subprocess.run(["gnuplot", "-e", f"csv='{args.out}.csv'; png='{args.png}'; subtitle='revision {rev}'",
                     "plots/runtime_scale.gp"], check=True)
-    print(f"bench_scan.py: wrote {args.out}.{{json,csv,md}}, {args.png}")
 
 
 if __name__ == "__main__":

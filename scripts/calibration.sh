@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The metric calibration table (part of the README's main job): every metric on known corruptions of held-out
-# ground-truth scans -> results/calibration.{json,md,csv}, plots/calibration.png.
+# ground-truth scans -> results/calibration.{json,md,csv}, plots/calibration.{png,svg}.
 #   scripts/calibration.sh [KITTI_DIR]   real scans 000006 and 000007 (held out from every training run)
 #   scripts/calibration.sh               two simulated HDL-64E-like scans (seeds 101, 102; not used in training)
 # Environment: PCDIST_BUILD_DIR, PATCHES (default 2 per scan).
@@ -25,5 +25,5 @@ fi
 "$pcdist" calibrate "${scans[@]}" --patches "${PATCHES:-2}" --out results/calibration.json
 /usr/bin/python3 scripts/calibration_table.py results/calibration.json --command "$what" \
   --md results/calibration.md --csv results/calibration.csv
-if command -v gnuplot >/dev/null; then gnuplot plots/calibration.gp && echo "== wrote plots/calibration.png"; fi
+if command -v gnuplot >/dev/null; then gnuplot plots/calibration.gp && echo "== wrote plots/calibration.{png,svg}"; fi
 echo "== calibration took $(( $(date +%s) - start )) s"

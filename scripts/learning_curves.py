@@ -1,11 +1,11 @@
 #!/usr/bin/python3
-"""plots/learning_curves.png from the ablation's training logs (issue 11).
+"""plots/learning_curves.png from the ablation's training logs.
 
     /usr/bin/python3 scripts/learning_curves.py LOGS_DIR [--out plots/learning_curves.png] [--csv DIR]
 
 Reads LOGS_DIR/<loss>-s<seed>.pt.jsonl for the ablation's losses (cd, emd, swd), writes one CSV per run (epoch,
 train loss, held-out loss, held-out dropped-ring recall@0.1 on the validation patches) under --csv, and draws
-with gnuplot:
+with gnuplot (a PNG and an SVG beside it):
 one panel per loss with the training loss (solid) and the held-out loss (dashed) per epoch, one line per seed,
 and a panel of the held-out dropped-ring recall@0.1 of every run (epoch 0: the untrained network, i.e. interp).
 """
@@ -54,30 +54,36 @@ def main():
         runs.setdefault(m[1], []).append((int(m[2]), csv))
     if not any(l in runs for l in LOSSES):
         sys.exit(f"learning_curves: no <loss>-s<seed>.pt.jsonl logs in {args.logs}")
-    colours = ["#1f4e9c", "#b03a2e", "#2e7d32", "#7b1fa2"]
-    gp = ["set terminal pngcairo size 1800,480 font ',10'", f"set output '{args.out}'", "set datafile separator ','",
-          "set key top right", "set xlabel 'epoch'", "set grid",
+    seed_marker = {0: 5, 1: 7, 2: 9, 3: 11}  # one marker per seed; one colour per loss (plots/palette.gp)
+    # epochs are a continuous training axis: each run's points are joined
+    last = max(int(open(csv).read().strip().splitlines()[-1].split(",")[0]) for rs in runs.values() for _, csv in rs)
+    gp = ["load 'plots/palette.gp'", "set datafile separator ','", "set key below horizontal maxcols 3 box",
+          "set xlabel 'epoch' offset 0,0.6", "set grid", f"set xrange [-0.5:{last + 0.5}]", "set autoscale yfix",
+          "set offsets 0, 0, graph 0.06, graph 0.06",
           "set multiplot layout 1,4 title 'Learning curves of the loss ablation (" + args.logs + ")'"]
     for loss in LOSSES:
-        gp += [f"set title '{loss}-trained: training (solid) and held-out (dashed) loss' noenhanced",
-               "set logscale y", "set ylabel 'loss (normalised patch units)'"]
+        gp += [f"set title '{loss}-trained: training (solid) and held-out (dashed) loss'",
+               "set format y '%.3g'", f"set ylabel '{loss} loss (normalised patch units)'"]
         plots = []
-        for i, (seed, csv) in enumerate(sorted(runs.get(loss, []))):
-            c = colours[i % len(colours)]
-            plots.append(f"'{csv}' every ::2 using 1:2 with lines lw 2 lc rgb '{c}' title 'seed {seed} train'")
-            plots.append(f"'{csv}' every ::1 using 1:3 with lines lw 2 dt 2 lc rgb '{c}' title 'seed {seed} held-out'")
-        gp.append("plot " + ", ".join(plots) if plots else "plot 0 notitle")
-        gp.append("unset logscale y")
-    gp += ["set title 'held-out dropped-ring recall@0.1 m (validation patches)' noenhanced",
-           "set ylabel 'recall'", "set key bottom right"]
-    plots = []
-    for j, loss in enumerate(LOSSES):
         for seed, csv in sorted(runs.get(loss, [])):
-            plots.append(f"'{csv}' every ::1 using 1:4 with linespoints pt 7 ps 0.5 lc rgb '{colours[j]}' "
-                         f"title '{loss} s{seed}'")
+            style = f"lw 2 lc rgb colour('{loss}') pt {seed_marker.get(seed, 6)} ps 0.8"
+            plots.append(f"'{csv}' every ::2 using 1:2 with linespoints {style} dt 1 title 'seed {seed} train'")
+            plots.append(f"'{csv}' every ::1 using 1:3 with linespoints {style} dt 2 title 'seed {seed} held-out'")
+        gp.append("plot " + ", ".join(plots) if plots else "plot 0 notitle")
+    gp += ["set title 'held-out dropped-ring recall@0.1 m (validation patches)'",
+           "set ylabel 'recall (fraction of dropped-ring points within 0.1 m)'", "set format y '%.2f'"]
+    plots = []
+    for loss in LOSSES:
+        for seed, csv in sorted(runs.get(loss, [])):
+            plots.append(f"'{csv}' every ::1 using 1:4 with linespoints lw 1.5 pt {seed_marker.get(seed, 6)} ps 0.8 "
+                         f"lc rgb colour('{loss}') title '{loss} seed {seed}'")
     gp.append("plot " + ", ".join(plots))
     gp.append("unset multiplot")
-    subprocess.run(["gnuplot"], input="\n".join(gp) + "\n", text=True, check=True)
+    for ext, term in (("png", "pngcairo"), ("svg", "svg")):
+        out = os.path.splitext(args.out)[0] + "." + ext
+        extra = " background '#ffffff'" if ext == "svg" else ""
+        head = [f"set terminal {term} size 1900,640 noenhanced font 'DejaVu Sans,10'{extra}", f"set output '{out}'"]
+        subprocess.run(["gnuplot"], input="\n".join(head + gp + ["unset output"]) + "\n", text=True, check=True)
     print(f"wrote {args.out} and {args.csv}/*.csv")
 
 

@@ -36,21 +36,21 @@ if [[ -d "$kitti" ]]; then
   PCDIST_KITTI_DIR="$kitti" bash scripts/ring_agreement.sh
   step "simulated vs real scans"
   lidar/tools/sim_vs_kitti.sh "$pcdist" "$kitti"
-  outputs+=("results/lidar/ring_agreement.{json,md}" "results/lidar/sim_vs_kitti.{json,md}" "plots/sim_vs_kitti.png")
+  outputs+=("results/lidar/ring_agreement.{json,md}" "results/lidar/sim_vs_kitti.{json,md}" "plots/sim_vs_kitti.{png,svg}" "plots/scan_*.{png,svg}")
 else
   step "KITTI samples not found in $kitti (set PCDIST_KITTI_DIR): skipping the ring agreement and sim-vs-real steps"
 fi
 
 step "sensitivity curves: jitter and rotation (the default sweep), real patches, further perturbations, robustness checks"
 bash scripts/sensitivity.sh
-outputs+=("results/sensitivity/*.{json,csv}, results/sensitivity/summary.md" "plots/sensitivity_*.png")
+outputs+=("results/sensitivity/*.{json,csv}, results/sensitivity/summary.md" "plots/sensitivity_*.{png,svg}")
 step "sensitivity ranking: which metric responds first to jitter, against the sweep range (simulated and held-out KITTI patches)"
 bash scripts/sensitivity_ranking.sh
-outputs+=("results/sensitivity/ranking_vs_range.{md,json}" "plots/sensitivity_ranking_vs_range.png")
+outputs+=("results/sensitivity/ranking_vs_range.{md,json}" "plots/sensitivity_ranking_vs_range.{png,svg}")
 
 step "benchmarks: a short Google Benchmark run (the full suite: bash scripts/bench.sh)"
 bash scripts/bench.sh --quick
-outputs+=("results/bench/benchmarks_quick.json" "plots/runtime_quick.png")
+outputs+=("results/bench/benchmarks_quick.json" "plots/runtime_quick.{png,svg}")
 
 if /usr/bin/python3 -c "import ot, scipy" 2>/dev/null; then
   step "side by side with POT and scipy (same inputs, one run; pcdist through its Python package, installed in build/venv)"
@@ -63,7 +63,7 @@ fi
 
 step "metric calibration: every metric on known corruptions of held-out ground-truth scans"
 if [[ -f "$kitti/000006.bin" ]]; then bash scripts/calibration.sh "$kitti"; else bash scripts/calibration.sh; fi
-outputs+=("results/calibration{.json,.md,_whole.csv,_patches.csv}" "plots/calibration.png")
+outputs+=("results/calibration{.json,.md,_whole.csv,_patches.csv}" "plots/calibration.{png,svg}")
 
 if [[ -f "$kitti/000006.bin" ]]; then
   step "upsamplers: the committed models (results/models: cd-, emd-, swd-trained networks, ring refiner, PU-Net, 3PU, PU-GAN) and the baselines on held-out KITTI scans (pcdist evaluate)"
@@ -74,21 +74,21 @@ if [[ -f "$kitti/000006.bin" ]]; then
     --pcdist "$pcdist" --command "bash scripts/main.sh" --out results/comparison.md --json results/comparison.json
   /usr/bin/python3 scripts/comparison_figure.py --work build/evaluate-ablation --scan 000006 \
     --methods duplicate,interp,punet,3pu,pugan,cd,swd,ring --out plots/comparison.png
-  outputs+=("results/comparison.{md,json}" "plots/comparison.png")
+  outputs+=("results/comparison.{md,json}" "plots/comparison.{png,svg}")
   step "what scoring a data set costs: pcdist evaluate on held-out KITTI and simulated full scans, 1 and 2 threads, 2 shards under GNU parallel"
   /usr/bin/python3 scripts/evaluate_cost.py --pcdist "$pcdist" --kitti "$kitti"
   outputs+=("results/evaluate_cost.{md,json}")
   step "the PointNet autoencoder (results/models/autoencoder: PointNetFCAE trained with cd, emd, swd) on held-out KITTI patches"
   /usr/bin/python3 scripts/autoencoder.py --pcdist "$pcdist" --kitti "$kitti" --models results/models/autoencoder \
     --out results/autoencoder.md --figure plots/autoencoder.png
-  outputs+=("results/autoencoder.{md,json}" "plots/autoencoder.png")
+  outputs+=("results/autoencoder.{md,json}" "plots/autoencoder.{png,svg}")
 else
   step "KITTI samples not found in $kitti: skipping the evaluation of the committed upsamplers (it needs the held-out scans)"
 fi
 
 step "learning curves of the full loss ablation, from its committed training logs (training: bash scripts/train_ablation.sh)"
 /usr/bin/python3 scripts/learning_curves.py results/ablation_reference/logs
-outputs+=("plots/learning_curves.png" "results/ablation_reference/curves/*.csv")
+outputs+=("plots/learning_curves.{png,svg}" "results/ablation_reference/curves/*.csv")
 
 /usr/bin/python3 scripts/update_readme.py
 echo
