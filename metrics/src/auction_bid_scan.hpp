@@ -7,7 +7,7 @@
 /// Every kernel computes v_j bit for bit alike: d^2 = (dx^2 + dy^2) + dz^2 without fused multiply-adds
 /// (the auction's sources are built with -ffp-contract=off, metrics/CMakeLists.txt), a correctly
 /// rounded sqrt, then + p_j; ties go to the lowest slot. So the scalar kernel, the vector kernel on
-/// any lane count and the AVX-512 tree scan (auction_emd.cpp) return identical bids, and the auction
+/// any lane count and the AVX-512 tree scan (auction_tree_scan.hpp) return identical bids, and the auction
 /// the same assignment on every CPU. Every file that includes this header is built with the same
 /// floating-point options (metrics/CMakeLists.txt, tests/CMakeLists.txt): these inline kernels must be
 /// one definition wherever the linker takes them from.

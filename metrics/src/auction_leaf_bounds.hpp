@@ -27,7 +27,7 @@
 #endif
 #ifdef __AVX512F__
 // gcc 12 warns about the undefined upper halves inside its own AVX-512 headers (_mm512_undefined_ps in
-// _mm512_max_ps; a false positive), as auction_emd.cpp notes
+// _mm512_max_ps; a false positive), as auction_bid_scan.hpp notes
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
