@@ -1,7 +1,5 @@
 #include "metric_flags.hpp"
 
-#include <algorithm>
-
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
@@ -24,22 +22,24 @@ std::string help_for(const std::string& flag) {
   return fmt::format("{}: {} (default {})", fmt::join(users, ", "), help, default_text);
 }
 
-bool is_boolean_word(const std::string& text) {
-  static const std::set<std::string> words = {"true", "false", "1", "0", "on", "off", "yes", "no"};
-  return words.count(text) > 0;
+/// The CLI flags of the boolean options of every spec (without "--").
+std::set<std::string> boolean_flags() {
+  std::set<std::string> flags;
+  for (const auto& spec : metrics::metric_specs())
+    for (const auto& o : spec.options)
+      if (o.type == metrics::OptionType::boolean) flags.insert(o.cli_flag);
+  return flags;
 }
 
 }  // namespace
 
 std::vector<std::string> with_switch_values(int argc, char** argv) {
-  std::set<std::string> switches;
-  for (const auto& spec : metrics::metric_specs())
-    for (const auto& o : spec.options)
-      if (o.type == metrics::OptionType::boolean) switches.insert("--" + o.cli_flag);
+  const std::set<std::string> switches = boolean_flags();
+  const auto is_switch = [&](const std::string& arg) { return arg.starts_with("--") && switches.count(arg.substr(2)) > 0; };
   std::vector<std::string> out;
   for (int i = 0; i < argc; ++i) {
     out.emplace_back(argv[i]);
-    if (i > 0 && switches.count(out.back()) && (i + 1 == argc || !is_boolean_word(argv[i + 1]))) out.emplace_back("true");
+    if (i > 0 && is_switch(out.back()) && (i + 1 == argc || !metrics::parse_boolean(argv[i + 1]))) out.emplace_back("true");
   }
   return out;
 }
@@ -51,13 +51,9 @@ void MetricFlags::add_to(CLI::App* command, const std::set<std::string>& skip) {
       values_[o.cli_flag] = std::nullopt;
     }
   }
+  const std::set<std::string> switches = boolean_flags();
   for (auto& [flag, value] : values_) {
-    const bool boolean = std::any_of(metrics::metric_specs().begin(), metrics::metric_specs().end(), [&](const auto& s) {
-      return std::any_of(s.options.begin(), s.options.end(), [&](const metrics::OptionSpec& o) {
-        return o.cli_flag == flag && o.type == metrics::OptionType::boolean;
-      });
-    });
-    command->add_option("--" + flag, value, help_for(flag) + (boolean ? "; alone, a switch: true" : ""));
+    command->add_option("--" + flag, value, help_for(flag) + (switches.count(flag) ? "; alone, a switch: true" : ""));
   }
 }
 

@@ -186,14 +186,19 @@ std::vector<std::string> expand_metric_list(const std::string& list) {
   return names;
 }
 
+std::optional<bool> parse_boolean(std::string_view text) {
+  if (text == "true" || text == "1" || text == "on" || text == "yes") return true;
+  if (text == "false" || text == "0" || text == "off" || text == "no") return false;
+  return std::nullopt;
+}
+
 OptionValue parse_option_value(const OptionSpec& o, const std::string& text) {
   auto fail = [&] {
     return std::invalid_argument(fmt::format("option '{}': '{}' is not {}", o.name, text, type_name(o.type)));
   };
   switch (o.type) {
     case OptionType::boolean:
-      if (text == "true" || text == "1" || text == "on" || text == "yes") return true;
-      if (text == "false" || text == "0" || text == "off" || text == "no") return false;
+      if (const std::optional<bool> b = parse_boolean(text)) return *b;
       throw fail();
     case OptionType::choice: return text;
     case OptionType::integer: {

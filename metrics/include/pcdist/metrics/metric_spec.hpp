@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -163,6 +164,9 @@ std::vector<std::string> expand_metric_list(const std::string& list);
 /// Parses a CLI/Python spelling ("true", "1e-3", "100", "uniform") into the option's type.
 /// @throws std::invalid_argument naming the option and the text
 OptionValue parse_option_value(const OptionSpec& option, const std::string& text);
+/// A boolean option's spelling: true for "true", "1", "on", "yes", false for "false", "0", "off", "no",
+/// nullopt for any other text.
+std::optional<bool> parse_boolean(std::string_view text);
 /// The allowed values of an option as text: its choices ("1, 2"), else its bounds ("> 0",
 /// ">= 1 and <= 2147483647"), else "" (any value of its type).
 std::string option_range(const OptionSpec& option);
