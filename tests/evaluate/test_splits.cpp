@@ -8,27 +8,19 @@
 #include <fmt/format.h>
 
 #include <fstream>
-#include <functional>
 #include <string>
 #include <vector>
 
 #include "support/kitti.hpp"
+#include "support/message_of.hpp"
 #include "support/run_cli.hpp"
 
 namespace pcdist::evaluate {
 namespace {
 
 namespace fs = std::filesystem;
+using pcdist::testing::message_of;
 using pcdist::testing::ScratchDir;
-
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "no error";
-}
 
 TEST(Splits, TheCommittedFileHoldsTheStudiesSplits) {
   const DataSplits s = read_splits(default_splits_path());

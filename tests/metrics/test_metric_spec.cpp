@@ -20,12 +20,14 @@
 #include "pcdist/metrics/sliced_gromov_wasserstein.hpp"
 #include "pcdist/metrics/sliced_wasserstein.hpp"
 #include "support/clouds.hpp"
+#include "support/message_of.hpp"
 
 namespace {
 
 using namespace pcdist;
 using namespace pcdist::metrics;
 using pcdist::testing::clustered_cloud;
+using pcdist::testing::message_of;
 using pcdist::testing::uniform_cloud;
 
 MetricOptions opts(std::map<std::string, OptionValue> v) { return MetricOptions(std::move(v)); }
@@ -97,28 +99,19 @@ TEST(MetricSpec, ExpandsMetricLists) {
   EXPECT_EQ(expand_metric_list("all,emd_exact"), all_and_exact);
 }
 
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "(no exception)";
-}
-
 TEST(MetricSpec, RefusesUnknownNamesAndBadOptionsNamingThem) {
   const Cloud x = uniform_cloud(10, 5);
-  EXPECT_NE(message_of([&] { (void)find_metric("chamfer"); }).find("unknown metric 'chamfer' (known: cd, hd"), std::string::npos);
+  EXPECT_NE(message_of<std::invalid_argument>([&] { (void)find_metric("chamfer"); }).find("unknown metric 'chamfer' (known: cd, hd"), std::string::npos);
   const auto& swd = find_metric("swd");
-  EXPECT_EQ(message_of([&] { (void)swd.resolve({{"projections", std::int64_t{0}}}); }),
+  EXPECT_EQ(message_of<std::invalid_argument>([&] { (void)swd.resolve({{"projections", std::int64_t{0}}}); }),
             "pcdist::metrics::swd: option 'projections' must be >= 1 and <= 2147483647, got 0");
-  EXPECT_NE(message_of([&] { (void)swd.resolve({{"p", std::int64_t{3}}}); }).find("option 'p' must be one of 1, 2, got 3"),
+  EXPECT_NE(message_of<std::invalid_argument>([&] { (void)swd.resolve({{"p", std::int64_t{3}}}); }).find("option 'p' must be one of 1, 2, got 3"),
             std::string::npos);
-  EXPECT_NE(message_of([&] { (void)swd.resolve({{"projections", 2.5}}); }).find("must be an integer"), std::string::npos);
-  EXPECT_NE(message_of([&] { (void)swd.resolve({{"gap", 1.0}}); }).find("unknown option 'gap' (options: projections, p, seed)"),
+  EXPECT_NE(message_of<std::invalid_argument>([&] { (void)swd.resolve({{"projections", 2.5}}); }).find("must be an integer"), std::string::npos);
+  EXPECT_NE(message_of<std::invalid_argument>([&] { (void)swd.resolve({{"gap", 1.0}}); }).find("unknown option 'gap' (options: projections, p, seed)"),
             std::string::npos);
-  EXPECT_NE(message_of([&] { (void)find_metric("emd").resolve({{"relative_gap", 0.0}}); }).find("must be > 0"), std::string::npos);
-  EXPECT_NE(message_of([&] { (void)find_metric("hd").resolve({{"squared", true}}); }).find("(options: none)"), std::string::npos);
+  EXPECT_NE(message_of<std::invalid_argument>([&] { (void)find_metric("emd").resolve({{"relative_gap", 0.0}}); }).find("must be > 0"), std::string::npos);
+  EXPECT_NE(message_of<std::invalid_argument>([&] { (void)find_metric("hd").resolve({{"squared", true}}); }).find("(options: none)"), std::string::npos);
   // an integer is a valid real; the metric's own input checks still apply
   EXPECT_NO_THROW((void)find_metric("emd").resolve({{"relative_gap", std::int64_t{1}}}));
   EXPECT_THROW((void)find_metric("emd").evaluate(x, uniform_cloud(11, 6)), std::invalid_argument);  // needs #X == #Y

@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
-#include <functional>
 #include <stdexcept>
 #include <string>
 
@@ -18,11 +17,13 @@
 #include "pcdist/upsampler/open_upsampler.hpp"
 #include "pcdist/upsampler/patch_network_upsampler.hpp"
 #include "pcdist/upsampler/ring_baseline_upsampler.hpp"
+#include "support/message_of.hpp"
 #include "support/run_cli.hpp"
 
 namespace pcdist::upsampler {
 namespace {
 
+using pcdist::testing::message_of;
 using pcdist::testing::ScratchDir;
 
 /// The even rings of a held-out simulated scan: a low-resolution scan and its ring ids.
@@ -41,15 +42,6 @@ LowScan low_scan() {
     low.ring.push_back(scan.ring[static_cast<std::size_t>(kept[i])]);
   }
   return low;
-}
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "no error";
 }
 
 TEST(ScanUpsamplers, RingBaselinesAreUpsampleRings) {
@@ -91,7 +83,7 @@ TEST(ScanUpsamplers, DuplicatePairsAreEachInputRowTwice) {
     EXPECT_TRUE(pred.row(2 * r).isApprox(p.input.row(r), 0.0));
     EXPECT_TRUE(pred.row(2 * r + 1).isApprox(p.input.row(r), 0.0));
   }
-  const std::string e = error_of([&] { (void)RingBaselineUpsampler().upsample_pair({p}, 0); });
+  const std::string e = message_of([&] { (void)RingBaselineUpsampler().upsample_pair({p}, 0); });
   EXPECT_NE(e.find("baseline: interp upsamples whole scans only"), std::string::npos) << e;
 }
 
@@ -135,16 +127,16 @@ TEST(ScanUpsamplers, OpenedPatchNetworkIsTheLoadedNetwork) {
 
 TEST(ScanUpsamplers, OpenUpsamplerErrors) {
   ScratchDir dir("pcdist_scan_upsampler_errors");
-  std::string e = error_of([&] { (void)open_upsampler(dir.file("absent.pt")); });
+  std::string e = message_of([&] { (void)open_upsampler(dir.file("absent.pt")); });
   EXPECT_NE(e.find("absent.pt: cannot open"), std::string::npos) << e;
   std::ofstream(dir.file("junk.pt")) << "junk";
-  e = error_of([&] { (void)open_upsampler(dir.file("junk.pt")); });
+  e = message_of([&] { (void)open_upsampler(dir.file("junk.pt")); });
   EXPECT_NE(e.find("junk.pt: not a pcdist upsampler checkpoint"), std::string::npos) << e;
   // a torch archive with a header of another format
   torch::serialize::OutputArchive archive;
   archive.write("meta", c10::IValue(std::string(R"({"format": "something-else"})")));
   save_archive_atomically(dir.file("other.pt"), archive);
-  e = error_of([&] { (void)open_upsampler(dir.file("other.pt")); });
+  e = message_of([&] { (void)open_upsampler(dir.file("other.pt")); });
   EXPECT_NE(e.find("other.pt: bad checkpoint header: unknown format"), std::string::npos) << e;
 }
 
