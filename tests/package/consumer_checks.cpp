@@ -1,7 +1,7 @@
 // A downstream program of the installed pcdist package: Chamfer distance of two 3-point clouds
 // against its hand-computed value, a .ply written and read back through pcdist::lidar, and a
-// rotation through pcdist::perturb. Built without -march (tests/package/test_install.sh), so it also
-// checks that Eigen objects allocated on one side are freed on the other (the library's alignment).
+// rotation through pcdist::perturb. Built with examples/cpp without -march (tests/package/test_install.sh),
+// so it also checks that Eigen objects allocated on one side are freed on the other (the library's alignment).
 //   pcdist_consumer SCRATCH_DIR     exit 0: every check passed; 1: a check failed (named on stderr)
 
 #include <cmath>

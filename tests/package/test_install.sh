@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs a pcdist build tree into a scratch prefix and builds and runs tests/package/consumer against it:
+# Installs a pcdist build tree into a scratch prefix and builds and runs examples/cpp (with the checks of
+# consumer_checks.cpp) against it:
 #   bash tests/package/test_install.sh BUILD_DIR [SCRATCH_DIR]
 # (ctest: package.install_and_consume). SCRATCH_DIR (default: a mktemp folder) is emptied first; it
 # holds prefix/ (the install) and consumer-build/. The consumer is configured by a fresh CMake process
@@ -29,17 +30,15 @@ command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 unset CXXFLAGS CPPFLAGS LDFLAGS CMAKE_PREFIX_PATH
 # the consumer asks for this tree's version (the file VERSION), as a downstream project pins its own
 version=$(head -n1 "$here/../../VERSION")
-cmake -S "$here/consumer" -B "$scratch/consumer-build" -DCMAKE_PREFIX_PATH="$scratch/prefix" \
-  -DPCDIST_REQUIRED_VERSION="${version%.*}" -DCMAKE_BUILD_TYPE= -DCMAKE_CXX_FLAGS= "${launcher[@]}" >"$scratch/configure.log" \
-  || { cat "$scratch/configure.log"; fail "configuring the consumer"; }
-cmake --build "$scratch/consumer-build" -j2 || fail "building the consumer"
+# one downstream project: examples/cpp, with this test's checks program (consumer_checks.cpp) added
+cmake -S "$here/../../examples/cpp" -B "$scratch/consumer-build" -DCMAKE_PREFIX_PATH="$scratch/prefix" \
+  -DPCDIST_REQUIRED_VERSION="${version%.*}" -DPCDIST_CONSUMER_CHECKS="$here/consumer_checks.cpp" \
+  -DCMAKE_BUILD_TYPE= -DCMAKE_CXX_FLAGS= "${launcher[@]}" >"$scratch/configure.log" \
+  || { cat "$scratch/configure.log"; fail "configuring the consumer (examples/cpp)"; }
+cmake --build "$scratch/consumer-build" -j2 || fail "building the consumer (examples/cpp)"
 "$scratch/consumer-build/pcdist_consumer" "$scratch" || fail "the consumer's checks"
-# the C++ example of examples/cpp, against the same install, on the ply the consumer wrote
-cmake -S "$here/../../examples/cpp" -B "$scratch/example-build" -DCMAKE_PREFIX_PATH="$scratch/prefix" \
-  -DPCDIST_REQUIRED_VERSION="${version%.*}" -DCMAKE_BUILD_TYPE= -DCMAKE_CXX_FLAGS= "${launcher[@]}" >"$scratch/example.log" \
-  || { cat "$scratch/example.log"; fail "configuring examples/cpp"; }
-cmake --build "$scratch/example-build" -j2 || fail "building examples/cpp"
-example_out=$("$scratch/example-build/pcdist_example" "$scratch/consumer_cloud.ply" "$scratch/consumer_cloud.ply") \
+# the example itself, on the ply the checks wrote
+example_out=$("$scratch/consumer-build/pcdist_example" "$scratch/consumer_cloud.ply" "$scratch/consumer_cloud.ply") \
   || fail "examples/cpp on two files"
 for metric in cd hd emd sinkhorn swd sgw; do
   grep -q "^$metric " <<<"$example_out" || fail "examples/cpp printed no $metric: $example_out"
