@@ -20,6 +20,7 @@
 #include "parallel_policy.hpp"
 #include "pcdist/cloud.hpp"
 #include "pcdist/metrics/ground_cost.hpp"
+#include "soa_cloud.hpp"
 
 namespace pcdist::metrics {
 namespace {
@@ -85,9 +86,7 @@ class Auction {
     const std::int32_t pad = use_tree ? auction::kLeafSlots : kPad;
     count_ = (n_ + pad - 1) / pad * pad;
     const auto cnt = static_cast<std::size_t>(count_);
-    yx_.assign(cnt, T(0));
-    yy_ = yx_;
-    yz_ = yx_;
+    objects_ = detail::SoaCloud<T>(y, g.centre, 1.0, order, cnt);  // by slot, padding slots at 0
     price_.assign(cnt, std::numeric_limits<T>::infinity());
     object_of_.assign(cnt, -1);
     slot_of_.assign(static_cast<std::size_t>(n_), -1);
@@ -95,9 +94,6 @@ class Auction {
     for (std::int32_t slot = 0; slot < n_; ++slot) {
       const std::int32_t j = order[static_cast<std::size_t>(slot)];
       const auto s = static_cast<std::size_t>(slot);
-      yx_[s] = static_cast<T>(cy[static_cast<std::size_t>(3 * j)]);
-      yy_[s] = static_cast<T>(cy[static_cast<std::size_t>(3 * j + 1)]);
-      yz_[s] = static_cast<T>(cy[static_cast<std::size_t>(3 * j + 2)]);
       price_[s] = T(0);
       object_of_[s] = j;
       slot_of_[static_cast<std::size_t>(j)] = slot;
@@ -105,7 +101,7 @@ class Auction {
     }
     use_tree_ = use_tree;
     if (use_tree) {
-      bounds_.build(yx_, yy_, yz_, n_);
+      bounds_.build(objects_.x, objects_.y, objects_.z, n_);
       bounds_.refresh(price_);
     }
     // persons in kd-tree order too (internal person k is x's row person_of_[k]): the queue then visits
@@ -117,15 +113,7 @@ class Auction {
     person_of_.resize(static_cast<std::size_t>(n_));
     for (std::int32_t i = 0; i < n_; ++i) person_of_[static_cast<std::size_t>(i)] = i;
     auction::tree_order(cx, person_of_, 0, n_);
-    px_.resize(static_cast<std::size_t>(n_));
-    py_ = px_;
-    pz_ = px_;
-    for (std::size_t u = 0; u < px_.size(); ++u) {
-      const auto row = static_cast<std::size_t>(3 * person_of_[u]);
-      px_[u] = static_cast<T>(cx[row]);
-      py_[u] = static_cast<T>(cx[row + 1]);
-      pz_[u] = static_cast<T>(cx[row + 2]);
-    }
+    persons_ = detail::SoaCloud<T>(x, g.centre, 1.0, person_of_);
     assigned_.assign(static_cast<std::size_t>(n_), -1);
     cache_j_.assign(static_cast<std::size_t>(n_), -1);
     cache_w1_.assign(static_cast<std::size_t>(n_), T(0));
@@ -171,7 +159,7 @@ class Auction {
 #if defined(PCDIST_AUCTION_AVX2) && defined(__AVX512F__)
       if constexpr (std::is_same_v<T, float>) {
         if (!scalar_) {
-          bid = tree_scan_avx512(px_[u], py_[u], pz_[u], hint, tally);
+          bid = tree_scan_avx512(persons_.x[u], persons_.y[u], persons_.z[u], hint, tally);
           hint_[u] = bid.j;
           return bid;
         }
@@ -181,26 +169,27 @@ class Auction {
       // of the x86-64-v3 gate build: +22 % at 1024 uniform points); below, the full scan of the same
       // tree-ordered slots, which returns the same bid
       if (n_ >= kPortablePruningFrom) {
-        bid = tree_scan(px_[u], py_[u], pz_[u], hint, tally);
+        bid = tree_scan(persons_.x[u], persons_.y[u], persons_.z[u], hint, tally);
         hint_[u] = bid.j;
         return bid;
       }
     }
-    return scan_slots(0, count_, px_[u], py_[u], pz_[u]);
+    return scan_slots(0, count_, persons_.x[u], persons_.y[u], persons_.z[u]);
   }
 
   /// The bid scan over slots [begin, end) (a multiple of 16 long: a chunk, or the whole padded range).
   Bid<T> scan_slots(std::int32_t begin, std::int32_t end, T qx, T qy, T qz) const {
     const auto b = static_cast<std::size_t>(begin);
-    Bid<T> bid = auction::scan_run<T, Squared>(yx_.data() + b, yy_.data() + b, yz_.data() + b, price_.data() + b,
-                                               end - begin, qx, qy, qz, scalar_);
+    Bid<T> bid = auction::scan_run<T, Squared>(objects_.x.data() + b, objects_.y.data() + b, objects_.z.data() + b,
+                                               price_.data() + b, end - begin, qx, qy, qz, scalar_);
     bid.j += begin;
     return bid;
   }
 
   T cost(std::int32_t i, std::int32_t slot) const {
     const auto a = static_cast<std::size_t>(i), b = static_cast<std::size_t>(slot);
-    return auction::pair_cost<T, Squared>(yx_[b] - px_[a], yy_[b] - py_[a], yz_[b] - pz_[a]);
+    return auction::pair_cost<T, Squared>(objects_.x[b] - persons_.x[a], objects_.y[b] - persons_.y[a],
+                                          objects_.z[b] - persons_.z[a]);
   }
 
   /// Person i's next bid, w2 its second best value (the best one if there is no other object): the bid
@@ -377,8 +366,9 @@ class Auction {
 
   std::int32_t n_, count_ = 0;
   bool scalar_ = false;
-  std::vector<T> yx_, yy_, yz_, price_;  // objects by slot, structure of arrays
-  std::vector<T> px_, py_, pz_;          // persons, in tree order
+  detail::SoaCloud<T> objects_;          // centred objects by slot
+  std::vector<T> price_;                 // by slot
+  detail::SoaCloud<T> persons_;          // centred persons, in tree order
   std::vector<std::int32_t> person_of_;  // internal person -> row of X
   std::vector<std::int32_t> object_of_, slot_of_, slots_;
   std::vector<std::int32_t> owner_, assigned_, queue_;  // owner_ by slot, assigned_ person -> slot

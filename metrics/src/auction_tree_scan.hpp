@@ -74,9 +74,9 @@ inline Bid<float> Auction<T, Squared>::tree_scan_avx512(float qx, float qy, floa
       if (second_best_below(chunk_bound[k])) continue;
       const std::int32_t j = bounds_.begin(leaf) + k * auction::kChunk;
       tally.scanned += auction::kChunk;
-      const __m512 dx = _mm512_sub_ps(_mm512_loadu_ps(yx_.data() + j), bx);
-      const __m512 dy = _mm512_sub_ps(_mm512_loadu_ps(yy_.data() + j), by);
-      const __m512 dz = _mm512_sub_ps(_mm512_loadu_ps(yz_.data() + j), bz);
+      const __m512 dx = _mm512_sub_ps(_mm512_loadu_ps(objects_.x.data() + j), bx);
+      const __m512 dy = _mm512_sub_ps(_mm512_loadu_ps(objects_.y.data() + j), by);
+      const __m512 dz = _mm512_sub_ps(_mm512_loadu_ps(objects_.z.data() + j), bz);
       __m512 c = _mm512_add_ps(_mm512_add_ps(_mm512_mul_ps(dx, dx), _mm512_mul_ps(dy, dy)), _mm512_mul_ps(dz, dz));
       if constexpr (!Squared) c = _mm512_sqrt_ps(c);
       const __m512 v = _mm512_add_ps(c, _mm512_loadu_ps(price_.data() + j));

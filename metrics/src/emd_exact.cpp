@@ -13,6 +13,7 @@
 
 #include "assignment_common.hpp"
 #include "pcdist/metrics/validation.hpp"
+#include "soa_cloud.hpp"
 #include "spec_output.hpp"
 
 // Jonker-Volgenant (LAPJV, Computing 1987) for the dense n x n assignment problem, minimisation, costs
@@ -46,31 +47,22 @@ class Costs {
       }
       centre[k] = 0.5 * (lo + hi);
     }
-    const auto sz = static_cast<std::size_t>(n_);
-    for (auto* v : {&xx_, &xy_, &xz_, &yx_, &yy_, &yz_}) v->resize(sz);
-    for (std::int32_t i = 0; i < n_; ++i) {
-      const auto u = static_cast<std::size_t>(i);
-      xx_[u] = static_cast<double>(x(i, 0)) - centre[0];
-      xy_[u] = static_cast<double>(x(i, 1)) - centre[1];
-      xz_[u] = static_cast<double>(x(i, 2)) - centre[2];
-      yx_[u] = static_cast<double>(y(i, 0)) - centre[0];
-      yy_[u] = static_cast<double>(y(i, 1)) - centre[1];
-      yz_[u] = static_cast<double>(y(i, 2)) - centre[2];
-    }
+    x_ = detail::SoaCloud<double>(x, centre);
+    y_ = detail::SoaCloud<double>(y, centre);
   }
   double operator()(std::int32_t i, std::int32_t j) const {
     const auto a = static_cast<std::size_t>(i), b = static_cast<std::size_t>(j);
-    const double dx = xx_[a] - yx_[b], dy = xy_[a] - yy_[b], dz = xz_[a] - yz_[b];
+    const double dx = x_.x[a] - y_.x[b], dy = x_.y[a] - y_.y[b], dz = x_.z[a] - y_.z[b];
     const double d2 = dx * dx + dy * dy + dz * dz;
     return Squared ? d2 : std::sqrt(d2);
   }
   /// out[j] = c(i, j) - v[j] for all j (vectorisable).
   void reduced_row(std::int32_t i, const double* v, double* out) const {
     const auto a = static_cast<std::size_t>(i);
-    const double qx = xx_[a], qy = xy_[a], qz = xz_[a];
-    const double* __restrict bx = yx_.data();
-    const double* __restrict by = yy_.data();
-    const double* __restrict bz = yz_.data();
+    const double qx = x_.x[a], qy = x_.y[a], qz = x_.z[a];
+    const double* __restrict bx = y_.x.data();
+    const double* __restrict by = y_.y.data();
+    const double* __restrict bz = y_.z.data();
     for (std::int32_t j = 0; j < n_; ++j) {
       const double dx = qx - bx[j], dy = qy - by[j], dz = qz - bz[j];
       const double d2 = dx * dx + dy * dy + dz * dz;
@@ -81,7 +73,7 @@ class Costs {
 
  private:
   std::int32_t n_;
-  std::vector<double> xx_, xy_, xz_, yx_, yy_, yz_;
+  detail::SoaCloud<double> x_, y_;  // centred
 };
 
 template <bool Squared>

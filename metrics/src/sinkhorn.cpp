@@ -97,23 +97,6 @@ SinkhornSolver resolved_solver(SinkhornSolver requested, Eigen::Index n, Eigen::
   return std::max(n, m) >= kSinkhornMultiscaleMinPoints ? SinkhornSolver::multiscale : SinkhornSolver::dense;
 }
 
-/// A cloud in normalised coordinates, structure of arrays.
-template <class T>
-struct SoA {
-  std::vector<T> x, y, z;
-  SoA(const Cloud& c, const double centre[3], double inv_scale)
-      : x(static_cast<std::size_t>(c.rows())), y(x.size()), z(x.size()) {
-    for (Eigen::Index i = 0; i < c.rows(); ++i) {
-      x[i] = static_cast<T>((static_cast<double>(c(i, 0)) - centre[0]) * inv_scale);
-      y[i] = static_cast<T>((static_cast<double>(c(i, 1)) - centre[1]) * inv_scale);
-      z[i] = static_cast<T>((static_cast<double>(c(i, 2)) - centre[2]) * inv_scale);
-    }
-  }
-  [[nodiscard]] detail::CloudView<T> view() const {
-    return {x.data(), y.data(), z.data(), static_cast<long>(x.size())};
-  }
-};
-
 /// What one soft-min call direction remembers for the next call at the same eps: the exponent
 /// offsets col_k it used (log2 units) and its per-row results log2 sum_k 2^(s_ik). The next call
 /// bounds each row's new result by the old one plus max_k |col_new_k - col_k| and streams in one pass.
@@ -153,7 +136,7 @@ void softmin(const detail::CloudView<T>& p, const detail::CloudView<T>& q, const
   }
   const bool one_pass = drift <= kMaxExponentDrift;
   if (memory != nullptr) memory->lse2.resize(static_cast<std::size_t>(n));
-  const detail::Columns<T> cols{q.x, q.y, q.z, col.data(), m};
+  const detail::Columns<T> cols{{q.x, q.y, q.z, m}, col.data()};
   const auto l = static_cast<T>(std::numbers::log2e / eps);
   const double log2_m = std::log2(static_cast<double>(m));
 #pragma omp parallel if (static_cast<std::int64_t>(n) * m >= parallel::kSinkhornMinKernelEntries)
@@ -325,7 +308,7 @@ std::vector<detail::Moments> soft_moments_all(const detail::CloudView<T>& p, con
                                               double eps, int* threads = nullptr) {
   const long n = p.size, m = q.size;
   const std::vector<T> col = column_offsets<T>(pot, eps);
-  const detail::Columns<T> cols{q.x, q.y, q.z, col.data(), m};
+  const detail::Columns<T> cols{{q.x, q.y, q.z, m}, col.data()};
   const auto l = static_cast<T>(std::numbers::log2e / eps);
   std::vector<detail::Moments> out(static_cast<std::size_t>(n));
 #pragma omp parallel if (static_cast<std::int64_t>(n) * m >= parallel::kSinkhornMinKernelEntries)
@@ -346,7 +329,7 @@ SinkhornResult solve(const Cloud& x, const Cloud& y, const double centre[3], dou
   const double inv_scale = 1.0 / scale;
   const double scale2 = scale * scale;
   const double eps = eps_abs / scale2;  // normalised
-  const SoA<T> sx(x, centre, inv_scale), sy(y, centre, inv_scale);
+  const detail::SoaCloud<T> sx(x, centre, inv_scale), sy(y, centre, inv_scale);  // normalised coordinates
   const auto px = sx.view(), py = sy.view();
   const auto n = static_cast<std::size_t>(x.rows());
   const auto m = static_cast<std::size_t>(y.rows());

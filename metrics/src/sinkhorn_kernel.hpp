@@ -18,16 +18,9 @@
 #include <limits>
 #include <numbers>
 
-namespace pcdist::metrics::detail {
+#include "soa_cloud.hpp"  // CloudView
 
-/// A cloud in normalised coordinates, structure of arrays (a view), as both Sinkhorn solvers read it.
-template <class T>
-struct CloudView {
-  const T* x;
-  const T* y;
-  const T* z;
-  long size;
-};
+namespace pcdist::metrics::detail {
 
 /// 2^t for t <= 0 (and small positive t), vectorisable: t = k + r with k = round(t) by the
 /// 1.5 x 2^M trick (M = mantissa bits: adding it rounds to an integer, and the integer sits in the
@@ -82,12 +75,8 @@ struct CloudView {
 /// The column side of one soft-min call: points q_k (normalised, structure of arrays) and
 /// col_k = log2(e) h_k.
 template <class T>
-struct Columns {
-  const T* x;
-  const T* y;
-  const T* z;
+struct Columns : CloudView<T> {
   const T* col;
-  long size;
 };
 
 /// The row side for one point p, with l = log2(e) / eps.

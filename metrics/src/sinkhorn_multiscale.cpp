@@ -247,7 +247,7 @@ std::vector<double> coarse_softmin(const CloudView<T>& rows, const VoxelCloud<T>
   std::vector<T> col(pot.size());
   const double l = std::numbers::log2e / e;
   for (std::size_t b = 0; b < pot.size(); ++b) col[b] = static_cast<T>(l * pot[b] + static_cast<double>(cols.log2_weight[b]));
-  const Columns<T> q{cols.cx.data(), cols.cy.data(), cols.cz.data(), col.data(), cols.cells()};
+  const Columns<T> q{{cols.cx.data(), cols.cy.data(), cols.cz.data(), cols.cells()}, col.data()};
   std::vector<double> out(static_cast<std::size_t>(rows.size));
 #pragma omp parallel if (static_cast<std::int64_t>(rows.size) * cols.cells() >= parallel::kSinkhornMinKernelEntries)
   {
@@ -278,8 +278,8 @@ T gather_exponents(const Row<T>& row, const VoxelCloud<T>& cols, const T* col, c
   T mx = -std::numeric_limits<T>::infinity();
   long off = 0;
   for (const ColumnRange* r = r0; r != r1; ++r) {
-    const Columns<T> q{cols.x.data() + r->begin, cols.y.data() + r->begin, cols.z.data() + r->begin, col + r->begin,
-                       r->end - r->begin};
+    const Columns<T> q{{cols.x.data() + r->begin, cols.y.data() + r->begin, cols.z.data() + r->begin, r->end - r->begin},
+                       col + r->begin};
     mx = std::max(mx, fill_exponents(row, q, buf + off));
     off += r->end - r->begin;
   }

@@ -87,7 +87,7 @@ RowCase make_case(std::uint32_t seed) {
 TEST(SinkhornKernel, OnePassEqualsTwoPassUnderAValidBoundAndRefusesALooseOne) {
   for (std::uint32_t seed = 0; seed < 5; ++seed) {
     RowCase c = make_case(seed);
-    const Columns<float> q{c.x.data(), c.y.data(), c.z.data(), c.col.data(), static_cast<long>(c.x.size())};
+    const Columns<float> q{{c.x.data(), c.y.data(), c.z.data(), static_cast<long>(c.x.size())}, c.col.data()};
     std::vector<float> buf(c.x.size());
     const auto exact = static_cast<double>(c.exact);
     EXPECT_NEAR(log2_sum_exp2(c.row, q, buf.data()), exact, 1e-4) << seed;
