@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -14,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "pcdist/lidar/point_file.hpp"
+#include "support/message_of.hpp"
 
 namespace pcdist::testing {
 
@@ -55,13 +57,9 @@ void append(std::string& out, T value) {
 /// The message of the exception `f` throws (of type E); fails the test if it throws none.
 template <typename E = std::runtime_error, typename F>
 std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const E& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected an exception";
-  return {};
+  std::optional<std::string> message = thrown_message<E>(f);
+  if (!message) ADD_FAILURE() << "expected an exception";
+  return message.value_or("");
 }
 
 /// Expects every substring in `parts` to occur in `message`.
