@@ -23,6 +23,10 @@
 // p_j by (second best - best) + eps. A phase ends when every person is assigned; then every person is
 // within eps of its best object (eps-complementary slackness), so cost <= optimum + n eps.
 //
+// Files: this one holds the options, the epsilon-scaling driver, the public function and the spec; the
+// state and the sequential phase are in auction_state.hpp, the pruned scans in auction_tree_scan.hpp, the
+// asynchronous bidders in auction_async.hpp, the kernels in auction_bid_scan.hpp and auction_leaf_bounds.hpp.
+//
 // Implementation choices:
 // - costs on the fly from a centred structure-of-arrays copy of Y; the bid scan (best and second best
 //   of c_ij + p_j over all j; the kernels in auction_bid_scan.hpp) runs in float (AVX-512 16 lanes /
