@@ -833,6 +833,7 @@ MetricSpec auction_emd_spec() {
   s.title = "Earth mover's distance (auction)";
   s.definition = "(1/n) sum_i ||x_i - y_phi(i)||, phi the auction's bijection, within gap_bound of the optimum";
   s.equal_sizes = true;
+  s.weights = WeightSupport::uniform;
   s.options = {{.name = "relative_gap", .cli_flag = "emd-gap", .type = OptionType::real, .default_value = 1e-3,
                 .help = "auction stop: guaranteed gap bound <= this fraction of the value", .minimum = 0.0,
                 .minimum_exclusive = true},

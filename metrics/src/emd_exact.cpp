@@ -298,6 +298,7 @@ MetricSpec emd_exact_spec() {
   s.title = "Earth mover's distance (exact assignment)";
   s.definition = "(1/n) min_phi sum_i ||x_i - y_phi(i)||, Jonker-Volgenant; O(n^3), for validation";
   s.equal_sizes = true;
+  s.weights = WeightSupport::uniform;
   s.in_default_set = false;
   s.options = {{.name = "warm_start", .cli_flag = "emd-warm-start", .type = OptionType::boolean, .default_value = true,
                 .help = "start from the auction's prices (same optimum, shorter augmenting paths)"}};

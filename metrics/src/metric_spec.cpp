@@ -9,6 +9,8 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "pcdist/metrics/validation.hpp"
+
 namespace pcdist::metrics {
 namespace {
 
@@ -141,7 +143,34 @@ MetricOutput MetricSpec::evaluate(const Cloud& x, const Cloud& y, const MetricOp
                                   EvaluationRequest request) const {
   MetricOptions resolved = resolve(given.values());
   resolved.set_progress(given.progress());
+  if (!given.weights().empty()) resolved.set_weights(checked_weights(x, y, given.weights()));
   return evaluator(x, y, resolved, request);
+}
+
+PointWeights MetricSpec::checked_weights(const Cloud& x, const Cloud& y, const PointWeights& given) const {
+  const std::string function = fmt::format("pcdist::metrics::{}", name);
+  if (weights == WeightSupport::none) {
+    throw std::invalid_argument(fmt::format("{}: per-point weights are not defined for the {}", function, title));
+  }
+  PointWeights out;
+  if (!given.x.empty()) out.x = normalized_weights(given.x, static_cast<long>(x.rows()), function, "x_weights");
+  if (!given.y.empty()) out.y = normalized_weights(given.y, static_cast<long>(y.rows()), function, "y_weights");
+  if (weights == WeightSupport::uniform) {
+    // equal masses on both sides (x and y have one size here, or the metric refuses them) are the metric
+    // itself; anything else is a transport problem the assignment does not solve
+    for (const auto* w : {&out.x, &out.y}) {
+      if (w->empty()) continue;
+      const auto [lo, hi] = std::minmax_element(w->begin(), w->end());
+      if (*hi - *lo > 1e-12 * *hi) {
+        throw std::invalid_argument(fmt::format(
+            "{}: the {} solves an assignment (1/n per point): per-point weights must all be equal; for other "
+            "marginals use sinkhorn with weights (entropic) or an exact transport solver",
+            function, title));
+      }
+    }
+    return {};
+  }
+  return out;
 }
 
 const MetricSpec& find_metric(std::string_view name) {

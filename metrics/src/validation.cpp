@@ -40,4 +40,38 @@ void require_positive(double value, std::string_view function, std::string_view 
   }
 }
 
+void require_weight_counts(const std::vector<double>& x_weights, const std::vector<double>& y_weights, const Cloud& x,
+                           const Cloud& y, std::string_view function) {
+  auto check = [&](const std::vector<double>& w, const Cloud& c, std::string_view name) {
+    if (!w.empty() && static_cast<Eigen::Index>(w.size()) != c.rows()) {
+      throw std::invalid_argument(
+          fmt::format("{}: {} has {} entries, one per point needed ({} points)", function, name, w.size(), c.rows()));
+    }
+  };
+  check(x_weights, x, "x_weights");
+  check(y_weights, y, "y_weights");
+}
+
+std::vector<double> normalized_weights(const std::vector<double>& weights, long rows, std::string_view function,
+                                       std::string_view name) {
+  if (static_cast<long>(weights.size()) != rows) {
+    throw std::invalid_argument(
+        fmt::format("{}: {} has {} entries, one per point needed ({} points)", function, name, weights.size(), rows));
+  }
+  double sum = 0.0;
+  for (std::size_t i = 0; i < weights.size(); ++i) {
+    if (!(std::isfinite(weights[i]) && weights[i] >= 0.0)) {
+      throw std::invalid_argument(
+          fmt::format("{}: {} must be finite and >= 0, got {} at index {}", function, name, weights[i], i));
+    }
+    sum += weights[i];
+  }
+  if (!(sum > 0.0) || !std::isfinite(sum)) {
+    throw std::invalid_argument(fmt::format("{}: {} must have a positive finite sum, got {}", function, name, sum));
+  }
+  std::vector<double> out(weights.size());
+  for (std::size_t i = 0; i < weights.size(); ++i) out[i] = weights[i] / sum;
+  return out;
+}
+
 }  // namespace pcdist::metrics

@@ -43,9 +43,25 @@ struct OptionSpec {
   std::vector<std::string> choices;  ///< allowed values (choice: words; integer: decimal spellings)
 };
 
+/// Per-point masses of the two clouds (docs/metrics.md, "Weights"): x has #X entries or is empty
+/// (uniform 1/#X), likewise y. MetricSpec::evaluate checks them (finite, >= 0, positive sum) and hands
+/// the metric its weights normalised to sum 1; empty on both sides is the unweighted metric itself.
+struct PointWeights {
+  std::vector<double> x, y;
+  [[nodiscard]] bool empty() const { return x.empty() && y.empty(); }
+};
+
+/// Which per-point weights a metric is defined for (MetricSpec::weights).
+enum class WeightSupport {
+  none,     ///< none: weights are refused (hd: a max over points; sgw: defined through a bijection)
+  uniform,  ///< only equal weights on both sides (the assignment EMDs: a bijection carries 1/n per point)
+  general,  ///< any non-negative weights with a positive sum (cd, sinkhorn, swd)
+};
+
 /// Resolved option values of one metric, by OptionSpec::name (every option present after resolve()),
-/// and where a long evaluation reports progress (not an option value: not in values(), not validated,
-/// kept by MetricSpec::evaluate; the sliced metrics call it per chunk of projections, others never).
+/// and where a long evaluation reports progress and the per-point weights (neither is an option value:
+/// not in values(), kept by MetricSpec::evaluate; the sliced metrics call progress per chunk of
+/// projections, others never).
 class MetricOptions {
  public:
   MetricOptions() = default;
@@ -61,11 +77,15 @@ class MetricOptions {
   const std::map<std::string, OptionValue>& values() const { return values_; }
   void set_progress(ProgressCallback progress) { progress_ = std::move(progress); }
   const ProgressCallback& progress() const { return progress_; }
+  void set_weights(PointWeights weights) { weights_ = std::move(weights); }
+  /// As given to MetricSpec::evaluate; inside an evaluator: checked and normalised to sum 1 per side.
+  const PointWeights& weights() const { return weights_; }
 
  private:
   const OptionValue& at(std::string_view name) const;
   std::map<std::string, OptionValue> values_;
   ProgressCallback progress_;
+  PointWeights weights_;
 };
 
 /// An option that failed validation (MetricSpec::resolve): what() is
@@ -129,6 +149,7 @@ struct MetricSpec {
   std::string definition;  ///< the formula in one line
   bool equal_sizes = false;  ///< defined through a bijection: #X == #Y required
   bool in_default_set = true;  ///< part of "all" (false: emd_exact, a validation tool)
+  WeightSupport weights = WeightSupport::none;  ///< the per-point weights evaluate() accepts
   std::vector<OptionSpec> options;
   MetricEvaluator evaluator;
 
@@ -140,10 +161,16 @@ struct MetricSpec {
   /// a real option). @throws OptionError "pcdist::metrics::<name>: option '<o>' ..." for an unknown
   /// name, a wrong type or a value out of range.
   MetricOptions resolve(const std::map<std::string, OptionValue>& given) const;
-  /// evaluator(x, y, resolve(options.values()) with options.progress(), request). @throws OptionError from
-  /// resolve, std::invalid_argument from the metric on bad input (empty, NaN/Inf, #X != #Y where equal_sizes).
+  /// evaluator(x, y, resolve(options.values()) with options.progress() and options.weights() normalised,
+  /// request). Weights: refused where `weights` is none, and where it is uniform unless every weight
+  /// equals the others (then dropped: the unweighted metric runs). @throws OptionError from resolve,
+  /// std::invalid_argument from the metric on bad input (empty, NaN/Inf, #X != #Y where equal_sizes) and
+  /// on weights of the wrong count, negative, non-finite or summing to 0 (normalized_weights).
   MetricOutput evaluate(const Cloud& x, const Cloud& y, const MetricOptions& options = {},
                         EvaluationRequest request = {}) const;
+  /// The weights evaluate() hands the evaluator: normalised, or empty where `weights` is uniform.
+  /// @throws std::invalid_argument as evaluate() does for weights
+  PointWeights checked_weights(const Cloud& x, const Cloud& y, const PointWeights& given) const;
 };
 
 /// THE list, in report order: cd, hd, emd, emd_exact, sinkhorn, swd, sgw (metric_specs.cpp).
