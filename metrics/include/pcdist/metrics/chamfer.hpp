@@ -18,6 +18,8 @@ struct ChamferOptions {
   bool compute_gradient_y = false;  ///< fill ChamferResult::gradient_y (d/dY)
   bool keep_indices = false;        ///< fill the nearest indices and distances
   NeighborSearch search = NeighborSearch::automatic;
+  /// Masses of the points, each summing to 1 (normalized_weights); empty: uniform 1/#X (1/#Y).
+  std::vector<double> x_weights, y_weights;
 };
 
 struct ChamferResult {
@@ -36,7 +38,8 @@ struct ChamferResult {
 };
 
 /// Chamfer distance CD(X, Y) = mean_x min_y d(x,y)^2 + mean_y min_x d(x,y)^2 (q = 2 by default,
-/// q = 1 with squared = false).
+/// q = 1 with squared = false). With weights a (x_weights), b (y_weights) the means are weighted:
+/// sum_i a_i min_y d(x_i,y)^q + sum_j b_j min_x d(x,y_j)^q (and 1/#X, 1/#Y below become a_i, b_j).
 /// @param x  #X by 3, the prediction
 /// @param y  #Y by 3, the target; #X != #Y allowed
 /// @return value, both directional means, optional nearest indices and gradients
