@@ -1,6 +1,8 @@
 #include "pcdist/metrics/sliced_wasserstein.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -55,6 +57,40 @@ double wasserstein_1d(const detail::SortedProjection& px, const detail::SortedPr
   return cost;
 }
 
+/// wasserstein_1d between the weighted measures sum_i a_i delta_{x_i}, sum_j b_j delta_{y_j} (a, b in
+/// input order, each summing to 1): the segments end at the merged cumulative weights of the sorted
+/// projections; the last breakpoint of each side is 1 exactly, so both walks end together. Zero
+/// weights give empty segments (no cost, no gradient).
+double weighted_wasserstein_1d(const detail::SortedProjection& px, const detail::SortedProjection& py, int p,
+                               const std::vector<double>& a, const std::vector<double>& b, double* coef_x,
+                               double* coef_y) {
+  const std::size_t n = px.order.size(), m = py.order.size();
+  auto derivative = [p](double diff, double len) { return p == 1 ? len * ((diff > 0.0) - (diff < 0.0)) : 2.0 * len * diff; };
+  double cost = 0.0, t = 0.0, next_x = a[px.order[0]], next_y = b[py.order[0]];
+  std::size_t i = 0, j = 0;
+  while (i < n && j < m) {
+    if (i + 1 == n) next_x = 1.0;
+    if (j + 1 == m) next_y = 1.0;
+    const double end = std::min(next_x, next_y);
+    const double len = end - t;
+    if (len > 0.0) {
+      const double diff = px.sorted(i) - py.sorted(j);
+      cost += (p == 1 ? std::abs(diff) : diff * diff) * len;
+      if (coef_x != nullptr) coef_x[px.order[i]] += derivative(diff, len);
+      if (coef_y != nullptr) coef_y[py.order[j]] -= derivative(diff, len);
+      t = end;
+    }
+    const bool step_x = next_x == end, step_y = next_y == end;
+    if (step_x && ++i < n) next_x += a[px.order[i]];
+    if (step_y && ++j < m) next_y += b[py.order[j]];
+  }
+  return cost;
+}
+
+std::vector<double> uniform_weights(Eigen::Index rows) {
+  return std::vector<double>(static_cast<std::size_t>(rows), 1.0 / static_cast<double>(rows));
+}
+
 /// wasserstein_1d for the coefficient blocks given (null: not asked for).
 double wasserstein_1d(const detail::SortedProjection& px, const detail::SortedProjection& py, int p, double* coef_x,
                       double* coef_y) {
@@ -68,6 +104,7 @@ double wasserstein_1d(const detail::SortedProjection& px, const detail::SortedPr
 
 SlicedWassersteinResult sliced_wasserstein(const Cloud& x, const Cloud& y, const SlicedWassersteinOptions& options) {
   require_valid_pair(x, y, kFunction);
+  require_weight_counts(options.x_weights, options.y_weights, x, y, kFunction);
   if (options.p != 1 && options.p != 2) {
     throw std::invalid_argument(fmt::format("{}: p must be 1 or 2, got {}", kFunction, options.p));
   }
@@ -83,13 +120,24 @@ SlicedWassersteinResult sliced_wasserstein(const Cloud& x, const Cloud& y, const
   const bool parallel = parallel::kSlicedMinProjectedPoints <= static_cast<double>(L) * static_cast<double>(x.rows() + y.rows());
   const detail::SlicedGradients gradients{.x_rows = options.compute_gradient ? x.rows() : 0,
                                           .y_rows = options.compute_gradient_y ? y.rows() : 0};
-  const detail::SlicedSum s = detail::sum_over_directions<Workspace>(
-      chunks, gradients, parallel, options.progress,
-      [&](Workspace& w, const double* theta, double* coef_x, double* coef_y) {
-        w.px.compute(x, theta);
-        w.py.compute(y, theta);
-        return wasserstein_1d(w.px, w.py, options.p, coef_x, coef_y);
-      });
+  const bool weighted = !options.x_weights.empty() || !options.y_weights.empty();
+  const detail::SlicedSum s = weighted
+      ? detail::sum_over_directions<Workspace>(
+            chunks, gradients, parallel, options.progress,
+            [&, a = options.x_weights.empty() ? uniform_weights(x.rows()) : options.x_weights,
+             b = options.y_weights.empty() ? uniform_weights(y.rows()) : options.y_weights](
+                Workspace& w, const double* theta, double* coef_x, double* coef_y) {
+              w.px.compute(x, theta);
+              w.py.compute(y, theta);
+              return weighted_wasserstein_1d(w.px, w.py, options.p, a, b, coef_x, coef_y);
+            })
+      : detail::sum_over_directions<Workspace>(
+            chunks, gradients, parallel, options.progress,
+            [&](Workspace& w, const double* theta, double* coef_x, double* coef_y) {
+              w.px.compute(x, theta);
+              w.py.compute(y, theta);
+              return wasserstein_1d(w.px, w.py, options.p, coef_x, coef_y);
+            });
   const double mean = s.sum / L;
 
   SlicedWassersteinResult result;
@@ -113,6 +161,7 @@ MetricSpec sliced_wasserstein_spec() {
   s.name = "swd";
   s.title = "Sliced Wasserstein distance";
   s.definition = "p = 1: (1/L) sum_l W_1(theta_l#X, theta_l#Y); p = 2: ((1/L) sum_l W_2^2)^(1/2); m";
+  s.weights = WeightSupport::general;
   s.options = {detail::projections_option(),
                {.name = "p", .cli_flag = "p", .type = OptionType::integer, .default_value = std::int64_t{1},
                 .help = "exponent: 1 (the paper's loss) or 2", .choices = {"1", "2"}},
@@ -123,7 +172,9 @@ MetricSpec sliced_wasserstein_spec() {
                                       .seed = static_cast<std::uint64_t>(o.integer("seed")),
                                       .compute_gradient = request.gradient_x,
                                       .compute_gradient_y = request.gradient_y,
-                                      .progress = o.progress()};
+                                      .progress = o.progress(),
+                                      .x_weights = o.weights().x,
+                                      .y_weights = o.weights().y};
     auto r = sliced_wasserstein(x, y, so);
     MetricOutput out = detail::spec_output(r, {{"projections", std::int64_t{so.projections}}, {"p", std::int64_t{so.p}},
                                                {"seed", static_cast<std::int64_t>(so.seed)}});

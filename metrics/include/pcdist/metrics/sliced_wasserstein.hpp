@@ -3,6 +3,7 @@
 /// Sliced Wasserstein distance (docs/metrics.md, `swd`), the paper's loss at p = 1.
 
 #include <cstdint>
+#include <vector>
 
 #include "pcdist/cloud.hpp"
 #include "pcdist/metrics/status.hpp"
@@ -19,6 +20,8 @@ struct SlicedWassersteinOptions {
   bool compute_gradient = false;    ///< fill the result's gradient (d/dX)
   bool compute_gradient_y = false;  ///< fill its gradient_y (d/dY), from the same projections and sorts
   ProgressCallback progress{};  ///< called with (projections done, L) after each chunk of directions
+  /// Masses of the points, each summing to 1 (normalized_weights); empty: uniform 1/#X (1/#Y).
+  std::vector<double> x_weights, y_weights;
 };
 
 struct SlicedWassersteinResult {
@@ -34,6 +37,9 @@ struct SlicedWassersteinResult {
 /// p = 2: SWD = ((1/L) sum_l W_2^2(theta_l # X, theta_l # Y))^(1/2).
 /// 1D W_p between uniform empirical measures via their quantile functions:
 /// W_p^p = int_0^1 |F_X^-1(t) - F_Y^-1(t)|^p dt (for n = m: (1/n) sum_i |x_(i) - y_(i)|^p).
+/// With weights a, b the measures are sum_i a_i delta_{theta.x_i} and sum_j b_j delta_{theta.y_j}: the
+/// same integral over the merged breakpoints of their cumulative weights (POT's
+/// ot.sliced_wasserstein_distance(X, Y, a, b) on the same directions, raised to the same p).
 /// @param x  #X by 3 (gradient w.r.t. it);  @param y  #Y by 3 (#X != #Y allowed)
 /// @throws std::invalid_argument on empty clouds, NaN/Inf, p not in {1, 2}, L <= 0, bad directions
 /// @note O(L (n log n + m log m)) time; memory O(n + m) whatever L: directions are generated and
