@@ -128,23 +128,35 @@ struct SoftminMemory {
 /// is then >= 2^-(2 x this) = 2^-56, above the one-pass kernel's 2^-64 trust limit.
 constexpr double kMaxExponentDrift = 28.0;
 
-/// col_k = log2(e) pot_k / eps: the column offsets of the exponents (sinkhorn_kernel.hpp).
+/// col_k = log2(e) pot_k / eps: the column offsets of the exponents (sinkhorn_kernel.hpp); with the
+/// log2 weights of the columns, col_k + log2 w_k (the weights enter the kernel as a column factor).
 template <class T>
-std::vector<T> column_offsets(const std::vector<double>& pot, double eps) {
+std::vector<T> column_offsets(const std::vector<double>& pot, double eps, const std::vector<double>* log2_weights = nullptr) {
   std::vector<T> col(pot.size());
   const double l = std::numbers::log2e / eps;
-  for (std::size_t k = 0; k < pot.size(); ++k) col[k] = static_cast<T>(l * pot[k]);
+  if (log2_weights == nullptr) {
+    for (std::size_t k = 0; k < pot.size(); ++k) col[k] = static_cast<T>(l * pot[k]);
+  } else {
+    for (std::size_t k = 0; k < pot.size(); ++k) col[k] = static_cast<T>(l * pot[k] + (*log2_weights)[k]);
+  }
   return col;
 }
 
+/// The marginals of a weighted problem (all weights > 0, each side summing to 1) and their log2.
+struct Marginals {
+  std::vector<double> a, b, log2_a, log2_b;
+};
+
 /// out_i = -eps (LSE_k(pot_k / eps - |p_i - q_k|^2 / eps) - log |q|): the soft-min (c-transform)
-/// of the potential on q against uniform weights 1/|q|, for every point of p. With `memory` from
+/// of the potential on q against uniform weights 1/|q| (or against w with `log2_weights` = log2 w:
+/// LSE_k(pot_k / eps + log w_k - |p_i - q_k|^2 / eps)), for every point of p. With `memory` from
 /// the previous call of the same direction at the same eps, rows take the one-pass kernel.
 template <class T>
 void softmin(const detail::CloudView<T>& p, const detail::CloudView<T>& q, const std::vector<double>& pot, double eps,
-             std::vector<double>& out, SoftminMemory<T>* memory = nullptr) {
+             std::vector<double>& out, SoftminMemory<T>* memory = nullptr,
+             const std::vector<double>* log2_weights = nullptr) {
   const long n = p.size, m = q.size;
-  std::vector<T> col = column_offsets<T>(pot, eps);
+  std::vector<T> col = column_offsets<T>(pot, eps, log2_weights);
   double drift = std::numeric_limits<double>::infinity();
   if (memory != nullptr && memory->eps == eps && memory->col.size() == col.size() &&
       memory->lse2.size() == static_cast<std::size_t>(n)) {
@@ -155,7 +167,7 @@ void softmin(const detail::CloudView<T>& p, const detail::CloudView<T>& q, const
   if (memory != nullptr) memory->lse2.resize(static_cast<std::size_t>(n));
   const detail::Columns<T> cols{q.x, q.y, q.z, col.data(), m};
   const auto l = static_cast<T>(std::numbers::log2e / eps);
-  const double log2_m = std::log2(static_cast<double>(m));
+  const double log2_m = log2_weights == nullptr ? std::log2(static_cast<double>(m)) : 0.0;
 #pragma omp parallel if (static_cast<std::int64_t>(n) * m >= parallel::kSinkhornMinKernelEntries)
   {
     std::vector<T> buf;
@@ -178,10 +190,16 @@ void softmin(const detail::CloudView<T>& p, const detail::CloudView<T>& q, const
   }
 }
 
-/// sum_i (1/n) |exp((old_i - new_i)/eps) - 1|: the L1 marginal error of the plan whose potential
-/// on this side is `old` when `fresh` is its soft-min update (serial sum: thread-count independent).
-double marginal_error(const std::vector<double>& old_pot, const std::vector<double>& fresh, double eps) {
+/// sum_i (1/n) |exp((old_i - new_i)/eps) - 1| (or sum_i w_i |...| with `weights`): the L1 marginal error
+/// of the plan whose potential on this side is `old` when `fresh` is its soft-min update (serial sum:
+/// thread-count independent).
+double marginal_error(const std::vector<double>& old_pot, const std::vector<double>& fresh, double eps,
+                      const std::vector<double>* weights = nullptr) {
   double err = 0.0;
+  if (weights != nullptr) {
+    for (std::size_t i = 0; i < old_pot.size(); ++i) err += (*weights)[i] * std::abs(std::expm1((old_pot[i] - fresh[i]) / eps));
+    return err;
+  }
   for (std::size_t i = 0; i < old_pot.size(); ++i) err += std::abs(std::expm1((old_pot[i] - fresh[i]) / eps));
   return err / static_cast<double>(old_pot.size());
 }
@@ -201,26 +219,32 @@ struct PairSolution {
   bool converged = false;
 };
 
-/// The dense soft-min operators of one pair: every kernel entry, every call (O(n m)).
+/// The dense soft-min operators of one pair: every kernel entry, every call (O(n m)); against the
+/// weights whose log2 are given (null: uniform).
 template <class T>
 class DenseOperator {
  public:
-  DenseOperator(const detail::CloudView<T>& x, const detail::CloudView<T>& y) : x_(x), y_(y) {}
+  DenseOperator(const detail::CloudView<T>& x, const detail::CloudView<T>& y, const std::vector<double>* log2_a = nullptr,
+                const std::vector<double>* log2_b = nullptr)
+      : x_(x), y_(y), log2_a_(log2_a), log2_b_(log2_b) {}
   /// g_j = softmin over X of f, for every y_j (the column update)
-  void softmin_y(const std::vector<double>& f, double e, std::vector<double>& g) { softmin(y_, x_, f, e, g, &to_y_); }
+  void softmin_y(const std::vector<double>& f, double e, std::vector<double>& g) { softmin(y_, x_, f, e, g, &to_y_, log2_a_); }
   /// f_i = softmin over Y of g, for every x_i (self problems: Y = X, g = f)
-  void softmin_x(const std::vector<double>& g, double e, std::vector<double>& f) { softmin(x_, y_, g, e, f, &to_x_); }
+  void softmin_x(const std::vector<double>& g, double e, std::vector<double>& f) { softmin(x_, y_, g, e, f, &to_x_, log2_b_); }
 
  private:
   detail::CloudView<T> x_, y_;
+  const std::vector<double>* log2_a_;
+  const std::vector<double>* log2_b_;
   SoftminMemory<T> to_y_, to_x_;  // the two directions; used from the second call at the same eps
 };
 
 /// Sinkhorn with the operators of `op` (DenseOperator or detail::MultiscaleOperator) from the
-/// potentials (f, g) through the annealing `stages` (one iteration each) to the target eps.
+/// potentials (f, g) through the annealing `stages` (one iteration each) to the target eps; `b` weighs
+/// the column marginal error (null: uniform).
 template <class Op>
 PairSolution solve_pair(Op& op, std::vector<double> f, std::vector<double> g, const std::vector<double>& stages,
-                        double eps, const SinkhornOptions& o) {
+                        double eps, const SinkhornOptions& o, const std::vector<double>* b = nullptr) {
   PairSolution s;
   s.f = std::move(f);
   s.g = std::move(g);
@@ -245,7 +269,7 @@ PairSolution solve_pair(Op& op, std::vector<double> f, std::vector<double> g, co
   bool pure = true;  // f == softmin(g) exactly
   for (int k = 1;; ++k) {
     op.softmin_y(s.f, eps, g_new);  // also tells the column marginal of (f, g)
-    s.error = marginal_error(s.g, g_new, eps);
+    s.error = marginal_error(s.g, g_new, eps, b);
     if (pure && s.error <= o.tolerance) {
       s.converged = true;
       break;
@@ -279,10 +303,11 @@ struct SelfSolution {
 };
 
 /// OT_eps(X, X) by the symmetric averaged iteration f <- (f + softmin(f)) / 2 (Feydy et al. 2019).
-/// `op` holds the operators of the pair (X, X); f starts the iteration, `stages` are the annealing stages.
+/// `op` holds the operators of the pair (X, X); f starts the iteration, `stages` are the annealing stages;
+/// `a` the weights of X (null: uniform).
 template <class Op>
 SelfSolution solve_self(Op& op, std::vector<double> f, const std::vector<double>& stages, double eps,
-                        const SinkhornOptions& o) {
+                        const SinkhornOptions& o, const std::vector<double>* a = nullptr) {
   SelfSolution s;
   const auto n = f.size();
   s.f = std::move(f);
@@ -297,7 +322,7 @@ SelfSolution solve_self(Op& op, std::vector<double> f, const std::vector<double>
   }
   for (int k = 0;; ++k) {
     op.softmin_x(s.f, eps, t);
-    s.error = marginal_error(s.f, t, eps);  // row (= column) marginal error of the plan (f, f)
+    s.error = marginal_error(s.f, t, eps, a);  // row (= column) marginal error of the plan (f, f)
     if (s.error <= o.tolerance) {
       s.converged = true;
       break;
@@ -308,23 +333,32 @@ SelfSolution solve_self(Op& op, std::vector<double> f, const std::vector<double>
   }
   // Dual objective 2 <a, f> - eps (<P, 1> - 1), P the plan of (f, f).
   double mean_f = 0.0, mass = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    mean_f += s.f[i];
-    mass += std::exp((s.f[i] - t[i]) / eps);
+  if (a != nullptr) {
+    for (std::size_t i = 0; i < n; ++i) {
+      mean_f += (*a)[i] * s.f[i];
+      mass += (*a)[i] * std::exp((s.f[i] - t[i]) / eps);
+    }
+  } else {
+    for (std::size_t i = 0; i < n; ++i) {
+      mean_f += s.f[i];
+      mass += std::exp((s.f[i] - t[i]) / eps);
+    }
+    mean_f /= static_cast<double>(n);
+    mass /= static_cast<double>(n);
   }
-  mean_f /= static_cast<double>(n);
-  mass /= static_cast<double>(n);
   s.objective = 2.0 * mean_f - eps * (mass - 1.0);
   return s;
 }
 
 /// Soft-max barycentres (and mean costs) of q seen from every point of p under potential pot on q.
-/// `threads` (if given) receives the size of the OpenMP team that computed them.
+/// `threads` (if given) receives the size of the OpenMP team that computed them; `log2_weights` of q
+/// weigh its points (null: uniform).
 template <class T>
 std::vector<detail::Moments> soft_moments_all(const detail::CloudView<T>& p, const detail::CloudView<T>& q, const std::vector<double>& pot,
-                                              double eps, int* threads = nullptr) {
+                                              double eps, int* threads = nullptr,
+                                              const std::vector<double>* log2_weights = nullptr) {
   const long n = p.size, m = q.size;
-  const std::vector<T> col = column_offsets<T>(pot, eps);
+  const std::vector<T> col = column_offsets<T>(pot, eps, log2_weights);
   const detail::Columns<T> cols{q.x, q.y, q.z, col.data(), m};
   const auto l = static_cast<T>(std::numbers::log2e / eps);
   std::vector<detail::Moments> out(static_cast<std::size_t>(n));
@@ -340,9 +374,10 @@ std::vector<detail::Moments> soft_moments_all(const detail::CloudView<T>& p, con
   return out;
 }
 
+/// The problem in normalised units, uniform or with `w` (null: uniform; dense solver only).
 template <class T>
 SinkhornResult solve(const Cloud& x, const Cloud& y, const double centre[3], double scale, double eps_abs,
-                     const SinkhornOptions& o, SinkhornSolver solver) {
+                     const SinkhornOptions& o, SinkhornSolver solver, const Marginals* w = nullptr) {
   const double inv_scale = 1.0 / scale;
   const double scale2 = scale * scale;
   const double eps = eps_abs / scale2;  // normalised
@@ -373,28 +408,43 @@ SinkhornResult solve(const Cloud& x, const Cloud& y, const double centre[3], dou
     pair.f = op.x_to_original(pair.f);
     pair.g = op.y_to_original(pair.g);
   } else {
-    DenseOperator<T> op(px, py);
-    pair = solve_pair(op, std::vector<double>(n, 0.0), std::vector<double>(m, 0.0), stages, eps, o);
-    // Plan rows: P_ij = (1/n) softmax_j(g_j/eps - C_ij/eps), i.e. the plan of (f, g) with f = softmin(g).
-    xy = soft_moments_all(px, py, pair.g, eps, &r.threads);
-    if (o.compute_gradient_y) yx = soft_moments_all(py, px, pair.f, eps);
+    const std::vector<double>* log2_a = w != nullptr ? &w->log2_a : nullptr;
+    const std::vector<double>* log2_b = w != nullptr ? &w->log2_b : nullptr;
+    DenseOperator<T> op(px, py, log2_a, log2_b);
+    pair = solve_pair(op, std::vector<double>(n, 0.0), std::vector<double>(m, 0.0), stages, eps, o,
+                      w != nullptr ? &w->b : nullptr);
+    // Plan rows: P_ij = (1/n) softmax_j(g_j/eps - C_ij/eps), i.e. the plan of (f, g) with f = softmin(g)
+    // (weighted: a_i softmax_j(g_j/eps + log b_j - C_ij/eps)).
+    xy = soft_moments_all(px, py, pair.g, eps, &r.threads, log2_b);
+    if (o.compute_gradient_y) yx = soft_moments_all(py, px, pair.f, eps, nullptr, log2_a);
   }
   r.iterations = pair.iterations;
   r.marginal_error = pair.error;
   bool converged = pair.converged;
 
   double value = 0.0, mean_f = 0.0, mean_g = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    value += xy[i].cost;
-    mean_f += pair.f[i];
+  if (w != nullptr) {
+    for (std::size_t i = 0; i < n; ++i) {
+      value += w->a[i] * xy[i].cost;
+      mean_f += w->a[i] * pair.f[i];
+    }
+    for (std::size_t j = 0; j < m; ++j) mean_g += w->b[j] * pair.g[j];
+    r.value = scale2 * value;
+    r.regularized_value = scale2 * (mean_f + mean_g);
+  } else {
+    for (std::size_t i = 0; i < n; ++i) {
+      value += xy[i].cost;
+      mean_f += pair.f[i];
+    }
+    for (std::size_t j = 0; j < m; ++j) mean_g += pair.g[j];
+    r.value = scale2 * value / static_cast<double>(n);
+    // Row marginals are exact, so <P, 1> = 1 and the dual objective is <a, f> + <b, g>.
+    r.regularized_value = scale2 * (mean_f / static_cast<double>(n) + mean_g / static_cast<double>(m));
   }
-  for (std::size_t j = 0; j < m; ++j) mean_g += pair.g[j];
-  r.value = scale2 * value / static_cast<double>(n);
-  // Row marginals are exact, so <P, 1> = 1 and the dual objective is <a, f> + <b, g>.
-  r.regularized_value = scale2 * (mean_f / static_cast<double>(n) + mean_g / static_cast<double>(m));
 
   // OT_eps(P, P) for the debiased divergence, with the plan's moments when the gradient needs them.
-  auto self_problem = [&](const detail::CloudView<T>& p, bool want_moments, std::vector<detail::Moments>* moments) {
+  auto self_problem = [&](const detail::CloudView<T>& p, bool want_moments, std::vector<detail::Moments>* moments,
+                          const std::vector<double>* weights, const std::vector<double>* log2_weights) {
     if (multiscale) {
       detail::MultiscaleOperator<T> op(p, nullptr, eps);
       std::vector<double> f, unused;
@@ -405,15 +455,18 @@ SinkhornResult solve(const Cloud& x, const Cloud& y, const double centre[3], dou
       if (want_moments) *moments = op.x_to_original(op.moments_x(self.f, eps));
       return self;
     }
-    DenseOperator<T> op(p, p);
-    SelfSolution self = solve_self(op, std::vector<double>(static_cast<std::size_t>(p.size), 0.0), stages, eps, o);
-    if (want_moments) *moments = soft_moments_all(p, p, self.f, eps);
+    DenseOperator<T> op(p, p, log2_weights, log2_weights);
+    SelfSolution self =
+        solve_self(op, std::vector<double>(static_cast<std::size_t>(p.size), 0.0), stages, eps, o, weights);
+    if (want_moments) *moments = soft_moments_all(p, p, self.f, eps, nullptr, log2_weights);
     return self;
   };
   std::vector<detail::Moments> xx, yy;
   if (o.debiased) {
-    const SelfSolution self_x = self_problem(px, o.compute_gradient, &xx);
-    const SelfSolution self_y = self_problem(py, o.compute_gradient_y, &yy);
+    const SelfSolution self_x = w != nullptr ? self_problem(px, o.compute_gradient, &xx, &w->a, &w->log2_a)
+                                             : self_problem(px, o.compute_gradient, &xx, nullptr, nullptr);
+    const SelfSolution self_y = w != nullptr ? self_problem(py, o.compute_gradient_y, &yy, &w->b, &w->log2_b)
+                                             : self_problem(py, o.compute_gradient_y, &yy, nullptr, nullptr);
     r.iterations += self_x.iterations + self_y.iterations;
     r.marginal_error = std::max({r.marginal_error, self_x.error, self_y.error});
     converged = converged && self_x.converged && self_y.converged;
@@ -423,13 +476,14 @@ SinkhornResult solve(const Cloud& x, const Cloud& y, const double centre[3], dou
 
   // d/dp_i of the pair (p, q), p = X (rows of P) or Y (columns): 2 sum_j P_ij (p_i - q_j) = (2/#p)(p_i - qbar_i),
   // qbar_i the soft barycentre pq[i]; debiased: minus 2 sum_k P^pp_ik (p_i - p_k), giving (2/#p)(pbar_i - qbar_i).
-  // Normalised gradients scale back by L.
+  // Normalised gradients scale back by L. Weighted: 2 a_i in place of 2 / #p.
   auto gradient_of = [&](const detail::CloudView<T>& p, const std::vector<detail::Moments>& pq,
-                         const std::vector<detail::Moments>& pp) {
+                         const std::vector<detail::Moments>& pp, const std::vector<double>* weights) {
     const auto rows = static_cast<std::size_t>(p.size);
     CloudGradient grad(p.size, 3);
-    const double factor = 2.0 * scale / static_cast<double>(rows);
+    const double uniform_factor = 2.0 * scale / static_cast<double>(rows);
     for (std::size_t i = 0; i < rows; ++i) {
+      const double factor = weights != nullptr ? 2.0 * scale * (*weights)[i] : uniform_factor;
       const double ox = o.debiased ? pp[i].bx : static_cast<double>(p.x[i]);
       const double oy = o.debiased ? pp[i].by : static_cast<double>(p.y[i]);
       const double oz = o.debiased ? pp[i].bz : static_cast<double>(p.z[i]);
@@ -440,11 +494,63 @@ SinkhornResult solve(const Cloud& x, const Cloud& y, const double centre[3], dou
     }
     return grad;
   };
-  if (o.compute_gradient) r.gradient = gradient_of(px, xy, xx);
-  if (o.compute_gradient_y) r.gradient_y = gradient_of(py, yx, yy);
+  if (o.compute_gradient) r.gradient = gradient_of(px, xy, xx, w != nullptr ? &w->a : nullptr);
+  if (o.compute_gradient_y) r.gradient_y = gradient_of(py, yx, yy, w != nullptr ? &w->b : nullptr);
   if (o.keep_potentials) {
     r.f = scale2 * Eigen::Map<const Eigen::VectorXd>(pair.f.data(), static_cast<Eigen::Index>(n));
     r.g = scale2 * Eigen::Map<const Eigen::VectorXd>(pair.g.data(), static_cast<Eigen::Index>(m));
+  }
+  return r;
+}
+
+/// The rows of `c` whose weight is > 0, and those weights with their log2.
+struct Kept {
+  std::vector<Eigen::Index> rows;
+  std::vector<double> weights, log2_weights;
+};
+
+Kept positive_rows(const std::vector<double>& weights, Eigen::Index rows) {
+  Kept k;
+  for (Eigen::Index i = 0; i < rows; ++i) {
+    const double wi = weights.empty() ? 1.0 / static_cast<double>(rows) : weights[static_cast<std::size_t>(i)];
+    if (wi > 0.0) {
+      k.rows.push_back(i);
+      k.weights.push_back(wi);
+      k.log2_weights.push_back(std::log2(wi));
+    }
+  }
+  return k;
+}
+
+Cloud rows_of(const Cloud& c, const std::vector<Eigen::Index>& rows) {
+  Cloud out(static_cast<Eigen::Index>(rows.size()), 3);
+  for (std::size_t r = 0; r < rows.size(); ++r) out.row(static_cast<Eigen::Index>(r)) = c.row(rows[r]);
+  return out;
+}
+
+/// solve<T> on the points of positive weight; their gradients and potentials back in input order
+/// (zero-weight points: gradient 0, potential NaN).
+template <class T>
+SinkhornResult solve_weighted(const Cloud& x, const Cloud& y, const double centre[3], double scale, double eps_abs,
+                              const SinkhornOptions& o) {
+  const Kept kx = positive_rows(o.x_weights, x.rows()), ky = positive_rows(o.y_weights, y.rows());
+  const Marginals w{kx.weights, ky.weights, kx.log2_weights, ky.log2_weights};
+  SinkhornResult r = solve<T>(rows_of(x, kx.rows), rows_of(y, ky.rows), centre, scale, eps_abs, o, SinkhornSolver::dense, &w);
+  auto expand = [](const CloudGradient& g, const std::vector<Eigen::Index>& rows, Eigen::Index total) {
+    CloudGradient out = CloudGradient::Zero(total, 3);
+    for (std::size_t k = 0; k < rows.size(); ++k) out.row(rows[k]) = g.row(static_cast<Eigen::Index>(k));
+    return out;
+  };
+  auto expand_potential = [](const Eigen::VectorXd& v, const std::vector<Eigen::Index>& rows, Eigen::Index total) {
+    Eigen::VectorXd out = Eigen::VectorXd::Constant(total, std::numeric_limits<double>::quiet_NaN());
+    for (std::size_t k = 0; k < rows.size(); ++k) out(rows[k]) = v(static_cast<Eigen::Index>(k));
+    return out;
+  };
+  if (o.compute_gradient) r.gradient = expand(r.gradient, kx.rows, x.rows());
+  if (o.compute_gradient_y) r.gradient_y = expand(r.gradient_y, ky.rows, y.rows());
+  if (o.keep_potentials) {
+    r.f = expand_potential(r.f, kx.rows, x.rows());
+    r.g = expand_potential(r.g, ky.rows, y.rows());
   }
   return r;
 }
@@ -463,6 +569,12 @@ const char* to_string(SinkhornSolver solver) {
 SinkhornResult sinkhorn(const Cloud& x, const Cloud& y, const SinkhornOptions& options) {
   require_valid_pair(x, y, kFunction);
   validate_options(options);
+  require_weight_counts(options.x_weights, options.y_weights, x, y, kFunction);
+  const bool weighted = !options.x_weights.empty() || !options.y_weights.empty();
+  if (weighted && options.solver == SinkhornSolver::multiscale) {
+    throw std::invalid_argument(fmt::format(
+        "{}: per-point weights need the dense solver (solver automatic or dense), got solver multiscale", kFunction));
+  }
 
   // Bounding box of X u Y in double (float differences could overflow).
   double lo[3], hi[3];
@@ -477,7 +589,7 @@ SinkhornResult sinkhorn(const Cloud& x, const Cloud& y, const SinkhornOptions& o
                              ? options.epsilon
                              : std::max(options.relative_epsilon * extent2, std::numeric_limits<double>::min());
 
-  const SinkhornSolver solver = resolved_solver(options.solver, x.rows(), y.rows());
+  const SinkhornSolver solver = weighted ? SinkhornSolver::dense : resolved_solver(options.solver, x.rows(), y.rows());
   if (!(extent2 > 0.0)) {  // every point identical: C = 0, P = a b^T, everything is 0
     SinkhornResult r;
     r.epsilon = eps_abs;
@@ -500,9 +612,12 @@ SinkhornResult sinkhorn(const Cloud& x, const Cloud& y, const SinkhornOptions& o
         "entropic OT (iterations grow like 1/eps); use emd or emd_exact for unregularised transport",
         kFunction, eps_abs, relative, extent2, kMinRelativeEpsilon));
   }
-  if (relative >= kFloatMinEpsilon && options.tolerance >= kFloatMinTolerance) {
-    return solve<float>(x, y, centre, scale, eps_abs, options, solver);
+  const bool float_kernel = relative >= kFloatMinEpsilon && options.tolerance >= kFloatMinTolerance;
+  if (weighted) {
+    return float_kernel ? solve_weighted<float>(x, y, centre, scale, eps_abs, options)
+                        : solve_weighted<double>(x, y, centre, scale, eps_abs, options);
   }
+  if (float_kernel) return solve<float>(x, y, centre, scale, eps_abs, options, solver);
   return solve<double>(x, y, centre, scale, eps_abs, options, solver);
 }
 
@@ -525,6 +640,7 @@ MetricSpec sinkhorn_spec() {
   MetricSpec s;
   s.name = "sinkhorn";
   s.title = "Sinkhorn (entropic optimal transport)";
+  s.weights = WeightSupport::general;
   s.definition =
       "<P_eps, C> (POT sinkhorn2), or OT_eps = <P,C> + eps KL (regularized), or S_eps = OT_eps(X,Y) - "
       "(OT_eps(X,X) + OT_eps(Y,Y))/2 (debiased); C = squared distances";
@@ -560,6 +676,8 @@ MetricSpec sinkhorn_spec() {
     so.compute_gradient = request.gradient_x;
     so.compute_gradient_y = request.gradient_y;
     so.keep_potentials = request.details;
+    so.x_weights = o.weights().x;
+    so.y_weights = o.weights().y;
     const bool regularized = o.boolean("regularized");
     auto r = sinkhorn(x, y, so);
     MetricOutput out = detail::spec_output(

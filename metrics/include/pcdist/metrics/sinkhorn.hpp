@@ -2,6 +2,8 @@
 /// @file sinkhorn.hpp
 /// Entropic optimal transport by log-domain Sinkhorn (docs/metrics.md, `sinkhorn`).
 
+#include <vector>
+
 #include <Eigen/Core>
 
 #include "pcdist/cloud.hpp"
@@ -41,6 +43,9 @@ struct SinkhornOptions {
   bool compute_gradient_y = false;  ///< the same, d/dY, from the same solves
   bool keep_potentials = false;  ///< fill f and g
   SinkhornSolver solver = SinkhornSolver::automatic;
+  /// Marginals a (X) and b (Y), each summing to 1 (normalized_weights); empty: uniform 1/n (1/m).
+  /// Weighted problems run the dense solver (automatic picks it; multiscale is refused).
+  std::vector<double> x_weights, y_weights;
 };
 
 struct SinkhornResult {
@@ -61,8 +66,9 @@ struct SinkhornResult {
   CloudGradient gradient_y;        ///< row j: 2 sum_i P_ij (y_j - x_i) (minus the Y-Y term when debiased)
 };
 
-/// Entropic OT between uniform measures on X and Y with squared Euclidean cost.
-/// P_eps = argmin_P <P, C> + eps KL(P | a b^T) over couplings of a = 1/n, b = 1/m, C_ij = ||x_i - y_j||^2.
+/// Entropic OT between the measures sum_i a_i delta_{x_i} and sum_j b_j delta_{y_j} (uniform a = 1/n, b = 1/m
+/// unless x_weights / y_weights are given) with squared Euclidean cost.
+/// P_eps = argmin_P <P, C> + eps KL(P | a b^T) over couplings of a and b, C_ij = ||x_i - y_j||^2.
 /// value = <P_eps, C> (POT `ot.sinkhorn2(a, b, C, eps, method='sinkhorn_log')`); regularized_value =
 /// OT_eps(X, Y) = <a, f> + <b, g>; with debiased, divergence = OT_eps(X,Y) - OT_eps(X,X)/2 - OT_eps(Y,Y)/2.
 /// Default eps (epsilon = 0): relative_epsilon * diag(bbox(X u Y))^2 (1e-3: blur sqrt(eps) ~3% of the
@@ -82,6 +88,9 @@ struct SinkhornResult {
 ///   tolerance, but every soft-min runs only over the cell blocks whose log-plan bound
 ///   f_a + g_b - min C_ab >= -tau eps (tau = 20; the neglected mass of a row is <= e^-tau of it);
 ///   see sinkhorn_multiscale.hpp.
+///   Weights: every 1/n above becomes a_i (1/m: b_j); gradient row i = 2 a_i (x_i - sum_j P_ij y_j / a_i).
+///   Points of weight 0 carry no mass: they are left out of the solve (gradient rows 0, potentials NaN)
+///   but count for the default eps's bounding box.
 /// @throws std::invalid_argument on empty clouds, NaN/Inf, epsilon < 0 or non-finite,
 ///   relative_epsilon <= 0, scaling_factor outside (0, 1), max_iterations <= 0, tolerance <= 0
 /// @note log-domain updates, over-relaxed at the target eps, OpenMP over rows (results independent of
