@@ -11,6 +11,6 @@ find_package(pybind11 2.10 REQUIRED CONFIG)
 
 pybind11_add_module(_pcdist
   src/module.cpp src/arrays.cpp src/options.cpp src/evaluate.cpp src/batch.cpp src/details.cpp src/specs.cpp
-  src/threads.cpp src/io.cpp src/evaluation.cpp)
+  src/threads.cpp src/io.cpp src/evaluation.cpp src/weights.cpp)
 target_link_libraries(_pcdist PRIVATE pcdist::metrics pcdist::lidar pcdist::evaluate pcdist::build_info fmt::fmt pcdist_warnings)
 target_compile_definitions(_pcdist PRIVATE PCDIST_VERSION="${PROJECT_VERSION}")

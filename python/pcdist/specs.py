@@ -32,7 +32,8 @@ def _range_text(o):
 
 
 def metric_info(name):
-    """The spec of metric `name` as a dict: name, title, definition, equal_sizes (needs #x == #y),
+    """The spec of metric `name` as a dict: name, title, definition, equal_sizes (needs #x == #y), weights
+    ("general": any per-point weights, "uniform": equal weights only, "none": refused),
     in_default_set, and options {option: {type ('boolean'|'integer'|'real'|'choice'), default, help,
     range (text, or None), minimum, maximum, minimum_exclusive, maximum_exclusive, choices, cli_flag}}.
     Raises ValueError for an unknown name."""

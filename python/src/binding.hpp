@@ -62,6 +62,23 @@ py::object to_python(const metrics::OptionValue& value);
 /// {name: value} in the params' order (dicts keep insertion order).
 py::dict params_dict(const std::vector<metrics::MetricParam>& params);
 
+// weights.cpp --------------------------------------------------------------------------------------------
+
+/// A 1-D array-like of `rows` non-negative finite weights with a positive sum, as given (the spec
+/// normalises); None -> empty (uniform). @throws std::invalid_argument "<label>: <name> ..." otherwise
+std::vector<double> to_weights(py::handle weights, long rows, std::string_view label, std::string_view name);
+
+/// Per pair weights of a batch: each of x_weights / y_weights None, a (B, N) array (row b's first n_b
+/// entries weigh cloud b; the padding is ignored) or a list of B 1-D arrays. Both None -> empty.
+std::vector<metrics::PointWeights> to_batch_weights(py::handle x_weights, py::handle y_weights,
+                                                    const std::vector<Cloud>& xs, const std::vector<Cloud>& ys,
+                                                    std::string_view label);
+
+/// spec.checked_weights(x, y, weights), its error prefixed with `label` (weights refused by the metric,
+/// unequal weights for an assignment EMD).
+void require_weights_allowed(const metrics::MetricSpec& spec, const Cloud& x, const Cloud& y,
+                             const metrics::PointWeights& weights, std::string_view label);
+
 // threads.cpp --------------------------------------------------------------------------------------------
 
 /// Sets the calling thread's OpenMP thread count to pcdist.set_num_threads()'s value for its lifetime

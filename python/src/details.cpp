@@ -28,10 +28,15 @@ py::array_t<double> to_array(const Directions& d) {
 void register_details(py::module_& m) {
   m.def(
       "details",
-      [](const std::string& name, py::handle x, py::handle y, const py::dict& options, const std::string& label) {
+      [](const std::string& name, py::handle x, py::handle y, const py::dict& options, const std::string& label,
+         py::handle x_weights, py::handle y_weights) {
         const auto& spec = metrics::find_metric(name);
         const auto [cx, cy] = centred_pair(to_points(x, label, "x"), to_points(y, label, "y"));
-        const metrics::MetricOptions resolved = spec.resolve(to_options(options, label).values());
+        metrics::MetricOptions resolved = spec.resolve(to_options(options, label).values());
+        if (!x_weights.is_none() || !y_weights.is_none())
+          resolved.set_weights({to_weights(x_weights, static_cast<long>(cx.rows()), label, "x_weights"),
+                                to_weights(y_weights, static_cast<long>(cy.rows()), label, "y_weights")});
+        if (!resolved.weights().empty()) require_weights_allowed(spec, cx, cy, resolved.weights(), label);
         metrics::MetricOutput r;
         double seconds = 0.0;
         {
@@ -58,6 +63,7 @@ void register_details(py::module_& m) {
         return out;
       },
       py::arg("name"), py::arg("x"), py::arg("y"), py::arg("options") = py::dict(), py::arg("label") = "pcdist.details",
+      py::arg("x_weights") = py::none(), py::arg("y_weights") = py::none(),
       "The metric through its spec with everything it keeps -> dict (value, status, seconds, params = the\n"
       "resolved options, the parameters it reports beyond them, and the metric's arrays).");
 }

@@ -37,11 +37,15 @@ void register_evaluate(py::module_& m) {
   m.def(
       "evaluate",
       [](const std::string& name, py::handle x, py::handle y, const py::dict& options, bool gradient_x,
-         bool gradient_y, const std::string& label) {
+         bool gradient_y, const std::string& label, py::handle x_weights, py::handle y_weights) {
         const auto& spec = metrics::find_metric(name);
         Result r{.metric = spec.name};
         const auto [cx, cy] = centred_pair(to_points(x, label, "x"), to_points(y, label, "y"));
-        const metrics::MetricOptions o = to_options(options, label);
+        metrics::MetricOptions o = to_options(options, label);
+        if (!x_weights.is_none() || !y_weights.is_none())
+          o.set_weights({to_weights(x_weights, static_cast<long>(cx.rows()), label, "x_weights"),
+                         to_weights(y_weights, static_cast<long>(cy.rows()), label, "y_weights")});
+        if (!o.weights().empty()) require_weights_allowed(spec, cx, cy, o.weights(), label);
         {
           py::gil_scoped_release release;
           const ThreadScope threads;
@@ -52,8 +56,10 @@ void register_evaluate(py::module_& m) {
         return r;
       },
       py::arg("name"), py::arg("x"), py::arg("y"), py::arg("options") = py::dict(), py::arg("gradient_x") = false,
-      py::arg("gradient_y") = false, py::arg("label") = "pcdist.evaluate",
-      "metric_specs()[name].evaluate(x, y, options, {gradient_x, gradient_y}) -> Result. x: (N, 3), y: (M, 3).");
+      py::arg("gradient_y") = false, py::arg("label") = "pcdist.evaluate", py::arg("x_weights") = py::none(),
+      py::arg("y_weights") = py::none(),
+      "metric_specs()[name].evaluate(x, y, options, {gradient_x, gradient_y}) -> Result. x: (N, 3), y: (M, 3);\n"
+      "x_weights (N,), y_weights (M,): per-point weights (None: uniform).");
 }
 
 }  // namespace pcdist::python

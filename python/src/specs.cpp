@@ -45,6 +45,9 @@ py::dict spec_dict(const metrics::MetricSpec& s) {
   d["definition"] = s.definition;
   d["equal_sizes"] = s.equal_sizes;
   d["in_default_set"] = s.in_default_set;
+  d["weights"] = s.weights == metrics::WeightSupport::general   ? "general"
+                 : s.weights == metrics::WeightSupport::uniform ? "uniform"
+                                                                 : "none";
   py::list options;
   for (const auto& o : s.options) options.append(option_dict(o));
   d["options"] = options;
@@ -62,7 +65,7 @@ void register_specs(py::module_& m) {
         return out;
       },
       "Every metric of pcdist::metrics::metric_specs(), in report order, as dicts (name, title, definition,\n"
-      "equal_sizes, in_default_set, options: [{name, type, default, help, cli_flag, minimum, maximum,\n"
+      "equal_sizes, in_default_set, weights (per-point weights: general, uniform or none), options: [{name, type, default, help, cli_flag, minimum, maximum,\n"
       "minimum_exclusive, maximum_exclusive, choices}]).");
   m.def(
       "random_directions",
