@@ -6,7 +6,14 @@ Every function takes x and y as
   * a padded batch: (B, N, 3) and (B, M, 3) tensors with optional x_lengths / y_lengths (B,) (cloud b is
     rows [0, length_b); the PyTorch3D convention; padding rows get zero gradient);
   * a ragged batch: lists of (n_b, 3) and (m_b, 3) tensors;
-and reduction = "mean" (default) | "sum" | "none" (the (B,) values) over the pairs. A batch is evaluated
+and reduction = "mean" (default) | "sum" | "none" (the (B,) values) over the pairs. Per-point weights
+x_weights / y_weights where the metric takes them (chamfer, sinkhorn, swd; emd only equal ones): (N,) / (M,)
+tensors for a pair, (B, N) / (B, M) for a padded batch (the padding is ignored), lists for a ragged one;
+normalised to sum 1 per cloud and not differentiated (no gradient flows to them).
+point_reduction and batch_reduction are PyTorch3D's (pcdist.torch_reductions): batch_reduction "mean" | "sum" |
+None is reduction under PyTorch3D's name; point_reduction other than the metric's default (cd "sum" or None,
+hd None, emd "sum" or None: per-point values with their gradients) goes through the per-point values;
+sinkhorn, swd and sgw have none and accept only their default. A batch is evaluated
 in one C++ call, pairs in parallel (OpenMP; pcdist.set_num_threads), each metric single-threaded.
 Floating-point tensors: float32 and float64, and float16 / bfloat16 read as float32 (the result has the
 promoted dtype; the C++ reads float32 coordinates and accumulates in double; gradients come back in each
@@ -27,17 +34,29 @@ import torch as _torch
 from torch.autograd.function import once_differentiable as _once_differentiable
 
 from . import _pcdist
+from . import torch_reductions as _red
 from .specs import _spec, options_doc, with_option_signature
 
 _REDUCTIONS = ("mean", "sum", "none")
 
 
+class _Default:
+    """The default of batch_reduction (reduction's) and point_reduction (the metric's own)."""
+
+    def __repr__(self):
+        return "<default>"
+
+
+_DEFAULT = _Default()
+
+
 class _Call:
     """One metric call: name, options, label for messages, and the padded lengths."""
 
-    def __init__(self, name, options, label, dtype, x_lengths=None, y_lengths=None):
+    def __init__(self, name, options, label, dtype, x_lengths=None, y_lengths=None, x_weights=None, y_weights=None):
         self.name, self.options, self.label, self.dtype = name, options, label, dtype
         self.x_lengths, self.y_lengths = x_lengths, y_lengths
+        self.x_weights, self.y_weights = x_weights, y_weights
 
     def check(self, statuses):
         stopped = sum(s != "converged" for s in statuses)
@@ -53,7 +72,8 @@ class _OnePair(_torch.autograd.Function):
     @staticmethod
     def forward(ctx, call, x, y):
         want_x, want_y = ctx.needs_input_grad[1], ctx.needs_input_grad[2]
-        r = _pcdist.evaluate(call.name, _as_numpy(x), _as_numpy(y), call.options, want_x, want_y, call.label)
+        r = _pcdist.evaluate(call.name, _as_numpy(x), _as_numpy(y), call.options, want_x, want_y, call.label,
+                             call.x_weights, call.y_weights)
         call.check([r.status])
         ctx.gradient_x = _torch.from_numpy(r.gradient_x).to(x.dtype) if want_x else None
         ctx.gradient_y = _torch.from_numpy(r.gradient_y).to(y.dtype) if want_y else None
@@ -74,7 +94,7 @@ class _PaddedPairs(_torch.autograd.Function):
     def forward(ctx, call, x, y):
         want_x, want_y = ctx.needs_input_grad[1], ctx.needs_input_grad[2]
         r = _pcdist.evaluate_padded(call.name, _as_numpy(x), call.x_lengths, _as_numpy(y), call.y_lengths,
-                                    call.options, want_x, want_y, call.label)
+                                    call.options, want_x, want_y, call.label, call.x_weights, call.y_weights)
         call.check(r.statuses)
         ctx.gradient_x = _torch.from_numpy(r.padded_gradient_x).to(x.dtype) if want_x else None
         ctx.gradient_y = _torch.from_numpy(r.padded_gradient_y).to(y.dtype) if want_y else None
@@ -97,7 +117,8 @@ class _ListPairs(_torch.autograd.Function):
         needs = ctx.needs_input_grad[1:]
         want_x, want_y = any(needs[:batch]), any(needs[batch:])
         r = _pcdist.evaluate_pairs(call.name, [_as_numpy(t) for t in clouds[:batch]],
-                                   [_as_numpy(t) for t in clouds[batch:]], call.options, want_x, want_y, call.label)
+                                   [_as_numpy(t) for t in clouds[batch:]], call.options, want_x, want_y, call.label,
+                                   call.x_weights, call.y_weights)
         call.check(r.statuses)
         gradients = list(r.gradients_x) + list(r.gradients_y)
         ctx.batch = batch
@@ -156,10 +177,38 @@ def _lengths(lengths, label, name):
     return np.asarray(lengths)
 
 
-def _evaluate(name, x, y, x_lengths, y_lengths, reduction, options, label):
-    _spec(name)
+def _weights(w, label, name):
+    """Weights as NumPy (detached: they get no gradient): a tensor or array-like, or a list of them."""
+    if w is None:
+        return None
+    if isinstance(w, (list, tuple)):
+        return [_weights(v, label, f"{name}[{b}]") for b, v in enumerate(w)]
+    if isinstance(w, _torch.Tensor):
+        if w.is_complex():
+            raise ValueError(f"{label}: {name} must hold real numbers, got {w.dtype}")
+        return w.detach().cpu().to(_torch.float64).numpy()
+    return w
+
+
+def _evaluate(name, x, y, x_lengths, y_lengths, reduction, options, label, x_weights=None, y_weights=None,
+              batch_reduction=_DEFAULT, point_reduction=_DEFAULT):
+    spec = _spec(name)
     if reduction not in _REDUCTIONS:
         raise ValueError(f"{label}: reduction must be one of {', '.join(_REDUCTIONS)}, got {reduction!r}")
+    if batch_reduction is _DEFAULT:
+        batch_reduction = None if reduction == "none" else reduction
+    elif reduction != "mean":
+        raise ValueError(f"{label}: reduction and batch_reduction both reduce over the pairs: pass one of them")
+    if point_reduction is _DEFAULT:
+        point_reduction = _red.default_point_reduction(name)
+    weighted = x_weights is not None or y_weights is not None
+    _red.check(name, spec["title"], point_reduction, batch_reduction, label, weighted)
+    reduction = "none" if batch_reduction is None else batch_reduction
+    if weighted and spec["weights"] == "none":
+        raise ValueError(f"{label}: per-point weights are not defined for the {spec['title']}")
+    if point_reduction != _red.default_point_reduction(name):
+        return _per_point(name, x, y, x_lengths, y_lengths, point_reduction, batch_reduction, options, label)
+    xw, yw = _weights(x_weights, label, "x_weights"), _weights(y_weights, label, "y_weights")
     if isinstance(x, (list, tuple)) or isinstance(y, (list, tuple)):
         xs = _batch_as_list(x, x_lengths, label, "x")
         ys = _batch_as_list(y, y_lengths, label, "y")
@@ -168,7 +217,7 @@ def _evaluate(name, x, y, x_lengths, y_lengths, reduction, options, label):
         if not xs:
             raise ValueError(f"{label}: empty batch")
         dtype = _promoted(xs + ys)
-        values = _ListPairs.apply(_Call(name, options, label, dtype), *xs, *ys)
+        values = _ListPairs.apply(_Call(name, options, label, dtype, x_weights=xw, y_weights=yw), *xs, *ys)
         return _reduce(values, reduction)
     _check_tensor(x, label, "x")
     _check_tensor(y, label, "y")
@@ -178,16 +227,43 @@ def _evaluate(name, x, y, x_lengths, y_lengths, reduction, options, label):
                 raise ValueError(f"{label}: {n} must have shape (N, 3), got {tuple(t.shape)}")
             if lengths is not None:
                 raise ValueError(f"{label}: {n}_lengths is for padded (B, N, 3) batches; {n} is one cloud {tuple(t.shape)}")
-        return _OnePair.apply(_Call(name, options, label, _promoted([x, y])), x, y)
+        return _OnePair.apply(_Call(name, options, label, _promoted([x, y]), x_weights=xw, y_weights=yw), x, y)
     if x.dim() == 3 and y.dim() == 3:
         if x.shape[0] != y.shape[0]:
             raise ValueError(f"{label}: x has {x.shape[0]} clouds, y has {y.shape[0]}")
         xl = None if x_lengths is None else _lengths(x_lengths, label, "x")
         yl = None if y_lengths is None else _lengths(y_lengths, label, "y")
-        values = _PaddedPairs.apply(_Call(name, options, label, _promoted([x, y]), xl, yl), x, y)
+        values = _PaddedPairs.apply(_Call(name, options, label, _promoted([x, y]), xl, yl, xw, yw), x, y)
         return _reduce(values, reduction)
     raise ValueError(f"{label}: x and y must both be (N, 3) clouds, both (B, N, 3) padded batches or lists of "
                      f"(n_b, 3) clouds, got shapes {tuple(x.shape)} and {tuple(y.shape)}")
+
+
+def _per_point(name, x, y, x_lengths, y_lengths, point_reduction, batch_reduction, options, label):
+    """The metric through its per-point values (torch_reductions), for a non-default point_reduction."""
+    one_pair = isinstance(x, _torch.Tensor) and isinstance(y, _torch.Tensor) and x.dim() == 2 and y.dim() == 2
+    if one_pair:
+        for t, n in ((x, "x"), (y, "y")):
+            _check_tensor(t, label, n)
+        xs, ys = [x], [y]
+    else:
+        xs, ys = _batch_as_list(x, x_lengths, label, "x"), _batch_as_list(y, y_lengths, label, "y")
+        if len(xs) != len(ys):
+            raise ValueError(f"{label}: x has {len(xs)} clouds, y has {len(ys)}")
+        if not xs:
+            raise ValueError(f"{label}: empty batch")
+    values = [_red.pair_values(name, xb, yb, options, label) for xb, yb in zip(xs, ys)]
+    if point_reduction is not None:
+        reduced = _torch.stack([_red.reduce_pair(v, point_reduction) for v in values])
+        return reduced[0] if one_pair else _red.reduce_batch(reduced, batch_reduction)
+    per_x, per_y = [v for v, _ in values], [u for _, u in values]
+    if one_pair:
+        per_x, per_y = per_x[0], per_y[0]
+    elif isinstance(x, _torch.Tensor) and not isinstance(y, (list, tuple)):  # padded: (B, P) tensors
+        dtype = _promoted([x, y])
+        per_x = _red.padded(per_x, x.shape[1], dtype)
+        per_y = None if per_y[0] is None else _red.padded(per_y, y.shape[1], dtype)
+    return per_x if name in ("emd", "emd_exact") else (per_x, per_y)
 
 
 def _batch_as_list(t, lengths, label, name):
@@ -218,9 +294,11 @@ def _reduce(values, reduction):
     return values
 
 
-def chamfer(x, y, *, x_lengths=None, y_lengths=None, reduction="mean", **options):
+def chamfer(x, y, *, x_lengths=None, y_lengths=None, x_weights=None, y_weights=None, reduction="mean",
+            batch_reduction=_DEFAULT, point_reduction=_DEFAULT, **options):
     """Chamfer distance (pcdist.chamfer) as a loss; gradients through the nearest neighbours."""
-    return _evaluate("cd", x, y, x_lengths, y_lengths, reduction, options, "pcdist.torch.chamfer")
+    return _evaluate("cd", x, y, x_lengths, y_lengths, reduction, options, "pcdist.torch.chamfer", x_weights,
+                     y_weights, batch_reduction, point_reduction)
 
 
 def chamfer_distance(x, y, x_lengths=None, y_lengths=None, weights=None, batch_reduction="mean",
@@ -284,16 +362,20 @@ def chamfer_distance(x, y, x_lengths=None, y_lengths=None, weights=None, batch_r
     return cham, None
 
 
-def hausdorff(x, y, *, x_lengths=None, y_lengths=None, reduction="mean", **options):
+def hausdorff(x, y, *, x_lengths=None, y_lengths=None, x_weights=None, y_weights=None, reduction="mean",
+              batch_reduction=_DEFAULT, point_reduction=_DEFAULT, **options):
     """Hausdorff distance (pcdist.hausdorff); a subgradient, nonzero only at the attaining pair."""
-    return _evaluate("hd", x, y, x_lengths, y_lengths, reduction, options, "pcdist.torch.hausdorff")
+    return _evaluate("hd", x, y, x_lengths, y_lengths, reduction, options, "pcdist.torch.hausdorff", x_weights,
+                     y_weights, batch_reduction, point_reduction)
 
 
-def emd(x, y, *, exact=False, x_lengths=None, y_lengths=None, reduction="mean", **options):
+def emd(x, y, *, exact=False, x_lengths=None, y_lengths=None, x_weights=None, y_weights=None, reduction="mean",
+        batch_reduction=_DEFAULT, point_reduction=_DEFAULT, **options):
     """Earth mover's distance (pcdist.emd), #x == #y per pair; gradient through the assignment (the
     auction's, within gap_bound of optimal, or with exact=True the optimal one)."""
     name, label = ("emd_exact", "pcdist.torch.emd(exact=True)") if exact else ("emd", "pcdist.torch.emd")
-    return _evaluate(name, x, y, x_lengths, y_lengths, reduction, options, label)
+    return _evaluate(name, x, y, x_lengths, y_lengths, reduction, options, label, x_weights, y_weights, batch_reduction,
+                     point_reduction)
 
 
 def _sinkhorn_options(options, label, x, y):
@@ -309,7 +391,8 @@ def _sinkhorn_options(options, label, x, y):
     return options
 
 
-def sinkhorn(x, y, *, x_lengths=None, y_lengths=None, reduction="mean", **options):
+def sinkhorn(x, y, *, x_lengths=None, y_lengths=None, x_weights=None, y_weights=None, reduction="mean",
+             batch_reduction=_DEFAULT, point_reduction=_DEFAULT, **options):
     """Entropic OT, the same quantity as pcdist.sinkhorn for the same options: by default the transport
     cost <P_eps, C> (POT's sinkhorn2), without a gradient. As a loss pass regularized=True, OT_eps(x, y) =
     <P, C> + eps KL(P | a b^T), or debiased=True, S_eps = OT_eps(x, y) - (OT_eps(x, x) + OT_eps(y, y)) / 2:
@@ -318,27 +401,34 @@ def sinkhorn(x, y, *, x_lengths=None, y_lengths=None, reduction="mean", **option
     default eps, relative to the bounding box of x and y, moves with the points, and that dependence is not
     differentiated)."""
     label = "pcdist.torch.sinkhorn"
-    return _evaluate("sinkhorn", x, y, x_lengths, y_lengths, reduction, _sinkhorn_options(options, label, x, y), label)
+    return _evaluate("sinkhorn", x, y, x_lengths, y_lengths, reduction, _sinkhorn_options(options, label, x, y), label,
+                     x_weights, y_weights, batch_reduction, point_reduction)
 
 
-def swd(x, y, *, x_lengths=None, y_lengths=None, reduction="mean", **options):
+def swd(x, y, *, x_lengths=None, y_lengths=None, x_weights=None, y_weights=None, reduction="mean",
+        batch_reduction=_DEFAULT, point_reduction=_DEFAULT, **options):
     """Sliced Wasserstein distance (pcdist.swd), the SWD loss; gradient through the sorting permutations.
     Directions: pcdist.random_directions(projections, seed) (pass a new seed per step for fresh ones)."""
-    return _evaluate("swd", x, y, x_lengths, y_lengths, reduction, options, "pcdist.torch.swd")
+    return _evaluate("swd", x, y, x_lengths, y_lengths, reduction, options, "pcdist.torch.swd", x_weights,
+                     y_weights, batch_reduction, point_reduction)
 
 
-def sgw(x, y, *, x_lengths=None, y_lengths=None, reduction="mean", **options):
+def sgw(x, y, *, x_lengths=None, y_lengths=None, x_weights=None, y_weights=None, reduction="mean",
+        batch_reduction=_DEFAULT, point_reduction=_DEFAULT, **options):
     """Sliced Gromov-Wasserstein (pcdist.sgw), #x == #y per pair; gradient through the sorting permutations
     and the matching (identity or anti-identity) chosen per direction."""
-    return _evaluate("sgw", x, y, x_lengths, y_lengths, reduction, options, "pcdist.torch.sgw")
+    return _evaluate("sgw", x, y, x_lengths, y_lengths, reduction, options, "pcdist.torch.sgw", x_weights,
+                     y_weights, batch_reduction, point_reduction)
 
 
-def distance(name, x, y, *, x_lengths=None, y_lengths=None, reduction="mean", **options):
+def distance(name, x, y, *, x_lengths=None, y_lengths=None, x_weights=None, y_weights=None, reduction="mean",
+             batch_reduction=_DEFAULT, point_reduction=_DEFAULT, **options):
     """The metric `name` (pcdist.metric_names()) as a loss; for sinkhorn as pcdist.torch.sinkhorn."""
     label = f"pcdist.torch.distance({name!r})"
     if name == "sinkhorn":
         options = _sinkhorn_options(options, label, x, y)
-    return _evaluate(name, x, y, x_lengths, y_lengths, reduction, options, label)
+    return _evaluate(name, x, y, x_lengths, y_lengths, reduction, options, label, x_weights, y_weights, batch_reduction,
+                     point_reduction)
 
 
 for _function, _names in ((chamfer, ["cd"]), (hausdorff, ["hd"]), (emd, ["emd", "emd_exact"]),
