@@ -15,7 +15,14 @@ fresh process per run (the metric's compute time, file reading excluded, but eve
 cold caches and page faults, which cost a sub-millisecond metric up to half its time).
 pcdist runs on PCDIST_THREADS threads (default 1); the references on their own defaults.
 
-Writes OUT/comparison.json and OUT/comparison.md.
+Weighted cases (--cases weighted or all): the same inputs with per-point weights drawn from a fixed seed
+(uniform in [0, 2), a few exactly 0), against POT with its marginals a, b (ot.sinkhorn2, and
+ot.sliced_wasserstein_distance on pcdist's own directions, so the values agree to rounding) and scipy's
+cKDTree with weighted means for Chamfer; timed the same way. The assignment EMDs take equal weights only;
+general marginals are POT's ot.emd2 alone, listed without a pcdist column.
+
+Writes OUT/comparison.json and OUT/comparison.md (unweighted cases), OUT/comparison_weighted.json and
+OUT/comparison_weighted.md (weighted cases).
 """
 import argparse
 import json
@@ -189,6 +196,69 @@ def references(x, y, repeats, uniform):
         yield metric, label, seconds, value, runs, options
 
 
+def point_weights(n, seed):
+    """Per-point weights in [0, 2), every 17th exactly 0 (points that carry no mass)."""
+    w = np.random.default_rng(seed).uniform(0.0, 2.0, n)
+    w[::17] = 0.0
+    return w
+
+
+def weighted_references(x, y, repeats, uniform):
+    """-> (pcdist metric or None, reference label, seconds, value, runs, pcdist options, (x_weights, y_weights))"""
+    xd, yd = x.astype(np.float64), y.astype(np.float64)
+    eps = SINKHORN_EPS if uniform else sinkhorn_epsilon(x, y)
+    wx, wy = point_weights(len(xd), 1), point_weights(len(yd), 2)
+    a, b = wx / wx.sum(), wy / wy.sum()
+    theta = pcdist.random_directions(PROJECTIONS, 0)
+
+    def ckdtree_cd():
+        dx, _ = cKDTree(yd).query(xd, workers=-1)
+        dy, _ = cKDTree(xd).query(yd, workers=-1)
+        return a @ dx**2 + b @ dy**2
+
+    def sinkhorn():
+        return ot.sinkhorn2(a, b, ot.dist(xd, yd), eps, method="sinkhorn_log", numItermax=100000, stopThr=SINKHORN_TOL)
+
+    def swd():
+        return ot.sliced_wasserstein_distance(xd, yd, a, b, n_projections=PROJECTIONS, p=1, projections=theta.T)
+
+    def emd2():
+        return ot.emd2(a, b, ot.dist(xd, yd, metric="euclidean"), numItermax=10**7)
+
+    rows = [("cd", "scipy cKDTree both ways, weighted means (workers=-1)", ckdtree_cd, {}),
+            ("swd", f"ot.sliced_wasserstein_distance a, b (L={PROJECTIONS}, p=1, same directions)", swd,
+             {"projections": PROJECTIONS, "seed": 0}),
+            ("sinkhorn", f"ot.sinkhorn2 a, b sinkhorn_log (reg={eps:.4g})", sinkhorn, {"epsilon": eps}),
+            (None, "ot.emd2 a, b exact (general marginals; pcdist's EMDs take equal weights only)", emd2, {})]
+    for metric, label, fn, options in rows:
+        seconds, value, runs = timed(fn, repeats)
+        yield metric, label, seconds, value, runs, options, (wx, wy)
+
+
+def write_weighted(rows, out, context, prov, repeats, threads):
+    with open(os.path.join(out, "comparison_weighted.json"), "w") as f:
+        json.dump(dict(context=context, provenance=prov, rows=rows), f, indent=1)
+    with open(os.path.join(out, "comparison_weighted.md"), "w") as f:
+        f.write(f"Made by `bench/reference/compare.py --cases weighted` at revision `{prov['revision']}` "
+                f"(POT {ot.__version__}, scipy {scipy.__version__}, {os.cpu_count()} cores, pcdist on {threads} "
+                f"thread(s); medians of {repeats} runs). Per-point weights uniform in [0, 2) from a fixed seed, every "
+                "17th 0; both sides timed by the same timer in one Python process (pcdist through "
+                "`pcdist.distance(..., x_weights=, y_weights=)`).\n\n")
+        f.write("| input | N | metric | reference | reference s | pcdist s | speed-up | reference value | pcdist value "
+                "| rel. diff |\n|---|---|---|---|---|---|---|---|---|---|\n")
+        for r in rows:
+            if r["metric"] is None:
+                f.write(f"| {r['input']} | {r['n']} | - | {r['reference']} | {r['reference_seconds']:.4g} | - | - | "
+                        f"{r['reference_value']:.6g} | - | - |\n")
+                continue
+            f.write(f"| {r['input']} | {r['n']} | {r['metric']} | {r['reference']} | {r['reference_seconds']:.4g} | "
+                    f"{r['pcdist_seconds']:.4g} | {r['speedup']:.1f}x | {r['reference_value']:.6g} | "
+                    f"{r['pcdist_value']:.6g} | {r['relative_difference']:+.2e} |\n")
+        f.write("\nNotes: swd uses pcdist's directions on both sides (equal values up to rounding); sinkhorn stops at "
+                "the same tolerance number, L1 in pcdist and L2 in POT; pcdist's weighted Sinkhorn runs the dense "
+                "solver.\n")
+
+
 def main():
     here = os.path.dirname(os.path.abspath(__file__))
     root = os.path.dirname(os.path.dirname(here))
@@ -198,15 +268,33 @@ def main():
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--kitti", default=os.environ.get("PCDIST_KITTI_DIR", os.path.join(root, "../shared/data/kitti")))
     ap.add_argument("--out", default=os.path.join(root, "results/reference"))
+    ap.add_argument("--cases", choices=["all", "unweighted", "weighted"], default="all",
+                    help="which table(s) to make: unweighted (comparison.*), weighted (comparison_weighted.*) or both")
     args = ap.parse_args()
     threads = int(os.environ.get("PCDIST_THREADS", "1"))
     pcdist.set_num_threads(threads)
     os.environ["OMP_NUM_THREADS"] = str(threads)  # the CLI runs below
 
-    rows = []
+    rows, weighted_rows = [], []
     with tempfile.TemporaryDirectory() as tmp:
         for n in args.sizes:
             for kind, x, y in inputs(n, args.kitti):
+                if args.cases != "unweighted":
+                    for metric, label, ref_s, ref_v, runs, options, (wx, wy) in weighted_references(
+                            x, y, args.repeats, kind == "uniform"):
+                        row = dict(input=kind, n=n, metric=metric, reference=label, reference_seconds=ref_s,
+                                   reference_value=ref_v, reference_runs=runs)
+                        if metric is not None:
+                            ours_s, ours_v = pcdist_call(x, y, metric, args.repeats,
+                                                         dict(options, x_weights=wx, y_weights=wy))
+                            row.update(pcdist_seconds=ours_s, pcdist_value=ours_v, speedup=ref_s / ours_s,
+                                       relative_difference=(ours_v - ref_v) / abs(ref_v) if ref_v else 0.0)
+                        weighted_rows.append(row)
+                        print(f"{kind:>14} N={n:<5} weighted {metric or '-':<9} {label:<45} ref {ref_s:9.4f}s "
+                              f"pcdist {row.get('pcdist_seconds', float('nan')):9.4f}s "
+                              f"rel.diff {row.get('relative_difference', float('nan')):+.2e}", file=sys.stderr, flush=True)
+                if args.cases == "weighted":
+                    continue
                 a, b = os.path.join(tmp, "a.bin"), os.path.join(tmp, "b.bin")
                 write_bin(a, x)
                 write_bin(b, y)
@@ -223,15 +311,19 @@ def main():
                           f"x{row['speedup']:7.1f} (CLI x{row['cli_speedup']:6.1f})  "
                           f"rel.diff {row['relative_difference']:+.2e}", file=sys.stderr, flush=True)
 
-    # a metric of pcdist's list without a reference here is named, never dropped in silence
-    unreferenced = [m for m in pcdist.metric_names() if m not in {r["metric"] for r in rows}]
-    if unreferenced:
-        print(f"compare.py: no reference for {', '.join(unreferenced)}", file=sys.stderr)
     os.makedirs(args.out, exist_ok=True)
     context = dict(command=" ".join([os.path.relpath(sys.argv[0], root)] + sys.argv[1:]), python=platform.python_version(),
                    pot=ot.__version__, scipy=scipy.__version__, numpy=np.__version__, machine=platform.machine(),
                    cpus=os.cpu_count(), sinkhorn_epsilon=SINKHORN_EPS, sinkhorn_tolerance=SINKHORN_TOL,
                    repeats=args.repeats, pcdist_threads=threads)
+    if weighted_rows:
+        write_weighted(weighted_rows, args.out, context, provenance(args.pcdist), args.repeats, threads)
+    if args.cases == "weighted":
+        return
+    # a metric of pcdist's list without a reference here is named, never dropped in silence
+    unreferenced = [m for m in pcdist.metric_names() if m not in {r["metric"] for r in rows}]
+    if unreferenced:
+        print(f"compare.py: no reference for {', '.join(unreferenced)}", file=sys.stderr)
     with open(os.path.join(args.out, "comparison.json"), "w") as f:
         json.dump(dict(context=context, provenance=provenance(args.pcdist), rows=rows), f, indent=1)
     with open(os.path.join(args.out, "comparison.md"), "w") as f:
