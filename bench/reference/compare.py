@@ -290,9 +290,10 @@ def main():
                             row.update(pcdist_seconds=ours_s, pcdist_value=ours_v, speedup=ref_s / ours_s,
                                        relative_difference=(ours_v - ref_v) / abs(ref_v) if ref_v else 0.0)
                         weighted_rows.append(row)
-                        print(f"{kind:>14} N={n:<5} weighted {metric or '-':<9} {label:<45} ref {ref_s:9.4f}s "
-                              f"pcdist {row.get('pcdist_seconds', float('nan')):9.4f}s "
-                              f"rel.diff {row.get('relative_difference', float('nan')):+.2e}", file=sys.stderr, flush=True)
+                        ours = (f"pcdist {row['pcdist_seconds']:9.4f}s rel.diff {row['relative_difference']:+.2e}"
+                                if metric is not None else "pcdist -")
+                        print(f"{kind:>14} N={n:<5} weighted {metric or '-':<9} {label:<45} ref {ref_s:9.4f}s {ours}",
+                              file=sys.stderr, flush=True)
                 if args.cases == "weighted":
                     continue
                 a, b = os.path.join(tmp, "a.bin"), os.path.join(tmp, "b.bin")
