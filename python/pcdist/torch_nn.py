@@ -4,9 +4,9 @@
     loss = loss_fn(pred, target)                    # (N, 3) pairs, (B, N, 3) batches with lengths, or lists
     loss = loss_fn(pred, target, x_lengths=lengths)
 
-Each module's forward(x, y, x_lengths=None, y_lengths=None) is the matching pcdist.torch function with the
-options given at construction (checked then, by the C++ spec), and `reduction` over the pairs ("mean",
-"sum", "none"). Options are the metric's (pcdist.metric_info(name)["options"]); extra_repr() shows them.
+Each module's forward(x, y, x_lengths=None, y_lengths=None, x_weights=None, y_weights=None) is the matching
+pcdist.torch function with the options given at construction (checked then, by the C++ spec), and
+`reduction` over the pairs ("mean", "sum", "none"). Options are the metric's (pcdist.metric_info(name)["options"]); extra_repr() shows them.
 """
 import torch as _torch
 
@@ -17,7 +17,8 @@ __all__ = ["ChamferLoss", "EMDLoss", "HausdorffLoss", "MetricLoss", "SGWLoss", "
 
 
 class MetricLoss(_torch.nn.Module):
-    """The pcdist metric `name` as a loss module: forward(x, y, x_lengths=None, y_lengths=None)."""
+    """The pcdist metric `name` as a loss module: forward(x, y, x_lengths=None, y_lengths=None, x_weights=None,
+    y_weights=None)."""
 
     def __init__(self, name, *, reduction="mean", **options):
         super().__init__()
@@ -35,9 +36,9 @@ class MetricLoss(_torch.nn.Module):
         probe[1, 0] = 1.0
         _pcdist.evaluate(self.name, probe, probe, self.options, False, False, f"pcdist.torch.nn.{type(self).__name__}")
 
-    def forward(self, x, y, x_lengths=None, y_lengths=None):
-        return _pt.distance(self.name, x, y, x_lengths=x_lengths, y_lengths=y_lengths, reduction=self.reduction,
-                            **self.options)
+    def forward(self, x, y, x_lengths=None, y_lengths=None, x_weights=None, y_weights=None):
+        return _pt.distance(self.name, x, y, x_lengths=x_lengths, y_lengths=y_lengths, x_weights=x_weights,
+                            y_weights=y_weights, reduction=self.reduction, **self.options)
 
     def extra_repr(self):
         return ", ".join([f"reduction={self.reduction!r}"] + [f"{k}={v!r}" for k, v in self.options.items()])

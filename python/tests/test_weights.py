@@ -57,7 +57,7 @@ def test_sinkhorn_matches_pot_with_marginals(pair, weights, debiased):
     # the debiased divergence from three POT problems: OT_eps = <P, C> + eps KL(P | a b^T)
     def ot_eps(p, q, u, v):
         M = ((p[:, None] - q[None]) ** 2).sum(-1)
-        P = ot.sinkhorn(u, v, M, eps, method="sinkhorn_log", numItermax=100000, stopThr=1e-13)
+        P = ot.sinkhorn(u, v, M, eps, method="sinkhorn_log", numItermax=100000, stopThr=1e-9)
         ref = np.outer(u, v)
         mask = P > 0
         return (P * M).sum() + eps * (P[mask] * np.log(P[mask] / ref[mask])).sum()
@@ -176,3 +176,10 @@ def test_batches_take_weights_per_cloud(rng):
     np.testing.assert_allclose(ragged.numpy(), expected, rtol=1e-12)
     with pytest.raises(ValueError, match=r"x_weights\[1\] must be finite and >= 0"):
         pt.chamfer([torch.tensor(x1), torch.tensor(x2)], [torch.tensor(y1), torch.tensor(y2)], x_weights=[a1, -a2])
+
+
+def test_loss_modules_take_weights(pair, weights):
+    (x, y), (a, b) = pair, weights
+    loss = pt.nn.SWDLoss(projections=20, seed=3)(torch.tensor(x), torch.tensor(y), x_weights=torch.tensor(a),
+                                                 y_weights=torch.tensor(b))
+    assert float(loss) == pytest.approx(pcdist.swd(x, y, x_weights=a, y_weights=b, projections=20, seed=3), rel=1e-12)
