@@ -12,6 +12,7 @@ if(NOT PCDIST_LIDAR_SOURCES)
 endif()
 find_package(PNG REQUIRED)  # render.cpp writes PNGs (libpng-dev)
 find_package(liblzf CONFIG REQUIRED)  # format_pcd.cpp reads DATA binary_compressed (liblzf-dev)
+# range_projection.cpp parses JSON beam tables (header only: not a dependency of the installed package)
 add_library(pcdist_lidar ${PCDIST_LIDAR_SOURCES})
 add_library(pcdist::lidar ALIAS pcdist_lidar)
 # position independent: the Python extension (a shared module) links it for pcdist.io
@@ -19,4 +20,4 @@ set_target_properties(pcdist_lidar PROPERTIES EXPORT_NAME lidar POSITION_INDEPEN
 target_include_directories(pcdist_lidar PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(pcdist_lidar PUBLIC pcdist::metrics
-  PRIVATE fmt::fmt PNG::PNG liblzf::liblzf $<BUILD_INTERFACE:pcdist_arch> $<BUILD_INTERFACE:pcdist_warnings>)
+  PRIVATE fmt::fmt PNG::PNG liblzf::liblzf $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:pcdist_arch> $<BUILD_INTERFACE:pcdist_warnings>)

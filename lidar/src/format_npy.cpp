@@ -1,4 +1,6 @@
-// .npy (NumPy): format version 1.0 or 2.0, dtype '<f4' or '<f8', shape (N, K) with 3 <= K <= 16, C order.
+// .npy (NumPy): format version 1.0 or 2.0, dtype '<f4' or '<f8', C order; points are shape (N, K) with 3 <= K <= 16,
+// range images (range_projection.cpp) shape (H, W).
+#include <functional>
 #include <limits>
 #include <optional>
 #include <string>
@@ -127,7 +129,8 @@ std::string shape_string(const std::vector<std::uint64_t>& shape) {
 
 }  // namespace
 
-PointFile read_npy(std::string_view data, std::string_view name) {
+NpyMatrix parse_npy_matrix(std::string_view data, std::string_view name,
+                           const std::function<void(const NpyMatrix&)>& check_shape) {
   static constexpr std::string_view magic = "\x93NUMPY";
   if (data.size() < 10 || data.substr(0, 6) != magic) fail(name, byte_pos(0), "not a .npy file (no \\x93NUMPY magic)");
   const auto major = static_cast<unsigned char>(data[6]);
@@ -162,37 +165,63 @@ PointFile read_npy(std::string_view data, std::string_view name) {
   if (h.fortran_order.value_or(false)) {
     fail(name, byte_pos(start), "fortran_order True is not supported (save a C-ordered array)");
   }
+  NpyMatrix m;
+  m.shape = shape_string(*h.shape);
+  m.header_start = start;
   const auto& shape = *h.shape;
-  if (shape.size() != 2 || shape[1] < 3) {
-    fail(name, byte_pos(start), fmt::format("shape {} is not (N, K) with K >= 3", shape_string(shape)));
-  }
-  const std::uint64_t rows = shape[0], cols = shape[1];
-  // A wide 2-D array is a range image (H x W, e.g. TULIP's 64 x 1024), not points: read as points it would
-  // give H "points" from its first three columns, with a distance and exit 0.
-  if (cols > kMaxNpyColumns) {
-    fail(name, byte_pos(start),
-         fmt::format("shape {} has {} columns: point arrays are (N, K) with 3 <= K <= {} (x y z and extras); a "
-                     "wider array looks like a range image (H x W), which is not read as points",
-                     shape_string(shape), cols, kMaxNpyColumns));
-  }
+  if (shape.size() == 2) m.rows = shape[0], m.cols = shape[1];
+  m.valid = shape.size() == 2;
+  check_shape(m);
+  if (!m.valid || m.cols == 0) fail(name, byte_pos(start), fmt::format("shape {} is not a 2-D array", m.shape));
   const std::size_t data_start = start + header_len;
   const std::size_t left = data.size() - data_start;
-  const std::size_t record = static_cast<std::size_t>(cols) * item;
-  if (rows > left / record) {
+  const std::size_t record = static_cast<std::size_t>(m.cols) * item;
+  if (m.rows > left / record) {
     fail(name, byte_pos(data_start),
-         fmt::format("shape {} of {} needs more than the {} bytes of data that follow the header",
-                     shape_string(shape), *h.descr, left));
+         fmt::format("shape {} of {} needs more than the {} bytes of data that follow the header", m.shape, *h.descr, left));
   }
-  const auto n = static_cast<std::size_t>(rows);
-  const auto k = static_cast<std::size_t>(cols);
-  std::vector<float> values(n * k);
+  const auto count = static_cast<std::size_t>(m.rows) * static_cast<std::size_t>(m.cols);
+  m.values.resize(count);
   const char* p = data.data() + data_start;
   if (item == 4) {
-    for (std::size_t i = 0; i < n * k; ++i) values[i] = load_le<float>(p + 4 * i);
+    for (std::size_t i = 0; i < count; ++i) m.values[i] = load_le<float>(p + 4 * i);
   } else {
-    for (std::size_t i = 0; i < n * k; ++i) values[i] = static_cast<float>(load_le<double>(p + 8 * i));
+    for (std::size_t i = 0; i < count; ++i) m.values[i] = static_cast<float>(load_le<double>(p + 8 * i));
   }
-  return from_rows(values, n, k, column_names(3, k));
+  return m;
+}
+
+PointFile read_npy(std::string_view data, std::string_view name) {
+  const NpyMatrix m = parse_npy_matrix(data, name, [name](const NpyMatrix& h) {
+    if (!h.valid || h.cols < 3) {
+      fail(name, byte_pos(h.header_start), fmt::format("shape {} is not (N, K) with K >= 3", h.shape));
+    }
+    // A wide 2-D array is a range image (H x W, e.g. TULIP's 64 x 1024), not points: read as points it would
+    // give H "points" from its first three columns, with a distance and exit 0.
+    if (h.cols > kMaxNpyColumns) {
+      fail(name, byte_pos(h.header_start),
+           fmt::format("shape {} has {} columns: point arrays are (N, K) with 3 <= K <= {} (x y z and extras); a "
+                       "wider array looks like a range image (H x W): declare it one (--range-image SENSOR_OR_JSON)",
+                       h.shape, h.cols, kMaxNpyColumns));
+    }
+  });
+  const auto n = static_cast<std::size_t>(m.rows);
+  const auto k = static_cast<std::size_t>(m.cols);
+  return from_rows(m.values, n, k, column_names(3, k));
+}
+
+std::string encode_npy_f4(std::size_t rows, std::size_t cols, const std::vector<float>& values) {
+  std::string header = fmt::format("{{'descr': '<f4', 'fortran_order': False, 'shape': ({}, {}), }}", rows, cols);
+  // magic (6) + version (2) + length (2) + header + '\n', padded with spaces to a multiple of 64
+  const std::size_t total = 10 + header.size() + 1;
+  header.append((64 - total % 64) % 64, ' ');
+  header += '\n';
+  std::string out("\x93NUMPY\x01\x00", 8);
+  store_le<std::uint16_t>(out, static_cast<std::uint16_t>(header.size()));
+  out += header;
+  out.reserve(out.size() + 4 * values.size());
+  for (const float v : values) store_le<float>(out, v);
+  return out;
 }
 
 }  // namespace pcdist::lidar::detail

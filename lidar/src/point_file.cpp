@@ -184,10 +184,42 @@ std::string_view to_string(FileFormat format) {
 
 FileFormat format_from_path(const std::filesystem::path& path) { return format_for_name(path.string()); }
 
+std::vector<std::string> point_layout_warnings(const PointFile& file, std::string_view name) {
+  std::vector<std::string> out;
+  for (std::size_t c = 0; c < file.extra_names.size(); ++c) {
+    const auto& label = file.extra_names[c];
+    if (label != "reflectance" && label != "intensity") continue;
+    const auto col = file.extras.col(static_cast<Eigen::Index>(c));
+    if (col.size() == 0) continue;
+    const float lo = col.minCoeff(), hi = col.maxCoeff();
+    if (lo < -1.0f || hi > 1000.0f)
+      out.push_back(fmt::format("{}: column '{}' ranges over [{}, {}], far outside [0, 255]: is the field count right "
+                                "(e.g. --fields 5 for nuScenes)?", name, label, lo, hi));
+  }
+  static constexpr char axis[3] = {'x', 'y', 'z'};
+  const Eigen::Index n = file.points.rows();
+  for (int k = 0; k < 3 && n > 0; ++k) {
+    Eigen::Index small = 0, nonzero = 0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const float v = file.points(i, k);
+      if (v >= 0.0f && v < 256.0f && v == std::floor(v)) ++small, nonzero += v != 0.0f;
+    }
+    if (nonzero > 0 && 10 * small >= n)
+      out.push_back(fmt::format("{}: {} of {} values of coordinate {} are small integers (ring ids?): is the field count "
+                                "or order right?", name, small, n, axis[k]));
+  }
+  return out;
+}
+
 PointFile read_point_buffer(std::string_view bytes, const ReadOptions& options, std::string_view name) {
   check_bin_fields(options.bin_fields, name);
   const FileFormat format = options.format == FileFormat::automatic ? format_for_name(name) : options.format;
   PointFile file;
+  if (format == FileFormat::npy && options.range_image) {
+    file = detail::read_npy_range_image(bytes, name, *options.range_image);
+    check_points(file, name);
+    return file;
+  }
   switch (format) {
     case FileFormat::bin: file = detail::read_bin(bytes, name, options.bin_fields); break;
     case FileFormat::xyz: file = detail::read_xyz(bytes, name); break;
@@ -197,6 +229,18 @@ PointFile read_point_buffer(std::string_view bytes, const ReadOptions& options, 
     case FileFormat::automatic: break;
   }
   check_points(file, name);
+  if (options.ring_field >= 0) {
+    const auto extra = static_cast<std::size_t>(options.ring_field) - 3;
+    if (options.ring_field < 3 || extra >= file.extra_names.size())
+      throw std::invalid_argument(fmt::format("{}: ring field {} is not an extra column (the file has x y z and {} extras: "
+                                              "fields 3..{})", name, options.ring_field, file.extra_names.size(),
+                                              file.extra_names.size() + 2));
+    for (std::size_t c = 0; c < file.extra_names.size(); ++c)
+      if (c != extra && file.extra_names[c] == "ring") file.extra_names[c] = fmt::format("col{}", c + 3);
+    file.extra_names[extra] = "ring";
+  }
+  if (options.warn && format == FileFormat::bin)  // headerless records: the layout is the reader's guess
+    for (const auto& w : point_layout_warnings(file, name)) options.warn(w);
   return file;
 }
 

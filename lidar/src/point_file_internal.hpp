@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -17,6 +18,7 @@
 #include <fmt/format.h>
 
 #include "pcdist/lidar/point_file.hpp"
+#include "pcdist/lidar/range_projection.hpp"
 
 namespace pcdist::lidar::detail {
 
@@ -228,6 +230,23 @@ PointFile read_bin(std::string_view data, std::string_view name, int fields);
 PointFile read_ply(std::string_view data, std::string_view name);
 PointFile read_pcd(std::string_view data, std::string_view name);
 PointFile read_npy(std::string_view data, std::string_view name);
+
+/// A 2-D .npy array as float32, row-major. valid is false (rows = cols = 0) for an array that is not 2-D.
+struct NpyMatrix {
+  std::uint64_t rows = 0, cols = 0;
+  std::vector<float> values;    ///< rows * cols
+  std::string shape;            ///< as numpy prints it, "(64, 1024)"
+  std::size_t header_start = 0; ///< byte of the header dictionary (error positions)
+  bool valid = false;
+};
+/// Parses a .npy file ('<f4' or '<f8', C order); `check_shape` sees the header (values still empty) and
+/// throws to refuse it. @throws std::runtime_error "<name>: byte B: <reason>".
+NpyMatrix parse_npy_matrix(std::string_view data, std::string_view name,
+                           const std::function<void(const NpyMatrix&)>& check_shape);
+/// A .npy file of dtype '<f4', shape (rows, cols), C order.
+std::string encode_npy_f4(std::size_t rows, std::size_t cols, const std::vector<float>& values);
+/// Reads a range image (.npy, shape (H, W)) as points (range_projection.cpp).
+PointFile read_npy_range_image(std::string_view data, std::string_view name, const RangeProjection& projection);
 
 // Writers: encode a whole file into bytes (write_point_file has checked the extras' shape).
 std::string encode_xyz(const PointFile& file);

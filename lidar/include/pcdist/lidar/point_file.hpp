@@ -3,6 +3,8 @@
 /// Reading and writing point-cloud files: one reader, chosen by extension or by name.
 
 #include <filesystem>
+#include <functional>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -19,8 +21,10 @@ enum class FileFormat {
   ply,        ///< ascii or binary_little_endian PLY
   pcd,        ///< ascii or binary PCD (not binary_compressed)
   xyz,        ///< text: x y z per line, extra columns kept as extras; '#' comments and blank lines skipped
-  npy,        ///< NumPy .npy, float32/float64, shape (N, >=3), C order
+  npy,        ///< NumPy .npy, float32/float64, C order: points (N, K), 3 <= K <= 16; or, declared, a range image (H, W)
 };
+
+struct RangeProjection;  // range_projection.hpp
 
 /// "bin", "ply", ... ; throws std::invalid_argument naming the unknown value.
 FileFormat parse_file_format(std::string_view name);
@@ -33,6 +37,15 @@ FileFormat format_from_path(const std::filesystem::path& path);
 struct ReadOptions {
   FileFormat format = FileFormat::automatic;
   int bin_fields = 4;  ///< floats per point in .bin files (KITTI 4, nuScenes 5); x y z are the first 3
+  /// Set: every .npy file is an H x W range image of this projection, read as its points with a "ring"
+  /// extra = the row (range_projection.hpp, points_from_range_image). Unset: a .npy holds points.
+  std::shared_ptr<const RangeProjection> range_image;
+  /// >= 3: column `ring_field` of each record (0-based: x y z are 0 1 2) holds ring ids; its extra is
+  /// named "ring" (an extra already named "ring" elsewhere becomes "col<k>"). -1: the format's names.
+  int ring_field = -1;
+  /// Set: called with "<name>: <reason>" for a .bin file whose layout looks wrong (point_layout_warnings; the
+  /// other formats name their columns).
+  std::function<void(const std::string&)> warn;
 };
 
 /// Points and any further per-point attributes (intensity, ring, ...), in file order.
@@ -46,7 +59,8 @@ struct PointFile {
 /// @throws std::runtime_error "<path>: <position>: <reason>" for a missing, unreadable, truncated or
 ///   malformed file (position = "line L" for text, "byte B" for binary, "point I" for a non-finite
 ///   coordinate), and for an empty cloud; "<path>: cannot open: <strerror>" for a missing file.
-/// @throws std::invalid_argument for bin_fields < 3 or an unknown extension.
+/// @throws std::invalid_argument for bin_fields < 3, a ring_field that is not an extra column, or an
+///   unknown extension.
 /// @note extras: .xyz columns 3.. ("col3", ... or the names of a "# x y z a b" header comment),
 ///   .bin fields 3.. ("reflectance" for 4 fields, "intensity" "ring" for 5, else "col3", ...),
 ///   .ply/.pcd the further vertex properties / fields by name, .npy columns 3.. ("col3", ...).
@@ -61,6 +75,14 @@ PointFile read_point_file(const std::filesystem::path& path, const ReadOptions& 
 /// @note thread safe; linear in the size of the input. The fuzz targets (fuzz/) call this.
 PointFile read_point_buffer(std::string_view bytes, const ReadOptions& options = {},
                             std::string_view name = "<buffer>");
+
+/// Warnings about a point layout that reads but looks misread (a wrong field count, a ring column read as a
+/// coordinate), each "<name>: <reason>":
+///  - a "reflectance"/"intensity" extra with a value outside [-1, 1000] (KITTI stores [0, 1], nuScenes
+///    and most PCD files [0, 255]); a record of more fields read as fewer puts coordinates there;
+///  - a coordinate column of which at least 10 % are integers in [0, 256), not all 0 (ring ids: the
+///    record has more fields than were read, or the fields are in another order).
+std::vector<std::string> point_layout_warnings(const PointFile& file, std::string_view name);
 
 /// read_point_file(path, options).points
 Cloud read_cloud(const std::filesystem::path& path, const ReadOptions& options = {});
