@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "pcdist/lidar/decimation.hpp"
 #include "pcdist/lidar/ring_fit.hpp"
 #include "pcdist/metrics/validation.hpp"
 
@@ -48,20 +49,22 @@ void validate(const Cloud& points, const std::vector<int>& ring, const RingUpsam
     throw std::invalid_argument(fmt::format("{}: depth_tolerance must be in [0, 1), got {}", kFunction, o.depth_tolerance));
   if (!(o.azimuth_window_rad > 0.0 && o.azimuth_window_rad <= std::numbers::pi))
     throw std::invalid_argument(fmt::format("{}: azimuth_window_rad must be in (0, pi], got {}", kFunction, o.azimuth_window_rad));
+  check_decimation_factor(o.factor, kFunction);
 }
 
 /// The rings of the scan, top first (fitted elevation, descending), with output ids.
-std::vector<Ring> rings_of(const Cloud& points, const std::vector<int>& ring) {
+std::vector<Ring> rings_of(const Cloud& points, const std::vector<int>& ring, int factor) {
   const FittedRingIds fitted = fit_ring_ids(points, ring, RingNumbering::present_ids);
   std::vector<Ring> rings(fitted.ids.size());
   for (std::size_t i = 0; i < ring.size(); ++i)
     rings[static_cast<std::size_t>(fitted.index[i])].members.push_back(static_cast<Eigen::Index>(i));
   for (std::size_t k = 0; k < rings.size(); ++k) rings[k].id = fitted.ids[k];
   const auto& fits = fitted.fits;
-  const bool one_parity = std::all_of(rings.begin(), rings.end(), [&](const Ring& r) { return r.id % 2 == rings.front().id % 2; });
+  const bool one_residue =
+      std::all_of(rings.begin(), rings.end(), [&](const Ring& r) { return r.id % factor == rings.front().id % factor; });
   for (std::size_t k = 0; k < rings.size(); ++k) {
     Ring& r = rings[k];
-    r.out_id = one_parity ? r.id : 2 * r.id;
+    r.out_id = one_residue ? r.id : factor * r.id;
     r.elevation_rad = fits[k].elevation_rad;
     r.tan_elevation = std::tan(r.elevation_rad);
     r.offset_m = fits[k].offset_m;
@@ -121,22 +124,33 @@ bool continuous(double r_u, double z_u, double r_l, const Ring& lower, double t)
   return r_l >= (1.0 - t) * r_flat && r_l <= (1.0 + t) * r_u;
 }
 
-/// The new ring's beam between `upper` and `lower`, and the weight w of the lower ring.
+/// (1 - t) a + t b; for t = 1/2 exactly (a + b) / 2, the 2x task's expression.
+double lerp(double a, double b, double t) { return t == 0.5 ? 0.5 * (a + b) : (1.0 - t) * a + t * b; }
+
+/// The output id of new ring j (1 .. factor-1) between `upper` and `lower`: u + j (l - u) / factor.
+int new_ring_id(const Ring& upper, const Ring& lower, int j, int factor) {
+  return upper.out_id + j * (lower.out_id - upper.out_id) / factor;
+}
+
+/// New ring j's beam between `upper` and `lower` (t = j / factor of the way down), and the weight w of the lower ring.
 struct NewBeam {
   double tan_elevation = 0.0, offset_m = 0.0, weight_lower = 0.5;
 };
 
-NewBeam new_beam(const Ring& upper, const Ring& lower, const BeamTable* table) {
-  double e = 0.5 * (upper.elevation_rad + lower.elevation_rad);
+NewBeam new_beam(const Ring& upper, const Ring& lower, const BeamTable* table, int j, int factor) {
+  const double t = static_cast<double>(j) / factor;
+  double e = lerp(upper.elevation_rad, lower.elevation_rad, t);
   NewBeam b;
+  b.weight_lower = t;
   if (table) {
     const auto& T = table->elevation_rad;
-    e += T[static_cast<std::size_t>((upper.id + lower.id) / 2)] - 0.5 * (T[static_cast<std::size_t>(upper.id)] + T[static_cast<std::size_t>(lower.id)]);
+    const auto beam = static_cast<std::size_t>(upper.id + j * (lower.id - upper.id) / factor);
+    e += T[beam] - lerp(T[static_cast<std::size_t>(upper.id)], T[static_cast<std::size_t>(lower.id)], t);
     const double span = upper.elevation_rad - lower.elevation_rad;
     if (span > 0.0) b.weight_lower = (upper.elevation_rad - e) / span;
   }
   b.tan_elevation = std::tan(e);
-  b.offset_m = 0.5 * (upper.offset_m + lower.offset_m);
+  b.offset_m = lerp(upper.offset_m, lower.offset_m, t);
   return b;
 }
 
@@ -166,10 +180,10 @@ struct NewPoints {
   }
 };
 
-/// interp's points of the new ring between `upper` and `lower`.
-void interpolate_ring(const Cloud& points, const Ring& upper, const Ring& lower, const RingUpsampleOptions& o, NewPoints& out) {
-  const NewBeam beam = new_beam(upper, lower, o.beams);
-  const int id = (upper.out_id + lower.out_id) / 2;
+/// interp's points of new ring j between `upper` and `lower`.
+void interpolate_ring(const Cloud& points, const Ring& upper, const Ring& lower, const RingUpsampleOptions& o, int j, NewPoints& out) {
+  const NewBeam beam = new_beam(upper, lower, o.beams, j, o.factor);
+  const int id = new_ring_id(upper, lower, j, o.factor);
   for (const auto i : upper.members) {
     const double a = azimuth_of(points, i), r_u = range_of(points, i), z_u = points(i, 2);
     const auto r_l = range_at(lower, a, o);
@@ -185,17 +199,19 @@ void interpolate_ring(const Cloud& points, const Ring& upper, const Ring& lower,
   }
 }
 
-/// midpoint's points between `upper` and `lower`.
-void midpoint_ring(const Cloud& points, const Ring& upper, const Ring& lower, const RingUpsampleOptions& o, NewPoints& out) {
-  const int id = (upper.out_id + lower.out_id) / 2;
+/// midpoint's points of new ring j between `upper` and `lower`: (1 - t) p + t q, t = j / factor.
+void midpoint_ring(const Cloud& points, const Ring& upper, const Ring& lower, const RingUpsampleOptions& o, int j, NewPoints& out) {
+  const int id = new_ring_id(upper, lower, j, o.factor);
+  const double t = static_cast<double>(j) / o.factor;
   for (const auto i : upper.members) {
-    const auto j = nearest_in_azimuth(lower, azimuth_of(points, i), o.azimuth_window_rad);
-    if (!j) { ++out.gaps; continue; }
-    if (!continuous(range_of(points, i), points(i, 2), range_of(points, *j), lower, o.depth_tolerance)) {
+    const auto q = nearest_in_azimuth(lower, azimuth_of(points, i), o.azimuth_window_rad);
+    if (!q) { ++out.gaps; continue; }
+    if (!continuous(range_of(points, i), points(i, 2), range_of(points, *q), lower, o.depth_tolerance)) {
       ++out.discontinuities;
       continue;
     }
-    const Eigen::RowVector3d mid = 0.5 * (points.row(i).cast<double>() + points.row(*j).cast<double>());
+    const Eigen::RowVector3d mid = t == 0.5 ? Eigen::RowVector3d(0.5 * (points.row(i).cast<double>() + points.row(*q).cast<double>()))
+                                            : Eigen::RowVector3d((1.0 - t) * points.row(i).cast<double>() + t * points.row(*q).cast<double>());
     out.add(mid.transpose().cast<float>(), id, i);
     ++out.interpolated;
   }
@@ -221,18 +237,21 @@ std::string_view to_string(UpsampleMethod method) {
 
 RingUpsampling upsample_rings(const Cloud& points, const std::vector<int>& ring, const RingUpsampleOptions& options) {
   validate(points, ring, options);
-  const std::vector<Ring> rings = rings_of(points, ring);
+  const std::vector<Ring> rings = rings_of(points, ring, options.factor);
   if (options.method == UpsampleMethod::interp && options.beams) require_beam_ids(rings, *options.beams);
   std::vector<int> out_id(ring.size());
   for (const Ring& r : rings)
     for (const auto i : r.members) out_id[static_cast<std::size_t>(i)] = r.out_id;
   NewPoints added;
   if (options.method == UpsampleMethod::duplicate) {
-    for (Eigen::Index i = 0; i < points.rows(); ++i) added.add(points.row(i).transpose(), out_id[static_cast<std::size_t>(i)], i);
+    for (int copy = 1; copy < options.factor; ++copy)
+      for (Eigen::Index i = 0; i < points.rows(); ++i) added.add(points.row(i).transpose(), out_id[static_cast<std::size_t>(i)], i);
   }
   for (std::size_t k = 0; k + 1 < rings.size(); ++k) {
-    if (options.method == UpsampleMethod::interp) interpolate_ring(points, rings[k], rings[k + 1], options, added);
-    if (options.method == UpsampleMethod::midpoint) midpoint_ring(points, rings[k], rings[k + 1], options, added);
+    for (int j = 1; j < options.factor; ++j) {
+      if (options.method == UpsampleMethod::interp) interpolate_ring(points, rings[k], rings[k + 1], options, j, added);
+      if (options.method == UpsampleMethod::midpoint) midpoint_ring(points, rings[k], rings[k + 1], options, j, added);
+    }
   }
 
   RingUpsampling out;

@@ -3,6 +3,7 @@
 // ring-id interleaving, the beam-table path, and recall of the dropped rings on real KITTI scans.
 #include "pcdist/lidar/ring_upsampling.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -410,6 +411,49 @@ TEST(RingUpsampling, InterpRecoversMoreDroppedRingPointsThanDuplicateOnKitti) {
     }
     EXPECT_GT(recall["interp"], recall["duplicate"]) << name;
   }
+}
+
+}  // namespace
+}  // namespace pcdist::lidar
+
+namespace pcdist::lidar {
+namespace {
+
+// 4x: three new rings between kept rings 0 and 4 (and 4 and 8) of a wall at 10 m seen from the origin, at
+// t = 1/4, 1/2, 3/4 of the way down in elevation (hand values: tan of -3 - {1, 2, 3} deg), ids 1 2 3 and 5 6 7.
+TEST(RingUpsampling, FactorFourInterpPlacesThreeRingsAtTheQuarterElevations) {
+  ScanSpec spec;
+  spec.elevation_rad = {-3.0 * kDeg, -7.0 * kDeg, -11.0 * kDeg};
+  spec.ids = {0, 4, 8};
+  spec.from_rad = -10 * kDeg;
+  spec.to_rad = 10 * kDeg;
+  const Scan scan = scan_of([](double, double, double) { return 10.0; }, spec);
+  RingUpsampleOptions o;
+  o.factor = 4;
+  const auto out = upsample_rings(scan.points, scan.ring, o);
+  std::map<int, int> count;
+  for (Eigen::Index k = scan.points.rows(); k < out.points.rows(); ++k) {
+    const int id = out.ring[static_cast<std::size_t>(k)];
+    ++count[id];
+    EXPECT_NEAR(hypot_xy(out.points, k), 10.0, 1e-4);
+    EXPECT_NEAR(out.points(k, 2), 10.0 * std::tan((-3.0 - id) * kDeg), 1e-4) << id;
+  }
+  const int upper_points = static_cast<int>(std::count(scan.ring.begin(), scan.ring.end(), 0));
+  EXPECT_EQ(count, (std::map<int, int>{{1, upper_points}, {2, upper_points}, {3, upper_points},
+                                       {5, static_cast<int>(std::count(scan.ring.begin(), scan.ring.end(), 4))},
+                                       {6, static_cast<int>(std::count(scan.ring.begin(), scan.ring.end(), 4))},
+                                       {7, static_cast<int>(std::count(scan.ring.begin(), scan.ring.end(), 4))}}));
+  // duplicate: every point four times; factor 2 is unchanged by the new option
+  RingUpsampleOptions d = with_method(UpsampleMethod::duplicate);
+  d.factor = 4;
+  EXPECT_EQ(upsample_rings(scan.points, scan.ring, d).points.rows(), 4 * scan.points.rows());
+  RingUpsampleOptions two;
+  two.factor = 2;
+  const auto a = upsample_rings(scan.points, scan.ring, two), b = upsample_rings(scan.points, scan.ring);
+  EXPECT_TRUE(a.points == b.points);
+  EXPECT_EQ(a.ring, b.ring);
+  o.factor = 3;
+  EXPECT_THROW(upsample_rings(scan.points, scan.ring, o), std::invalid_argument);
 }
 
 }  // namespace

@@ -73,6 +73,12 @@ struct RingUpsampleOptions {
   /// interp only: when set, the ring ids must be the original beam ids of the full scan (one parity,
   /// every id < beams) and the new ring's elevation follows the table (see the file comment).
   const BeamTable* beams = nullptr;
+  /// k of the k x task (2, 4, 8): factor - 1 new rings between each pair of kept rings (duplicate: every point
+  /// factor times). New ring j (1 .. k-1) lies t = j / k of the way from the upper ring u to the lower l:
+  /// e_j = (1 - t) e_u + t e_l (with a table + T[u + j (l - u) / k] - ((1 - t) T[u] + t T[l])),
+  /// h_j = (1 - t) h_u + t h_l, interp's w = t without a table, midpoint's point (1 - t) p + t q, id u + j (l - u) / k.
+  /// factor 2 is the file comment's 2x task, bit for bit.
+  int factor = 2;
 };
 
 /// The upsampled scan.
@@ -80,7 +86,7 @@ struct RingUpsampling {
   Cloud points;                       ///< N + new_points by 3: the input (in input order), then the new points
   std::vector<int> ring;              ///< per output point: its ring id (kept and new rings interleave)
   std::vector<Eigen::Index> source;   ///< per output point: the input point it is (or was made from)
-  Eigen::Index new_points = 0;        ///< points added (duplicate: N)
+  Eigen::Index new_points = 0;        ///< points added (duplicate: (factor - 1) N)
   Eigen::Index interpolated = 0;      ///< interp / midpoint: new points made across a continuous pair
   Eigen::Index discontinuities = 0;   ///< upper points at a depth jump (interp: placed at r_u; midpoint: no point)
   Eigen::Index gaps = 0;              ///< upper points without a point of the ring below in the window: no point
@@ -89,8 +95,8 @@ struct RingUpsampling {
 
 /// Upsamples a low-resolution scan 2x in rings with a non-learned baseline (see the file comment
 /// for the methods and their formulas).
-/// Ring ids: when all input ids have one parity (the original ids of a decimated scan, e.g. 0, 2, 4
-/// or 1, 3, 5) they are kept and a new ring between kept rings u and l gets (u + l) / 2; otherwise
+/// Ring ids (factor 2; for factor k read "one residue mod k" and "k i"): when all input ids have one parity
+/// (the original ids of a decimated scan, e.g. 0, 2, 4 or 1, 3, 5) they are kept and a new ring between kept rings u and l gets (u + l) / 2; otherwise
 /// (consecutive ids 0, 1, 2, ... as from firing order) kept ring i becomes 2 i and a new ring
 /// between kept rings i and j gets i + j (i = 2 i + 1 when i is above j = i + 1). duplicate's copies
 /// keep their ring's id (they lie on it).
