@@ -12,6 +12,7 @@
 #include "pcdist/evaluate/patch_regions.hpp"
 #include "pcdist/evaluate/ring_split.hpp"
 #include "pcdist/lidar/point_file.hpp"
+#include "pcdist/lidar/range_projection.hpp"
 #include "pcdist/lidar/rings.hpp"
 
 namespace pcdist::evaluate {
@@ -57,6 +58,8 @@ void validate_dataset_options(const DatasetOptions& o) {
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(fmt::format("{}: {}", fn, e.what()));
   }
+  if (o.factor != 2 && o.factor != 4 && o.factor != 8)
+    throw std::invalid_argument(fmt::format("{}: factor must be 2, 4 or 8, got {}", fn, o.factor));
   if (o.patches < 0) throw std::invalid_argument(fmt::format("{}: patches must be >= 0, got {}", fn, o.patches));
   if (o.patch_points < 1) throw std::invalid_argument(fmt::format("{}: patch_points must be >= 1, got {}", fn, o.patch_points));
   if (o.margin_m && (!(*o.margin_m >= 0.0) || !std::isfinite(*o.margin_m)))
@@ -95,11 +98,11 @@ DatasetFiles pair_dataset_files(const std::string& prediction_dir, const std::st
 
 json evaluate_scan_files(const ScanFiles& f, const DatasetOptions& a) {
   const EvaluationOptions& o = a.scoring;
-  const auto prediction = lidar::read_cloud(f.prediction);
-  const auto truth_file = lidar::read_point_file(f.truth);
+  const auto prediction = lidar::read_cloud(f.prediction, a.read);
+  const auto truth_file = lidar::read_point_file(f.truth, a.read);
   const auto truth_ring = lidar::assign_rings(truth_file, lidar::parse_ring_source(a.rings)).ring;
-  const auto split = f.low.empty() ? split_by_parity(truth_ring, lidar::parse_keep_rings(a.keep))
-                                   : split_by_low(truth_file.points, truth_ring, lidar::read_cloud(f.low));
+  const auto split = f.low.empty() ? split_by_parity(truth_ring, lidar::parse_keep_rings(a.keep), a.factor)
+                                   : split_by_low(truth_file.points, truth_ring, lidar::read_cloud(f.low, a.read));
   json result;
   if (a.patches == 0) {
     result = to_json(evaluate_scan(prediction, truth_file.points, truth_ring, split, o));
@@ -133,13 +136,16 @@ json dataset_conventions(const DatasetOptions& a, bool from_low) {
                                    a.patches, a.patch_points, patch_margin(a));
   const std::string split_method =
       from_low ? "from the low-resolution input: a ground-truth ring is kept when at least half its points are in the input"
-               : fmt::format("ring-id parity: the {} ring ids of the ground truth are kept (as pcdist decimate --keep {})", a.keep,
-                             a.keep);
+               : a.factor == 2
+                     ? fmt::format("ring-id parity: the {} ring ids of the ground truth are kept (as pcdist decimate --keep {})", a.keep,
+                                   a.keep)
+                     : fmt::format("ring id mod {}: the ground truth's rings r with r mod {} = {} are kept (as pcdist decimate --keep {} "
+                                   "--factor {})", a.factor, a.factor, a.keep == "even" ? 0 : 1, a.keep, a.factor);
   return conventions(a.scoring, split_method, masking);
 }
 
 json scoring_settings(const DatasetOptions& a) {
-  return {{"keep", a.keep},
+  json s = {{"keep", a.keep},
           {"rings", a.rings},
           {"tau", fmt::format("{}", fmt::join(a.scoring.taus, ","))},
           {"voxel", a.scoring.voxel_m},
@@ -149,6 +155,13 @@ json scoring_settings(const DatasetOptions& a) {
           {"emd_points", a.scoring.emd_points},
           {"projections", a.scoring.swd_projections},
           {"seed", a.scoring.seed}};
+  // settings added since journals were first written: present only when not the default, so older journals still match
+  if (a.factor != 2) s["factor"] = a.factor;
+  if (a.read.bin_fields != 4) s["fields"] = a.read.bin_fields;
+  if (a.read.ring_field >= 0) s["ring_field"] = a.read.ring_field;
+  if (a.read.range_image) s["range_image"] = a.read.range_image->beams.name;
+  if (a.scoring.range_max_m > 0.0) s["range_max"] = a.scoring.range_max_m;
+  return s;
 }
 
 std::vector<ScanFiles> shard_scans(const DatasetRun& run) {

@@ -78,12 +78,13 @@ RingSplit split_by_low(const Cloud& truth, const std::vector<int>& truth_ring, c
   return s;
 }
 
-RingSplit split_by_parity(const std::vector<int>& truth_ring, lidar::KeepRings keep) {
+RingSplit split_by_parity(const std::vector<int>& truth_ring, lidar::KeepRings keep, int factor) {
+  lidar::check_decimation_factor(factor, "split_by_parity");
   const int rings = ring_count(truth_ring, "split_by_parity");
   RingSplit s;
   s.method = "parity";
   s.ring_kept.resize(static_cast<std::size_t>(rings));
-  for (int r = 0; r < rings; ++r) s.ring_kept[static_cast<std::size_t>(r)] = lidar::is_kept(r, keep);
+  for (int r = 0; r < rings; ++r) s.ring_kept[static_cast<std::size_t>(r)] = lidar::is_kept(r, keep, factor);
   finish(s, truth_ring);
   return s;
 }

@@ -42,6 +42,8 @@ void validate(const Cloud& prediction, const Cloud& truth, const std::vector<int
   if (o.taus.empty()) throw std::invalid_argument(fmt::format("{}: no tau given", kFunction));
   for (double t : o.taus)
     if (!(t > 0.0) || !std::isfinite(t)) throw std::invalid_argument(fmt::format("{}: tau must be finite and > 0, got {}", kFunction, t));
+  if (!(o.range_max_m >= 0.0) || !std::isfinite(o.range_max_m))
+    throw std::invalid_argument(fmt::format("{}: range_max_m must be finite and >= 0, got {}", kFunction, o.range_max_m));
   if (o.emd_points < 1) throw std::invalid_argument(fmt::format("{}: emd_points must be >= 1, got {}", kFunction, o.emd_points));
   if (o.swd_projections < 1)
     throw std::invalid_argument(fmt::format("{}: swd_projections must be >= 1, got {}", kFunction, o.swd_projections));
@@ -143,7 +145,7 @@ ScanEvaluation evaluate_scan(const Cloud& prediction, const Cloud& truth, const 
   std::vector<char> row_dropped(rings);
   for (std::size_t r = 0; r < rings; ++r) row_dropped[r] = !(r < split.ring_kept.size() && split.ring_kept[r]);
   e.range = compare_range_images(p_scored, scored_values(prediction_ring, scored.prediction), t_scored,
-                                 scored_values(truth_ring, scored.truth), row_dropped, image);
+                                 scored_values(truth_ring, scored.truth), row_dropped, image, o.range_max_m);
   e.voxel = voxel_overlap(prediction, truth, o.voxel_m, scored.prediction, scored.truth);
   return e;
 }
@@ -174,6 +176,7 @@ nlohmann::json to_json(const ScanEvaluation& e) {
           {"dropped_rings", {{"recall", dropped}, {"rings", e.dropped_rings}, {"points", e.dropped_points}}},
           {"kept_rings", {{"recall", kept}, {"rings", e.kept_rings}, {"points", e.kept_points}}},
           {"range_mae", e.range.mae_m},
+          {"range_mae_all_pixels", e.range.all_pixels_mae_m},
           {"range_image",
            {{"height", e.range.height},
             {"width", e.range.width},
@@ -217,6 +220,11 @@ nlohmann::json conventions(const EvaluationOptions& o, const std::string& split_
                                 "image (rows = ground-truth rings, predicted points to the nearest fitted ring line; "
                                 "columns = azimuth over the full circle) hit in both; nearest point per cell",
                                 o.range_image.height, o.range_image.width)},
+      {"range_mae_all_pixels",
+       fmt::format("the field's convention (TULIP, ILN): mean |range_pred - range_truth| over all H x W pixels of the same "
+                   "range image, an empty pixel counting as range 0{}; range_mae is ours, over the cells hit in both",
+                   o.range_max_m > 0.0 ? fmt::format(", and a range beyond {} m as empty (max-range rule)", o.range_max_m)
+                                       : std::string(", no max-range rule"))},
       {"voxel", fmt::format("occupied cells floor(p / {} m): iou, precision = common / predicted, recall = common / "
                             "ground truth, f1", o.voxel_m)},
       {"ring_balance", "points per ground-truth ring, prediction / ground truth, summed over the kept and the dropped "

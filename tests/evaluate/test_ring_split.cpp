@@ -40,3 +40,20 @@ TEST(RingSplit, UnrelatedLowInputIsAnError) {
 
 }  // namespace
 }  // namespace pcdist::evaluate
+
+namespace pcdist::evaluate {
+namespace {
+
+TEST(RingSplit, FactorFourKeepsRingIdsZeroModFour) {
+  const std::vector<int> ring{0, 1, 2, 3, 4, 5, 8, 8, 9};
+  const auto s = split_by_parity(ring, lidar::KeepRings::even, 4);
+  EXPECT_EQ(s.point_dropped, (std::vector<char>{0, 1, 1, 1, 0, 1, 0, 0, 1}));
+  EXPECT_EQ(s.kept_rings, 3);     // 0, 4, 8
+  EXPECT_EQ(s.dropped_rings, 5);  // 1, 2, 3, 5, 9
+  const auto odd = split_by_parity(ring, lidar::KeepRings::odd, 4);
+  EXPECT_EQ(odd.point_dropped, (std::vector<char>{1, 0, 1, 1, 1, 0, 1, 1, 0}));  // 1, 5, 9 kept
+  EXPECT_THROW(split_by_parity(ring, lidar::KeepRings::even, 5), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace pcdist::evaluate

@@ -16,6 +16,7 @@
 #include "pcdist/evaluate/result_journal.hpp"
 #include "pcdist/evaluate/scan_evaluation.hpp"
 #include "pcdist/evaluate/shards.hpp"
+#include "pcdist/lidar/point_file.hpp"
 
 namespace pcdist::evaluate {
 
@@ -30,6 +31,8 @@ struct DatasetOptions {
   EvaluationOptions scoring;     ///< taus, voxel, EMD points, SWD projections, seed
   std::string rings = "auto";    ///< the ground truth's ring ids from: lidar::parse_ring_source's names
   std::string keep = "even";     ///< without a low-resolution input: the kept ring-id parity, even or odd
+  int factor = 2;                ///< without a low-resolution input: one ring in `factor` kept (2, 4, 8; ring_split.hpp)
+  lidar::ReadOptions read;       ///< how the prediction, ground-truth and low-resolution files are read
   int patches = 0;               ///< 0: whole scans; P: the patch protocol, P patches per scan (patch_regions)
   Eigen::Index patch_points = 8192;  ///< ground-truth points per patch
   std::optional<double> margin_m;    ///< border band masked out of each patch; default: the largest tau

@@ -26,8 +26,9 @@ struct RingSplit {
 /// @note O(N + M) with a hash set of coordinates.
 RingSplit split_by_low(const Cloud& truth, const std::vector<int>& truth_ring, const Cloud& low);
 
-/// The split by ring-id parity, as `pcdist decimate --keep even|odd` makes it.
-/// @throws std::invalid_argument for a negative id.
-RingSplit split_by_parity(const std::vector<int>& truth_ring, lidar::KeepRings keep);
+/// The split by ring id, as `pcdist decimate --keep even|odd --factor F` makes it: ring r is kept when
+/// r mod F = 0 (even) or 1 (odd) (lidar::is_kept); F = 2 is the parity split.
+/// @throws std::invalid_argument for a negative id or a factor other than 2, 4, 8.
+RingSplit split_by_parity(const std::vector<int>& truth_ring, lidar::KeepRings keep, int factor = 2);
 
 }  // namespace pcdist::evaluate

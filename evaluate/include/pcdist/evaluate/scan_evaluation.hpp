@@ -29,6 +29,8 @@ struct EvaluationOptions {
   int swd_projections = 100;                 ///< SWD: p = 1, L directions from `seed`
   std::uint64_t seed = 0;
   lidar::RangeImageOptions range_image{};    ///< 64 x 2048, full circle; height grows to the ring count
+  /// range_mae_all_pixels: ranges beyond it count as empty pixels (TULIP's max-range rule); 0 (default): no rule
+  double range_max_m = 0.0;
 };
 
 /// Which points are scored (patch protocol: the interior of a ball; nullptr members: every point).
@@ -71,7 +73,8 @@ ScanEvaluation evaluate_scan(const Cloud& prediction, const Cloud& truth, const 
                              const ScoredPoints& scored = {});
 
 /// The JSON keys of the contract: cd, hd, emd, emd_points, swd, fscore {tau: {precision, recall, f}},
-/// dropped_rings / kept_rings {recall {tau: r}, rings, points}, range_mae, range_image {...},
+/// dropped_rings / kept_rings {recall {tau: r}, rings, points}, range_mae (cells hit in both),
+/// range_mae_all_pixels (every pixel, empty = 0: TULIP/ILN), range_image {...},
 /// voxel {size_m, iou, precision, recall, f1, ...}, ring_balance {kept, dropped, per_ring [...]}.
 /// Tau keys are printed with "{}" (0.05, 0.1, 0.2).
 nlohmann::json to_json(const ScanEvaluation& e);
