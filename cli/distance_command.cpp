@@ -16,6 +16,7 @@
 #include "pcdist/provenance.hpp"
 #include "progress_printer.hpp"
 #include "subsample.hpp"
+#include "point_read_flags.hpp"
 #include "usage_error.hpp"
 
 namespace pcdist::cli {
@@ -29,7 +30,7 @@ struct DistanceArgs {
   std::string format = "table";
   std::optional<long> equalize;
   std::string input_format = "auto";
-  int fields = 4;
+  PointReadFlags read;  // --fields, --ring-field, --range-image
 };
 
 struct Input {
@@ -59,13 +60,12 @@ void validate(const DistanceArgs& args) {
   if (args.format != "table" && args.format != "json") {
     throw UsageError(fmt::format("--format must be table or json, got '{}'", args.format));
   }
-  if (args.fields < 3) throw UsageError(fmt::format("--fields must be >= 3, got {}", args.fields));
+  if (args.read.fields < 3) throw UsageError(fmt::format("--fields must be >= 3, got {}", args.read.fields));
 }
 
 std::pair<Input, Input> load_inputs(const DistanceArgs& args) {
   if (args.example) return {{"example:patch", example_patch()}, {"example:patch_jittered", example_patch_jittered()}};
-  lidar::ReadOptions options;
-  options.bin_fields = args.fields;
+  lidar::ReadOptions options = read_options(args.read, "distance");
   if (args.input_format != "auto") options.format = lidar::parse_file_format(args.input_format);
   return {{args.a, lidar::read_cloud(args.a, options)}, {args.b, lidar::read_cloud(args.b, options)}};
 }
@@ -145,7 +145,8 @@ void add_distance_command(CLI::App& app) {
   cmd->add_option("--equalize", args->equalize, "Subsample both clouds to N points (deterministic from --seed)");
   cmd->add_option("--input-format", args->input_format, "Input format: auto (by extension), bin, ply, pcd, xyz, npy")
       ->capture_default_str();
-  cmd->add_option("--fields", args->fields, "Floats per point in .bin files (KITTI 4, nuScenes 5)")->capture_default_str();
+  cmd->add_option("--fields", args->read.fields, "Floats per point in .bin files (KITTI 4, nuScenes 5)")->capture_default_str();
+  add_point_read_flags(cmd, args->read, false);
   cmd->callback([args] { run(*args); });
 }
 

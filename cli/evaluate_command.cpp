@@ -22,6 +22,7 @@
 #include "pcdist/evaluate/dataset_summary.hpp"
 #include "pcdist/lidar/rings.hpp"
 #include "pcdist/provenance.hpp"
+#include "point_read_flags.hpp"
 #include "shard_flag.hpp"
 #include "usage_error.hpp"
 
@@ -35,6 +36,9 @@ struct EvaluateArgs {
   std::string prediction, truth, low;
   std::string prediction_dir, truth_dir, low_dir;
   std::string keep = "even";
+  int factor = 2;
+  PointReadFlags read;
+  double range_max = 0.0;
   std::string rings = "auto";
   std::string tau = "0.05,0.1,0.2";
   double voxel = 0.1;
@@ -80,7 +84,11 @@ evaluate::EvaluationOptions evaluation_options(const EvaluateArgs& a) {
   if (a.bootstrap < 1) throw UsageError(fmt::format("--bootstrap must be >= 1, got {}", a.bootstrap));
   if (a.format != "table" && a.format != "json") throw UsageError(fmt::format("--format must be table or json, got '{}'", a.format));
   if (a.keep != "even" && a.keep != "odd") throw UsageError(fmt::format("--keep must be even or odd, got '{}'", a.keep));
+  if (a.factor != 2 && a.factor != 4 && a.factor != 8) throw UsageError(fmt::format("--factor must be 2, 4 or 8, got {}", a.factor));
+  if (!(a.range_max >= 0.0) || !std::isfinite(a.range_max))
+    throw UsageError(fmt::format("--range-max must be >= 0 metres (0: no max-range rule), got {}", a.range_max));
   evaluate::EvaluationOptions o;
+  o.range_max_m = a.range_max;
   o.taus = parse_taus(a.tau);
   o.voxel_m = a.voxel;
   o.emd_points = a.emd_points;
@@ -95,6 +103,8 @@ evaluate::DatasetOptions dataset_options(const EvaluateArgs& a) {
   o.scoring = evaluation_options(a);
   o.rings = a.rings;
   o.keep = a.keep;
+  o.factor = a.factor;
+  o.read = read_options(a.read, "evaluate");
   o.patches = a.patches;
   o.patch_points = a.patch_points;
   o.margin_m = a.margin;
@@ -201,6 +211,12 @@ void add_evaluate_command(CLI::App& app) {
   cmd->add_option("--gt-dir", a->truth_dir, "Folder of ground-truth scans");
   cmd->add_option("--low-dir", a->low_dir, "Folder of low-resolution inputs");
   cmd->add_option("--keep", a->keep, "Without --low: the kept ring-id parity (even or odd)")->capture_default_str();
+  cmd->add_option("--factor", a->factor, "Without --low: one ring in FACTOR was kept (2, 4, 8; ring id mod FACTOR = 0 even, 1 odd)")
+      ->capture_default_str();
+  cmd->add_option("--range-max", a->range_max,
+                  "range_mae_all_pixels: ranges beyond this many metres count as empty pixels (TULIP's rule); 0: no rule")
+      ->capture_default_str();
+  add_point_read_flags(cmd, a->read);
   cmd->add_option("--rings", a->rings, "Ground-truth ring ids from: auto (ring column, else firing order), column, order, elevation")
       ->capture_default_str();
   cmd->add_option("--tau", a->tau, "F-score / recall thresholds in metres, comma-separated")->capture_default_str();

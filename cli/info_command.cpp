@@ -18,6 +18,7 @@
 #include "pcdist/lidar/point_file.hpp"
 #include "pcdist/lidar/rings.hpp"
 #include "pcdist/provenance.hpp"
+#include "point_read_flags.hpp"
 #include "usage_error.hpp"
 
 namespace pcdist::cli {
@@ -26,7 +27,7 @@ namespace {
 struct InfoArgs {
   std::vector<std::string> files;
   std::string format = "table";
-  int fields = 4;
+  PointReadFlags read;  // --fields, --ring-field, --range-image
   std::string beams;
 };
 
@@ -40,8 +41,7 @@ lidar::RingAssignment rings_of(const lidar::PointFile& file, const std::string& 
 }
 
 nlohmann::json info_of(const std::string& path, const InfoArgs& args, Eigen::Index& points_total, Eigen::Index& same_total) {
-  lidar::ReadOptions options;
-  options.bin_fields = args.fields;
+  lidar::ReadOptions options = read_options(args.read, "info");
   const lidar::PointFile file = lidar::read_point_file(path, options);
   const Cloud& p = file.points;
   nlohmann::json j;
@@ -103,7 +103,7 @@ void print_table(const nlohmann::json& j) {
 
 void run(const InfoArgs& args) {
   if (args.format != "table" && args.format != "json") throw UsageError(fmt::format("--format must be table or json, got '{}'", args.format));
-  if (args.fields < 3) throw UsageError(fmt::format("--fields must be >= 3, got {}", args.fields));
+  if (args.read.fields < 3) throw UsageError(fmt::format("--fields must be >= 3, got {}", args.read.fields));
   if (!args.beams.empty()) (void)lidar::beam_table_by_name(args.beams);  // fail before reading
   Eigen::Index points = 0, same = 0;
   std::vector<nlohmann::json> all;
@@ -141,7 +141,8 @@ void add_info_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("info", "Points, bounds and rings of point files (with --beams: ring agreement of two methods)");
   cmd->add_option("FILE", args->files, "Point files (.bin .ply .pcd .xyz .txt .npy)")->required();
   cmd->add_option("--format", args->format, "Output: table or json")->capture_default_str();
-  cmd->add_option("--fields", args->fields, "Floats per point in .bin files (KITTI 4, nuScenes 5)")->capture_default_str();
+  cmd->add_option("--fields", args->read.fields, "Floats per point in .bin files (KITTI 4, nuScenes 5)")->capture_default_str();
+  add_point_read_flags(cmd, args->read, false);
   cmd->add_option("--beams", args->beams, "Beam table (hdl64, waymo64, hdl32): match rings to beams, compare with elevation binning");
   cmd->callback([args] { run(*args); });
 }

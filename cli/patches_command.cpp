@@ -16,6 +16,7 @@
 #include "pcdist/lidar/point_file.hpp"
 #include "pcdist/lidar/rings.hpp"
 #include "pcdist/provenance.hpp"
+#include "point_read_flags.hpp"
 #include "usage_error.hpp"
 
 namespace pcdist::cli {
@@ -30,7 +31,7 @@ struct PatchesArgs {
   std::string rings = "auto";
   std::string beams = "hdl64";
   std::string ext = "xyz";
-  int fields = 4;
+  PointReadFlags read;  // --fields, --ring-field, --range-image
 };
 
 void run(const PatchesArgs& args) {
@@ -42,8 +43,7 @@ void run(const PatchesArgs& args) {
   if (args.out.empty()) throw UsageError("--out DIR is required");
   const auto source = lidar::parse_ring_source(args.rings);
   const auto table = lidar::beam_table_by_name(args.beams);
-  lidar::ReadOptions options;
-  options.bin_fields = args.fields;
+  const lidar::ReadOptions options = read_options(args.read, "patches");
   const lidar::PointFile file = lidar::read_point_file(args.in, options);
   const auto rings = lidar::assign_rings(file, source, table);
   const lidar::PatchOptions po{.points = args.points, .keep = lidar::parse_keep_rings(args.keep), .seed = args.seed};
@@ -105,7 +105,8 @@ void add_patches_command(CLI::App& app) {
   cmd->add_option("--rings", args->rings, "Ring ids from: auto, column, order, elevation")->capture_default_str();
   cmd->add_option("--beams", args->beams, "Beam table for --rings elevation")->capture_default_str();
   cmd->add_option("--ext", args->ext, "Patch file format: xyz, ply, pcd (with a ring column) or bin (x y z 0)")->capture_default_str();
-  cmd->add_option("--fields", args->fields, "Floats per point in .bin files")->capture_default_str();
+  cmd->add_option("--fields", args->read.fields, "Floats per point in .bin files")->capture_default_str();
+  add_point_read_flags(cmd, args->read, false);
   cmd->callback([args] { run(*args); });
 }
 

@@ -8,6 +8,7 @@
 #include "commands.hpp"
 #include "pcdist/lidar/point_file.hpp"
 #include "pcdist/lidar/render.hpp"
+#include "point_read_flags.hpp"
 #include "usage_error.hpp"
 
 namespace pcdist::cli {
@@ -16,7 +17,8 @@ namespace {
 
 struct RenderArgs {
   std::string input, out, view = "both", color = "height";
-  int width = 1024, height = 0, fields = 4;
+  int width = 1024, height = 0;
+  PointReadFlags read;  // --fields, --ring-field, --range-image
 };
 
 void run(const RenderArgs& a) {
@@ -27,8 +29,7 @@ void run(const RenderArgs& a) {
   o.color = lidar::parse_render_color(a.color);
   o.width = a.width;
   o.height = a.height;
-  lidar::ReadOptions ro;
-  ro.bin_fields = a.fields;
+  const lidar::ReadOptions ro = read_options(a.read, "render");
   const lidar::PointFile file = lidar::read_point_file(a.input, ro);
   const lidar::Image img = lidar::render_scan(file, o);
   lidar::write_png(a.out, img);
@@ -46,7 +47,8 @@ void add_render_command(CLI::App& app) {
   cmd->add_option("--color", args->color, "height, ring or range")->capture_default_str();
   cmd->add_option("--width", args->width, "Image width in pixels")->capture_default_str();
   cmd->add_option("--height", args->height, "Image height in pixels (0: from the view)")->capture_default_str();
-  cmd->add_option("--fields", args->fields, "Floats per point in .bin files")->capture_default_str();
+  cmd->add_option("--fields", args->read.fields, "Floats per point in .bin files")->capture_default_str();
+  add_point_read_flags(cmd, args->read, false);
   cmd->callback([args] { run(*args); });
 }
 

@@ -14,6 +14,7 @@
 #include "pcdist/lidar/ring_upsampling.hpp"
 #include "pcdist/lidar/rings.hpp"
 #include "pcdist/upsampler/ring_baseline_upsampler.hpp"
+#include "point_read_flags.hpp"
 #include "usage_error.hpp"
 
 namespace pcdist::cli {
@@ -26,7 +27,8 @@ struct BaselineArgs {
   std::string rings = "auto";
   double depth_tolerance = lidar::RingUpsampleOptions{}.depth_tolerance;
   double window_deg = lidar::RingUpsampleOptions{}.azimuth_window_rad * 180.0 / std::numbers::pi;
-  int fields = 4;
+  int factor = 2;
+  PointReadFlags read;
 };
 
 lidar::RingUpsampleOptions options_of(const BaselineArgs& a) {
@@ -40,6 +42,8 @@ lidar::RingUpsampleOptions options_of(const BaselineArgs& a) {
     throw UsageError(fmt::format("--depth-tolerance must be in [0, 1), got {}", a.depth_tolerance));
   if (!(a.window_deg > 0.0 && a.window_deg <= 180.0))
     throw UsageError(fmt::format("--azimuth-window must be in (0, 180] degrees, got {}", a.window_deg));
+  if (a.factor != 2 && a.factor != 4 && a.factor != 8) throw UsageError(fmt::format("--factor must be 2, 4 or 8, got {}", a.factor));
+  o.factor = a.factor;
   o.depth_tolerance = a.depth_tolerance;
   o.azimuth_window_rad = a.window_deg * std::numbers::pi / 180.0;
   return o;
@@ -64,7 +68,7 @@ lidar::PointFile output_file(const lidar::PointFile& in, const lidar::RingUpsamp
 
 void run(const BaselineArgs& a) {
   lidar::RingUpsampleOptions o = options_of(a);
-  if (a.fields < 3) throw UsageError(fmt::format("--fields must be >= 3, got {}", a.fields));
+  if (a.read.fields < 3) throw UsageError(fmt::format("--fields must be >= 3, got {}", a.read.fields));
   const auto source = lidar::parse_ring_source(a.rings);
   const bool with_table = a.beams != "none";
   lidar::BeamTable table;
@@ -75,17 +79,16 @@ void run(const BaselineArgs& a) {
   }
   if (with_table) o.beams = &table;
   (void)lidar::format_from_path(a.out);  // unknown output extension: fail before any work
-  lidar::ReadOptions read;
-  read.bin_fields = a.fields;
+  const lidar::ReadOptions read = read_options(a.read, "upsample baseline");
   const lidar::PointFile in = lidar::read_point_file(a.in, read);
   const auto rings = lidar::assign_rings(in, source, table);
   const auto up = upsampler::RingBaselineUpsampler(o).upsample_rings(in.points, rings.ring);
   lidar::WriteOptions write;
-  write.bin_fields = a.fields;  // a .bin out has the layout of the .bin in (KITTI in, KITTI out)
+  write.bin_fields = a.read.fields;  // a .bin out has the layout of the .bin in (KITTI in, KITTI out)
   lidar::write_point_file(a.out, output_file(in, up), write);
   const std::string detail =
       o.method == lidar::UpsampleMethod::duplicate
-          ? "every point twice"
+          ? (o.factor == 2 ? std::string("every point twice") : fmt::format("every point {} times", o.factor))
           : fmt::format("{} new: {} interpolated, {} at depth jumps ({}), {} skipped in gaps", up.new_points, up.interpolated,
                         up.discontinuities, o.method == lidar::UpsampleMethod::interp ? "kept at the upper range" : "skipped", up.gaps);
   fmt::print(stderr, "upsample baseline {}: {} -> {} points ({} rings; {}) -> {}\n", a.method, in.points.rows(), up.points.rows(),
@@ -109,7 +112,10 @@ void add_upsample_baseline_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--depth-tolerance", args->depth_tolerance, "Relative tolerance of the depth-jump test")->capture_default_str();
   cmd->add_option("--azimuth-window", args->window_deg, "Degrees: farther from the ring below is a gap")->capture_default_str();
-  cmd->add_option("--fields", args->fields, "Floats per point in .bin files, read and written (KITTI 4, nuScenes 5)")->capture_default_str();
+  cmd->add_option("--factor", args->factor, "The k x task: k - 1 new rings between kept rings (2, 4, 8; duplicate: k copies)")
+      ->capture_default_str();
+  cmd->add_option("--fields", args->read.fields, "Floats per point in .bin files, read and written (KITTI 4, nuScenes 5)")->capture_default_str();
+  add_point_read_flags(cmd, args->read, false);
   cmd->callback([args] { run(*args); });
 }
 

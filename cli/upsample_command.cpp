@@ -33,6 +33,7 @@
 #include "pcdist/upsampler/runtime.hpp"
 #include "pcdist/upsampler/training.hpp"
 #include "pcdist/provenance.hpp"
+#include "point_read_flags.hpp"
 #include "usage_error.hpp"
 
 namespace pcdist::cli {
@@ -46,6 +47,7 @@ struct UpsampleArgs {
   std::string lr_schedule, base;
   std::string network = "points";  ///< train/bench --model: points, ring (the ring refiner), punet, 3pu, pugan, fcae
   int train_threads = 1;
+  PointReadFlags read;  ///< run: how IN is read
   int epochs = 0, threads = 0, patches = 0, dump_patch = 0, repeats = 5;
   double learning_rate = 0;  ///< 0: the configuration's
   std::uint64_t seed = 0;
@@ -185,7 +187,7 @@ void train(const UpsampleArgs& a, const CLI::App& cmd) {
 void run_model(const UpsampleArgs& a) {
   if (a.model.empty()) throw UsageError("--model MODEL.pt is required");
   if (a.in.empty() || a.out_file.empty()) throw UsageError("IN and OUT are required");
-  const lidar::PointFile file = lidar::read_point_file(a.in);
+  const lidar::PointFile file = lidar::read_point_file(a.in, read_options(a.read, "upsample run"));
   const auto rings = lidar::assign_rings(file, lidar::RingSource::automatic);
   if (rings.rings < 2)
     throw std::runtime_error(fmt::format("{}: no scan lines found ({} ring from the firing order / ring column); "
@@ -311,6 +313,7 @@ void add_upsample_command(CLI::App& app) {
   r->add_option("IN", a->in, "Low-resolution scan");
   r->add_option("OUT", a->out_file, "Output scan (.bin .ply .pcd .xyz)");
   r->add_option("--threads", a->threads, "Threads (0: all cores)")->capture_default_str();
+  add_point_read_flags(r, a->read);
   r->callback([a] { run_model(*a); });
 
   CLI::App* x_ = up->add_subcommand("export", "Copy a trained model without its optimiser state (for publishing)");

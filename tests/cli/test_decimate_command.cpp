@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <set>
 
 #include "pcdist/lidar/point_file.hpp"
 #include "pcdist/lidar/rings.hpp"
@@ -110,7 +111,26 @@ TEST_F(DecimateCommand, FieldsFiveKeepsTheRingField) {
   EXPECT_EQ(std::filesystem::file_size(out), static_cast<std::uintmax_t>(20 * k));
 }
 
+// --factor 4: of the 10 rings (firing order) 0, 4, 8 are kept (even) or 1, 5, 9 (odd), every point of them.
+TEST_F(DecimateCommand, FactorFourKeepsEveryFourthRing) {
+  const auto in = lidar::read_point_file(scan);
+  const auto rings = lidar::rings_from_firing_order(in.points);
+  for (const auto& [keep, ids] : {std::pair<std::string, std::set<int>>{"even", {0, 4, 8}}, {"odd", {1, 5, 9}}}) {
+    const std::string out = dir.file("low4_" + keep + ".xyz");
+    const CliRun run = run_cli("decimate '" + scan + "' '" + out + "' --factor 4 --keep " + keep);
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    const auto d = lidar::read_point_file(out);
+    std::set<int> found;
+    for (Eigen::Index k = 0; k < d.points.rows(); ++k) found.insert(static_cast<int>(d.extras(k, 1)));
+    EXPECT_EQ(found, ids) << keep;
+    Eigen::Index expected = 0;
+    for (const int r : rings.ring) expected += ids.contains(r);
+    EXPECT_EQ(d.points.rows(), expected) << keep;
+  }
+}
+
 TEST_F(DecimateCommand, BadInputExitsTwoWithOneLine) {
+  expect_bad("'" + scan + "' '" + dir.file("o.bin") + "' --factor 3", "--factor must be 2, 4 or 8");
   expect_bad("'" + scan + "' '" + dir.file("o.bin") + "' --keep all", "--keep");
   expect_bad("'" + scan + "' '" + dir.file("o.foo") + "'", "unknown point-file extension");
   expect_bad("'" + dir.file("none.bin") + "' '" + dir.file("o.bin") + "'", "cannot open");
