@@ -22,6 +22,7 @@
 #include "pcdist/evaluate/dataset_summary.hpp"
 #include "pcdist/lidar/rings.hpp"
 #include "pcdist/provenance.hpp"
+#include "pcdist/lidar/range_projection.hpp"
 #include "point_read_flags.hpp"
 #include "shard_flag.hpp"
 #include "usage_error.hpp"
@@ -105,6 +106,10 @@ evaluate::DatasetOptions dataset_options(const EvaluateArgs& a) {
   o.keep = a.keep;
   o.factor = a.factor;
   o.read = read_options(a.read, "evaluate");
+  if (o.read.range_image) {  // score on the inputs' own grid: TULIP's 64 x 1024 with --range-image kitti
+    o.scoring.range_image.height = o.read.range_image->height();
+    o.scoring.range_image.width = o.read.range_image->width();
+  }
   o.patches = a.patches;
   o.patch_points = a.patch_points;
   o.margin_m = a.margin;

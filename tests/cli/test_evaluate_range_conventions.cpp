@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "pcdist/lidar/range_projection.hpp"
 #include "support/run_cli.hpp"
 
 namespace pcdist::testing {
@@ -74,6 +75,27 @@ TEST_F(EvaluateRangeConventions, FactorFourSplitsRingsZeroModFour) {
   const CliRun bad = run_cli("evaluate '" + pred + "' '" + gt + "' --fields 5 --factor 3");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("--factor must be 2, 4 or 8"), std::string::npos) << bad.err;
+}
+
+// Range images in, scored on their own 4 x 8 grid (--range-image): the prediction lacks pixel (1, 3), 8.5 m, so the
+// all-pixel MAE is 8.5 / 32 and the both-hit MAE 0 (the other 31 pixels become the same points on both sides).
+TEST_F(EvaluateRangeConventions, RangeImageInputsAreScoredOnTheirOwnGrid) {
+  const std::string table = dir.file("t.json"), gt_img = dir.file("gt.npy"), pred_img = dir.file("pred.npy");
+  std::ofstream(table) << R"({"elevations_deg": [6, 2, -2, -6], "width": 8})";
+  lidar::ProjectedImage img{.height = 4, .width = 8, .range = std::vector<float>(32)};
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 8; ++c) img.range[static_cast<std::size_t>(8 * r + c)] = 5.0f + static_cast<float>(c) + 0.5f * static_cast<float>(r);
+  lidar::write_range_image(gt_img, img);
+  img.range[8 * 1 + 3] = 0.0f;
+  lidar::write_range_image(pred_img, img);
+  const CliRun run = run_cli("evaluate '" + pred_img + "' '" + gt_img + "' --range-image '" + table + "' --format json --emd-points 32");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto j = nlohmann::json::parse(run.out);
+  EXPECT_EQ(j["range_image"]["height"].get<int>(), 4);
+  EXPECT_EQ(j["range_image"]["width"].get<int>(), 8);
+  EXPECT_EQ(j["range_image"]["cells_both"].get<int>(), 31);
+  EXPECT_EQ(j["range_mae"].get<double>(), 0.0);
+  EXPECT_NEAR(j["range_mae_all_pixels"].get<double>(), 8.5 / 32, 1e-6);
 }
 
 }  // namespace
