@@ -7,6 +7,11 @@
 #   pipeline  several commands in a row: files one writes read by the others, shards and merge, resume
 #   torch     needs LibTorch (the upsampler, `pcdist upsample`), beside one of the three above
 include(GoogleTest)
+# Each test executable compiles its sources 6 to a compiler process (unity build): the GoogleTest and
+# library headers are parsed once per batch instead of once per source, which halves the tests' build
+# time. Names in a source's anonymous namespace must therefore differ from its batch-mates' (shared
+# helpers live in support/). -DPCDIST_UNITY_TESTS=OFF builds one source per process.
+option(PCDIST_UNITY_TESTS "Build each test executable as unity batches of 6 sources" ON)
 
 # pcdist_add_tests(NAME LABELS ... LIBRARIES ... SOURCES ... [WHOLE_SUITES suite ...] [ONE_TEST_PER_SUITE])
 # WHOLE_SUITES: suites whose shared fixture (SetUpTestSuite: files made by running pcdist) is the expensive
@@ -27,6 +32,12 @@ function(pcdist_add_tests name)
     list(REMOVE_DUPLICATES arg_WHOLE_SUITES)
   endif()
   add_executable(${name} ${arg_SOURCES})
+  set_target_properties(${name} PROPERTIES UNITY_BUILD ${PCDIST_UNITY_TESTS} UNITY_BUILD_BATCH_SIZE 6)
+  # GCC warns about a fixture in an anonymous namespace used by TEST_F once the source is #included
+  # into a unity batch (no longer the main file): a false positive here
+  if(PCDIST_UNITY_TESTS)
+    target_compile_options(${name} PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-subobject-linkage>)
+  endif()
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${arg_LIBRARIES} GTest::gtest_main nlohmann_json::nlohmann_json fmt::fmt
     pcdist_arch pcdist_warnings)

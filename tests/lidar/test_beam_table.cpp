@@ -5,10 +5,11 @@
 #include <numbers>
 
 #include "pcdist/lidar/beam_table.hpp"
+#include "support/angles.hpp"
 
 namespace pcdist::lidar {
 namespace {
-constexpr double kDeg = std::numbers::pi / 180.0;
+using pcdist::testing::kDeg;
 
 TEST(BeamTable, Hdl64MatchesTheDesignTable) {
   const BeamTable t = hdl64();

@@ -8,14 +8,12 @@
 
 #include "pcdist/lidar/patches.hpp"
 #include "support/clouds.hpp"
+#include "support/ringed_scan.hpp"
 
 namespace pcdist::lidar {
 namespace {
 
-struct Scan {
-  Cloud points;
-  std::vector<int> ring;
-};
+using Scan = pcdist::testing::RingedScan;
 
 Scan ring_scan(int rings, int per_ring) {  // rings of a lidar on flat ground
   Scan s;

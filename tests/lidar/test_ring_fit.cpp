@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "pcdist/lidar/ring_fit.hpp"
+#include "support/ringed_scan.hpp"
 
 namespace pcdist::lidar {
 namespace {
@@ -15,10 +16,7 @@ namespace {
 // Ring 0: z = 0.2 + 0.1 r at r = 5, 10, 15. Ring 6: z = 0.15 - 0.05 r at r = 4, 8, 12. Ring 5: one
 // point (r = 10, z = 1): too few to fit, so h is borrowed and e = atan2(1 - h, 10). All on the x axis
 // (r = x), interleaved so that the per-point index is checked.
-struct Scan {
-  Cloud points;
-  std::vector<int> ring;
-};
+using Scan = pcdist::testing::RingedScan;
 
 Scan three_rings() {
   const std::vector<std::array<double, 3>> rows = {{4, -0.05, 6}, {5, 0.7, 0}, {10, 1.0, 5}, {10, 1.2, 0},

@@ -21,19 +21,18 @@
 #include "pcdist/lidar/point_file.hpp"
 #include "pcdist/lidar/rings.hpp"
 #include "support/kitti.hpp"
+#include "support/angles.hpp"
+#include "support/ringed_scan.hpp"
 
 namespace pcdist::lidar {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
+using pcdist::testing::kDeg;
 
 /// Horizontal range at which the beam (elevation e, origin height h) at azimuth a meets the surface.
 using Surface = std::function<double(double e, double a, double h)>;
 
-struct Scan {
-  Cloud points;
-  std::vector<int> ring;
-};
+using Scan = pcdist::testing::RingedScan;
 
 struct ScanSpec {
   std::vector<double> elevation_rad;  ///< per ring, top first

@@ -14,11 +14,12 @@
 #include "pcdist/lidar/point_file.hpp"
 #include "pcdist/lidar/rings.hpp"
 #include "support/kitti.hpp"
+#include "support/angles.hpp"
 
 namespace pcdist::lidar {
 namespace {
 constexpr double kPi = std::numbers::pi;
-constexpr double kDeg = kPi / 180.0;
+using pcdist::testing::kDeg;
 
 /// A KITTI-like cropped scan in firing order: beams `first..last` of the table, each swept from
 /// azimuth 0 up to +40 deg then from -40 deg back to 0 (the scan starts facing forward), hitting

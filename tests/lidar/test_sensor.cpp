@@ -7,11 +7,12 @@
 #include <stdexcept>
 
 #include "pcdist/lidar/sensor.hpp"
+#include "support/angles.hpp"
 
 namespace pcdist::lidar {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
+using pcdist::testing::kDeg;
 
 TEST(Sensor, Hdl64HasTheTwoBlockLayout) {
   const SensorModel s = hdl64_sensor();

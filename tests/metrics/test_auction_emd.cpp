@@ -19,7 +19,9 @@
 
 #include "pcdist/metrics/emd_exact.hpp"
 #include "pcdist/metrics/metric_spec.hpp"
+#include "support/assignment.hpp"
 #include "support/clouds.hpp"
+#include "support/expect_throws.hpp"
 
 namespace {
 
@@ -32,15 +34,7 @@ using pcdist::metrics::GroundCost;
 using pcdist::metrics::Status;
 namespace t = pcdist::testing;
 
-bool is_permutation(const std::vector<std::int32_t>& phi, Eigen::Index n) {
-  if (static_cast<Eigen::Index>(phi.size()) != n) return false;
-  std::vector<char> seen(static_cast<std::size_t>(n), 0);
-  for (const auto j : phi) {
-    if (j < 0 || j >= n || seen[static_cast<std::size_t>(j)]) return false;
-    seen[static_cast<std::size_t>(j)] = 1;
-  }
-  return true;
-}
+using pcdist::testing::is_permutation;
 
 double mean_cost(const Cloud& x, const Cloud& y, const std::vector<std::int32_t>& phi, GroundCost cost) {
   double sum = 0.0;
@@ -382,30 +376,24 @@ TEST(AuctionEmd, GradientMatchesFiniteDifferences) {
   }
 }
 
-void expect_throws_with(const std::function<void()>& f, const std::string& reason) {
-  try {
-    f();
-    ADD_FAILURE() << "no exception, expected one mentioning " << reason;
-  } catch (const std::invalid_argument& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("pcdist::metrics::auction_emd"), std::string::npos) << what;
-    EXPECT_NE(what.find(reason), std::string::npos) << what;
-  }
+/// f() must throw std::invalid_argument naming pcdist::metrics::auction_emd and `reason`.
+void expect_auction_rejects(const std::function<void()>& f, const std::string& reason) {
+  pcdist::testing::expect_invalid_argument(f, "pcdist::metrics::auction_emd", reason);
 }
 
 // Empty cloud, NaN, size mismatch, and each bad option throw std::invalid_argument naming the function
 // and the reason.
 TEST(AuctionEmd, RejectsBadInputAndOptions) {
   const Cloud x = t::uniform_cloud(5, 1);
-  expect_throws_with([&] { auction_emd(Cloud(0, 3), x); }, "empty");
+  expect_auction_rejects([&] { auction_emd(Cloud(0, 3), x); }, "empty");
   Cloud bad = x;
   bad(4, 2) = std::numeric_limits<float>::quiet_NaN();
-  expect_throws_with([&] { auction_emd(x, bad); }, "non-finite");
-  expect_throws_with([&] { auction_emd(x, t::uniform_cloud(4, 2)); }, "equal size");
+  expect_auction_rejects([&] { auction_emd(x, bad); }, "non-finite");
+  expect_auction_rejects([&] { auction_emd(x, t::uniform_cloud(4, 2)); }, "equal size");
   const auto with = [&](const std::function<void(AuctionEmdOptions&)>& set, const std::string& reason) {
     AuctionEmdOptions o;
     set(o);
-    expect_throws_with([&] { auction_emd(x, x, o); }, reason);
+    expect_auction_rejects([&] { auction_emd(x, x, o); }, reason);
   };
   with([](AuctionEmdOptions& o) { o.relative_gap = 0.0; }, "no stopping rule");
   with([](AuctionEmdOptions& o) { o.relative_gap = -1.0; }, "relative_gap");

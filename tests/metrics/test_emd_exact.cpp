@@ -14,7 +14,9 @@
 
 #include <gtest/gtest.h>
 
+#include "support/assignment.hpp"
 #include "support/clouds.hpp"
+#include "support/expect_throws.hpp"
 
 namespace {
 
@@ -98,15 +100,7 @@ double hungarian(const Cloud& x, const Cloud& y, GroundCost cost) {
   return sum / n;
 }
 
-bool is_permutation(const std::vector<std::int32_t>& phi, Eigen::Index n) {
-  if (static_cast<Eigen::Index>(phi.size()) != n) return false;
-  std::vector<char> seen(static_cast<std::size_t>(n), 0);
-  for (const auto j : phi) {
-    if (j < 0 || j >= n || seen[static_cast<std::size_t>(j)]) return false;
-    seen[static_cast<std::size_t>(j)] = 1;
-  }
-  return true;
-}
+using pcdist::testing::is_permutation;
 
 // For n = 1..7, three seeds, both costs, with and without the auction's warm start: the value equals
 // the brute-force minimum over all n! bijections, the returned assignment is a permutation whose mean
@@ -231,28 +225,22 @@ TEST(EmdExact, GradientMatchesFiniteDifferences) {
   }
 }
 
-void expect_throws_with(const std::function<void()>& f, const std::string& reason) {
-  try {
-    f();
-    ADD_FAILURE() << "no exception, expected one mentioning " << reason;
-  } catch (const std::invalid_argument& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("pcdist::metrics::emd_exact"), std::string::npos) << what;
-    EXPECT_NE(what.find(reason), std::string::npos) << what;
-  }
+/// f() must throw std::invalid_argument naming pcdist::metrics::emd_exact and `reason`.
+void expect_emd_exact_rejects(const std::function<void()>& f, const std::string& reason) {
+  pcdist::testing::expect_invalid_argument(f, "pcdist::metrics::emd_exact", reason);
 }
 
 // Empty cloud, NaN / Inf, size mismatch: std::invalid_argument naming the function and the reason.
 TEST(EmdExact, RejectsBadInput) {
   const Cloud x = t::uniform_cloud(5, 1);
-  expect_throws_with([&] { emd_exact(Cloud(0, 3), x); }, "empty");
-  expect_throws_with([&] { emd_exact(x, Cloud(0, 3)); }, "empty");
+  expect_emd_exact_rejects([&] { emd_exact(Cloud(0, 3), x); }, "empty");
+  expect_emd_exact_rejects([&] { emd_exact(x, Cloud(0, 3)); }, "empty");
   Cloud bad = x;
   bad(2, 1) = std::numeric_limits<float>::quiet_NaN();
-  expect_throws_with([&] { emd_exact(bad, x); }, "non-finite");
+  expect_emd_exact_rejects([&] { emd_exact(bad, x); }, "non-finite");
   bad(2, 1) = std::numeric_limits<float>::infinity();
-  expect_throws_with([&] { emd_exact(x, bad); }, "non-finite");
-  expect_throws_with([&] { emd_exact(x, t::uniform_cloud(6, 2)); }, "equal size");
+  expect_emd_exact_rejects([&] { emd_exact(x, bad); }, "non-finite");
+  expect_emd_exact_rejects([&] { emd_exact(x, t::uniform_cloud(6, 2)); }, "equal size");
 }
 
 }  // namespace

@@ -19,11 +19,12 @@
 #include "pcdist/lidar/rings.hpp"
 #include "pcdist/perturb/scanline_corruptions.hpp"
 #include "support/kitti.hpp"
+#include "support/angles.hpp"
 
 namespace pcdist::testing {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
+using pcdist::testing::kDeg;
 
 /// Eight beams, id 0 at the top (as on KITTI): an upper block 0.4 deg apart fired from 0.20 m and a
 /// lower block 0.5 deg apart fired from 0.12 m, 0.5 deg between the blocks.

@@ -5,11 +5,12 @@
 #include <numbers>
 
 #include "pcdist/upsampler/scanline_fidelity.hpp"
+#include "support/angles.hpp"
 
 namespace pcdist::upsampler {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180;
+using pcdist::testing::kDeg;
 
 BeamLines lines() {
   BeamLines b;
