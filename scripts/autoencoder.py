@@ -23,6 +23,7 @@ import tempfile
 import numpy as np
 
 from table_support import provenance, revision
+import gnuplot_figure  # scripts/, beside this file
 
 LOSSES = ("cd", "emd", "swd")
 COLUMNS = [  # per-patch key, label, format, higher is better
@@ -136,11 +137,7 @@ def draw(dumps, out):
                          "size screen 0.01, screen 0.7", "set cblabel 'height z [m]' font ',10'"]
             body += [f"set title '{name}'", f"plot '{data}' using 1:2:3 with points pt 7 ps 0.3 lc palette"]
         body.append("unset multiplot")
-        for ext, term in (("png", "pngcairo"), ("svg", "svg")):
-            path = os.path.splitext(out)[0] + "." + ext
-            extra = " background '#ffffff'" if ext == "svg" else ""
-            head = [f"set terminal {term} size {width},{height} noenhanced font 'DejaVu Sans,10'{extra}", f"set output '{path}'"]
-            subprocess.run(["gnuplot"], input="\n".join(head + body + ["unset output"]) + "\n", text=True, check=True)
+        gnuplot_figure.write_png_and_svg(out, width, height, body)
 
 
 if __name__ == "__main__":

@@ -20,6 +20,8 @@ import tempfile
 
 import numpy as np
 
+import gnuplot_figure  # scripts/, beside this file
+
 
 def read_bin(path):
     return np.fromfile(path, dtype=np.float32).reshape(-1, 4)[:, :3]
@@ -97,12 +99,7 @@ def main():
                          "size screen 0.012, screen 0.7", "set cblabel 'height z [m]' font ',10'"]
             body += [f"set title '{name} ({len(cut)} points)'", f"plot '{data}' using 1:2:3 with points pt 7 ps 0.22 lc palette"]
         body.append("unset multiplot")
-        for ext, term in (("png", "pngcairo"), ("svg", "svg")):
-            out = os.path.splitext(args.out)[0] + "." + ext
-            extra = " background '#ffffff'" if ext == "svg" else ""
-            head = [f"set terminal {term} size {width},{height} noenhanced font 'DejaVu Sans,10'{extra}",
-                    f"set output '{out}'"]
-            subprocess.run(["gnuplot"], input="\n".join(head + body + ["unset output"]) + "\n", text=True, check=True)
+        gnuplot_figure.write_png_and_svg(args.out, width, height, body)
     print(f"comparison_figure: wrote {args.out} and its .svg ({len(panels)} panels)")
 
 

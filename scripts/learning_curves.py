@@ -14,8 +14,9 @@ import glob
 import json
 import os
 import re
-import subprocess
 import sys
+
+import gnuplot_figure  # scripts/, beside this file
 
 LOSSES = ("cd", "emd", "swd")
 
@@ -79,11 +80,7 @@ def main():
                          f"lc rgb colour('{loss}') title '{loss} seed {seed}'")
     gp.append("plot " + ", ".join(plots))
     gp.append("unset multiplot")
-    for ext, term in (("png", "pngcairo"), ("svg", "svg")):
-        out = os.path.splitext(args.out)[0] + "." + ext
-        extra = " background '#ffffff'" if ext == "svg" else ""
-        head = [f"set terminal {term} size 1900,640 noenhanced font 'DejaVu Sans,10'{extra}", f"set output '{out}'"]
-        subprocess.run(["gnuplot"], input="\n".join(head + gp + ["unset output"]) + "\n", text=True, check=True)
+    gnuplot_figure.write_png_and_svg(args.out, 1900, 640, gp)
     print(f"wrote {args.out} and {args.csv}/*.csv")
 
 

@@ -21,6 +21,8 @@ import tempfile
 
 import numpy as np
 
+import gnuplot_figure  # scripts/, beside this file
+
 
 def read_ply(path):
     """Points (N, 3) and the named float columns of a binary little-endian PLY with float properties only."""
@@ -169,12 +171,7 @@ def main():
             f"dx={column} dy=1 origin=({a_lo},{ring_lo}) with image notitle",
             "unset multiplot",
         ]
-        for ext, term in (("png", "pngcairo"), ("svg", "svg")):
-            out = os.path.splitext(args.out)[0] + "." + ext
-            extra = " background '#ffffff'" if ext == "svg" else ""
-            script = [f"set terminal {term} size {width_px},{height_px} noenhanced font 'DejaVu Sans,11'{extra}",
-                      f"set output '{out}'", *body, "unset output"]
-            subprocess.run(["gnuplot"], input="\n".join(script) + "\n", text=True, check=True)
+        gnuplot_figure.write_png_and_svg(args.out, width_px, height_px, body, font_size=11)
     print(f"scan_figure: {args.scan} ({len(points)} points) -> {args.out} and its .svg")
 
 

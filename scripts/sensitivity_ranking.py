@@ -31,7 +31,8 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import table_support  # noqa: E402  (scripts/, not a package)
+import gnuplot_figure  # noqa: E402  (scripts/, not a package)
+import table_support  # noqa: E402
 
 RANGES = [0.01, 0.02, 0.05, 0.1, 0.2, 0.5]
 # Sinkhorn (the debiased divergence) is left out of the range grid for time (it is ~70 % of a sweep's cost, 3x for
@@ -179,12 +180,7 @@ def write_plot(args, runs, sources):
         "maxₖ μₖ (median over patches, bars: min-max) against the sweep range V; first level = V / 20'",
         "set logscale x", "set grid", "set key right top box opaque", "set yrange [0:*]", "set xrange [0.007:0.7]",
         "set ylabel 'ν₁ (unitless)'", *panels, "unset multiplot"]
-    for ext, term in (("png", "pngcairo"), ("svg", "svg")):
-        out = os.path.splitext(args.plot)[0] + "." + ext
-        extra = " background '#ffffff'" if ext == "svg" else ""
-        head = [f"set terminal {term} size {640 * 2},{480 * len(sources)} noenhanced font 'DejaVu Sans,10'{extra}",
-                f"set output '{out}'"]
-        subprocess.run(["gnuplot"], input="\n".join(head + body + ["unset output"]) + "\n", text=True, check=True)
+    gnuplot_figure.write_png_and_svg(args.plot, 640 * 2, 480 * len(sources), body)
 
 
 def main():
