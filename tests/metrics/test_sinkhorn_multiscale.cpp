@@ -115,8 +115,9 @@ TEST(SinkhornMultiscale, WithoutAnnealingMatchesDense) {
   EXPECT_LT(relative(ms.regularized_value, dense.regularized_value), 1e-6);
 }
 
+// 1600 x 1400 points: just above the parallel cut-off (2^21 kernel entries), so two threads split the passes.
 TEST(SinkhornMultiscale, ThreadCountDoesNotChangeTheResult) {
-  const Cloud x = scan_points(13, 3000), y = scan_points(14, 2500);
+  const Cloud x = scan_points(13, 1600), y = scan_points(14, 1400);
   SinkhornOptions o = with_solver(SinkhornSolver::multiscale);
   o.compute_gradient = true;
   o.keep_potentials = true;
@@ -126,6 +127,8 @@ TEST(SinkhornMultiscale, ThreadCountDoesNotChangeTheResult) {
   omp_set_num_threads(2);
   const SinkhornResult two = sinkhorn(x, y, o);
   omp_set_num_threads(before);
+  EXPECT_EQ(one.threads, 1);
+  EXPECT_EQ(two.threads, 2);
   EXPECT_EQ(one.value, two.value);
   EXPECT_EQ(one.regularized_value, two.regularized_value);
   EXPECT_EQ(one.iterations, two.iterations);
