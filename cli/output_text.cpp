@@ -8,15 +8,15 @@
 
 namespace pcdist::cli {
 
-void write_output(const std::string& out, const std::string& text) {
+void write_output(const std::string& out, const std::string& text, const std::string& flag) {
   if (out.empty()) {
     fmt::print("{}", text);
     return;
   }
   std::ofstream f(out);
-  if (!f) throw UsageError(fmt::format("--out {}: cannot open for writing", out));
+  if (!f) throw UsageError(fmt::format("{} {}: cannot open for writing", flag, out));
   f << text;
-  if (!f) throw UsageError(fmt::format("--out {}: write failed", out));
+  if (!f) throw UsageError(fmt::format("{} {}: write failed", flag, out));
 }
 
 }  // namespace pcdist::cli

@@ -6,7 +6,8 @@
 namespace pcdist::cli {
 
 /// Writes `text` to the file `out`, or to stdout when `out` is empty.
-/// @throws UsageError "--out PATH: cannot open for writing" / "--out PATH: write failed"
-void write_output(const std::string& out, const std::string& text);
+/// @param flag the option that named `out`, in messages
+/// @throws UsageError "FLAG PATH: cannot open for writing" / "FLAG PATH: write failed"
+void write_output(const std::string& out, const std::string& text, const std::string& flag = "--out");
 
 }  // namespace pcdist::cli

@@ -45,7 +45,55 @@ std::string interval_row(const json& ci, const Columns& cols) {
   return row + "\n";
 }
 
+/// The JSON pointers of the numbers summarize_scans averages over `nodes` (dataset_summary.cpp's walk).
+void number_pointers(const std::vector<const json*>& nodes, const json::json_pointer& at, std::vector<json::json_pointer>& out) {
+  const json& shape = *nodes.front();
+  if (shape.is_object()) {
+    for (const auto& [key, value] : shape.items()) {
+      if (value.is_array() || value.is_string() || value.is_boolean()) continue;
+      std::vector<const json*> children;
+      for (const auto* n : nodes)
+        if (n->is_object() && n->contains(key)) children.push_back(&(*n)[key]);
+      number_pointers(children, at / key, out);
+    }
+    return;
+  }
+  for (const auto* n : nodes)
+    if (n->is_number()) {
+      out.push_back(at);
+      return;
+    }
+}
+
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + "\"";
+}
+
 }  // namespace
+
+std::string scans_csv(const std::vector<json>& scans) {
+  std::vector<json::json_pointer> columns;
+  if (!scans.empty()) {
+    std::vector<const json*> nodes;
+    for (const auto& s : scans) nodes.push_back(&s);
+    number_pointers(nodes, json::json_pointer(), columns);
+  }
+  std::string out = "scan";
+  for (const auto& c : columns) out += "," + csv_field(c.to_string().substr(1));
+  out += "\n";
+  for (const auto& s : scans) {
+    out += csv_field(s.at("name").get<std::string>());
+    for (const auto& c : columns) {
+      out += ",";
+      if (s.contains(c) && s.at(c).is_number()) out += fmt::format("{}", s.at(c).get<double>());
+    }
+    out += "\n";
+  }
+  return out;
+}
 
 std::string table_number(const json& value) {
   if (value.is_null()) return "-";

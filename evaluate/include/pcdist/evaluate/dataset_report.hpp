@@ -32,6 +32,13 @@ std::string evaluation_table(const std::vector<nlohmann::json>& rows, const std:
 /// evaluation_table of a dataset_report: its scans, mean and interval.
 std::string dataset_table(const nlohmann::json& report);
 
+/// The per-scan CSV of a data set: a header line "scan,COLUMN,...", then one row per scan (in the given
+/// order): its name, then each column's value. The columns are the numbers summarize_scans averages (the
+/// first scan's shape, arrays and strings left out), in the JSON's key order, each named by its JSON
+/// pointer without the leading "/" ("cd", "fscore/0.1/f"). Values are written in the shortest form that
+/// reads back exactly; a null or missing value is an empty field. A name holding a comma or a quote is quoted.
+std::string scans_csv(const std::vector<nlohmann::json>& scans);
+
 /// "-" for null, else 4 significant digits.
 std::string table_number(const nlohmann::json& value);
 
