@@ -2,8 +2,11 @@
 // scan (or a data set of them) scored against the ground truth by pcdist::evaluate (scan_evaluation.hpp,
 // dataset_evaluation.hpp), whole scans or the patch protocol, with 95 % bootstrap intervals over scans.
 
+#include <omp.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -52,7 +55,10 @@ struct EvaluateArgs {
   int bootstrap = 2000;
   std::string format = "table";
   std::string out;
+  std::string csv;  // the per-scan CSV (--csv)
   std::string label;
+  int threads = 0;        // OpenMP threads of the metrics; 0: OpenMP's default
+  bool progress = false;  // --progress: the per-scan line with the time and the ETA
   std::string shard;  // "I/N" (--shard)
 };
 
@@ -136,6 +142,19 @@ std::string progress_line(std::size_t done, std::size_t total, const std::string
                      tau, evaluate::table_number(scan["dropped_rings"]["recall"][key]));
 }
 
+/// "mm:ss" of a duration in seconds (minutes past 59 are not wrapped).
+std::string minutes_seconds(double seconds) {
+  const auto s = static_cast<long long>(std::llround(std::max(0.0, seconds)));
+  return fmt::format("{:02}:{:02}", s / 60, s % 60);
+}
+
+/// "evaluate: scan k/n NAME (T s), ETA mm:ss": T the seconds of this scan; the ETA is the mean seconds of the
+/// scans scored so far in this run times the scans left.
+std::string eta_line(std::size_t done, std::size_t total, const std::string& name, double scan_s, double mean_s) {
+  return fmt::format("evaluate: scan {}/{} {} ({:.1f} s), ETA {}", done, total, name, scan_s,
+                     minutes_seconds(mean_s * static_cast<double>(total - done)));
+}
+
 void run(const EvaluateArgs& a, bool format_given) {
   const bool dataset = !a.prediction_dir.empty() || !a.truth_dir.empty();
   if (dataset) {
@@ -146,6 +165,10 @@ void run(const EvaluateArgs& a, bool format_given) {
     if (!a.low_dir.empty()) throw UsageError("--low-dir needs --pred-dir/--gt-dir; for one pair use --low");
     if (!a.shard.empty()) throw UsageError("--shard needs a data set (--pred-dir/--gt-dir)");
   }
+  if (a.threads < 0) throw UsageError(fmt::format("--threads must be >= 0 (0: all cores), got {}", a.threads));
+  if (!a.shard.empty() && !a.csv.empty())
+    throw UsageError("--csv with --shard: `pcdist merge SHARDS... --csv FILE` writes the data set's CSV");
+  if (a.threads > 0) omp_set_num_threads(a.threads);
   const std::optional<evaluate::Shard> shard = a.shard.empty() ? std::nullopt : std::optional(parse_shard_flag(a.shard));
   if (shard && format_given && a.format != "json")
     throw UsageError(fmt::format("--shard writes the shard JSON that pcdist merge reads; --format {} does not apply", a.format));
@@ -157,6 +180,7 @@ void run(const EvaluateArgs& a, bool format_given) {
   if (!dataset) {
     const evaluate::ScanFiles files{fs::path(a.prediction).stem().string(), a.prediction, a.truth, a.low};
     json out = evaluate::evaluate_scan_files(files, options);
+    if (!a.csv.empty()) write_output(a.csv, evaluate::scans_csv(std::vector<json>(1, out)), "--csv");  // the scan's own keys
     if (!a.label.empty()) out["method"] = a.label;
     out["conventions"] = conventions;
     out["provenance"] = provenance(a.seed);
@@ -187,17 +211,30 @@ void run(const EvaluateArgs& a, bool format_given) {
       fmt::print(stderr, "evaluate: resuming {}: {} of {} scans already scored\n", journal->path(), journal->finished().size(),
                  evaluate::shard_scans(dataset_run).size());
   }
+  // a terminal, or --progress: the line with the time and the ETA; else the line with the scores
   const bool tty = ::isatty(fileno(stderr)) != 0;
+  using Clock = std::chrono::steady_clock;
+  Clock::time_point last = Clock::now();
+  double scored_s = 0.0;
+  std::size_t scored = 0;
   const auto print_progress = [&](std::size_t done, std::size_t total, const evaluate::ScanFiles& f, const json& scan) {
-    const std::string line = progress_line(done, total, f.name, scan, first_tau);
+    const Clock::time_point now = Clock::now();
+    const double scan_s = std::chrono::duration<double>(now - last).count();
+    last = now;
+    scored_s += scan_s;
+    ++scored;
+    const std::string line = tty || a.progress ? eta_line(done, total, f.name, scan_s, scored_s / static_cast<double>(scored))
+                                               : progress_line(done, total, f.name, scan, first_tau);
     if (tty) fmt::print(stderr, "\r\033[K{}", line);
     else fmt::print(stderr, "{}\n", line);
+    std::fflush(stderr);
   };
   const std::vector<json> scans = evaluate::evaluate_dataset_scans(dataset_run, journal ? &*journal : nullptr, print_progress);
   if (tty) fmt::print(stderr, "\n");
 
   json out = shard ? evaluate::shard_result(dataset_run, scans) : evaluate::dataset_report(dataset_run.header, scans);
   out["provenance"] = provenance(a.seed);
+  if (!a.csv.empty()) write_output(a.csv, evaluate::scans_csv(scans), "--csv");
   write_output(a.out, a.format == "json" || shard ? out.dump(2) + "\n" : evaluate::dataset_table(out));
   if (journal) journal->remove();
 }
@@ -235,6 +272,12 @@ void add_evaluate_command(CLI::App& app) {
   cmd->add_option("--bootstrap", a->bootstrap, "Bootstrap resamples of the 95 % interval")->capture_default_str();
   CLI::Option* format = cmd->add_option("--format", a->format, "table or json")->capture_default_str();
   cmd->add_option("--out", a->out, "Write the report here instead of stdout");
+  cmd->add_option("--csv", a->csv,
+                  "Also write the per-scan CSV here: a row per scan, its name and each per-scan number of the JSON, in "
+                  "its order (a sharded run: pcdist merge --csv)");
+  cmd->add_option("--threads", a->threads, "OpenMP threads of the metrics (0: all cores, or OMP_NUM_THREADS)")->capture_default_str();
+  cmd->add_flag("--progress", a->progress,
+                "After each scan print \"evaluate: scan i/N NAME (T s), ETA mm:ss\" on stderr (the default on a terminal)");
   cmd->add_option("--label", a->label, "Name of the method in the JSON (default: the --pred-dir folder name)");
   cmd->add_option("--shard", a->shard,
                   "I/N: score only the I-th of N parts of the data set (scans in file-name order, every N-th from the I-th) and "

@@ -1,4 +1,4 @@
-// `pcdist merge SHARDS... [--out FILE] [--format json|table|csv]`: the shards that `pcdist evaluate --shard I/N`
+// `pcdist merge SHARDS... [--out FILE] [--format json|table|csv] [--csv FILE]`: the shards that `pcdist evaluate --shard I/N`
 // or `pcdist sensitivity --shard I/N` wrote, combined into exactly the result of the unsharded run (evaluate:
 // scans in file-name order, the mean and the bootstrap interval recomputed over all of them; sensitivity:
 // each job's values from its shard, the curves' statistics and indices recomputed).
@@ -28,6 +28,7 @@ struct MergeArgs {
   std::vector<std::string> shards;
   std::string out;
   std::string format = "json";
+  std::string csv;  // evaluate shards: the data set's per-scan CSV (--csv)
 };
 
 /// A shard file, with the keys its kind needs (a hand-edited or truncated shard is refused here, naming the file and the key).
@@ -59,6 +60,9 @@ void run(const MergeArgs& a) {
     throw UsageError(fmt::format("--format {} does not apply to {}s ({})", a.format, shards.front()["kind"].get<std::string>(),
                                  evaluation ? "json or table" : "json or csv"));
 
+  if (!a.csv.empty() && !evaluation)
+    throw UsageError("--csv applies to pcdist evaluate shards; a sweep's CSV is `--format csv`");
+
   std::string text;
   try {
     text = merged_text(shards, a, evaluation);
@@ -75,6 +79,7 @@ std::string merged_text(const std::vector<json>& shards, const MergeArgs& a, boo
     json report = evaluate::merge_evaluation_shards(shards, a.shards);
     report["provenance"] = provenance(shards.front()["header"]["seed"].get<std::uint64_t>());
     text = a.format == "json" ? report.dump(2) + "\n" : evaluate::dataset_table(report);
+    if (!a.csv.empty()) write_output(a.csv, evaluate::scans_csv(report.at("scans").get<std::vector<json>>()), "--csv");
   } else {
     json sweep;
     try {
@@ -101,6 +106,7 @@ void add_merge_command(CLI::App& app) {
   cmd->add_option("--format", a->format,
                   "json (the JSON of the unsharded run), table (evaluate: its Markdown table) or csv (sensitivity: its --csv)")
       ->capture_default_str();
+  cmd->add_option("--csv", a->csv, "evaluate: also write the per-scan CSV of the unsharded `pcdist evaluate --csv` here");
   cmd->callback([a] { run(*a); });
 }
 
