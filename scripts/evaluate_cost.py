@@ -51,7 +51,7 @@ def measure(label, work, data, scans, pcdist):
         runs.append({"data": label, "how": f"one process, {threads} thread{'s' if threads > 1 else ''}", "wall_s": wall,
                      "peak_rss_mb": rss, "per_scan_s": wall / scans})
     wall, rss = timed(["bash", "scripts/parallel_evaluate.sh", "--shards", "2", "--jobs", "2", "--pcdist", pcdist,
-                       "--out", os.path.join(work, "sharded.json"), "--"] + data, 1)
+                       "--out", os.path.join(work, "sharded.json"), "--"] + data + ["--threads", "1"], 1)
     runs.append({"data": label, "how": "2 shards x 1 thread (parallel_evaluate.sh)", "wall_s": wall, "peak_rss_mb": rss,
                  "per_scan_s": wall / scans})
     points = [s["points_in_files"]["truth"] for s in json.load(open(os.path.join(work, "t1.json")))["scans"]]
