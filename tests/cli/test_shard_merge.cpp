@@ -1,11 +1,16 @@
-// `pcdist evaluate --shard I/N` + `pcdist merge`: 1 and 3 shards give exactly the unsharded result; a killed
-// run resumes from its journal; GNU parallel runs the shards (scripts/parallel_evaluate.sh); errors.
+// `pcdist evaluate --shard I/N` + `pcdist merge`: 1 and 3 shards give exactly the unsharded result (JSON, table,
+// per-scan CSV); a killed run resumes from its journal; GNU parallel runs the shards (scripts/parallel_evaluate.sh)
+// with each job's share of the cores; --progress, --threads; errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
 #include <sys/wait.h>
 
 #include "support/run_cli.hpp"
@@ -40,6 +45,47 @@ class ShardMerge : public ::testing::Test {
     j.erase("provenance");
     return j;
   }
+  /// The CSV's fields, line by line (no quoted fields: the scan names here hold no comma).
+  static std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
+    std::vector<std::vector<std::string>> rows;
+    std::istringstream lines(text);
+    for (std::string line; std::getline(lines, line);) {
+      std::vector<std::string> fields;
+      std::size_t start = 0;
+      for (std::size_t comma; (comma = line.find(',', start)) != std::string::npos; start = comma + 1)
+        fields.push_back(line.substr(start, comma - start));
+      fields.push_back(line.substr(start));
+      rows.push_back(fields);
+    }
+    return rows;
+  }
+  /// The per-scan CSV holds the report's scans: a column per number of the mean (JSON pointer without "/"),
+  /// each value read back equal to the scan's value in the JSON, empty where the scan's is null.
+  static void expect_csv_of(const std::string& text, const json& report) {
+    const auto rows = csv_rows(text);
+    const auto& scans = report.at("scans");
+    ASSERT_EQ(rows.size(), scans.size() + 1) << text;
+    std::vector<std::string> numbers;  // the mean's numbers, in the JSON's order
+    const json flat = report.at("mean").flatten();
+    for (const auto& [pointer, value] : flat.items())
+      if (value.is_number()) numbers.push_back(pointer.substr(1));
+    std::vector<std::string> header(rows[0].begin() + 1, rows[0].end()), sorted = header;
+    ASSERT_EQ(rows[0][0], "scan");
+    std::sort(sorted.begin(), sorted.end());
+    std::sort(numbers.begin(), numbers.end());
+    EXPECT_EQ(sorted, numbers);
+    EXPECT_EQ(header.front(), "cd");  // the JSON's key order: cd, dropped_rings/..., ...
+    for (std::size_t r = 0; r < scans.size(); ++r) {
+      ASSERT_EQ(rows[r + 1].size(), rows[0].size()) << text;
+      EXPECT_EQ(rows[r + 1][0], scans[r].at("name").get<std::string>());
+      for (std::size_t c = 0; c < header.size(); ++c) {
+        const json::json_pointer at("/" + header[c]);
+        const std::string& field = rows[r + 1][c + 1];
+        if (!scans[r].contains(at) || scans[r].at(at).is_null()) EXPECT_EQ(field, "") << header[c];
+        else EXPECT_EQ(std::stod(field), scans[r].at(at).get<double>()) << header[c] << " of " << rows[r + 1][0];
+      }
+    }
+  }
   static void expect_bad(const std::string& args, const std::string& needle) {
     const CliRun run = run_cli(args);
     EXPECT_EQ(run.exit_code, 2) << args << "\nstderr: " << run.err;
@@ -50,7 +96,7 @@ class ShardMerge : public ::testing::Test {
 
 TEST_F(ShardMerge, OneAndThreeShardsGiveTheUnshardedResult) {
   run_ok("evaluate " + data + " --out '" + dir->file("all.md") + "'");
-  run_ok("evaluate " + data + " --format json --out '" + dir->file("all.json") + "'");
+  run_ok("evaluate " + data + " --format json --out '" + dir->file("all.json") + "' --csv '" + dir->file("all.csv") + "'");
   for (int i = 1; i <= 3; ++i)
     run_ok("evaluate " + data + " --shard " + std::to_string(i) + "/3 --out '" + dir->file("s" + std::to_string(i) + ".json") + "'");
   run_ok("evaluate " + data + " --shard 1/1 --out '" + dir->file("one.json") + "'");
@@ -65,7 +111,7 @@ TEST_F(ShardMerge, OneAndThreeShardsGiveTheUnshardedResult) {
   // shards in any order; tables byte-identical, JSON identical but for the provenance (another command)
   const std::string three = "merge '" + dir->file("s3.json") + "' '" + dir->file("s1.json") + "' '" + dir->file("s2.json") + "'";
   run_ok(three + " --format table --out '" + dir->file("m3.md") + "'");
-  run_ok(three + " --out '" + dir->file("m3.json") + "'");
+  run_ok(three + " --out '" + dir->file("m3.json") + "' --csv '" + dir->file("m3.csv") + "'");
   run_ok("merge '" + dir->file("one.json") + "' --format table --out '" + dir->file("m1.md") + "'");
   run_ok("merge '" + dir->file("one.json") + "' --out '" + dir->file("m1.json") + "'");
   const std::string table = slurp(dir->file("all.md"));
@@ -76,6 +122,26 @@ TEST_F(ShardMerge, OneAndThreeShardsGiveTheUnshardedResult) {
   EXPECT_EQ(without_provenance(json::parse(slurp(dir->file("m3.json")))), all);
   EXPECT_EQ(without_provenance(json::parse(slurp(dir->file("m1.json")))), all);
   EXPECT_EQ(slurp(dir->file("m3.json")).find("provenance") != std::string::npos, true);
+  // the per-scan CSV: the JSON's scans; the merged one byte-identical to the unsharded one
+  expect_csv_of(slurp(dir->file("all.csv")), all);
+  EXPECT_EQ(slurp(dir->file("m3.csv")), slurp(dir->file("all.csv")));
+}
+
+// --progress (stderr is no terminal here): a line per scan with the shard's counts, the scan's seconds and
+// the ETA, instead of the scores; --threads sets the OpenMP threads the provenance records.
+TEST_F(ShardMerge, ProgressLinesAndThreads) {
+  const CliRun run = run_cli("evaluate " + data + " --shard 2/3 --progress --threads 1 --out '" + dir->file("progress.json") + "'");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::regex line(R"(evaluate: scan ([0-9]+)/([0-9]+) (\w+) \([0-9]+\.[0-9] s\), ETA [0-9]{2}:[0-9]{2})");
+  std::vector<std::string> seen;
+  std::istringstream lines(run.err);
+  for (std::string l; std::getline(lines, l);) {
+    std::smatch m;
+    ASSERT_TRUE(std::regex_match(l, m, line)) << l;
+    seen.push_back(m[1].str() + "/" + m[2].str() + " " + m[3].str());
+  }
+  EXPECT_EQ(seen, (std::vector<std::string>{"1/2 scan2", "2/2 scan5"})) << run.err;
+  EXPECT_EQ(json::parse(slurp(dir->file("progress.json")))["provenance"]["threads"], 1);
 }
 
 // A run killed after its first scan resumes: the journalled scan is taken as it is (here marked, to show
@@ -107,6 +173,8 @@ TEST_F(ShardMerge, KilledRunResumesFromItsJournal) {
   const CliRun resumed = run_cli("evaluate " + data + " --format json --out '" + out + "'");
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
   EXPECT_NE(resumed.err.find("1 of 5 scans already scored"), std::string::npos) << resumed.err;
+  EXPECT_NE(resumed.err.find("evaluate: [2/5] scan2: F@0.05 "), std::string::npos) << resumed.err;  // no terminal: the scores
+  EXPECT_EQ(resumed.err.find("ETA"), std::string::npos) << resumed.err;
   EXPECT_FALSE(std::filesystem::exists(journal));
   const auto j = json::parse(slurp(out));
   ASSERT_EQ(j["scans"].size(), 5u);
@@ -154,17 +222,61 @@ TEST_F(ShardMerge, ParallelScriptUsageErrorsExitTwo) {
   expect_usage("--shards 2 -- " + data, "--out RESULT.json is required");
   expect_usage("--shards 2" + out, "no pcdist evaluate options after --");
   expect_usage("--bogus 1", "unknown option --bogus");
+  expect_usage("--shards 2 --jobs 0" + out + " -- " + data, "--jobs must be a count >= 1, got '0'");
   EXPECT_FALSE(std::filesystem::exists(dir->file("never.json.shards")));
+}
+
+// parallel_evaluate.sh with a stand-in for pcdist that logs its OMP_NUM_THREADS and arguments: each of J jobs
+// gets max(1, cores / J) threads, unless the evaluate options give --threads; --csv goes to the merge.
+TEST_F(ShardMerge, ParallelScriptSplitsTheCoresAmongJobs) {
+  ASSERT_EQ(std::system("command -v parallel >/dev/null"), 0) << "GNU parallel is missing: bash scripts/setup.sh installs it";
+  const std::string log = dir->file("fake.log"), fake = dir->file("fake_pcdist");
+  {
+    std::ofstream f(fake);
+    f << "#!/bin/sh\necho \"OMP=${OMP_NUM_THREADS-unset} $*\" >>'" << log << "'\n";
+  }
+  std::filesystem::permissions(fake, std::filesystem::perms::owner_all);
+  FILE* p = ::popen("nproc", "r");
+  ASSERT_NE(p, nullptr);
+  int cores = 0;
+  ASSERT_EQ(std::fscanf(p, "%d", &cores), 1);
+  ::pclose(p);
+  const auto run_script = [&](const std::string& args, const std::string& evaluate_args) {
+    std::filesystem::remove(log);
+    const std::string command = std::string("env -u OMP_NUM_THREADS bash '") + PCDIST_SOURCE_DIR + "/scripts/parallel_evaluate.sh' " +
+                                args + " --pcdist '" + fake + "' -- --pred-dir P" + evaluate_args + " >/dev/null 2>&1";
+    EXPECT_EQ(std::system(command.c_str()), 0) << args;
+    std::vector<std::string> lines;
+    std::ifstream in(log);
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+    std::sort(lines.begin(), lines.end());
+    return lines;
+  };
+  const std::string t = std::to_string(std::max(1, cores / 2));
+  const std::string out = dir->file("split.json");
+  EXPECT_EQ(run_script("--shards 3 --jobs 2 --out '" + out + "' --csv '" + dir->file("split.csv") + "'", ""),
+            (std::vector<std::string>{
+                "OMP=" + t + " evaluate --pred-dir P --threads " + t + " --shard 1/3 --out " + out + ".shards/shard_1.json",
+                "OMP=" + t + " evaluate --pred-dir P --threads " + t + " --shard 2/3 --out " + out + ".shards/shard_2.json",
+                "OMP=" + t + " evaluate --pred-dir P --threads " + t + " --shard 3/3 --out " + out + ".shards/shard_3.json",
+                "OMP=unset merge " + out + ".shards/shard_1.json " + out + ".shards/shard_2.json " + out + ".shards/shard_3.json --out " +
+                    out + " --csv " + dir->file("split.csv")}));
+  const std::string own = dir->file("own.json");
+  EXPECT_EQ(run_script("--shards 1 --jobs 1 --out '" + own + "'", " --threads 3"),
+            (std::vector<std::string>{"OMP=unset evaluate --pred-dir P --threads 3 --shard 1/1 --out " + own + ".shards/shard_1.json",
+                                      "OMP=unset merge " + own + ".shards/shard_1.json --out " + own}));
 }
 
 TEST_F(ShardMerge, SlurmArrayScriptWritesTheShards) {
   const std::string out = dir->file("slurm.json");
   for (int task = 1; task <= 2; ++task) {
-    const std::string command = "SLURM_ARRAY_TASK_ID=" + std::to_string(task) + " SLURM_ARRAY_TASK_COUNT=2 PCDIST='" +
+    const std::string command = "SLURM_ARRAY_TASK_ID=" + std::to_string(task) + " SLURM_ARRAY_TASK_COUNT=2 SLURM_CPUS_PER_TASK=2 PCDIST='" +
                                 PCDIST_CLI_PATH + "' bash '" + PCDIST_SOURCE_DIR + "/scripts/slurm/evaluate.sbatch' '" + out +
                                 "' " + data + " >'" + dir->file("slurm.log") + "' 2>&1";
     ASSERT_EQ(std::system(command.c_str()), 0) << slurp(dir->file("slurm.log"));
   }
+  // each task ran on the CPUs it asked for
+  EXPECT_EQ(json::parse(slurp(out + ".shards/shard_1.json"))["provenance"]["threads"], 2);
   run_ok("merge '" + out + ".shards/shard_1.json' '" + out + ".shards/shard_2.json' --out '" + out + "'");
   run_ok("evaluate " + data + " --format json --out '" + dir->file("slurm_unsharded.json") + "'");
   EXPECT_EQ(without_provenance(json::parse(slurp(out))), without_provenance(json::parse(slurp(dir->file("slurm_unsharded.json")))));
@@ -177,6 +289,11 @@ TEST_F(ShardMerge, BadShardsExitTwoWithOneLine) {
   expect_bad("evaluate " + data + " --shard a/b", "is not I/N");
   expect_bad("evaluate " + data + " --shard 1/2 --format table", "--shard writes the shard JSON");
   expect_bad("evaluate a.ply b.ply --shard 1/2", "--shard needs a data set");
+  expect_bad("evaluate " + data + " --threads -1", "--threads must be >= 0 (0: all cores), got -1");
+  expect_bad("evaluate " + data + " --shard 1/2 --csv '" + dir->file("x.csv") + "'", "--csv with --shard");
+  const CliRun word = run_cli("evaluate " + data + " --threads two");
+  EXPECT_EQ(word.exit_code, 2) << word.err;
+  EXPECT_NE(word.err.find("--threads"), std::string::npos) << word.err;
   const std::string s1 = dir->file("bad1.json"), s2 = dir->file("bad2.json"), other = dir->file("other.json");
   run_ok("evaluate " + data + " --shard 1/2 --out '" + s1 + "'");
   run_ok("evaluate " + data + " --shard 2/2 --out '" + s2 + "'");
@@ -191,6 +308,7 @@ TEST_F(ShardMerge, BadShardsExitTwoWithOneLine) {
   run_ok("evaluate " + data + " --format json --out '" + dir->file("plain.json") + "'");
   expect_bad("merge '" + dir->file("plain.json") + "'", "not a shard of pcdist evaluate or sensitivity --shard");
   expect_bad("merge '" + s1 + "' '" + s2 + "' --format xml", "--format must be json, table or csv");
+  expect_bad("merge '" + s1 + "' '" + s2 + "' --csv '" + dir->file("no/such/folder.csv") + "'", "no/such/folder.csv: cannot open for writing");
   expect_bad("merge '" + s1 + "' '" + s2 + "' --format csv", "--format csv does not apply to pcdist evaluate shards");
   // well-formed JSON that is not a whole shard (hand-edited): exit 2 naming the file and the key
   const auto edited = [&](const std::string& name, const std::function<void(json&)>& edit) {
@@ -244,6 +362,7 @@ TEST_F(ShardMerge, SensitivityShardsMergeIntoTheUnshardedSweep) {
   expect_bad("merge '" + dir->file("sweep1.json") + "' '" + dir->file("sweep_other.json") + "'", "not shards of one sweep");
   expect_bad("merge '" + dir->file("sweep1.json") + "'", "missing shard(s) 2 of 2");
   expect_bad("merge" + shards + " --format table", "--format table does not apply to pcdist sensitivity shards");
+  expect_bad("merge" + shards + " --csv '" + dir->file("x.csv") + "'", "--csv applies to pcdist evaluate shards");
   // both shards without the sweep's seed (of the provenance): exit 2, naming the key
   for (int i = 1; i <= 2; ++i) {
     json j = json::parse(slurp(dir->file("sweep" + std::to_string(i) + ".json")));
