@@ -7,12 +7,16 @@
 scripts/evaluate_ablation.sh: baselines (`duplicate`, `interp`) and trained runs named `<setting>-s<seed>`
 (`cd-s0`, `swd-L1000-s0`, `paper-emd-s0`, ...). --logs holds each run's training log `<run>.pt.jsonl`.
 
-Statistics (every interval 95 %, percentile bootstrap, 4000 resamples, seed 0):
-  - a setting's value = mean over its seeds and the held-out units (whole scans, or patches);
-  - its interval: a two-way bootstrap, seeds and units resampled independently (a baseline has one "seed");
+Statistics (scripts/scene_intervals.py: every interval 95 %, percentile bootstrap over scenes, 10000
+resamples, seed 0):
+  - a setting's value = mean over its seeds and the held-out scans of each scan's mean over its units (the
+    whole scan, or its patches);
+  - its interval: a two-way bootstrap, seeds and scans resampled independently, a scan's patches together
+    (a baseline has one "seed");
   - "vs interp": the paired difference setting - interp on the same unit, averaged the same way, with the
-    same two-way bootstrap. Pairing removes the between-scan spread that dominates the unpaired intervals.
+    same bootstrap. Pairing removes the between-scan spread that dominates the unpaired intervals.
   - loss vs loss: the paired difference on the same unit and seed number.
+  - the JSON keeps each cell's per-scan rows ("per_scan").
 The tables name the revision of the working tree they were made from.
 """
 import argparse
@@ -23,6 +27,7 @@ import re
 
 import numpy as np
 
+from scene_intervals import interval, paired_interval, per_scan_rows
 from table_support import get, provenance, revision
 
 METRICS = [  # key, label, path in a scan's (or patch's) evaluation, format, higher is better
@@ -35,7 +40,6 @@ METRICS = [  # key, label, path in a scan's (or patch's) evaluation, format, hig
     ("swd", "SWD (m)", ("swd",), "{:.3f}", False),
     ("range_mae", "range MAE (m)", ("range_mae",), "{:.3f}", False),
 ]
-RESAMPLES = 4000
 RUN_NAME = re.compile(r"^(?P<setting>.+)-s(?P<seed>\d+)$")
 BASELINES = ("duplicate", "interp", "midpoint")
 RUN_FILES = {}  # (setting, seed) -> the file stem it was read from (its log: <stem>.pt.jsonl)
@@ -71,59 +75,68 @@ def load(evals, patches):
     return settings
 
 
+def scan_groups(unit_names):
+    """The units grouped by scan, in order of appearance: [(scan, [unit names])] (a patch "scan#i" in its scan)."""
+    groups = {}
+    for u in unit_names:
+        scan, hash_, index = u.rpartition("#")
+        groups.setdefault(scan if hash_ and index.isdigit() else u, []).append(u)
+    return list(groups.items())
+
+
 def matrix(runs, key, unit_names):
-    """seeds x units array of one metric (NaN where missing)."""
-    return np.array([[runs[s][u][key] if runs[s].get(u, {}).get(key) is not None else np.nan for u in unit_names]
-                     for s in sorted(runs)], dtype=float)
-
-
-def bootstrap(values, rng):
-    """Mean of a seeds x units array and its two-way percentile bootstrap interval (seeds, units resampled)."""
-    seeds, n = values.shape
-    means = np.empty(RESAMPLES)
-    for b in range(RESAMPLES):
-        rows = rng.integers(0, seeds, seeds) if seeds > 1 else np.zeros(1, dtype=int)
-        cols = rng.integers(0, n, n)
-        means[b] = np.nanmean(values[np.ix_(rows, cols)])
-    return float(np.nanmean(values)), [float(np.percentile(means, 2.5)), float(np.percentile(means, 97.5))]
+    """seeds x scans x units-per-scan array of one metric (NaN where missing): a scan's patches share its row."""
+    groups = scan_groups(unit_names)
+    out = np.full((len(runs), len(groups), max(len(us) for _, us in groups)), np.nan)
+    for i, seed in enumerate(sorted(runs)):
+        for j, (_, us) in enumerate(groups):
+            for k, u in enumerate(us):
+                value = runs[seed].get(u, {}).get(key)
+                if value is not None:
+                    out[i, j, k] = value
+    return out
 
 
 def summarise(settings, reference="interp"):
-    """Per setting: seeds, and per metric its mean, interval and paired difference to the reference."""
-    rng = np.random.default_rng(0)
+    """Per setting: seeds, and per metric its mean, interval, per-scan rows and paired difference to the reference."""
     ref = settings.get(reference)
     unit_names = sorted(next(iter(ref.values())).keys()) if ref else None
     out = {}
     for setting, runs in settings.items():
         names = unit_names or sorted(next(iter(runs.values())).keys())
-        row = {"seeds": sorted(s for s in runs if s >= 0), "units": len(names), "metrics": {}}
+        scans = [scan for scan, _ in scan_groups(names)]
+        row = {"seeds": sorted(s for s in runs if s >= 0), "units": len(names), "scans": len(scans), "metrics": {}}
         for key, *_ in METRICS:
             values = matrix(runs, key, names)
             if np.all(np.isnan(values)):
                 continue
-            mean, ci = bootstrap(values, rng)
-            cell = {"mean": mean, "ci95": ci}
+            c = interval(values)
+            cell = {"mean": c["mean"], "ci95": c["ci95"], "per_scan": per_scan_rows(values, scans)}
             if ref and setting != reference:
-                diff = values - matrix(ref, key, names)  # broadcasts the reference's single row over the seeds
-                d_mean, d_ci = bootstrap(diff, rng)
-                cell["vs_" + reference] = {"mean": d_mean, "ci95": d_ci}
+                ref_values = matrix(ref, key, names)  # one row: broadcast over the setting's seeds
+                d = paired_interval(values, ref_values)
+                cell["vs_" + reference] = {"mean": d["mean"], "ci95": d["ci95"],
+                                           "per_scan": per_scan_rows(values - ref_values, scans)}
             row["metrics"][key] = cell
         out[setting] = row
     return out
 
 
 def paired(settings, a, b, key):
-    """a - b on the same units and seed numbers (seeds both have): mean and two-way bootstrap interval."""
-    rng = np.random.default_rng(1)
+    """a - b on the same units and seed numbers (seeds both have): mean, two-way scene interval, per-scan rows."""
     seeds = sorted(set(settings[a]) & set(settings[b]))
     names = sorted(next(iter(settings[a].values())).keys())
-    diff = matrix({s: settings[a][s] for s in seeds}, key, names) - matrix({s: settings[b][s] for s in seeds}, key, names)
-    mean, ci = bootstrap(diff, rng)
-    return {"mean": mean, "ci95": ci, "seeds": seeds}
+    va = matrix({s: settings[a][s] for s in seeds}, key, names)
+    vb = matrix({s: settings[b][s] for s in seeds}, key, names)
+    d = paired_interval(va, vb)
+    return {"mean": d["mean"], "ci95": d["ci95"], "seeds": seeds,
+            "per_scan": per_scan_rows(va - vb, [scan for scan, _ in scan_groups(names)])}
 
 
 def training_stats(logs, run):
-    """From <run>.pt.jsonl: epochs, steps, median steps/s, last train loss, training seconds, the start line."""
+    """From <run>.pt.jsonl: epochs, steps, median steps/s, last train loss, training seconds, and from the start
+    line the revision, loss options, data and splits ({"file_hash", "train", "validation"}; None in logs from
+    before named splits)."""
     path = os.path.join(logs, run + ".pt.jsonl")
     if not os.path.exists(path):
         return None
@@ -141,7 +154,8 @@ def training_stats(logs, run):
             "steps_per_second": float(np.median([e["steps_per_second"] for e in epochs])),
             "last_train_loss": epochs[-1]["loss"], "seconds": epochs[-1]["seconds"],  # cumulative in the logs
             "revision": start.get("revision") if start else None,
-            "loss_options": start.get("loss_options") if start else None}
+            "loss_options": start.get("loss_options") if start else None,
+            "data": start.get("data") if start else None, "splits": start.get("splits") if start else None}
 
 
 def fmt_interval(cell, fmt, signed=False):
@@ -211,8 +225,9 @@ def main():
     lines = ["# The loss ablation at scale: the reference upsampler on held-out KITTI scans", "",
              f"Made by `{args.command}` at revision `{rev}` from `{args.evals}` and the logs in `{args.logs}`.", "",
              f"Held out: KITTI {', '.join(scans)} (decimated to their even rings, upsampled 2x, scored against the full scan "
-             "with `pcdist evaluate`). Metres, nothing normalised. Each cell: mean over seeds and held-out units, "
-             "and its 95 % two-way bootstrap interval (seeds and units resampled independently); Δ: the paired difference "
+             "with `pcdist evaluate`). Metres, nothing normalised. Each cell: mean over seeds and held-out scans (a scan's "
+             "patches averaged first), and its 95 % two-way bootstrap interval (seeds and scans resampled independently, "
+             "a scan's patches together: scripts/scene_intervals.py); Δ: the paired difference "
              "to `interp` on the same units, with its interval. Higher is better for F and recall, lower for the distances.", "",
              "## Whole scans", ""]
     main_settings = [s for s in order(whole) if not s.startswith(("swd-", "emd-", "paper-"))]

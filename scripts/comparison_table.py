@@ -10,8 +10,9 @@ seed-0 model) or `<setting>-s<seed>`: cd and swd (the reference network trained 
 and with SWD), ring (the ring refiner), punet, 3pu, pugan. Forward time and parameters come from
 `pcdist upsample bench` (one 1024-point patch, one thread, median of 5), or with --timing-from from the `timing`
 of an earlier table's JSON (to rebuild a committed table from its committed evaluations without timing anything
-again). Statistics as scripts/ablation_table.py: mean over seeds and held-out units, 95 % two-way bootstrap
-intervals, paired differences to interp.
+again). Statistics as scripts/ablation_table.py: mean over seeds and held-out scans, 95 % two-way bootstrap
+intervals over seeds and scans (scripts/scene_intervals.py: a scan's patches resampled together), paired
+differences to interp; the JSON keeps each cell's per-scan rows.
 """
 import argparse
 import json
@@ -96,6 +97,14 @@ def main():
         elif counts:
             steps[s] = str(counts[0]) if len(counts) == 1 else f"{counts[0]}-{counts[-1]}"
     rev = revision()
+    logged = [t for t in train.values() if t]
+    splits = sorted({json.dumps(t["splits"], sort_keys=True) for t in logged if t.get("splits")})
+    if splits:  # the training logs name their data and the splits file (by content hash) and split
+        data = ", ".join(sorted({f"`{t['data']}`" for t in logged if t.get("data")}))
+        named = ", ".join(f"the {json.loads(x)['train']} split of splits file {json.loads(x)['file_hash']}" for x in splits)
+        data_text = f"{data}, {named}"
+    else:  # logs from before named splits: the last two scans of each source were held out
+        data_text = "KITTI 000000-000005 + simulated streets 1-6"
     scans = sorted(next(iter(whole["interp"].values())).keys())
     n_patches = sp["interp"]["units"]
     lines = ["# The comparison table: PU-Net, 3PU, PU-GAN and ours on held-out KITTI scans", "",
@@ -103,11 +112,11 @@ def main():
              f"Held out: KITTI {', '.join(scans)}, decimated to their even rings and upsampled 2x by each method "
              "(`pcdist upsample run`, whole-scan tiling of 1024-point patches), scored against the full scan with "
              "`pcdist evaluate`. Every network was trained by the same protocol: config `reference`, the same data "
-             "(KITTI 000000-000005 + simulated streets 1-6), 864 optimisation steps of 4 patches (1024 -> 2048 points), "
+             f"({data_text}), 864 optimisation steps of 4 patches (1024 -> 2048 points), "
              "Adam 1e-3 with cosine decay over the 864 steps, each with its own published objective; a run stopped "
              "earlier by the time budget shows its steps (column `steps`) and is not comparable in budget (scripts/train_comparison.sh; ours: "
-             "scripts/train_ablation.sh). Metres. Each cell: mean over seeds and held-out units with its 95 % two-way "
-             "bootstrap interval; Δ: the paired difference to interp. Parameters: those used at inference (PU-GAN's "
+             "scripts/train_ablation.sh). Metres. Each cell: mean over seeds and held-out scans with its 95 % two-way "
+             "bootstrap interval (seeds and scans resampled, a scan's patches together); Δ: the paired difference to interp. Parameters: those used at inference (PU-GAN's "
              "discriminator excluded); forward s: one 1024-point patch, one CPU thread, median of 5 "
              f"(`pcdist upsample bench --config reference --model NAME --points 1024 --threads 1`){timed}.", ""]
     if missing:

@@ -134,10 +134,13 @@ endif()
 add_test(NAME scripts.update_readme COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_update_readme.py)
 # scripts/table_support.revision(): a table names the code's revision, "-dirty" only for uncommitted code
 add_test(NAME scripts.table_revision COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_table_revision.py)
+# scripts/scene_intervals.py: the tables' bootstrap over scenes against exact enumeration of its resamples
+add_test(NAME scripts.scene_intervals COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_scene_intervals.py)
 # a -DPCDIST_MARCH the compiler rejects is a configure error naming it
 add_test(NAME cmake.bad_march_is_a_configure_error
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cmake/test_bad_march.sh ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/bad-march)
-set_tests_properties(scripts.update_readme scripts.table_revision cmake.bad_march_is_a_configure_error PROPERTIES LABELS unit)
+set_tests_properties(scripts.update_readme scripts.table_revision scripts.scene_intervals cmake.bad_march_is_a_configure_error
+  PROPERTIES LABELS unit)
 # the core `pcdist` links no LibTorch (so no command but `upsample` loads it)
 set(upsample_executable "")
 if(PCDIST_WITH_TORCH)
