@@ -1,12 +1,13 @@
 // `pcdist upsample train|run|eval|bench`: the reference lidar upsampler (LibTorch) trained with one of the
 // metrics as its loss (the paper's network, docs/upsampling.md; upsampler/).
 //   train --loss METRIC (any of metric_specs()) --config reference|quick|paper|smoke
-//         [--data sim|sim:N|kitti:DIR|kitti:DIR+sim:N] --out MODEL.pt [--resume [--force]] [--epochs E] [--seed S]
+//         [--data sim|sim:N|kitti:DIR|kitti:DIR+sim[:N]] [--splits FILE] [--train-split NAME] [--val-split NAME]
+//         --out MODEL.pt [--resume [--force]] [--epochs E] [--seed S]
 //         [--log LOG.jsonl] [--loss-option NAME=VALUE ...] [--learning-rate LR] [--lr-schedule constant|cosine] [--fixed-directions]
 //         [--model points|ring|punet|3pu|pugan|fcae]
 //   run   --model MODEL.pt IN OUT          a whole low-resolution scan in, the 2x scan out
 //   export --model MODEL.pt --out OUT.pt    the model without its optimiser state
-//   eval  --model MODEL.pt [--data ...] [--split val|train|all] [--format json|text] [--out FILE]
+//   eval  --model MODEL.pt [--data ...] [--splits ...] [--split val|train|all] [--format json|text] [--out FILE]
 //   bench --config quick|paper [--model NAME] [--points 2048]   forward time per patch and model size
 
 #include <unistd.h>
@@ -17,12 +18,14 @@
 #include <fstream>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "pcdist/evaluate/splits.hpp"
 #include "pcdist/lidar/point_file.hpp"
 #include "pcdist/metrics/metric_spec.hpp"
 #include "pcdist/lidar/rings.hpp"
@@ -42,6 +45,7 @@ namespace {
 struct UpsampleArgs {
   std::string loss = "swd", config = "quick", data = "sim", out, log, model, in, out_file, format = "text", split = "val";
   std::string expect_config, dump_dir;
+  std::string splits, train_split = "train", val_split = "validation";  ///< train/eval: the named splits of --data
   bool resume = false, force = false, baseline = false, fixed_directions = false;
   std::vector<std::string> loss_options;
   std::string lr_schedule, base;
@@ -60,13 +64,33 @@ std::vector<std::string> option_names(const metrics::MetricSpec& spec) {
   return names;
 }
 
-/// --data TEXT: parse_data_spec's message begins with the option's name, "data '...': expected ...".
-upsampler::DataSpec data_spec(const std::string& text) {
+/// --data TEXT with --splits, --train-split and --val-split: parse_data_spec's message begins with the
+/// option's name, "data '...': expected ...".
+upsampler::DataSpec data_spec(const UpsampleArgs& a) {
+  upsampler::DataSpec spec;
   try {
-    return upsampler::parse_data_spec(text);
+    spec = upsampler::parse_data_spec(a.data);
   } catch (const std::invalid_argument& e) {
     throw UsageError(fmt::format("--{}", e.what()));
   }
+  const auto& names = evaluate::split_names();
+  for (const auto& [flag, name] : {std::pair{"--train-split", a.train_split}, std::pair{"--val-split", a.val_split}})
+    if (std::find(names.begin(), names.end(), name) == names.end())
+      throw UsageError(fmt::format("{} must be one of {}, got '{}'", flag, fmt::join(names, ", "), name));
+  if (a.train_split == a.val_split)
+    throw UsageError(fmt::format("--train-split and --val-split must differ, both are '{}'", a.train_split));
+  spec.splits = a.splits;
+  spec.train_split = a.train_split;
+  spec.val_split = a.val_split;
+  return spec;
+}
+
+/// --splits, --train-split and --val-split on `cmd` (train and eval).
+void add_split_flags(CLI::App* cmd, UpsampleArgs& a) {
+  cmd->add_option("--splits", a.splits, "Splits file naming the scans of each split (default: data/splits.json of this source tree)");
+  cmd->add_option("--train-split", a.train_split, "The split trained on: train, validation or test")->capture_default_str();
+  cmd->add_option("--val-split", a.val_split, "The held-out split (validation during training, --split val of eval)")
+      ->capture_default_str();
 }
 
 /// The flags every `train` shares: --epochs >= 0, --threads >= 0, --learning-rate in (0, 1) when given.
@@ -84,7 +108,7 @@ void train_ring(const UpsampleArgs& a, const CLI::App& cmd) {
       throw UsageError(fmt::format("{} does not apply to --model ring (its loss is the Huber distance to the dropped "
                                    "rings; it trains in about a minute, so it does not resume)", flag));
   upsampler::RingRefinerOptions o;
-  o.data = data_spec(a.data);
+  o.data = data_spec(a);
   o.out = a.out;
   o.log = a.log;
   o.seed = a.seed;
@@ -163,7 +187,7 @@ void train(const UpsampleArgs& a, const CLI::App& cmd) {
     o.config.base = a.base;
   }
   if (a.force && !a.resume) throw UsageError("--force only applies with --resume");
-  o.data = data_spec(a.data);
+  o.data = data_spec(a);
   o.out = a.out;
   o.log = a.log;
   o.resume = a.resume;
@@ -215,7 +239,7 @@ void eval(const UpsampleArgs& a) {
   upsampler::EvalOptions o;
   o.model = a.model;
   o.expect_config = a.expect_config;
-  o.data = data_spec(a.data);
+  o.data = data_spec(a);
   if (a.split != "val" && a.split != "train" && a.split != "all")
     throw UsageError(fmt::format("--split must be val, train or all, got '{}'", a.split));
   o.split = a.split;
@@ -290,11 +314,13 @@ void add_upsample_command(CLI::App& app) {
   CLI::App* t = up->add_subcommand("train", "Train the upsampler with one loss (checkpoint + JSON-lines log)");
   t->add_option("--loss", a->loss, fmt::format("Any metric: {}", fmt::join(metrics::metric_names(), ", ")))->capture_default_str();
   t->add_option("--config", a->config, "reference, quick, paper or smoke")->capture_default_str();
-  t->add_option("--data", a->data, "sim, sim:N, kitti:DIR or kitti:DIR+sim:N (last 2 scans of each held out)")->capture_default_str();
+  t->add_option("--data", a->data, "sim, sim:N, kitti:DIR, kitti:DIR+sim or kitti:DIR+sim:N (the scans of the named "
+                 "splits; sim:N: the first N streets of each)")->capture_default_str();
+  add_split_flags(t, *a);
   t->add_option("--out", a->out, "Checkpoint MODEL.pt (written atomically after every epoch)");
   t->add_option("--log", a->log, "JSON-lines log (default MODEL.pt.jsonl)");
   t->add_flag("--resume", a->resume, "Continue from --out (refused when its provenance differs)");
-  t->add_flag("--force", a->force, "With --resume: continue even when configuration, loss, seed, data or revision differ");
+  t->add_flag("--force", a->force, "With --resume: continue even when configuration, loss, seed, data, splits or revision differ");
   t->add_option("--epochs", a->epochs, "Override the configuration's epochs");
   t->add_option("--seed", a->seed, "Seed of weights, patches, augmentation, shuffling, projections")->capture_default_str();
   t->add_option("--loss-option", a->loss_options, "NAME=VALUE over the loss's defaults (pcdist metrics lists them), repeatable");
@@ -326,7 +352,8 @@ void add_upsample_command(CLI::App& app) {
   e->add_flag("--baseline", a->baseline, "Score the input duplicated (no model) instead");
   e->add_option("--config", a->config, "Patch size of --baseline from this configuration")->capture_default_str();
   e->add_option("--expect-config", a->expect_config, "Fail unless the model has this configuration");
-  e->add_option("--data", a->data, "sim, sim:N or kitti:DIR")->capture_default_str();
+  e->add_option("--data", a->data, "sim, sim:N, kitti:DIR or kitti:DIR+sim[:N]")->capture_default_str();
+  add_split_flags(e, *a);
   e->add_option("--split", a->split, "val (held-out scans), train or all")->capture_default_str();
   e->add_option("--patches", a->patches, "Patches per scan (0: the model's configuration)")->capture_default_str();
   e->add_option("--format", a->format, "text or json")->capture_default_str();

@@ -1,14 +1,16 @@
 #!/usr/bin/env bash
 # Scores trained upsamplers and the baselines on held-out KITTI scans with `pcdist evaluate` (whole scans and
 # the patch protocol) and writes the ablation tables (scripts/ablation_table.py):
-#   decimate 000006/000007 (keep even rings) -> duplicate, interp (pcdist upsample baseline) and every
-#   MODELS_DIR/<run>.pt (pcdist upsample run, whole-scan tiling) -> pcdist evaluate --pred-dir/--gt-dir/--low-dir
+#   decimate the KITTI test split's scans (SPLITS: 000006/000007; keep even rings) -> duplicate, interp
+#   (pcdist upsample baseline) and every MODELS_DIR/<run>.pt (pcdist upsample run, whole-scan tiling)
+#   -> pcdist evaluate --pred-dir/--gt-dir/--low-dir
 #   scripts/evaluate_ablation.sh KITTI_DIR MODELS_DIR OUT_MD
 # MODELS_DIR: build/ablation-reference (the full ablation, scripts/train_ablation.sh) or results/models (the
 # committed seed-0 models cd.pt, emd.pt, swd.pt, ring.pt); each MODEL.pt's training log is MODEL.pt.jsonl.
 # Writes OUT_MD, OUT_MD with .json, and under OUT_MD without .md: eval/<method>[_patches].json (the evaluations)
 # and logs/<run>.pt.jsonl (the training logs of the models scored, copied: the tables read them from there).
-# Environment: PCDIST_BUILD_DIR, JOBS (default 2), PATCHES (default 8 per scan), PATCH_POINTS (default 8192),
+# Environment: PCDIST_BUILD_DIR, SPLITS (the splits file whose KITTI test split is scored; default
+#   data/splits.json), JOBS (default 2), PATCHES (default 8 per scan), PATCH_POINTS (default 8192),
 #   REUSE=1: keep the evaluations already in eval/ that are newer than their model (and the baselines'), score the rest;
 #   TABLE=0: score only (write eval/ and logs/, not the ablation tables: scripts/comparison.sh makes its own).
 set -euo pipefail
@@ -24,7 +26,9 @@ logs=${out_md%.md}/logs
 jobs=${JOBS:-2}
 patches=${PATCHES:-8}
 patch_points=${PATCH_POINTS:-8192}
-held_out=(000006 000007)
+splits=${SPLITS:-data/splits.json}
+mapfile -t held_out < <(/usr/bin/python3 -c 'import json, sys; print("\n".join(json.load(open(sys.argv[1]))["kitti"]["test"]))' "$splits")
+((${#held_out[@]} > 0)) || { echo "evaluate_ablation: $splits lists no KITTI test scans" >&2; exit 2; }
 work=build/evaluate-ablation
 export OMP_WAIT_POLICY=passive
 [[ ${REUSE:-0} == 1 ]] || rm -rf "$evals"

@@ -3,21 +3,25 @@
 # patches, residual on the interp baseline, KITTI + simulated scans, augmentation, cosine LR) with every loss
 # and seed, plus the SWD study, the paper's network (base duplicate) and the ring refiner (--model ring), JOBS runs
 # at a time on one thread each.
-#   scripts/train_ablation.sh [KITTI_DIR]      (default ../shared/data/kitti; needs its 000000-000007)
+#   scripts/train_ablation.sh [KITTI_DIR]      (default ../shared/data/kitti; needs the scans SPLITS lists)
 # Environment: JOBS (default 2), SEEDS (default "0 1 2"), WORK (default build/ablation-reference),
-#   PCDIST (the binary; default build/cli/pcdist), ONLY (a regex: run only the matching run names).
+#   PCDIST (the binary; default build/cli/pcdist), ONLY (a regex: run only the matching run names),
+#   SPLITS (the splits file; default data/splits.json).
 # Every run resumes where it stopped (pcdist upsample train --resume: refused if the provenance differs);
 # a finished run is not trained again. Per run: WORK/<run>.pt, WORK/<run>.pt.jsonl (log), WORK/<run>.out.
-# Held out: KITTI 000006-000007 and simulated streets 7-8 (the data spec's last two of each source).
+# Scans by name from SPLITS: trained on its train split (KITTI 000000-000004 and the first 7 simulated streets,
+# 1-7: 12 scans), validated on its validation split (KITTI 000005, streets 25-31); the test split (KITTI
+# 000006-000007) is left for scripts/evaluate_ablation.sh.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 kitti=${1:-../shared/data/kitti}
-[[ -f $kitti/000007.bin ]] || { echo "train_ablation: $kitti has no KITTI scans 000000-000007" >&2; exit 2; }
+[[ -d $kitti ]] || { echo "train_ablation: $kitti is not a folder of KITTI scans" >&2; exit 2; }
 pcdist=${PCDIST:-build/cli/pcdist}
 work=${WORK:-build/ablation-reference}
 jobs=${JOBS:-2}
 seeds=${SEEDS:-0 1 2}
-data="kitti:$kitti+sim:8"
+data="kitti:$kitti+sim:7"
+splits=${SPLITS:-data/splits.json}
 mkdir -p "$work"
 export OMP_WAIT_POLICY=passive
 runs=()  # "name|train arguments"
@@ -43,8 +47,8 @@ printf '%s\n' "${runs[@]}" | { if [[ -n ${ONLY:-} ]]; then grep -E "^(${ONLY})\|
       *"--model ring"*)  # trains in minutes and does not resume: skipped once finished
         if grep -q "^train: ring refiner" "$4/$name.out" 2>/dev/null; then echo "== $name: done" >&2; exit 0; fi
         [[ $args == *--data* ]] || args="$args --data $3"
-        common="" ;;
-      *) common="--config reference --data $3 --resume" ;;
+        common="$5" ;;
+      *) common="--config reference --data $3 $5 --resume" ;;
     esac
     echo "== $name: $args" >&2
     # shellcheck disable=SC2086
@@ -52,5 +56,5 @@ printf '%s\n' "${runs[@]}" | { if [[ -n ${ONLY:-} ]]; then grep -E "^(${ONLY})\|
       tail -1 "$4/$name.out" >&2
     else
       echo "== $name FAILED (see $4/$name.out)" >&2
-    fi' _ {} "$pcdist" "$data" "$work"
+    fi' _ {} "$pcdist" "$data" "$work" "--splits $splits --train-split train --val-split validation"
 echo "== train_ablation: runs in $work"

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <iterator>
 #include <set>
 #include <stdexcept>
 
@@ -17,6 +18,13 @@ void check_split_name(std::string_view split, const std::string& where) {
     throw std::invalid_argument(fmt::format("{}: unknown split '{}' (train, validation, test)", where, split));
 }
 
+/// "fnv1a64:<hex>" of `bytes` (64-bit FNV-1a).
+std::string fnv1a64(std::string_view bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (const char c : bytes) h = (h ^ static_cast<std::uint64_t>(static_cast<unsigned char>(c))) * 0x100000001b3ULL;
+  return fmt::format("fnv1a64:{:016x}", h);
+}
+
 }  // namespace
 
 const std::vector<std::string>& split_names() {
@@ -26,15 +34,17 @@ const std::vector<std::string>& split_names() {
 
 DataSplits read_splits(const std::filesystem::path& path) {
   const std::string where = path.string();
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(fmt::format("{}: cannot open", where));
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   nlohmann::json j;
   try {
-    in >> j;
+    j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error(fmt::format("{}: not JSON: {}", where, e.what()));
   }
   DataSplits out;
+  out.content_hash = fnv1a64(text);
   try {
     std::map<std::string, std::string> split_of;  // every scan and "sensor seed", to find one in two splits
     auto claim = [&](const std::string& item, const std::string& split) {

@@ -77,7 +77,7 @@ class FileRoundTrip : public ::testing::Test {
   // run` takes ~10 s a scan: the files are made once and shared by the tests).
   static void SetUpTestSuite() {
     dir = new ScratchDir("pcdist_file_roundtrip");
-    run_ok("upsample train --config smoke --data sim:3 --epochs 1 --seed 1 --out " + quoted(file("m.pt")), false);
+    run_ok("upsample train --config smoke --data sim:1 --epochs 1 --seed 1 --out " + quoted(file("m.pt")), false);
     run_ok("simulate --seed 5 --crop-kitti --out " + quoted(file("sim.bin")), false);
     make_files(file("sim.bin"), "sim", kFormats);
   }

@@ -22,7 +22,7 @@ class UpsampleCommand : public ::testing::Test {
   static std::string file(const std::string& name) { return dir->file(name); }
   static void SetUpTestSuite() {
     dir = new ScratchDir("pcdist_upsample_cli");
-    const auto t = run_cli("upsample train --loss swd --config smoke --data sim:3 --epochs 2 --seed 1 --out '" +
+    const auto t = run_cli("upsample train --loss swd --config smoke --data sim:1 --epochs 2 --seed 1 --out '" +
                            file("m.pt") + "'");
     ASSERT_EQ(t.exit_code, 0) << t.err;
     const auto s = run_cli("simulate --seed 5 --crop-kitti --out '" + file("scan.bin") + "'");
@@ -64,7 +64,7 @@ TEST_F(UpsampleCommand, RunDoublesAWholeScan) {
 }
 
 TEST_F(UpsampleCommand, EvalJson) {
-  const auto r = run_cli("upsample eval --model '" + file("m.pt") + "' --data sim:3 --format json");
+  const auto r = run_cli("upsample eval --model '" + file("m.pt") + "' --data sim:1 --format json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["loss"], "swd");
@@ -82,7 +82,7 @@ TEST_F(UpsampleCommand, Bench) {
 }
 
 TEST_F(UpsampleCommand, RingRefinerTrainsAndRuns) {
-  const auto t = run_cli("upsample train --model ring --data sim:3 --epochs 1 --out '" + file("ring.pt") + "'");
+  const auto t = run_cli("upsample train --model ring --data sim:1 --epochs 1 --out '" + file("ring.pt") + "'");
   ASSERT_EQ(t.exit_code, 0) << t.err;
   EXPECT_NE(t.out.find("train: ring refiner"), std::string::npos) << t.out;
   const auto r = run_cli("upsample run --model '" + file("ring.pt") + "' '" + file("low.ply") + "' '" + file("up_ring.ply") + "'");
@@ -97,13 +97,13 @@ TEST_F(UpsampleCommand, RingRefinerTrainsAndRuns) {
 }
 
 TEST_F(UpsampleCommand, BaselinesTrainWithTheirPublishedLossAndRun) {
-  const auto t = run_cli("upsample train --model 3pu --config smoke --data sim:3 --epochs 1 --out '" + file("3pu.pt") + "'");
+  const auto t = run_cli("upsample train --model 3pu --config smoke --data sim:1 --epochs 1 --out '" + file("3pu.pt") + "'");
   ASSERT_EQ(t.exit_code, 0) << t.err;
   EXPECT_NE(t.out.find("model 3pu loss cd"), std::string::npos) << t.out;
   const auto r = run_cli("upsample run --model '" + file("3pu.pt") + "' '" + file("low.ply") + "' '" + file("up_3pu.ply") + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   // PU-Net's rows are not tied to input points: the whole scan is merged by nearest input point
-  const auto pn = run_cli("upsample train --model punet --config smoke --data sim:3 --epochs 1 --out '" + file("punet.pt") + "'");
+  const auto pn = run_cli("upsample train --model punet --config smoke --data sim:1 --epochs 1 --out '" + file("punet.pt") + "'");
   ASSERT_EQ(pn.exit_code, 0) << pn.err;
   const auto rp = run_cli("upsample run --model '" + file("punet.pt") + "' '" + file("low.ply") + "' '" + file("up_punet.xyz") + "'");
   ASSERT_EQ(rp.exit_code, 0) << rp.err;
@@ -111,7 +111,7 @@ TEST_F(UpsampleCommand, BaselinesTrainWithTheirPublishedLossAndRun) {
   EXPECT_GT(up.points.rows(), low.points.rows());
   EXPECT_LE(up.points.rows(), 2 * low.points.rows());
   EXPECT_TRUE(up.points.allFinite());
-  const auto a = run_cli("upsample train --model fcae --loss swd --config smoke --data sim:3 --epochs 1 --out '" + file("ae.pt") + "'");
+  const auto a = run_cli("upsample train --model fcae --loss swd --config smoke --data sim:1 --epochs 1 --out '" + file("ae.pt") + "'");
   ASSERT_EQ(a.exit_code, 0) << a.err;
   expect_bad("run --model '" + file("ae.pt") + "' '" + file("low.ply") + "' '" + file("o.ply") + "'", "is an autoencoder");
   // export drops the optimiser state: a smaller file that upsamples exactly as the original
@@ -155,15 +155,29 @@ TEST_F(UpsampleCommand, BadInputs) {
   expect_bad("train --base mean --out '" + file("x.pt") + "'", "--base must be duplicate or interp");
   expect_bad("train --force --out '" + file("x.pt") + "'", "--force only applies with --resume");
   // a resume the checkpoint's provenance refuses (another seed) names the flag that forces it; m.pt is unchanged
-  expect_bad("train --loss swd --config smoke --data sim:3 --epochs 2 --seed 2 --resume --out '" + file("m.pt") + "'",
+  expect_bad("train --loss swd --config smoke --data sim:1 --epochs 2 --seed 2 --resume --out '" + file("m.pt") + "'",
              "(use --force to resume anyway)");
-  expect_bad("eval --model '" + file("m.pt") + "' --data sim:3 --split test", "--split must be val, train or all, got 'test'");
+  expect_bad("eval --model '" + file("m.pt") + "' --data sim:1 --split test", "--split must be val, train or all, got 'test'");
   expect_bad("train --threads -1 --out '" + file("x.pt") + "'", "--threads must be >= 0");
   expect_bad("train --loss cd --loss-option squared --out '" + file("x.pt") + "'", "expected NAME=VALUE");
   expect_bad("train --loss cd --loss-option projections=5 --out '" + file("x.pt") + "'", "an option of cd");
   expect_bad("train --loss swd --loss-option p=3 --out '" + file("x.pt") + "'", "--loss-option 'p=3'");
   // resuming with another loss is refused naming what differs, and --force is not a way around a different network
-  expect_bad("train --loss cd --config smoke --data sim:3 --epochs 3 --seed 1 --resume --out '" + file("m.pt") + "'", "loss");
+  expect_bad("train --loss cd --config smoke --data sim:1 --epochs 3 --seed 1 --resume --out '" + file("m.pt") + "'", "loss");
+}
+
+// Named splits: an unknown split name, a listed scan without its file, and a splits file that cannot be read
+// exit 2 naming what is wrong.
+TEST_F(UpsampleCommand, NamedSplitErrors) {
+  expect_bad("train --train-split dev --out '" + file("x.pt") + "'", "--train-split must be one of train, validation, test, got 'dev'");
+  expect_bad("eval --model '" + file("m.pt") + "' --val-split val", "--val-split must be one of train, validation, test, got 'val'");
+  expect_bad("train --val-split train --out '" + file("x.pt") + "'", "--train-split and --val-split must differ");
+  std::filesystem::create_directories(file("kitti"));
+  std::ofstream(file("splits.json")) << R"({"kitti": {"train": ["000009"], "validation": ["000010"]}})";
+  expect_bad("train --config smoke --data 'kitti:" + file("kitti") + "' --splits '" + file("splits.json") + "' --out '" +
+                 file("x.pt") + "'",
+             "split 'train' lists 000009, which is not there");
+  expect_bad("train --config smoke --splits '" + file("absent.json") + "' --out '" + file("x.pt") + "'", "absent.json: cannot open");
 }
 
 }  // namespace

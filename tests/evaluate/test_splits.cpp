@@ -62,6 +62,17 @@ TEST(Splits, AFileAddedToTheFolderMovesNoScanBetweenSplits) {
             std::string::npos);
 }
 
+// The content hash is 64-bit FNV-1a of the file's bytes (the value for "{}" from an independent
+// implementation checked against the published vectors of "", "a" and "foobar"); a changed byte changes it.
+TEST(Splits, ContentHashIsOfTheBytes) {
+  ScratchDir dir("pcdist_splits_hash");
+  const std::string path = dir.file("splits.json");
+  std::ofstream(path) << "{}";
+  EXPECT_EQ(read_splits(path).content_hash, "fnv1a64:08f44b07b5901a25");
+  std::ofstream(path) << "{ }";
+  EXPECT_NE(read_splits(path).content_hash, "fnv1a64:08f44b07b5901a25");
+}
+
 TEST(Splits, BadFilesSayWhatIsWrong) {
   ScratchDir dir("pcdist_splits");
   auto with = [&](const std::string& text) {

@@ -1,17 +1,26 @@
-// Dataset: fixed split by scan, aligned pairs normalised by their input alone (no target leak), KITTI folder
+// Dataset: named splits by scan (the splits file; new files move nothing), aligned pairs normalised by their input alone (no target leak), KITTI folder
 // (skipped when absent).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cstring>
+#include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <numbers>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
 
 #include "pcdist/lidar/decimation.hpp"
+#include "pcdist/lidar/point_file.hpp"
 #include "pcdist/lidar/ring_upsampling.hpp"
 #include "pcdist/upsampler/dataset.hpp"
 #include "pcdist/upsampler/input_normalizer.hpp"
 #include "support/kitti.hpp"
+#include "support/message_of.hpp"
+#include "support/run_cli.hpp"
 
 namespace pcdist::upsampler {
 namespace {
@@ -31,7 +40,7 @@ TEST(Dataset, MixedKittiAndSimulatedSpec) {
 // Every kept point's partner is the interp baseline's new point made from it (lidar::upsample_rings'
 // source map, searched here by brute force), or the point itself where the baseline makes none.
 TEST(Dataset, InterpPartnersAreTheBaselinesNewPoints) {
-  auto scan = load_scans(parse_data_spec("sim:3")).train[0];
+  auto scan = load_scans(parse_data_spec("sim:1")).train[0];
   ASSERT_EQ(scan.partner.rows(), scan.points.rows());
   const auto kept = lidar::decimate_indices(scan.ring, lidar::KeepRings::even);
   Cloud low(static_cast<Eigen::Index>(kept.size()), 3);
@@ -94,11 +103,12 @@ TEST(Dataset, AugmentationIsARigidHorizontalMotion) {
 }
 
 TEST(Dataset, SimulatedSplitAndPairs) {
-  const auto split = load_scans(parse_data_spec("sim:3"));
+  // sim:1: the first street of each split, by seed (data/splits.json: hdl64 train 1-24, validation 25-32)
+  const auto split = load_scans(parse_data_spec("sim:1"));
   ASSERT_EQ(split.train.size(), 1u);
-  ASSERT_EQ(split.val.size(), 2u);
+  ASSERT_EQ(split.val.size(), 1u);
   EXPECT_EQ(split.train[0].name, "sim-1");
-  EXPECT_EQ(split.val[1].name, "sim-3");
+  EXPECT_EQ(split.val[0].name, "sim-25");
   const auto pairs = make_pairs(split.train, 64, 4, 1);
   ASSERT_EQ(pairs.size(), 4u);
   for (const auto& p : pairs) {
@@ -130,7 +140,7 @@ TEST(Dataset, SimulatedSplitAndPairs) {
 // No leak: moving the target-only (dropped-ring) points of a scan leaves every network input and its
 // normaliser bit-identical, while the targets change. (With the old full-patch normalisation the inputs moved.)
 TEST(Dataset, TargetPointsDoNotReachTheInput) {
-  const auto scans = load_scans(parse_data_spec("sim:3")).val;
+  const auto scans = load_scans(parse_data_spec("sim:1")).val;
   auto moved = scans;
   for (auto& scan : moved)
     for (Eigen::Index i = 0; i < scan.points.rows(); ++i)
@@ -154,11 +164,75 @@ TEST(Dataset, KittiFolderSplit) {
   PCDIST_REQUIRE_KITTI("000000.bin", "000001.bin", "000002.bin", "000003.bin", "000004.bin", "000005.bin",
                        "000006.bin", "000007.bin");
   const auto use = pcdist::testing::kitti_dir();
-  const auto split = load_scans(parse_data_spec("kitti:" + use.string()));
-  ASSERT_EQ(split.train.size(), 6u);
-  ASSERT_EQ(split.val.size(), 2u);
-  EXPECT_EQ(split.val[0].name, "000006.bin");
-  EXPECT_EQ(make_pairs(split.val, 128, 2, 0).size(), 4u);
+  const auto split = load_scans(parse_data_spec("kitti:" + use.string()));  // data/splits.json
+  ASSERT_EQ(split.train.size(), 5u);
+  ASSERT_EQ(split.val.size(), 1u);
+  EXPECT_EQ(split.train[0].name, "000000.bin");
+  EXPECT_EQ(split.val[0].name, "000005.bin");
+  EXPECT_EQ(make_pairs(split.val, 128, 2, 0).size(), 2u);
+}
+
+/// A tiny scan in KITTI's firing order: `rings` rings of 48 points each, top ring first, azimuth growing
+/// from +x; ranges depend on `seed` so that the files differ.
+lidar::PointFile tiny_firing_order_scan(int rings, int seed) {
+  lidar::PointFile f;
+  f.points.resize(static_cast<Eigen::Index>(rings) * 48, 3);
+  for (int r = 0; r < rings; ++r)
+    for (int k = 0; k < 48; ++k) {
+      const double az = 0.05 + 6.0 * k / 48.0, el = 0.05 - 0.02 * r, range = 8.0 + seed + 0.1 * k;
+      f.points.row(r * 48 + k) << static_cast<float>(range * std::cos(el) * std::cos(az)),
+          static_cast<float>(range * std::cos(el) * std::sin(az)), static_cast<float>(range * std::sin(el));
+    }
+  return f;
+}
+
+std::vector<std::string> names_of(const std::vector<ScanData>& scans) {
+  std::vector<std::string> out;
+  for (const auto& s : scans) out.push_back(s.name);
+  return out;
+}
+
+// The splits file, not the folder's contents or order, decides which scan trains and which validates: a
+// new file, even one that sorts first or last, moves nothing.
+TEST(Dataset, NamedSplitsIgnoreNewFiles) {
+  const pcdist::testing::ScratchDir dir("pcdist_named_splits");
+  const auto kitti = dir.path / "kitti";
+  std::filesystem::create_directories(kitti);
+  for (int i = 0; i < 3; ++i) lidar::write_point_file(kitti / fmt::format("00000{}.bin", i), tiny_firing_order_scan(4, i));
+  std::ofstream(dir.file("splits.json")) << R"({"kitti": {"train": ["000000", "000002"], "validation": ["000001"]}})";
+  auto spec = parse_data_spec("kitti:" + kitti.string());
+  spec.splits = dir.file("splits.json");
+  const auto before = load_scans(spec);
+  EXPECT_EQ(names_of(before.train), (std::vector<std::string>{"000000.bin", "000002.bin"}));
+  EXPECT_EQ(names_of(before.val), (std::vector<std::string>{"000001.bin"}));
+  EXPECT_EQ(before.splits_hash.rfind("fnv1a64:", 0), 0u) << before.splits_hash;
+  lidar::write_point_file(kitti / "0.bin", tiny_firing_order_scan(4, 7));       // sorts before every scan
+  lidar::write_point_file(kitti / "000003.bin", tiny_firing_order_scan(4, 8));  // sorts after every scan
+  const auto after = load_scans(spec);
+  EXPECT_EQ(names_of(after.train), names_of(before.train));
+  EXPECT_EQ(names_of(after.val), names_of(before.val));
+  EXPECT_EQ(after.train[1].points, before.train[1].points);
+  EXPECT_EQ(after.splits_hash, before.splits_hash);
+  // the test split is another list of the same file: scoring it touches neither
+  spec.val_split = "test";
+  EXPECT_NE(pcdist::testing::message_of([&] { (void)load_scans(spec); }).find("split 'test' has no scans"), std::string::npos);
+}
+
+TEST(Dataset, NamedSplitErrorsSayWhich) {
+  const pcdist::testing::ScratchDir dir("pcdist_named_split_errors");
+  const auto kitti = dir.path / "kitti";
+  std::filesystem::create_directories(kitti);
+  lidar::write_point_file(kitti / "a.bin", tiny_firing_order_scan(4, 0));
+  std::ofstream(dir.file("splits.json")) << R"({"kitti": {"train": ["a"], "validation": ["b"]}})";
+  auto spec = parse_data_spec("kitti:" + kitti.string());
+  spec.splits = dir.file("splits.json");
+  EXPECT_NE(pcdist::testing::message_of([&] { (void)load_scans(spec); }).find("split 'validation' lists b, which is not there"),
+            std::string::npos);
+  spec.val_split = "val";
+  EXPECT_NE(pcdist::testing::message_of<std::invalid_argument>([&] { (void)load_scans(spec); }).find("load_scans: unknown split 'val'"),
+            std::string::npos);
+  spec.val_split = "train";
+  EXPECT_NE(pcdist::testing::message_of<std::invalid_argument>([&] { (void)load_scans(spec); }).find("both 'train'"), std::string::npos);
 }
 
 TEST(Dataset, BadSpecs) {

@@ -88,10 +88,10 @@ TEST(InputNormalizer, EvalAndRunGiveTheNetworkTheSameInput) {
 
   EvalOptions o;
   o.model = model;
-  o.data = parse_data_spec("sim:3");
+  o.data = parse_data_spec("sim:1");
   o.patches_per_scan = 2;
   o.dump_dir = dir.file("eval");
-  o.dump_patch = 3;
+  o.dump_patch = 1;  // of the 2 patches of sim:1's one validation street
   o.threads = 1;
   (void)evaluate_model(o);
   const Cloud input = lidar::read_cloud(dir.file("eval/input.xyz"));  // the pair's input points, as in the scan

@@ -74,7 +74,7 @@ struct Trained {
   RingRefinerOptions options;
   RingRefinerSummary summary;
   Trained() {
-    options.data = parse_data_spec("sim:3");  // street 1 to train, 2 and 3 held out
+    options.data = parse_data_spec("sim:1");  // street 1 to train, 25 held out (data/splits.json)
     options.out = dir.file("ring.pt");
     options.seed = 5;
     options.epochs = 4;
@@ -94,7 +94,7 @@ TEST(RingRefiner, TrainingMovesNewPointsOntoTheDroppedRings) {
   EXPECT_GT(t.summary.train_samples, 1000);
   EXPECT_GT(t.summary.val_within, t.summary.val_within_interp);
   // independently of the training's own validation: a held-out scan, refined vs interp, against the full scan
-  const auto split = load_scans(parse_data_spec("sim:3"));
+  const auto split = load_scans(parse_data_spec("sim:1"));
   const auto& scan = split.val.front();
   const auto [low, ring] = even_rings(scan);
   const auto interp = lidar::upsample_rings(low, ring);
@@ -114,7 +114,7 @@ TEST(RingRefiner, TrainingMovesNewPointsOntoTheDroppedRings) {
 
 TEST(RingRefiner, OpenUpsamplerGivesTheRefiner) {
   const auto& t = trained();
-  const auto split = load_scans(parse_data_spec("sim:3"));
+  const auto split = load_scans(parse_data_spec("sim:1"));
   const auto [low, ring] = even_rings(split.val.front());
   const auto refiner = open_upsampler(t.options.out);
   UpsampleStats stats;
@@ -128,7 +128,7 @@ TEST(RingRefiner, OpenUpsamplerGivesTheRefiner) {
   // evaluate_model scores n-point patches, which the refiner does not upsample
   EvalOptions o;
   o.model = t.options.out;
-  o.data = parse_data_spec("sim:3");
+  o.data = parse_data_spec("sim:1");
   try {
     (void)evaluate_model(o);
     ADD_FAILURE() << "evaluate_model accepted a ring refiner";
@@ -145,7 +145,7 @@ TEST(RingRefiner, SameSeedIsBitIdentical) {
   const auto s = train_ring_refiner(o);
   EXPECT_EQ(s.last_loss, t.summary.last_loss);
   EXPECT_EQ(s.val_within, t.summary.val_within);
-  const auto split = load_scans(parse_data_spec("sim:3"));
+  const auto split = load_scans(parse_data_spec("sim:1"));
   const auto& scan = split.val.back();
   const auto [low, ring] = even_rings(scan);
   EXPECT_TRUE(refine_scan(o.out, low, ring).isApprox(refine_scan(t.options.out, low, ring), 0.0));
@@ -183,7 +183,7 @@ TEST(RingRefiner, CheckpointDetectionAndErrors) {
   // a point-network checkpoint is not a refiner
   TrainOptions p;
   p.config = config_by_name("smoke");
-  p.data = parse_data_spec("sim:3");
+  p.data = parse_data_spec("sim:1");
   p.out = dir.file("points.pt");
   p.epochs = 1;
   train_upsampler(p);

@@ -32,7 +32,7 @@ struct LowScan {
   std::vector<int> ring;
 };
 LowScan low_scan() {
-  const auto split = load_scans(parse_data_spec("sim:3"));
+  const auto split = load_scans(parse_data_spec("sim:1"));
   const ScanData& scan = split.val.front();
   const auto kept = lidar::decimate_indices(scan.ring, lidar::KeepRings::even);
   LowScan low;
@@ -107,7 +107,7 @@ TEST(ScanUpsamplers, OpenedPatchNetworkIsTheLoadedNetwork) {
   EXPECT_TRUE(info.upsamples_pairs);
 
   // a pair: what the network load_model rebuilds gives for network_input of it
-  const auto split = load_scans(parse_data_spec("sim:3"));
+  const auto split = load_scans(parse_data_spec("sim:1"));
   const auto pairs = make_pairs(split.val, config.patch_points, 2, 5);
   const PatchModelPtr loaded = load_model(model);
   torch::NoGradGuard no_grad;

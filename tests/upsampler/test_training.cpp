@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "pcdist/evaluate/splits.hpp"
 #include "pcdist/upsampler/checkpoint.hpp"
 #include "pcdist/upsampler/runtime.hpp"
 #include "pcdist/upsampler/training.hpp"
@@ -47,7 +48,7 @@ TrainOptions smoke(const ScratchDir& dir, const std::string& loss) {
   TrainOptions o;
   o.config = config_by_name("smoke");
   o.loss = loss;
-  o.data = parse_data_spec("sim:3");
+  o.data = parse_data_spec("sim:1");
   o.out = dir.file("m.pt");
   o.seed = 3;
   return o;
@@ -108,12 +109,19 @@ TEST(Training, LogStartsWithProvenanceAndUntrainedValidation) {
   EXPECT_EQ(all[0]["revision"], code_revision());
   EXPECT_EQ(all[0]["loss"], "cd");
   EXPECT_EQ(all[0]["seed"], 3);
-  EXPECT_EQ(all[0]["data"], "sim:3");
+  EXPECT_EQ(all[0]["data"], "sim:1");
   EXPECT_EQ(all[1]["epoch"], 0);
   for (const char* key : {"loss", "cd", "hd", "emd", "swd", "f_0.1", "dropped_recall_0.1"}) EXPECT_TRUE(all[1]["val"].contains(key)) << key;
   EXPECT_EQ(all[2]["epoch"], 1);
   EXPECT_GT(all[2]["steps_per_second"].get<double>(), 0.0);
-  EXPECT_EQ(read_checkpoint_meta(o.out).revision, code_revision());
+  const auto meta = read_checkpoint_meta(o.out);
+  EXPECT_EQ(meta.revision, code_revision());
+  // the splits the scans were chosen by: data/splits.json's content hash and the two names
+  const auto hash = evaluate::read_splits(evaluate::default_splits_path()).content_hash;
+  EXPECT_EQ(meta.splits_hash, hash);
+  EXPECT_EQ(meta.train_split, "train");
+  EXPECT_EQ(meta.val_split, "validation");
+  EXPECT_EQ(all[0]["splits"], (nlohmann::json{{"file_hash", hash}, {"train", "train"}, {"validation", "validation"}}));
 }
 
 // Resuming is refused when the checkpoint's provenance differs (the message names every difference), and
@@ -137,6 +145,19 @@ TEST(Training, ResumeChecksProvenance) {
     EXPECT_NE(what.find("TrainOptions::force"), std::string::npos) << what;
     EXPECT_EQ(e.checkpoint, other.out);
     EXPECT_EQ(e.differences.size(), 2u) << what;
+  }
+  // the splits file (by its content) and the split names are provenance too
+  auto moved = o;
+  std::ofstream(dir.file("splits.json")) << R"({"simulated": {"hdl64": {"train": {"first_seed": 1, "count": 1}, )"
+                                            R"("validation": {"first_seed": 26, "count": 1}}}})";
+  moved.data.splits = dir.file("splits.json");
+  try {
+    (void)train_upsampler(moved);
+    ADD_FAILURE() << "resume with another splits file was accepted";
+  } catch (const ResumeRefused& e) {
+    ASSERT_EQ(e.differences.size(), 1u) << e.what();
+    EXPECT_EQ(e.differences[0].rfind("splits: ", 0), 0u) << e.differences[0];
+    EXPECT_NE(e.differences[0].find("fnv1a64:"), std::string::npos) << e.differences[0];
   }
   auto longer = o;
   longer.epochs = 2;  // the schedule is part of the configuration
@@ -222,7 +243,7 @@ TEST(Training, BadOptions) {
   EXPECT_THROW(parse_data_spec("kitti:"), std::invalid_argument);
   EXPECT_THROW(parse_data_spec("sim:x"), std::invalid_argument);
   EXPECT_THROW(parse_data_spec("kitti:+sim:4"), std::invalid_argument);
-  EXPECT_THROW(parse_data_spec("kitti:d+sim:1"), std::invalid_argument);
+  EXPECT_THROW(parse_data_spec("kitti:d+sim:0"), std::invalid_argument);
   EXPECT_THROW(config_by_name("huge"), std::invalid_argument);
 }
 

@@ -17,10 +17,15 @@ nlohmann::json loss_options_json(const std::map<std::string, metrics::OptionValu
   return j;
 }
 
+nlohmann::json checkpoint_splits_json(const CheckpointMeta& m) {
+  return {{"file_hash", m.splits_hash}, {"train", m.train_split}, {"validation", m.val_split}};
+}
+
 nlohmann::json meta_json(const CheckpointMeta& m) {
   return {{"format", kPatchModelFormat}, {"config", to_json(m.config)}, {"loss", m.loss},
           {"loss_options", loss_options_json(m.loss_options)}, {"epoch", m.epoch}, {"step", m.step},
-          {"seed", m.seed}, {"data", m.data}, {"revision", m.revision}, {"last_loss", m.last_loss}};
+          {"seed", m.seed}, {"data", m.data}, {"revision", m.revision}, {"last_loss", m.last_loss},
+          {"splits", checkpoint_splits_json(m)}};
 }
 }  // namespace
 
@@ -35,6 +40,7 @@ std::vector<std::string> provenance_differences(const CheckpointMeta& a, const C
   differ("loss_options", loss_options_json(a.loss_options), loss_options_json(b.loss_options));
   differ("seed", a.seed, b.seed);
   differ("data", a.data, b.data);
+  differ("splits", checkpoint_splits_json(a), checkpoint_splits_json(b));
   differ("revision", a.revision, b.revision);
   return out;
 }
@@ -115,6 +121,12 @@ CheckpointMeta checkpoint_meta(const CheckpointFile& file) {
     if (j.contains("loss_options")) m.loss_options = metrics::options_from_json(metrics::find_metric(m.loss), j["loss_options"]);
     m.revision = j.value("revision", std::string("unknown"));
     m.last_loss = j.value("last_loss", 0.0);
+    if (j.contains("splits")) {
+      const auto& sp = j["splits"];
+      m.splits_hash = sp.at("file_hash").get<std::string>();
+      m.train_split = sp.at("train").get<std::string>();
+      m.val_split = sp.at("validation").get<std::string>();
+    }
     return m;
   } catch (const std::exception& e) {
     throw std::runtime_error(fmt::format("{}: bad checkpoint header: {}", file.path.string(), e.what()));

@@ -4,9 +4,11 @@
 #include <cmath>
 #include <filesystem>
 #include <stdexcept>
+#include <utility>
 
 #include <fmt/format.h>
 
+#include "pcdist/evaluate/splits.hpp"
 #include "pcdist/lidar/decimation.hpp"
 #include "pcdist/lidar/patches.hpp"
 #include "pcdist/lidar/point_file.hpp"
@@ -19,13 +21,14 @@
 namespace pcdist::upsampler {
 
 std::string DataSpec::describe() const {
-  if (!kitti) return fmt::format("sim:{}", sim_scans);
-  return sim_scans > 0 ? fmt::format("kitti:{}+sim:{}", dir, sim_scans) : fmt::format("kitti:{}", dir);
+  const std::string sim = sim_scans < 0 ? std::string("sim") : fmt::format("sim:{}", sim_scans);
+  if (!kitti) return sim;
+  return sim_scans != 0 ? fmt::format("kitti:{}+{}", dir, sim) : fmt::format("kitti:{}", dir);
 }
 
 namespace {
 int parse_sim_count(std::string_view text, std::string_view whole) {
-  if (text == "sim") return DataSpec{}.sim_scans;
+  if (text == "sim") return -1;
   const std::string n(text.substr(4));
   int count = 0;
   try {
@@ -35,7 +38,7 @@ int parse_sim_count(std::string_view text, std::string_view whole) {
   } catch (const std::exception&) {
     throw std::invalid_argument(fmt::format("data '{}': expected sim:N with an integer N", whole));
   }
-  if (count < 2) throw std::invalid_argument(fmt::format("data '{}': need at least 2 simulated scans", whole));
+  if (count < 1) throw std::invalid_argument(fmt::format("data '{}': need at least 1 simulated street per split", whole));
   return count;
 }
 }  // namespace
@@ -59,7 +62,7 @@ DataSpec parse_data_spec(std::string_view text) {
     s.dir = std::string(dir);
     return s;
   }
-  throw std::invalid_argument(fmt::format("data '{}': expected sim, sim:N, kitti:DIR or kitti:DIR+sim:N", text));
+  throw std::invalid_argument(fmt::format("data '{}': expected sim, sim:N, kitti:DIR, kitti:DIR+sim or kitti:DIR+sim:N", text));
 }
 
 Cloud interp_partners(const Cloud& low, const std::vector<int>& ring) {
@@ -93,48 +96,56 @@ void augment_pair(PatchPair& pair, double angle, bool mirror) {
   pair.sensor.y() = static_cast<float>(m * (s * x + c * y));
 }
 
-ScanSplit load_scans(const DataSpec& spec) {
-  if (spec.val_scans < 1) throw std::invalid_argument("load_scans: val_scans must be >= 1");
-  ScanSplit split;
-  auto add = [&](std::vector<ScanData> all) {  // the last val_scans of a source are held out
-    const auto n_train = all.size() - static_cast<std::size_t>(spec.val_scans);
-    for (std::size_t i = 0; i < all.size(); ++i) {
-      add_interp_partners(all[i]);
-      (i < n_train ? split.train : split.val).push_back(std::move(all[i]));
-    }
-  };
+namespace {
+/// The scans of one split: its KITTI files in `spec.dir` (when kitti) and its hdl64 streets.
+std::vector<ScanData> split_scans(const DataSpec& spec, const evaluate::DataSplits& splits, const std::string& split) {
+  std::vector<ScanData> out;
   if (spec.kitti) {
-    std::vector<ScanData> all;
-    std::error_code ec;
-    if (!std::filesystem::is_directory(spec.dir, ec))
-      throw std::runtime_error(fmt::format("{}: not a folder of KITTI .bin scans", spec.dir));
-    std::vector<std::filesystem::path> files;
-    for (const auto& e : std::filesystem::directory_iterator(spec.dir))
-      if (e.is_regular_file() && e.path().extension() == ".bin") files.push_back(e.path());
-    std::sort(files.begin(), files.end());
-    if (static_cast<int>(files.size()) < spec.val_scans + 1)
-      throw std::runtime_error(fmt::format("{}: has {} .bin scans, needs at least {} (train + {} held out)", spec.dir,
-                                           files.size(), spec.val_scans + 1, spec.val_scans));
-    for (const auto& f : files) {
+    for (const auto& f : evaluate::kitti_split_files(splits, spec.dir, split)) {
       ScanData s;
       s.name = f.filename().string();
       s.points = lidar::read_cloud(f);
       s.ring = lidar::rings_from_firing_order(s.points).ring;
-      all.push_back(std::move(s));
+      out.push_back(std::move(s));
     }
-    add(std::move(all));
   }
-  if (!spec.kitti || spec.sim_scans > 0) {
-    std::vector<ScanData> all;
-    if (spec.sim_scans < spec.val_scans + 1)
-      throw std::invalid_argument(fmt::format("sim:{}: needs more than {} scans", spec.sim_scans, spec.val_scans));
+  if (spec.sim_scans != 0) {
+    auto seeds = evaluate::simulated_split_seeds(splits, "hdl64", split);
+    const auto cap = static_cast<std::size_t>(spec.sim_scans);
+    if (spec.sim_scans > 0 && seeds.size() > cap) seeds.resize(cap);
     const auto sensor = lidar::hdl64_sensor();
-    for (int i = 1; i <= spec.sim_scans; ++i) {
-      auto scan = lidar::simulate_street(sensor, static_cast<std::uint64_t>(i));
-      all.push_back({fmt::format("sim-{}", i), std::move(scan.points), std::move(scan.ring), {}});
+    for (const auto seed : seeds) {
+      auto scan = lidar::simulate_street(sensor, seed);
+      out.push_back({fmt::format("sim-{}", seed), std::move(scan.points), std::move(scan.ring), {}});
     }
-    add(std::move(all));
   }
+  for (auto& scan : out) add_interp_partners(scan);
+  return out;
+}
+}  // namespace
+
+ScanSplit load_scans(const DataSpec& spec) {
+  const auto& names = evaluate::split_names();
+  for (const std::string* split : {&spec.train_split, &spec.val_split})
+    if (std::find(names.begin(), names.end(), *split) == names.end())
+      throw std::invalid_argument(fmt::format("load_scans: unknown split '{}' (train, validation, test)", *split));
+  if (spec.train_split == spec.val_split)
+    throw std::invalid_argument(fmt::format("load_scans: the train and validation splits are both '{}'", spec.train_split));
+  std::error_code ec;
+  if (spec.kitti && !std::filesystem::is_directory(spec.dir, ec))
+    throw std::runtime_error(fmt::format("load_scans: {}: not a folder of KITTI .bin scans", spec.dir));
+  const auto file = spec.splits.empty() ? evaluate::default_splits_path() : std::filesystem::path(spec.splits);
+  const auto splits = evaluate::read_splits(file);
+  if (spec.kitti)  // every listed scan is there before any is read
+    for (const auto& name : {spec.train_split, spec.val_split}) (void)evaluate::kitti_split_files(splits, spec.dir, name);
+  ScanSplit split;
+  split.splits_hash = splits.content_hash;
+  split.train = split_scans(spec, splits, spec.train_split);
+  split.val = split_scans(spec, splits, spec.val_split);
+  for (const auto& [scans, name] : {std::pair{&split.train, spec.train_split}, std::pair{&split.val, spec.val_split}})
+    if (scans->empty())
+      throw std::runtime_error(fmt::format("load_scans: {}: split '{}' has no scans for data {}", file.string(), name,
+                                           spec.describe()));
   return split;
 }
 

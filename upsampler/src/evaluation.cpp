@@ -152,6 +152,7 @@ nlohmann::json evaluate_model(const EvalOptions& o) {
   out["epochs"] = info.epochs;
   out["data"] = o.data.describe();
   out["split"] = o.split;
+  out["splits"] = {{"file_hash", split.splits_hash}, {"train", o.data.train_split}, {"validation", o.data.val_split}};
   out["scans"] = nlohmann::json::array();
   for (const auto& s : scans) out["scans"].push_back(s.name);
   out["patches"] = pairs.size();

@@ -228,6 +228,7 @@ RingRefinerSummary train_ring_refiner(const RingRefinerOptions& o) {
                                   {"hidden", o.hidden},   {"huber_m", o.huber_m},     {"max_match_m", o.max_match_m},
                                   {"lr_schedule", "cosine"}, {"lr_final_fraction", 0.05}};
   meta.provenance = {{"model", "ring_refiner"}, {"revision", code_revision()}, {"data", o.data.describe()},
+                     {"splits", {{"file_hash", split.splits_hash}, {"train", o.data.train_split}, {"validation", o.data.val_split}}},
                      {"seed", o.seed}, {"options", options}, {"threads", o.threads}};
   std::ofstream log(o.log.empty() ? o.out + ".jsonl" : o.log);
   if (!log) throw std::runtime_error(fmt::format("{}: cannot write the log", o.log.empty() ? o.out + ".jsonl" : o.log));

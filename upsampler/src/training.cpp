@@ -174,7 +174,8 @@ TrainingRun set_up(const TrainOptions& o) {
   if (run.net->discriminator())
     run.critic_adam = std::make_unique<torch::optim::Adam>(run.net->discriminator()->parameters(),
                                                            torch::optim::AdamOptions(config.learning_rate));
-  run.meta = CheckpointMeta{config, o.loss, 0, 0, o.seed, o.data.describe(), o.loss_options, code_revision(), 0.0};
+  run.meta = CheckpointMeta{config, o.loss, 0, 0, o.seed, o.data.describe(), o.loss_options, code_revision(), 0.0,
+                            run.split.splits_hash, o.data.train_split, o.data.val_split};
   run.meta.loss_options.erase("seed");
   run.log_path = o.log.empty() ? o.out + ".jsonl" : o.log;
   return run;
@@ -184,6 +185,8 @@ TrainingRun set_up(const TrainOptions& o) {
 nlohmann::json start_line(const TrainOptions& o, const TrainingRun& run) {
   nlohmann::json start{{"event", "start"},         {"revision", run.meta.revision}, {"config", to_json(run.config)},
                        {"loss", o.loss},           {"seed", o.seed},                {"data", run.meta.data},
+                       {"splits", {{"file_hash", run.meta.splits_hash}, {"train", run.meta.train_split},
+                                   {"validation", run.meta.val_split}}},
                        {"train_scans", run.split.train.size()}, {"val_scans", run.split.val.size()},
                        {"train_patches_per_epoch", run.fixed_train.size()}, {"val_patches", run.val.size()},
                        {"threads", at::get_num_threads()}};

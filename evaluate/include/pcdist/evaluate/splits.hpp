@@ -22,6 +22,8 @@ struct DataSplits {
   std::map<std::string, std::vector<std::string>> kitti;
   /// sensor ("hdl64", "waymo64", "hdl32") -> split -> street seeds, ascending
   std::map<std::string, std::map<std::string, std::vector<std::uint64_t>>> simulated;
+  /// "fnv1a64:<16 hex digits>" of the file's bytes: which splits a model was trained on, for its provenance
+  std::string content_hash;
 };
 
 /// Reads a splits file: {"kitti": {split: [names]}, "simulated": {sensor: {split: {"first_seed": s,

@@ -1,7 +1,7 @@
 #pragma once
 /// @file checkpoint.hpp
 /// Checkpoints: the network's parameters, the Adam state and a JSON header (provenance: configuration,
-/// loss and its options, seed, data, code revision; progress: epoch, step, last loss) in one torch archive. Written atomically (PATH.tmp, then rename), so a crash never
+/// loss and its options, seed, data and its splits (file hash, names), code revision; progress: epoch, step, last loss) in one torch archive. Written atomically (PATH.tmp, then rename), so a crash never
 /// leaves a half-written model behind.
 
 #include <cstdint>
@@ -29,6 +29,9 @@ struct CheckpointMeta {
   std::map<std::string, metrics::OptionValue> loss_options;  ///< TrainOptions::loss_options
   std::string revision = "unknown";  ///< code_revision() of the build that wrote it
   double last_loss = 0.0;     ///< mean training loss of the last epoch completed (0 before the first)
+  std::string splits_hash;    ///< ScanSplit::splits_hash of the splits file the scans were chosen by ("" before named splits)
+  std::string train_split;    ///< DataSpec::train_split
+  std::string val_split;      ///< DataSpec::val_split
 };
 
 /// The provenance fields in which `a` and `b` differ ("config.epochs: 8 vs 12", "revision: x vs y", ...);

@@ -2,11 +2,12 @@
 /// @file dataset.hpp
 /// Training and evaluation data for the 2x ring-upsampling task, from pcdist::lidar. Torch-free.
 ///
-/// Scans come from the built-in simulator (default; `sim` or `sim:N` for N scans, seeds 1..N), from a
-/// folder of KITTI `.bin` files (`kitti:DIR`, firing order, rings from the order), or both
-/// (`kitti:DIR+sim:N`). The split is fixed and by scan: the last `val_scans` scans of each source (sorted by
-/// file name / seed) are held out. For `kitti:../shared/data/kitti` (frames 000000-000007) that is training on
-/// 000000-000005 and validation on 000006-000007; `+sim:8` adds streets 1-6 to training and 7-8 to validation.
+/// Scans come from the built-in simulator (`sim`, HDL-64E streets), from a folder of KITTI `.bin` files
+/// (`kitti:DIR`, firing order, rings from the order), or both (`kitti:DIR+sim`). Which scan trains and which
+/// validates is decided by name in a splits file (data/splits.json, evaluate/splits.hpp): the KITTI scans the
+/// train and validation splits list (by file name; other files in the folder are in neither), and the hdl64
+/// street seeds of the same two splits. `sim:N` takes the first N seeds of each of the two splits (growing N
+/// never moves a street from one split to the other). Nothing depends on how many files a folder holds.
 /// A pair is an extract_patch pair (lidar/patches.hpp): input = n points of the kept (even) rings, target =
 /// the 2n-point full-resolution patch; both normalised by the INPUT's normaliser (input_normalizer.hpp:
 /// centroid and radius of the n input points), the one `upsample run` uses. Nothing of the target (its
@@ -25,13 +26,16 @@ namespace pcdist::upsampler {
 struct DataSpec {
   bool kitti = false;
   std::string dir;         ///< kitti: the folder
-  int sim_scans = 8;       ///< simulated scans (street seeds 1 .. sim_scans); 0 with kitti: none
-  int val_scans = 2;       ///< held-out scans (the last ones of each source)
+  int sim_scans = -1;      ///< simulated streets per split: -1 all it lists, 0 none (kitti only), N its first N
+  std::string splits;      ///< the splits file; "" is evaluate::default_splits_path()
+  std::string train_split = "train";       ///< the split trained on
+  std::string val_split = "validation";    ///< the split validated (and by `eval --split val` scored) on
+  /// "sim", "sim:N", "kitti:DIR", "kitti:DIR+sim" or "kitti:DIR+sim:N" (the split names and file are not in it)
   [[nodiscard]] std::string describe() const;
 };
 
-/// "sim", "sim:N", "kitti:DIR" or "kitti:DIR+sim:N". @throws std::invalid_argument "data '<text>': expected ..."
-/// otherwise.
+/// "sim", "sim:N", "kitti:DIR", "kitti:DIR+sim" or "kitti:DIR+sim:N" with the default splits.
+/// @throws std::invalid_argument "data '<text>': expected ..." otherwise.
 DataSpec parse_data_spec(std::string_view text);
 
 /// A full-resolution scan with a ring id per point.
@@ -55,11 +59,14 @@ void add_interp_partners(ScanData& scan);
 
 struct ScanSplit {
   std::vector<ScanData> train, val;
+  std::string splits_hash;  ///< evaluate::DataSplits::content_hash of the splits file they were chosen by
 };
 
-/// Loads (or simulates) the scans of `spec` and splits them.
-/// @throws std::runtime_error naming the folder when it has fewer than val_scans + 1 `.bin` files, or a file
-///   that cannot be read; std::invalid_argument for val_scans < 1.
+/// Loads (or simulates) the scans of `spec`'s train and validation splits.
+/// @throws std::runtime_error "<dir>: split '<split>' lists <name>, which is not there" for a listed KITTI scan
+///   without its file, "load_scans: ..." for a missing folder or a split with no scans, and what
+///   evaluate::read_splits throws for the splits file; std::invalid_argument "load_scans: ..." for an unknown
+///   split name or the same split for training and validation.
 ScanSplit load_scans(const DataSpec& spec);
 
 /// One normalised training / evaluation pair. With N = normalizer_of(input_points) (input_normalizer.hpp):

@@ -61,7 +61,7 @@ struct EvalOptions {
 /// scored against the target normalised the same way. An upsampler of whole scans only (the ring refiner) is
 /// refused with std::invalid_argument. dump_dir: input.xyz holds the input's scan
 /// rows as they are, output.xyz and target.xyz are mapped back to metres with the input's normaliser.
-/// @return {"model", "loss", "config", "data", "split", "patches", "per_patch": [...], "overall": {mean of every
+/// @return {"model", "loss", "config", "data", "split", "splits" ({"file_hash", "train", "validation"}), "patches", "per_patch": [...], "overall": {mean of every
 ///   score}, "definitions": {...}}
 nlohmann::json evaluate_model(const EvalOptions& options);
 

@@ -82,7 +82,7 @@ struct RingRefinerSummary {
 };
 
 /// Trains a refiner on the training scans of options.data, validating on its held-out scans every epoch.
-/// Log: a "start" line (model "ring_refiner", revision, data, seed, options, sample counts), an epoch-0 line
+/// Log: a "start" line (model "ring_refiner", revision, data, splits, seed, options, sample counts), an epoch-0 line
 /// (held-out loss and within-0.1 m fraction of interp), then per epoch {epoch, step, loss, lr, val_loss,
 /// val_within_0.1, seconds, steps_per_second}.
 /// @throws std::invalid_argument for options out of range (naming the option); what load_scans and

@@ -64,6 +64,7 @@ struct TrainSummary {
 /// pair's input normalised by the input alone, the loss compares its output with the target in that frame.
 /// The learning rate follows config.lr_schedule over all epochs' steps. The log is JSON lines:
 ///   {"event": "start" | "resume", "revision", "config", "loss", "loss_options", "seed", "data",
+///    "splits" ({"file_hash", "train", "validation"}: the splits file and names the scans came from),
 ///    "train_scans", "val_scans", "threads", "forced" (resume only: the provenance differences accepted)}
 ///   then, for a fresh run, {"epoch": 0, "step": 0, "seconds": 0, "val"} (the untrained network), then one line per epoch: {"epoch", "step", "loss" (mean training loss of the epoch), "lr" (at its last
 ///   step), "seconds" (training time so far, across resumes), "steps_per_second" (this epoch's)} and, every
