@@ -6,11 +6,11 @@
 
 --models holds fcae-cd.pt, fcae-emd.pt, fcae-swd.pt (or fcae-<loss>-s0.pt), trained by scripts/train_comparison.sh
 (`pcdist upsample train --model fcae --loss L --config reference`: 2048-point patches in, 2048 points out). Each is
-scored by `pcdist upsample eval --data kitti:DIR --split val --patches 16` on the held-out scans 000006 and
-000007 (32 patches, the same for every model): CD, EMD, SWD (normalised patch units), F-score and the recall of the
+scored by `pcdist upsample eval --data kitti:DIR --val-split test --split val --patches 16` on the test split of
+data/splits.json, KITTI 000006 and 000007 (32 patches, the same for every model): CD, EMD, SWD (normalised patch units), F-score and the recall of the
 kept- and dropped-ring points at 0.1 m, scan-line fidelity, coverage, and PU-GAN's uniform term (the target's
-own value beside it). Intervals: 95 % percentile bootstrap over the patches (4000 resamples, seed 0); paired
-differences between losses on the same patches. The figure shows one held-out patch (eval's patch 0) and the
+own value beside it). Intervals: 95 % percentile bootstrap over the scans, a scan's patches together
+(scripts/scene_intervals.py); paired differences between losses on the same patches, then the scans resampled. The figure shows one held-out patch (eval's patch 0) and the
 three reconstructions, top-down (a PNG and an SVG beside it). --figure-only draws the figure alone: the same
 evaluations (a few seconds per model), no table written.
 """
@@ -22,6 +22,7 @@ import tempfile
 
 import numpy as np
 
+from scene_intervals import interval as scene_interval, per_scan_rows
 from table_support import provenance, revision
 
 LOSSES = ("cd", "emd", "swd")
@@ -33,9 +34,19 @@ COLUMNS = [  # per-patch key, label, format, higher is better
 ]
 
 
-def interval(values, rng):
-    means = [np.mean(values[rng.integers(0, len(values), len(values))]) for _ in range(4000)]
-    return float(np.mean(values)), [float(np.percentile(means, 2.5)), float(np.percentile(means, 97.5))]
+def by_scan(per_patch, key):
+    """(scan names, 1 x scans x patches array) of one per-patch value (NaN-padded): a scan's patches in its row."""
+    groups = {}
+    for p in per_patch:
+        groups.setdefault(p["scan"], []).append(p[key])
+    width = max(len(v) for v in groups.values())
+    return list(groups), np.array([[v + [np.nan] * (width - len(v)) for v in groups.values()]], dtype=float)
+
+
+def interval(values):
+    """(mean, [low, high]): the mean over scans and its 95 % scene bootstrap interval."""
+    c = scene_interval(values)
+    return c["mean"], c["ci95"]
 
 
 def cell(mean_ci, fmt, signed=False):
@@ -65,7 +76,7 @@ def main():
         for loss in LOSSES:
             dump = os.path.join(tmp, loss)
             out = subprocess.run([args.pcdist, "upsample", "eval", "--model", model_file(args.models, loss), "--data",
-                                  f"kitti:{args.kitti}", "--split", "val", "--patches", "16", "--format", "json",
+                                  f"kitti:{args.kitti}", "--val-split", "test", "--split", "val", "--patches", "16", "--format", "json",
                                   "--dump", dump, "--dump-patch", "0", "--threads", "2"],
                                  capture_output=True, text=True, check=True)
             evals[loss] = json.loads(out.stdout)
@@ -74,14 +85,15 @@ def main():
     if args.figure_only:
         print(f"autoencoder: wrote {args.figure} and its .svg")
         return
-    rng = np.random.default_rng(0)
-    per = {loss: {k: np.array([p[k] for p in evals[loss]["per_patch"]]) for k, *_ in COLUMNS + [("uniform_target",)]}
+    scans = by_scan(evals["cd"]["per_patch"], "cd")[0]
+    per = {loss: {k: by_scan(evals[loss]["per_patch"], k)[1] for k, *_ in COLUMNS + [("uniform_target",)]}
            for loss in LOSSES}
-    n = len(per["cd"]["cd"])
-    summary = {loss: {k: interval(per[loss][k], rng) for k, *_ in COLUMNS} for loss in LOSSES}
-    target_uniform = interval(per["cd"]["uniform_target"], rng)
-    diffs = {f"{a} - cd": {k: interval(per[a][k] - per["cd"][k], rng) for k, *_ in COLUMNS} for a in ("emd", "swd")}
-    diffs["swd - emd"] = {k: interval(per["swd"][k] - per["emd"][k], rng) for k, *_ in COLUMNS}
+    n = len(evals["cd"]["per_patch"])
+    summary = {loss: {k: interval(per[loss][k]) for k, *_ in COLUMNS} for loss in LOSSES}
+    per_scan = {loss: {k: per_scan_rows(per[loss][k], scans) for k, *_ in COLUMNS} for loss in LOSSES}
+    target_uniform = interval(per["cd"]["uniform_target"])
+    diffs = {f"{a} - cd": {k: interval(per[a][k] - per["cd"][k]) for k, *_ in COLUMNS} for a in ("emd", "swd")}
+    diffs["swd - emd"] = {k: interval(per["swd"][k] - per["emd"][k]) for k, *_ in COLUMNS}
     rev = revision()
     size = evals["cd"]["points_out"]
     lines = ["# PointNetFCAE: what CD, EMD and SWD make an autoencoder reconstruct", "",
@@ -89,9 +101,10 @@ def main():
              f"{args.models} --out {args.out} --figure {args.figure}` at revision `{rev}`.", "",
              f"PointNetFCAE (fcae.hpp: PointNet encoder to a 128-d code, fully connected decoder to {size} points) trained "
              f"with each loss by the same protocol (config `reference`: 864 steps of 4 patches, KITTI 000000-000005 + "
-             f"simulated streets 1-6, seed 0), scored on {n} held-out patches of KITTI 000006 and 000007 ({size} points "
+             f"simulated streets 1-6, seed 0), scored on {n} held-out patches of KITTI {' and '.join(s.removesuffix('.bin') for s in scans)} ({size} points "
              f"each: the kept rings are rows 0-{size // 2 - 1} of the target, the dropped rings {size // 2}-{size - 1}; CD, EMD, SWD in "
-             "normalised patch units, recalls in metres). Mean [95 % bootstrap interval over patches]. Higher is "
+             "normalised patch units, recalls in metres). Mean over scans [95 % bootstrap interval over scans, a scan's "
+             "patches resampled together]. Higher is "
              f"better for F, recalls, coverage; lower for the rest. The ground truth's own uniform term: "
              f"{cell(target_uniform, '{:.4f}')}.", "",
              "| loss | " + " | ".join(c[1] for c in COLUMNS) + " |", "|---|" + "---|" * len(COLUMNS)]
@@ -106,7 +119,7 @@ def main():
         f.write("\n".join(lines) + "\n")
     with open(os.path.splitext(args.out)[0] + ".json", "w") as f:
         json.dump({"revision": rev, "provenance": provenance(seed=0), "patches": n, "summary": summary, "paired": diffs,
-                   "uniform_target": target_uniform}, f, indent=1)
+                   "per_scan": per_scan, "uniform_target": target_uniform}, f, indent=1)
     print(f"autoencoder: wrote {args.out} and {args.figure}")
 
 
