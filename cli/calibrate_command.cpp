@@ -19,6 +19,7 @@
 #include "pcdist/lidar/point_file.hpp"
 #include "pcdist/lidar/rings.hpp"
 #include "pcdist/provenance.hpp"
+#include "point_read_flags.hpp"
 #include "usage_error.hpp"
 
 namespace pcdist::cli {
@@ -32,6 +33,7 @@ struct CalibrateArgs {
   int patches = 2;
   long patch_points = 8192, emd_points = 4096, ot_points = 2048;
   std::uint64_t seed = 0;
+  PointReadFlags read;  // --fields, --ring-field, --range-image
 };
 
 void run(const CalibrateArgs& a) {
@@ -44,6 +46,7 @@ void run(const CalibrateArgs& a) {
   if (a.ot_points < 1) throw UsageError(fmt::format("--ot-points must be >= 1, got {}", a.ot_points));
   const auto source = lidar::parse_ring_source(a.rings);
   const auto keep = lidar::parse_keep_rings(a.keep);
+  const lidar::ReadOptions read = read_options(a.read, "calibrate");
   evaluate::CalibrationOptions o;
   o.evaluation.emd_points = a.emd_points;
   o.evaluation.seed = a.seed;
@@ -52,8 +55,13 @@ void run(const CalibrateArgs& a) {
   const bool tty = ::isatty(fileno(stderr)) != 0;
   json whole = json::object(), patched = json::object(), cases = json::array(), names = json::array();
   for (const auto& path : a.scans) {
-    const auto file = lidar::read_point_file(path);
-    const auto ring = lidar::assign_rings(file, source).ring;
+    const auto file = lidar::read_point_file(path, read);
+    std::vector<int> ring;
+    try {
+      ring = lidar::assign_rings(file, source).ring;
+    } catch (const std::runtime_error& e) {  // e.g. --rings column on a scan without one
+      throw std::runtime_error(fmt::format("{}: {}", path, e.what()));
+    }
     const auto split = evaluate::split_by_parity(ring, keep);
     const std::string name = std::filesystem::path(path).filename().string();
     names.push_back(name);
@@ -106,6 +114,7 @@ void add_calibrate_command(CLI::App& app) {
   cmd->add_option("--emd-points", a->emd_points, "EMD on equal-size subsamples of at most this many points")->capture_default_str();
   cmd->add_option("--ot-points", a->ot_points, "Sinkhorn divergence and SGW on subsamples of this many points")->capture_default_str();
   cmd->add_option("--seed", a->seed, "Seed of the corruptions, subsamples, directions and patches")->capture_default_str();
+  add_point_read_flags(cmd, a->read);
   cmd->callback([a] { run(*a); });
 }
 

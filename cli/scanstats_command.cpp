@@ -1,7 +1,9 @@
 // `pcdist scanstats`: simulated scans against real KITTI scans, same crop, same statistics.
 // Writes results/lidar/sim_vs_kitti.{json,md} and two CSVs that plots/sim_vs_kitti.gp draws.
 //
-// Ring ids for KITTI points come from firing order (lidar::rings_from_firing_order via display_rings).
+// Ring ids for the real scans: their ring column (a format's "ring", or --ring-field K), else firing order
+// (lidar::display_rings). The scans are the folder's .bin files (--fields floats per record), with --range-image
+// its .npy range images too.
 
 #include <algorithm>
 #include <cmath>
@@ -22,6 +24,7 @@
 #include "pcdist/lidar/render.hpp"
 #include "pcdist/lidar/simulator.hpp"
 #include "pcdist/provenance.hpp"
+#include "point_read_flags.hpp"
 #include "usage_error.hpp"
 
 namespace pcdist::cli {
@@ -150,29 +153,53 @@ struct ScanstatsArgs {
   std::string kitti = "../shared/data/kitti", sensor = "hdl64", results = "results/lidar";
   int seeds = 8;
   std::uint64_t first_seed = 1;
+  PointReadFlags read;  // --fields, --ring-field, --range-image
 };
+
+/// The flags of PointReadFlags that differ from their defaults, as they were given (for the "command" line).
+std::string read_flags_text(const PointReadFlags& r) {
+  std::string s;
+  if (r.fields != 4) s += fmt::format(" --fields {}", r.fields);
+  if (r.ring_field != -1) s += fmt::format(" --ring-field {}", r.ring_field);
+  if (!r.range_image.empty()) s += fmt::format(" --range-image '{}'", r.range_image);
+  return s;
+}
 
 std::string cell(double v, int prec = 2) { return std::isfinite(v) ? fmt::format("{:.{}f}", v, prec) : "-"; }
 
 void run(const ScanstatsArgs& a) {
   if (!fs::is_directory(a.kitti)) throw UsageError(fmt::format("{}: no such folder (the KITTI sample scans)", a.kitti));
   if (a.seeds < 1) throw UsageError("--seeds must be >= 1");
+  const lidar::ReadOptions read = read_options(a.read, "scanstats");  // bad flags fail before any reading
+  const bool range_images = read.range_image != nullptr;
   std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(a.kitti))
-    if (e.path().extension() == ".bin") files.push_back(e.path());
+    if (e.path().extension() == ".bin" || (range_images && e.path().extension() == ".npy")) files.push_back(e.path());
   std::sort(files.begin(), files.end());
-  if (files.empty()) throw UsageError(fmt::format("{}: no .bin scans", a.kitti));
+  if (files.empty()) throw UsageError(fmt::format("{}: no .bin scans{}", a.kitti, range_images ? " or .npy range images" : ""));
 
-  // KITTI: ring ids from firing order; effective columns per revolution from the median azimuth step
+  // KITTI: ring ids from the ring column, else firing order; effective columns per revolution from the median
+  // azimuth step
   std::vector<ScanStats> real;
   std::vector<double> steps;
+  std::size_t with_column = 0;  // scans whose rings come from their ring column
   for (const auto& f : files) {
-    const lidar::PointFile pf = lidar::read_point_file(f);
-    real.push_back(gather(pf.points, lidar::display_rings(pf)));
+    const lidar::PointFile pf = lidar::read_point_file(f, read);
+    if (std::find(pf.extra_names.begin(), pf.extra_names.end(), "ring") != pf.extra_names.end()) ++with_column;
+    std::vector<int> ring;
+    try {
+      ring = lidar::display_rings(pf);
+    } catch (const std::runtime_error& e) {  // a ring column that does not hold ring ids
+      throw std::runtime_error(fmt::format("{}: {}", f.string(), e.what()));
+    }
+    real.push_back(gather(pf.points, ring));
     for (auto& [r, az] : real.back().az)
       for (std::size_t i = 1; i < az.size(); ++i)
         if (az[i] > az[i - 1]) steps.push_back(az[i] - az[i - 1]);
   }
+  const std::string ring_source = with_column == files.size() ? "the ring column"
+                                  : with_column == 0          ? "firing order"
+                                                              : "the ring column where a scan has one, else firing order";
   const int kitti_columns = static_cast<int>(std::lround(2 * std::numbers::pi / median(steps)));
   const lidar::SensorModel sensor = lidar::sensor_by_name(a.sensor);
   std::vector<ScanStats> sim;
@@ -186,8 +213,8 @@ void run(const ScanstatsArgs& a) {
   const Summary ks = summarise(real, kitti_columns, nullptr);
   const Summary ss = summarise(sim, sensor.columns, &sensor.elevation_rad);
 
-  const std::string command = fmt::format("pcdist scanstats --kitti {} --sensor {} --seeds {} --first-seed {} --results {} (lidar/tools/sim_vs_kitti.sh)",
-                                          a.kitti, a.sensor, a.seeds, a.first_seed, a.results);
+  const std::string command = fmt::format("pcdist scanstats --kitti {} --sensor {} --seeds {} --first-seed {} --results {}{} (lidar/tools/sim_vs_kitti.sh)",
+                                          a.kitti, a.sensor, a.seeds, a.first_seed, a.results, read_flags_text(a.read));
   fs::create_directories(a.results);
   json j = {{"command", command},
             {"crop", {{"rule", "x > 0, |y| < 0.86 x, -z < 0.275 x, range <= 80 m (the KITTI samples' camera frustum)"}}},
@@ -222,9 +249,9 @@ void run(const ScanstatsArgs& a) {
   }
   std::ofstream md(base.string() + ".md");
   md << "# Simulated vs real KITTI scans\n\nMade by `" << command << "`.\n\n";
-  md << fmt::format("Both cropped the same way: {}. KITTI: {} scans ({}); ring ids from firing order. Simulator: sensor `{}`, "
+  md << fmt::format("Both cropped the same way: {}. KITTI: {} scans ({}); ring ids from {}. Simulator: sensor `{}`, "
                     "{} procedural streets (seeds {}..{}), ring = beam index.\n\n",
-                    j["crop"]["rule"].get<std::string>(), files.size(), a.kitti, sensor.name, a.seeds, a.first_seed,
+                    j["crop"]["rule"].get<std::string>(), files.size(), a.kitti, ring_source, sensor.name, a.seeds, a.first_seed,
                     a.first_seed + static_cast<std::uint64_t>(a.seeds) - 1);
   md << "| statistic | KITTI | simulated |\n|---|---|---|\n";
   md << fmt::format("| points per scan (mean) | {:.0f} | {:.0f} |\n", ks.points_mean, ss.points_mean);
@@ -264,6 +291,7 @@ void add_scanstats_command(CLI::App& app) {
   cmd->add_option("--seeds", args->seeds, "Number of simulated streets")->capture_default_str();
   cmd->add_option("--first-seed", args->first_seed, "First street seed")->capture_default_str();
   cmd->add_option("--results", args->results, "Output folder for sim_vs_kitti.{json,md,_rings.csv,_range.csv}")->capture_default_str();
+  add_point_read_flags(cmd, args->read);
   cmd->callback([args] { run(*args); });
 }
 

@@ -20,6 +20,7 @@
 #include "pcdist/sensitivity/input.hpp"
 #include "pcdist/provenance.hpp"
 #include "pcdist/sensitivity/sweep.hpp"
+#include "point_read_flags.hpp"
 #include "shard_flag.hpp"
 #include "usage_error.hpp"
 
@@ -40,7 +41,7 @@ struct SensitivityArgs {
   std::optional<std::string> sinkhorn;  // the sweep's Sinkhorn value: debiased S_eps (default) or biased <P_eps, C>
   MetricFlags metric_flags;  // --projections, --p, --epsilon, --emd-gap, ... over the sweep's overrides
   std::string input_format = "auto";
-  int fields = 4;
+  PointReadFlags read;  // --fields, --ring-field, --range-image
   std::string shard;  // "I/N" (--shard)
 };
 
@@ -98,7 +99,9 @@ std::string command_line(const SensitivityArgs& a, const sensitivity::SweepOptio
   std::string s = fmt::format("pcdist sensitivity --perturbation {} {}", a.perturbation,
                               a.simulate ? std::string("--simulate") : fmt::format("--input '{}'", a.input));
   if (!a.simulate && a.input_format != "auto") s += " --input-format " + a.input_format;
-  if (!a.simulate && a.fields != 4) s += fmt::format(" --fields {}", a.fields);
+  if (!a.simulate && a.read.fields != 4) s += fmt::format(" --fields {}", a.read.fields);
+  if (!a.simulate && a.read.ring_field != -1) s += fmt::format(" --ring-field {}", a.read.ring_field);
+  if (!a.simulate && !a.read.range_image.empty()) s += fmt::format(" --range-image '{}'", a.read.range_image);
   s += fmt::format(" --points {} --levels {} --max {} --repeats {} --metrics {} --seed {} --sinkhorn {}{}", a.points,
                    a.levels, sensitivity::effective_max_level(o), a.repeats, fmt::join(o.metrics, ","), a.seed,
                    sinkhorn_variant(a), a.metric_flags.given_text());
@@ -125,7 +128,7 @@ void run(const SensitivityArgs& a) {
   if (a.out.empty()) throw UsageError("--out FILE.json is required");
   if (!a.shard.empty() && !a.csv.empty())
     throw UsageError("--csv with --shard: a shard has no curves yet; `pcdist merge SHARDS... --format csv` writes the CSV");
-  if (a.fields < 3) throw UsageError(fmt::format("--fields must be >= 3, got {}", a.fields));
+  const lidar::ReadOptions read_flags = read_options(a.read, "sensitivity");  // bad flags fail before any work
   const sensitivity::SweepOptions options = sweep_options(a);
   sensitivity::validate_sweep_options(options);  // before any work: bad options fail fast
 
@@ -133,8 +136,7 @@ void run(const SensitivityArgs& a) {
   if (a.simulate) {
     input = sensitivity::simulated_input(a.seed);
   } else {
-    lidar::ReadOptions read;
-    read.bin_fields = a.fields;
+    lidar::ReadOptions read = read_flags;
     if (a.input_format != "auto") read.format = lidar::parse_file_format(a.input_format);
     input = sensitivity::file_input(a.input, read);
   }
@@ -215,7 +217,7 @@ void add_sensitivity_command(CLI::App& app) {
   // accepted too, as another spelling of --sinkhorn
   args->metric_flags.add_to(cmd, {"seed"});
   cmd->add_option("--input-format", args->input_format, "Input format: auto, bin, ply, pcd, xyz, npy")->capture_default_str();
-  cmd->add_option("--fields", args->fields, "Floats per point in .bin files")->capture_default_str();
+  add_point_read_flags(cmd, args->read);
   cmd->add_option("--shard", args->shard,
                   "I/N: run only the I-th of N parts of the (level, repeat) jobs (job k R + r where (k R + r) mod N = I - 1) "
                   "and write a shard JSON for `pcdist merge`");
