@@ -190,9 +190,9 @@ def _weights(w, label, name):
     return w
 
 
-def _evaluate(name, x, y, x_lengths, y_lengths, reduction, options, label, x_weights=None, y_weights=None,
-              batch_reduction=_DEFAULT, point_reduction=_DEFAULT):
-    spec = _spec(name)
+def _reductions(name, reduction, batch_reduction, point_reduction, label, weighted=False):
+    """(batch_reduction, point_reduction) of a call's reduction arguments, defaults resolved.
+    @raises ValueError naming `label` for a reduction the metric does not have or two that contradict."""
     if reduction not in _REDUCTIONS:
         raise ValueError(f"{label}: reduction must be one of {', '.join(_REDUCTIONS)}, got {reduction!r}")
     if batch_reduction is _DEFAULT:
@@ -201,8 +201,15 @@ def _evaluate(name, x, y, x_lengths, y_lengths, reduction, options, label, x_wei
         raise ValueError(f"{label}: reduction and batch_reduction both reduce over the pairs: pass one of them")
     if point_reduction is _DEFAULT:
         point_reduction = _red.default_point_reduction(name)
+    _red.check(name, _spec(name)["title"], point_reduction, batch_reduction, label, weighted)
+    return batch_reduction, point_reduction
+
+
+def _evaluate(name, x, y, x_lengths, y_lengths, reduction, options, label, x_weights=None, y_weights=None,
+              batch_reduction=_DEFAULT, point_reduction=_DEFAULT):
+    spec = _spec(name)
     weighted = x_weights is not None or y_weights is not None
-    _red.check(name, spec["title"], point_reduction, batch_reduction, label, weighted)
+    batch_reduction, point_reduction = _reductions(name, reduction, batch_reduction, point_reduction, label, weighted)
     reduction = "none" if batch_reduction is None else batch_reduction
     if weighted and spec["weights"] == "none":
         raise ValueError(f"{label}: per-point weights are not defined for the {spec['title']}")

@@ -3,10 +3,13 @@
     loss_fn = pcdist.torch.nn.SWDLoss(projections=200, p=1)
     loss = loss_fn(pred, target)                    # (N, 3) pairs, (B, N, 3) batches with lengths, or lists
     loss = loss_fn(pred, target, x_lengths=lengths)
+    per_point = pcdist.torch.nn.ChamferLoss(point_reduction=None, batch_reduction=None)(pred, target)  # (v, u)
 
 Each module's forward(x, y, x_lengths=None, y_lengths=None, x_weights=None, y_weights=None) is the matching
 pcdist.torch function with the options given at construction (checked then, by the C++ spec), and
-`reduction` over the pairs ("mean", "sum", "none"). Options are the metric's (pcdist.metric_info(name)["options"]); extra_repr() shows them.
+`reduction` over the pairs ("mean", "sum", "none"), or PyTorch3D's point_reduction and batch_reduction as the
+functions take them (pcdist.torch_reductions; checked at construction too, with the functions' messages).
+Options are the metric's (pcdist.metric_info(name)["options"]); extra_repr() shows them.
 """
 import torch as _torch
 
@@ -20,11 +23,14 @@ class MetricLoss(_torch.nn.Module):
     """The pcdist metric `name` as a loss module: forward(x, y, x_lengths=None, y_lengths=None, x_weights=None,
     y_weights=None)."""
 
-    def __init__(self, name, *, reduction="mean", **options):
+    def __init__(self, name, *, reduction="mean", batch_reduction=_pt._DEFAULT, point_reduction=_pt._DEFAULT, **options):
         super().__init__()
         _spec(name)  # an unknown name raises here
-        if reduction not in _pt._REDUCTIONS:
-            raise ValueError(f"pcdist.torch.nn: reduction must be one of {', '.join(_pt._REDUCTIONS)}, got {reduction!r}")
+        # batch_reduction is reduction under PyTorch3D's name; both are kept resolved (the metric's default filled in)
+        self._given = {k: v for k, v in (("batch_reduction", batch_reduction), ("point_reduction", point_reduction))
+                       if v is not _pt._DEFAULT}
+        self.batch_reduction, self.point_reduction = _pt._reductions(
+            name, reduction, batch_reduction, point_reduction, f"pcdist.torch.nn.{type(self).__name__}")
         self.name, self.reduction, self.options = name, reduction, dict(options)
         self._check_options()
 
@@ -38,10 +44,12 @@ class MetricLoss(_torch.nn.Module):
 
     def forward(self, x, y, x_lengths=None, y_lengths=None, x_weights=None, y_weights=None):
         return _pt.distance(self.name, x, y, x_lengths=x_lengths, y_lengths=y_lengths, x_weights=x_weights,
-                            y_weights=y_weights, reduction=self.reduction, **self.options)
+                            y_weights=y_weights, batch_reduction=self.batch_reduction,
+                            point_reduction=self.point_reduction, **self.options)
 
     def extra_repr(self):
-        return ", ".join([f"reduction={self.reduction!r}"] + [f"{k}={v!r}" for k, v in self.options.items()])
+        return ", ".join([f"reduction={self.reduction!r}"] + [f"{k}={v!r}" for k, v in self._given.items()] +
+                         [f"{k}={v!r}" for k, v in self.options.items()])
 
 
 class ChamferLoss(MetricLoss):

@@ -6,7 +6,7 @@ import torch
 
 import pcdist
 import pcdist.torch as pt
-from conftest import cloud
+from conftest import as_f32, cloud
 
 MODULES = [
     (pt.nn.ChamferLoss, {}, "cd", {}),
@@ -80,3 +80,93 @@ def test_half_precision_inputs_are_computed_in_float32_and_returned_in_their_dty
     assert x.grad.dtype == dtype and torch.isfinite(x.grad.float()).all()
     batch = pt.chamfer(x[None].detach(), y[None], reduction="none")
     assert batch.dtype == dtype
+
+
+def _flat(values):
+    """A module's or function's output as a list of tensors (a tuple (v, u) for chamfer's per-point values)."""
+    return list(values) if isinstance(values, (tuple, list)) else [values]
+
+
+@pytest.mark.parametrize("module, function, options", [
+    (pt.nn.ChamferLoss, pt.chamfer, {}),
+    (pt.nn.ChamferLoss, pt.chamfer, {"squared": False}),
+    (pt.nn.EMDLoss, pt.emd, {"exact": True}),
+    (pt.nn.EMDLoss, pt.emd, {"relative_gap": 1e-6}),
+])
+@pytest.mark.parametrize("padded", [False, True])
+def test_a_module_passes_point_reduction_none_on_as_its_function(rng, module, function, options, padded):
+    """Per-point values and their gradients: the module made with point_reduction=None, batch_reduction=None
+    against the function called with them, on one pair and on a padded batch with lengths; the gradients of
+    the same random weighting of the per-point values."""
+    n = 12
+    shape = (2, n) if padded else (n,)
+    x0, y0 = torch.tensor(rng.uniform(-1, 1, size=shape + (3,))), torch.tensor(rng.uniform(-1, 1, size=shape + (3,)))
+    lengths = {"x_lengths": torch.tensor([n, n - 3]), "y_lengths": torch.tensor([n, n - 3])} if padded else {}
+    reductions = {"point_reduction": None, "batch_reduction": None}
+    parts = 2 if module is pt.nn.ChamferLoss else 1  # chamfer: (v, u); emd: c
+    weights = [torch.tensor(rng.uniform(0.5, 1.5, size=shape)) for _ in range(parts)]
+    results = []
+    for call in (lambda x, y: module(**reductions, **options)(x, y, **lengths),
+                 lambda x, y: function(x, y, **reductions, **lengths, **options)):
+        x, y = x0.clone().requires_grad_(), y0.clone().requires_grad_()
+        values = _flat(call(x, y))
+        assert len(values) == parts and all(v.shape == shape for v in values)
+        sum((w * v).sum() for w, v in zip(weights, values)).backward()
+        results.append(([v.detach() for v in values], x.grad, y.grad))
+    (module_values, gx, gy), (function_values, fx, fy) = results
+    for a, b in zip(module_values, function_values):
+        torch.testing.assert_close(a, b, rtol=0, atol=0)
+    torch.testing.assert_close(gx, fx, rtol=0, atol=0)
+    torch.testing.assert_close(gy, fy, rtol=0, atol=0)
+    assert gx.abs().sum() > 0 and gy.abs().sum() > 0
+    if padded:  # zero in the padding, values and gradients
+        assert all((v[1, n - 3:] == 0).all() for v in module_values) and (gx[1, n - 3:] == 0).all()
+
+
+@pytest.mark.parametrize("module, function", [(pt.nn.ChamferLoss, pt.chamfer), (pt.nn.EMDLoss, pt.emd)])
+def test_a_module_with_point_reduction_sum_is_its_function(rng, module, function):
+    x0, y0 = torch.tensor(as_f32(cloud(rng, 16))), torch.tensor(as_f32(cloud(rng, 16)))
+    xm, xf = x0.clone().requires_grad_(), x0.clone().requires_grad_()
+    value = module(point_reduction="sum")(xm, y0)
+    expected = function(xf, y0, point_reduction="sum")
+    value.backward()
+    expected.backward()
+    assert value.item() == expected.item()
+    torch.testing.assert_close(xm.grad, xf.grad, rtol=0, atol=0)
+    # the sum over points is 16 times the mean (equal sizes: both directions of chamfer, emd's one)
+    assert value.item() == pytest.approx(16 * module()(x0, y0).item(), rel=1e-6)
+
+
+UNSUPPORTED = [
+    (pt.nn.ChamferLoss, pt.chamfer, {"point_reduction": None}),  # per-point values need batch_reduction=None
+    (pt.nn.ChamferLoss, pt.chamfer, {"point_reduction": "max"}),
+    (pt.nn.ChamferLoss, pt.chamfer, {"batch_reduction": "max"}),
+    (pt.nn.ChamferLoss, pt.chamfer, {"reduction": "sum", "batch_reduction": "sum"}),
+    (pt.nn.HausdorffLoss, pt.hausdorff, {"point_reduction": "mean"}),
+    (pt.nn.EMDLoss, pt.emd, {"point_reduction": "max"}),
+    (pt.nn.EMDLoss, pt.emd, {"point_reduction": None, "batch_reduction": "mean"}),
+    (pt.nn.SWDLoss, pt.swd, {"point_reduction": "sum"}),
+    (pt.nn.SGWLoss, pt.sgw, {"point_reduction": None, "batch_reduction": None}),
+    (pt.nn.SinkhornLoss, pt.sinkhorn, {"point_reduction": None, "batch_reduction": None}),
+]
+
+
+@pytest.mark.parametrize("module, function, reductions", UNSUPPORTED)
+def test_an_unsupported_reduction_fails_when_the_module_is_made_with_the_functions_message(rng, module, function, reductions):
+    x, y = torch.tensor(cloud(rng, 8)), torch.tensor(cloud(rng, 8))
+    with pytest.raises(ValueError) as from_function:
+        function(x, y, debiased=True, **reductions) if function is pt.sinkhorn else function(x, y, **reductions)
+    with pytest.raises(ValueError) as from_module:
+        module(**reductions)
+    label, reason = str(from_function.value).split(": ", 1)
+    assert label.startswith("pcdist.torch.")
+    assert str(from_module.value) == f"pcdist.torch.nn.{module.__name__}: {reason}"
+
+
+def test_a_modules_repr_shows_the_reductions_it_was_given():
+    assert repr(pt.nn.ChamferLoss()) == "ChamferLoss(reduction='mean')"
+    assert repr(pt.nn.ChamferLoss(point_reduction=None, batch_reduction=None)) == \
+        "ChamferLoss(reduction='mean', batch_reduction=None, point_reduction=None)"
+    loss = pt.nn.EMDLoss(point_reduction="sum")
+    assert (loss.point_reduction, loss.batch_reduction) == ("sum", "mean")
+    assert (pt.nn.HausdorffLoss(reduction="none").batch_reduction, pt.nn.HausdorffLoss().point_reduction) == (None, "max")
