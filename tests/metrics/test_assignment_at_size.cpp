@@ -1,5 +1,5 @@
 /// @file test_assignment_at_size.cpp
-/// Independent validation at size (issue 15): emd_exact (cold and warm start), auction_emd and the
+/// Independent validation at size: emd_exact (cold and warm start), auction_emd and the
 /// float Sinkhorn kernel at its default settings against scipy / POT values for n = 1024, 2048, 4096
 /// (uniform, clustered, simulated lidar patch). Fixtures: tests/reference/fixtures/assignment_at_size/
 /// <pair>.f32 (X then Y, float32 little-endian) and <pair>.json, written by

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Assignment-at-size fixtures (issue 15): exact EMD and default-setting Sinkhorn oracles at
+"""Assignment-at-size fixtures: exact EMD and default-setting Sinkhorn oracles at
 n = 1024, 2048, 4096, computed only with scipy / POT / numpy (never pcdist).
 
 Run with Debian's interpreter (python3-pot 0.8.2, python3-scipy, python3-numpy):

@@ -2,7 +2,7 @@
 /// @file ring_refiner.hpp
 /// The ring refiner: the interp baseline (lidar::upsample_rings) plus a learned correction of every new
 /// point, computed from range-image quantities of the point and the kept point above it. A pointwise MLP
-/// (the "range-image branch" of issue 11), trained by direct supervision: each new point's target is the
+/// (a range-image branch), trained by direct supervision: each new point's target is the
 /// nearest point of the dropped rings of the full scan.
 ///
 /// Why: interp is exact on vertical surfaces but not on the ground, where a ring's range grows as
