@@ -225,7 +225,7 @@ def _evaluate(name, x, y, x_lengths, y_lengths, reduction, options, label, x_wei
             raise ValueError(f"{label}: empty batch")
         dtype = _promoted(xs + ys)
         values = _ListPairs.apply(_Call(name, options, label, dtype, x_weights=xw, y_weights=yw), *xs, *ys)
-        return _reduce(values, reduction)
+        return _red.reduce_batch(values, reduction)
     _check_tensor(x, label, "x")
     _check_tensor(y, label, "y")
     if x.dim() == 2 and y.dim() == 2:
@@ -241,7 +241,7 @@ def _evaluate(name, x, y, x_lengths, y_lengths, reduction, options, label, x_wei
         xl = None if x_lengths is None else _lengths(x_lengths, label, "x")
         yl = None if y_lengths is None else _lengths(y_lengths, label, "y")
         values = _PaddedPairs.apply(_Call(name, options, label, _promoted([x, y]), xl, yl, xw, yw), x, y)
-        return _reduce(values, reduction)
+        return _red.reduce_batch(values, reduction)
     raise ValueError(f"{label}: x and y must both be (N, 3) clouds, both (B, N, 3) padded batches or lists of "
                      f"(n_b, 3) clouds, got shapes {tuple(x.shape)} and {tuple(y.shape)}")
 
@@ -292,13 +292,6 @@ def _promoted(tensors):
             dtype = _torch.promote_types(dtype, t.dtype)
     return dtype
 
-
-def _reduce(values, reduction):
-    if reduction == "mean":
-        return values.mean()
-    if reduction == "sum":
-        return values.sum()
-    return values
 
 
 def chamfer(x, y, *, x_lengths=None, y_lengths=None, x_weights=None, y_weights=None, reduction="mean",
