@@ -4,7 +4,7 @@
 //         [--data sim|sim:N|kitti:DIR|kitti:DIR+sim[:N]] [--splits FILE] [--train-split NAME] [--val-split NAME]
 //         --out MODEL.pt [--resume [--force]] [--epochs E] [--seed S]
 //         [--log LOG.jsonl] [--loss-option NAME=VALUE ...] [--learning-rate LR] [--lr-schedule constant|cosine] [--fixed-directions]
-//         [--model points|ring|punet|3pu|pugan|fcae]
+//         [--model points|ring|punet|3pu|pugan|fcae]   (ring: --loss huber|METRIC [--loss-option ...] [--patience P])
 //   run   --model MODEL.pt IN OUT          a whole low-resolution scan in, the 2x scan out
 //   export --model MODEL.pt --out OUT.pt    the model without its optimiser state
 //   eval  --model MODEL.pt [--data ...] [--splits ...] [--split val|train|all] [--format json|text] [--out FILE]
@@ -17,6 +17,7 @@
 #include <cmath>
 #include <fstream>
 #include <memory>
+#include <map>
 #include <string>
 #include <utility>
 
@@ -52,7 +53,7 @@ struct UpsampleArgs {
   std::string network = "points";  ///< train/bench --model: points, ring (the ring refiner), punet, 3pu, pugan, fcae
   int train_threads = 1;
   PointReadFlags read;  ///< run: how IN is read
-  int epochs = 0, threads = 0, patches = 0, dump_patch = 0, repeats = 5;
+  int epochs = 0, threads = 0, patches = 0, dump_patch = 0, repeats = 5, patience = 0;
   double learning_rate = 0;  ///< 0: the configuration's
   std::uint64_t seed = 0;
   long points = 2048;
@@ -101,13 +102,44 @@ void check_training_flags(const UpsampleArgs& a) {
     throw UsageError(fmt::format("--learning-rate must be in (0, 1), got {}", a.learning_rate));
 }
 
+/// --loss-option NAME=VALUE items over the options of metric `loss`.
+std::map<std::string, metrics::OptionValue> parse_loss_options(const std::string& loss, const std::vector<std::string>& items) {
+  const auto& spec = metrics::find_metric(loss);
+  std::map<std::string, metrics::OptionValue> options;
+  for (const auto& item : items) {
+    const auto eq = item.find('=');
+    const std::string name = item.substr(0, eq);
+    const auto* option = eq == std::string::npos ? nullptr : spec.option(name);
+    if (option == nullptr)
+      throw UsageError(fmt::format("--loss-option '{}': expected NAME=VALUE with NAME an option of {} ({})", item, loss,
+                                   fmt::join(option_names(spec), ", ")));
+    try {
+      options[name] = metrics::parse_option_value(*option, item.substr(eq + 1));
+      (void)spec.resolve(options);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(fmt::format("--loss-option '{}': {}", item, e.what()));
+    }
+  }
+  return options;
+}
+
 /// `train --model ring`: the ring refiner (ring_refiner.hpp), which has its own loss and schedule.
 void train_ring(const UpsampleArgs& a, const CLI::App& cmd) {
-  for (const char* flag : {"--loss", "--config", "--loss-option", "--lr-schedule", "--base", "--fixed-directions", "--resume", "--force"})
+  for (const char* flag : {"--config", "--lr-schedule", "--base", "--fixed-directions", "--resume", "--force"})
     if (cmd.count(flag) > 0)
-      throw UsageError(fmt::format("{} does not apply to --model ring (its loss is the Huber distance to the dropped "
-                                   "rings; it trains in about a minute, so it does not resume)", flag));
+      throw UsageError(fmt::format("{} does not apply to --model ring (it trains in minutes, so it does not resume)", flag));
   upsampler::RingRefinerOptions o;
+  if (cmd.count("--loss") > 0 && a.loss != "huber") {
+    const auto names = metrics::metric_names();
+    if (std::find(names.begin(), names.end(), a.loss) == names.end())
+      throw UsageError(fmt::format("--loss for --model ring must be huber or one of {}, got '{}'", fmt::join(names, ", "), a.loss));
+    o.loss = a.loss;
+    o.loss_options = parse_loss_options(a.loss, a.loss_options);
+  } else if (!a.loss_options.empty()) {
+    throw UsageError("--loss-option applies to a set loss (--loss METRIC), not to the ring refiner's huber loss");
+  }
+  if (a.patience < 0) throw UsageError(fmt::format("--patience must be >= 0, got {}", a.patience));
+  o.patience = a.patience;
   o.data = data_spec(a);
   o.out = a.out;
   o.log = a.log;
@@ -117,9 +149,9 @@ void train_ring(const UpsampleArgs& a, const CLI::App& cmd) {
   o.threads = a.train_threads;
   o.progress = [](const std::string& line) { fmt::print(stderr, "{}\n", line); };
   const auto s = upsampler::train_ring_refiner(o);
-  fmt::print("train: ring refiner on {}: {} epochs, {} steps, {} train / {} held-out samples, held-out new points within "
-             "0.1 m of the dropped rings {:.3f} (interp {:.3f}), {:.1f} s -> {}\n",
-             o.data.describe(), s.epochs, s.steps, s.train_samples, s.val_samples, s.val_within, s.val_within_interp,
+  fmt::print("train: ring refiner, loss {}, on {}: {} epochs, {} steps, {} train / {} held-out samples, validation F@0.1 of "
+             "the new points {:.4f} at epoch {} (interp {:.4f}), {:.1f} s -> {}\n",
+             o.loss, o.data.describe(), s.epochs, s.steps, s.train_samples, s.val_samples, s.val_f, s.best_epoch, s.val_f_interp,
              s.seconds, a.out);
 }
 
@@ -137,6 +169,7 @@ void train(const UpsampleArgs& a, const CLI::App& cmd) {
   if (a.out.empty()) throw UsageError("--out MODEL.pt is required");
   check_training_flags(a);
   if (a.network == "ring") return train_ring(a, cmd);
+  if (cmd.count("--patience") > 0) throw UsageError("--patience applies to --model ring only");
   const auto models = upsampler::model_names();
   if (std::find(models.begin(), models.end(), a.network) == models.end())
     throw UsageError(fmt::format("--model must be ring or one of {}, got '{}'", fmt::join(models, ", "), a.network));
@@ -160,21 +193,7 @@ void train(const UpsampleArgs& a, const CLI::App& cmd) {
                                    a.network, published));
     o.loss = published;
   }
-  const auto& spec = metrics::find_metric(o.loss);
-  for (const auto& item : a.loss_options) {
-    const auto eq = item.find('=');
-    const std::string name = item.substr(0, eq);
-    const auto* option = eq == std::string::npos ? nullptr : spec.option(name);
-    if (option == nullptr)
-      throw UsageError(fmt::format("--loss-option '{}': expected NAME=VALUE with NAME an option of {} ({})", item, o.loss,
-                                   fmt::join(option_names(spec), ", ")));
-    try {
-      o.loss_options[name] = metrics::parse_option_value(*option, item.substr(eq + 1));
-      (void)spec.resolve(o.loss_options);
-    } catch (const std::invalid_argument& e) {
-      throw UsageError(fmt::format("--loss-option '{}': {}", item, e.what()));
-    }
-  }
+  o.loss_options = parse_loss_options(o.loss, a.loss_options);
   if (!a.lr_schedule.empty()) {
     if (a.lr_schedule != "constant" && a.lr_schedule != "cosine")
       throw UsageError(fmt::format("--lr-schedule must be constant or cosine, got '{}'", a.lr_schedule));
@@ -312,7 +331,10 @@ void add_upsample_command(CLI::App& app) {
   up->require_subcommand(1);
 
   CLI::App* t = up->add_subcommand("train", "Train the upsampler with one loss (checkpoint + JSON-lines log)");
-  t->add_option("--loss", a->loss, fmt::format("Any metric: {}", fmt::join(metrics::metric_names(), ", ")))->capture_default_str();
+  t->add_option("--loss", a->loss, fmt::format("Any metric: {} (--model ring: also huber, its default)", fmt::join(metrics::metric_names(), ", ")))
+      ->capture_default_str();
+  t->add_option("--patience", a->patience, "--model ring: stop after this many epochs without a better validation F@0.1 (0: never)")
+      ->capture_default_str();
   t->add_option("--config", a->config, "reference, quick, paper or smoke")->capture_default_str();
   t->add_option("--data", a->data, "sim, sim:N, kitti:DIR, kitti:DIR+sim or kitti:DIR+sim:N (the scans of the named "
                  "splits; sim:N: the first N streets of each)")->capture_default_str();

@@ -92,7 +92,19 @@ TEST_F(UpsampleCommand, RingRefinerTrainsAndRuns) {
   EXPECT_GT(up.rows(), low.rows());  // interp's new points, corrected: one per kept point with a ring below
   EXPECT_LE(up.rows(), 2 * low.rows());
   EXPECT_TRUE(up.topRows(low.rows()).isApprox(low, 0.0));
-  expect_bad("train --model ring --loss cd --out '" + file("x.pt") + "'", "--loss does not apply to --model ring");
+  const auto c = run_cli("upsample train --model ring --loss swd --loss-option p=2 --patience 2 --data sim:1 --epochs 1 --out '" +
+                         file("ring_swd.pt") + "'");
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  EXPECT_NE(c.out.find("loss swd"), std::string::npos) << c.out;
+  std::ifstream log(file("ring_swd.pt") + ".jsonl");
+  std::string first;
+  std::getline(log, first);
+  EXPECT_EQ(nlohmann::json::parse(first)["loss_options"]["p"], 2);
+  expect_bad("train --model ring --loss nope --out '" + file("x.pt") + "'", "--loss for --model ring must be huber or one of");
+  expect_bad("train --model ring --loss-option p=2 --out '" + file("x.pt") + "'", "--loss-option applies to a set loss");
+  expect_bad("train --model ring --loss swd --loss-option p=3 --out '" + file("x.pt") + "'", "--loss-option 'p=3'");
+  expect_bad("train --model ring --patience -1 --out '" + file("x.pt") + "'", "--patience must be >= 0");
+  expect_bad("train --patience 2 --out '" + file("x.pt") + "'", "--patience applies to --model ring only");
   expect_bad("train --model ring --resume --out '" + file("x.pt") + "'", "--resume does not apply to --model ring");
 }
 

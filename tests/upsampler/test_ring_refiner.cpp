@@ -57,6 +57,29 @@ double mean_distance_to_dropped(const ScanData& scan, const Cloud& out, Eigen::I
   return sum / count;
 }
 
+/// F-score at 0.1 m of the new points (rows n_low.. of `out`) against the dropped (odd) rings of the full scan,
+/// by brute force on every 25th point of each side: precision over new points, recall over dropped points.
+double sampled_f_score(const ScanData& scan, const Cloud& out, Eigen::Index n_low) {
+  std::vector<Eigen::Index> dropped;
+  for (Eigen::Index i = 0; i < scan.points.rows(); ++i)
+    if (scan.ring[static_cast<std::size_t>(i)] % 2 == 1) dropped.push_back(i);
+  const auto within = [](const Eigen::RowVector3f& p, auto&& points) {
+    for (const Eigen::RowVector3f& q : points)
+      if ((p - q).squaredNorm() <= 0.01f) return true;
+    return false;
+  };
+  std::vector<Eigen::RowVector3f> made, truth;
+  for (Eigen::Index k = n_low; k < out.rows(); ++k) made.push_back(out.row(k));
+  for (const auto d : dropped) truth.push_back(scan.points.row(d));
+  double hits = 0, count = 0;
+  for (std::size_t k = 0; k < made.size(); k += 25, ++count) hits += within(made[k], truth);
+  const double precision = hits / count;
+  hits = count = 0;
+  for (std::size_t k = 0; k < truth.size(); k += 25, ++count) hits += within(truth[k], made);
+  const double recall = hits / count;
+  return 2 * precision * recall / (precision + recall);
+}
+
 /// The low-resolution scan of `scan`: its even rings and their ids.
 std::pair<Cloud, std::vector<int>> even_rings(const ScanData& scan) {
   const auto kept = lidar::decimate_indices(scan.ring, lidar::KeepRings::even);
@@ -123,7 +146,7 @@ TEST(RingRefiner, OpenUpsamplerGivesTheRefiner) {
   EXPECT_EQ(stats.input_points, low.rows());
   const UpsamplerInfo info = refiner->info();
   EXPECT_EQ(info.name, t.options.out);
-  EXPECT_EQ(info.epochs, 4);
+  EXPECT_EQ(info.epochs, t.summary.best_epoch) << "the checkpoint is the best validation epoch";
   EXPECT_FALSE(info.upsamples_pairs);
   // evaluate_model scores n-point patches, which the refiner does not upsample
   EvalOptions o;
@@ -156,7 +179,7 @@ TEST(RingRefiner, LogHasProvenanceAndEveryEpoch) {
   std::ifstream in(t.options.out + ".jsonl");
   std::vector<nlohmann::json> lines;
   for (std::string line; std::getline(in, line);) lines.push_back(nlohmann::json::parse(line));
-  ASSERT_EQ(lines.size(), 6u);  // start, epoch 0 (interp), 4 epochs
+  ASSERT_EQ(lines.size(), 7u);  // start, epoch 0 (interp), 4 epochs, stop
   EXPECT_EQ(lines[0]["event"], "start");
   EXPECT_EQ(lines[0]["model"], "ring_refiner");
   EXPECT_EQ(lines[0]["revision"], code_revision());
@@ -164,13 +187,93 @@ TEST(RingRefiner, LogHasProvenanceAndEveryEpoch) {
   EXPECT_EQ(lines[0]["feature_mean"].size(), static_cast<std::size_t>(kRingRefinerFeatures));
   EXPECT_EQ(lines[1]["epoch"], 0);
   EXPECT_DOUBLE_EQ(lines[1]["val_within_0.1"].get<double>(), t.summary.val_within_interp);
+  EXPECT_DOUBLE_EQ(lines[1]["val_f"].get<double>(), t.summary.val_f_interp);
+  double best = t.summary.val_f_interp;
   for (int e = 1; e <= 4; ++e) {
     const auto& l = lines[static_cast<std::size_t>(e) + 1];
     EXPECT_EQ(l["epoch"], e);
-    for (const char* key : {"step", "loss", "lr", "val_loss", "val_within_0.1", "seconds", "steps_per_second"})
+    for (const char* key : {"step", "loss", "lr", "val_loss", "val_within_0.1", "val_precision", "val_recall", "val_f", "best",
+                            "seconds", "steps_per_second"})
       EXPECT_TRUE(l.contains(key)) << key;
+    const double f = l["val_f"].get<double>(), p = l["val_precision"].get<double>(), r = l["val_recall"].get<double>();
+    EXPECT_NEAR(f, 2 * p * r / (p + r), 1e-12) << "F is the harmonic mean of precision and recall";
+    EXPECT_EQ(l["best"].get<bool>(), f > best) << "epoch " << e;
+    best = std::max(best, f);
   }
-  EXPECT_DOUBLE_EQ(lines.back()["loss"].get<double>(), t.summary.last_loss);
+  EXPECT_DOUBLE_EQ(lines[5]["loss"].get<double>(), t.summary.last_loss);
+  EXPECT_EQ(lines.back()["event"], "stop");
+  EXPECT_EQ(lines.back()["best_epoch"], t.summary.best_epoch);
+  EXPECT_DOUBLE_EQ(lines.back()["val_f"].get<double>(), best);
+}
+
+TEST(RingRefiner, SetLossTrainingMovesNewPointsOntoTheDroppedRings) {
+  // sliced Wasserstein between each patch's refined new points and its dropped-ring points, no per-point targets
+  ScratchDir dir("pcdist_ring_refiner_swd");
+  RingRefinerOptions o;
+  o.data = parse_data_spec("sim:1");
+  o.out = dir.file("swd.pt");
+  o.epochs = 4;
+  o.loss = "swd";
+  const auto s = train_ring_refiner(o);
+  EXPECT_GT(s.best_epoch, 0) << "no epoch beat interp on validation";
+  EXPECT_GT(s.val_f, s.val_f_interp);
+  const auto split = load_scans(parse_data_spec("sim:1"));
+  const auto& scan = split.val.front();
+  const auto [low, ring] = even_rings(scan);
+  const auto interp = lidar::upsample_rings(low, ring);
+  const Cloud refined = refine_scan(o.out, low, ring);
+  const double before = sampled_f_score(scan, interp.points, low.rows());
+  const double after = sampled_f_score(scan, refined, low.rows());
+  EXPECT_GT(after, before) << "F@0.1 of the new points: interp " << before << ", swd-trained " << after;
+  std::ifstream in(o.out + ".jsonl");
+  std::string first;
+  std::getline(in, first);
+  const auto start = nlohmann::json::parse(first);
+  EXPECT_EQ(start["loss"], "swd");
+  EXPECT_GT(start["train_patches"].get<int>(), 100);
+  EXPECT_EQ(start["options"]["patch_rings"], 4);
+}
+
+TEST(RingRefiner, EqualSizeSetLossAndPatience) {
+  // EMD needs #X == #Y: each step matches a random subset of the larger side; patience 1 stops early when an
+  // epoch does not improve (a learning rate this small cannot move F@0.1 in one epoch)
+  ScratchDir dir("pcdist_ring_refiner_emd");
+  RingRefinerOptions o;
+  o.data = parse_data_spec("sim:1");
+  o.out = dir.file("emd.pt");
+  o.epochs = 5;
+  o.hidden = 16;
+  o.loss = "emd";
+  o.learning_rate = 1e-9;
+  o.patience = 1;
+  const auto s = train_ring_refiner(o);
+  EXPECT_TRUE(std::isfinite(s.last_loss));
+  EXPECT_GT(s.last_loss, 0.0);
+  EXPECT_LT(s.epochs, 5) << "patience 1 did not stop a run that cannot improve";
+  EXPECT_EQ(s.epochs, s.best_epoch + 1);
+}
+
+TEST(RingRefiner, SetLossErrors) {
+  ScratchDir dir("pcdist_ring_refiner_loss_errors");
+  RingRefinerOptions o;
+  o.data = parse_data_spec("sim:1");
+  o.out = dir.file("x.pt");
+  o.loss = "no_such_metric";
+  EXPECT_THROW(train_ring_refiner(o), std::invalid_argument);
+  o.loss = "huber";
+  o.loss_options["p"] = std::int64_t{2};
+  try {
+    (void)train_ring_refiner(o);
+    FAIL() << "huber accepted a set-loss option";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("huber"), std::string::npos) << e.what();
+  }
+  o.loss = "swd";
+  o.loss_options["p"] = std::int64_t{3};
+  EXPECT_THROW(train_ring_refiner(o), std::invalid_argument) << "swd p = 3 is not an option value";
+  o.loss_options.clear();
+  o.patience = -1;
+  EXPECT_THROW(train_ring_refiner(o), std::invalid_argument);
 }
 
 TEST(RingRefiner, CheckpointDetectionAndErrors) {

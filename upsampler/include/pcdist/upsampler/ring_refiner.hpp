@@ -18,11 +18,23 @@
 /// Output: the offset in the point's local frame (radial, tangential, vertical), metres:
 ///   n' = n + o_0 (cos a, sin a, 0) + o_1 (-sin a, cos a, 0) + o_2 (0, 0, 1),   a = atan2(y_n, x_n).
 /// Network: Linear(7, H) ReLU Linear(H, H) ReLU Linear(H, 3), the last layer zero-initialised, so the untrained
-/// refiner is exactly interp. Loss: Huber (smooth L1, beta huber_m) between the predicted and the target
-/// offset, over new points whose target lies within max_match_m. Torch-free interface.
+/// refiner is exactly interp.
+/// Losses (RingRefinerOptions::loss):
+///   huber (default, direct supervision): Huber (smooth L1, beta huber_m) between the predicted and the target
+///     offset, over new points whose target lies within max_match_m;
+///   a set loss, any metric of metric_specs() (cd, emd, swd, sinkhorn, hd, ...): the metric between the refined
+///     new points of a patch and the dropped-ring points of the same patch, unordered (no target per point), the
+///     mean over patches_per_step patches per step. A patch is one block of patch_rings consecutive dropped
+///     rings times one azimuth sector of 360 / patch_sectors degrees; new points belong to it by their ring id
+///     and interp's azimuth. Metrics that need equal sizes (emd) get a random subset of the larger side each step.
+/// Every epoch is scored on the validation scans by the same rule whatever the loss: F-score at 0.1 m of the
+/// refined new points against the dropped-ring points (precision: new points within 0.1 m of one; recall:
+/// dropped points within 0.1 m of a new point). The checkpoint keeps the best epoch (epoch 0: interp), and
+/// training stops after `patience` epochs without a better one. Torch-free interface.
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -31,6 +43,7 @@
 
 #include "pcdist/cloud.hpp"
 #include "pcdist/lidar/ring_upsampling.hpp"
+#include "pcdist/metrics/metric_spec.hpp"
 #include "pcdist/upsampler/dataset.hpp"
 #include "pcdist/upsampler/scan_upsampler.hpp"
 
@@ -54,12 +67,22 @@ struct RefinerSamples {
   RefinerFeatures features;
   Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor> target;  ///< local-frame offsets, metres
   std::vector<char> matched;
+  Cloud made;                   ///< the new points (interp), in the order of features' rows
+  std::vector<int> made_ring;   ///< their ring ids (the dropped ring each lies on)
+  Cloud dropped;                ///< the points of the odd rings (the truth)
+  std::vector<int> dropped_ring;
 };
 /// @throws std::invalid_argument naming the scan when it has no point on an odd ring or interp makes no point.
 RefinerSamples refiner_samples(const ScanData& scan, double max_match_m);
 
 struct RingRefinerOptions {
   DataSpec data;
+  std::string loss = "huber";  ///< huber, or a metric_specs() name (a set loss per patch; file comment)
+  std::map<std::string, metrics::OptionValue> loss_options;  ///< the set loss's options over its defaults
+  int patch_rings = 4;         ///< set loss: dropped rings per patch
+  int patch_sectors = 32;      ///< set loss: azimuth sectors per turn
+  int patches_per_step = 8;    ///< set loss: patches per optimiser step
+  int patience = 0;            ///< stop after this many epochs without a better validation F-score (0: never)
   std::string out;         ///< MODEL.pt (written atomically after every epoch)
   std::string log;         ///< JSON lines; empty: out + ".jsonl"
   std::uint64_t seed = 0;  ///< weights and sample order
@@ -77,16 +100,20 @@ struct RingRefinerSummary {
   int epochs = 0;
   std::int64_t steps = 0, train_samples = 0, val_samples = 0;
   double val_within_interp = 0.0;   ///< held-out new points within 0.1 m of their target, interp (epoch 0)
-  double val_within = 0.0;          ///< the same after training
+  double val_within = 0.0;          ///< the same, the last epoch
+  double val_f_interp = 0.0;        ///< validation F-score at 0.1 m of the new points (file comment), interp
+  double val_f = 0.0;               ///< the same, the best epoch (the one saved)
+  int best_epoch = 0;               ///< 0: no epoch beat interp on validation (the saved refiner is interp)
   double last_loss = 0.0, seconds = 0.0;
 };
 
 /// Trains a refiner on the training scans of options.data, validating on its held-out scans every epoch.
-/// Log: a "start" line (model "ring_refiner", revision, data, splits, seed, options, sample counts), an epoch-0 line
-/// (held-out loss and within-0.1 m fraction of interp), then per epoch {epoch, step, loss, lr, val_loss,
-/// val_within_0.1, seconds, steps_per_second}.
-/// @throws std::invalid_argument for options out of range (naming the option); what load_scans and
-///   refiner_samples throw.
+/// Log: a "start" line (model "ring_refiner", revision, data, splits, seed, loss, options, sample and patch
+/// counts), an epoch-0 line (interp: val_loss, val_within_0.1, val_precision, val_recall, val_f), then per epoch
+/// {epoch, step, loss, lr, val_loss, val_within_0.1, val_precision, val_recall, val_f, best, seconds,
+/// steps_per_second}, and a "stop" line {best_epoch, val_f, reason}.
+/// @throws std::invalid_argument for options out of range (naming the option) or an unknown loss; what
+///   load_scans, refiner_samples and the metric's option validation throw.
 RingRefinerSummary train_ring_refiner(const RingRefinerOptions& options);
 
 /// True when `path` is a ring-refiner checkpoint (false for anything else, including unreadable files).
