@@ -208,6 +208,8 @@ RingRefinerSummary train_ring_refiner(const RingRefinerOptions& o) {
     throw std::invalid_argument(fmt::format("train_ring_refiner: {} training {}, fewer than a step's {}", units,
                                             supervised ? "samples" : "patches", per_step));
   const bool equal_sizes = !supervised && metrics::find_metric(o.loss).equal_sizes;
+  // sliced losses draw new directions every step (as the point networks do) unless a seed is given
+  const bool redraw_seed = !supervised && metrics::find_metric(o.loss).option("seed") && !o.loss_options.contains("seed");
   RefinerNet net(o.hidden);
   torch::optim::Adam adam(net->parameters(), torch::optim::AdamOptions(o.learning_rate));
   nlohmann::json options = {{"epochs", o.epochs},   {"learning_rate", o.learning_rate}, {"hidden", o.hidden},
@@ -220,6 +222,7 @@ RingRefinerSummary train_ring_refiner(const RingRefinerOptions& o) {
     options["patch_rings"] = o.patch_rings;
     options["patch_sectors"] = o.patch_sectors;
     options["patches_per_step"] = o.patches_per_step;
+    if (redraw_seed) options["directions"] = "new every step: seed = run seed x 1000003 + step";
   }
   nlohmann::json loss_options = nlohmann::json::object();
   for (const auto& [k, v] : set_loss.options) loss_options[k] = metrics::to_json(v);
@@ -277,6 +280,7 @@ RingRefinerSummary train_ring_refiner(const RingRefinerOptions& o) {
         loss = torch::nn::functional::smooth_l1_loss(net->forward(x.index_select(0, idx)), y.index_select(0, idx),
                                                      torch::nn::functional::SmoothL1LossFuncOptions().beta(o.huber_m));
       } else {
+        if (redraw_seed) set_loss.options["seed"] = static_cast<std::int64_t>(o.seed * 1000003u + static_cast<std::uint64_t>(step));
         std::vector<torch::Tensor> terms;
         for (std::int64_t k = 0; k < per_step; ++k) {
           const auto& p = patches[static_cast<std::size_t>(order[static_cast<std::size_t>(b * per_step + k)])];
