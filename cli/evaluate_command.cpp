@@ -49,7 +49,7 @@ struct EvaluateArgs {
   int patches = 0;
   long patch_points = 8192;
   std::optional<double> margin;
-  long emd_points = 8192;
+  long emd_points = 0;
   int projections = 100;
   std::uint64_t seed = 0;
   int bootstrap = 2000;
@@ -86,7 +86,7 @@ evaluate::EvaluationOptions evaluation_options(const EvaluateArgs& a) {
   if (a.patch_points < 1) throw UsageError(fmt::format("--patch-points must be >= 1, got {}", a.patch_points));
   if (a.margin && (!(*a.margin >= 0.0) || !std::isfinite(*a.margin)))
     throw UsageError(fmt::format("--margin must be >= 0, got {}", *a.margin));
-  if (a.emd_points < 1) throw UsageError(fmt::format("--emd-points must be >= 1, got {}", a.emd_points));
+  if (a.emd_points < 0) throw UsageError(fmt::format("--emd-points must be >= 0 (0: full size), got {}", a.emd_points));
   if (a.projections < 1) throw UsageError(fmt::format("--projections must be >= 1, got {}", a.projections));
   if (a.bootstrap < 1) throw UsageError(fmt::format("--bootstrap must be >= 1, got {}", a.bootstrap));
   if (a.format != "table" && a.format != "json") throw UsageError(fmt::format("--format must be table or json, got '{}'", a.format));
@@ -266,7 +266,8 @@ void add_evaluate_command(CLI::App& app) {
   cmd->add_option("--patches", a->patches, "0: whole scans; N: the patch protocol with N patches per scan")->capture_default_str();
   cmd->add_option("--patch-points", a->patch_points, "Ground-truth points per patch")->capture_default_str();
   cmd->add_option("--margin", a->margin, "Border band masked out of each patch, metres (default: the largest tau)");
-  cmd->add_option("--emd-points", a->emd_points, "EMD on equal-size subsamples of at most this many points")->capture_default_str();
+  cmd->add_option("--emd-points", a->emd_points, "EMD on equal-size subsamples of at most this many points (0: full size, n = the smaller side)")
+      ->capture_default_str();
   cmd->add_option("--projections", a->projections, "SWD directions")->capture_default_str();
   cmd->add_option("--seed", a->seed, "Seed of subsamples, SWD directions, patch centres and the bootstrap")->capture_default_str();
   cmd->add_option("--bootstrap", a->bootstrap, "Bootstrap resamples of the 95 % interval")->capture_default_str();

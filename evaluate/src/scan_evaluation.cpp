@@ -44,7 +44,8 @@ void validate(const Cloud& prediction, const Cloud& truth, const std::vector<int
     if (!(t > 0.0) || !std::isfinite(t)) throw std::invalid_argument(fmt::format("{}: tau must be finite and > 0, got {}", kFunction, t));
   if (!(o.range_max_m >= 0.0) || !std::isfinite(o.range_max_m))
     throw std::invalid_argument(fmt::format("{}: range_max_m must be finite and >= 0, got {}", kFunction, o.range_max_m));
-  if (o.emd_points < 1) throw std::invalid_argument(fmt::format("{}: emd_points must be >= 1, got {}", kFunction, o.emd_points));
+  if (o.emd_points < 0)
+    throw std::invalid_argument(fmt::format("{}: emd_points must be >= 0 (0: full size), got {}", kFunction, o.emd_points));
   if (o.swd_projections < 1)
     throw std::invalid_argument(fmt::format("{}: swd_projections must be >= 1, got {}", kFunction, o.swd_projections));
   if (scored.prediction && scored.prediction->size() != static_cast<std::size_t>(prediction.rows()))
@@ -93,7 +94,8 @@ ScanEvaluation evaluate_scan(const Cloud& prediction, const Cloud& truth, const 
 
   const Cloud p_scored = scored_rows(prediction, scored.prediction);
   const Cloud t_scored = scored_rows(truth, scored.truth);
-  e.emd_points = std::min({p_scored.rows(), t_scored.rows(), o.emd_points});
+  e.emd_points = std::min(p_scored.rows(), t_scored.rows());
+  if (o.emd_points > 0) e.emd_points = std::min(e.emd_points, o.emd_points);
   const auto emd = metrics::auction_emd(equal_size_sample(p_scored, e.emd_points, o.seed),
                                         equal_size_sample(t_scored, e.emd_points, o.seed));
   e.emd = emd.value;
@@ -204,10 +206,10 @@ nlohmann::json conventions(const EvaluationOptions& o, const std::string& split_
       {"cd", "squared: mean_p min_t d^2 + mean_t min_p d^2, m^2 (sum of the two means)"},
       {"hd", "symmetric Hausdorff max(max_p min_t d, max_t min_p d), not squared, m"},
       {"emd", fmt::format("auction EMD (1/n) sum d(p_i, t_phi(i)), Euclidean, relative gap 1e-3, on equal sizes n = "
-                          "min(#prediction, #truth, {}): a side with more than n points is subsampled uniformly to n "
+                          "min(#prediction, #truth{}): a side with more than n points is subsampled uniformly to n "
                           "(metrics::subsample, seed {}; equal-size sides get the same rows, so a cloud against itself "
                           "or a copy corrupted in place stays paired)",
-                          o.emd_points, o.seed)},
+                          o.emd_points > 0 ? fmt::format(", {}", o.emd_points) : std::string(" (full size)"), o.seed)},
       {"swd", fmt::format("sliced W1 (p = 1), L = {} directions from seed {}, unequal sizes through quantile functions",
                           o.swd_projections, o.seed)},
       {"fscore", "precision = share of predicted points with a ground-truth point at distance < tau, recall = share of "

@@ -114,7 +114,7 @@ TEST_F(EvaluateCommand, BadInputExitsTwoWithOneLine) {
              "no low-resolution scan named scan1");
   expect_bad("--pred-dir '" + dir->file("pred") + "' --gt-dir '" + dir->file("empty") + "'", "no ground truth named scan1");
   expect_bad("'" + scan(1) + "' '" + scan(1) + "' --patches -1", "--patches");
-  for (const char* option : {"--voxel 0", "--emd-points 0", "--projections 0", "--bootstrap 0", "--patch-points 0",
+  for (const char* option : {"--voxel 0", "--emd-points -1", "--projections 0", "--bootstrap 0", "--patch-points 0",
                              "--margin -1", "--keep both", "--rings sideways"}) {
     const std::string flag = std::string(option).substr(0, std::string(option).find(' '));
     expect_bad("'" + scan(1) + "' '" + scan(1) + "' " + option, flag == "--rings" ? "sideways" : flag);

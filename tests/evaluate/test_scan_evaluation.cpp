@@ -52,6 +52,23 @@ double naive_fraction(const std::vector<double>& sq, double tau, const std::vect
   return k / n;
 }
 
+TEST(ScanEvaluation, EmdAtFullSizeUnlessCapped) {
+  // the prediction lacks its last 300 points: the default scores EMD on n = 1300, the smaller side in full;
+  // a cap subsamples both sides to it
+  const auto s = synthetic_scan();
+  const Cloud pred = scaled_dropped_rings(s, 1.01f).topRows(s.points.rows() - 300);
+  const auto split = split_by_parity(s.ring, lidar::KeepRings::even);
+  const auto full = evaluate_scan(pred, s.points, s.ring, split, EvaluationOptions{});
+  EXPECT_EQ(full.emd_points, pred.rows());
+  EvaluationOptions capped;
+  capped.emd_points = 500;
+  const auto sub = evaluate_scan(pred, s.points, s.ring, split, capped);
+  EXPECT_EQ(sub.emd_points, 500);
+  EXPECT_NE(sub.emd, full.emd);
+  capped.emd_points = -1;
+  EXPECT_THROW((void)evaluate_scan(pred, s.points, s.ring, split, capped), std::invalid_argument);
+}
+
 TEST(ScanEvaluation, AgreesWithBruteForceOracles) {
   const auto s = synthetic_scan();
   const Cloud pred = scaled_dropped_rings(s, 1.01f);

@@ -1,0 +1,166 @@
+"""results/which_loss.{md,json}: which loss to train the ring refiner with, per test set, from the evaluations
+scripts/which_loss.sh writes (one `pcdist evaluate` data-set JSON per test set and method) and the training logs.
+
+Methods: duplicate and interp (no training), and the ring refiner trained with each loss, runs named
+<loss>-s<seed>. Every number is a mean over test scans (and seeds) with its 95 % percentile-bootstrap interval over
+scans (scenes) and seeds (scripts/scene_intervals.py); paired differences are taken on the same scan and seed
+before the bootstrap. The "best set loss" is chosen on validation (the highest mean validation F@0.1 over seeds,
+from the logs), never on test.
+"""
+import argparse
+import json
+import os
+import re
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import scene_intervals  # noqa: E402
+import table_support  # noqa: E402
+
+# (key, label, path in a scan's row, higher is better)
+METRICS = [
+    ("f01", "F@0.1", ("fscore", "0.1", "f"), True),
+    ("dropped_r01", "dropped-ring recall@0.1", ("dropped_rings", "recall", "0.1"), True),
+    ("cd", "CD (m²)", ("cd",), False),
+    ("emd", "EMD (m)", ("emd",), False),
+    ("range_mae_all", "range MAE, all pixels (m)", ("range_mae_all_pixels",), False),
+    ("range_mae", "range MAE, both hit (m)", ("range_mae",), False),
+]
+SET_ORDER = ["kitti", "hdl64", "waymo64", "hdl32"]
+SET_LABEL = {"kitti": "real KITTI (test split)", "hdl64": "simulated HDL-64E (seen sensor)",
+             "waymo64": "simulated Waymo-like 64 beams (unseen sensor)", "hdl32": "simulated HDL-32E-like (unseen sensor)"}
+LOSS_LABEL = {"huber": "Huber to assigned points (supervised; upper bound)", "cd": "Chamfer (CD)", "emd": "auction EMD",
+              "swd-p1": "SWD p = 1 (the paper's)", "swd-p2": "SWD p = 2", "sinkhorn": "Sinkhorn divergence (blur 0.1 m)",
+              "hd": "Hausdorff (HD)"}
+RUN = re.compile(r"^(?P<loss>.+)-s(?P<seed>\d+)$")
+
+
+def read_json(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+def read_log(path):
+    with open(path) as f:
+        lines = [json.loads(line) for line in f if line.strip()]
+    start = next(line for line in lines if line.get("event") == "start")
+    stop = next((line for line in lines if line.get("event") == "stop"), None)
+    curve = [{"epoch": line["epoch"], "val_f": line["val_f"], "loss": line.get("loss")} for line in lines
+             if "epoch" in line and "val_f" in line and "event" not in line]
+    return {"start": start, "stop": stop, "curve": curve}
+
+
+def scan_values(evaluation, names, path):
+    """One value per scan of `names` (NaN where missing)."""
+    rows = {row["name"]: row for row in evaluation["scans"]}
+    out = []
+    for n in names:
+        v = table_support.get(rows.get(n, {}), path)
+        out.append(np.nan if v is None else float(v))
+    return np.array(out)
+
+
+def fmt(i, digits=4):
+    return f"{i['mean']:.{digits}f} [{i['ci95'][0]:.{digits}f}, {i['ci95'][1]:.{digits}f}]"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--evals", required=True, help="folder of <set>/<method>.json")
+    ap.add_argument("--logs", required=True, help="folder of <run>.pt.jsonl training logs")
+    ap.add_argument("--command", required=True)
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--json", required=True)
+    a = ap.parse_args()
+
+    sets = [s for s in SET_ORDER if os.path.isdir(os.path.join(a.evals, s))]
+    if not sets:
+        sys.exit(f"which_loss_table: no test-set folders ({', '.join(SET_ORDER)}) in {a.evals}")
+    logs = {}
+    for f in sorted(os.listdir(a.logs)):
+        if f.endswith(".pt.jsonl"):
+            logs[f[:-len(".pt.jsonl")]] = read_log(os.path.join(a.logs, f))
+    runs = {}  # loss -> {seed: run}
+    for run in logs:
+        m = RUN.match(run)
+        if m:
+            runs.setdefault(m["loss"], {})[int(m["seed"])] = run
+    losses = [loss for loss in LOSS_LABEL if loss in runs] + sorted(set(runs) - set(LOSS_LABEL))
+    if not losses:
+        sys.exit(f"which_loss_table: no <loss>-s<seed>.pt.jsonl logs in {a.logs}")
+
+    validation = {}
+    for loss in losses:
+        stops = [logs[r]["stop"] for r in runs[loss].values()]
+        if any(s is None for s in stops):
+            sys.exit(f"which_loss_table: a run of {loss} has no stop line (unfinished)")
+        validation[loss] = {"val_f": float(np.mean([s["val_f"] for s in stops])),
+                            "val_f_interp": float(np.mean([s["val_f_interp"] for s in stops])),
+                            "best_epochs": [s["best_epoch"] for s in stops], "epochs": [s["epochs"] for s in stops],
+                            "learning_rate": logs[next(iter(runs[loss].values()))]["start"]["options"]["learning_rate"],
+                            "seeds": sorted(runs[loss])}
+    set_losses = [loss for loss in losses if loss != "huber"]
+    best = max(set_losses, key=lambda loss: validation[loss]["val_f"]) if set_losses else None
+
+    report = {"revision": table_support.revision(), "command": a.command, "provenance": table_support.provenance(),
+              "best_set_loss_on_validation": best, "validation": validation, "sets": {}}
+    md = [f"Made by `{a.command}` at revision `{report['revision']}`.", "",
+          "The ring refiner (interp plus a learned per-point correction) trained with each loss on the train split, "
+          "the learning rate and the epoch chosen on the validation split (F@0.1 of the new points), then scored once on "
+          "each test set. Mean over test scans and seeds [95 % interval, bootstrap over scans and seeds]. "
+          f"Best set loss on validation: **{LOSS_LABEL.get(best, best)}**.", "",
+          "| loss | learning rate | seeds | validation F@0.1 (interp) | best epochs |", "|---|---|---|---|---|"]
+    for loss in losses:
+        v = validation[loss]
+        md.append(f"| {LOSS_LABEL.get(loss, loss)} | {v['learning_rate']:g} | {len(v['seeds'])} | {v['val_f']:.4f} "
+                  f"({v['val_f_interp']:.4f}) | {', '.join(map(str, v['best_epochs']))} |")
+    for s in sets:
+        interp_eval = read_json(os.path.join(a.evals, s, "interp.json"))
+        names = sorted(row["name"] for row in interp_eval["scans"])
+        values = {}  # method -> metric -> (seeds, scans)
+        for method in ["duplicate", "interp"]:
+            e = read_json(os.path.join(a.evals, s, f"{method}.json"))
+            values[method] = {k: scan_values(e, names, p)[None, :] for k, _, p, _ in METRICS}
+        for loss in losses:
+            evals = [read_json(os.path.join(a.evals, s, f"{runs[loss][seed]}.json")) for seed in sorted(runs[loss])]
+            values[loss] = {k: np.stack([scan_values(e, names, p) for e in evals]) for k, _, p, _ in METRICS}
+        out = {"scans": names, "methods": {}}
+        md += ["", f"### {SET_LABEL.get(s, s)}: {len(names)} scans", "",
+               "| method | " + " | ".join(label for _, label, _, _ in METRICS) + " |",
+               "|---|" + "---|" * len(METRICS)]
+        for method in ["duplicate", "interp"] + losses:
+            row = {}
+            for k, _, _, _ in METRICS:
+                row[k] = scene_intervals.interval(values[method][k])
+                row[k]["per_scan"] = scene_intervals.per_scan_rows(values[method][k], names)
+                if method not in ("duplicate", "interp"):
+                    row[k]["minus_interp"] = scene_intervals.paired_interval(values[method][k], values["interp"][k])
+                    if best and method != best:
+                        row[k]["minus_best_set_loss"] = scene_intervals.paired_interval(values[method][k], values[best][k])
+            out["methods"][method] = row
+            label = LOSS_LABEL.get(method, method)
+            md.append(f"| {label} | " + " | ".join(fmt(row[k]) for k, _, _, _ in METRICS) + " |")
+        md += ["", "Paired differences on the same scans and seeds (minus interp; minus the best set loss):", "",
+               "| method | F@0.1 − interp | dropped recall@0.1 − interp | F@0.1 − best | dropped recall@0.1 − best |",
+               "|---|---|---|---|---|"]
+        for method in losses:
+            row = out["methods"][method]
+            vs_best = [fmt(row[k]["minus_best_set_loss"]) if "minus_best_set_loss" in row[k] else "-" for k in ("f01", "dropped_r01")]
+            md.append(f"| {LOSS_LABEL.get(method, method)} | {fmt(row['f01']['minus_interp'])} | "
+                      f"{fmt(row['dropped_r01']['minus_interp'])} | {vs_best[0]} | {vs_best[1]} |")
+        report["sets"][s] = out
+    md += ["", "Conventions: `pcdist evaluate` at its defaults (whole scans; EMD on equal-size subsamples of at most 8192 "
+           "points; range images 64 x 2048). F@0.1 and recall at 0.1 m; dropped-ring recall over the ground-truth points "
+           "of the rings the input lacks. Learning curves: results/which_loss/logs/."]
+    with open(a.out, "w") as f:
+        f.write("\n".join(md) + "\n")
+    with open(a.json, "w") as f:
+        json.dump(report, f, indent=1)
+        f.write("\n")
+    print(f"which_loss_table: wrote {a.out} and {a.json}", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()
