@@ -11,7 +11,8 @@
 # Each scan is decimated to its even rings; duplicate and interp (`pcdist upsample baseline`) and every
 # MODELS_DIR/<run>.pt (`pcdist upsample run`) upsample it; `pcdist evaluate` scores each method on each set
 # (whole scans, its defaults). Writes WORK/eval/<set>/<method>.json, copies the training logs to OUT/logs/,
-# then scripts/which_loss_table.py writes OUT.md and OUT.json.
+# then scripts/which_loss_table.py writes OUT.md and OUT.json (and, for the default OUT,
+# scripts/which_loss_curves.py plots/which_loss_curves.png).
 # Environment: PCDIST_BUILD_DIR (default build), SPLITS, JOBS (default 2), WORK (default build/which-loss),
 #   OUT (default results/which_loss).
 set -euo pipefail
@@ -79,4 +80,5 @@ rm -rf "$out/logs" && mkdir -p "$out/logs"
 cp "$models"/*.pt.jsonl "$out/logs/"
 /usr/bin/python3 scripts/which_loss_table.py --evals "$work/eval" --logs "$out/logs" \
   --command "bash scripts/which_loss.sh $kitti $models" --out "$out.md" --json "$out.json"
+[[ $out == results/which_loss ]] && /usr/bin/python3 scripts/which_loss_curves.py "$out/logs" --out plots/which_loss_curves.png
 echo "== which_loss took $(( $(date +%s) - start )) s"
