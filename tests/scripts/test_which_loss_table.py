@@ -1,0 +1,83 @@
+#!/usr/bin/python3
+"""scripts/which_loss_table.py on hand-made evaluations and logs (run by ctest: scripts.which_loss_table).
+Oracles: means and paired differences computed by hand; the best set loss is the one with the higher
+validation F in the logs even when it is worse on test (choices are made on validation only)."""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+SCRIPT = os.path.join(ROOT, "scripts", "which_loss_table.py")
+
+
+def scan(name, f, recall, cd):
+    return {"name": name, "fscore": {"0.1": {"f": f}}, "dropped_rings": {"recall": {"0.1": recall}}, "cd": cd,
+            "emd": 0.5, "range_mae_all_pixels": 0.2, "range_mae": 0.1}
+
+
+def write(path, obj):
+    with open(path, "w") as f:
+        f.write(json.dumps(obj) + "\n")
+
+
+def log(path, loss, seed, val_f):
+    with open(path, "w") as f:
+        f.write(json.dumps({"event": "start", "loss": loss, "seed": seed, "options": {"learning_rate": 0.001}}) + "\n")
+        f.write(json.dumps({"epoch": 0, "val_f": 0.9}) + "\n")
+        f.write(json.dumps({"epoch": 1, "val_f": val_f, "loss": 0.1}) + "\n")
+        f.write(json.dumps({"event": "stop", "best_epoch": 1, "epochs": 1, "val_f": val_f, "val_f_interp": 0.9}) + "\n")
+
+
+class WhichLossTable(unittest.TestCase):
+    def test_means_paired_differences_and_the_validation_choice(self):
+        with tempfile.TemporaryDirectory() as d:
+            evals, logs = os.path.join(d, "eval", "hdl64"), os.path.join(d, "logs")
+            os.makedirs(evals)
+            os.makedirs(logs)
+            # two scans a, b; F per method and seed
+            write(os.path.join(evals, "interp.json"), {"scans": [scan("a", 0.80, 0.6, 0.1), scan("b", 0.70, 0.5, 0.2)]})
+            write(os.path.join(evals, "duplicate.json"), {"scans": [scan("a", 0.60, 0.1, 0.3), scan("b", 0.50, 0.1, 0.4)]})
+            write(os.path.join(evals, "cd-s0.json"), {"scans": [scan("b", 0.74, 0.55, 0.2), scan("a", 0.82, 0.62, 0.1)]})
+            write(os.path.join(evals, "cd-s1.json"), {"scans": [scan("a", 0.84, 0.64, 0.1), scan("b", 0.76, 0.57, 0.2)]})
+            write(os.path.join(evals, "emd-s0.json"), {"scans": [scan("a", 0.90, 0.70, 0.1), scan("b", 0.80, 0.60, 0.2)]})
+            log(os.path.join(logs, "cd-s0.pt.jsonl"), "cd", 0, 0.95)
+            log(os.path.join(logs, "cd-s1.pt.jsonl"), "cd", 1, 0.93)
+            log(os.path.join(logs, "emd-s0.pt.jsonl"), "emd", 0, 0.92)  # better on test, worse on validation
+            out_md, out_json = os.path.join(d, "t.md"), os.path.join(d, "t.json")
+            subprocess.run([sys.executable, SCRIPT, "--evals", os.path.join(d, "eval"), "--logs", logs, "--command", "test",
+                            "--out", out_md, "--json", out_json], check=True, capture_output=True, cwd=ROOT)
+            with open(out_json) as f:
+                r = json.load(f)
+            self.assertEqual(r["best_set_loss_on_validation"], "cd")
+            self.assertAlmostEqual(r["validation"]["cd"]["val_f"], 0.94)
+            m = r["sets"]["hdl64"]["methods"]
+            self.assertEqual(r["sets"]["hdl64"]["scans"], ["a", "b"])
+            self.assertAlmostEqual(m["cd"]["f01"]["mean"], (0.82 + 0.74 + 0.84 + 0.76) / 4)
+            self.assertEqual(m["cd"]["f01"]["seeds"], 2)
+            self.assertAlmostEqual(m["cd"]["f01"]["minus_interp"]["mean"], (0.02 + 0.04 + 0.04 + 0.06) / 4)
+            # one emd seed against both cd seeds, scan by scan
+            self.assertAlmostEqual(m["emd"]["f01"]["minus_best_set_loss"]["mean"], (0.08 + 0.06 + 0.06 + 0.04) / 4)
+            self.assertNotIn("minus_best_set_loss", m["cd"]["f01"])
+            self.assertAlmostEqual(m["interp"]["dropped_r01"]["mean"], 0.55)
+            self.assertEqual([row["scan"] for row in m["cd"]["cd"]["per_scan"]], ["a", "b"])
+            with open(out_md) as f:
+                self.assertIn("Chamfer (CD)", f.read())
+
+    def test_an_unfinished_run_is_refused(self):
+        with tempfile.TemporaryDirectory() as d:
+            os.makedirs(os.path.join(d, "eval", "kitti"))
+            os.makedirs(os.path.join(d, "logs"))
+            with open(os.path.join(d, "logs", "cd-s0.pt.jsonl"), "w") as f:
+                f.write(json.dumps({"event": "start", "options": {"learning_rate": 0.001}}) + "\n")
+            r = subprocess.run([sys.executable, SCRIPT, "--evals", os.path.join(d, "eval"), "--logs", os.path.join(d, "logs"),
+                                "--command", "t", "--out", os.path.join(d, "t.md"), "--json", os.path.join(d, "t.json")],
+                               capture_output=True, text=True, cwd=ROOT)
+            self.assertNotEqual(r.returncode, 0)
+            self.assertIn("no stop line", r.stderr)
+
+
+if __name__ == "__main__":
+    unittest.main()
