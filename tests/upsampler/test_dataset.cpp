@@ -139,6 +139,20 @@ TEST(Dataset, SimulatedSplitAndPairs) {
 
 // No leak: moving the target-only (dropped-ring) points of a scan leaves every network input and its
 // normaliser bit-identical, while the targets change. (With the old full-patch normalisation the inputs moved.)
+TEST(Dataset, LoadsOnlyTheSplitAsked) {
+  const auto spec = parse_data_spec("sim:1");
+  const auto both = load_scans(spec);
+  const auto val = load_scans(spec, SplitsToLoad::validation);
+  const auto train = load_scans(spec, SplitsToLoad::train);
+  EXPECT_TRUE(val.train.empty());
+  EXPECT_TRUE(train.val.empty());
+  ASSERT_EQ(val.val.size(), both.val.size());
+  ASSERT_EQ(train.train.size(), both.train.size());
+  EXPECT_EQ(val.val.front().name, both.val.front().name);
+  EXPECT_TRUE(val.val.front().points.isApprox(both.val.front().points, 0.0)) << "the same scan, simulated alone";
+  EXPECT_EQ(train.train.front().name, both.train.front().name);
+}
+
 TEST(Dataset, TargetPointsDoNotReachTheInput) {
   const auto scans = load_scans(parse_data_spec("sim:1")).val;
   auto moved = scans;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <stdexcept>
+#include <tuple>
 #include <utility>
 
 #include <fmt/format.h>
@@ -124,7 +125,7 @@ std::vector<ScanData> split_scans(const DataSpec& spec, const evaluate::DataSpli
 }
 }  // namespace
 
-ScanSplit load_scans(const DataSpec& spec) {
+ScanSplit load_scans(const DataSpec& spec, SplitsToLoad which) {
   const auto& names = evaluate::split_names();
   for (const std::string* split : {&spec.train_split, &spec.val_split})
     if (std::find(names.begin(), names.end(), *split) == names.end())
@@ -140,10 +141,12 @@ ScanSplit load_scans(const DataSpec& spec) {
     for (const auto& name : {spec.train_split, spec.val_split}) (void)evaluate::kitti_split_files(splits, spec.dir, name);
   ScanSplit split;
   split.splits_hash = splits.content_hash;
-  split.train = split_scans(spec, splits, spec.train_split);
-  split.val = split_scans(spec, splits, spec.val_split);
-  for (const auto& [scans, name] : {std::pair{&split.train, spec.train_split}, std::pair{&split.val, spec.val_split}})
-    if (scans->empty())
+  const bool train = which != SplitsToLoad::validation, val = which != SplitsToLoad::train;
+  if (train) split.train = split_scans(spec, splits, spec.train_split);
+  if (val) split.val = split_scans(spec, splits, spec.val_split);
+  for (const auto& [scans, name, wanted] :
+       {std::tuple{&split.train, spec.train_split, train}, std::tuple{&split.val, spec.val_split, val}})
+    if (wanted && scans->empty())
       throw std::runtime_error(fmt::format("load_scans: {}: split '{}' has no scans for data {}", file.string(), name,
                                            spec.describe()));
   return split;

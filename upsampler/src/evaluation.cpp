@@ -107,7 +107,9 @@ nlohmann::json evaluate_model(const EvalOptions& o) {
                                             info.name));
   const std::int64_t n = info.patch_points > 0 ? info.patch_points : o.baseline_points;
   const int per_scan = o.patches_per_scan > 0 ? o.patches_per_scan : info.val_patches_per_scan > 0 ? info.val_patches_per_scan : 8;
-  const ScanSplit split = load_scans(o.data);
+  const ScanSplit split = load_scans(o.data, o.split == "val"     ? SplitsToLoad::validation
+                                             : o.split == "train" ? SplitsToLoad::train
+                                                                  : SplitsToLoad::both);
   std::vector<ScanData> scans;
   if (o.split != "val") scans.insert(scans.end(), split.train.begin(), split.train.end());
   if (o.split != "train") scans.insert(scans.end(), split.val.begin(), split.val.end());

@@ -62,12 +62,15 @@ struct ScanSplit {
   std::string splits_hash;  ///< evaluate::DataSplits::content_hash of the splits file they were chosen by
 };
 
-/// Loads (or simulates) the scans of `spec`'s train and validation splits.
+/// Which of the two splits load_scans reads (the other stays empty; both names are still checked).
+enum class SplitsToLoad { both, train, validation };
+
+/// Loads (or simulates) the scans of `spec`'s train and validation splits (or only one of them).
 /// @throws std::runtime_error "<dir>: split '<split>' lists <name>, which is not there" for a listed KITTI scan
 ///   without its file, "load_scans: ..." for a missing folder or a split with no scans, and what
 ///   evaluate::read_splits throws for the splits file; std::invalid_argument "load_scans: ..." for an unknown
 ///   split name or the same split for training and validation.
-ScanSplit load_scans(const DataSpec& spec);
+ScanSplit load_scans(const DataSpec& spec, SplitsToLoad which = SplitsToLoad::both);
 
 /// One normalised training / evaluation pair. With N = normalizer_of(input_points) (input_normalizer.hpp):
 /// input = N.apply(input_points), target = N.apply(full patch), centre = N.centre, scale = N.scale.
