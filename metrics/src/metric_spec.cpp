@@ -125,6 +125,22 @@ MetricOptions MetricSpec::defaults() const {
   return out;
 }
 
+namespace {
+
+OptionError alternatives_error(const std::string& metric, const OptionSpec& o, const OptionSpec& other) {
+  return OptionError(metric, o.name,
+                     fmt::format("cannot be given together with '{}': they are alternatives, give one of them", other.name));
+}
+
+/// v equals o's default (an integer given for a real option compares as that real).
+bool at_default(const OptionSpec& o, const OptionValue& v) {
+  if (o.type == OptionType::real && std::holds_alternative<std::int64_t>(v) && std::holds_alternative<double>(o.default_value))
+    return static_cast<double>(std::get<std::int64_t>(v)) == std::get<double>(o.default_value);
+  return v == o.default_value;
+}
+
+}  // namespace
+
 MetricOptions MetricSpec::resolve(const std::map<std::string, OptionValue>& given) const {
   MetricOptions out = defaults();
   for (const auto& [key, value] : given) {
@@ -136,7 +152,26 @@ MetricOptions MetricSpec::resolve(const std::map<std::string, OptionValue>& give
     }
     out.set(key, checked(name, *o, value));
   }
+  // alternatives: both away from their defaults (a resolved map passed on holds both at some value)
+  for (const auto& o : options) {
+    if (o.excludes.empty()) continue;
+    const OptionSpec* other = option(o.excludes);
+    if (other == nullptr) continue;
+    const auto& values = out.values();
+    if (!at_default(o, values.at(o.name)) && !at_default(*other, values.at(other->name)))
+      throw alternatives_error(name, o, *other);
+  }
   return out;
+}
+
+void MetricSpec::refuse_alternatives(const std::map<std::string, OptionValue>& given) const {
+  for (const auto& o : options) {
+    const auto it = given.find(o.name);
+    if (!o.excludes.empty() && it != given.end() && !at_default(o, it->second) && given.count(o.excludes) != 0) {
+      const OptionSpec* other = option(o.excludes);
+      if (other != nullptr) throw alternatives_error(name, o, *other);
+    }
+  }
 }
 
 MetricOutput MetricSpec::evaluate(const Cloud& x, const Cloud& y, const MetricOptions& given,

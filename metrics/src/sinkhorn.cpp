@@ -25,16 +25,16 @@
 //   Potentials and values scale back by L^2, gradients by L. This makes the float kernel's
 //   accuracy independent of the coordinate scale and offset (lidar coordinates in metres at 50 m
 //   behave exactly like the unit cube).
-// * Default eps. eps = relative_epsilon * L^2 with relative_epsilon = 1e-3: the entropic blur
-//   length sqrt(eps) is ~3% of the cloud's diameter. It is scale-free (eps follows the data's
-//   units squared) and on unit-cube data gives eps = 0.003, i.e. blur 0.055 — geomloss's default
-//   (blur 0.05, eps = blur^2 = 0.0025) on the same data, and about the mean nearest-neighbour spacing
-//   of a few thousand points. Much smaller makes Sinkhorn slow (iterations grow ~1/eps) for little
-//   change in what a loss sees; much larger turns the value into an MMD-like blurred quantity. Kept.
+// * Regulariser. eps = 2 blur^2 (default blur 0.1, eps = 0.02 in squared units), or `epsilon` when
+//   given: an absolute length, so that it means the same thing on every scan. An earlier default tied
+//   eps to the bounding box of X u Y (1e-3 x its squared diagonal): on a lidar street scan that is a
+//   blur of ~6.5 m set by a few far returns, at which the divergence tends to half the squared distance
+//   between the centroids (Feydy et al. 2019), blind to scan lines, and the kernel is dense. The
+//   annealing still starts from the data's extent (eps' = 1 in the normalised units below): that is how
+//   the solver gets there, not the problem it solves.
 // * Degenerate input. If L = 0 (every point of X and Y identical) every cost is 0 and the plan is
 //   a b^T for any eps: the result is returned in closed form (value, objectives, gradient, potentials
-//   all 0, zero iterations). The default eps would be 0 there; it is floored at the smallest positive
-//   normal double so that the reported eps is always > 0.
+//   all 0, zero iterations), with the eps asked for reported.
 // * Precision. Exponents s = log2(e) (g_j - C_ij)/eps, their 2^s and partial sums of up to 32 terms
 //   per SIMD lane are computed in float when eps' >= 1e-3 and tolerance >= 1e-7, in double otherwise;
 //   longer sums always in double. Float doubles the SIMD width (~2x faster). Measured at 4096
@@ -49,14 +49,15 @@
 //   iteration (annealing, over-relaxation, stopping rule) through the operators below, so they stop
 //   at the same marginal error. automatic = multiscale from kSinkhornMultiscaleMinPoints = 4096 points,
 //   where it is clearly faster on uniform clouds and ties on scans; at 2048 it already wins a little on
-//   uniform clouds but loses a little on scans (measured 2026-12-18, 2 threads, default eps, wall,
+//   uniform clouds but loses a little on scans (measured 2026-12-18, 2 threads, wall, at the former
+//   default eps = 1e-3 x squared bbox diagonal, i.e. 3e-3 on the unit cube and ~42 m^2 on a scan,
 //   multiscale vs dense): 2048 uniform 0.14 vs 0.16 s, scan
 //   pair 0.10 vs 0.09 s; 4096 uniform 0.39 vs 0.57 s (44 % of the entries kept), scan 0.51 vs 0.49 s;
-//   8192 uniform 1.01 vs 2.11 s (29 % kept), scan 2.16 vs 2.30 s. On the simulated street scans the
-//   default eps (42 m^2, blur 6.5 m, on a 200 m x 37 m box whose points crowd around the sensor) keeps
-//   ~95 % of the entries: the entropic plan itself is that wide (at the dense optimum of 2048 points,
-//   93 % of the entries have f_i + g_j - C_ij >= -20 eps and 72 % >= -5 eps), so no truncation makes it
-//   sparse there and multiscale only matches dense; memory stays O(n + m + kept cell pairs).
+//   8192 uniform 1.01 vs 2.11 s (29 % kept), scan 2.16 vs 2.30 s. On the simulated street scans that
+//   eps (42 m^2, blur 6.5 m, on a 200 m x 37 m box whose points crowd around the sensor) kept ~95 % of
+//   the entries: the entropic plan itself was that wide, so multiscale only matched dense. At blur 0.1
+//   (eps = 0.02 m^2) the scan's plan is local and multiscale keeps a small fraction (docs/benchmarks.md);
+//   memory stays O(n + m + kept cell pairs).
 // * Determinism. Every potential entry is computed by one thread from a full row; the only
 //   reductions (marginal error, value, dual objective) are serial sums over per-row results, so the
 //   result does not depend on the thread count.
@@ -72,9 +73,11 @@ constexpr double kMinRelativeEpsilon = 1e-12;  // eps' below this is refused (se
 void validate_options(const SinkhornOptions& o) {
   if (!std::isfinite(o.epsilon) || o.epsilon < 0.0) {
     throw std::invalid_argument(
-        fmt::format("{}: epsilon must be finite and >= 0 (0 = relative default), got {}", kFunction, o.epsilon));
+        fmt::format("{}: epsilon must be finite and >= 0 (0 = 2 blur^2), got {}", kFunction, o.epsilon));
   }
-  require_positive(o.relative_epsilon, kFunction, "relative_epsilon");
+  if (o.epsilon == 0.0 && !(std::isfinite(o.blur) && o.blur > 0.0)) {
+    throw std::invalid_argument(fmt::format("{}: blur must be finite and > 0, got {}", kFunction, o.blur));
+  }
   if (!std::isfinite(o.scaling_factor) || o.scaling_factor <= 0.0 || o.scaling_factor >= 1.0) {
     throw std::invalid_argument(
         fmt::format("{}: scaling_factor must lie in (0, 1), got {}", kFunction, o.scaling_factor));
@@ -568,9 +571,11 @@ SinkhornResult sinkhorn(const Cloud& x, const Cloud& y, const SinkhornOptions& o
   const double centre[3] = {0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
   const double extent2 =
       (hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) + (hi[2] - lo[2]) * (hi[2] - lo[2]);
-  const double eps_abs = options.epsilon > 0.0
-                             ? options.epsilon
-                             : std::max(options.relative_epsilon * extent2, std::numeric_limits<double>::min());
+  const double eps_abs = options.epsilon > 0.0 ? options.epsilon : 2.0 * options.blur * options.blur;
+  if (!(eps_abs > 0.0) || !std::isfinite(eps_abs)) {  // blur^2 under- or overflowing
+    throw std::invalid_argument(
+        fmt::format("{}: blur {} gives eps = 2 blur^2 = {}, not a positive finite number", kFunction, options.blur, eps_abs));
+  }
 
   const SinkhornSolver solver = weighted ? SinkhornSolver::dense : resolved_solver(options.solver, x.rows(), y.rows());
   if (!(extent2 > 0.0)) {  // every point identical: C = 0, P = a b^T, everything is 0
@@ -586,16 +591,16 @@ SinkhornResult sinkhorn(const Cloud& x, const Cloud& y, const SinkhornOptions& o
     return r;
   }
   const double scale = std::sqrt(extent2);
-  // eps' = eps / diag^2; the relative default is compared as given: 1e-3 x diag^2 / diag^2 can round
-  // to just below 1e-3 and would send the default to the 4-8x slower double kernel.
-  const double relative = options.epsilon > 0.0 ? eps_abs / extent2 : options.relative_epsilon;
+  const double relative = eps_abs / extent2;  // eps' (normalised units)
   if (relative < kMinRelativeEpsilon) {
     throw std::invalid_argument(fmt::format(
         "{}: epsilon {} is {:.3g} x the squared bounding-box diagonal ({}), below {}: far too small for "
         "entropic OT (iterations grow like 1/eps); use emd or emd_exact for unregularised transport",
         kFunction, eps_abs, relative, extent2, kMinRelativeEpsilon));
   }
-  const bool float_kernel = relative >= kFloatMinEpsilon && options.tolerance >= kFloatMinTolerance;
+  // eps' >= 1e-3 up to rounding: an eps given as 1e-3 x diag^2 can come back as just below 1e-3 and
+  // would go to the 4-8x slower double kernel for no reason of precision
+  const bool float_kernel = relative >= kFloatMinEpsilon * (1.0 - 1e-12) && options.tolerance >= kFloatMinTolerance;
   if (weighted) {
     return float_kernel ? solve_weighted<float>(x, y, centre, scale, eps_abs, options)
                         : solve_weighted<double>(x, y, centre, scale, eps_abs, options);
@@ -628,11 +633,12 @@ MetricSpec sinkhorn_spec() {
       "<P_eps, C> (POT sinkhorn2), or OT_eps = <P,C> + eps KL (regularized), or S_eps = OT_eps(X,Y) - "
       "(OT_eps(X,X) + OT_eps(Y,Y))/2 (debiased); C = squared distances";
   s.options = {
-      {.name = "epsilon", .cli_flag = "epsilon", .type = OptionType::real, .default_value = 0.0,
-       .help = "absolute regulariser, m^2 (0: relative_epsilon x bbox diagonal^2)", .minimum = 0.0},
-      {.name = "relative_epsilon", .cli_flag = "relative-epsilon", .type = OptionType::real, .default_value = 1e-3,
-       .help = "regulariser relative to the squared bbox diagonal of X u Y (when epsilon = 0)", .minimum = 0.0,
+      {.name = "blur", .cli_flag = "blur", .type = OptionType::real, .default_value = 0.1,
+       .help = "blur sigma, m: the regulariser is eps = 2 sigma^2 (the default 0.1 m gives 0.02 m^2)", .minimum = 0.0,
        .minimum_exclusive = true},
+      {.name = "epsilon", .cli_flag = "epsilon", .type = OptionType::real, .default_value = 0.0,
+       .help = "absolute regulariser eps, m^2, instead of blur (0: eps = 2 blur^2)", .minimum = 0.0,
+       .excludes = "blur"},
       {.name = "max_iterations", .cli_flag = "sinkhorn-max-iterations", .type = OptionType::integer,
        .default_value = std::int64_t{10000}, .help = "iterations at the target epsilon", .minimum = 1.0,
        .maximum = 2147483647.0},
@@ -650,8 +656,8 @@ MetricSpec sinkhorn_spec() {
   };
   s.evaluator = [](const Cloud& x, const Cloud& y, const MetricOptions& o, EvaluationRequest request) {
     SinkhornOptions so;
+    so.blur = o.real("blur");
     so.epsilon = o.real("epsilon");
-    so.relative_epsilon = o.real("relative_epsilon");
     so.max_iterations = static_cast<int>(o.integer("max_iterations"));
     so.tolerance = o.real("tolerance");
     so.debiased = o.boolean("debiased");
@@ -665,8 +671,8 @@ MetricSpec sinkhorn_spec() {
     auto r = sinkhorn(x, y, so);
     MetricOutput out = detail::spec_output(
         r, {{"epsilon", r.epsilon},
-            {"epsilon_source", std::string(so.epsilon > 0.0 ? "absolute" : "relative_epsilon * bbox_diagonal^2")},
-            {"relative_epsilon", so.relative_epsilon},
+            {"epsilon_source", std::string(so.epsilon > 0.0 ? "epsilon" : "2 blur^2")},
+            {"blur", so.blur},
             {"max_iterations", std::int64_t{so.max_iterations}},
             {"tolerance", so.tolerance},
             {"debiased", so.debiased},

@@ -42,6 +42,12 @@ struct OptionSpec {
   double minimum = -1e308, maximum = 1e308;
   bool minimum_exclusive = false, maximum_exclusive = false;
   std::vector<std::string> choices;  ///< allowed values (choice: words; integer: decimal spellings)
+  /// Another option of the same metric that this one, when away from its default (its default being
+  /// "off": sinkhorn's epsilon 0), replaces (sinkhorn: epsilon replaces blur), or "".
+  /// MetricSpec::refuse_alternatives refuses this one away from its default with the other given at any
+  /// value; MetricSpec::resolve refuses both away from their defaults (it cannot tell a value given
+  /// from a default passed on in a resolved map: there this one wins).
+  std::string excludes;
 };
 
 /// Per-point masses of the two clouds (docs/metrics.md, "Weights"): x has #X entries or is empty
@@ -160,8 +166,13 @@ struct MetricSpec {
   MetricOptions defaults() const;
   /// Defaults overridden by `given`, each checked against its OptionSpec (an integer is accepted for
   /// a real option). @throws OptionError "pcdist::metrics::<name>: option '<o>' ..." for an unknown
-  /// name, a wrong type or a value out of range.
+  /// name, a wrong type, a value out of range or two alternatives (OptionSpec::excludes) both away from
+  /// their defaults.
   MetricOptions resolve(const std::map<std::string, OptionValue>& given) const;
+  /// What the user gave (the CLI's flags, Python's keywords) before resolve(): @throws OptionError
+  /// naming both when an option with OptionSpec::excludes is given away from its default and the
+  /// option it excludes is given too (sinkhorn: epsilon > 0 with blur, whatever blur's value).
+  void refuse_alternatives(const std::map<std::string, OptionValue>& given) const;
   /// evaluator(x, y, resolve(options.values()) with options.progress() and options.weights() normalised,
   /// request). Weights: refused where `weights` is none, and where it is uniform unless every weight
   /// equals the others (then dropped: the unweighted metric runs). @throws OptionError from resolve,

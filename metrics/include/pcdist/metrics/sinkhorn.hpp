@@ -28,14 +28,16 @@ inline constexpr long kSinkhornMultiscaleMinPoints = 4096;
 const char* to_string(SinkhornSolver solver);
 
 struct SinkhornOptions {
-  /// Absolute regulariser eps in squared-distance units; 0 = relative_epsilon * extent^2, where
-  /// extent is the diagonal of the bounding box of X union Y (so the default is scale-free).
+  /// Blur sigma, in the clouds' units (metres for lidar): the regulariser is eps = 2 sigma^2 (with
+  /// this cost C_ij = ||x_i - y_j||^2, the entropic plan's kernel is exp(-||x - y||^2 / (2 sigma^2)), a
+  /// Gaussian of standard deviation sigma). The default 0.1 gives eps = 0.02. It is an absolute length:
+  /// it does not follow the data's extent (a few far lidar returns would otherwise set it).
+  double blur = 0.1;
+  /// Absolute regulariser eps in squared units; > 0 overrides blur (0 = use blur).
   double epsilon = 0.0;
-  double relative_epsilon = 1e-3;
-  bool epsilon_scaling = true;   ///< anneal eps from ~extent^2 down to epsilon
+  bool epsilon_scaling = true;   ///< anneal eps from ~extent^2 (the data's extent) down to the target eps
   double scaling_factor = 0.5;   ///< eps multiplier between annealing stages, in (0, 1)
-  /// Iterations at the target epsilon. Small clouds at the default eps can need ~2000 (measured:
-  /// 1437-1814 for 100 uniform points, ~200 for 2048), so the budget leaves room.
+  /// Iterations at the target eps (the annealing stages come on top).
   int max_iterations = 10000;
   double tolerance = 1e-5;       ///< stop when the L1 marginal error sum_j |P^T 1 - b|_j <= tolerance
   bool debiased = false;         ///< also compute the debiased divergence S_eps
@@ -71,8 +73,13 @@ struct SinkhornResult {
 /// P_eps = argmin_P <P, C> + eps KL(P | a b^T) over couplings of a and b, C_ij = ||x_i - y_j||^2.
 /// value = <P_eps, C> (POT `ot.sinkhorn2(a, b, C, eps, method='sinkhorn_log')`); regularized_value =
 /// OT_eps(X, Y) = <a, f> + <b, g>; with debiased, divergence = OT_eps(X,Y) - OT_eps(X,X)/2 - OT_eps(Y,Y)/2.
-/// Default eps (epsilon = 0): relative_epsilon * diag(bbox(X u Y))^2 (1e-3: blur sqrt(eps) ~3% of the
-/// diameter; 0.003 on the unit cube); if every point coincides the result is 0 in closed form.
+/// eps: `epsilon` when it is > 0, else 2 blur^2 (default blur 0.1: eps = 0.02); if every point coincides
+/// the result is 0 in closed form.
+/// GeomLoss (`SamplesLoss("sinkhorn", p=2, blur=s)`) uses the cost ||x - y||^2 / 2 and eps = s^2, i.e.
+/// the same problem divided by 2: at blur s here (eps = 2 s^2, cost ||x - y||^2) the plan P_eps is
+/// GeomLoss's at blur s, and every value is exactly 2x GeomLoss's at the same blur: regularized_value
+/// = 2x its loss with debias=False (OT_eps), divergence = 2x its loss with debias=True (S_eps), and value
+/// = 2x <P, ||x - y||^2 / 2> of that plan (which GeomLoss does not return).
 /// @param x  #X by 3 (gradient w.r.t. it);  @param y  #Y by 3 (#X != #Y allowed)
 /// @return gradient (compute_gradient), #X by 3, with eps held fixed: without debiased it is the
 ///   gradient of regularized_value, row i = 2 sum_j P_ij (x_i - y_j) (envelope theorem; NOT the
@@ -90,14 +97,15 @@ struct SinkhornResult {
 ///   see sinkhorn_multiscale.hpp.
 ///   Weights: every 1/n above becomes a_i (1/m: b_j); gradient row i = 2 a_i (x_i - sum_j P_ij y_j / a_i).
 ///   Points of weight 0 carry no mass: they are left out of the solve (gradient rows 0, potentials NaN)
-///   but count for the default eps's bounding box.
-/// @throws std::invalid_argument on empty clouds, NaN/Inf, epsilon < 0 or non-finite,
-///   relative_epsilon <= 0, scaling_factor outside (0, 1), max_iterations <= 0, tolerance <= 0
+///   but count for the bounding box that normalises the coordinates and starts the annealing.
+/// @throws std::invalid_argument on empty clouds, NaN/Inf, epsilon < 0 or non-finite, blur <= 0 or
+///   non-finite (when epsilon is 0), eps below 1e-12 x the squared bounding-box diagonal of X u Y (no
+///   longer entropic OT in double precision), scaling_factor outside (0, 1), max_iterations <= 0,
+///   tolerance <= 0
 /// @note log-domain updates, over-relaxed at the target eps, OpenMP over rows (results independent of
 ///   the thread count); thread safe. dense: O(n + m) memory (C never stored), O(n m) per iteration.
 ///   multiscale: O(n + m + kept cell pairs) memory, O(kept entries) per iteration (kernel_fraction
-///   of n m: ~0.3 on 8192 uniform points, ~0.95 on lidar street scans at the default eps, whose
-///   entropic plan is that wide).
+///   of n m; measurements in sinkhorn.cpp).
 ///   Cuturi, "Sinkhorn distances", NeurIPS 2013; Schmitzer, "Stabilized sparse scaling algorithms
 ///   for entropy regularized transport problems", SISC 2019; Feydy et al., "Interpolating between
 ///   optimal transport and MMD using Sinkhorn divergences", AISTATS 2019; Thibault et al.,
@@ -105,7 +113,8 @@ struct SinkhornResult {
 SinkhornResult sinkhorn(const Cloud& x, const Cloud& y, const SinkhornOptions& options = {});
 
 /// The metric_spec.hpp description of this metric (one entry of metric_specs()).
-/// sinkhorn: options epsilon, relative_epsilon, max_iterations, tolerance, debiased, regularized, solver;
+/// sinkhorn: options blur, epsilon (alternatives: giving both is an OptionError), max_iterations,
+/// tolerance, debiased, regularized, solver;
 /// params with epsilon, iterations, solver_used, marginal_error, transport_value, regularized_value;
 /// details f, g (the dual potentials, input order).
 MetricSpec sinkhorn_spec();
