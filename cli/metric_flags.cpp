@@ -77,9 +77,11 @@ std::map<std::string, metrics::OptionValue> MetricFlags::given_for(const metrics
 metrics::MetricOptions MetricFlags::options_for(const metrics::MetricSpec& spec) const {
   const auto given = given_for(spec);
   try {
+    spec.refuse_alternatives(given);  // sinkhorn's --epsilon (> 0) with --blur
     return spec.resolve(given);
   } catch (const metrics::OptionError& e) {
-    // "pcdist::metrics::swd: option 'projections' must be >= 1, got 0" -> "--projections must be >= 1, got 0 (swd)"
+    // "pcdist::metrics::swd: option 'projections' must be >= 1, got 0" -> "--projections must be >= 1, got 0 (swd)";
+    // "--epsilon cannot be given together with 'blur': ... (sinkhorn)"
     const metrics::OptionSpec* o = spec.option(e.option());
     if (o == nullptr) throw UsageError(e.what());
     throw UsageError(fmt::format("--{} {} ({})", o->cli_flag, e.reason(), spec.name));

@@ -75,8 +75,19 @@ sensitivity::SweepOptions sweep_options(const SensitivityArgs& a) {
   o.metrics = metrics::expand_metric_list(a.metrics);
   o.seed = a.seed;
   for (const auto& spec : metrics::metric_specs()) {
-    for (const auto& [option, value] : a.metric_flags.given_for(spec)) o.metric_options[spec.name][option] = value;
+    auto& overrides = o.metric_options[spec.name];
+    const auto given = a.metric_flags.given_for(spec);
+    for (const auto& [option, value] : given) {
+      // a flag replaces the sweep's own value of its alternative too (sinkhorn's --epsilon over a sweep's
+      // blur); both given as flags is the user's conflict, refused below
+      for (const auto& other : spec.options) {
+        const bool alternative = other.excludes == option || spec.option(option)->excludes == other.name;
+        if (alternative && other.name != option && given.count(other.name) == 0) overrides.erase(other.name);
+      }
+      overrides[option] = value;
+    }
     try {
+      spec.refuse_alternatives(given);  // sinkhorn's --epsilon (> 0) with --blur
       (void)spec.resolve(o.metric_options[spec.name]);
     } catch (const std::invalid_argument&) {
       (void)a.metric_flags.options_for(spec);  // rethrows as a UsageError naming the flag

@@ -83,6 +83,7 @@ BatchResult run(const std::string& name, std::vector<Cloud> xs, std::vector<Clou
     throw std::invalid_argument(fmt::format("{}: x has {} clouds, y has {}", label, xs.size(), ys.size()));
   if (xs.empty()) throw std::invalid_argument(fmt::format("{}: empty batch", label));
   const metrics::MetricOptions o = to_options(options, label);
+  spec.refuse_alternatives(o.values());
   (void)spec.resolve(o.values());  // bad options fail here, once, not per pair
   const std::vector<metrics::PointWeights> weights = to_batch_weights(x_weights, y_weights, xs, ys, label);
   for (std::size_t b = 0; b < weights.size(); ++b)

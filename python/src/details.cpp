@@ -32,7 +32,9 @@ void register_details(py::module_& m) {
          py::handle x_weights, py::handle y_weights) {
         const auto& spec = metrics::find_metric(name);
         const auto [cx, cy] = centred_pair(to_points(x, label, "x"), to_points(y, label, "y"));
-        metrics::MetricOptions resolved = spec.resolve(to_options(options, label).values());
+        const metrics::MetricOptions given = to_options(options, label);
+        spec.refuse_alternatives(given.values());
+        metrics::MetricOptions resolved = spec.resolve(given.values());
         if (!x_weights.is_none() || !y_weights.is_none())
           resolved.set_weights({to_weights(x_weights, static_cast<long>(cx.rows()), label, "x_weights"),
                                 to_weights(y_weights, static_cast<long>(cy.rows()), label, "y_weights")});

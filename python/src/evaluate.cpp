@@ -42,6 +42,7 @@ void register_evaluate(py::module_& m) {
         Result r{.metric = spec.name};
         const auto [cx, cy] = centred_pair(to_points(x, label, "x"), to_points(y, label, "y"));
         metrics::MetricOptions o = to_options(options, label);
+        spec.refuse_alternatives(o.values());
         if (!x_weights.is_none() || !y_weights.is_none())
           o.set_weights({to_weights(x_weights, static_cast<long>(cx.rows()), label, "x_weights"),
                          to_weights(y_weights, static_cast<long>(cy.rows()), label, "y_weights")});
