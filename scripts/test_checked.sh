@@ -24,12 +24,12 @@ cmake --build "$build_dir" -j "$(nproc)"
 # - the installed-package test builds a consumer without the sanitizer runtime;
 # - Large/AssignmentAtSizeCold.*: the cold-start exact EMD on the 4096-point fixtures, the same code as
 #   its 1024- and 2048-point instances, which run here (the first configuration runs all sizes);
-# - the clustered_1024 instance of AssignmentAtSizeSinkhorn.FloatKernelDefaults: 1431 iterations of the
+# - the clustered_1024 instance of AssignmentAtSizeSinkhorn.FloatKernelAtTheFixtureEpsilon: 1431 iterations of the
 #   kernels its uniform_1024 instance runs here (69 s under the sanitizers; the first configuration runs it);
 # - the 2048-point instances of SinkhornMultiscaleVsDense.MatchesDense (36 s and 23 s under the
 #   sanitizers): their 1024-point instances run the same code on one thread, and the multi-threaded
 #   passes run here in SinkhornMultiscale.ThreadCountDoesNotChangeTheResult (3000 x 2500 points).
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 ctest --test-dir "$build_dir" --output-on-failure -j "$(nproc)" \
-  -E '^(ExitCodes\.(OutOfMemoryIsAnInternalErrorThatSaysSo|HugeProjectionCountsRunInBoundedMemoryWithProgress)|package\.install_and_consume|Large/AssignmentAtSizeCold\..*|Pairs/AssignmentAtSizeSinkhorn\.FloatKernelDefaults/clustered_1024 .*|Inputs/SinkhornMultiscaleVsDense\.MatchesDense/(uniform|scan)_2048 .*)$'
+  -E '^(ExitCodes\.(OutOfMemoryIsAnInternalErrorThatSaysSo|HugeProjectionCountsRunInBoundedMemoryWithProgress)|package\.install_and_consume|Large/AssignmentAtSizeCold\..*|Pairs/AssignmentAtSizeSinkhorn\.FloatKernelAtTheFixtureEpsilon/clustered_1024 .*|Inputs/SinkhornMultiscaleVsDense\.MatchesDense/(uniform|scan)_2048 .*)$'
 echo "test_checked: ok (-march=${march:-default} -O1, address,undefined sanitizers)"

@@ -12,6 +12,7 @@
 
 #include <valgrind/callgrind.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -58,6 +59,19 @@ void benchmark_sink(double v) { asm volatile("" : : "r,m"(v) : "memory"); }
 
 double gsum(const CloudGradient& g) { return g.cast<double>().sum(); }
 
+/// 1e-2 x the squared bounding-box diagonal of X u Y, with the operations metrics/src/sinkhorn.cpp used when
+/// Sinkhorn's eps could be given relative to it: the absolute eps the Sinkhorn probes have always run at,
+/// bit for bit, so that they count the same work as in the baseline.
+double relative_1e2_epsilon(const Cloud& x, const Cloud& y) {
+  double extent2 = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    const double lo = std::min(static_cast<double>(x.col(k).minCoeff()), static_cast<double>(y.col(k).minCoeff()));
+    const double hi = std::max(static_cast<double>(x.col(k).maxCoeff()), static_cast<double>(y.col(k).maxCoeff()));
+    extent2 += (hi - lo) * (hi - lo);
+  }
+  return 1e-2 * extent2;
+}
+
 using Metric = std::function<double(const Cloud&, const Cloud&)>;
 struct Probe {
   const Cloud* x;
@@ -79,12 +93,13 @@ const std::map<std::string, Probe>& probes() {
     const Cloud* y;
     MetricOptions options;
   };
-  // Sinkhorn at relative eps 1e-2 (~40 iterations instead of ~280 at the default 1e-3): the same
-  // log-domain kernel, at a cost callgrind gets through in seconds.
+  // Sinkhorn at eps = 1e-2 x the squared bbox diagonal (~40 iterations): the log-domain float kernel, at a
+  // cost callgrind gets through in seconds; an explicit epsilon, not the metric's default blur, so that the
+  // probe measures the same work whatever the default.
   static const std::map<std::string, Inputs> inputs = {
       {"emd", {&xm, &ym, {}}},
       {"emd_exact", {&xs, &ys, {}}},
-      {"sinkhorn", {&xk, &yk, MetricOptions({{"relative_epsilon", 1e-2}})}},
+      {"sinkhorn", {&xk, &yk, MetricOptions({{"epsilon", relative_1e2_epsilon(xk, yk)}})}},
   };
   static const std::map<std::string, Probe> table = [] {
     std::map<std::string, Probe> t;

@@ -107,12 +107,61 @@ def test_sinkhorn_against_a_dense_log_domain_solver(rng):
     assert pcdist.sinkhorn(x, y, debiased=True, **options) == pytest.approx(divergence, rel=1e-8)
 
 
-def test_sinkhorn_default_epsilon_is_relative_to_the_bounding_box(pair):
+def test_sinkhorn_blur_is_epsilon_twice_its_square(rng):
+    x, y = as_f32(cloud(rng, 60)), as_f32(cloud(rng, 45))
+    for blur in (0.1, 0.2, 0.35):
+        eps = 2 * blur * blur
+        for variant in ({}, {"regularized": True}, {"debiased": True}):
+            by_blur, d = pcdist.sinkhorn(x, y, blur=blur, tolerance=1e-12, details=True, **variant)
+            assert d["epsilon"] == eps and d["params"]["epsilon_source"] == "2 blur^2"
+            assert by_blur == pcdist.sinkhorn(x, y, epsilon=eps, tolerance=1e-12, **variant)  # the same eps: bit for bit
+        transport, _ = dense_sinkhorn(x, y, eps)  # and the independent dense solver at 2 blur^2
+        assert pcdist.sinkhorn(x, y, blur=blur, tolerance=1e-12) == pytest.approx(transport, rel=1e-9)
+
+
+def test_sinkhorn_default_is_blur_one_tenth(pair):
     x, y = pair
-    both = np.concatenate([x, y])
-    diagonal = np.linalg.norm(both.max(0) - both.min(0))
-    _, d = pcdist.sinkhorn(x, y, details=True)
-    assert d["epsilon"] == pytest.approx(1e-3 * diagonal ** 2, rel=1e-6)
+    value, d = pcdist.sinkhorn(x, y, details=True)
+    assert d["params"]["blur"] == 0.1 and d["epsilon"] == 2 * 0.1 * 0.1
+    assert pcdist.metric_info("sinkhorn")["options"]["blur"]["default"] == 0.1
+    assert value == pytest.approx(pcdist.sinkhorn(x, y, epsilon=0.02), rel=1e-9)  # 0.02 to within one ulp
+    # an absolute length: the same clouds x10 keep eps = 0.02 (no bounding box in it)
+    _, d10 = pcdist.sinkhorn(10 * x, 10 * y, details=True, max_iterations=1)
+    assert d10["epsilon"] == d["epsilon"]
+
+
+def test_sinkhorn_in_decimetres_with_ten_times_the_blur_is_a_hundred_times_the_value(rng):
+    x, y = as_f32(cloud(rng, 70)), as_f32(cloud(rng, 50, scale=1.3) + 0.2)
+    for variant in ({}, {"debiased": True}):
+        metres = pcdist.sinkhorn(x, y, blur=0.1, tolerance=1e-10, **variant)
+        decimetres = pcdist.sinkhorn(10 * x, 10 * y, blur=1.0, tolerance=1e-10, **variant)
+        assert decimetres == pytest.approx(100 * metres, rel=1e-6)
+
+
+@pytest.mark.parametrize("options, message", [
+    ({"relative_epsilon": 1e-3}, r"pcdist::metrics::sinkhorn: unknown option 'relative_epsilon'"),
+    ({"blur": 0.0}, r"option 'blur' must be > 0, got 0"),
+    ({"blur": -0.1}, r"option 'blur' must be > 0"),
+    ({"blur": float("nan")}, r"option 'blur' must be finite"),
+    ({"blur": float("inf")}, r"option 'blur' must be finite"),
+    ({"blur": 0.1, "epsilon": 0.05}, r"sinkhorn: option 'epsilon' cannot be given together with 'blur'"),
+    ({"blur": 0.3, "epsilon": 0.05}, r"option 'epsilon' cannot be given together with 'blur'"),
+])
+def test_sinkhorn_refuses_relative_epsilon_bad_blur_and_both(pair, options, message):
+    torch = pytest.importorskip("torch")
+    import pcdist.torch as pt
+    x, y = pair
+    with pytest.raises(ValueError, match=message):
+        pcdist.sinkhorn(x, y, **options)
+    with pytest.raises(ValueError, match=message):
+        pcdist.sinkhorn(x, y, details=True, **options)
+    with pytest.raises(ValueError, match=message):
+        pt.sinkhorn(torch.from_numpy(x), torch.from_numpy(y), **options)
+
+
+def test_sinkhorn_epsilon_zero_is_use_blur(pair):
+    x, y = pair
+    assert pcdist.sinkhorn(x, y, blur=0.2, epsilon=0) == pcdist.sinkhorn(x, y, blur=0.2)
 
 
 def cli_path():

@@ -51,8 +51,8 @@ def test_option_types_defaults_and_choices_follow_the_spec():
     assert swd["p"]["choices"] == [1, 2] and swd["p"]["range"] == "one of 1, 2"
     assert swd["projections"]["default"] == 100 and swd["projections"]["range"] == ">= 1 and <= 2147483647"
     sinkhorn = pcdist.metric_info("sinkhorn")["options"]
-    assert list(sinkhorn) == ["epsilon", "relative_epsilon", "max_iterations", "tolerance", "debiased", "regularized",
-                              "solver"]
+    assert list(sinkhorn) == ["blur", "epsilon", "max_iterations", "tolerance", "debiased", "regularized", "solver"]
+    assert sinkhorn["blur"]["default"] == 0.1 and sinkhorn["blur"]["range"] == "> 0"
     assert sinkhorn["solver"]["choices"] == ["automatic", "dense", "multiscale"]
     assert sinkhorn["solver"]["default"] == "automatic"
     assert sinkhorn["debiased"]["type"] == "boolean" and sinkhorn["debiased"]["default"] is False

@@ -7,8 +7,8 @@ x +- eps reaches it rounded to float32: for |x| <= 1.3 each perturbed coordinate
 rtol = 1e-3 (about ten times that bound) and a small atol = 1e-6 for entries that are 0. The metrics are
 piecewise smooth (nearest neighbours, sorting orders, assignments, the attaining pair): each pair is drawn
 in general position (conftest.general_position_pair), with every kink at least 1e-2 away, far beyond eps.
-Sinkhorn: an absolute epsilon (the default one moves with the bounding box, which the gradient holds
-fixed) and tolerance 1e-12, so the solve is at its fixed point to far below the finite-difference step.
+Sinkhorn: epsilon 0.1 (a few iterations on these small pairs) and tolerance 1e-12, so the solve is at its
+fixed point to far below the finite-difference step.
 """
 import numpy as np
 import pytest

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "pcdist/metrics/chamfer.hpp"
+#include "pcdist/metrics/sinkhorn.hpp"
 #include "pcdist/metrics/sliced_wasserstein.hpp"
 #include "support/clouds.hpp"
 #include "support/run_cli.hpp"
@@ -69,7 +70,39 @@ TEST_F(DistanceCommand, JsonHasEveryDefaultMetricAndMatchesTheLibrary) {
   EXPECT_FALSE(j["metrics"].contains("emd_exact"));  // only by name
   EXPECT_NEAR(j["metrics"]["cd"]["value"].get<double>(), metrics::chamfer(a, b).value, 1e-12);
   EXPECT_NEAR(j["metrics"]["swd"]["value"].get<double>(), metrics::sliced_wasserstein(a, b).value, 1e-12);
-  EXPECT_GT(j["metrics"]["sinkhorn"]["params"]["epsilon"].get<double>(), 0.0);
+  EXPECT_EQ(j["metrics"]["sinkhorn"]["params"]["blur"].get<double>(), 0.1);  // the default blur
+  EXPECT_EQ(j["metrics"]["sinkhorn"]["params"]["epsilon"].get<double>(), 2.0 * 0.1 * 0.1);
+  EXPECT_EQ(j["metrics"]["sinkhorn"]["value"].get<double>(), metrics::sinkhorn(a, b).value);
+}
+
+// --blur b is --epsilon 2 b^2 (the library's result, bit for bit); --relative-epsilon is gone (unknown
+// flag, exit 2); --blur with --epsilon, and blur <= 0 or non-finite, are refused.
+TEST_F(DistanceCommand, SinkhornBlurIsTwiceSquaredEpsilon) {
+  auto sinkhorn_json = [&](const std::string& flags) {
+    const CliRun run = run_cli("distance '" + a_xyz + "' '" + b_bin + "' --metric sinkhorn --format json " + flags);
+    EXPECT_EQ(run.exit_code, 0) << flags << "\n" << run.err;
+    return nlohmann::json::parse(run.out)["metrics"]["sinkhorn"];
+  };
+  const auto by_blur = sinkhorn_json("--blur 0.25 --debiased");
+  const auto by_eps = sinkhorn_json("--epsilon 0.125 --debiased");  // 2 x 0.25^2, exact in binary
+  EXPECT_EQ(by_blur["params"]["epsilon"].get<double>(), 0.125);
+  EXPECT_EQ(by_blur["params"]["epsilon_source"], "2 blur^2");
+  EXPECT_EQ(by_eps["params"]["epsilon_source"], "epsilon");
+  EXPECT_EQ(by_blur["value"].get<double>(), by_eps["value"].get<double>());
+  metrics::SinkhornOptions o;
+  o.blur = 0.25;
+  o.debiased = true;
+  EXPECT_EQ(by_blur["value"].get<double>(), metrics::sinkhorn(a, b, o).divergence);
+  const std::string ab = "'" + a_xyz + "' '" + b_bin + "' --metric sinkhorn";
+  expect_bad(ab + " --relative-epsilon 1e-3", "--relative-epsilon");
+  expect_bad(ab + " --blur 0", "--blur must be > 0, got 0 (sinkhorn)");
+  expect_bad(ab + " --blur -0.1", "--blur must be > 0, got -0.1 (sinkhorn)");
+  expect_bad(ab + " --blur nan", "--blur");
+  expect_bad(ab + " --blur inf", "--blur");
+  expect_bad(ab + " --blur 0.1 --epsilon 0.05", "--epsilon cannot be given together with 'blur'");
+  expect_bad(ab + " --epsilon 0.05 --blur 0.3", "(sinkhorn)");
+  // --epsilon 0 is "use blur": with --blur it is no conflict
+  EXPECT_EQ(sinkhorn_json("--epsilon 0 --blur 0.25 --debiased")["value"].get<double>(), by_blur["value"].get<double>());
 }
 
 TEST_F(DistanceCommand, OptionsReachTheMetrics) {

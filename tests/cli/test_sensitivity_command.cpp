@@ -107,7 +107,10 @@ TEST_F(SensitivityCommand, BadOptionsExitTwoWithOneLine) {
   expect_bad("--simulate" + out, "--perturbation");  // required option
   // the metric flags (from the metric specs) name the flag and the metric
   expect_bad("--perturbation jitter --simulate --projections 0" + out, "--projections must be >= 1 and <= 2147483647, got 0 (swd)");
-  expect_bad("--perturbation jitter --simulate --relative-epsilon 0" + out, "--relative-epsilon must be > 0, got 0 (sinkhorn)");
+  expect_bad("--perturbation jitter --simulate --blur 0" + out, "--blur must be > 0, got 0 (sinkhorn)");
+  expect_bad("--perturbation jitter --simulate --relative-epsilon 0.01" + out, "--relative-epsilon");  // removed: unknown
+  expect_bad("--perturbation jitter --simulate --blur 0.2 --epsilon 0.05" + out,
+             "--epsilon cannot be given together with 'blur'");
   expect_bad("--perturbation jitter --simulate --emd-gap x" + out, "--emd-gap: 'x' is not a number");
   expect_bad("--perturbation jitter --simulate --sinkhorn unbiased" + out,
              "--sinkhorn must be one of debiased, biased, got 'unbiased' (pcdist::sensitivity::set_sinkhorn_variant)");

@@ -260,29 +260,30 @@ TEST_P(AssignmentAtSize, AuctionDefaultWithinGap) {
   }
 }
 
-TEST_P(AssignmentAtSizeSinkhorn, FloatKernelDefaults) {
+TEST_P(AssignmentAtSizeSinkhorn, FloatKernelAtTheFixtureEpsilon) {
   const auto f = load(GetParam());
   if (!f) return;
   const json& ref = f->data.at("sinkhorn");
   ASSERT_TRUE(ref.is_object()) << f->name << ": listed in kSinkhornPairList but has no POT Sinkhorn reference";
-  // The defaults this reference was made for (generate_assignment_fixtures.py): eps = 1e-3 x the
-  // squared bbox diagonal, tolerance 1e-5, which metrics/src/sinkhorn.cpp runs on the float kernel.
+  // The reference was made (generate_assignment_fixtures.py) at eps = 1e-3 x the squared bbox diagonal,
+  // the metric's default then; that eps is recorded in the fixture and passed here as an absolute
+  // epsilon, with the default tolerance 1e-5: metrics/src/sinkhorn.cpp runs it on the float kernel.
   const pm::SinkhornOptions defaults;
-  ASSERT_EQ(defaults.epsilon, 0.0);
-  ASSERT_EQ(defaults.relative_epsilon, ref.at("relative_epsilon").get<double>());
   ASSERT_EQ(defaults.tolerance, 1e-5);
+  ASSERT_EQ(ref.at("relative_epsilon").get<double>(), 1e-3);
   const double expected = ref.at("value").get<double>();
   for (const double tolerance : {1e-5, 1e-7}) {  // the default, and the tightest the float kernel runs at
     pm::SinkhornOptions options;
+    options.epsilon = ref.at("epsilon").get<double>();
     options.tolerance = tolerance;
     std::ostringstream w;
-    w << f->name << " sinkhorn defaults" << (tolerance == defaults.tolerance ? "" : ", tolerance 1e-7");
+    w << f->name << " sinkhorn at eps 1e-3 x diagonal^2" << (tolerance == defaults.tolerance ? "" : ", tolerance 1e-7");
     const std::string what = w.str();
     const auto t0 = std::chrono::steady_clock::now();
     const auto r = pm::sinkhorn(f->x, f->y, options);
     const double secs = seconds_since(t0);
     EXPECT_EQ(r.status, pm::Status::converged) << what << " after " << r.iterations << " iterations";
-    EXPECT_EQ(r.epsilon, ref.at("epsilon").get<double>()) << what << ": pcdist's default eps differs from the generator's";
+    EXPECT_EQ(r.epsilon, options.epsilon) << what;
     EXPECT_LE(r.marginal_error, tolerance) << what;
     const double allowed = tolerance == defaults.tolerance ? kSinkhornDefault : kSinkhornTight;
     EXPECT_LE(std::abs(r.value - expected), allowed * expected) << what << ": " << describe(r.value, expected);

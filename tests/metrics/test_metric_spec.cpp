@@ -7,6 +7,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -63,11 +66,60 @@ TEST(MetricSpec, ParamsRecordTheOptionsUsed) {
   };
   EXPECT_EQ(std::get<std::int64_t>(param(swd, "projections")), 12);
   EXPECT_EQ(std::get<std::int64_t>(param(swd, "p")), 1);  // the default
-  const auto rel = find_metric("sinkhorn").evaluate(x, y, opts({{"relative_epsilon", 1e-2}}));
-  EXPECT_EQ(std::get<std::string>(param(rel, "epsilon_source")), "relative_epsilon * bbox_diagonal^2");
+  const auto blur = find_metric("sinkhorn").evaluate(x, y, opts({{"blur", 0.2}}));
+  EXPECT_EQ(std::get<std::string>(param(blur, "epsilon_source")), "2 blur^2");
+  EXPECT_EQ(std::get<double>(param(blur, "blur")), 0.2);
+  EXPECT_EQ(std::get<double>(param(blur, "epsilon")), 2.0 * 0.2 * 0.2);
   const auto abs = find_metric("sinkhorn").evaluate(x, y, opts({{"epsilon", 0.05}}));
   EXPECT_DOUBLE_EQ(std::get<double>(param(abs, "epsilon")), 0.05);
-  EXPECT_EQ(std::get<std::string>(param(abs, "epsilon_source")), "absolute");
+  EXPECT_EQ(std::get<std::string>(param(abs, "epsilon_source")), "epsilon");
+}
+
+// Sinkhorn's regulariser through the spec: blur b is epsilon 2 b^2 exactly, the default is blur 0.1,
+// relative_epsilon (the former bounding-box default) is an unknown option, and blur with epsilon is refused.
+TEST(MetricSpecSinkhornBlur, BlurDefaultUnknownRelativeAndAlternatives) {
+  const Cloud x = uniform_cloud(50, 31), y = uniform_cloud(45, 32);
+  const MetricSpec& sk = find_metric("sinkhorn");
+  EXPECT_EQ(sk.evaluate(x, y, opts({{"blur", 0.15}, {"debiased", true}})).value,
+            sk.evaluate(x, y, opts({{"epsilon", 2.0 * 0.15 * 0.15}, {"debiased", true}})).value);
+  EXPECT_EQ(std::get<double>(sk.option("blur")->default_value), 0.1);
+  EXPECT_NEAR(sk.evaluate(x, y).value, sk.evaluate(x, y, opts({{"epsilon", 0.02}})).value, 1e-9);
+  try {
+    (void)sk.resolve({{"relative_epsilon", 1e-3}});
+    ADD_FAILURE() << "relative_epsilon accepted";
+  } catch (const pcdist::metrics::OptionError& e) {
+    EXPECT_TRUE(e.is_unknown());
+    EXPECT_NE(std::string(e.what()).find("pcdist::metrics::sinkhorn: unknown option 'relative_epsilon'"), std::string::npos)
+        << e.what();
+  }
+  for (const double bad : {0.0, -0.1}) {
+    try {
+      (void)sk.resolve({{"blur", bad}});
+      ADD_FAILURE() << "blur " << bad << " accepted";
+    } catch (const pcdist::metrics::OptionError& e) {
+      EXPECT_EQ(e.option(), "blur");
+      EXPECT_NE(e.reason().find("must be > 0"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW((void)sk.resolve({{"blur", std::numeric_limits<double>::infinity()}}), pcdist::metrics::OptionError);
+  EXPECT_THROW((void)sk.resolve({{"blur", std::nan("")}}), pcdist::metrics::OptionError);
+  // alternatives: both given (epsilon > 0) is refused where the given keys are known; resolve (which also
+  // sees resolved maps, every option present) refuses both away from their defaults
+  const std::map<std::string, OptionValue> both{{"blur", 0.1}, {"epsilon", 0.05}};
+  try {
+    sk.refuse_alternatives(both);
+    ADD_FAILURE() << "blur with epsilon accepted";
+  } catch (const pcdist::metrics::OptionError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("sinkhorn"), std::string::npos) << what;
+    EXPECT_NE(what.find("'epsilon'"), std::string::npos) << what;
+    EXPECT_NE(what.find("'blur'"), std::string::npos) << what;
+  }
+  EXPECT_NO_THROW(sk.refuse_alternatives({{"blur", 0.3}, {"epsilon", 0.0}}));  // epsilon 0: "use blur"
+  EXPECT_NO_THROW(sk.refuse_alternatives({{"blur", 0.3}, {"epsilon", std::int64_t{0}}}));
+  EXPECT_NO_THROW((void)sk.resolve(both));  // blur at its default: epsilon wins
+  EXPECT_THROW((void)sk.resolve({{"blur", 0.3}, {"epsilon", 0.05}}), pcdist::metrics::OptionError);
+  EXPECT_NO_THROW((void)sk.resolve(sk.resolve({{"epsilon", 0.05}}).values()));  // a resolved map passes again
 }
 
 TEST(MetricSpec, TheListHasEveryMetricOnceWithDefaultsThatValidate) {

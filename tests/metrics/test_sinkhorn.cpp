@@ -218,7 +218,7 @@ TEST(Sinkhorn, AllPointsIdenticalIsZero) {
   EXPECT_EQ(r.value, 0.0);
   EXPECT_EQ(r.regularized_value, 0.0);
   EXPECT_EQ(r.divergence, 0.0);
-  EXPECT_GT(r.epsilon, 0.0);  // default eps would be 0 here: floored
+  EXPECT_EQ(r.epsilon, 2.0 * 0.1 * 0.1);  // the eps asked for (default blur 0.1)
   ASSERT_EQ(r.gradient.rows(), 5);
   EXPECT_EQ(r.gradient.cwiseAbs().maxCoeff(), 0.0f);
   EXPECT_EQ(r.f.size(), 5);
@@ -265,8 +265,6 @@ TEST(Sinkhorn, TranslationInvariant) {
   const SinkhornResult a = sinkhorn(x, y, o), b = sinkhorn(xs, ys, o);
   EXPECT_NEAR(a.value, b.value, 1e-5 * a.value);
   EXPECT_NEAR(a.divergence, b.divergence, 1e-5 * a.divergence);
-  const double eps_a = sinkhorn(x, y).epsilon, eps_b = sinkhorn(xs, ys).epsilon;  // from the extent only
-  EXPECT_NEAR(eps_a, eps_b, 1e-5 * eps_a);
 }
 
 TEST(Sinkhorn, ScalesQuadratically) {
@@ -278,13 +276,68 @@ TEST(Sinkhorn, ScalesQuadratically) {
   EXPECT_NEAR(b.value, s * s * a.value, 1e-5 * b.value);
   EXPECT_NEAR(b.regularized_value, s * s * a.regularized_value, 1e-5 * b.regularized_value);
 
-  // Default eps: relative_epsilon * diagonal(bbox of X u Y)^2, so it scales with s^2 too.
-  const SinkhornResult da = sinkhorn(x, y), db = sinkhorn(xs, ys);
-  Eigen::RowVector3f lo = x.colwise().minCoeff().cwiseMin(y.colwise().minCoeff());
-  Eigen::RowVector3f hi = x.colwise().maxCoeff().cwiseMax(y.colwise().maxCoeff());
-  EXPECT_NEAR(da.epsilon, 1e-3 * (hi - lo).cast<double>().squaredNorm(), 1e-9);
-  EXPECT_NEAR(db.epsilon, s * s * da.epsilon, 1e-6 * db.epsilon);
-  EXPECT_NEAR(db.value, s * s * da.value, 1e-4 * db.value);
+}
+
+// ---- The regulariser: blur sigma (a length), eps = 2 sigma^2. ----
+SinkhornOptions tight_blur(double blur) {
+  SinkhornOptions o = tight(1.0);
+  o.epsilon = 0.0;
+  o.blur = blur;
+  return o;
+}
+
+TEST(SinkhornBlur, BlurIsEpsilonTwiceItsSquare) {
+  const Cloud x = uniform_cloud(60, 121), y = clustered_cloud(45, 122);
+  for (const double b : {0.05, 0.1, 0.3}) {
+    SinkhornOptions by_blur = tight_blur(b), by_eps = tight(2.0 * b * b);
+    by_blur.debiased = by_eps.debiased = true;
+    by_blur.compute_gradient = by_eps.compute_gradient = true;
+    const SinkhornResult rb = sinkhorn(x, y, by_blur), re = sinkhorn(x, y, by_eps);
+    EXPECT_EQ(rb.epsilon, 2.0 * b * b) << b;
+    EXPECT_EQ(rb.value, re.value) << b;  // the same eps: bit-identical
+    EXPECT_EQ(rb.regularized_value, re.regularized_value) << b;
+    EXPECT_EQ(rb.divergence, re.divergence) << b;
+    EXPECT_EQ(rb.iterations, re.iterations) << b;
+    EXPECT_EQ((rb.gradient - re.gradient).cwiseAbs().maxCoeff(), 0.0f) << b;
+    // and the independent dense reference at eps = 2 b^2
+    const Dense d = dense_sinkhorn(x, y, 2.0 * b * b, 20000);
+    EXPECT_NEAR(rb.value, d.value, 1e-7 * d.value) << b;
+  }
+}
+
+TEST(SinkhornBlur, DefaultIsBlurOneTenth) {
+  const Cloud x = uniform_cloud(50, 123), y = uniform_cloud(40, 124);
+  EXPECT_EQ(SinkhornOptions{}.blur, 0.1);
+  EXPECT_EQ(SinkhornOptions{}.epsilon, 0.0);
+  const SinkhornResult by_default = sinkhorn(x, y);
+  SinkhornOptions explicit_eps;
+  explicit_eps.epsilon = 0.02;
+  const SinkhornResult at_002 = sinkhorn(x, y, explicit_eps);
+  EXPECT_EQ(by_default.status, Status::converged);
+  EXPECT_NEAR(by_default.epsilon, 0.02, 1e-17);  // 2 x 0.1^2 in double: 0.02 to the last bit or one off
+  // eps equal to the last bit or one ulp apart: the same problem, stopped at the same tolerance
+  EXPECT_NEAR(by_default.value, at_002.value, 1e-9 * at_002.value);
+  EXPECT_NEAR(by_default.regularized_value, at_002.regularized_value, 1e-9 * std::abs(at_002.regularized_value));
+  // and it is not the bounding box's: the same cloud scaled x10 keeps eps = 0.02
+  const Cloud xs = 10.0f * x, ys = 10.0f * y;
+  SinkhornOptions loose;
+  loose.max_iterations = 1;  // only eps is looked at here
+  EXPECT_EQ(sinkhorn(xs, ys, loose).epsilon, by_default.epsilon);
+}
+
+// Metres and decimetres: the same clouds x10 with the blur x10 give 100x every value (squared units).
+TEST(SinkhornBlur, ScalingTheCloudAndTheBlurScalesTheValueBySquare) {
+  const Cloud x = uniform_cloud(64, 125), y = clustered_cloud(48, 126);
+  const Cloud xs = 10.0f * x, ys = 10.0f * y;
+  SinkhornOptions o = tight_blur(0.1), os = tight_blur(1.0);
+  o.debiased = os.debiased = true;
+  const SinkhornResult a = sinkhorn(x, y, o), b = sinkhorn(xs, ys, os);
+  ASSERT_EQ(a.status, Status::converged);
+  ASSERT_EQ(b.status, Status::converged);
+  EXPECT_NEAR(b.epsilon, 100.0 * a.epsilon, 1e-12 * b.epsilon);
+  EXPECT_NEAR(b.value, 100.0 * a.value, 1e-6 * b.value);
+  EXPECT_NEAR(b.regularized_value, 100.0 * a.regularized_value, 1e-6 * std::abs(b.regularized_value));
+  EXPECT_NEAR(b.divergence, 100.0 * a.divergence, 1e-6 * b.divergence);
 }
 
 TEST(Sinkhorn, ThreadCountDoesNotChangeTheResult) {
@@ -410,8 +463,14 @@ TEST(Sinkhorn, RejectsBadInputAndOptions) {
   expect_invalid(x, y, with([](auto& o) { o.epsilon = -1.0; }), "epsilon");
   expect_invalid(x, y, with([](auto& o) { o.epsilon = std::nan(""); }), "epsilon must be finite");
   expect_invalid(x, y, with([](auto& o) { o.epsilon = HUGE_VAL; }), "epsilon must be finite");
-  expect_invalid(x, y, with([](auto& o) { o.relative_epsilon = 0.0; }), "relative_epsilon");
-  expect_invalid(x, y, with([](auto& o) { o.relative_epsilon = -1e-3; }), "relative_epsilon");
+  expect_invalid(x, y, with([](auto& o) { o.blur = 0.0; }), "blur must be finite and > 0, got 0");
+  expect_invalid(x, y, with([](auto& o) { o.blur = -0.1; }), "blur must be finite and > 0");
+  expect_invalid(x, y, with([](auto& o) { o.blur = std::nan(""); }), "blur must be finite and > 0");
+  expect_invalid(x, y, with([](auto& o) { o.blur = HUGE_VAL; }), "blur must be finite and > 0");
+  expect_invalid(x, y, with([](auto& o) { o.blur = 1e-300; }), "not a positive finite number");  // blur^2 underflows
+  expect_invalid(x, y, with([](auto& o) { o.blur = 1e200; }), "not a positive finite number");   // ... overflows
+  // epsilon > 0 wins over blur, whatever blur holds
+  EXPECT_EQ(sinkhorn(x, y, with([](auto& o) { o.blur = -1.0; o.epsilon = 0.05; })).epsilon, 0.05);
   expect_invalid(x, y, with([](auto& o) { o.scaling_factor = 0.0; }), "scaling_factor must lie in (0, 1)");
   expect_invalid(x, y, with([](auto& o) { o.scaling_factor = 1.0; }), "scaling_factor");
   expect_invalid(x, y, with([](auto& o) { o.scaling_factor = std::nan(""); }), "scaling_factor");
@@ -421,7 +480,7 @@ TEST(Sinkhorn, RejectsBadInputAndOptions) {
   expect_invalid(x, y, with([](auto& o) { o.tolerance = -1.0; }), "tolerance must be finite and > 0");
   // eps far below the cloud's scale: refused (the vectorised 2^x and the iteration count both break down)
   expect_invalid(x, y, with([](auto& o) { o.epsilon = 1e-15; }), "below 1e-12");
-  expect_invalid(x, y, with([](auto& o) { o.relative_epsilon = 1e-13; }), "use emd or emd_exact");
+  expect_invalid(x, y, with([](auto& o) { o.blur = 1e-7; }), "use emd or emd_exact");
 }
 
 }  // namespace

@@ -48,6 +48,17 @@ SinkhornOptions with_solver(SinkhornSolver solver) {
   return o;
 }
 
+/// The same at eps = 1e-3 x the squared bounding-box diagonal of X u Y (the metric's default when these
+/// comparisons were measured: a dense plan on scans, a sparse one on uniform clouds). At the default blur
+/// 0.1 m the random scan subsets here (points metres apart) need more than max_iterations.
+SinkhornOptions with_solver(SinkhornSolver solver, const Cloud& x, const Cloud& y) {
+  SinkhornOptions o = with_solver(solver);
+  Cloud both(x.rows() + y.rows(), 3);
+  both << x, y;
+  o.epsilon = 1e-3 * (both.colwise().maxCoeff() - both.colwise().minCoeff()).cast<double>().squaredNorm();
+  return o;
+}
+
 double relative(double a, double b) { return std::abs(a - b) / std::abs(b); }
 
 /// Relative L2 (Frobenius) difference of two gradients.
@@ -68,7 +79,7 @@ TEST_P(SinkhornMultiscaleVsDense, MatchesDense) {
   const Case c = GetParam();
   const Cloud x = c.input == "scan" ? scan_points(11, c.n) : uniform_cloud(c.n, 21);
   const Cloud y = c.input == "scan" ? scan_points(12, c.n + c.n / 8) : uniform_cloud(c.n + c.n / 8, 22);
-  SinkhornOptions o = with_solver(SinkhornSolver::dense);
+  SinkhornOptions o = with_solver(SinkhornSolver::dense, x, y);
   o.compute_gradient = true;
   const SinkhornResult dense = sinkhorn(x, y, o);
   o.solver = SinkhornSolver::multiscale;
@@ -88,7 +99,7 @@ TEST_P(SinkhornMultiscaleVsDense, MatchesDense) {
   EXPECT_LT(dv, 1e-3);
   EXPECT_LT(dr, 1e-3);
   EXPECT_LT(dg, 1e-2);
-  // uniform clouds at the default eps: the truncation drops a large part of the kernel (measured 0.59
+  // uniform clouds at that eps: the truncation drops a large part of the kernel (measured 0.59
   // at 1024, 0.48 at 2048); scans keep ~0.95 (their plan is that wide, sinkhorn.cpp)
   if (c.input == "uniform") {
     EXPECT_LT(ms.kernel_fraction, 0.7);
@@ -106,7 +117,7 @@ TEST(SinkhornMultiscale, WithoutAnnealingMatchesDense) {
   const Cloud x = uniform_cloud(600, 81), y = pcdist::testing::clustered_cloud(500, 82);
   SinkhornOptions o = with_solver(SinkhornSolver::dense);
   o.epsilon_scaling = false;
-  o.relative_epsilon = 1e-2;
+  o.epsilon = 0.03;  // ~1e-2 x the squared diagonal of these unit-cube clouds: a few hundred iterations cold
   const SinkhornResult dense = sinkhorn(x, y, o);
   o.solver = SinkhornSolver::multiscale;
   const SinkhornResult ms = sinkhorn(x, y, o);
@@ -118,7 +129,7 @@ TEST(SinkhornMultiscale, WithoutAnnealingMatchesDense) {
 // 1600 x 1400 points: just above the parallel cut-off (2^21 kernel entries), so two threads split the passes.
 TEST(SinkhornMultiscale, ThreadCountDoesNotChangeTheResult) {
   const Cloud x = scan_points(13, 1600), y = scan_points(14, 1400);
-  SinkhornOptions o = with_solver(SinkhornSolver::multiscale);
+  SinkhornOptions o = with_solver(SinkhornSolver::multiscale, x, y);
   o.compute_gradient = true;
   o.keep_potentials = true;
   const int before = omp_get_max_threads();
@@ -139,7 +150,7 @@ TEST(SinkhornMultiscale, ThreadCountDoesNotChangeTheResult) {
 
 TEST(SinkhornMultiscale, DebiasedDivergenceAndGradientMatchDense) {
   const Cloud x = scan_points(15, 1500), y = scan_points(16, 1200);
-  SinkhornOptions o = with_solver(SinkhornSolver::dense);
+  SinkhornOptions o = with_solver(SinkhornSolver::dense, x, y);
   o.debiased = true;
   o.compute_gradient = true;
   const SinkhornResult dense = sinkhorn(x, y, o);

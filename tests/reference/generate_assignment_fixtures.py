@@ -38,7 +38,9 @@ Schema ("pcdist-assignment-fixture/1"), one JSON object per pair:
                 certify scipy's assignment: value - optimum <= certified_gap =
                 mean_reduced_cost_on_assignment + dual_infeasibility (the C++ test requires
                 <= 1e-10 x value; POT's raw duals carry ~1e-12 x max cost of rounding).
-  sinkhorn      pcdist's DEFAULT settings: epsilon = relative_epsilon * extent2 with
+  sinkhorn      pcdist's former default regulariser (now passed as an absolute epsilon, the
+                recorded one, by tests/metrics/test_assignment_at_size.cpp; the default is blur
+                0.1): epsilon = relative_epsilon * extent2 with
                 relative_epsilon = 1e-3 and extent2 = dx^2 + dy^2 + dz^2 the squared diagonal of
                 the bounding box of X u Y (float64 of the float32 coordinates, evaluated in that
                 order: the same IEEE operations as metrics/src/sinkhorn.cpp, so the double is
@@ -72,7 +74,7 @@ OUT_DIR = os.path.join(HERE, "fixtures", "assignment_at_size")
 SCHEMA = "pcdist-assignment-fixture/1"
 SIZES = (1024, 2048, 4096)
 KINDS = ("uniform", "clustered", "lidar")
-RELATIVE_EPSILON = 1e-3  # pcdist SinkhornOptions::relative_epsilon default
+RELATIVE_EPSILON = 1e-3  # pcdist's former default eps relative to extent2 (the fixtures' eps)
 # POT Sinkhorn references only for these pairs: ~0.2 s per log-domain iteration at n = 1024 on the dev box
 # (uniform_1024 1.7k iterations, clustered_1024 10k); lidar_1024 had not converged after > 10 CPU-minutes.
 SINKHORN_PAIRS = ("uniform_1024", "clustered_1024")
@@ -220,7 +222,7 @@ def emd_exact(X, Y, metric):
 
 
 def pcdist_default_epsilon(X, Y):
-    """metrics/src/sinkhorn.cpp: eps = relative_epsilon * extent2 (same IEEE operations)."""
+    """pcdist's former default eps = relative_epsilon * extent2 (the IEEE operations metrics/src/sinkhorn.cpp used)."""
     lo = [min(float(X[:, k].min()), float(Y[:, k].min())) for k in range(3)]
     hi = [max(float(X[:, k].max()), float(Y[:, k].max())) for k in range(3)]
     extent2 = ((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1])

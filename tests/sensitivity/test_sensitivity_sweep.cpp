@@ -48,8 +48,8 @@ TEST(SensitivitySweep, RotationByZeroAndFullTurnGivesZeroForEveryMetric) {
 
 // The sweep's Sinkhorn by default: S_eps(X', X) = OT_eps(X', X) - (OT_eps(X', X') + OT_eps(X, X)) / 2.
 // Oracles: S_eps(X, X) = 0 by definition (level 0 of jitter is X' = X), and at a non-zero level the
-// three entropic OT values solved separately here with the sweep's absolute eps (1e-2 x the squared
-// bounding-box diagonal of X' u X, computed here); the biased variant is <P_eps, C>(X, X) > 0 at level 0.
+// three entropic OT values solved separately here at the blur given to the sweep (0.5 m); the biased
+// variant is <P_eps, C>(X, X) > 0 at level 0.
 TEST(SensitivitySweep, SinkhornIsDebiasedByDefaultAndBiasedOnRequest) {
   const Cloud x = scanline_cloud(200, 4);
   SweepOptions o;
@@ -59,6 +59,9 @@ TEST(SensitivitySweep, SinkhornIsDebiasedByDefaultAndBiasedOnRequest) {
   o.repeats = 2;
   o.metrics = {"sinkhorn", "cd"};
   o.seed = 11;
+  // blur 0.5 m over the sweep's overrides (the default 0.1 on these 200 points, ~0.5 m apart, leaves
+  // S_eps(X, X) at ~1e-6 after the three solves, above the 1e-4 x S_eps(X', X) asked below)
+  o.metric_options["sinkhorn"]["blur"] = 0.5;
   const auto r = sensitivity::run_sweep(x, {}, o);
   EXPECT_EQ(sensitivity::sinkhorn_variant(r), "debiased");
   const auto& s = r.curves[0];
@@ -72,9 +75,8 @@ TEST(SensitivitySweep, SinkhornIsDebiasedByDefaultAndBiasedOnRequest) {
     const Cloud y = perturb::apply_perturbation("jitter", x, 0.05, sensitivity::perturbation_seed(11, rep), {});
     Cloud both(x.rows() + y.rows(), 3);
     both << y, x;
-    const double diag2 = (both.colwise().maxCoeff() - both.colwise().minCoeff()).cast<double>().squaredNorm();
     metrics::SinkhornOptions so;
-    so.epsilon = 1e-2 * diag2;
+    so.blur = 0.5;
     const double ot_yx = metrics::sinkhorn(y, x, so).regularized_value;
     const double ot_yy = metrics::sinkhorn(y, y, so).regularized_value;
     const double ot_xx = metrics::sinkhorn(x, x, so).regularized_value;
@@ -90,10 +92,10 @@ TEST(SensitivitySweep, SinkhornIsDebiasedByDefaultAndBiasedOnRequest) {
   const auto b = sensitivity::run_sweep(x, {}, o);
   EXPECT_EQ(sensitivity::sinkhorn_variant(b), "biased");
   metrics::SinkhornOptions so;
-  so.relative_epsilon = 1e-2;
-  const double blur = metrics::sinkhorn(x, x, so).value;  // <P_eps, C>(X, X): the bias
-  EXPECT_GT(blur, 0.0);
-  EXPECT_NEAR(b.curves[0].mean[0], blur, 1e-9 * blur);
+  so.blur = 0.5;
+  const double bias = metrics::sinkhorn(x, x, so).value;  // <P_eps, C>(X, X): the bias
+  EXPECT_GT(bias, 0.0);
+  EXPECT_NEAR(b.curves[0].mean[0], bias, 1e-9 * bias);
   EXPECT_GT(b.curves[0].normalized[0], 0.1);  // the biased curve starts far from 0
   EXPECT_EQ(b.curves[1].values, r.curves[1].values);  // the other metrics are unchanged
   EXPECT_EQ(sensitivity::sweep_json(b, x.rows(), {"t", "c", {}})["params"]["sinkhorn"], "biased");
