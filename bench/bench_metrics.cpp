@@ -4,7 +4,8 @@
 //   default (cd, hd, swd, sgw): N = 256 .. 16384, 1 and 2 threads, random and patch inputs;
 //   emd, emd_gradient: to 8192, 1 thread (the default auction bids on one thread);
 //   emd_exact: to 2048, 1 thread (Jonker-Volgenant, O(N^3)), no gradient family;
-//   sinkhorn (default eps, ~200 iterations of O(N^2); the automatic solver, multiscale from 4096 points):
+//   sinkhorn (default blur 0.1, eps 0.02: on the unit-cube random clouds a blur of about their spacing;
+//   the automatic solver, multiscale from 4096 points):
 //   random to 8192 with 1 thread and 4096 with 2,
 //   patch to 2048; sinkhorn_gradient random to 2048; sinkhorn_debiased_gradient random to 1024, 1 thread.
 //   whole scans (input `scan`, N = 8192 .. 131072, 1 repetition): cd, hd, swd, sgw with 1 and 2 threads,
@@ -67,8 +68,8 @@ std::vector<Run> scan_schedule(const std::string& metric) {
   if (metric == "emd")
     return {{"", false, {}, bench::kWholeScan, {1}, scan, 0, 8192, 1},
             {"_bidders2", false, {{"bidders", std::int64_t{2}}}, bench::kWholeScan, {2}, scan, 0, 8192, 1}};
-  // sinkhorn to 32768 only: at the whole scans the plan is not sparse at the default eps (95 % of the
-  // kernel kept) and one call took 662 s on 2 threads (2026-12-18), too long for this schedule
+  // sinkhorn to 32768 only: at the whole scans one call took 662 s on 2 threads (2026-12-18, at the former
+  // bounding-box eps, whose plan was not sparse), too long for this schedule; at blur 0.1 see docs/benchmarks.md
   if (metric == "sinkhorn") return {{"", false, {}, 32768, {1, 2}, scan, 0, 8192, 1}};
   return {};
 }

@@ -72,8 +72,10 @@ def emd(x, y, *, exact=False, x_weights=None, y_weights=None, details=False, **o
 def sinkhorn(x, y, *, x_weights=None, y_weights=None, details=False, **options):
     """Entropic optimal transport, squared Euclidean cost, uniform weights: by default <P_eps, C> (POT's
     ot.sinkhorn2); regularized=True: OT_eps = <P, C> + eps KL(P | a b^T); debiased=True: the divergence
-    S_eps = OT_eps(x, y) - (OT_eps(x, x) + OT_eps(y, y)) / 2. epsilon: absolute, in squared distance units
-    (0, the default: relative_epsilon x the squared bounding-box diagonal of x and y). solver: "dense" (every
+    S_eps = OT_eps(x, y) - (OT_eps(x, x) + OT_eps(y, y)) / 2. blur: a length in the clouds' units (default 0.1,
+    metres for lidar); the regulariser is eps = 2 blur^2 (GeomLoss's blur s gives the same plan, every value
+    2x GeomLoss's: its cost is |x - y|^2 / 2). epsilon: the absolute eps (squared units) instead of blur; giving
+    both (epsilon > 0) raises ValueError. solver: "dense" (every
     kernel entry), "multiscale" (cell blocks; a row loses at most e^-20 of its mass; the same value to ~1e-6), or
     "automatic" (the default: multiscale from 4096 points).
 

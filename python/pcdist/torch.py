@@ -397,9 +397,8 @@ def sinkhorn(x, y, *, x_lengths=None, y_lengths=None, x_weights=None, y_weights=
     cost <P_eps, C> (POT's sinkhorn2), without a gradient. As a loss pass regularized=True, OT_eps(x, y) =
     <P, C> + eps KL(P | a b^T), or debiased=True, S_eps = OT_eps(x, y) - (OT_eps(x, x) + OT_eps(y, y)) / 2:
     the value returned is then the one whose gradient is returned (the gradient of <P, C> would also need
-    the plan's derivative). The gradient holds eps fixed: pass an absolute epsilon for an exact one (the
-    default eps, relative to the bounding box of x and y, moves with the points, and that dependence is not
-    differentiated)."""
+    the plan's derivative). eps = 2 blur^2 (blur default 0.1, in the clouds' units) or the given epsilon:
+    a constant, so the gradient is exact."""
     label = "pcdist.torch.sinkhorn"
     return _evaluate("sinkhorn", x, y, x_lengths, y_lengths, reduction, _sinkhorn_options(options, label, x, y), label,
                      x_weights, y_weights, batch_reduction, point_reduction)

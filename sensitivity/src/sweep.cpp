@@ -61,7 +61,7 @@ double effective_max_level(const SweepOptions& o) {
   return o.max_level.value_or(perturb::perturbation_info(o.perturbation).default_max);
 }
 
-MetricOverrides sweep_metric_overrides() { return {{"sinkhorn", {{"relative_epsilon", 1e-2}, {"debiased", true}}}}; }
+MetricOverrides sweep_metric_overrides() { return {{"sinkhorn", {{"debiased", true}}}}; }
 
 const std::vector<std::string>& sinkhorn_variants() {
   static const std::vector<std::string> names{"debiased", "biased"};

@@ -39,8 +39,8 @@ struct CalibrationOptions {
   Eigen::Index ot_points = 2048;
 };
 
-/// Every metric for one case: evaluate_scan's JSON plus "sinkhorn_divergence" (debiased, m^2, metric default
-/// eps = 1e-3 x squared bounding-box diagonal of the two subsamples; its "sinkhorn_epsilon") and "sgw" (m^4),
+/// Every metric for one case: evaluate_scan's JSON plus "sinkhorn_divergence" (debiased, m^2, the metric's
+/// default blur 0.1 m, eps = 0.02 m^2; its "sinkhorn_epsilon") and "sgw" (m^4),
 /// both on the subsamples; `scored` as in evaluate_scan (patch protocol).
 nlohmann::json calibrate_case(const Cloud& prediction, const Cloud& truth, const std::vector<int>& truth_ring,
                               const RingSplit& split, const CalibrationOptions& options, const ScoredPoints& scored = {});

@@ -23,11 +23,8 @@ namespace pcdist::sensitivity {
 /// Options given per metric (metric name -> option name -> value), over the metric's own defaults.
 using MetricOverrides = std::map<std::string, std::map<std::string, metrics::OptionValue>>;
 
-/// The overrides of sweeps (recorded in the JSON "params"): pcdist::metrics' defaults except
-/// Sinkhorn's relative eps, 1e-2 (blur = 10 % of the bounding-box diagonal) instead of the metric's
-/// 1e-3. Measured on the default sweep (idle 2-core machine, 2026-12-13): jitter + rotation take
-/// 5 + 5 s at 1e-2 but 95 + 45 s at 1e-3, where Sinkhorn needs hundreds of iterations on jittered
-/// patches. And Sinkhorn's debiased divergence S_eps(X', X) = OT_eps(X', X) - (OT_eps(X', X') +
+/// The overrides of sweeps (recorded in the JSON "params"): pcdist::metrics' defaults (Sinkhorn at its
+/// default blur, 0.1 m) except Sinkhorn's debiased divergence S_eps(X', X) = OT_eps(X', X) - (OT_eps(X', X') +
 /// OT_eps(X, X)) / 2 (sinkhorn_variants(): "debiased") instead of the biased <P_eps, C>, which is
 /// far from 0 at X' = X, so its normalised curve starts high and says nothing about sensitivity.
 /// The swd/sgw "seed" is set per repeat (metric_seed), whatever is given.
