@@ -113,7 +113,7 @@ def test_sinkhorn_blur_is_epsilon_twice_its_square(rng):
         eps = 2 * blur * blur
         for variant in ({}, {"regularized": True}, {"debiased": True}):
             by_blur, d = pcdist.sinkhorn(x, y, blur=blur, tolerance=1e-12, details=True, **variant)
-            assert d["epsilon"] == eps and d["params"]["epsilon_source"] == "2 blur^2"
+            assert d["epsilon"] == eps and d["epsilon_source"] == "2 blur^2"
             assert by_blur == pcdist.sinkhorn(x, y, epsilon=eps, tolerance=1e-12, **variant)  # the same eps: bit for bit
         transport, _ = dense_sinkhorn(x, y, eps)  # and the independent dense solver at 2 blur^2
         assert pcdist.sinkhorn(x, y, blur=blur, tolerance=1e-12) == pytest.approx(transport, rel=1e-9)
