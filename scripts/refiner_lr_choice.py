@@ -31,7 +31,7 @@ def main():
         sys.exit(f"refiner_lr_choice: no <loss>-lr<rate>.pt.jsonl logs in {sweep}")
     choice = {}
     for loss, by_lr in runs.items():
-        lr = max(by_lr, key=lambda r: (by_lr[r], -float(r)))  # ties: the smaller rate
+        lr = max(by_lr, key=lambda r: (by_lr[r], float(r) == 1e-3, -float(r)))  # ties: the default 1e-3, else the smaller
         choice[loss] = {"learning_rate": float(lr), "val_f": by_lr[lr], "candidates": {r: by_lr[r] for r in sorted(by_lr, key=float)}}
     out = os.path.join(work, "lr_choice.json")
     with open(out, "w") as f:

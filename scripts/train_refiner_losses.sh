@@ -25,18 +25,21 @@ work=${WORK:-build/refiner-losses}
 splits=${SPLITS:-data/splits.json}
 export OMP_WAIT_POLICY=passive
 mkdir -p "$work/$mode"
-# name|loss arguments. Sinkhorn: blur 0.1 m, 50 iterations at the target blur after epsilon scaling per solve
-# (a fixed budget, as GeomLoss's epsilon scaling uses; converging each of the three solves to 1e-5 costs ~20x more)
+# name|loss arguments. Sinkhorn: the default blur 0.1 m, at most 300 iterations at the target blur after epsilon
+# scaling per solve (a fixed budget, as GeomLoss's epsilon scaling uses; converging each of the three solves to
+# 1e-5 costs ~10x more per step). Its learning rate is not swept (SWEEP_SINKHORN=1 sweeps it too): at a budget of
+# 50 iterations no rate beat interp on validation, and a sweep at 300 costs more than every other loss together.
 losses=("huber|"
   "cd|--loss cd"
   "emd|--loss emd"
   "swd-p1|--loss swd"
   "swd-p2|--loss swd --loss-option p=2"
-  "sinkhorn|--loss sinkhorn --loss-option debiased=true --loss-option max_iterations=50"
+  "sinkhorn|--loss sinkhorn --loss-option debiased=true --loss-option max_iterations=300"
   "hd|--loss hd")
 runs=()
 if [[ $mode == sweep ]]; then
   for spec in "${losses[@]}"; do
+    [[ ${spec%%|*} == sinkhorn && ${SWEEP_SINKHORN:-0} != 1 ]] && continue
     for lr in ${LRS:-3e-4 1e-3 3e-3}; do runs+=("${spec%%|*}-lr$lr|${spec#*|} --learning-rate $lr --seed 0"); done
   done
 else
@@ -44,7 +47,8 @@ else
   [[ -f $choice ]] || { echo "train_refiner_losses: $choice not found (run the sweep, then scripts/refiner_lr_choice.py)" >&2; exit 2; }
   for spec in "${losses[@]}"; do
     name=${spec%%|*}
-    lr=$(/usr/bin/python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))[sys.argv[2]]["learning_rate"])' "$choice" "$name")
+    # a loss the sweep did not cover trains at the refiner's default rate, 1e-3
+    lr=$(/usr/bin/python3 -c 'import json, sys; print(json.load(open(sys.argv[1])).get(sys.argv[2], {"learning_rate": 1e-3})["learning_rate"])' "$choice" "$name")
     for seed in ${SEEDS:-0 1 2}; do runs+=("$name-s$seed|${spec#*|} --learning-rate $lr --seed $seed"); done
   done
 fi
