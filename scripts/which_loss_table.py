@@ -27,6 +27,7 @@ METRICS = [
     ("emd", "EMD (m)", ("emd",), False),
     ("range_mae_all", "range MAE, all pixels (m)", ("range_mae_all_pixels",), False),
     ("range_mae", "range MAE, both hit (m)", ("range_mae",), False),
+    ("fidelity_new", "scan-line fidelity of the new rings (beam spacings)", ("scanline_fidelity", "dropped_rings", "mean"), False),
 ]
 SET_ORDER = ["kitti", "hdl64", "waymo64", "hdl32"]
 SET_LABEL = {"kitti": "real KITTI (test split)", "hdl64": "simulated HDL-64E (seen sensor)",

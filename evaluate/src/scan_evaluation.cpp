@@ -149,8 +149,39 @@ ScanEvaluation evaluate_scan(const Cloud& prediction, const Cloud& truth, const 
   e.range = compare_range_images(p_scored, scored_values(prediction_ring, scored.prediction), t_scored,
                                  scored_values(truth_ring, scored.truth), row_dropped, image, o.range_max_m);
   e.voxel = voxel_overlap(prediction, truth, o.voxel_m, scored.prediction, scored.truth);
+
+  // scan-line fidelity against the ground truth's beam cones
+  std::optional<BeamLines> beams;
+  try {
+    beams = beam_lines_from_scan(truth, truth_ring);
+  } catch (const std::runtime_error&) {  // fewer than 2 fittable rings: no fidelity
+  }
+  if (beams) {
+    std::vector<Eigen::Index> rows_all, rows_dropped;
+    for (std::size_t i = 0; i < prediction_ring.size(); ++i) {
+      if (!is_scored(scored.prediction, static_cast<Eigen::Index>(i))) continue;
+      rows_all.push_back(static_cast<Eigen::Index>(i));
+      const auto r = static_cast<std::size_t>(prediction_ring[i]);
+      if (!(r < split.ring_kept.size() && split.ring_kept[r])) rows_dropped.push_back(static_cast<Eigen::Index>(i));
+    }
+    const auto fidelity_of = [&](const std::vector<Eigen::Index>& rows) -> std::optional<FidelityResult> {
+      if (rows.empty()) return std::nullopt;
+      Cloud c(static_cast<Eigen::Index>(rows.size()), 3);
+      for (std::size_t k = 0; k < rows.size(); ++k) c.row(static_cast<Eigen::Index>(k)) = prediction.row(rows[k]);
+      return scanline_fidelity(c, *beams);
+    };
+    e.fidelity = fidelity_of(rows_all);
+    e.dropped_fidelity = fidelity_of(rows_dropped);
+  }
   return e;
 }
+
+namespace {
+nlohmann::json fidelity_json(const std::optional<FidelityResult>& f) {
+  if (!f) return nullptr;
+  return {{"mean", f->mean}, {"off_line", f->off_line}};
+}
+}  // namespace
 
 nlohmann::json to_json(const ScanEvaluation& e) {
   using nlohmann::json;
@@ -197,7 +228,8 @@ nlohmann::json to_json(const ScanEvaluation& e) {
             {"prediction_voxels", e.voxel.prediction_voxels},
             {"truth_voxels", e.voxel.truth_voxels},
             {"common_voxels", e.voxel.common_voxels}}},
-          {"ring_balance", {{"kept", e.kept_ring_balance}, {"dropped", e.dropped_ring_balance}, {"per_ring", per_ring}}}};
+          {"ring_balance", {{"kept", e.kept_ring_balance}, {"dropped", e.dropped_ring_balance}, {"per_ring", per_ring}}},
+          {"scanline_fidelity", {{"all", fidelity_json(e.fidelity)}, {"dropped_rings", fidelity_json(e.dropped_fidelity)}}}};
 }
 
 nlohmann::json conventions(const EvaluationOptions& o, const std::string& split_method, const std::string& masking) {
@@ -231,6 +263,10 @@ nlohmann::json conventions(const EvaluationOptions& o, const std::string& split_
                             "ground truth, f1", o.voxel_m)},
       {"ring_balance", "points per ground-truth ring, prediction / ground truth, summed over the kept and the dropped "
                        "rings (1 is right; duplicating the input gives 2 and 0)"},
+      {"scanline_fidelity", "mean over predicted points of min(1, |elevation residual to the nearest ground-truth beam "
+                            "cone| / the local beam spacing) (0: on a scan line, 0.5: half-way between two), and off_line, "
+                            "the share above 0.25; beams fitted to the ground truth; all: every scored predicted point, "
+                            "dropped_rings: those nearest to a dropped ring's line"},
       {"masked", masking}};
 }
 

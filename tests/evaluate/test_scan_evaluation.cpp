@@ -166,10 +166,35 @@ TEST(ScanEvaluation, ScoredSubsetsSearchNeighboursInTheWholeCloud) {
   EXPECT_EQ(to_json(whole).dump(), to_json(flagged).dump());
 }
 
+TEST(ScanEvaluation, ScanLineFidelityByHand) {
+  // the dropped (odd) rings' points raised by 0.12 deg in elevation, the beams 0.4 deg apart: each scores
+  // 0.12 / 0.4 = 0.3 beam spacings (off line: > 0.25), the kept rings' points 0; half the points are on odd rings
+  const auto s = synthetic_scan();
+  Cloud pred = s.points;
+  for (Eigen::Index i = 0; i < pred.rows(); ++i) {
+    if (s.ring[static_cast<std::size_t>(i)] % 2 == 0) continue;
+    const double x = pred(i, 0), y = pred(i, 1), r = std::hypot(x, y);
+    const double e = std::atan2(double(pred(i, 2)), r) + 0.12 * std::numbers::pi / 180.0;
+    pred(i, 2) = static_cast<float>(r * std::tan(e));
+  }
+  const auto split = split_by_parity(s.ring, lidar::KeepRings::even);
+  const auto e = evaluate_scan(pred, s.points, s.ring, split);
+  ASSERT_TRUE(e.fidelity && e.dropped_fidelity);
+  EXPECT_NEAR(e.dropped_fidelity->mean, 0.3, 1e-3);
+  EXPECT_DOUBLE_EQ(e.dropped_fidelity->off_line, 1.0);
+  EXPECT_NEAR(e.fidelity->mean, 0.15, 1e-3);
+  EXPECT_DOUBLE_EQ(e.fidelity->off_line, 0.5);
+  const auto exact = evaluate_scan(s.points, s.points, s.ring, split);
+  EXPECT_NEAR(exact.fidelity->mean, 0.0, 1e-3);
+  const auto j = to_json(e);
+  EXPECT_NEAR(j["scanline_fidelity"]["dropped_rings"]["mean"].get<double>(), 0.3, 1e-3);
+}
+
 TEST(ScanEvaluation, JsonHasTheContractKeys) {
   const auto s = synthetic_scan();
   const auto j = to_json(evaluate_scan(scaled_dropped_rings(s, 1.01f), s.points, s.ring, split_by_parity(s.ring, lidar::KeepRings::even)));
-  for (const char* key : {"cd", "hd", "emd", "swd", "fscore", "dropped_rings", "kept_rings", "range_mae", "voxel", "ring_balance"})
+  for (const char* key : {"cd", "hd", "emd", "swd", "fscore", "dropped_rings", "kept_rings", "range_mae", "voxel", "ring_balance",
+                          "scanline_fidelity"})
     EXPECT_TRUE(j.contains(key)) << key;
   for (const char* tau : {"0.05", "0.1", "0.2"}) {
     EXPECT_TRUE(j["fscore"][tau].contains("precision")) << tau;

@@ -15,7 +15,8 @@ SCRIPT = os.path.join(ROOT, "scripts", "which_loss_table.py")
 
 def scan(name, f, recall, cd):
     return {"name": name, "fscore": {"0.1": {"f": f}}, "dropped_rings": {"recall": {"0.1": recall}}, "cd": cd,
-            "emd": 0.5, "range_mae_all_pixels": 0.2, "range_mae": 0.1}
+            "emd": 0.5, "range_mae_all_pixels": 0.2, "range_mae": 0.1,
+            "scanline_fidelity": {"all": {"mean": 0.05, "off_line": 0.0}, "dropped_rings": {"mean": 0.1, "off_line": 0.0}}}
 
 
 def write(path, obj):
@@ -62,6 +63,7 @@ class WhichLossTable(unittest.TestCase):
             self.assertAlmostEqual(m["emd"]["f01"]["minus_best_set_loss"]["mean"], (0.08 + 0.06 + 0.06 + 0.04) / 4)
             self.assertNotIn("minus_best_set_loss", m["cd"]["f01"])
             self.assertAlmostEqual(m["interp"]["dropped_r01"]["mean"], 0.55)
+            self.assertAlmostEqual(m["cd"]["fidelity_new"]["mean"], 0.1)
             self.assertEqual([row["scan"] for row in m["cd"]["cd"]["per_scan"]], ["a", "b"])
             with open(out_md) as f:
                 self.assertIn("Chamfer (CD)", f.read())

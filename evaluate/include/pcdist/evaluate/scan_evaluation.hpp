@@ -16,6 +16,7 @@
 #include "pcdist/evaluate/precision_recall.hpp"
 #include "pcdist/evaluate/range_comparison.hpp"
 #include "pcdist/evaluate/ring_split.hpp"
+#include "pcdist/evaluate/scanline_fidelity.hpp"
 #include "pcdist/evaluate/voxel_overlap.hpp"
 
 namespace pcdist::evaluate {
@@ -61,6 +62,10 @@ struct ScanEvaluation {
   std::vector<long long> truth_per_ring, prediction_per_ring;  ///< scored points per ground-truth ring id
   double kept_ring_balance = 0.0;     ///< prediction / truth points on the kept rings (duplicate input: 2)
   double dropped_ring_balance = 0.0;  ///< the same on the dropped rings (duplicate input: about 0)
+  /// Scan-line fidelity (scanline_fidelity.hpp) of the scored predicted points, in beam spacings, the beams
+  /// fitted to the ground truth: all of them, and those whose nearest ground-truth line is a dropped ring
+  /// (the new rings). Empty when fewer than 2 rings could be fitted (or no point falls on a dropped ring).
+  std::optional<FidelityResult> fidelity, dropped_fidelity;
 };
 
 /// Scores `prediction` against `truth`.

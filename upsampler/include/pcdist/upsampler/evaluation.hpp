@@ -1,7 +1,7 @@
 #pragma once
 /// @file evaluation.hpp
 /// Scoring upsampled patches: CD, HD, EMD, SWD (docs/metrics.md; pcdist::metrics, the same code as the
-/// losses), normalised and in metres, plus scan-line fidelity and coverage (scanline_fidelity.hpp).
+/// losses), normalised and in metres, plus scan-line fidelity and coverage (pcdist/evaluate/scanline_fidelity.hpp).
 /// "Normalised" is the frame of the network's input: every patch (prediction and target alike) is mapped by
 /// its input's normaliser (input_normalizer.hpp: centroid and radius of the n input points, PatchPair's
 /// centre and scale), so the network is never told where the target is, and a score in metres is the
@@ -14,10 +14,15 @@
 #include <nlohmann/json.hpp>
 
 #include "pcdist/cloud.hpp"
+#include "pcdist/evaluate/scanline_fidelity.hpp"
 #include "pcdist/upsampler/dataset.hpp"
-#include "pcdist/upsampler/scanline_fidelity.hpp"
 
 namespace pcdist::upsampler {
+
+using evaluate::BeamLines;
+using evaluate::beam_lines_from_scan;
+using evaluate::coverage;
+using evaluate::scanline_fidelity;
 
 struct PatchScores {
   double cd = 0, hd = 0, emd = 0, swd = 0;          ///< normalised patch coordinates

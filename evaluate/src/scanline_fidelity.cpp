@@ -1,4 +1,4 @@
-#include "pcdist/upsampler/scanline_fidelity.hpp"
+#include "pcdist/evaluate/scanline_fidelity.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,7 +11,7 @@
 #include "pcdist/lidar/rings.hpp"
 #include "pcdist/metrics/nearest_neighbors.hpp"
 
-namespace pcdist::upsampler {
+namespace pcdist::evaluate {
 
 BeamLines beam_lines_from_scan(const Cloud& scan, const std::vector<int>& ring, int min_points) {
   const auto fits = lidar::fit_ring_ids(scan, ring, lidar::RingNumbering::by_id).fits;
@@ -73,4 +73,4 @@ double coverage(const Cloud& output, const Cloud& target) {
   return static_cast<double>(covered) / static_cast<double>(target.rows());
 }
 
-}  // namespace pcdist::upsampler
+}  // namespace pcdist::evaluate

@@ -4,10 +4,10 @@
 #include <cmath>
 #include <numbers>
 
-#include "pcdist/upsampler/scanline_fidelity.hpp"
+#include "pcdist/evaluate/scanline_fidelity.hpp"
 #include "support/angles.hpp"
 
-namespace pcdist::upsampler {
+namespace pcdist::evaluate {
 namespace {
 
 using pcdist::testing::kDeg;
@@ -71,4 +71,4 @@ TEST(Coverage, SelfAndHalf) {
 }
 
 }  // namespace
-}  // namespace pcdist::upsampler
+}  // namespace pcdist::evaluate

@@ -20,7 +20,7 @@
 
 #include "pcdist/cloud.hpp"
 
-namespace pcdist::upsampler {
+namespace pcdist::evaluate {
 
 /// Beam cones sorted by elevation, descending.
 struct BeamLines {
@@ -43,4 +43,4 @@ FidelityResult scanline_fidelity(const Cloud& points, const BeamLines& beams);
 /// Coverage of `target` by `output` (any common frame). O((#output + #target) log) via kd-trees / brute force.
 double coverage(const Cloud& output, const Cloud& target);
 
-}  // namespace pcdist::upsampler
+}  // namespace pcdist::evaluate
