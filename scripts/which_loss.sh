@@ -14,7 +14,7 @@
 # then scripts/which_loss_table.py writes OUT.md and OUT.json (and, for the default OUT,
 # scripts/which_loss_curves.py plots/which_loss_curves.png).
 # Environment: PCDIST_BUILD_DIR (default build), SPLITS, JOBS (default 2), WORK (default build/which-loss),
-#   OUT (default results/which_loss).
+#   OUT (default results/which_loss), REUSE=1 (keep the evaluations in WORK/eval newer than their model).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 usage="usage: scripts/which_loss.sh KITTI_DIR [MODELS_DIR]"
@@ -28,7 +28,8 @@ work=${WORK:-build/which-loss}
 out=${OUT:-results/which_loss}
 export OMP_WAIT_POLICY=passive
 start=$(date +%s)
-rm -rf "$work/eval" "$work/pred" && mkdir -p "$work/eval" "$work/pred"
+[[ ${REUSE:-0} == 1 ]] || rm -rf "$work/eval" "$work/pred"
+mkdir -p "$work/eval" "$work/pred"
 # the test scans: name<TAB>set<TAB>how (kitti NAME | sensor SEED)
 mapfile -t scans < <(/usr/bin/python3 - "$splits" <<'PY'
 import json, sys
@@ -66,6 +67,8 @@ for set in $sets; do for m in "${methods[@]}"; do echo "$set $m"; done; done |
     read -r set m <<<"$1"
     pcdist=$2 work=$3 models=$4
     pred=$work/pred/$set/$m
+    ev=$work/eval/$set/$m.json
+    if [[ ${REUSE:-0} == 1 && -f $ev ]] && [[ ! -f $models/$m.pt || $ev -nt $models/$m.pt ]]; then exit 0; fi
     mkdir -p "$pred" "$work/eval/$set"
     for low in "$work/data/$set/low"/*; do
       case $m in
@@ -74,7 +77,7 @@ for set in $sets; do for m in "${methods[@]}"; do echo "$set $m"; done; done |
       esac
     done
     "$pcdist" evaluate --pred-dir "$pred" --gt-dir "$work/data/$set/gt" --low-dir "$work/data/$set/low" --label "$m" \
-      --threads 1 --progress --format json --out "$work/eval/$set/$m.json" 2>/dev/null
+      --threads 1 --progress --format json --out "$ev" 2>/dev/null
     echo "which_loss: $set $m scored" >&2' _ {} "$pcdist" "$work" "$models"
 rm -rf "$out/logs" && mkdir -p "$out/logs"
 cp "$models"/*.pt.jsonl "$out/logs/"

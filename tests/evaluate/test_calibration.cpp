@@ -49,7 +49,7 @@ TEST(Calibration, ScoresGrowWithTheJitterAndVanishForTheTruth) {
   const auto t = calibrate_case(cases[0].points, truth, ring, split, o);
   EXPECT_EQ(t["cd"].get<double>(), 0.0);
   EXPECT_EQ(t["fscore"]["0.05"]["f"].get<double>(), 1.0);
-  EXPECT_NEAR(t["sinkhorn_divergence"].get<double>(), 0.0, 1e-9);
+  EXPECT_NEAR(t["sinkhorn_divergence"].get<double>(), 0.0, 1e-7);  // the solves stop at marginal error 1e-5
   EXPECT_NEAR(t["sgw"].get<double>(), 0.0, 1e-12);
   double last_cd = 0, last_swd = 0;
   for (int k = 4; k <= 6; ++k) {  // jitter 1/4, 1/2, 1 spacing
@@ -58,10 +58,20 @@ TEST(Calibration, ScoresGrowWithTheJitterAndVanishForTheTruth) {
     EXPECT_GT(j["swd"].get<double>(), last_swd) << cases[static_cast<std::size_t>(k)].name;
     last_cd = j["cd"].get<double>(), last_swd = j["swd"].get<double>();
     EXPECT_GT(j["sinkhorn_divergence"].get<double>(), 0.0);
+    EXPECT_TRUE(j["sinkhorn_converged"].get<bool>()) << "blur " << j["sinkhorn_blur"];
+    EXPECT_DOUBLE_EQ(j["sinkhorn_epsilon"].get<double>(), 2 * std::pow(j["sinkhorn_blur"].get<double>(), 2));
   }
   const auto dup = calibrate_case(cases[1].points, truth, ring, split, o);
   EXPECT_DOUBLE_EQ(dup["ring_balance"]["dropped"].get<double>(), 0.0);
   EXPECT_DOUBLE_EQ(dup["kept_rings"]["recall"]["0.05"].get<double>(), 1.0);
+}
+
+TEST(Calibration, MedianSpacingByHand) {
+  // points on a line at 0, 1, 3, 6, 10: nearest-other distances 1, 1, 2, 3, 4 -> median 2
+  Cloud c(5, 3);
+  c << 0, 0, 0, 1, 0, 0, 3, 0, 0, 6, 0, 0, 10, 0, 0;
+  EXPECT_DOUBLE_EQ(median_spacing(c), 2.0);
+  EXPECT_DOUBLE_EQ(median_spacing(c.topRows(1)), 0.0);
 }
 
 TEST(CalibrateCommand, BadInputExitsTwo) {

@@ -39,10 +39,16 @@ struct CalibrationOptions {
   Eigen::Index ot_points = 2048;
 };
 
-/// Every metric for one case: evaluate_scan's JSON plus "sinkhorn_divergence" (debiased, m^2, the metric's
-/// default blur 0.1 m, eps = 0.02 m^2; its "sinkhorn_epsilon") and "sgw" (m^4),
-/// both on the subsamples; `scored` as in evaluate_scan (patch protocol).
+/// Every metric for one case: evaluate_scan's JSON plus "sinkhorn_divergence" (debiased, m^2) and "sgw" (m^4),
+/// both on the subsamples; `scored` as in evaluate_scan (patch protocol). The Sinkhorn blur is the median
+/// spacing of the ground truth's subsample (median_spacing; "sinkhorn_blur", "sinkhorn_epsilon" = 2 blur^2):
+/// a 2048-point subsample of a street scan has points ~0.5-1 m apart, where the default 0.1 m blur asks for an
+/// almost exact transport plan that 10000 dense iterations do not reach (75 s per case, not converged).
 nlohmann::json calibrate_case(const Cloud& prediction, const Cloud& truth, const std::vector<int>& truth_ring,
                               const RingSplit& split, const CalibrationOptions& options, const ScoredPoints& scored = {});
+
+/// The median over the points of `cloud` of the distance to its nearest other point (brute force, O(n^2));
+/// 0 for fewer than 2 points.
+double median_spacing(const Cloud& cloud);
 
 }  // namespace pcdist::evaluate
