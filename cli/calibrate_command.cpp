@@ -91,7 +91,8 @@ void run(const CalibrateArgs& a) {
               {"conventions", evaluate::conventions(o.evaluation, fmt::format("ring-id parity (--keep {})", a.keep),
                                                     "whole: nothing; patches: mean over the patches of a scan")},
               {"emd_points", a.emd_points},
-              {"ot_points", a.ot_points}};
+              {"ot_points", a.ot_points},
+              {"sinkhorn_max_iterations", o.sinkhorn_max_iterations}};
   std::ofstream f(a.out);
   if (!f) throw UsageError(fmt::format("--out {}: cannot open for writing", a.out));
   out["provenance"] = provenance(a.seed);

@@ -1,9 +1,6 @@
 #include "pcdist/evaluate/calibration.hpp"
 
 #include <algorithm>
-#include <cmath>
-#include <limits>
-#include <vector>
 
 #include "pcdist/lidar/ring_upsampling.hpp"
 #include "pcdist/metrics/sinkhorn.hpp"
@@ -43,17 +40,6 @@ std::vector<CalibrationCase> calibration_cases(const Cloud& truth, const std::ve
   return cases;
 }
 
-double median_spacing(const Cloud& cloud) {
-  const Eigen::Index n = cloud.rows();
-  if (n < 2) return 0.0;
-  std::vector<double> nearest(static_cast<std::size_t>(n), std::numeric_limits<double>::infinity());
-  for (Eigen::Index i = 0; i < n; ++i)
-    for (Eigen::Index k = 0; k < n; ++k)
-      if (k != i) nearest[static_cast<std::size_t>(i)] = std::min(nearest[static_cast<std::size_t>(i)], double((cloud.row(i) - cloud.row(k)).squaredNorm()));
-  std::nth_element(nearest.begin(), nearest.begin() + n / 2, nearest.end());
-  return std::sqrt(nearest[static_cast<std::size_t>(n / 2)]);
-}
-
 nlohmann::json calibrate_case(const Cloud& prediction, const Cloud& truth, const std::vector<int>& truth_ring,
                               const RingSplit& split, const CalibrationOptions& options, const ScoredPoints& scored) {
   auto j = to_json(evaluate_scan(prediction, truth, truth_ring, split, options.evaluation, scored));
@@ -63,13 +49,13 @@ nlohmann::json calibrate_case(const Cloud& prediction, const Cloud& truth, const
   const Cloud ps = equal_size_sample(p, n, seed + 2), ts = equal_size_sample(t, n, seed + 2);
   metrics::SinkhornOptions so;
   so.debiased = true;
-  const double spacing = median_spacing(ts);
-  if (spacing > 0) so.blur = spacing;
+  so.max_iterations = options.sinkhorn_max_iterations;
   const auto s = metrics::sinkhorn(ps, ts, so);
-  j["sinkhorn_divergence"] = s.divergence;
-  j["sinkhorn_blur"] = so.blur;
+  const bool converged = s.status == metrics::Status::converged;
+  j["sinkhorn_divergence"] = converged ? nlohmann::json(s.divergence) : nlohmann::json(nullptr);
   j["sinkhorn_epsilon"] = s.epsilon;
-  j["sinkhorn_converged"] = s.status == metrics::Status::converged;
+  j["sinkhorn_converged"] = converged;
+  j["sinkhorn_marginal_error"] = s.marginal_error;
   metrics::SlicedGromovWassersteinOptions go;
   go.seed = seed;
   j["sgw"] = metrics::sliced_gromov_wasserstein(ps, ts, go).value;

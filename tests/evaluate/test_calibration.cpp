@@ -58,20 +58,28 @@ TEST(Calibration, ScoresGrowWithTheJitterAndVanishForTheTruth) {
     EXPECT_GT(j["swd"].get<double>(), last_swd) << cases[static_cast<std::size_t>(k)].name;
     last_cd = j["cd"].get<double>(), last_swd = j["swd"].get<double>();
     EXPECT_GT(j["sinkhorn_divergence"].get<double>(), 0.0);
-    EXPECT_TRUE(j["sinkhorn_converged"].get<bool>()) << "blur " << j["sinkhorn_blur"];
-    EXPECT_DOUBLE_EQ(j["sinkhorn_epsilon"].get<double>(), 2 * std::pow(j["sinkhorn_blur"].get<double>(), 2));
+    EXPECT_TRUE(j["sinkhorn_converged"].get<bool>());
+    EXPECT_NEAR(j["sinkhorn_epsilon"].get<double>(), 0.02, 1e-12);
   }
   const auto dup = calibrate_case(cases[1].points, truth, ring, split, o);
   EXPECT_DOUBLE_EQ(dup["ring_balance"]["dropped"].get<double>(), 0.0);
   EXPECT_DOUBLE_EQ(dup["kept_rings"]["recall"]["0.05"].get<double>(), 1.0);
 }
 
-TEST(Calibration, MedianSpacingByHand) {
-  // points on a line at 0, 1, 3, 6, 10: nearest-other distances 1, 1, 2, 3, 4 -> median 2
-  Cloud c(5, 3);
-  c << 0, 0, 0, 1, 0, 0, 3, 0, 0, 6, 0, 0, 10, 0, 0;
-  EXPECT_DOUBLE_EQ(median_spacing(c), 2.0);
-  EXPECT_DOUBLE_EQ(median_spacing(c.topRows(1)), 0.0);
+TEST(Calibration, UnconvergedSinkhornIsNullNotANumber) {
+  // one iteration at the target blur cannot converge on the jittered wall: no divergence is reported
+  Cloud truth;
+  std::vector<int> ring;
+  wall_scan(truth, ring);
+  const auto split = split_by_parity(ring, lidar::KeepRings::even);
+  const auto cases = calibration_cases(truth, ring, lidar::KeepRings::even, 3);
+  CalibrationOptions o;
+  o.ot_points = 256;
+  o.sinkhorn_max_iterations = 1;
+  const auto j = calibrate_case(cases[6].points, truth, ring, split, o);
+  EXPECT_FALSE(j["sinkhorn_converged"].get<bool>());
+  EXPECT_TRUE(j["sinkhorn_divergence"].is_null());
+  EXPECT_GT(j["sinkhorn_marginal_error"].get<double>(), 1e-5);
 }
 
 TEST(CalibrateCommand, BadInputExitsTwo) {

@@ -37,18 +37,17 @@ struct CalibrationOptions {
   /// Sinkhorn divergence and SGW need O(n^2) time or equal sizes: both sides are subsampled to
   /// min(#scored prediction, #scored truth, ot_points) (equal_size_sample, seed + 2 on both sides).
   Eigen::Index ot_points = 2048;
+  /// Sinkhorn iterations at the target blur per solve: a case that does not converge within them reports
+  /// no divergence (null) rather than an unconverged number.
+  int sinkhorn_max_iterations = 1000;
 };
 
 /// Every metric for one case: evaluate_scan's JSON plus "sinkhorn_divergence" (debiased, m^2) and "sgw" (m^4),
-/// both on the subsamples; `scored` as in evaluate_scan (patch protocol). The Sinkhorn blur is the median
-/// spacing of the ground truth's subsample (median_spacing; "sinkhorn_blur", "sinkhorn_epsilon" = 2 blur^2):
-/// a 2048-point subsample of a street scan has points ~0.5-1 m apart, where the default 0.1 m blur asks for an
-/// almost exact transport plan that 10000 dense iterations do not reach (75 s per case, not converged).
+/// both on the subsamples; `scored` as in evaluate_scan (patch protocol). Sinkhorn runs at the metric's
+/// default blur (0.1 m, "sinkhorn_epsilon" = 0.02 m^2) with sinkhorn_max_iterations: "sinkhorn_converged"
+/// says whether it converged, and "sinkhorn_divergence" is null when it did not (on 2048-point subsamples
+/// of a KITTI scan a dense solve at this blur does not converge within 10000 iterations, 75 s).
 nlohmann::json calibrate_case(const Cloud& prediction, const Cloud& truth, const std::vector<int>& truth_ring,
                               const RingSplit& split, const CalibrationOptions& options, const ScoredPoints& scored = {});
-
-/// The median over the points of `cloud` of the distance to its nearest other point (brute force, O(n^2));
-/// 0 for fewer than 2 points.
-double median_spacing(const Cloud& cloud);
 
 }  // namespace pcdist::evaluate

@@ -1,0 +1,68 @@
+#!/usr/bin/python3
+"""Copies the seed-0 ring refiners of the loss ablation's chosen configurations into results/models/refiner/
+and writes its README: the set loss chosen on validation (results/which_loss.json, best_set_loss_on_validation)
+and the Huber-supervised refiner (the upper bound), each with its full training log.
+
+    /usr/bin/python3 scripts/publish_refiner_models.py [MODELS_DIR]     (default build/refiner-losses/final)
+"""
+import json
+import os
+import shutil
+import sys
+
+OUT = "results/models/refiner"
+
+
+def start_and_stop(log):
+    start = stop = None
+    with open(log) as f:
+        for line in f:
+            j = json.loads(line)
+            start = j if j.get("event") == "start" else start
+            stop = j if j.get("event") == "stop" else stop
+    if start is None or stop is None:
+        raise SystemExit(f"publish_refiner_models: {log} lacks a start or a stop line (unfinished run?)")
+    return start, stop
+
+
+def main(argv):
+    models = argv[0] if argv else "build/refiner-losses/final"
+    with open("results/which_loss.json") as f:
+        report = json.load(f)
+    best = report["best_set_loss_on_validation"]
+    os.makedirs(OUT, exist_ok=True)
+    rows = []
+    for loss in [best, "huber"]:
+        src = os.path.join(models, f"{loss}-s0.pt")
+        if not os.path.exists(src):
+            raise SystemExit(f"publish_refiner_models: {src} not found (bash scripts/train_refiner_losses.sh final)")
+        dst = os.path.join(OUT, f"ring-{loss}.pt")
+        shutil.copyfile(src, dst)
+        shutil.copyfile(src + ".jsonl", dst + ".jsonl")
+        s, stop = start_and_stop(src + ".jsonl")
+        opts = " ".join(f"--loss-option {k}={str(v).lower()}" for k, v in sorted(s["loss_options"].items()) if k != "regularized")
+        loss_flag = "" if loss == "huber" else f" --loss {s['loss']}" + (f" {opts}" if opts else "")
+        cmd = (f"pcdist upsample train --model ring --data {s['data']} --splits data/splits.json --train-split train "
+               f"--val-split validation{loss_flag} --learning-rate {s['options']['learning_rate']:g} --epochs "
+               f"{s['options']['epochs']} --patience {s['options']['patience']} --seed {s['seed']} --threads 1 "
+               f"--out ring-{loss}.pt")
+        rows.append(f"| `ring-{loss}.pt` | ring refiner, loss `{loss}`, best epoch {stop['best_epoch']} of {stop['epochs']} "
+                    f"(validation F@0.1 {stop['val_f']:.4f}, interp {stop['val_f_interp']:.4f}) | `{cmd}` | "
+                    f"`{s['revision']}` | {os.path.getsize(dst) / 1e6:.2f} MB |")
+    text = ["# Ring refiners of the loss ablation (seed 0)", "",
+            f"Copied from `{models}` by `/usr/bin/python3 scripts/publish_refiner_models.py {models}` after "
+            "`bash scripts/train_refiner_losses.sh final` and `bash scripts/which_loss.sh`: the set loss chosen on "
+            f"validation (`{best}`) and the Huber-supervised refiner. Their test scores: results/which_loss.md. "
+            "Each `NAME.pt.jsonl` is the full training log (its first line: revision, data, splits, loss, options).", "",
+            "```sh",
+            "build/cli/pcdist decimate scan.bin low.bin",
+            f"build/cli/pcdist upsample run --model results/models/refiner/ring-{best}.pt low.bin out.bin",
+            "```", "",
+            "| file | model | command | revision | size |", "|---|---|---|---|---|"] + rows
+    with open(os.path.join(OUT, "README.md"), "w") as f:
+        f.write("\n".join(text) + "\n")
+    print(f"wrote {OUT}/README.md and {len(rows)} models")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
