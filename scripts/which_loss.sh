@@ -10,7 +10,8 @@
 #   ring column (.ply).
 # Each scan is decimated to its even rings; duplicate and interp (`pcdist upsample baseline`) and every
 # MODELS_DIR/<run>.pt (`pcdist upsample run`) upsample it; `pcdist evaluate` scores each method on each set
-# (whole scans, its defaults). Writes WORK/eval/<set>/<method>.json, copies the training logs to OUT/logs/,
+# (whole scans, its defaults). Writes WORK/eval/<set>/<method>.json, copies the training logs to OUT/logs/ (and
+# the learning-rate sweep's choice and logs, when MODELS_DIR/../lr_choice.json exists, to OUT/sweep/),
 # then scripts/which_loss_table.py writes OUT.md and OUT.json (and, for the default OUT,
 # scripts/which_loss_curves.py plots/which_loss_curves.png).
 # Environment: PCDIST_BUILD_DIR (default build), SPLITS, JOBS (default 2), WORK (default build/which-loss),
@@ -81,6 +82,13 @@ for set in $sets; do for m in "${methods[@]}"; do echo "$set $m"; done; done |
     echo "which_loss: $set $m scored" >&2' _ {} "$pcdist" "$work" "$models"
 rm -rf "$out/logs" && mkdir -p "$out/logs"
 cp "$models"/*.pt.jsonl "$out/logs/"
+# the learning-rate sweep the runs were chosen by (train_refiner_losses.sh keeps it beside final/)
+sweep=$(dirname "$(realpath "$models")")
+if [[ -f $sweep/lr_choice.json ]]; then
+  rm -rf "$out/sweep" && mkdir -p "$out/sweep"
+  cp "$sweep/lr_choice.json" "$out/sweep/"
+  cp "$sweep"/sweep/*.pt.jsonl "$out/sweep/" 2>/dev/null || true
+fi
 /usr/bin/python3 scripts/which_loss_table.py --evals "$work/eval" --logs "$out/logs" \
   --command "bash scripts/which_loss.sh $kitti $models" --out "$out.md" --json "$out.json"
 [[ $out == results/which_loss ]] && /usr/bin/python3 scripts/which_loss_curves.py "$out/logs" --out plots/which_loss_curves.png
