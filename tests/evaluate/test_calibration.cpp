@@ -23,6 +23,19 @@ void wall_scan(Cloud& points, std::vector<int>& ring) {
     }
 }
 
+/// The wall, its even/odd split and its calibration cases (seed 3).
+struct WallCases {
+  Cloud truth;
+  std::vector<int> ring;
+  RingSplit split;
+  std::vector<CalibrationCase> cases;
+  WallCases() {
+    wall_scan(truth, ring);
+    split = split_by_parity(ring, lidar::KeepRings::even);
+    cases = calibration_cases(truth, ring, lidar::KeepRings::even, 3);
+  }
+};
+
 TEST(Calibration, CasesInTableOrderWithTheExpectedSizes) {
   Cloud truth;
   std::vector<int> ring;
@@ -39,11 +52,8 @@ TEST(Calibration, CasesInTableOrderWithTheExpectedSizes) {
 }
 
 TEST(Calibration, ScoresGrowWithTheJitterAndVanishForTheTruth) {
-  Cloud truth;
-  std::vector<int> ring;
-  wall_scan(truth, ring);
-  const auto split = split_by_parity(ring, lidar::KeepRings::even);
-  const auto cases = calibration_cases(truth, ring, lidar::KeepRings::even, 3);
+  const WallCases w;
+  const auto& [truth, ring, split, cases] = w;
   CalibrationOptions o;
   o.ot_points = 512;
   const auto t = calibrate_case(cases[0].points, truth, ring, split, o);
@@ -68,15 +78,11 @@ TEST(Calibration, ScoresGrowWithTheJitterAndVanishForTheTruth) {
 
 TEST(Calibration, UnconvergedSinkhornIsNullNotANumber) {
   // one iteration at the target blur cannot converge on the jittered wall: no divergence is reported
-  Cloud truth;
-  std::vector<int> ring;
-  wall_scan(truth, ring);
-  const auto split = split_by_parity(ring, lidar::KeepRings::even);
-  const auto cases = calibration_cases(truth, ring, lidar::KeepRings::even, 3);
+  const WallCases w;
   CalibrationOptions o;
   o.ot_points = 256;
   o.sinkhorn_max_iterations = 1;
-  const auto j = calibrate_case(cases[6].points, truth, ring, split, o);
+  const auto j = calibrate_case(w.cases[6].points, w.truth, w.ring, w.split, o);
   EXPECT_FALSE(j["sinkhorn_converged"].get<bool>());
   EXPECT_TRUE(j["sinkhorn_divergence"].is_null());
   EXPECT_GT(j["sinkhorn_marginal_error"].get<double>(), 1e-5);
