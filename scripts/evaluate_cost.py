@@ -95,7 +95,7 @@ def main():
                    "val_set_estimate": nodes, "provenance": table_support.provenance(args.pcdist)}, f, indent=2)
     with open(args.out + ".md", "w") as f:
         f.write(f"Made by `/usr/bin/python3 scripts/evaluate_cost.py` at revision `{rev}`: `pcdist evaluate` at its "
-                f"defaults (whole scans, EMD at full size, 100 SWD directions, 2000 bootstrap resamples) on "
+                f"defaults (whole scans, EMD on 8192-point subsamples, 100 SWD directions, 2000 bootstrap resamples) on "
                 f"held-out KITTI {', '.join(names)} ({', '.join(map(str, points_k))} points: the samples are front-camera "
                 f"crops) and on simulated full HDL-64E scans ({', '.join(map(str, points_s))} points), each decimated to "
                 f"its even rings and upsampled by `interp`; wall time and peak memory from `/usr/bin/time -v` on this "

@@ -154,7 +154,7 @@ def main():
             md.append(f"| {LOSS_LABEL.get(method, method)} | {fmt(row['f01']['minus_interp'])} | "
                       f"{fmt(row['dropped_r01']['minus_interp'])} | {vs_best[0]} | {vs_best[1]} |")
         report["sets"][s] = out
-    md += ["", "Conventions: `pcdist evaluate` at its defaults (whole scans; EMD at full size; range images 64 x 2048). "
+    md += ["", "Conventions: `pcdist evaluate` at its defaults (whole scans; EMD on equal-size subsamples of at most 8192 points; range images 64 x 2048). "
            "F@0.1 and recall at 0.1 m; dropped-ring recall over the ground-truth points of the rings the input lacks; "
            "scan-line fidelity over the predicted points nearest to a dropped ring's line, in beam spacings (0: on a "
            "line; '-': no such point). The KITTI interval spans two scans only. Learning curves: "
