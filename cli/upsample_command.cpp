@@ -4,7 +4,7 @@
 //         [--data sim|sim:N|kitti:DIR|kitti:DIR+sim[:N]] [--splits FILE] [--train-split NAME] [--val-split NAME]
 //         --out MODEL.pt [--resume [--force]] [--epochs E] [--seed S]
 //         [--log LOG.jsonl] [--loss-option NAME=VALUE ...] [--learning-rate LR] [--lr-schedule constant|cosine] [--fixed-directions]
-//         [--model points|ring|punet|3pu|pugan|fcae]   (ring: --loss huber|METRIC [--loss-option ...] [--patience P])
+//         [--model points|ring|punet|3pu|pugan|fcae]   (ring: --loss huber|METRIC [--loss-option ...] [--patience P] [--factor 2|4|8])
 //   run   --model MODEL.pt IN OUT          a whole low-resolution scan in, the 2x scan out
 //   export --model MODEL.pt --out OUT.pt    the model without its optimiser state
 //   eval  --model MODEL.pt [--data ...] [--splits ...] [--split val|train|all] [--format json|text] [--out FILE]
@@ -54,6 +54,7 @@ struct UpsampleArgs {
   int train_threads = 1;
   PointReadFlags read;  ///< run: how IN is read
   int epochs = 0, threads = 0, patches = 0, dump_patch = 0, repeats = 5, patience = 0;
+  int factor = 2;  ///< train --model ring: the k x task
   double learning_rate = 0;  ///< 0: the configuration's
   std::uint64_t seed = 0;
   long points = 2048;
@@ -140,6 +141,8 @@ void train_ring(const UpsampleArgs& a, const CLI::App& cmd) {
   }
   if (a.patience < 0) throw UsageError(fmt::format("--patience must be >= 0, got {}", a.patience));
   o.patience = a.patience;
+  if (a.factor != 2 && a.factor != 4 && a.factor != 8) throw UsageError(fmt::format("--factor must be 2, 4 or 8, got {}", a.factor));
+  o.factor = a.factor;
   o.data = data_spec(a);
   o.out = a.out;
   o.log = a.log;
@@ -170,6 +173,7 @@ void train(const UpsampleArgs& a, const CLI::App& cmd) {
   check_training_flags(a);
   if (a.network == "ring") return train_ring(a, cmd);
   if (cmd.count("--patience") > 0) throw UsageError("--patience applies to --model ring only");
+  if (cmd.count("--factor") > 0) throw UsageError("--factor applies to --model ring only (the patch networks learn the 2x task)");
   const auto models = upsampler::model_names();
   if (std::find(models.begin(), models.end(), a.network) == models.end())
     throw UsageError(fmt::format("--model must be ring or one of {}, got '{}'", fmt::join(models, ", "), a.network));
@@ -335,6 +339,8 @@ void add_upsample_command(CLI::App& app) {
       ->capture_default_str();
   t->add_option("--patience", a->patience, "--model ring: stop after this many epochs without a better validation F@0.1 (0: never)")
       ->capture_default_str();
+  t->add_option("--factor", a->factor, "--model ring: the k x task it learns (2, 4, 8: one ring in k kept; the model applies it)")
+      ->capture_default_str();
   t->add_option("--config", a->config, "reference, quick, paper or smoke")->capture_default_str();
   t->add_option("--data", a->data, "sim, sim:N, kitti:DIR, kitti:DIR+sim or kitti:DIR+sim:N (the scans of the named "
                  "splits; sim:N: the first N streets of each)")->capture_default_str();
@@ -356,7 +362,7 @@ void add_upsample_command(CLI::App& app) {
                  "PointNet autoencoder, reconstructs 2N-point patches)")->capture_default_str();
   t->callback([a, t] { train(*a, *t); });
 
-  CLI::App* r = up->add_subcommand("run", "Upsample a whole low-resolution scan 2x");
+  CLI::App* r = up->add_subcommand("run", "Upsample a whole low-resolution scan 2x (a ring refiner: by the factor it was trained for)");
   r->add_option("--model", a->model, "Trained MODEL.pt");
   r->add_option("IN", a->in, "Low-resolution scan");
   r->add_option("OUT", a->out_file, "Output scan (.bin .ply .pcd .xyz)");

@@ -171,12 +171,14 @@ struct NewPoints {
   std::vector<Eigen::Vector3f> xyz;
   std::vector<int> ring;
   std::vector<Eigen::Index> source;
+  std::vector<double> fraction;
   Eigen::Index interpolated = 0, discontinuities = 0, gaps = 0;
 
-  void add(const Eigen::Vector3f& p, int ring_id, Eigen::Index from) {
+  void add(const Eigen::Vector3f& p, int ring_id, Eigen::Index from, double t) {
     xyz.push_back(p);
     ring.push_back(ring_id);
     source.push_back(from);
+    fraction.push_back(t);
   }
 };
 
@@ -195,7 +197,8 @@ void interpolate_ring(const Cloud& points, const Ring& upper, const Ring& lower,
     } else {
       ++out.discontinuities;
     }
-    out.add(Eigen::Vector3d(r * std::cos(a), r * std::sin(a), beam.offset_m + r * beam.tan_elevation).cast<float>(), id, i);
+    out.add(Eigen::Vector3d(r * std::cos(a), r * std::sin(a), beam.offset_m + r * beam.tan_elevation).cast<float>(), id, i,
+            static_cast<double>(j) / o.factor);
   }
 }
 
@@ -212,7 +215,7 @@ void midpoint_ring(const Cloud& points, const Ring& upper, const Ring& lower, co
     }
     const Eigen::RowVector3d mid = t == 0.5 ? Eigen::RowVector3d(0.5 * (points.row(i).cast<double>() + points.row(*q).cast<double>()))
                                             : Eigen::RowVector3d((1.0 - t) * points.row(i).cast<double>() + t * points.row(*q).cast<double>());
-    out.add(mid.transpose().cast<float>(), id, i);
+    out.add(mid.transpose().cast<float>(), id, i, t);
     ++out.interpolated;
   }
 }
@@ -245,7 +248,7 @@ RingUpsampling upsample_rings(const Cloud& points, const std::vector<int>& ring,
   NewPoints added;
   if (options.method == UpsampleMethod::duplicate) {
     for (int copy = 1; copy < options.factor; ++copy)
-      for (Eigen::Index i = 0; i < points.rows(); ++i) added.add(points.row(i).transpose(), out_id[static_cast<std::size_t>(i)], i);
+      for (Eigen::Index i = 0; i < points.rows(); ++i) added.add(points.row(i).transpose(), out_id[static_cast<std::size_t>(i)], i, 0.0);
   }
   for (std::size_t k = 0; k + 1 < rings.size(); ++k) {
     for (int j = 1; j < options.factor; ++j) {
@@ -264,6 +267,7 @@ RingUpsampling upsample_rings(const Cloud& points, const std::vector<int>& ring,
   out.source.resize(static_cast<std::size_t>(n));
   std::iota(out.source.begin(), out.source.end(), Eigen::Index{0});
   out.source.insert(out.source.end(), added.source.begin(), added.source.end());
+  out.fraction = std::move(added.fraction);
   out.new_points = m;
   out.interpolated = added.interpolated;
   out.discontinuities = added.discontinuities;

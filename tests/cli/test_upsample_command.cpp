@@ -105,6 +105,8 @@ TEST_F(UpsampleCommand, RingRefinerTrainsAndRuns) {
   expect_bad("train --model ring --loss swd --loss-option p=3 --out '" + file("x.pt") + "'", "--loss-option 'p=3'");
   expect_bad("train --model ring --patience -1 --out '" + file("x.pt") + "'", "--patience must be >= 0");
   expect_bad("train --patience 2 --out '" + file("x.pt") + "'", "--patience applies to --model ring only");
+  expect_bad("train --model ring --factor 3 --out '" + file("x.pt") + "'", "--factor must be 2, 4 or 8, got 3");
+  expect_bad("train --factor 4 --out '" + file("x.pt") + "'", "--factor applies to --model ring only");
   expect_bad("train --model ring --resume --out '" + file("x.pt") + "'", "--resume does not apply to --model ring");
 }
 

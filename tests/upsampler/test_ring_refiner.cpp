@@ -11,6 +11,7 @@
 
 #include "pcdist/lidar/decimation.hpp"
 #include "pcdist/lidar/ring_upsampling.hpp"
+#include "pcdist/upsampler/checkpoint.hpp"
 #include "pcdist/upsampler/evaluation.hpp"
 #include "pcdist/upsampler/inference.hpp"
 #include "pcdist/upsampler/open_upsampler.hpp"
@@ -41,12 +42,28 @@ TEST(RingRefiner, FeaturesByHand) {
   for (int c = 0; c < kRingRefinerFeatures; ++c) EXPECT_NEAR(f(0, c), expected[c], 2e-6) << "feature " << c;
 }
 
+TEST(RingRefiner, FeaturesByHandAtFactor4) {
+  // the same u and n, but n lies on the first of three new rings (t = 1/4): r_n = (3/4) r_u + (1/4) r_l, so
+  // r_l = (11 - 0.75 * 10) / 0.25 = 14
+  Cloud low(2, 3);
+  low << 10, 0, -1, 30, 0, 5;
+  lidar::RingUpsampling up;
+  up.points.resize(3, 3);
+  up.points << 10, 0, -1, 30, 0, 5, 0, 11, -1.2f;
+  up.source = {0, 1, 0};
+  up.fraction = {0.25};
+  up.new_points = 1;
+  const auto f = refiner_features(low, up);
+  EXPECT_NEAR(f(0, 2), (10.0 - 14.0) / 11.0, 2e-6);
+  EXPECT_NEAR(f(0, 0), std::log(11.0), 2e-6) << "the other features do not depend on t";
+}
+
 /// Mean distance from every 25th new point of `out` (rows n_low.. of an upsampling) to the nearest point of the
-/// dropped (odd) rings of the full scan, by brute force.
-double mean_distance_to_dropped(const ScanData& scan, const Cloud& out, Eigen::Index n_low) {
+/// dropped rings (id mod factor != 0) of the full scan, by brute force.
+double mean_distance_to_dropped(const ScanData& scan, const Cloud& out, Eigen::Index n_low, int factor = 2) {
   std::vector<Eigen::Index> dropped;
   for (Eigen::Index i = 0; i < scan.points.rows(); ++i)
-    if (scan.ring[static_cast<std::size_t>(i)] % 2 == 1) dropped.push_back(i);
+    if (scan.ring[static_cast<std::size_t>(i)] % factor != 0) dropped.push_back(i);
   double sum = 0;
   int count = 0;
   for (Eigen::Index k = n_low; k < out.rows(); k += 25, ++count) {
@@ -80,9 +97,9 @@ double sampled_f_score(const ScanData& scan, const Cloud& out, Eigen::Index n_lo
   return 2 * precision * recall / (precision + recall);
 }
 
-/// The low-resolution scan of `scan`: its even rings and their ids.
-std::pair<Cloud, std::vector<int>> even_rings(const ScanData& scan) {
-  const auto kept = lidar::decimate_indices(scan.ring, lidar::KeepRings::even);
+/// The low-resolution scan of `scan`: its rings with id mod factor = 0 (2x: the even rings) and their ids.
+std::pair<Cloud, std::vector<int>> even_rings(const ScanData& scan, int factor = 2) {
+  const auto kept = lidar::decimate_indices(scan.ring, lidar::KeepRings::even, factor);
   Cloud low(static_cast<Eigen::Index>(kept.size()), 3);
   std::vector<int> ring;
   for (std::size_t i = 0; i < kept.size(); ++i) {
@@ -133,6 +150,43 @@ TEST(RingRefiner, TrainingMovesNewPointsOntoTheDroppedRings) {
   // and upsample_scan, the whole-scan entry point of a model file, dispatches to it
   const Cloud via_scan = upsample_scan(t.options.out, low, ring, nullptr, 1);
   EXPECT_TRUE(via_scan.isApprox(refined, 0.0));
+}
+
+TEST(RingRefiner, TrainsAndAppliesTheFourTimesTask) {
+  // factor 4: three new rings between kept rings 0, 4, 8, ...; the checkpoint records the factor and applies it
+  ScratchDir dir("pcdist_ring_refiner_4x");
+  RingRefinerOptions o;
+  o.data = parse_data_spec("sim:1");
+  o.out = dir.file("ring4.pt");
+  o.seed = 5;
+  o.epochs = 3;
+  o.hidden = 32;
+  o.factor = 4;
+  const auto s = train_ring_refiner(o);
+  EXPECT_GT(s.val_within, s.val_within_interp);
+  auto file = open_checkpoint(o.out);
+  EXPECT_EQ(file.header.at("factor"), 4);
+  const auto split = load_scans(parse_data_spec("sim:1"));
+  const auto& scan = split.val.front();
+  const auto [low, ring] = even_rings(scan, 4);
+  lidar::RingUpsampleOptions four;
+  four.factor = 4;
+  const auto interp = lidar::upsample_rings(low, ring, four);
+  ASSERT_GT(interp.new_points, 2 * low.rows()) << "about three new points per kept point";
+  const Cloud refined = refine_scan(o.out, low, ring);
+  ASSERT_EQ(refined.rows(), interp.points.rows()) << "the refiner runs interp at its checkpoint's factor";
+  EXPECT_TRUE(refined.topRows(low.rows()).isApprox(low, 0.0));
+  const double before = mean_distance_to_dropped(scan, interp.points, low.rows(), 4);
+  const double after = mean_distance_to_dropped(scan, refined, low.rows(), 4);
+  EXPECT_LT(after, before) << "interp " << before << " m, refined " << after << " m";
+  o.factor = 3;
+  try {
+    (void)train_ring_refiner(o);
+    FAIL() << "factor 3 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("factor"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW((void)refiner_samples(scan, 1.0, 3), std::invalid_argument);
 }
 
 TEST(RingRefiner, OpenUpsamplerGivesTheRefiner) {

@@ -101,7 +101,8 @@ RefinerFeatures refiner_features(const Cloud& low, const lidar::RingUpsampling& 
     const auto u = low.row(up.source[static_cast<std::size_t>(N + k)]);
     const double rn = std::max(kMinRange, std::hypot(double(n(0)), double(n(1))));
     const double ru = std::max(kMinRange, std::hypot(double(u(0)), double(u(1))));
-    const double rl = 2 * rn - ru;
+    const double t = up.fraction.empty() ? 0.5 : up.fraction[static_cast<std::size_t>(k)];
+    const double rl = t == 0.5 ? 2 * rn - ru : (rn - (1 - t) * ru) / t;
     const double en = std::atan2(double(n(2)), rn), eu = std::atan2(double(u(2)), ru);
     f.row(k) << static_cast<float>(std::log(rn)), static_cast<float>(std::log(ru)), static_cast<float>((ru - rl) / rn),
         static_cast<float>(10 * en), static_cast<float>(100 * (eu - en)), u(2) - n(2), n(2);
@@ -109,11 +110,13 @@ RefinerFeatures refiner_features(const Cloud& low, const lidar::RingUpsampling& 
   return f;
 }
 
-RefinerSamples refiner_samples(const ScanData& scan, double max_match_m) {
-  const auto kept = lidar::decimate_indices(scan.ring, lidar::KeepRings::even);
+RefinerSamples refiner_samples(const ScanData& scan, double max_match_m, int factor) {
+  lidar::check_decimation_factor(factor, "refiner_samples");
+  const auto kept = lidar::decimate_indices(scan.ring, lidar::KeepRings::even, factor);
   const auto n_dropped = static_cast<Eigen::Index>(scan.ring.size() - kept.size());
   if (kept.empty() || n_dropped == 0)
-    throw std::invalid_argument(fmt::format("refiner_samples: scan {} needs points on even and odd rings", scan.name));
+    throw std::invalid_argument(
+        fmt::format("refiner_samples: scan {} needs points on kept and dropped rings (factor {})", scan.name, factor));
   Cloud low(static_cast<Eigen::Index>(kept.size()), 3), dropped(n_dropped, 3);
   std::vector<int> low_ring;
   std::vector<char> is_kept(scan.ring.size(), 0);
@@ -124,7 +127,9 @@ RefinerSamples refiner_samples(const ScanData& scan, double max_match_m) {
   }
   for (Eigen::Index i = 0, k = 0; i < scan.points.rows(); ++i)
     if (!is_kept[static_cast<std::size_t>(i)]) dropped.row(k++) = scan.points.row(i);
-  const auto up = lidar::upsample_rings(low, low_ring);
+  lidar::RingUpsampleOptions interp;
+  interp.factor = factor;
+  const auto up = lidar::upsample_rings(low, low_ring, interp);
   if (up.new_points == 0) throw std::invalid_argument(fmt::format("refiner_samples: interp makes no point on scan {}", scan.name));
   const Cloud made = up.points.bottomRows(up.new_points);
   const auto nn = metrics::nearest_neighbors(made, dropped, metrics::NeighborSearch::kd_tree);
@@ -159,12 +164,15 @@ namespace {
 /// interp, then the refiner's offsets on the new points (file comment).
 class RingRefinerUpsampler final : public ScanUpsampler {
  public:
-  explicit RingRefinerUpsampler(CheckpointFile& file) : name_(file.path.string()), net_(refiner::load_refiner(file, meta_)) {}
+  explicit RingRefinerUpsampler(CheckpointFile& file) : name_(file.path.string()), net_(refiner::load_refiner(file, meta_)) {
+    interp_.factor = meta_.provenance.value("factor", 2);
+    lidar::check_decimation_factor(interp_.factor, name_.c_str());
+  }
 
   Cloud upsample(const Cloud& low, const std::vector<int>& ring, UpsampleStats* stats) const override {
     const auto t0 = std::chrono::steady_clock::now();
     metrics::require_valid_cloud(low, "pcdist::upsampler::ScanUpsampler::upsample", "scan");
-    const auto up = lidar::upsample_rings(low, ring);
+    const auto up = lidar::upsample_rings(low, ring, interp_);
     Cloud out = up.points;
     if (up.new_points > 0) {
       torch::NoGradGuard no_grad;
@@ -193,6 +201,7 @@ class RingRefinerUpsampler final : public ScanUpsampler {
  private:
   std::string name_;
   refiner::RefinerMeta meta_;
+  lidar::RingUpsampleOptions interp_;  // interp at the checkpoint's factor
   mutable refiner::RefinerNet net_;  // forward is not const
 };
 }  // namespace

@@ -144,6 +144,7 @@ void check_refiner_options(const RingRefinerOptions& o) {
   if (o.patch_sectors < 1) bad(fmt::format("patch_sectors must be >= 1, got {}", o.patch_sectors));
   if (o.patches_per_step < 1) bad(fmt::format("patches_per_step must be >= 1, got {}", o.patches_per_step));
   if (o.patience < 0) bad(fmt::format("patience must be >= 0, got {}", o.patience));
+  if (o.factor != 2 && o.factor != 4 && o.factor != 8) bad(fmt::format("factor must be 2, 4 or 8, got {}", o.factor));
   if (o.loss == "huber") {
     if (!o.loss_options.empty()) bad("loss options apply to a set loss, not to huber");
   } else {
@@ -169,8 +170,8 @@ RingRefinerSummary train_ring_refiner(const RingRefinerOptions& o) {
   torch::manual_seed(o.seed);
   const auto split = load_scans(o.data);
   std::vector<RefinerScan> train, val;
-  for (const auto& s : split.train) train.push_back({refiner_samples(s, o.max_match_m), {}, {}});
-  for (const auto& s : split.val) val.push_back({refiner_samples(s, o.max_match_m), {}, {}});
+  for (const auto& s : split.train) train.push_back({refiner_samples(s, o.max_match_m, o.factor), {}, {}});
+  for (const auto& s : split.val) val.push_back({refiner_samples(s, o.max_match_m, o.factor), {}, {}});
   refiner::RefinerMeta meta;
   meta.hidden = o.hidden;
   {
@@ -228,7 +229,7 @@ RingRefinerSummary train_ring_refiner(const RingRefinerOptions& o) {
   for (const auto& [k, v] : set_loss.options) loss_options[k] = metrics::to_json(v);
   meta.provenance = {{"model", "ring_refiner"}, {"revision", code_revision()}, {"data", o.data.describe()},
                      {"splits", {{"file_hash", split.splits_hash}, {"train", o.data.train_split}, {"validation", o.data.val_split}}},
-                     {"seed", o.seed}, {"loss", o.loss}, {"loss_options", loss_options}, {"options", options}, {"threads", o.threads}};
+                     {"seed", o.seed}, {"factor", o.factor}, {"loss", o.loss}, {"loss_options", loss_options}, {"options", options}, {"threads", o.threads}};
   const std::string log_path = o.log.empty() ? o.out + ".jsonl" : o.log;
   std::ofstream log(log_path);
   if (!log) throw std::runtime_error(fmt::format("{}: cannot write the log", log_path));

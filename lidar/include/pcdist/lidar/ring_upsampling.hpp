@@ -86,6 +86,9 @@ struct RingUpsampling {
   Cloud points;                       ///< N + new_points by 3: the input (in input order), then the new points
   std::vector<int> ring;              ///< per output point: its ring id (kept and new rings interleave)
   std::vector<Eigen::Index> source;   ///< per output point: the input point it is (or was made from)
+  /// per new point (new_points entries): t = j / factor, its place between the upper kept ring (0) and the lower (1);
+  /// 0 for duplicate's copies
+  std::vector<double> fraction;
   Eigen::Index new_points = 0;        ///< points added (duplicate: (factor - 1) N)
   Eigen::Index interpolated = 0;      ///< interp / midpoint: new points made across a continuous pair
   Eigen::Index discontinuities = 0;   ///< upper points at a depth jump (interp: placed at r_u; midpoint: no point)

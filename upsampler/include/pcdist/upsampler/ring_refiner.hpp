@@ -11,8 +11,9 @@
 /// both are functions of the quantities below, which a patch network that sees centred patches cannot see.
 ///
 /// Features of a new point n made from the upper kept point u (metres, sensor frame; r = hypot(x, y),
-/// e = atan2(z, r); r_l = 2 r_n - r_u is the ring below's range, exact for interp without a beam table, where
-/// the new range is the mean; r_l = r_u at a depth jump):
+/// e = atan2(z, r); r_l = (r_n - (1 - t) r_u) / t is the ring below's range, exact for interp without a beam
+/// table, where the new range is (1 - t) r_u + t r_l with t = j / factor the new ring's place between the kept
+/// rings (2x: t = 1/2, r_l = 2 r_n - r_u); r_l = r_u at a depth jump):
 ///   [log r_n, log r_u, (r_u - r_l) / r_n, 10 e_n, 100 (e_u - e_n), z_u - z_n, z_n]   (r clamped to >= 0.1 m),
 /// standardised with the training set's mean and standard deviation (stored in the checkpoint).
 /// Output: the offset in the point's local frame (radial, tangential, vertical), metres:
@@ -27,6 +28,8 @@
 ///     mean over patches_per_step patches per step. A patch is one block of patch_rings consecutive dropped
 ///     rings times one azimuth sector of 360 / patch_sectors degrees; new points belong to it by their ring id
 ///     and interp's azimuth. Metrics that need equal sizes (emd) get a random subset of the larger side each step.
+/// The k x task (factor 2, 4, 8): one ring in k kept, k - 1 new rings between kept rings (interp's, t = j / k); a
+/// refiner is trained for one factor, which its checkpoint records ("factor"; absent: 2) and applies.
 /// Every epoch is scored on the validation scans by the same rule whatever the loss: F-score at 0.1 m of the
 /// refined new points against the dropped-ring points (precision: new points within 0.1 m of one; recall:
 /// dropped points within 0.1 m of a new point). The checkpoint keeps the best epoch (epoch 0: interp), and
@@ -57,32 +60,34 @@ struct CheckpointFile;  // checkpoint.hpp
 using RefinerFeatures = Eigen::Matrix<float, Eigen::Dynamic, kRingRefinerFeatures, Eigen::RowMajor>;
 
 /// The features (file comment) of the new points of `up`, an interp upsampling of `low`: up.new_points rows,
-/// in the order of up.points' rows N, N + 1, ...
+/// in the order of up.points' rows N, N + 1, ...; t from up.fraction (empty: 1/2, the 2x task).
 RefinerFeatures refiner_features(const Cloud& low, const lidar::RingUpsampling& up);
 
-/// One scan's training samples: the interp upsampling of its even rings, and for each new point its target
-/// offset in the local frame (the nearest point of the odd rings minus the new point) and whether that target
-/// is within max_match_m.
+/// One scan's training samples: the interp upsampling of its kept rings (ring id mod factor = 0), and for each
+/// new point its target offset in the local frame (the nearest point of the dropped rings minus the new point)
+/// and whether that target is within max_match_m.
 struct RefinerSamples {
   RefinerFeatures features;
   Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor> target;  ///< local-frame offsets, metres
   std::vector<char> matched;
   Cloud made;                   ///< the new points (interp), in the order of features' rows
   std::vector<int> made_ring;   ///< their ring ids (the dropped ring each lies on)
-  Cloud dropped;                ///< the points of the odd rings (the truth)
+  Cloud dropped;                ///< the points of the dropped rings (the truth)
   std::vector<int> dropped_ring;
 };
-/// @throws std::invalid_argument naming the scan when it has no point on an odd ring or interp makes no point.
-RefinerSamples refiner_samples(const ScanData& scan, double max_match_m);
+/// @throws std::invalid_argument naming the scan when it has no point on a kept or on a dropped ring or interp
+///   makes no point, and for a factor other than 2, 4, 8.
+RefinerSamples refiner_samples(const ScanData& scan, double max_match_m, int factor = 2);
 
 struct RingRefinerOptions {
   DataSpec data;
   std::string loss = "huber";  ///< huber, or a metric_specs() name (a set loss per patch; file comment)
   std::map<std::string, metrics::OptionValue> loss_options;  ///< the set loss's options over its defaults
-  int patch_rings = 4;         ///< set loss: dropped rings per patch
+  int patch_rings = 4;         ///< set loss: a patch spans 2 patch_rings ring ids (2x: patch_rings dropped rings)
   int patch_sectors = 32;      ///< set loss: azimuth sectors per turn
   int patches_per_step = 8;    ///< set loss: patches per optimiser step
   int patience = 0;            ///< stop after this many epochs without a better validation F-score (0: never)
+  int factor = 2;              ///< the k x task it is trained for (2, 4, 8; file comment)
   std::string out;         ///< MODEL.pt (written atomically after every epoch)
   std::string log;         ///< JSON lines; empty: out + ".jsonl"
   std::uint64_t seed = 0;  ///< weights and sample order
@@ -120,7 +125,7 @@ RingRefinerSummary train_ring_refiner(const RingRefinerOptions& options);
 bool is_ring_refiner(const std::string& path);
 
 /// The refiner of an opened checkpoint (checkpoint.hpp; what open_upsampler returns for one) as a
-/// ScanUpsampler: interp on the scan with its rings, then the refiner's correction of every new point:
+/// ScanUpsampler: interp at the checkpoint's factor on the scan with its rings, then the refiner's correction of every new point:
 /// N + new points by 3 (the input first, as lidar::upsample_rings orders them); it takes whole scans only.
 /// @throws std::runtime_error naming the file when it is not a ring-refiner checkpoint or its header or
 ///   parameters are bad.
