@@ -10,7 +10,8 @@
 # validation split (KITTI 000005, streets 25-31) every epoch, keeps the best epoch by validation F@0.1 of the
 # new points and stops after PATIENCE epochs without a better one. The test split is not touched here
 # (scripts/which_loss.sh scores it once).
-# Environment: JOBS (default 2), SEEDS (default "0 1 2"), LRS (default "3e-4 1e-3 3e-3"), EPOCHS (default 25),
+# Environment: FACTOR (default 2: the k x task, one ring in k kept; 4: the 16 -> 64 beam task),
+#   JOBS (default 2), SEEDS (default "0 1 2"), LRS (default "3e-4 1e-3 3e-3"), EPOCHS (default 25),
 #   PATIENCE (default 5), WORK (default build/refiner-losses), PCDIST (default build/cli/pcdist),
 #   SPLITS (default data/splits.json), ONLY (a regex over run names).
 # Per run: WORK/<mode>/<run>.pt, .pt.jsonl (learning curve), .out. A finished run (its log has a stop line) is skipped.
@@ -59,9 +60,9 @@ printf '%s\n' "${runs[@]}" | { if [[ -n ${ONLY:-} ]]; then grep -E "^(${ONLY})\|
     echo "== $name: $args" >&2
     # shellcheck disable=SC2086
     if "$2" upsample train --model ring --data "kitti:$4+sim:7" --splits "$5" --train-split train --val-split validation \
-        --epochs "$6" --patience "$7" --threads 1 --out "$out" $args > "$3/$name.out" 2>&1; then
+        --epochs "$6" --patience "$7" --factor "$8" --threads 1 --out "$out" $args > "$3/$name.out" 2>&1; then
       tail -1 "$3/$name.out" >&2
     else
       echo "== $name FAILED (see $3/$name.out)" >&2
-    fi' _ {} "$pcdist" "$work/$mode" "$kitti" "$splits" "${EPOCHS:-25}" "${PATIENCE:-5}"
+    fi' _ {} "$pcdist" "$work/$mode" "$kitti" "$splits" "${EPOCHS:-25}" "${PATIENCE:-5}" "${FACTOR:-2}"
 echo "== train_refiner_losses $mode: runs in $work/$mode"

@@ -27,6 +27,7 @@ METRICS = [
     ("emd", "EMD (m)", ("emd",), False),
     ("range_mae_all", "range MAE, all pixels (m)", ("range_mae_all_pixels",), False),
     ("range_mae", "range MAE, both hit (m)", ("range_mae",), False),
+    ("voxel_iou", "voxel IoU@0.1", ("voxel", "iou"), True),
     ("fidelity_new", "scan-line fidelity of the new rings (beam spacings)", ("scanline_fidelity", "dropped_rings", "mean"), False),
 ]
 SET_ORDER = ["kitti", "hdl64", "waymo64", "hdl32"]
@@ -74,6 +75,9 @@ def main():
     ap.add_argument("--evals", required=True, help="folder of <set>/<method>.json")
     ap.add_argument("--logs", required=True, help="folder of <run>.pt.jsonl training logs")
     ap.add_argument("--command", required=True)
+    ap.add_argument("--factor", type=int, default=2, help="the k x task the evaluations score (one ring in k kept)")
+    ap.add_argument("--range-images", default="default",
+                    help="default (evaluate's 64 x 2048) or sensor (each set's sensor grid; KITTI: TULIP's 64 x 1024)")
     ap.add_argument("--out", required=True)
     ap.add_argument("--json", required=True)
     a = ap.parse_args()
@@ -107,10 +111,16 @@ def main():
     set_losses = [loss for loss in losses if loss != "huber"]
     best = max(set_losses, key=lambda loss: validation[loss]["val_f"]) if set_losses else None
 
+    task = ("the 2x task (every second ring kept)" if a.factor == 2 else
+            f"the {a.factor}x task (one ring in {a.factor} kept, {a.factor - 1} new rings between kept rings; "
+            "KITTI's 64 beams from 16)" if a.factor == 4 else f"the {a.factor}x task (one ring in {a.factor} kept)")
+    grid = ("range images on each set's sensor grid (KITTI: TULIP's 64 x 1024; `--range-image`)" if a.range_images == "sensor"
+            else "range images 64 x 2048")
     report = {"revision": table_support.revision(), "command": a.command, "provenance": table_support.provenance(),
+              "factor": a.factor, "range_images": a.range_images,
               "best_set_loss_on_validation": best, "validation": validation, "sets": {}}
     md = [f"Made by `{a.command}` at revision `{report['revision']}`.", "",
-          "The ring refiner (interp plus a learned per-point correction) trained with each loss on the train split, "
+          f"On {task}: the ring refiner (interp plus a learned per-point correction) trained with each loss on the train split, "
           "the learning rate and the epoch chosen on the validation split (F@0.1 of the new points), then scored once on "
           "each test set. Mean over test scans and seeds [95 % interval, bootstrap over scans and seeds]. "
           f"Best set loss on validation: **{LOSS_LABEL.get(best, best)}**.", "",
@@ -154,11 +164,12 @@ def main():
             md.append(f"| {LOSS_LABEL.get(method, method)} | {fmt(row['f01']['minus_interp'])} | "
                       f"{fmt(row['dropped_r01']['minus_interp'])} | {vs_best[0]} | {vs_best[1]} |")
         report["sets"][s] = out
-    md += ["", "Conventions: `pcdist evaluate` at its defaults (whole scans; EMD on equal-size subsamples of at most 8192 points; range images 64 x 2048). "
+    md += ["", f"Conventions: `pcdist evaluate` at its defaults (whole scans; EMD on equal-size subsamples of at most 8192 points; {grid}). "
            "F@0.1 and recall at 0.1 m; dropped-ring recall over the ground-truth points of the rings the input lacks; "
+           "range MAE over all pixels is TULIP's and ILN's number (an empty pixel counts range 0), over both-hit pixels ours; "
            "scan-line fidelity over the predicted points nearest to a dropped ring's line, in beam spacings (0: on a "
            "line; '-': no such point). The KITTI interval spans two scans only. Learning curves: "
-           "results/which_loss/logs/ and plots/which_loss_curves.png."]
+           f"{os.path.splitext(a.out)[0]}/logs/."]
     with open(a.out, "w") as f:
         f.write("\n".join(md) + "\n")
     with open(a.json, "w") as f:

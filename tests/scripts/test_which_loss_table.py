@@ -15,7 +15,7 @@ SCRIPT = os.path.join(ROOT, "scripts", "which_loss_table.py")
 
 def scan(name, f, recall, cd):
     return {"name": name, "fscore": {"0.1": {"f": f}}, "dropped_rings": {"recall": {"0.1": recall}}, "cd": cd,
-            "emd": 0.5, "range_mae_all_pixels": 0.2, "range_mae": 0.1,
+            "emd": 0.5, "range_mae_all_pixels": 0.2, "range_mae": 0.1, "voxel": {"iou": f / 2},
             "scanline_fidelity": {"all": {"mean": 0.05, "off_line": 0.0}, "dropped_rings": {"mean": 0.1, "off_line": 0.0}}}
 
 
@@ -65,8 +65,20 @@ class WhichLossTable(unittest.TestCase):
             self.assertAlmostEqual(m["interp"]["dropped_r01"]["mean"], 0.55)
             self.assertAlmostEqual(m["cd"]["fidelity_new"]["mean"], 0.1)
             self.assertEqual([row["scan"] for row in m["cd"]["cd"]["per_scan"]], ["a", "b"])
+            self.assertAlmostEqual(m["interp"]["voxel_iou"]["mean"], (0.40 + 0.35) / 2)
+            self.assertEqual(r["factor"], 2)
             with open(out_md) as f:
-                self.assertIn("Chamfer (CD)", f.read())
+                text = f.read()
+            self.assertIn("Chamfer (CD)", text)
+            self.assertIn("the 2x task", text)
+            # the 4x task's table says so
+            subprocess.run([sys.executable, SCRIPT, "--evals", os.path.join(d, "eval"), "--logs", logs, "--command", "test",
+                            "--factor", "4", "--range-images", "sensor", "--out", out_md, "--json", out_json],
+                           check=True, capture_output=True, cwd=ROOT)
+            with open(out_md) as f:
+                text = f.read()
+            self.assertIn("the 4x task", text)
+            self.assertIn("TULIP's 64 x 1024", text)
 
     def test_an_unfinished_run_is_refused(self):
         with tempfile.TemporaryDirectory() as d:
