@@ -198,6 +198,13 @@ std::vector<double> annealing_schedule(double eps, const SinkhornOptions& o) {
   return stages;
 }
 
+/// The marginal error at which an annealing stage hands over to the next eps: the tolerance, or 1e-3 when that is
+/// looser (a tighter final tolerance is reached at the target eps alone). Measured on two 2048-point subsamples of
+/// a KITTI scan at blur 0.1 m to a final 1e-3 (1 thread): stages to 1e-3 took 4849 iterations in all (value 2.7658),
+/// to 1e-4 15555 (2.7655), to 1e-2 4230 but 0.17 % off (2.7705), to 1e-1 6851 (2.7704); one iteration per stage
+/// was still at a marginal error of 0.4 after 2000 target iterations (value 9.32).
+double stage_tolerance(const SinkhornOptions& o) { return std::max(o.tolerance, 1e-3); }
+
 struct PairSolution {
   std::vector<double> f, g;  // normalised units; f = softmin(g) exactly (row marginals exact)
   int iterations = 0;
@@ -225,58 +232,97 @@ class DenseOperator {
   SoftminMemory<T> to_y_, to_x_;  // the two directions; used from the second call at the same eps
 };
 
-/// Sinkhorn with the operators of `op` (DenseOperator or detail::MultiscaleOperator) from the
-/// potentials (f, g) through the annealing `stages` (one iteration each) to the target eps; `b` weighs
-/// the column marginal error (null: uniform).
+/// Over-relaxed Sinkhorn at one eps `e` from s.f, s.g until the marginal error is <= tolerance or `budget`
+/// iterations are spent (both counted in s.iterations; s.error, s.converged set). Plain Sinkhorn for the first
+/// kRateProbe iterations, which measure the contraction rate r of the error; then f <- f + w (softmin(g) - f),
+/// likewise g, with w = 2 / (1 + sqrt(1 - r)), the optimum of the local (linearised) analysis, capped at
+/// kMaxOmega and raised as later windows measure r (Thibault, Chizat, Dossal, Papadakis 2021; Lehmann, von Renesse, Sambale, Uschmajew 2021). Near the
+/// tolerance and for the final state the f-step is plain again, so the returned f is exactly softmin(g) (exact row
+/// marginals) and the error tested against the tolerance is exact.
 template <class Op>
-PairSolution solve_pair(Op& op, std::vector<double> f, std::vector<double> g, const std::vector<double>& stages,
-                        double eps, const SinkhornOptions& o, const std::vector<double>* b = nullptr) {
-  PairSolution s;
-  s.f = std::move(f);
-  s.g = std::move(g);
-  std::vector<double> g_new(s.g.size()), f_new(s.f.size());
-  for (double e : stages) {
-    op.softmin_y(s.f, e, s.g);
-    op.softmin_x(s.g, e, s.f);
-    ++s.iterations;
-  }
-  op.softmin_y(s.f, eps, s.g);
-  op.softmin_x(s.g, eps, s.f);
+void iterate_at(Op& op, PairSolution& s, double e, double tolerance, int budget, const std::vector<double>* b,
+                std::vector<double>& g_new, std::vector<double>& f_new) {
+  constexpr int kRateProbe = 12, kRateWindow = 50;
+  constexpr double kMaxOmega = 1.95;
+  op.softmin_y(s.f, e, s.g);
+  op.softmin_x(s.g, e, s.f);
   ++s.iterations;
-  // Over-relaxed Sinkhorn at the target eps: f <- f + w (softmin(g) - f), likewise g (Thibault,
-  // Chizat, Dossal, Papadakis 2021; Lehmann, von Renesse, Sambale, Uschmajew 2021). The first
-  // kRateProbe iterations are plain (w = 1) and measure the contraction rate r of the error; then
-  // w = 2 / (1 + sqrt(1 - r)), the optimum of the local (linearised) analysis, capped at kMaxOmega.
-  // Near convergence and for the final state the f-step is plain again, so the returned f is exactly
-  // softmin(g) (exact row marginals) and the error tested against the tolerance is exact.
-  constexpr int kRateProbe = 12;
-  constexpr double kMaxOmega = 1.9;
-  double omega = 1.0, probe_error = 0.0, best_error = std::numeric_limits<double>::infinity();
+  double omega = 1.0, probe_error = 0.0, best_error = std::numeric_limits<double>::infinity(), window_error = 0.0;
   bool pure = true;  // f == softmin(g) exactly
+  s.converged = false;
   for (int k = 1;; ++k) {
-    op.softmin_y(s.f, eps, g_new);  // also tells the column marginal of (f, g)
-    s.error = marginal_error(s.g, g_new, eps, b);
-    if (pure && s.error <= o.tolerance) {
+    op.softmin_y(s.f, e, g_new);  // also tells the column marginal of (f, g)
+    s.error = marginal_error(s.g, g_new, e, b);
+    if (pure && s.error <= tolerance) {
       s.converged = true;
       break;
     }
-    if (k >= o.max_iterations) break;
+    if (k >= budget) break;
     if (k == 2) probe_error = s.error;
     if (k == kRateProbe && probe_error > 0.0 && s.error < probe_error) {
       const double rate = std::pow(s.error / probe_error, 1.0 / (kRateProbe - 2));
       omega = std::min(kMaxOmega, 2.0 / (1.0 + std::sqrt(1.0 - rate)));
     }
+    // Every kRateWindow iterations, the rate rho seen under the current w tells the plain rate r = mu^2 of the
+    // linearised iteration, (rho + w - 1)^2 = rho w^2 mu^2 (Young's SOR relation, w below its optimum), and w
+    // rises to that r's optimum: the first probe sees the fast transient and underestimates r (on a 2048-point
+    // lidar patch at blur 0.1 m, 1614 iterations in all instead of 10000 without convergence).
+    if (k > kRateProbe && k % kRateWindow == 0 && window_error > 0.0 && s.error < window_error) {
+      const double rho = std::pow(s.error / window_error, 1.0 / kRateWindow);
+      const double r = std::min(1.0, (rho + omega - 1.0) * (rho + omega - 1.0) / (rho * omega * omega));
+      omega = std::max(omega, std::min(kMaxOmega, 2.0 / (1.0 + std::sqrt(1.0 - r))));
+    }
+    if (k % kRateWindow == 0) window_error = s.error;
     if (s.error > 1e3 * best_error) omega = 1.0;  // relaxation misbehaves: back to plain Sinkhorn
     best_error = std::min(best_error, s.error);
     // Relax only while far from the tolerance; the last steps are plain.
-    const double w = s.error > 10.0 * o.tolerance ? omega : 1.0;
+    const double w = s.error > 10.0 * tolerance ? omega : 1.0;
     for (std::size_t j = 0; j < s.g.size(); ++j) s.g[j] += w * (g_new[j] - s.g[j]);
-    op.softmin_x(s.g, eps, f_new);
+    op.softmin_x(s.g, e, f_new);
     for (std::size_t i = 0; i < s.f.size(); ++i) s.f[i] += w * (f_new[i] - s.f[i]);
     pure = w == 1.0;
     ++s.iterations;
   }
-  if (!pure) op.softmin_x(s.g, eps, s.f);  // budget exhausted while relaxed: rows exact again
+  if (!pure) op.softmin_x(s.g, e, s.f);  // budget exhausted while relaxed: rows exact again
+}
+
+/// One annealing stage at eps `e`: plain Sinkhorn until the row marginal error of the plan (f, softmin(f)) is
+/// <= tolerance or `budget` iterations are spent. That error comes free with each iteration (the column update
+/// makes the plan's columns exact, and the row update's change is its row error), so a stage that is already
+/// converged costs one iteration, as without the test. `a` weighs the rows (null: uniform).
+template <class Op>
+void anneal_stage(Op& op, PairSolution& s, double e, double tolerance, int budget, const std::vector<double>* a,
+                  std::vector<double>& f_new) {
+  for (int k = 0; k < budget; ++k) {
+    op.softmin_y(s.f, e, s.g);
+    op.softmin_x(s.g, e, f_new);
+    s.error = marginal_error(s.f, f_new, e, a);
+    s.f.swap(f_new);
+    ++s.iterations;
+    if (s.error <= tolerance) break;
+  }
+}
+
+/// Sinkhorn with the operators of `op` (DenseOperator or detail::MultiscaleOperator) from the potentials (f, g)
+/// through the annealing `stages` to the target eps; `a`, `b` weigh the row and column marginal errors (null:
+/// uniform).
+/// epsilon scaling as Schmitzer (SISC 2019, sec. 3.2): every stage iterates to stage_tolerance before eps shrinks, so
+/// each starts near its optimum (one iteration per stage, as GeomLoss's fixed schedule, leaves the target eps far
+/// from it when the blur is small against the point spacing; measurements at stage_tolerance).
+/// o.max_iterations bounds the iterations of all stages together; once it is spent, every stage left and the
+/// target get one iteration (status max_iterations).
+template <class Op>
+PairSolution solve_pair(Op& op, std::vector<double> f, std::vector<double> g, const std::vector<double>& stages,
+                        double eps, const SinkhornOptions& o, const std::vector<double>* a = nullptr,
+                        const std::vector<double>* b = nullptr, int spent = 0) {
+  PairSolution s;
+  s.f = std::move(f);
+  s.g = std::move(g);
+  s.iterations = spent;
+  std::vector<double> g_new(s.g.size()), f_new(s.f.size());
+  for (double e : stages) anneal_stage(op, s, e, stage_tolerance(o), std::max(1, o.max_iterations - s.iterations), a, f_new);
+  iterate_at(op, s, eps, o.tolerance, std::max(1, o.max_iterations - s.iterations), b, g_new, f_new);
+  s.iterations -= spent;
   return s;
 }
 
@@ -293,7 +339,7 @@ struct SelfSolution {
 /// `a` the weights of X (null: uniform).
 template <class Op>
 SelfSolution solve_self(Op& op, std::vector<double> f, const std::vector<double>& stages, double eps,
-                        const SinkhornOptions& o, const std::vector<double>* a = nullptr) {
+                        const SinkhornOptions& o, const std::vector<double>* a = nullptr, int spent = 0) {
   SelfSolution s;
   const auto n = f.size();
   s.f = std::move(f);
@@ -301,22 +347,24 @@ SelfSolution solve_self(Op& op, std::vector<double> f, const std::vector<double>
   auto average = [&] {
     for (std::size_t i = 0; i < n; ++i) s.f[i] = 0.5 * (s.f[i] + t[i]);
   };
-  for (double e : stages) {
-    op.softmin_x(s.f, e, t);
-    average();
-    ++s.iterations;
-  }
-  for (int k = 0;; ++k) {
-    op.softmin_x(s.f, eps, t);
-    s.error = marginal_error(s.f, t, eps, a);  // row (= column) marginal error of the plan (f, f)
-    if (s.error <= o.tolerance) {
-      s.converged = true;
-      break;
+  // every stage to stage_tolerance, as solve_pair; o.max_iterations bounds all stages together
+  auto iterate = [&](double e, double tolerance) {
+    s.converged = false;
+    const int budget = std::max(1, o.max_iterations - s.iterations - spent);
+    for (int k = 0;; ++k) {
+      op.softmin_x(s.f, e, t);
+      s.error = marginal_error(s.f, t, e, a);  // row (= column) marginal error of the plan (f, f)
+      if (s.error <= tolerance) {
+        s.converged = true;
+        break;
+      }
+      if (k >= budget) break;
+      average();
+      ++s.iterations;
     }
-    if (k >= o.max_iterations) break;
-    average();
-    ++s.iterations;
-  }
+  };
+  for (double e : stages) iterate(e, stage_tolerance(o));
+  iterate(eps, o.tolerance);
   // Dual objective 2 <a, f> - eps (<P, 1> - 1), P the plan of (f, f).
   double mean_f = 0.0, mass = 0.0;
   if (a != nullptr) {
@@ -385,20 +433,23 @@ SinkhornResult solve(const Cloud& x, const Cloud& y, const double centre[3], dou
     detail::MultiscaleOperator<T> op(px, &py, eps);
     std::vector<double> f, g;
     int coarse_iterations = 0;
-    const std::vector<double> fine = op.warm_start(stages, f, g, coarse_iterations);
-    pair = solve_pair(op, std::move(f), std::move(g), fine, eps, o);
+    const std::vector<double> fine = op.warm_start(stages, f, g, coarse_iterations, stage_tolerance(o), o.max_iterations);
+    pair = solve_pair(op, std::move(f), std::move(g), fine, eps, o, nullptr, nullptr, coarse_iterations);
     pair.iterations += coarse_iterations;
     xy = op.x_to_original(op.moments_x(pair.g, eps, &r.threads));
     if (o.compute_gradient_y) yx = op.y_to_original(op.moments_y(pair.f, eps));
     r.kernel_fraction = op.kernel_fraction();
+    r.kept_entries = op.kept_entries();
+    r.truncated_mass_bound = detail::MultiscaleOperator<T>::truncated_mass_bound();
     pair.f = op.x_to_original(pair.f);
     pair.g = op.y_to_original(pair.g);
   } else {
     const std::vector<double>* log2_a = w != nullptr ? &w->log2_a : nullptr;
     const std::vector<double>* log2_b = w != nullptr ? &w->log2_b : nullptr;
     DenseOperator<T> op(px, py, log2_a, log2_b);
+    r.kept_entries = static_cast<std::int64_t>(n) * static_cast<std::int64_t>(m);
     pair = solve_pair(op, std::vector<double>(n, 0.0), std::vector<double>(m, 0.0), stages, eps, o,
-                      w != nullptr ? &w->b : nullptr);
+                      w != nullptr ? &w->a : nullptr, w != nullptr ? &w->b : nullptr);
     // Plan rows: P_ij = (1/n) softmax_j(g_j/eps - C_ij/eps), i.e. the plan of (f, g) with f = softmin(g)
     // (weighted: a_i softmax_j(g_j/eps + log b_j - C_ij/eps)).
     xy = soft_moments_all(px, py, pair.g, eps, &r.threads, log2_b);
@@ -435,8 +486,8 @@ SinkhornResult solve(const Cloud& x, const Cloud& y, const double centre[3], dou
       detail::MultiscaleOperator<T> op(p, nullptr, eps);
       std::vector<double> f, unused;
       int coarse_iterations = 0;
-      const std::vector<double> fine = op.warm_start(stages, f, unused, coarse_iterations);
-      SelfSolution self = solve_self(op, std::move(f), fine, eps, o);
+      const std::vector<double> fine = op.warm_start(stages, f, unused, coarse_iterations, stage_tolerance(o), o.max_iterations);
+      SelfSolution self = solve_self(op, std::move(f), fine, eps, o, nullptr, coarse_iterations);
       self.iterations += coarse_iterations;
       if (want_moments) *moments = op.x_to_original(op.moments_x(self.f, eps));
       return self;
@@ -640,7 +691,9 @@ MetricSpec sinkhorn_spec() {
        .help = "absolute regulariser eps, m^2, instead of blur (0: eps = 2 blur^2)", .minimum = 0.0,
        .excludes = "blur"},
       {.name = "max_iterations", .cli_flag = "sinkhorn-max-iterations", .type = OptionType::integer,
-       .default_value = std::int64_t{10000}, .help = "iterations at the target epsilon", .minimum = 1.0,
+       .default_value = std::int64_t{10000},
+       .help = "iterations in all: every annealing stage runs to max(tolerance, 1e-3), the target epsilon to the tolerance",
+       .minimum = 1.0,
        .maximum = 2147483647.0},
       {.name = "tolerance", .cli_flag = "sinkhorn-tolerance", .type = OptionType::real, .default_value = 1e-5,
        .help = "stop when the L1 marginal error is at most this", .minimum = 0.0, .minimum_exclusive = true},
@@ -682,6 +735,8 @@ MetricSpec sinkhorn_spec() {
             {"solver", o.word("solver")},
             {"solver_used", std::string(to_string(r.solver))},
             {"kernel_fraction", r.kernel_fraction},
+            {"kept_entries", r.kept_entries},
+            {"truncated_mass_bound", r.truncated_mass_bound},
             {"marginal_error", r.marginal_error},
             {"transport_value", r.value},
             {"regularized_value", r.regularized_value}});

@@ -23,7 +23,10 @@ constexpr double kCellPerBlur = 0.5;
 // potentials could let a kept-out block reach -kTauKeep eps (sinkhorn_multiscale.hpp).
 constexpr double kTauBuild = 25.0;
 constexpr double kTauKeep = 20.0;
-// Annealing stages above this multiple of the target eps run on the cell centroids.
+// Annealing stages above this multiple of the target eps, and above the squared cell side, run on the cell
+// centroids: below h^2 the blur is smaller than a cell and the centroids no longer stand for their points (on
+// 400 points 1.3 m apart at blur 0.1 m the 16 cells of ~5 m took 2100 coarse iterations, and the points then did
+// not converge within the rest of the 10000; stages on the points from h^2 down converge like the dense solver).
 constexpr double kFineStagesFrom = 4.0;
 // At most 2^20 voxels per axis (keys fit in 60 bits); eps' >= 1e-12 gives h >= 5e-7, about 2^-21.
 constexpr std::int64_t kMaxVoxelsPerAxis = std::int64_t{1} << 20;
@@ -313,24 +316,40 @@ MultiscaleOperator<T>::MultiscaleOperator(const CloudView<T>& x, const CloudView
 
 template <class T>
 std::vector<double> MultiscaleOperator<T>::warm_start(const std::vector<double>& stages, std::vector<double>& f,
-                                                      std::vector<double>& g, int& iterations) {
+                                                      std::vector<double>& g, int& iterations, double tolerance,
+                                                      int max_iterations) {
   std::vector<double> fine;
   double last_coarse = 0.0;
   const VoxelCloud<T>& yc = cols_of_x();
   std::vector<double> fc(static_cast<std::size_t>(x_.cells()), 0.0), gc(static_cast<std::size_t>(yc.cells()), 0.0);
   for (double e : stages) {
-    if (e <= kFineStagesFrom * eps_) {
+    if (e <= kFineStagesFrom * eps_ || e <= h_ * h_) {
       fine.push_back(e);
       continue;
     }
-    if (self_) {
-      const std::vector<double> t = coarse_softmin(centroids_of(x_), x_, fc, e);
-      for (std::size_t a = 0; a < fc.size(); ++a) fc[a] = 0.5 * (fc[a] + t[a]);
-    } else {
-      gc = coarse_softmin(centroids_of(y_), x_, fc, e);
-      fc = coarse_softmin(centroids_of(x_), y_, gc, e);
+    // the L1 marginal error of the cells' plan on the side of `cells`: sum_a |a| / n |exp((old_a - fresh_a) / e) - 1|
+    const auto cell_error = [e](const VoxelCloud<T>& cells, const std::vector<double>& old, const std::vector<double>& fresh) {
+      double err = 0.0;
+      for (std::size_t a = 0; a < old.size(); ++a)
+        err += std::exp2(static_cast<double>(cells.log2_weight[a])) * std::abs(std::expm1((old[a] - fresh[a]) / e));
+      return err;
+    };
+    const int budget = std::max(1, max_iterations - iterations);
+    for (int k = 0; k < budget; ++k) {
+      double err = 0.0;
+      if (self_) {
+        const std::vector<double> t = coarse_softmin(centroids_of(x_), x_, fc, e);
+        err = cell_error(x_, fc, t);
+        for (std::size_t a = 0; a < fc.size(); ++a) fc[a] = 0.5 * (fc[a] + t[a]);
+      } else {
+        std::vector<double> fresh = coarse_softmin(centroids_of(y_), x_, fc, e);
+        err = cell_error(y_, gc, fresh);
+        gc = std::move(fresh);
+        fc = coarse_softmin(centroids_of(x_), y_, gc, e);
+      }
+      ++iterations;
+      if (err <= tolerance) break;  // at k = 0: the previous stage's potentials already fit this eps
     }
-    ++iterations;
     last_coarse = e;
   }
   if (last_coarse > 0.0) {
@@ -523,6 +542,16 @@ template <class T>
 double MultiscaleOperator<T>::kernel_fraction() const {
   return static_cast<double>(x_rows_.entries) /
          (static_cast<double>(x_.size()) * static_cast<double>(cols_of_x().size()));
+}
+
+template <class T>
+std::int64_t MultiscaleOperator<T>::kept_entries() const {
+  return x_rows_.entries;
+}
+
+template <class T>
+double MultiscaleOperator<T>::truncated_mass_bound() {
+  return std::exp(-kTauKeep);
 }
 
 template class MultiscaleOperator<float>;

@@ -6,7 +6,7 @@
 /// h = kCellPerBlur sqrt(eps) on [-1/2, 1/2]^3; each occupied voxel is a cell a with a contiguous run of
 /// points, a tight bounding box B_a, a centroid and a weight |a| / n.
 /// * Coarse annealing: while eps_stage > kFineStagesFrom x eps the stages run on the weighted centroids
-///   (cells x cells, dense), then both potentials are extrapolated to the points by one c-transform
+///   (cells x cells, dense; each to the tolerance, as the fine stages), then both potentials are extrapolated to the points by one c-transform
 ///   against the other cloud's centroids (as GeomLoss's multiscale scheme: Feydy, "Geometric data
 ///   analysis, beyond convolutions", PhD thesis 2020, ch. 3; Schmitzer, SISC 2019, sec. 4).
 /// * Fine stages: a row i in cell a sums over the columns of the cells b kept for a,
@@ -76,11 +76,12 @@ class MultiscaleOperator {
   /// @param eps  the target (normalised) eps: sets the cell side. y == nullptr: the self problem X-X.
   MultiscaleOperator(const CloudView<T>& x, const CloudView<T>* y, double eps);
 
-  /// Runs the coarse annealing stages (those > kFineStagesFrom x eps of `stages`) on the centroids
+  /// Runs the coarse annealing stages (those > kFineStagesFrom x eps of `stages`) on the centroids, each until
+  /// the cells' L1 marginal error is <= tolerance (at most max_iterations iterations in all; then one per stage),
   /// and extrapolates to point potentials f (sorted X) and g (sorted Y; unused for self). Returns the
   /// stages left for the points; adds the coarse iterations to `iterations`.
   std::vector<double> warm_start(const std::vector<double>& stages, std::vector<double>& f,
-                                 std::vector<double>& g, int& iterations);
+                                 std::vector<double>& g, int& iterations, double tolerance, int max_iterations);
 
   /// g_j = -e log sum_i (1/n) exp((f_i - C_ij) / e) over the kept blocks, for every (sorted) y_j.
   void softmin_y(const std::vector<double>& f, double e, std::vector<double>& g);
@@ -102,6 +103,10 @@ class MultiscaleOperator {
   [[nodiscard]] const VoxelCloud<T>& x_cloud() const { return x_; }
   /// Kept entries / (n m) of the last X-row lists.
   [[nodiscard]] double kernel_fraction() const;
+  /// Kept entries of the last X-row lists (sum over rows of their kept columns).
+  [[nodiscard]] std::int64_t kept_entries() const;
+  /// e^-tau_keep: the most any row (hence the whole plan) loses of its mass to the truncation, relative.
+  [[nodiscard]] static double truncated_mass_bound();
 
  private:
   const VoxelCloud<T>& cols_of_x() const { return self_ ? x_ : y_; }

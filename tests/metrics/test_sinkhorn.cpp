@@ -6,6 +6,7 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 
 #include "pcdist/metrics/sinkhorn.hpp"
+#include "pcdist/metrics/emd_exact.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -23,7 +24,11 @@
 namespace {
 
 using pcdist::Cloud;
+using pcdist::metrics::emd_exact;
+using pcdist::metrics::EmdExactOptions;
+using pcdist::metrics::GroundCost;
 using pcdist::metrics::sinkhorn;
+using pcdist::metrics::SinkhornSolver;
 using pcdist::metrics::SinkhornOptions;
 using pcdist::metrics::SinkhornResult;
 using pcdist::metrics::Status;
@@ -225,13 +230,45 @@ TEST(Sinkhorn, AllPointsIdenticalIsZero) {
   EXPECT_EQ(r.g.size(), 3);
 }
 
+TEST(Sinkhorn, SmallBlurOnSparseCloudsConvergesThroughConvergedStages) {
+  // 400 points in a 20 m x 20 m x 2 m box against 400 others: about 1.3 m apart, 13 blurs at the default 0.1 m, the
+  // regime of lidar scans far from the sensor, where the plan is nearly an assignment. Every annealing stage runs to a
+  // marginal error of 1e-3 before eps shrinks; with one iteration per stage the target solve here does not converge
+  // within the default budget. Oracle: the exact optimal assignment (squared cost), OT <= <P_eps, C> <= OT + eps log n.
+  const Eigen::Index n = 400;
+  Cloud x = uniform_cloud(n, 71), y = uniform_cloud(n, 72);
+  const Eigen::RowVector3f box(20.0f, 20.0f, 2.0f);
+  x = x.array().rowwise() * box.array();
+  y = y.array().rowwise() * box.array();
+  EmdExactOptions exact_options;
+  exact_options.cost = GroundCost::squared_euclidean;
+  const double exact = emd_exact(x, y, exact_options).value;
+  SinkhornOptions o;  // the defaults: blur 0.1 (eps 0.02), tolerance 1e-5, 10000 iterations in all
+  o.solver = SinkhornSolver::dense;
+  const SinkhornResult r = sinkhorn(x, y, o);
+  ASSERT_EQ(r.status, Status::converged) << r.iterations << " iterations, marginal error " << r.marginal_error;
+  EXPECT_LE(r.marginal_error, o.tolerance);
+  const double eps = 0.02;
+  EXPECT_GE(r.value - exact, -1e-6 * exact) << "a coupling cannot beat the optimal assignment";
+  EXPECT_LE(r.value - exact, eps * std::log(static_cast<double>(n)) + 1e-6 * exact);
+  EXPECT_EQ(r.kept_entries, n * n);
+  EXPECT_EQ(r.truncated_mass_bound, 0.0);
+  o.solver = SinkhornSolver::multiscale;
+  const SinkhornResult ms = sinkhorn(x, y, o);
+  ASSERT_EQ(ms.status, Status::converged) << ms.iterations << " iterations, marginal error " << ms.marginal_error;
+  EXPECT_NEAR(ms.value, r.value, 1e-4 * r.value) << "the same problem to the same tolerance";
+  EXPECT_LT(ms.kept_entries, n * n);
+  EXPECT_NEAR(static_cast<double>(ms.kept_entries), ms.kernel_fraction * static_cast<double>(n * n), 0.5);
+  EXPECT_DOUBLE_EQ(ms.truncated_mass_bound, std::exp(-20.0));
+}
+
 // ---- Properties of the definition. ----
 TEST(Sinkhorn, DebiasedDivergenceIsZeroOnItselfAndNonNegative) {
   SinkhornOptions o = tight(0.01);
   o.debiased = true;
   const Cloud x = clustered_cloud(80, 41);
   const SinkhornResult same = sinkhorn(x, x, o);
-  EXPECT_NEAR(same.divergence, 0.0, 1e-8);
+  EXPECT_NEAR(same.divergence, 0.0, 1e-8) << to_string(same.status) << " it " << same.iterations << " err " << same.marginal_error << " value " << same.regularized_value;
   EXPECT_GT(same.value, 0.0);  // the biased value is not 0
   o.tolerance = 1e-8;
   for (std::uint64_t seed = 0; seed < 3; ++seed) {

@@ -37,7 +37,9 @@ struct SinkhornOptions {
   double epsilon = 0.0;
   bool epsilon_scaling = true;   ///< anneal eps from ~extent^2 (the data's extent) down to the target eps
   double scaling_factor = 0.5;   ///< eps multiplier between annealing stages, in (0, 1)
-  /// Iterations at the target eps (the annealing stages come on top).
+  /// Iterations in all, annealing stages included. Each stage runs until its marginal error is <= max(tolerance,
+  /// 1e-3) (Schmitzer's epsilon scaling), the target eps until it is <= tolerance; once the budget is spent every
+  /// stage left and the target get one iteration, and status is max_iterations.
   int max_iterations = 10000;
   double tolerance = 1e-5;       ///< stop when the L1 marginal error sum_j |P^T 1 - b|_j <= tolerance
   bool debiased = false;         ///< also compute the debiased divergence S_eps
@@ -63,6 +65,10 @@ struct SinkhornResult {
   /// Fraction of the n x m kernel entries the X-Y plan pass evaluated (1 for dense; multiscale: the
   /// kept cell blocks at the target eps).
   double kernel_fraction = 1.0;
+  std::int64_t kept_entries = 0;   ///< the kernel entries of the X-Y plan pass (dense: n m)
+  /// Bound on the plan's mass lost to the truncation, relative to its total (1): dense 0; multiscale e^-20
+  /// (every row loses at most that fraction of its mass).
+  double truncated_mass_bound = 0.0;
   Eigen::VectorXd f, g;            ///< dual potentials (keep_potentials)
   CloudGradient gradient;          ///< row i: 2 sum_j P_ij (x_i - y_j) (minus the X-X term when debiased)
   CloudGradient gradient_y;        ///< row j: 2 sum_i P_ij (y_j - x_i) (minus the Y-Y term when debiased)
@@ -89,8 +95,8 @@ struct SinkhornResult {
 ///   same solve: the columns of P normalised to b_j = 1/m (the plan of (softmin(g'), g') with
 ///   g' = softmin(f), exact at convergence), and the Y-Y self problem when debiased.
 ///   iterations counts annealing stages and target iterations (plus both self problems when debiased);
-///   status is max_iterations when the marginal error is above tolerance after max_iterations
-///   target iterations (of any of the solves).
+///   status is max_iterations when the marginal error at the target eps is above tolerance when
+///   max_iterations iterations are spent (in any of the solves).
 ///   solver multiscale (automatic from kSinkhornMultiscaleMinPoints = 4096 points): the same problem and
 ///   tolerance, but every soft-min runs only over the cell blocks whose log-plan bound
 ///   f_a + g_b - min C_ab >= -tau eps (tau = 20; the neglected mass of a row is <= e^-tau of it);
