@@ -7,7 +7,8 @@
 # results/upsampling_4x.{md,json} with scene intervals.
 #   scripts/upsampling_4x.sh [KITTI_DIR]     (default ../shared/data/kitti)
 # Environment: WORK (default build/refiner-4x: the runs), JOBS (default 2), PCDIST (the binary the runs train
-#   with, default build/cli/pcdist). Finished runs are skipped, so an interrupted study continues where it stopped.
+#   with, default build/cli/pcdist), PCDIST_BUILD_DIR (the binary that scores), REUSE=1 (keep the scores that are
+#   newer than their model). Finished runs are skipped, so an interrupted study continues where it stopped.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 kitti=${1:-../shared/data/kitti}
