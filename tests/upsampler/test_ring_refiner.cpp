@@ -25,34 +25,35 @@ namespace {
 
 using pcdist::testing::ScratchDir;
 
-TEST(RingRefiner, FeaturesByHand) {
-  // upper kept point u = (10, 0, -1); interp made n = (0, 11, -1.2) from it (source 0): r_l = 2 * 11 - 10 = 12
+/// The hand case: upper kept point u = (10, 0, -1) and a second kept point; interp made one new point
+/// n = (0, 11, -1.2) from u (source 0), at `fraction` t of the way to the ring below (empty: no fraction, 2x).
+std::pair<Cloud, lidar::RingUpsampling> one_new_point(std::vector<double> fraction) {
   Cloud low(2, 3);
   low << 10, 0, -1, 30, 0, 5;
   lidar::RingUpsampling up;
   up.points.resize(3, 3);
   up.points << 10, 0, -1, 30, 0, 5, 0, 11, -1.2f;
   up.source = {0, 1, 0};
+  up.fraction = std::move(fraction);
   up.new_points = 1;
+  return {low, up};
+}
+
+TEST(RingRefiner, FeaturesByHand) {
+  // 2x: r_l = 2 * 11 - 10 = 12
+  const auto [low, up] = one_new_point({});
   const auto f = refiner_features(low, up);
   ASSERT_EQ(f.rows(), 1);
   const double en = std::atan2(-1.2, 11.0), eu = std::atan2(-1.0, 10.0);
   const double expected[kRingRefinerFeatures] = {std::log(11.0), std::log(10.0), (10.0 - 12.0) / 11.0, 10 * en,
                                                  100 * (eu - en), -1.0 - -1.2, -1.2};
   for (int c = 0; c < kRingRefinerFeatures; ++c) EXPECT_NEAR(f(0, c), expected[c], 2e-6) << "feature " << c;
+  EXPECT_NEAR(refiner_features(low, one_new_point({0.5}).second)(0, 2), expected[2], 2e-6) << "t = 1/2 is the 2x task";
 }
 
 TEST(RingRefiner, FeaturesByHandAtFactor4) {
-  // the same u and n, but n lies on the first of three new rings (t = 1/4): r_n = (3/4) r_u + (1/4) r_l, so
-  // r_l = (11 - 0.75 * 10) / 0.25 = 14
-  Cloud low(2, 3);
-  low << 10, 0, -1, 30, 0, 5;
-  lidar::RingUpsampling up;
-  up.points.resize(3, 3);
-  up.points << 10, 0, -1, 30, 0, 5, 0, 11, -1.2f;
-  up.source = {0, 1, 0};
-  up.fraction = {0.25};
-  up.new_points = 1;
+  // n on the first of three new rings (t = 1/4): r_n = (3/4) r_u + (1/4) r_l, so r_l = (11 - 0.75 * 10) / 0.25 = 14
+  const auto [low, up] = one_new_point({0.25});
   const auto f = refiner_features(low, up);
   EXPECT_NEAR(f(0, 2), (10.0 - 14.0) / 11.0, 2e-6);
   EXPECT_NEAR(f(0, 0), std::log(11.0), 2e-6) << "the other features do not depend on t";
