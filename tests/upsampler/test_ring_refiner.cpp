@@ -110,6 +110,14 @@ std::pair<Cloud, std::vector<int>> even_rings(const ScanData& scan, int factor =
   return {low, ring};
 }
 
+/// Options that train on simulated street 1 (street 25 held out) and write `out`; the rest at their defaults.
+RingRefinerOptions sim1_options(const std::string& out) {
+  RingRefinerOptions o;
+  o.data = parse_data_spec("sim:1");
+  o.out = out;
+  return o;
+}
+
 struct Trained {
   ScratchDir dir{"pcdist_ring_refiner"};
   RingRefinerOptions options;
@@ -156,9 +164,7 @@ TEST(RingRefiner, TrainingMovesNewPointsOntoTheDroppedRings) {
 TEST(RingRefiner, TrainsAndAppliesTheFourTimesTask) {
   // factor 4: three new rings between kept rings 0, 4, 8, ...; the checkpoint records the factor and applies it
   ScratchDir dir("pcdist_ring_refiner_4x");
-  RingRefinerOptions o;
-  o.data = parse_data_spec("sim:1");
-  o.out = dir.file("ring4.pt");
+  RingRefinerOptions o = sim1_options(dir.file("ring4.pt"));
   o.seed = 5;
   o.epochs = 3;
   o.hidden = 32;
@@ -264,9 +270,7 @@ TEST(RingRefiner, LogHasProvenanceAndEveryEpoch) {
 TEST(RingRefiner, SetLossTrainingMovesNewPointsOntoTheDroppedRings) {
   // sliced Wasserstein between each patch's refined new points and its dropped-ring points, no per-point targets
   ScratchDir dir("pcdist_ring_refiner_swd");
-  RingRefinerOptions o;
-  o.data = parse_data_spec("sim:1");
-  o.out = dir.file("swd.pt");
+  RingRefinerOptions o = sim1_options(dir.file("swd.pt"));
   o.epochs = 4;
   o.loss = "swd";
   const auto s = train_ring_refiner(o);
@@ -293,9 +297,7 @@ TEST(RingRefiner, EqualSizeSetLossAndPatience) {
   // EMD needs #X == #Y: each step matches a random subset of the larger side; patience 1 stops early when an
   // epoch does not improve (a learning rate this small cannot move F@0.1 in one epoch)
   ScratchDir dir("pcdist_ring_refiner_emd");
-  RingRefinerOptions o;
-  o.data = parse_data_spec("sim:1");
-  o.out = dir.file("emd.pt");
+  RingRefinerOptions o = sim1_options(dir.file("emd.pt"));
   o.epochs = 5;
   o.hidden = 16;
   o.loss = "emd";
@@ -310,9 +312,7 @@ TEST(RingRefiner, EqualSizeSetLossAndPatience) {
 
 TEST(RingRefiner, SetLossErrors) {
   ScratchDir dir("pcdist_ring_refiner_loss_errors");
-  RingRefinerOptions o;
-  o.data = parse_data_spec("sim:1");
-  o.out = dir.file("x.pt");
+  RingRefinerOptions o = sim1_options(dir.file("x.pt"));
   o.loss = "no_such_metric";
   EXPECT_THROW(train_ring_refiner(o), std::invalid_argument);
   o.loss = "huber";
