@@ -236,9 +236,9 @@ class DenseOperator {
 /// iterations are spent (both counted in s.iterations; s.error, s.converged set). Plain Sinkhorn for the first
 /// kRateProbe iterations, which measure the contraction rate r of the error; then f <- f + w (softmin(g) - f),
 /// likewise g, with w = 2 / (1 + sqrt(1 - r)), the optimum of the local (linearised) analysis, capped at
-/// kMaxOmega and raised as later windows measure r (Thibault, Chizat, Dossal, Papadakis 2021; Lehmann, von Renesse, Sambale, Uschmajew 2021). Near the
-/// tolerance and for the final state the f-step is plain again, so the returned f is exactly softmin(g) (exact row
-/// marginals) and the error tested against the tolerance is exact.
+/// kMaxOmega and raised as later windows measure r (Thibault, Chizat, Dossal, Papadakis 2021; Lehmann, von Renesse,
+/// Sambale, Uschmajew 2021). Near the tolerance and for the final state the f-step is plain again, so the returned f
+/// is exactly softmin(g) (exact row marginals) and the error tested against the tolerance is exact.
 template <class Op>
 void iterate_at(Op& op, PairSolution& s, double e, double tolerance, int budget, const std::vector<double>* b,
                 std::vector<double>& g_new, std::vector<double>& f_new) {
@@ -265,8 +265,8 @@ void iterate_at(Op& op, PairSolution& s, double e, double tolerance, int budget,
     }
     // Every kRateWindow iterations, the rate rho seen under the current w tells the plain rate r = mu^2 of the
     // linearised iteration, (rho + w - 1)^2 = rho w^2 mu^2 (Young's SOR relation, w below its optimum), and w
-    // rises to that r's optimum: the first probe sees the fast transient and underestimates r (on a 2048-point
-    // lidar patch at blur 0.1 m, 1614 iterations in all instead of 10000 without convergence).
+    // rises to that r's optimum: the first probe sees the fast transient and underestimates r (on the built-in
+    // 2048-point example at blur 0.1 m, 1618 iterations in all instead of 10000 without convergence).
     if (k > kRateProbe && k % kRateWindow == 0 && window_error > 0.0 && s.error < window_error) {
       const double rho = std::pow(s.error / window_error, 1.0 / kRateWindow);
       const double r = std::min(1.0, (rho + omega - 1.0) * (rho + omega - 1.0) / (rho * omega * omega));
