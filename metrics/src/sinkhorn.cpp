@@ -309,20 +309,18 @@ void anneal_stage(Op& op, PairSolution& s, double e, double tolerance, int budge
 /// epsilon scaling as Schmitzer (SISC 2019, sec. 3.2): every stage iterates to stage_tolerance before eps shrinks, so
 /// each starts near its optimum (one iteration per stage, as GeomLoss's fixed schedule, leaves the target eps far
 /// from it when the blur is small against the point spacing; measurements at stage_tolerance).
-/// o.max_iterations bounds the iterations of all stages together; once it is spent, every stage left and the
-/// target get one iteration (status max_iterations).
+/// `max_iterations` (what o.max_iterations leaves after any coarse stages) bounds the iterations of all stages
+/// together; once it is spent, every stage left and the target get one iteration (status max_iterations).
 template <class Op>
 PairSolution solve_pair(Op& op, std::vector<double> f, std::vector<double> g, const std::vector<double>& stages,
-                        double eps, const SinkhornOptions& o, const std::vector<double>* a = nullptr,
-                        const std::vector<double>* b = nullptr, int spent = 0) {
+                        double eps, const SinkhornOptions& o, int max_iterations, const std::vector<double>* a = nullptr,
+                        const std::vector<double>* b = nullptr) {
   PairSolution s;
   s.f = std::move(f);
   s.g = std::move(g);
-  s.iterations = spent;
   std::vector<double> g_new(s.g.size()), f_new(s.f.size());
-  for (double e : stages) anneal_stage(op, s, e, stage_tolerance(o), std::max(1, o.max_iterations - s.iterations), a, f_new);
-  iterate_at(op, s, eps, o.tolerance, std::max(1, o.max_iterations - s.iterations), b, g_new, f_new);
-  s.iterations -= spent;
+  for (double e : stages) anneal_stage(op, s, e, stage_tolerance(o), std::max(1, max_iterations - s.iterations), a, f_new);
+  iterate_at(op, s, eps, o.tolerance, std::max(1, max_iterations - s.iterations), b, g_new, f_new);
   return s;
 }
 
@@ -335,11 +333,11 @@ struct SelfSolution {
 };
 
 /// OT_eps(X, X) by the symmetric averaged iteration f <- (f + softmin(f)) / 2 (Feydy et al. 2019).
-/// `op` holds the operators of the pair (X, X); f starts the iteration, `stages` are the annealing stages;
-/// `a` the weights of X (null: uniform).
+/// `op` holds the operators of the pair (X, X); f starts the iteration, `stages` are the annealing stages,
+/// `max_iterations` bounds them all together; `a` the weights of X (null: uniform).
 template <class Op>
 SelfSolution solve_self(Op& op, std::vector<double> f, const std::vector<double>& stages, double eps,
-                        const SinkhornOptions& o, const std::vector<double>* a = nullptr, int spent = 0) {
+                        const SinkhornOptions& o, int max_iterations, const std::vector<double>* a = nullptr) {
   SelfSolution s;
   const auto n = f.size();
   s.f = std::move(f);
@@ -350,7 +348,7 @@ SelfSolution solve_self(Op& op, std::vector<double> f, const std::vector<double>
   // every stage to stage_tolerance, as solve_pair; o.max_iterations bounds all stages together
   auto iterate = [&](double e, double tolerance) {
     s.converged = false;
-    const int budget = std::max(1, o.max_iterations - s.iterations - spent);
+    const int budget = std::max(1, max_iterations - s.iterations);
     for (int k = 0;; ++k) {
       op.softmin_x(s.f, e, t);
       s.error = marginal_error(s.f, t, e, a);  // row (= column) marginal error of the plan (f, f)
@@ -408,7 +406,7 @@ std::vector<detail::Moments> soft_moments_all(const detail::CloudView<T>& p, con
   return out;
 }
 
-/// The problem in normalised units, uniform or with `w` (null: uniform; dense solver only).
+/// The problem in normalised units, uniform or with `w` (null: uniform).
 template <class T>
 SinkhornResult solve(const Cloud& x, const Cloud& y, const double centre[3], double scale, double eps_abs,
                      const SinkhornOptions& o, SinkhornSolver solver, const Marginals* w = nullptr) {
@@ -429,12 +427,15 @@ SinkhornResult solve(const Cloud& x, const Cloud& y, const double centre[3], dou
   // voxel-sorted order and convert at the end.
   PairSolution pair;
   std::vector<detail::Moments> xy, yx;  // the plan's rows seen from X, its columns seen from Y (gradient_y)
+  const std::vector<double>* a = w != nullptr ? &w->a : nullptr;
+  const std::vector<double>* b = w != nullptr ? &w->b : nullptr;
   if (multiscale) {
-    detail::MultiscaleOperator<T> op(px, &py, eps);
+    detail::MultiscaleOperator<T> op(px, &py, eps, a, b);
     std::vector<double> f, g;
     int coarse_iterations = 0;
     const std::vector<double> fine = op.warm_start(stages, f, g, coarse_iterations, stage_tolerance(o), o.max_iterations);
-    pair = solve_pair(op, std::move(f), std::move(g), fine, eps, o, nullptr, nullptr, coarse_iterations);
+    pair = solve_pair(op, std::move(f), std::move(g), fine, eps, o, o.max_iterations - coarse_iterations,
+                      op.x_weights(), op.y_weights());
     pair.iterations += coarse_iterations;
     xy = op.x_to_original(op.moments_x(pair.g, eps, &r.threads));
     if (o.compute_gradient_y) yx = op.y_to_original(op.moments_y(pair.f, eps));
@@ -448,8 +449,7 @@ SinkhornResult solve(const Cloud& x, const Cloud& y, const double centre[3], dou
     const std::vector<double>* log2_b = w != nullptr ? &w->log2_b : nullptr;
     DenseOperator<T> op(px, py, log2_a, log2_b);
     r.kept_entries = static_cast<std::int64_t>(n) * static_cast<std::int64_t>(m);
-    pair = solve_pair(op, std::vector<double>(n, 0.0), std::vector<double>(m, 0.0), stages, eps, o,
-                      w != nullptr ? &w->a : nullptr, w != nullptr ? &w->b : nullptr);
+    pair = solve_pair(op, std::vector<double>(n, 0.0), std::vector<double>(m, 0.0), stages, eps, o, o.max_iterations, a, b);
     // Plan rows: P_ij = (1/n) softmax_j(g_j/eps - C_ij/eps), i.e. the plan of (f, g) with f = softmin(g)
     // (weighted: a_i softmax_j(g_j/eps + log b_j - C_ij/eps)).
     xy = soft_moments_all(px, py, pair.g, eps, &r.threads, log2_b);
@@ -483,18 +483,19 @@ SinkhornResult solve(const Cloud& x, const Cloud& y, const double centre[3], dou
   auto self_problem = [&](const detail::CloudView<T>& p, bool want_moments, std::vector<detail::Moments>* moments,
                           const std::vector<double>* weights, const std::vector<double>* log2_weights) {
     if (multiscale) {
-      detail::MultiscaleOperator<T> op(p, nullptr, eps);
+      detail::MultiscaleOperator<T> op(p, nullptr, eps, weights);
       std::vector<double> f, unused;
       int coarse_iterations = 0;
       const std::vector<double> fine = op.warm_start(stages, f, unused, coarse_iterations, stage_tolerance(o), o.max_iterations);
-      SelfSolution self = solve_self(op, std::move(f), fine, eps, o, nullptr, coarse_iterations);
+      SelfSolution self =
+          solve_self(op, std::move(f), fine, eps, o, o.max_iterations - coarse_iterations, op.x_weights());
       self.iterations += coarse_iterations;
       if (want_moments) *moments = op.x_to_original(op.moments_x(self.f, eps));
       return self;
     }
     DenseOperator<T> op(p, p, log2_weights, log2_weights);
     SelfSolution self =
-        solve_self(op, std::vector<double>(static_cast<std::size_t>(p.size), 0.0), stages, eps, o, weights);
+        solve_self(op, std::vector<double>(static_cast<std::size_t>(p.size), 0.0), stages, eps, o, o.max_iterations, weights);
     if (want_moments) *moments = soft_moments_all(p, p, self.f, eps, nullptr, log2_weights);
     return self;
   };
@@ -569,10 +570,10 @@ Cloud rows_of(const Cloud& c, const std::vector<Eigen::Index>& rows) {
 /// (zero-weight points: gradient 0, potential NaN).
 template <class T>
 SinkhornResult solve_weighted(const Cloud& x, const Cloud& y, const double centre[3], double scale, double eps_abs,
-                              const SinkhornOptions& o) {
+                              const SinkhornOptions& o, SinkhornSolver solver) {
   const Kept kx = positive_rows(o.x_weights, x.rows()), ky = positive_rows(o.y_weights, y.rows());
   const Marginals w{kx.weights, ky.weights, kx.log2_weights, ky.log2_weights};
-  SinkhornResult r = solve<T>(rows_of(x, kx.rows), rows_of(y, ky.rows), centre, scale, eps_abs, o, SinkhornSolver::dense, &w);
+  SinkhornResult r = solve<T>(rows_of(x, kx.rows), rows_of(y, ky.rows), centre, scale, eps_abs, o, solver, &w);
   auto expand = [](const CloudGradient& g, const std::vector<Eigen::Index>& rows, Eigen::Index total) {
     CloudGradient out = CloudGradient::Zero(total, 3);
     for (std::size_t k = 0; k < rows.size(); ++k) out.row(rows[k]) = g.row(static_cast<Eigen::Index>(k));
@@ -608,10 +609,6 @@ SinkhornResult sinkhorn(const Cloud& x, const Cloud& y, const SinkhornOptions& o
   validate_options(options);
   require_weight_counts(options.x_weights, options.y_weights, x, y, kFunction);
   const bool weighted = !options.x_weights.empty() || !options.y_weights.empty();
-  if (weighted && options.solver == SinkhornSolver::multiscale) {
-    throw std::invalid_argument(fmt::format(
-        "{}: per-point weights need the dense solver (solver automatic or dense), got solver multiscale", kFunction));
-  }
 
   // Bounding box of X u Y in double (float differences could overflow).
   double lo[3], hi[3];
@@ -628,7 +625,7 @@ SinkhornResult sinkhorn(const Cloud& x, const Cloud& y, const SinkhornOptions& o
         fmt::format("{}: blur {} gives eps = 2 blur^2 = {}, not a positive finite number", kFunction, options.blur, eps_abs));
   }
 
-  const SinkhornSolver solver = weighted ? SinkhornSolver::dense : resolved_solver(options.solver, x.rows(), y.rows());
+  const SinkhornSolver solver = resolved_solver(options.solver, x.rows(), y.rows());
   if (!(extent2 > 0.0)) {  // every point identical: C = 0, P = a b^T, everything is 0
     SinkhornResult r;
     r.epsilon = eps_abs;
@@ -653,8 +650,8 @@ SinkhornResult sinkhorn(const Cloud& x, const Cloud& y, const SinkhornOptions& o
   // would go to the 4-8x slower double kernel for no reason of precision
   const bool float_kernel = relative >= kFloatMinEpsilon * (1.0 - 1e-12) && options.tolerance >= kFloatMinTolerance;
   if (weighted) {
-    return float_kernel ? solve_weighted<float>(x, y, centre, scale, eps_abs, options)
-                        : solve_weighted<double>(x, y, centre, scale, eps_abs, options);
+    return float_kernel ? solve_weighted<float>(x, y, centre, scale, eps_abs, options, solver)
+                        : solve_weighted<double>(x, y, centre, scale, eps_abs, options, solver);
   }
   if (float_kernel) return solve<float>(x, y, centre, scale, eps_abs, options, solver);
   return solve<double>(x, y, centre, scale, eps_abs, options, solver);

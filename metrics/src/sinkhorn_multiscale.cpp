@@ -74,8 +74,10 @@ double cell_side(const CloudView<T>& x, const CloudView<T>* y, double eps) {
   return h;
 }
 
+/// The cloud sorted by voxel of side h, with its cells; `weights` (input order, null: uniform) weigh the
+/// points, the cells (sum of their points') and the centroids.
 template <class T>
-VoxelCloud<T> voxelize(const CloudView<T>& c, double h) {
+VoxelCloud<T> voxelize(const CloudView<T>& c, double h, const std::vector<double>* weights) {
   const std::int64_t dims = voxels_per_axis(h);
   const auto n = static_cast<std::size_t>(c.size);
   std::vector<std::pair<std::int64_t, long>> keyed(n);
@@ -98,6 +100,14 @@ VoxelCloud<T> voxelize(const CloudView<T>& c, double h) {
     v.y[s] = c.y[i];
     v.z[s] = c.z[i];
   }
+  if (weights != nullptr) {
+    v.w.resize(n);
+    v.log2_w.resize(n);
+    for (std::size_t s = 0; s < n; ++s) {
+      v.w[s] = (*weights)[static_cast<std::size_t>(v.original[s])];
+      v.log2_w[s] = static_cast<T>(std::log2(v.w[s]));
+    }
+  }
   const double log2_n = std::log2(static_cast<double>(c.size));
   for (std::size_t s0 = 0; s0 < n;) {
     std::size_t s1 = s0;
@@ -108,26 +118,27 @@ VoxelCloud<T> voxelize(const CloudView<T>& c, double h) {
     v.iy.push_back(static_cast<std::int32_t>((key / dims) % dims));
     v.iz.push_back(static_cast<std::int32_t>(key % dims));
     v.begin.push_back(static_cast<long>(s0));
-    double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300}, sum[3] = {0.0, 0.0, 0.0};
+    double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300}, sum[3] = {0.0, 0.0, 0.0}, mass = 0.0;
     for (std::size_t s = s0; s < s1; ++s) {
       const double p[3] = {static_cast<double>(v.x[s]), static_cast<double>(v.y[s]), static_cast<double>(v.z[s])};
+      const double ws = weights != nullptr ? v.w[s] : 1.0;
       for (int k = 0; k < 3; ++k) {
         lo[k] = std::min(lo[k], p[k]);
         hi[k] = std::max(hi[k], p[k]);
-        sum[k] += p[k];
+        sum[k] += ws * p[k];
       }
+      mass += ws;
     }
-    const auto count = static_cast<double>(s1 - s0);
     v.lo_x.push_back(lo[0]);
     v.lo_y.push_back(lo[1]);
     v.lo_z.push_back(lo[2]);
     v.hi_x.push_back(hi[0]);
     v.hi_y.push_back(hi[1]);
     v.hi_z.push_back(hi[2]);
-    v.cx.push_back(static_cast<T>(sum[0] / count));
-    v.cy.push_back(static_cast<T>(sum[1] / count));
-    v.cz.push_back(static_cast<T>(sum[2] / count));
-    v.log2_weight.push_back(static_cast<T>(std::log2(count) - log2_n));
+    v.cx.push_back(static_cast<T>(sum[0] / mass));
+    v.cy.push_back(static_cast<T>(sum[1] / mass));
+    v.cz.push_back(static_cast<T>(sum[2] / mass));
+    v.log2_weight.push_back(static_cast<T>(weights != nullptr ? std::log2(mass) : std::log2(mass) - log2_n));
     s0 = s1;
   }
   v.begin.push_back(static_cast<long>(n));
@@ -289,6 +300,20 @@ T gather_exponents(const Row<T>& row, const VoxelCloud<T>& cols, const T* col, c
   return mx;
 }
 
+/// The exponent offsets of the columns, pot_k / (e ln 2) (+ log2 w_k when the columns are weighted; uniform
+/// weights enter as the constant log2 m after the sum).
+template <class T>
+std::vector<T> column_offsets(const VoxelCloud<T>& cols, const std::vector<double>& pot, double e) {
+  std::vector<T> col(pot.size());
+  const double l = std::numbers::log2e / e;
+  if (cols.log2_w.empty()) {
+    for (std::size_t k = 0; k < pot.size(); ++k) col[k] = static_cast<T>(l * pot[k]);
+  } else {
+    for (std::size_t k = 0; k < pot.size(); ++k) col[k] = static_cast<T>(l * pot[k] + static_cast<double>(cols.log2_w[k]));
+  }
+  return col;
+}
+
 std::vector<double> permuted_back(const std::vector<double>& v, const std::vector<long>& original) {
   std::vector<double> out(v.size());
   for (std::size_t s = 0; s < v.size(); ++s) out[static_cast<std::size_t>(original[s])] = v[s];
@@ -307,9 +332,10 @@ double largest_rise(const std::vector<double>& now, const std::vector<double>& b
 }  // namespace
 
 template <class T>
-MultiscaleOperator<T>::MultiscaleOperator(const CloudView<T>& x, const CloudView<T>* y, double eps)
-    : self_(y == nullptr), eps_(eps), h_(cell_side(x, y, eps)), x_(voxelize(x, h_)) {
-  if (!self_) y_ = voxelize(*y, h_);
+MultiscaleOperator<T>::MultiscaleOperator(const CloudView<T>& x, const CloudView<T>* y, double eps,
+                                          const std::vector<double>* x_weights, const std::vector<double>* y_weights)
+    : self_(y == nullptr), eps_(eps), h_(cell_side(x, y, eps)), x_(voxelize(x, h_, x_weights)) {
+  if (!self_) y_ = voxelize(*y, h_, y_weights);
   f_seen_.assign(static_cast<std::size_t>(x_.size()), 0.0);
   g_seen_.assign(static_cast<std::size_t>(cols_of_x().size()), 0.0);
 }
@@ -384,9 +410,8 @@ template <class T>
 void MultiscaleOperator<T>::softmin(const VoxelCloud<T>& rows, const VoxelCloud<T>& cols, const BlockLists& lists,
                                     const std::vector<double>& pot, double e, std::vector<double>& out,
                                     RowMemory<T>& memory) const {
-  std::vector<T> col(pot.size());
+  std::vector<T> col = column_offsets(cols, pot, e);
   const double l = std::numbers::log2e / e;
-  for (std::size_t k = 0; k < pot.size(); ++k) col[k] = static_cast<T>(l * pot[k]);
   double drift = std::numeric_limits<double>::infinity();
   if (memory.eps == e) {
     drift = 0.0;
@@ -395,7 +420,7 @@ void MultiscaleOperator<T>::softmin(const VoxelCloud<T>& rows, const VoxelCloud<
   }
   const bool one_pass = drift <= kMaxExponentDrift;
   memory.lse2.resize(static_cast<std::size_t>(rows.size()));
-  const double log2_m = std::log2(static_cast<double>(cols.size()));
+  const double log2_m = cols.log2_w.empty() ? std::log2(static_cast<double>(cols.size())) : 0.0;
   out.resize(static_cast<std::size_t>(rows.size()));
   const T* c = col.data();
 #pragma omp parallel if (lists.entries >= parallel::kSinkhornMinKernelEntries)
@@ -483,9 +508,8 @@ template <class T>
 std::vector<Moments> MultiscaleOperator<T>::moments(const VoxelCloud<T>& rows, const VoxelCloud<T>& cols,
                                                     const BlockLists& lists, const std::vector<double>& pot, double e,
                                                     int* threads) const {
-  std::vector<T> col(pot.size());
+  const std::vector<T> col = column_offsets(cols, pot, e);
   const double l = std::numbers::log2e / e;
-  for (std::size_t k = 0; k < pot.size(); ++k) col[k] = static_cast<T>(l * pot[k]);
   std::vector<Moments> out(static_cast<std::size_t>(rows.size()));
 #pragma omp parallel if (lists.entries >= parallel::kSinkhornMinKernelEntries)
   {

@@ -4,7 +4,7 @@
 ///
 /// Both clouds (normalised coordinates, sinkhorn.cpp) are sorted by the voxel of a grid of side
 /// h = kCellPerBlur sqrt(eps) on [-1/2, 1/2]^3; each occupied voxel is a cell a with a contiguous run of
-/// points, a tight bounding box B_a, a centroid and a weight |a| / n.
+/// points, a tight bounding box B_a, a weighted centroid and a weight w_a = sum_{i in a} w_i (uniform: |a| / n).
 /// * Coarse annealing: while eps_stage > kFineStagesFrom x eps the stages run on the weighted centroids
 ///   (cells x cells, dense; each to the tolerance, as the fine stages), then both potentials are extrapolated to the points by one c-transform
 ///   against the other cloud's centroids (as GeomLoss's multiscale scheme: Feydy, "Geometric data
@@ -12,7 +12,7 @@
 /// * Fine stages: a row i in cell a sums over the columns of the cells b kept for a,
 ///     keep (a, b)  iff  F_a + G_b - min_{p in B_a, q in B_b} |p - q|^2 >= -tau_build eps,
 ///   F_a = max_{i in a} f_i, G_b = max_{j in b} g_j: an upper bound of the log-plan term
-///   f_i + g_j - C_ij over the block, so a dropped entry has P_ij <= e^-tau_build a_i / m and a row loses
+///   f_i + g_j - C_ij over the block, so a dropped entry has P_ij <= e^-tau_build a_i b_j and a row loses
 ///   at most e^-tau_build of its mass. The lists are rebuilt at every new eps and whenever the potentials
 ///   can have raised a block bound by more than (tau_build - tau_keep) eps since the last build
 ///   (max rise of f plus max rise of g: gauge-invariant), so the neglected
@@ -41,7 +41,9 @@ struct VoxelCloud {
   std::vector<long> begin;             ///< per cell (+ one past the end)
   std::vector<double> lo_x, lo_y, lo_z, hi_x, hi_y, hi_z;  ///< per cell: tight box
   std::vector<T> cx, cy, cz;           ///< per cell: centroid
-  std::vector<T> log2_weight;          ///< per cell: log2(|c| / n)
+  std::vector<T> log2_weight;          ///< per cell: log2 of its weight, sum of its points' (uniform: |c| / n)
+  std::vector<double> w;               ///< per sorted point: its weight (empty: uniform 1 / n)
+  std::vector<T> log2_w;               ///< per sorted point: log2 of its weight (empty: uniform)
   [[nodiscard]] long cells() const { return static_cast<long>(key.size()); }
   [[nodiscard]] long size() const { return static_cast<long>(x.size()); }
 };
@@ -74,7 +76,9 @@ template <class T>
 class MultiscaleOperator {
  public:
   /// @param eps  the target (normalised) eps: sets the cell side. y == nullptr: the self problem X-X.
-  MultiscaleOperator(const CloudView<T>& x, const CloudView<T>* y, double eps);
+  /// @param x_weights, y_weights  per-point weights in input order, each > 0 and summing to 1 (null: uniform).
+  MultiscaleOperator(const CloudView<T>& x, const CloudView<T>* y, double eps,
+                     const std::vector<double>* x_weights = nullptr, const std::vector<double>* y_weights = nullptr);
 
   /// Runs the coarse annealing stages (those > kFineStagesFrom x eps of `stages`) on the centroids, each until
   /// the cells' L1 marginal error is <= tolerance (at most max_iterations iterations in all; then one per stage),
@@ -83,9 +87,9 @@ class MultiscaleOperator {
   std::vector<double> warm_start(const std::vector<double>& stages, std::vector<double>& f,
                                  std::vector<double>& g, int& iterations, double tolerance, int max_iterations);
 
-  /// g_j = -e log sum_i (1/n) exp((f_i - C_ij) / e) over the kept blocks, for every (sorted) y_j.
+  /// g_j = -e log sum_i a_i exp((f_i - C_ij) / e) over the kept blocks, for every (sorted) y_j (a_i = 1/n uniform).
   void softmin_y(const std::vector<double>& f, double e, std::vector<double>& g);
-  /// f_i = -e log sum_j (1/m) exp((g_j - C_ij) / e) over the kept blocks (self: g is f, columns X).
+  /// f_i = -e log sum_j b_j exp((g_j - C_ij) / e) over the kept blocks (self: g is f, columns X).
   void softmin_x(const std::vector<double>& g, double e, std::vector<double>& f);
 
   /// Soft-max moments of the columns seen from every (sorted) row of X under column potential pot,
@@ -101,6 +105,11 @@ class MultiscaleOperator {
   [[nodiscard]] std::vector<Moments> y_to_original(const std::vector<Moments>& v) const;
   /// Sorted coordinates of X (for the gradient).
   [[nodiscard]] const VoxelCloud<T>& x_cloud() const { return x_; }
+  /// The weights of X and of Y (self: X) in sorted order, for the marginal errors (null: uniform).
+  [[nodiscard]] const std::vector<double>* x_weights() const { return x_.w.empty() ? nullptr : &x_.w; }
+  [[nodiscard]] const std::vector<double>* y_weights() const {
+    return cols_of_x().w.empty() ? nullptr : &cols_of_x().w;
+  }
   /// Kept entries / (n m) of the last X-row lists.
   [[nodiscard]] double kernel_fraction() const;
   /// Kept entries of the last X-row lists (sum over rows of their kept columns).

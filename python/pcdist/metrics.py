@@ -83,7 +83,7 @@ def sinkhorn(x, y, *, x_weights=None, y_weights=None, details=False, **options):
     regularized_value, divergence (debiased), f (N,), g (M,): dual potentials with
     P_ij = exp((f_i + g_j - C_ij) / eps) / (N M) and regularized_value = mean(f) + mean(g).
     x_weights (N,), y_weights (M,): the marginals a, b (POT's a, b), each normalised to sum 1; weighted
-    problems run the dense solver (solver="multiscale" is refused). Points of weight 0 carry no mass: their
+    problems run either solver (automatic picks by size, as for uniform weights). Points of weight 0 carry no mass: their
     potentials are NaN.
     """
     return _run("sinkhorn", x, y, options, details, "pcdist.sinkhorn", x_weights, y_weights)

@@ -42,13 +42,14 @@ def test_chamfer_is_the_weighted_mean_of_nearest_distances(pair, weights, square
         brute_chamfer(x, y, np.ones(len(x)), b, squared), rel=1e-12)
 
 
+@pytest.mark.parametrize("solver", ["dense", "multiscale"])
 @pytest.mark.parametrize("debiased", [False, True])
-def test_sinkhorn_matches_pot_with_marginals(pair, weights, debiased):
+def test_sinkhorn_matches_pot_with_marginals(pair, weights, debiased, solver):
     (x, y), (a, b) = pair, weights
     eps = 0.05
     an, bn = a / a.sum(), b / b.sum()
     C = ((x[:, None] - y[None]) ** 2).sum(-1)
-    options = dict(epsilon=eps, tolerance=1e-10)
+    options = dict(epsilon=eps, tolerance=1e-10, solver=solver)
     # <P_eps, C>: POT's sinkhorn2 with the same marginals (the zero-weight rows carry no mass there either)
     expected = ot.sinkhorn2(an, bn, C, eps, method="sinkhorn_log", numItermax=100000, stopThr=1e-13)
     if not debiased:
@@ -114,12 +115,6 @@ def test_bad_weights_are_refused_naming_the_function(rng, bad, reason):
     x = as_f32(cloud(rng, 10))
     with pytest.raises(ValueError, match=rf"pcdist\.chamfer: {reason}"):
         pcdist.chamfer(x, x, x_weights=bad)
-
-
-def test_sinkhorn_multiscale_refuses_weights(pair, weights):
-    (x, y), (a, _) = pair, weights
-    with pytest.raises(ValueError, match="per-point weights need the dense solver"):
-        pcdist.sinkhorn(x, y, x_weights=a, solver="multiscale")
 
 
 def test_details_report_the_weighted_terms(pair, weights):

@@ -157,11 +157,14 @@ TEST(PointWeights, IntegerWeightsEqualRepeatedPointsForSinkhorn) {
   const auto cx = counts(25, 4), cy = counts(19, 5);
   const MetricSpec& sinkhorn = find_metric("sinkhorn");
   for (bool debiased : {false, true}) {
-    const std::map<std::string, OptionValue> o{{"epsilon", 0.05}, {"tolerance", 1e-9}, {"debiased", debiased},
-                                               {"regularized", true}, {"solver", std::string("dense")}};
+    std::map<std::string, OptionValue> o{{"epsilon", 0.05}, {"tolerance", 1e-9}, {"debiased", debiased},
+                                         {"regularized", true}, {"solver", std::string("dense")}};
     const double plain = sinkhorn.evaluate(repeated(x, cx), repeated(y, cy), MetricOptions(o)).value;
-    const double w = sinkhorn.evaluate(x, y, weighted(as_weights(cx), as_weights(cy), o)).value;
-    EXPECT_NEAR(w, plain, 1e-7 * std::abs(plain) + 1e-9) << debiased;
+    for (const std::string solver : {"dense", "multiscale"}) {
+      o["solver"] = solver;
+      const double w = sinkhorn.evaluate(x, y, weighted(as_weights(cx), as_weights(cy), o)).value;
+      EXPECT_NEAR(w, plain, 1e-7 * std::abs(plain) + 1e-9) << debiased << " " << solver;
+    }
   }
 }
 
@@ -182,8 +185,6 @@ TEST(PointWeights, ZeroWeightPointsOfSinkhornCarryNoMassAndNoGradient) {
   EXPECT_EQ(w.gradient_x.row(3).norm(), 0.0f);
   EXPECT_EQ(w.gradient_x.row(11).norm(), 0.0f);
   EXPECT_LT((w.gradient_x.row(4) - k.gradient_x.row(3)).norm(), 1e-5f);
-  EXPECT_NE(message_of(sinkhorn, x, y, weighted(a, {}, {{"solver", std::string("multiscale")}})).find("dense solver"),
-            std::string::npos);
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "pcdist/lidar/sensor.hpp"
 #include "pcdist/lidar/simulator.hpp"
@@ -163,6 +164,51 @@ TEST(SinkhornMultiscale, DebiasedDivergenceAndGradientMatchDense) {
   EXPECT_LT(dd, 1e-3);
   EXPECT_LT(dg, 1e-2);
   EXPECT_EQ(ms.iterations > 0, true);
+}
+
+// Per-point weights (one cloud with some zero weights): the weighted cells, centroids and column offsets give
+// the dense weighted solver's values and both gradients; weights far from uniform move the value, so a solver
+// that ignored them would fail.
+TEST(SinkhornMultiscale, WeightedMatchesDenseWeighted) {
+  const Cloud x = scan_points(17, 1500), y = scan_points(18, 1300);
+  std::mt19937_64 rng(19);
+  std::uniform_real_distribution<double> u(0.0, 3.0);
+  std::vector<double> a(1500), b(1300);
+  for (double& w : a) w = u(rng);
+  for (double& w : b) w = u(rng);
+  a[7] = a[700] = 0.0;
+  SinkhornOptions o = with_solver(SinkhornSolver::dense, x, y);
+  o.debiased = true;
+  o.compute_gradient = o.compute_gradient_y = true;
+  const SinkhornResult unweighted = sinkhorn(x, y, o);
+  double sa = 0.0, sb = 0.0;
+  for (double w : a) sa += w;
+  for (double w : b) sb += w;
+  for (double& w : a) w /= sa;
+  for (double& w : b) w /= sb;
+  o.x_weights = a;
+  o.y_weights = b;
+  const SinkhornResult dense = sinkhorn(x, y, o);
+  o.solver = SinkhornSolver::multiscale;
+  const SinkhornResult ms = sinkhorn(x, y, o);
+  ASSERT_EQ(dense.status, Status::converged);
+  ASSERT_EQ(ms.status, Status::converged);
+  EXPECT_EQ(ms.solver, SinkhornSolver::multiscale);
+  EXPECT_LT(ms.kernel_fraction, 1.0);
+  const double dv = relative(ms.value, dense.value), dd = relative(ms.divergence, dense.divergence);
+  const double dgx = gradient_difference(ms, dense);
+  const double dgy = (ms.gradient_y.cast<double>() - dense.gradient_y.cast<double>()).norm() /
+                     dense.gradient_y.cast<double>().norm();
+  std::printf("  weighted: value %.9g vs %.9g (rel %.2e), divergence rel %.2e, gradients rel L2 %.2e / %.2e\n",
+              ms.value, dense.value, dv, dd, dgx, dgy);
+  // measured: values 4e-8 apart, gradients 2e-6 (both solvers stop at the same marginal error)
+  EXPECT_GT(relative(dense.value, unweighted.value), 1e-2);
+  EXPECT_LT(dv, 1e-6);
+  EXPECT_LT(relative(ms.regularized_value, dense.regularized_value), 1e-6);
+  EXPECT_LT(dd, 1e-6);
+  EXPECT_LT(dgx, 1e-4);
+  EXPECT_LT(dgy, 1e-4);
+  EXPECT_EQ(ms.gradient.row(7).norm(), 0.0f);
 }
 
 TEST(SinkhornMultiscale, DegenerateInputs) {

@@ -48,7 +48,7 @@ struct SinkhornOptions {
   bool keep_potentials = false;  ///< fill f and g
   SinkhornSolver solver = SinkhornSolver::automatic;
   /// Marginals a (X) and b (Y), each summing to 1 (normalized_weights); empty: uniform 1/n (1/m).
-  /// Weighted problems run the dense solver (automatic picks it; multiscale is refused).
+  /// Both solvers take weights (multiscale: weighted cells and centroids; automatic picks by size as uniform).
   std::vector<double> x_weights, y_weights;
 };
 
