@@ -8,9 +8,9 @@
 //   the automatic solver, multiscale from 4096 points):
 //   random to 8192 with 1 thread and 4096 with 2,
 //   patch to 2048; sinkhorn_gradient random to 2048; sinkhorn_debiased_gradient random to 1024, 1 thread.
-//   whole scans (input `scan`, N = 8192 .. 131072, 1 repetition): cd, hd, swd, sgw with 1 and 2 threads,
-//   emd (and no gradient) with 1, emd_bidders2 (bidders = 2) with 2; sinkhorn (the automatic solver: multiscale from 4096 points) to 32768
-//   with 1 and 2 threads; not emd_exact (O(N^3)).
+//   whole scans (input `scan`, N = 8192 .. 131072, 5 repetitions): cd, hd, swd, sgw with 1 and 2 threads,
+//   emd (and no gradient) with 1, emd_bidders2 (bidders = 2) with 2; sinkhorn (multiscale from 4096 points) at
+//   8192 only, 2 threads, 1 repetition (it stops at max_iterations there: docs/benchmarks.md); not emd_exact (O(N^3)).
 //   build/bench/pcdist_bench --benchmark_filter='/scan/' (scripts/bench_scan.sh: times, peak memory, plot)
 // Counters: every numeric parameter the metric reports (bids, phases, epsilon, marginal_error, ...;
 // "iterations" is renamed <metric>_iterations: that key is Google Benchmark's own in the JSON), value,
@@ -59,18 +59,19 @@ struct Run {
   int repetitions = 0;
 };
 
-/// The whole-scan families of a metric (input scan, 8192 .. kWholeScan, one repetition: seconds each).
+/// The whole-scan families of a metric (input scan, 8192 .. kWholeScan, 5 repetitions: the table takes medians).
 std::vector<Run> scan_schedule(const std::string& metric) {
   const std::vector<Input> scan = {Input::scan};
+  constexpr int kScanRepetitions = 5;
   if (metric == "cd" || metric == "hd" || metric == "swd" || metric == "sgw")
-    return {{"", false, {}, bench::kWholeScan, {1, 2}, scan, 0, 8192, 1}};
+    return {{"", false, {}, bench::kWholeScan, {1, 2}, scan, 0, 8192, kScanRepetitions}};
   // emd: the sequential auction on one thread, and two asynchronous bidders on two (bidders = 2)
   if (metric == "emd")
-    return {{"", false, {}, bench::kWholeScan, {1}, scan, 0, 8192, 1},
-            {"_bidders2", false, {{"bidders", std::int64_t{2}}}, bench::kWholeScan, {2}, scan, 0, 8192, 1}};
-  // sinkhorn to 32768 only: at the whole scans one call took 662 s on 2 threads (2026-12-18, at the former
-  // bounding-box eps, whose plan was not sparse), too long for this schedule; at blur 0.1 see docs/benchmarks.md
-  if (metric == "sinkhorn") return {{"", false, {}, 32768, {1, 2}, scan, 0, 8192, 1}};
+    return {{"", false, {}, bench::kWholeScan, {1}, scan, 0, 8192, kScanRepetitions},
+            {"_bidders2", false, {{"bidders", std::int64_t{2}}}, bench::kWholeScan, {2}, scan, 0, 8192, kScanRepetitions}};
+  // sinkhorn at blur 0.1 m on these subsets of two different streets (points metres apart) runs out of its
+  // 10000 iterations already at 8192 points; one call there, to show what it costs
+  if (metric == "sinkhorn") return {{"", false, {}, 8192, {2}, scan, 0, 8192, 1}};
   return {};
 }
 

@@ -1,15 +1,18 @@
 """Whole-scan benchmarks: every metric that scales to full lidar scans (cd, hd, swd, sgw; emd on one thread
 and with two asynchronous bidders on two, benchmark family emd_bidders2, tabulated as emd with 2 threads;
-sinkhorn to 32768) on two simulated HDL-64E scans subsampled to N = 8192 .. 131072 (131072: the whole
-scans), one repetition each (`BM_<metric>/scan/threads:T/N:<N>` of pcdist_bench), then each metric's peak
-memory at its largest N (`/usr/bin/time -v`, one process per metric). Writes results/bench/scan.{json,csv,md} and
+sinkhorn at 8192 only) on two simulated HDL-64E scans subsampled to N = 8192 .. 131072 (131072: the whole
+scans), the median of each family's repetitions (5; sinkhorn 1) of `BM_<metric>/scan/threads:T/N:<N>` of
+pcdist_bench, the growth per doubling of N, then each metric's peak memory at its largest N
+(`/usr/bin/time -v`, one process per metric). Writes results/bench/scan.{json,csv,md} and
 plots/runtime_scale.{png,svg}.
     /usr/bin/python3 scripts/bench_scan.py [--bench build/bench/pcdist_bench]
     /usr/bin/python3 scripts/bench_scan.py --plot-only   # only the figures, from the committed scan.{json,csv}"""
 import argparse
 import json
 import os
+import math
 import re
+import statistics
 import subprocess
 import sys
 
@@ -45,20 +48,21 @@ def main():
     subprocess.run([args.bench, "--benchmark_filter=/scan/", "--benchmark_min_time=0.01", f"--benchmark_out={raw}",
                     "--benchmark_out_format=json"], check=True, env=dict(os.environ, OMP_WAIT_POLICY="passive"))
     doc = json.load(open(raw))
-    rows, fits = [], {}
+    runs = {}  # (metric, threads, n) -> its repetitions
     for b in doc["benchmarks"]:
         m = NAME.match(b["name"])
-        if not m:
+        if not m or b.get("run_type") == "aggregate" or b["name"].endswith(("_BigO", "_RMS")):
             continue
-        metric, threads, n = m.group(1), int(m.group(2)), int(m.group(3))
-        metric = ALIASES.get(metric, metric)
-        if b.get("aggregate_name") == "BigO" or b["name"].endswith("_BigO"):
-            fits[(metric, threads)] = b.get("big_o", "")
-            continue
-        if b.get("run_type") == "aggregate":
-            continue
-        rows.append({"metric": metric, "threads": threads, "n": n, "real_s": b["real_time"] / 1e3,
-                     "cpu_s": b["cpu_time"] / 1e3, "value": b.get("value")})
+        key = (ALIASES.get(m.group(1), m.group(1)), int(m.group(2)), int(m.group(3)))
+        runs.setdefault(key, []).append(b)
+    rows = []
+    for (metric, threads, n), reps in runs.items():
+        last = reps[-1]
+        rows.append({"metric": metric, "threads": threads, "n": n, "repetitions": len(reps),
+                     "real_s": statistics.median(b["real_time"] for b in reps) / 1e3,
+                     "cpu_s": statistics.median(b["cpu_time"] for b in reps) / 1e3, "value": last.get("value"),
+                     "converged": all(b.get("converged", 1) == 1 for b in reps),
+                     "marginal_error": last.get("marginal_error"), "iterations": last.get(f"{metric}_iterations")})
     # every metric pcdist lists that has whole-scan benchmarks, in report order
     metrics = [m for m in table_support.metric_names(args.pcdist, every=True) if any(r["metric"] == m for r in rows)]
     unknown = sorted({r["metric"] for r in rows} - set(metrics))
@@ -68,7 +72,8 @@ def main():
     baseline = peak_rss_mb(args.bench, "^BM_cd/scan/threads:1/N:8192/")
     for metric in metrics:
         largest[metric] = max(r["n"] for r in rows if r["metric"] == metric)
-        memory[metric] = peak_rss_mb(args.bench, f"^BM_{metric}/scan/threads:1/N:{largest[metric]}/")
+        threads = min(r["threads"] for r in rows if r["metric"] == metric and r["n"] == largest[metric])
+        memory[metric] = peak_rss_mb(args.bench, f"^BM_{metric}/scan/threads:{threads}/N:{largest[metric]}/")
     rev = table_support.revision()
     os.makedirs(os.path.dirname(args.out), exist_ok=True)
     with open(args.out + ".csv", "w") as f:
@@ -80,18 +85,34 @@ def main():
                    "context": doc.get("context"), "provenance": table_support.provenance()}, f, indent=2)
     sizes = sorted({r["n"] for r in rows})
     with open(args.out + ".md", "w") as f:
-        f.write(f"Made by `/usr/bin/python3 scripts/bench_scan.py` at revision `{rev}` (one repetition per cell, "
-                f"2-core shared machine): two simulated HDL-64E street scans (seeds 3 and 4), each a seeded random "
-                f"subset of N points; N = 131072 is the whole scans equalised to the smaller (127990 points). "
-                f"Wall seconds per call.\n\n")
-        f.write("| metric | threads | " + " | ".join(f"N = {n}" for n in sizes) + " |\n")
-        f.write("|---|---|" + "---|" * len(sizes) + "\n")
+        f.write(f"Made by `/usr/bin/python3 scripts/bench_scan.py` at revision `{rev}` (2-core shared machine): "
+                f"two simulated HDL-64E street scans (seeds 3 and 4), each a seeded random subset of N points; "
+                f"N = 131072 is the whole scans equalised to the smaller (127990 points). Wall seconds per call, "
+                f"the median of 5 repetitions (sinkhorn: one call). Growth: (t(N_max) / t(8192))^(1 / doublings), "
+                f"the time factor per doubling of N (2 is linear).\n\n")
+        f.write("| metric | threads | " + " | ".join(f"N = {n}" for n in sizes) + " | growth per doubling |\n")
+        f.write("|---|---|" + "---|" * len(sizes) + "---|\n")
+        stopped = []
         for metric in metrics:
             for threads in (1, 2):
-                cells = {r["n"]: r["real_s"] for r in rows if r["metric"] == metric and r["threads"] == threads}
-                if cells:
-                    f.write(f"| {metric} | {threads}{NOTES.get((metric, threads), '')} | " + " | ".join(f"{cells[n]:.3g}" if n in cells else "-" for n in sizes) + " |\n")
-        f.write(f"\nPeak memory at each metric's largest N (the whole scans but for sinkhorn), one thread "
+                cells = {r["n"]: r for r in rows if r["metric"] == metric and r["threads"] == threads}
+                if not cells:
+                    continue
+                def cell(n):
+                    if n not in cells:
+                        return "-"
+                    if not cells[n]["converged"]:
+                        stopped.append(cells[n])
+                    return f"{cells[n]['real_s']:.3g}" + ("" if cells[n]["converged"] else " (not converged)")
+                lo, hi = min(cells), max(cells)
+                growth = (f"{(cells[hi]['real_s'] / cells[lo]['real_s']) ** (1.0 / math.log2(hi / lo)):.2f}"
+                          if hi > lo else "-")
+                f.write(f"| {metric} | {threads}{NOTES.get((metric, threads), '')} | "
+                        + " | ".join(cell(n) for n in sizes) + f" | {growth} |\n")
+        for r in stopped:
+            f.write(f"\n{r['metric']} at N = {r['n']}, {r['threads']} threads: stopped at max_iterations "
+                    f"({r['iterations']:.0f} iterations, L1 marginal error {r['marginal_error']:.2g}).\n")
+        f.write(f"\nPeak memory at each metric's largest N (the whole scans but for sinkhorn), one thread (sinkhorn: two) "
                 f"(`/usr/bin/time -v`, the whole benchmark process: both simulated scans and their subsets included; "
                 f"the same process running CD at 8192 points peaks at {baseline:.0f} MB):\n\n"
                 f"| metric | N | peak RSS (MB) | above the CD-at-8192 process (MB) |\n|---|---|---|---|\n")

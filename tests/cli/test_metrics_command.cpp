@@ -44,8 +44,8 @@ TEST(MetricsCommand, EveryListedFlagIsAcceptedByTheMetricCommands) {
   for (const auto& spec : j) {
     for (const auto& o : spec["options"]) {
       const std::string flag = o["flag"];
-      // Sinkhorn at its default 0.1 m blur runs all 10000 iterations on the 2048-point example (68 s, ten
-      // times that under the sanitizers): a flag is accepted whatever its value, so a short budget here
+      // Sinkhorn at its default 0.1 m blur takes ~1600 iterations on the 2048-point example (8 s, ten times
+      // that under the sanitizers): a flag is accepted whatever its value, so a short budget here
       const std::string value = flag == "--sinkhorn-max-iterations" ? std::string("50") : o["default"].dump();
       const std::string text = " " + flag + " " + value;
       if (!seen.insert(flag).second) continue;
