@@ -33,7 +33,9 @@ bench::Body timed(const MetricSpec& spec, const MetricOptions& options, bool gra
     MetricOutput r;
     for (auto _ : state) {
       r = spec.evaluator(x, y, options, {.gradient_x = gradient});
-      benchmark::DoNotOptimize(r.value);
+      // the whole result: DoNotOptimize(r.value) (GCC 12, Google Benchmark 1.7's "+m,r" on one double member)
+      // left the value counter 0 in every row
+      benchmark::DoNotOptimize(r);
     }
     for (const auto& p : r.params) {
       const std::string name = p.name == "iterations" ? spec.name + "_iterations" : p.name;

@@ -44,6 +44,7 @@ def main():
     if args.plot_only:
         plot(args, json.load(open(args.out + ".json"))["provenance"]["revision"])
         return
+    rev, prov = table_support.revision(), table_support.provenance()  # the revision that runs
     raw = args.out + "_benchmark.json"
     subprocess.run([args.bench, "--benchmark_filter=/scan/", "--benchmark_min_time=0.01", f"--benchmark_out={raw}",
                     "--benchmark_out_format=json"], check=True, env=dict(os.environ, OMP_WAIT_POLICY="passive"))
@@ -74,7 +75,6 @@ def main():
         largest[metric] = max(r["n"] for r in rows if r["metric"] == metric)
         threads = min(r["threads"] for r in rows if r["metric"] == metric and r["n"] == largest[metric])
         memory[metric] = peak_rss_mb(args.bench, f"^BM_{metric}/scan/threads:{threads}/N:{largest[metric]}/")
-    rev = table_support.revision()
     os.makedirs(os.path.dirname(args.out), exist_ok=True)
     with open(args.out + ".csv", "w") as f:
         f.write("metric,threads,n,real_s,cpu_s\n")
@@ -82,7 +82,7 @@ def main():
             f.write(f"{r['metric']},{r['threads']},{r['n']},{r['real_s']:.6g},{r['cpu_s']:.6g}\n")
     with open(args.out + ".json", "w") as f:
         json.dump({"runs": rows, "peak_rss_mb": memory, "peak_rss_at_n": largest, "peak_rss_mb_baseline": baseline,
-                   "context": doc.get("context"), "provenance": table_support.provenance()}, f, indent=2)
+                   "context": doc.get("context"), "provenance": prov}, f, indent=2)
     sizes = sorted({r["n"] for r in rows})
     with open(args.out + ".md", "w") as f:
         f.write(f"Made by `/usr/bin/python3 scripts/bench_scan.py` at revision `{rev}` (2-core shared machine): "
