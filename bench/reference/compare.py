@@ -127,6 +127,20 @@ def sinkhorn_epsilon(x, y):
     return SINKHORN_EPS * diag2 / 3.0
 
 
+def ckdtree_cd(xd, yd):
+    """Chamfer (squared, sum of the two means) by scipy cKDTree queries both ways, every core."""
+    dx, _ = cKDTree(yd).query(xd, workers=-1)
+    dy, _ = cKDTree(xd).query(yd, workers=-1)
+    return np.mean(dx**2) + np.mean(dy**2)
+
+
+def ckdtree_hd(xd, yd):
+    """Hausdorff by scipy cKDTree queries both ways, every core."""
+    dx, _ = cKDTree(yd).query(xd, workers=-1)
+    dy, _ = cKDTree(xd).query(yd, workers=-1)
+    return max(dx.max(), dy.max())
+
+
 def references(x, y, repeats, uniform):
     """-> (pcdist metric, reference label, seconds, value, runs, pcdist options)"""
     xd, yd = x.astype(np.float64), y.astype(np.float64)
@@ -148,16 +162,6 @@ def references(x, y, repeats, uniform):
 
     def swd():
         return ot.sliced_wasserstein_distance(xd, yd, a, b, n_projections=PROJECTIONS, p=1, seed=0)
-
-    def ckdtree_cd():
-        dx, _ = cKDTree(yd).query(xd, workers=-1)
-        dy, _ = cKDTree(xd).query(yd, workers=-1)
-        return np.mean(dx**2) + np.mean(dy**2)
-
-    def ckdtree_hd():
-        dx, _ = cKDTree(yd).query(xd, workers=-1)
-        dy, _ = cKDTree(xd).query(yd, workers=-1)
-        return max(dx.max(), dy.max())
 
     def scipy_hd():
         return max(directed_hausdorff(xd, yd)[0], directed_hausdorff(yd, xd)[0])
@@ -181,8 +185,8 @@ def references(x, y, repeats, uniform):
 
         return np.minimum(cost(u, v), cost(u, v[::-1])).mean()
 
-    rows = [("cd", "scipy cKDTree both ways (workers=-1)", ckdtree_cd, {}),
-            ("hd", "scipy cKDTree both ways (workers=-1)", ckdtree_hd, {}),
+    rows = [("cd", "scipy cKDTree both ways (workers=-1)", lambda: ckdtree_cd(xd, yd), {}),
+            ("hd", "scipy cKDTree both ways (workers=-1)", lambda: ckdtree_hd(xd, yd), {}),
             ("hd", "scipy directed_hausdorff both ways", scipy_hd, {}),
             ("swd", f"ot.sliced_wasserstein_distance (L={PROJECTIONS}, p=1)", swd, {}),
             ("sinkhorn", f"ot.sinkhorn2 sinkhorn_log (reg={eps:.4g})", sinkhorn, {"epsilon": eps})]
@@ -255,8 +259,8 @@ def write_weighted(rows, out, context, prov, repeats, threads):
                     f"{r['pcdist_seconds']:.4g} | {r['speedup']:.1f}x | {r['reference_value']:.6g} | "
                     f"{r['pcdist_value']:.6g} | {r['relative_difference']:+.2e} |\n")
         f.write("\nNotes: swd uses pcdist's directions on both sides (equal values up to rounding); sinkhorn stops at "
-                "the same tolerance number, L1 in pcdist and L2 in POT; pcdist's weighted Sinkhorn runs the dense "
-                "solver.\n")
+                "the same tolerance number, L1 in pcdist and L2 in POT; pcdist's weighted Sinkhorn runs its automatic "
+                "solver (dense below 4096 points, multiscale from there).\n")
 
 
 def main():

@@ -26,11 +26,10 @@ import numpy as np
 import ot
 import pcdist
 import scipy
-from scipy.spatial import cKDTree
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts"))
-from compare import timed  # noqa: E402
+from compare import ckdtree_cd, ckdtree_hd, timed  # noqa: E402
 from table_support import provenance  # noqa: E402  (scripts/, not a package)
 
 SIZES = [8192, 16384, 32768, 65536, 131072]
@@ -56,21 +55,12 @@ def peers(x, y, emd_max):
     """-> [(metric, label, function)] of the peers for this pair."""
     xd, yd = x.astype(np.float64), y.astype(np.float64)
 
-    def ckdtree_cd():
-        dx, _ = cKDTree(yd).query(xd, workers=-1)
-        dy, _ = cKDTree(xd).query(yd, workers=-1)
-        return np.mean(dx**2) + np.mean(dy**2)
-
-    def ckdtree_hd():
-        dx, _ = cKDTree(yd).query(xd, workers=-1)
-        dy, _ = cKDTree(xd).query(yd, workers=-1)
-        return max(dx.max(), dy.max())
-
     def emd2():
         a = np.full(len(xd), 1.0 / len(xd))
         return ot.emd2(a, a, ot.dist(xd, yd, metric="euclidean"), numItermax=10**7)
 
-    rows = [("cd", "scipy cKDTree both ways", ckdtree_cd), ("hd", "scipy cKDTree both ways", ckdtree_hd)]
+    rows = [("cd", "scipy cKDTree both ways", lambda: ckdtree_cd(xd, yd)),
+            ("hd", "scipy cKDTree both ways", lambda: ckdtree_hd(xd, yd))]
     if len(x) <= emd_max:
         rows.append(("emd", "POT ot.emd2 (exact)", emd2))
     return rows
