@@ -249,6 +249,21 @@ TEST(AuctionEmd, DefaultBidBudgetIsFinite) {
   expect_bracketed(capped, emd_exact(x, y).value, "half the bids it needs");
 }
 
+// A tight gap on 4096 points: the double-precision stage continues on the kd-tree layout and its pruned
+// scans (from 4096 points), still a bijection bracketing the exact value within the requested gap.
+TEST(AuctionEmd, DoubleStageOnTheTreeBracketsTheExactValue) {
+  const Cloud x = make_cloud(2, 4096, 41), y = make_cloud(2, 4096, 42);
+  AuctionEmdOptions o;
+  o.relative_gap = 1e-6;  // far below what float prices resolve: the double stage runs
+  o.keep_assignment = true;
+  const auto a = auction_emd(x, y, o);
+  ASSERT_TRUE(is_permutation(a.assignment, 4096));
+  EXPECT_NEAR(mean_cost(x, y, a.assignment, GroundCost::euclidean), a.value, 1e-12 * (1.0 + a.value));
+  expect_bracketed(a, emd_exact(x, y).value, "double stage on the tree");
+  EXPECT_EQ(a.status, Status::converged);
+  EXPECT_LE(a.gap_bound, 1e-6 * a.value);
+}
+
 // A gap target below what double prices can resolve: not "converged" but precision_limit, with an
 // honest bound (the same bracket).
 TEST(AuctionEmd, UnreachableGapReportsPrecisionLimit) {
