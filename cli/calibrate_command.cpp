@@ -31,7 +31,7 @@ struct CalibrateArgs {
   std::vector<std::string> scans;
   std::string keep = "even", rings = "auto", out;
   int patches = 2;
-  long patch_points = 8192, emd_points = 4096, ot_points = 2048;
+  long patch_points = 8192, emd_points = 0, ot_points = 2048;
   std::uint64_t seed = 0;
   PointReadFlags read;  // --fields, --ring-field, --range-image
 };
@@ -42,7 +42,7 @@ void run(const CalibrateArgs& a) {
   if (a.keep != "even" && a.keep != "odd") throw UsageError(fmt::format("--keep must be even or odd, got '{}'", a.keep));
   if (a.patches < 0) throw UsageError(fmt::format("--patches must be >= 0, got {}", a.patches));
   if (a.patch_points < 1) throw UsageError(fmt::format("--patch-points must be >= 1, got {}", a.patch_points));
-  if (a.emd_points < 1) throw UsageError(fmt::format("--emd-points must be >= 1, got {}", a.emd_points));
+  if (a.emd_points < 0) throw UsageError(fmt::format("--emd-points must be >= 0 (0: full size), got {}", a.emd_points));
   if (a.ot_points < 1) throw UsageError(fmt::format("--ot-points must be >= 1, got {}", a.ot_points));
   const auto source = lidar::parse_ring_source(a.rings);
   const auto keep = lidar::parse_keep_rings(a.keep);
@@ -112,7 +112,7 @@ void add_calibrate_command(CLI::App& app) {
   cmd->add_option("--rings", a->rings, "Ring ids from: auto, column, order, elevation")->capture_default_str();
   cmd->add_option("--patches", a->patches, "Patches per scan for the patch protocol (0: whole scans only)")->capture_default_str();
   cmd->add_option("--patch-points", a->patch_points, "Ground-truth points per patch")->capture_default_str();
-  cmd->add_option("--emd-points", a->emd_points, "EMD on equal-size subsamples of at most this many points")->capture_default_str();
+  cmd->add_option("--emd-points", a->emd_points, "EMD on equal-size subsamples of at most this many points (0: full size, n = the smaller side)")->capture_default_str();
   cmd->add_option("--ot-points", a->ot_points, "Sinkhorn divergence and SGW on subsamples of this many points")->capture_default_str();
   cmd->add_option("--seed", a->seed, "Seed of the corruptions, subsamples, directions and patches")->capture_default_str();
   add_point_read_flags(cmd, a->read);

@@ -87,12 +87,14 @@ def main():
     with open(a.json) as f:
         data = json.load(f)
     pp = data["patch_protocol"]
+    emd_scope = ("at full size (n = the smaller side)" if data["emd_points"] == 0
+                 else f"on at most {data['emd_points']} points")
     lines = ["# Metric calibration", "",
              f"Made by `{a.command}` at revision `{revision()}`. Ground truth: {', '.join(data['scans'])} "
              f"(held out from every training run); rings from firing order, the 2x task keeps the even rings. "
              f"Whole scans, and the patch protocol ({pp['patches_per_scan']} patches of {pp['points']} ground-truth "
-             f"points per scan, a {pp['margin_m']} m border band masked). Mean over the scans. EMD on at most "
-             f"{data['emd_points']} points, the Sinkhorn divergence (debiased, blur 0.1 m, eps = 0.02 m^2; "
+             f"points per scan, a {pp['margin_m']} m border band masked). Mean over the scans. EMD "
+             f"{emd_scope}, the Sinkhorn divergence (debiased, blur 0.1 m, eps = 0.02 m^2; "
              f"'-' where it did not converge within {data.get('sinkhorn_max_iterations', 1000)} iterations) and SGW on at most {data['ot_points']} points: larger sides are subsampled with one seed for "
              "both, so equal-size clouds keep the same rows. The range MAE is over cells hit in both images, so the "
              "duplicated input (which hits only the kept rows, exactly) scores 0 and its ratio is undefined (-); "

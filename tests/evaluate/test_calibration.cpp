@@ -98,7 +98,7 @@ TEST(CalibrateCommand, BadInputExitsTwo) {
   const auto no_out = testing::run_cli("calibrate a.bin");
   EXPECT_EQ(no_out.exit_code, 2);
   EXPECT_NE(no_out.err.find("--out"), std::string::npos) << no_out.err;
-  for (const char* option : {"--keep both", "--patches -1", "--patch-points 0", "--emd-points 0", "--ot-points 0"}) {
+  for (const char* option : {"--keep both", "--patches -1", "--patch-points 0", "--emd-points -1", "--ot-points 0"}) {
     const auto bad = testing::run_cli(std::string("calibrate a.bin --out /tmp/x.json ") + option);
     EXPECT_EQ(bad.exit_code, 2) << option;
     const std::string flag = std::string(option).substr(0, std::string(option).find(' '));
