@@ -67,6 +67,23 @@ double gradient_difference(const SinkhornResult& a, const SinkhornResult& b) {
   return (a.gradient.cast<double>() - b.gradient.cast<double>()).norm() / b.gradient.cast<double>().norm();
 }
 
+/// The same problem (options o, whatever solver they name) by the dense and the multiscale solver.
+struct Solved {
+  SinkhornResult dense, multiscale;
+};
+
+Solved solve_both(const Cloud& x, const Cloud& y, SinkhornOptions o) {
+  o.solver = SinkhornSolver::dense;
+  Solved s{sinkhorn(x, y, o), {}};
+  o.solver = SinkhornSolver::multiscale;
+  s.multiscale = sinkhorn(x, y, o);
+  EXPECT_EQ(s.dense.status, Status::converged);
+  EXPECT_EQ(s.multiscale.status, Status::converged);
+  EXPECT_EQ(s.dense.solver, SinkhornSolver::dense);
+  EXPECT_EQ(s.multiscale.solver, SinkhornSolver::multiscale);
+  return s;
+}
+
 struct Case {
   std::string input;  // "uniform" or "scan"
   Eigen::Index n;
@@ -82,13 +99,7 @@ TEST_P(SinkhornMultiscaleVsDense, MatchesDense) {
   const Cloud y = c.input == "scan" ? scan_points(12, c.n + c.n / 8) : uniform_cloud(c.n + c.n / 8, 22);
   SinkhornOptions o = with_solver(SinkhornSolver::dense, x, y);
   o.compute_gradient = true;
-  const SinkhornResult dense = sinkhorn(x, y, o);
-  o.solver = SinkhornSolver::multiscale;
-  const SinkhornResult ms = sinkhorn(x, y, o);
-  ASSERT_EQ(dense.status, Status::converged);
-  ASSERT_EQ(ms.status, Status::converged);
-  EXPECT_EQ(ms.solver, SinkhornSolver::multiscale);
-  EXPECT_EQ(dense.solver, SinkhornSolver::dense);
+  const auto [dense, ms] = solve_both(x, y, o);
   EXPECT_DOUBLE_EQ(ms.epsilon, dense.epsilon);
   EXPECT_LE(ms.marginal_error, o.tolerance);
   EXPECT_GT(ms.kernel_fraction, 0.0);
@@ -119,10 +130,7 @@ TEST(SinkhornMultiscale, WithoutAnnealingMatchesDense) {
   SinkhornOptions o = with_solver(SinkhornSolver::dense);
   o.epsilon_scaling = false;
   o.epsilon = 0.03;  // ~1e-2 x the squared diagonal of these unit-cube clouds: a few hundred iterations cold
-  const SinkhornResult dense = sinkhorn(x, y, o);
-  o.solver = SinkhornSolver::multiscale;
-  const SinkhornResult ms = sinkhorn(x, y, o);
-  ASSERT_EQ(ms.status, Status::converged);
+  const auto [dense, ms] = solve_both(x, y, o);
   EXPECT_LT(relative(ms.value, dense.value), 1e-4);
   EXPECT_LT(relative(ms.regularized_value, dense.regularized_value), 1e-6);
 }
@@ -154,10 +162,7 @@ TEST(SinkhornMultiscale, DebiasedDivergenceAndGradientMatchDense) {
   SinkhornOptions o = with_solver(SinkhornSolver::dense, x, y);
   o.debiased = true;
   o.compute_gradient = true;
-  const SinkhornResult dense = sinkhorn(x, y, o);
-  o.solver = SinkhornSolver::multiscale;
-  const SinkhornResult ms = sinkhorn(x, y, o);
-  ASSERT_EQ(ms.status, Status::converged);
+  const auto [dense, ms] = solve_both(x, y, o);
   const double dd = relative(ms.divergence, dense.divergence), dg = gradient_difference(ms, dense);
   std::printf("  debiased: divergence %.9g vs %.9g (rel %.2e), gradient rel L2 %.2e\n", ms.divergence,
               dense.divergence, dd, dg);
@@ -188,12 +193,7 @@ TEST(SinkhornMultiscale, WeightedMatchesDenseWeighted) {
   for (double& w : b) w /= sb;
   o.x_weights = a;
   o.y_weights = b;
-  const SinkhornResult dense = sinkhorn(x, y, o);
-  o.solver = SinkhornSolver::multiscale;
-  const SinkhornResult ms = sinkhorn(x, y, o);
-  ASSERT_EQ(dense.status, Status::converged);
-  ASSERT_EQ(ms.status, Status::converged);
-  EXPECT_EQ(ms.solver, SinkhornSolver::multiscale);
+  const auto [dense, ms] = solve_both(x, y, o);
   EXPECT_LT(ms.kernel_fraction, 1.0);
   const double dv = relative(ms.value, dense.value), dd = relative(ms.divergence, dense.divergence);
   const double dgx = gradient_difference(ms, dense);
