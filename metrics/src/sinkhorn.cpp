@@ -114,19 +114,6 @@ struct SoftminMemory {
 /// is then >= 2^-(2 x this) = 2^-56, above the one-pass kernel's 2^-64 trust limit.
 constexpr double kMaxExponentDrift = 28.0;
 
-/// col_k = log2(e) pot_k / eps: the column offsets of the exponents (sinkhorn_kernel.hpp); with the
-/// log2 weights of the columns, col_k + log2 w_k (the weights enter the kernel as a column factor).
-template <class T>
-std::vector<T> column_offsets(const std::vector<double>& pot, double eps, const std::vector<double>* log2_weights = nullptr) {
-  std::vector<T> col(pot.size());
-  const double l = std::numbers::log2e / eps;
-  if (log2_weights == nullptr) {
-    for (std::size_t k = 0; k < pot.size(); ++k) col[k] = static_cast<T>(l * pot[k]);
-  } else {
-    for (std::size_t k = 0; k < pot.size(); ++k) col[k] = static_cast<T>(l * pot[k] + (*log2_weights)[k]);
-  }
-  return col;
-}
 
 /// The marginals of a weighted problem (all weights > 0, each side summing to 1) and their log2.
 struct Marginals {
@@ -142,7 +129,7 @@ void softmin(const detail::CloudView<T>& p, const detail::CloudView<T>& q, const
              std::vector<double>& out, SoftminMemory<T>* memory = nullptr,
              const std::vector<double>* log2_weights = nullptr) {
   const long n = p.size, m = q.size;
-  std::vector<T> col = column_offsets<T>(pot, eps, log2_weights);
+  std::vector<T> col = detail::column_offsets<T>(pot, eps, log2_weights);
   double drift = std::numeric_limits<double>::infinity();
   if (memory != nullptr && memory->eps == eps && memory->col.size() == col.size() &&
       memory->lse2.size() == static_cast<std::size_t>(n)) {
@@ -390,7 +377,7 @@ std::vector<detail::Moments> soft_moments_all(const detail::CloudView<T>& p, con
                                               double eps, int* threads = nullptr,
                                               const std::vector<double>* log2_weights = nullptr) {
   const long n = p.size, m = q.size;
-  const std::vector<T> col = column_offsets<T>(pot, eps, log2_weights);
+  const std::vector<T> col = detail::column_offsets<T>(pot, eps, log2_weights);
   const detail::Columns<T> cols{{q.x, q.y, q.z, m}, col.data()};
   const auto l = static_cast<T>(std::numbers::log2e / eps);
   std::vector<detail::Moments> out(static_cast<std::size_t>(n));

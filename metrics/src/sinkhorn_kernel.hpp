@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <limits>
 #include <numbers>
+#include <vector>
 
 #include "soa_cloud.hpp"  // CloudView
 
@@ -217,6 +218,20 @@ inline Moments soft_moments(const Row<T>& p, const Columns<T>& q, T* buf) {
   MomentSums acc;
   add_moments(p, q.x, q.y, q.z, buf, q.size, mx, acc);
   return acc.moments();
+}
+
+/// col_k = log2(e) pot_k / eps: the column offsets of the exponents; with the log2 weights of the columns,
+/// col_k + log2 w_k (the weights enter the kernel as a column factor; null: uniform, a constant left out).
+template <class T>
+std::vector<T> column_offsets(const std::vector<double>& pot, double eps, const std::vector<double>* log2_weights = nullptr) {
+  std::vector<T> col(pot.size());
+  const double l = std::numbers::log2e / eps;
+  if (log2_weights == nullptr) {
+    for (std::size_t k = 0; k < pot.size(); ++k) col[k] = static_cast<T>(l * pot[k]);
+  } else {
+    for (std::size_t k = 0; k < pot.size(); ++k) col[k] = static_cast<T>(l * pot[k] + (*log2_weights)[k]);
+  }
+  return col;
 }
 
 }  // namespace pcdist::metrics::detail

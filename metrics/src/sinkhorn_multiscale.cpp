@@ -105,7 +105,7 @@ VoxelCloud<T> voxelize(const CloudView<T>& c, double h, const std::vector<double
     v.log2_w.resize(n);
     for (std::size_t s = 0; s < n; ++s) {
       v.w[s] = (*weights)[static_cast<std::size_t>(v.original[s])];
-      v.log2_w[s] = static_cast<T>(std::log2(v.w[s]));
+      v.log2_w[s] = std::log2(v.w[s]);
     }
   }
   const double log2_n = std::log2(static_cast<double>(c.size));
@@ -300,18 +300,10 @@ T gather_exponents(const Row<T>& row, const VoxelCloud<T>& cols, const T* col, c
   return mx;
 }
 
-/// The exponent offsets of the columns, pot_k / (e ln 2) (+ log2 w_k when the columns are weighted; uniform
-/// weights enter as the constant log2 m after the sum).
+/// The exponent offsets of the columns of `cols` (column_offsets, with their weights when they are weighted).
 template <class T>
-std::vector<T> column_offsets(const VoxelCloud<T>& cols, const std::vector<double>& pot, double e) {
-  std::vector<T> col(pot.size());
-  const double l = std::numbers::log2e / e;
-  if (cols.log2_w.empty()) {
-    for (std::size_t k = 0; k < pot.size(); ++k) col[k] = static_cast<T>(l * pot[k]);
-  } else {
-    for (std::size_t k = 0; k < pot.size(); ++k) col[k] = static_cast<T>(l * pot[k] + static_cast<double>(cols.log2_w[k]));
-  }
-  return col;
+std::vector<T> voxel_column_offsets(const VoxelCloud<T>& cols, const std::vector<double>& pot, double e) {
+  return column_offsets<T>(pot, e, cols.log2_w.empty() ? nullptr : &cols.log2_w);
 }
 
 std::vector<double> permuted_back(const std::vector<double>& v, const std::vector<long>& original) {
@@ -410,7 +402,7 @@ template <class T>
 void MultiscaleOperator<T>::softmin(const VoxelCloud<T>& rows, const VoxelCloud<T>& cols, const BlockLists& lists,
                                     const std::vector<double>& pot, double e, std::vector<double>& out,
                                     RowMemory<T>& memory) const {
-  std::vector<T> col = column_offsets(cols, pot, e);
+  std::vector<T> col = voxel_column_offsets(cols, pot, e);
   const double l = std::numbers::log2e / e;
   double drift = std::numeric_limits<double>::infinity();
   if (memory.eps == e) {
@@ -508,7 +500,7 @@ template <class T>
 std::vector<Moments> MultiscaleOperator<T>::moments(const VoxelCloud<T>& rows, const VoxelCloud<T>& cols,
                                                     const BlockLists& lists, const std::vector<double>& pot, double e,
                                                     int* threads) const {
-  const std::vector<T> col = column_offsets(cols, pot, e);
+  const std::vector<T> col = voxel_column_offsets(cols, pot, e);
   const double l = std::numbers::log2e / e;
   std::vector<Moments> out(static_cast<std::size_t>(rows.size()));
 #pragma omp parallel if (lists.entries >= parallel::kSinkhornMinKernelEntries)

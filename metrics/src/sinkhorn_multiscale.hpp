@@ -43,7 +43,7 @@ struct VoxelCloud {
   std::vector<T> cx, cy, cz;           ///< per cell: centroid
   std::vector<T> log2_weight;          ///< per cell: log2 of its weight, sum of its points' (uniform: |c| / n)
   std::vector<double> w;               ///< per sorted point: its weight (empty: uniform 1 / n)
-  std::vector<T> log2_w;               ///< per sorted point: log2 of its weight (empty: uniform)
+  std::vector<double> log2_w;          ///< per sorted point: log2 of its weight (empty: uniform)
   [[nodiscard]] long cells() const { return static_cast<long>(key.size()); }
   [[nodiscard]] long size() const { return static_cast<long>(x.size()); }
 };
