@@ -114,7 +114,6 @@ struct SoftminMemory {
 /// is then >= 2^-(2 x this) = 2^-56, above the one-pass kernel's 2^-64 trust limit.
 constexpr double kMaxExponentDrift = 28.0;
 
-
 /// The marginals of a weighted problem (all weights > 0, each side summing to 1) and their log2.
 struct Marginals {
   std::vector<double> a, b, log2_a, log2_b;
@@ -332,7 +331,7 @@ SelfSolution solve_self(Op& op, std::vector<double> f, const std::vector<double>
   auto average = [&] {
     for (std::size_t i = 0; i < n; ++i) s.f[i] = 0.5 * (s.f[i] + t[i]);
   };
-  // every stage to stage_tolerance, as solve_pair; o.max_iterations bounds all stages together
+  // every stage to stage_tolerance, as solve_pair; max_iterations bounds all stages together
   auto iterate = [&](double e, double tolerance) {
     s.converged = false;
     const int budget = std::max(1, max_iterations - s.iterations);

@@ -108,7 +108,7 @@ VoxelCloud<T> voxelize(const CloudView<T>& c, double h, const std::vector<double
       v.log2_w[s] = std::log2(v.w[s]);
     }
   }
-  const double log2_n = std::log2(static_cast<double>(c.size));
+  const double uniform = 1.0 / static_cast<double>(c.size);  // a point's weight without `weights`
   for (std::size_t s0 = 0; s0 < n;) {
     std::size_t s1 = s0;
     while (s1 < n && keyed[s1].first == keyed[s0].first) ++s1;
@@ -121,7 +121,7 @@ VoxelCloud<T> voxelize(const CloudView<T>& c, double h, const std::vector<double
     double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300}, sum[3] = {0.0, 0.0, 0.0}, mass = 0.0;
     for (std::size_t s = s0; s < s1; ++s) {
       const double p[3] = {static_cast<double>(v.x[s]), static_cast<double>(v.y[s]), static_cast<double>(v.z[s])};
-      const double ws = weights != nullptr ? v.w[s] : 1.0;
+      const double ws = weights != nullptr ? v.w[s] : uniform;
       for (int k = 0; k < 3; ++k) {
         lo[k] = std::min(lo[k], p[k]);
         hi[k] = std::max(hi[k], p[k]);
@@ -138,7 +138,7 @@ VoxelCloud<T> voxelize(const CloudView<T>& c, double h, const std::vector<double
     v.cx.push_back(static_cast<T>(sum[0] / mass));
     v.cy.push_back(static_cast<T>(sum[1] / mass));
     v.cz.push_back(static_cast<T>(sum[2] / mass));
-    v.log2_weight.push_back(static_cast<T>(weights != nullptr ? std::log2(mass) : std::log2(mass) - log2_n));
+    v.log2_weight.push_back(static_cast<T>(std::log2(mass)));
     s0 = s1;
   }
   v.begin.push_back(static_cast<long>(n));
