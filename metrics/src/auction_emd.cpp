@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <string_view>
 #include <vector>
@@ -32,7 +33,10 @@
 //   of c_ij + p_j over all j; the kernels in auction_bid_scan.hpp) runs in float (AVX-512 16 lanes /
 //   AVX2 8 lanes / scalar), with a double fallback when eps gets below what float prices can resolve,
 //   on the same kd-tree layout and pruned scans (a KITTI scan against its 19064-point interpolated
-//   upsampling at gap 1e-3, one thread: 10.4 s with full double scans, 2.2 s pruned);
+//   upsampling at gap 1e-3, one thread: 10.4 s with full double scans, 2.2 s pruned); when only the
+//   float bound's worst-case rounding margin stands between a phase and the gap, the float prices are
+//   certified by one dual scan in double instead (a simulated crop of 18652 points at gap 1e-3: 2.8 s
+//   with the double stage, 1.1 s certified);
 // - the same answer on every CPU: every kernel computes c_ij bit for bit alike (d^2 = (dx^2 + dy^2) + dz^2
 //   without fused multiply-adds, this file is built with -ffp-contract=off; a correctly rounded sqrt),
 //   and ties go to the lowest slot, so the scalar, AVX2 and AVX-512 scans return identical bids;
@@ -114,10 +118,41 @@ struct Outcome {
 
 enum class Stage { done, budget, need_double };
 
-/// Epsilon-scaling phases at precision T until a stopping rule holds.
+/// The double-precision auction of a solve, built on first use: it certifies the float auction's
+/// prices (the dual bound holds for any prices, so evaluated in double it needs no float rounding
+/// margin, which is a few float units of the scene's radius per point) and runs the double stage.
+template <bool Squared>
+class PreciseAuction {
+ public:
+  PreciseAuction(const Cloud& x, const Cloud& y, const Geometry& g, bool tree, bool scalar)
+      : x_(x), y_(y), g_(g), tree_(tree), scalar_(scalar) {}
+
+  /// Takes over the float auction's prices and assignment.
+  Auction<double, Squared>& from(const Auction<float, Squared>& single) {
+    if (!auction_) auction_ = std::make_unique<Auction<double, Squared>>(x_, y_, g_, tree_, scalar_);
+    auction_->take_state(single);
+    auction_->normalise_prices();
+    return *auction_;
+  }
+
+  /// D / n for the float auction's prices, computed in double, and its rounding margin.
+  double dual(const Auction<float, Squared>& single, double& margin) { return from(single).dual_scan(margin); }
+
+ private:
+  const Cloud& x_;
+  const Cloud& y_;
+  const Geometry& g_;
+  bool tree_, scalar_;
+  std::unique_ptr<Auction<double, Squared>> auction_;
+};
+
+/// Epsilon-scaling phases at precision T until a stopping rule holds. In the float stage, when the float
+/// bound's rounding margin alone is a sizeable part of the requested gap, the prices are certified in
+/// double (precise) before the stage goes on; it hands over to double only when eps gets below what
+/// float prices resolve.
 template <typename T, bool Squared>
 Stage run_stage(Auction<T, Squared>& auction, const Cloud& x, const Cloud& y, const AuctionEmdOptions& o,
-                double& eps, Outcome& out) {
+                double& eps, Outcome& out, PreciseAuction<Squared>& precise) {
   const GroundCost cost = Squared ? GroundCost::squared_euclidean : GroundCost::euclidean;
   constexpr bool is_float = std::is_same_v<T, float>;
   constexpr int kMaxPhases = 200;
@@ -143,6 +178,15 @@ Stage run_stage(Auction<T, Squared>& auction, const Cloud& x, const Cloud& y, co
     if ((o.relative_gap > 0.0 && out.gap <= target) || (o.final_epsilon > 0.0 && eps <= o.final_epsilon)) {
       return Stage::done;
     }
+    if constexpr (is_float) {
+      // only when the bound without its margin meets the target (else the certificate cannot either)
+      if (o.relative_gap > 0.0 && margin > 0.25 * target && out.gap - margin <= target) {
+        double exact_margin = 0.0;
+        const double exact_dual = precise.dual(auction, exact_margin);
+        out.gap = std::clamp(out.value - exact_dual + exact_margin, 0.0, out.value);
+        if (out.gap <= target) return Stage::done;
+      }
+    }
     double next = eps * o.epsilon_factor;
     if (o.relative_gap > 0.0 && 0.5 * target < eps) {
       // the gap bound is at most eps (+ rounding), so 0.5 target surely ends the run; the measured
@@ -165,12 +209,6 @@ Stage run_stage(Auction<T, Squared>& auction, const Cloud& x, const Cloud& y, co
       out.status = out.phases >= kMaxPhases ? Status::max_iterations : Status::precision_limit;
       return Stage::done;
     }
-    if constexpr (is_float) {
-      if (o.relative_gap > 0.0 && margin > 0.25 * target) {
-        eps = next;
-        return Stage::need_double;  // float rounding alone would exceed the requested gap
-      }
-    }
     eps = next;
     auction.release_unhappy(static_cast<T>(eps));
   }
@@ -189,19 +227,18 @@ Outcome solve(const Cloud& x, const Cloud& y, const AuctionEmdOptions& o) {
   double eps = g.cost_scale / 8.0;  // first phase: coarse, cheap (few bids per person)
   const bool tree = x.rows() >= 512;  // leaf pruning pays off from a few hundred points
   Auction<float, Squared> single(x, y, g, tree, o.scalar_kernel);
-  const Stage stage = run_stage(single, x, y, o, eps, out);
+  PreciseAuction<Squared> precise(x, y, g, tree, o.scalar_kernel);
+  const Stage stage = run_stage(single, x, y, o, eps, out, precise);
   if (stage != Stage::need_double && o.keep_prices) out.prices = single.prices();
   out.bidders = single.bidders_used();
   if (stage == Stage::need_double) {
-    Auction<double, Squared> precise(x, y, g, tree, o.scalar_kernel);
-    precise.take_state(single);
+    Auction<double, Squared>& stage2 = precise.from(single);
     double margin = 0.0;
-    precise.normalise_prices();
-    (void)precise.dual_scan(margin);
-    precise.release_unhappy(eps);
-    run_stage(precise, x, y, o, eps, out);
-    if (o.keep_prices) out.prices = precise.prices();
-    out.bidders = std::max(out.bidders, precise.bidders_used());
+    (void)stage2.dual_scan(margin);
+    stage2.release_unhappy(eps);
+    run_stage(stage2, x, y, o, eps, out, precise);
+    if (o.keep_prices) out.prices = stage2.prices();
+    out.bidders = std::max(out.bidders, stage2.bidders_used());
   }
   return out;
 }

@@ -264,6 +264,31 @@ TEST(AuctionEmd, DoubleStageOnTheTreeBracketsTheExactValue) {
   EXPECT_LE(a.gap_bound, 1e-6 * a.value);
 }
 
+// A wide scene against a close copy: the float bound's worst-case rounding margin (a few float units of
+// the 100 m extent per point) is a large part of the 0.1 % gap, so the float prices are certified by a dual
+// scan in double; the bound stays honest (the exact optimum lies in [value - gap_bound, value]).
+TEST(AuctionEmd, WideSceneCertifiedInDoubleBracketsTheExactValue) {
+  std::mt19937_64 rng(43);
+  std::uniform_real_distribution<float> ground(0.0f, 80.0f), height(0.0f, 3.0f);
+  std::normal_distribution<float> jitter(0.0f, 0.05f);
+  Cloud x(4096, 3), y(4096, 3);
+  for (Eigen::Index i = 0; i < x.rows(); ++i) {
+    x.row(i) << ground(rng), ground(rng), height(rng);
+    for (int k = 0; k < 3; ++k) y(i, k) = x(i, k) + jitter(rng);
+  }
+  const double exact = emd_exact(x, y).value;
+  // the premise: the float margin 4 u (radius + diameter) exceeds a quarter of the requested gap
+  const double u = std::numeric_limits<float>::epsilon(), extent = std::sqrt(2.0 * 80.0 * 80.0 + 9.0);
+  ASSERT_GT(4.0 * u * (0.5 * extent + extent), 0.25 * 1e-3 * exact);
+  AuctionEmdOptions o;
+  o.keep_assignment = true;
+  const auto a = auction_emd(x, y, o);
+  ASSERT_TRUE(is_permutation(a.assignment, 4096));
+  EXPECT_EQ(a.status, Status::converged);
+  EXPECT_LE(a.gap_bound, 1e-3 * a.value);
+  expect_bracketed(a, exact, "certified in double");
+}
+
 // A gap target below what double prices can resolve: not "converged" but precision_limit, with an
 // honest bound (the same bracket).
 TEST(AuctionEmd, UnreachableGapReportsPrecisionLimit) {
