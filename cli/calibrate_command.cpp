@@ -31,7 +31,8 @@ struct CalibrateArgs {
   std::vector<std::string> scans;
   std::string keep = "even", rings = "auto", out;
   int patches = 2;
-  long patch_points = 8192, emd_points = 0, ot_points = 2048;
+  long patch_points = 8192, ot_points = 2048;
+  long emd_points = static_cast<long>(evaluate::EvaluationOptions{}.emd_points);
   std::uint64_t seed = 0;
   PointReadFlags read;  // --fields, --ring-field, --range-image
 };

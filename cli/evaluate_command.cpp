@@ -49,7 +49,7 @@ struct EvaluateArgs {
   int patches = 0;
   long patch_points = 8192;
   std::optional<double> margin;
-  long emd_points = 8192;
+  long emd_points = static_cast<long>(evaluate::EvaluationOptions{}.emd_points);
   int projections = 100;
   std::uint64_t seed = 0;
   int bootstrap = 2000;

@@ -15,6 +15,7 @@ import argparse
 import csv
 import json
 
+import table_support
 from table_support import get, revision
 
 METRICS = [  # (column, json path, is a "higher is better" score turned into 1 - x)
@@ -87,13 +88,12 @@ def main():
     with open(a.json) as f:
         data = json.load(f)
     pp = data["patch_protocol"]
-    emd_scope = ("at full size (n = the smaller side)" if data["emd_points"] == 0
-                 else f"on at most {data['emd_points']} points")
+    emd_scope = table_support.emd_scope(data["emd_points"])
     lines = ["# Metric calibration", "",
              f"Made by `{a.command}` at revision `{revision()}`. Ground truth: {', '.join(data['scans'])} "
              f"(held out from every training run); rings from firing order, the 2x task keeps the even rings. "
              f"Whole scans, and the patch protocol ({pp['patches_per_scan']} patches of {pp['points']} ground-truth "
-             f"points per scan, a {pp['margin_m']} m border band masked). Mean over the scans. EMD "
+             f"points per scan, a {pp['margin_m']} m border band masked). Mean over the scans. "
              f"{emd_scope}, the Sinkhorn divergence (debiased, blur 0.1 m, eps = 0.02 m^2; "
              f"'-' where it did not converge within {data.get('sinkhorn_max_iterations', 1000)} iterations) and SGW on at most {data['ot_points']} points: larger sides are subsampled with one seed for "
              "both, so equal-size clouds keep the same rows. The range MAE is over cells hit in both images, so the "

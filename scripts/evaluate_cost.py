@@ -54,8 +54,9 @@ def measure(label, work, data, scans, pcdist):
                        "--out", os.path.join(work, "sharded.json"), "--"] + data + ["--threads", "1"], 1)
     runs.append({"data": label, "how": "2 shards x 1 thread (parallel_evaluate.sh)", "wall_s": wall, "peak_rss_mb": rss,
                  "per_scan_s": wall / scans})
-    points = [s["points_in_files"]["truth"] for s in json.load(open(os.path.join(work, "t1.json")))["scans"]]
-    return runs, points
+    report = json.load(open(os.path.join(work, "t1.json")))
+    points = [s["points_in_files"]["truth"] for s in report["scans"]]
+    return runs, points, report["settings"]
 
 
 def main():
@@ -80,8 +81,9 @@ def main():
                   args.pcdist)
     kitti_label = f"KITTI {', '.join(names)} (front-camera crops)"
     sim_label = f"simulated full HDL-64E scans, seeds {', '.join(seeds)}"
-    runs_k, points_k = measure(kitti_label, kitti_work, kitti, len(names), args.pcdist)
-    runs_s, points_s = measure(sim_label, sim_work, sim, len(seeds), args.pcdist)
+    runs_k, points_k, settings = measure(kitti_label, kitti_work, kitti, len(names), args.pcdist)
+    runs_s, points_s, _ = measure(sim_label, sim_work, sim, len(seeds), args.pcdist)
+    emd_scope = table_support.emd_scope(settings["emd_points"])
     runs = runs_k + runs_s
 
     core_s = runs_s[0]["per_scan_s"]  # full scans, one thread: the cost of a scan on one core
@@ -95,7 +97,7 @@ def main():
                    "val_set_estimate": nodes, "provenance": table_support.provenance(args.pcdist)}, f, indent=2)
     with open(args.out + ".md", "w") as f:
         f.write(f"Made by `/usr/bin/python3 scripts/evaluate_cost.py` at revision `{rev}`: `pcdist evaluate` at its "
-                f"defaults (whole scans, EMD on 8192-point subsamples, 100 SWD directions, 2000 bootstrap resamples) on "
+                f"defaults (whole scans, {emd_scope}, 100 SWD directions, 2000 bootstrap resamples) on "
                 f"held-out KITTI {', '.join(names)} ({', '.join(map(str, points_k))} points: the samples are front-camera "
                 f"crops) and on simulated full HDL-64E scans ({', '.join(map(str, points_s))} points), each decimated to "
                 f"its even rings and upsampled by `interp`; wall time and peak memory from `/usr/bin/time -v` on this "

@@ -54,3 +54,9 @@ def get(tree, path):
             return None
         tree = tree[key]
     return tree
+
+
+def emd_scope(emd_points):
+    """How an evaluation scored EMD, from its `emd_points` setting (0: full size)."""
+    return ("EMD at full size (n = the smaller side)" if int(emd_points) == 0
+            else f"EMD on equal-size subsamples of at most {int(emd_points)} points")

@@ -129,8 +129,10 @@ def main():
         v = validation[loss]
         md.append(f"| {LOSS_LABEL.get(loss, loss)} | {v['learning_rate']:g} | {len(v['seeds'])} | {v['val_f']:.4f} "
                   f"({v['val_f_interp']:.4f}) | {', '.join(map(str, v['best_epochs']))} |")
+    emd_scope = None
     for s in sets:
         interp_eval = read_json(os.path.join(a.evals, s, "interp.json"))
+        emd_scope = table_support.emd_scope(interp_eval["settings"]["emd_points"])
         names = sorted(row["name"] for row in interp_eval["scans"])
         values = {}  # method -> metric -> (seeds, scans)
         for method in ["duplicate", "interp"]:
@@ -164,7 +166,7 @@ def main():
             md.append(f"| {LOSS_LABEL.get(method, method)} | {fmt(row['f01']['minus_interp'])} | "
                       f"{fmt(row['dropped_r01']['minus_interp'])} | {vs_best[0]} | {vs_best[1]} |")
         report["sets"][s] = out
-    md += ["", f"Conventions: `pcdist evaluate` at its defaults (whole scans; EMD on equal-size subsamples of at most 8192 points; {grid}). "
+    md += ["", f"Conventions: `pcdist evaluate` at its defaults (whole scans; {emd_scope}; {grid}). "
            "F@0.1 and recall at 0.1 m; dropped-ring recall over the ground-truth points of the rings the input lacks; "
            "range MAE over all pixels is TULIP's and ILN's number (an empty pixel counts range 0), over both-hit pixels ours; "
            "scan-line fidelity over the predicted points nearest to a dropped ring's line, in beam spacings (0: on a "

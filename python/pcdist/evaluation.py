@@ -23,7 +23,7 @@ def _settings(tau, voxel, patches, patch_points, margin, emd_points, projections
 
 
 def evaluate_scan(pred, gt, low=None, *, tau=(0.05, 0.1, 0.2), voxel=0.1, patches=0, patch_points=8192, margin=None,
-                  emd_points=8192, projections=100, seed=0, bootstrap=2000, rings="auto", keep="even", method=None):
+                  emd_points=0, projections=100, seed=0, bootstrap=2000, rings="auto", keep="even", method=None):
     """One upsampled scan `pred` against its ground truth `gt` (paths of point files); `low` the
     low-resolution input, which decides the kept and dropped rings (else the ring-id parity `keep`)."""
     return json.loads(_pcdist.evaluate_scan_files(
@@ -32,7 +32,7 @@ def evaluate_scan(pred, gt, low=None, *, tau=(0.05, 0.1, 0.2), voxel=0.1, patche
 
 
 def evaluate_dataset(pred_dir, gt_dir, low_dir=None, *, shard=None, tau=(0.05, 0.1, 0.2), voxel=0.1, patches=0,
-                     patch_points=8192, margin=None, emd_points=8192, projections=100, seed=0, bootstrap=2000,
+                     patch_points=8192, margin=None, emd_points=0, projections=100, seed=0, bootstrap=2000,
                      rings="auto", keep="even", method=None):
     """The scans of `pred_dir` paired with `gt_dir` (and `low_dir`) by file-name stem: every scan and the
     mean with its 95 % bootstrap interval over scans; shard=(i, n) scores every n-th scan from the i-th

@@ -73,6 +73,22 @@ def test_a_data_set_and_its_shards_are_the_cli_report(dataset):
         pcdist.merge_shards(shards[:1])  # one of two parts
 
 
+@needs_cli
+def test_the_defaults_are_the_cli_defaults(tmp_path):
+    """No keywords: the same report as `pcdist evaluate` without flags (EMD at full size: n = the smaller side)."""
+    rng = np.random.default_rng(1)
+    gt = rng.uniform(-10, 10, size=(700, 3)).astype(np.float32)
+    pred = (gt[:650] + rng.normal(0, 0.05, size=(650, 3))).astype(np.float32)
+    rings = {"ring": np.arange(700, dtype=np.float32) % 8}
+    pcdist.io.write(tmp_path / "gt.ply", gt, rings)
+    pcdist.io.write(tmp_path / "pred.ply", pred, {"ring": rings["ring"][:650]})
+    ours = pcdist.evaluate_scan(tmp_path / "pred.ply", tmp_path / "gt.ply")
+    theirs = json.loads(subprocess.run([cli(), "evaluate", str(tmp_path / "pred.ply"), str(tmp_path / "gt.ply"),
+                                        "--format", "json"], check=True, capture_output=True, text=True).stdout)
+    assert without_provenance(ours) == without_provenance(theirs)
+    assert ours["emd_points"] == 650
+
+
 def test_bad_input_raises_value_error_naming_it(tmp_path):
     points = np.random.default_rng(0).uniform(-10, 10, size=(100, 3)).astype(np.float32)
     pcdist.io.write(tmp_path / "a.ply", points, {"ring": np.arange(100, dtype=np.float32) % 8})

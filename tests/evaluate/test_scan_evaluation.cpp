@@ -53,8 +53,8 @@ double naive_fraction(const std::vector<double>& sq, double tau, const std::vect
 }
 
 TEST(ScanEvaluation, EmdAtFullSizeUnlessCapped) {
-  // the prediction lacks its last 300 points: emd_points 0 scores EMD on n = 1300, the smaller side in full
-  // (the default cap, 8192, is above both sides too); a smaller cap subsamples both sides to it
+  // the prediction lacks its last 300 points: emd_points 0 (the default) scores EMD on n = 1300, the smaller
+  // side in full; a cap subsamples both sides to it
   const auto s = synthetic_scan();
   const Cloud pred = scaled_dropped_rings(s, 1.01f).topRows(s.points.rows() - 300);
   const auto split = split_by_parity(s.ring, lidar::KeepRings::even);
@@ -63,7 +63,7 @@ TEST(ScanEvaluation, EmdAtFullSizeUnlessCapped) {
   const auto full = evaluate_scan(pred, s.points, s.ring, split, uncapped);
   EXPECT_EQ(full.emd_points, pred.rows());
   EXPECT_EQ(evaluate_scan(pred, s.points, s.ring, split).emd, full.emd);
-  EXPECT_EQ(EvaluationOptions{}.emd_points, 8192);
+  EXPECT_EQ(EvaluationOptions{}.emd_points, 0);  // full size by default
   EvaluationOptions capped;
   capped.emd_points = 500;
   const auto sub = evaluate_scan(pred, s.points, s.ring, split, capped);

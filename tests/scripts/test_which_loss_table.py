@@ -39,7 +39,8 @@ class WhichLossTable(unittest.TestCase):
             os.makedirs(evals)
             os.makedirs(logs)
             # two scans a, b; F per method and seed
-            write(os.path.join(evals, "interp.json"), {"scans": [scan("a", 0.80, 0.6, 0.1), scan("b", 0.70, 0.5, 0.2)]})
+            write(os.path.join(evals, "interp.json"), {"scans": [scan("a", 0.80, 0.6, 0.1), scan("b", 0.70, 0.5, 0.2)],
+                                                       "settings": {"emd_points": 0}})
             write(os.path.join(evals, "duplicate.json"), {"scans": [scan("a", 0.60, 0.1, 0.3), scan("b", 0.50, 0.1, 0.4)]})
             write(os.path.join(evals, "cd-s0.json"), {"scans": [scan("b", 0.74, 0.55, 0.2), scan("a", 0.82, 0.62, 0.1)]})
             write(os.path.join(evals, "cd-s1.json"), {"scans": [scan("a", 0.84, 0.64, 0.1), scan("b", 0.76, 0.57, 0.2)]})
@@ -71,6 +72,7 @@ class WhichLossTable(unittest.TestCase):
                 text = f.read()
             self.assertIn("Chamfer (CD)", text)
             self.assertIn("the 2x task", text)
+            self.assertIn("EMD at full size (n = the smaller side)", text)  # from the evaluations' settings
             # the 4x task's table says so
             subprocess.run([sys.executable, SCRIPT, "--evals", os.path.join(d, "eval"), "--logs", logs, "--command", "test",
                             "--factor", "4", "--range-images", "sensor", "--out", out_md, "--json", out_json],

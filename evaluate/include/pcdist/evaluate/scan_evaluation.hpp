@@ -25,11 +25,11 @@ struct EvaluationOptions {
   std::vector<double> taus{0.05, 0.1, 0.2};  ///< F-score / recall thresholds, metres
   double voxel_m = 0.1;                      ///< voxel edge for voxel_overlap
   /// EMD needs equal sizes: n = min(#prediction, #truth), capped at emd_points when that is > 0; a side with
-  /// more than n points is subsampled to n (equal_size_sample). 0: full size. Two independent 8192-point
-  /// subsamples of one street scan are ~0.66 m apart in EMD, which floors whole-scan scores, but full size is
-  /// not affordable yet: on an 18652-point KITTI-like crop against its truth the auction takes 11.6 s, against
-  /// 0.34 s at 8192 (a prediction close to its truth is the auction's hard case).
-  Eigen::Index emd_points = 8192;
+  /// more than n points is subsampled to n (equal_size_sample). 0 (the default): full size. A cap floors
+  /// whole-scan scores: two independent 8192-point subsamples of one street scan are ~0.66 m apart in EMD.
+  /// Full size costs ~0.9 s on an 18652-point KITTI-like crop against its interpolated upsampling (one
+  /// thread), against ~0.3 s at 8192.
+  Eigen::Index emd_points = 0;
   int swd_projections = 100;                 ///< SWD: p = 1, L directions from `seed`
   std::uint64_t seed = 0;
   lidar::RangeImageOptions range_image{};    ///< 64 x 2048, full circle; height grows to the ring count
@@ -75,7 +75,7 @@ struct ScanEvaluation {
 ///   truth's rings by nearest_rings)
 /// @param truth M by 3 with ring ids `truth_ring` and the kept/dropped `split` (ring_split.hpp)
 /// @throws std::invalid_argument for empty or non-finite clouds, mismatched sizes, bad options.
-/// @note O((N + M) log M) plus the auction on n points (~0.3 s at 8192 on one core; see emd_points).
+/// @note O((N + M) log M) plus the auction on n points (~0.9 s on a 19k-point crop on one core; see emd_points).
 ScanEvaluation evaluate_scan(const Cloud& prediction, const Cloud& truth, const std::vector<int>& truth_ring,
                              const RingSplit& split, const EvaluationOptions& options = {},
                              const ScoredPoints& scored = {});
