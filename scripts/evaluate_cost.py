@@ -56,7 +56,7 @@ def measure(label, work, data, scans, pcdist):
                  "per_scan_s": wall / scans})
     report = json.load(open(os.path.join(work, "t1.json")))
     points = [s["points_in_files"]["truth"] for s in report["scans"]]
-    return runs, points, report["settings"]
+    return runs, points, table_support.emd_scope_of(report)
 
 
 def main():
@@ -81,9 +81,8 @@ def main():
                   args.pcdist)
     kitti_label = f"KITTI {', '.join(names)} (front-camera crops)"
     sim_label = f"simulated full HDL-64E scans, seeds {', '.join(seeds)}"
-    runs_k, points_k, settings = measure(kitti_label, kitti_work, kitti, len(names), args.pcdist)
+    runs_k, points_k, emd_scope = measure(kitti_label, kitti_work, kitti, len(names), args.pcdist)
     runs_s, points_s, _ = measure(sim_label, sim_work, sim, len(seeds), args.pcdist)
-    emd_scope = table_support.emd_scope(settings["emd_points"])
     runs = runs_k + runs_s
 
     core_s = runs_s[0]["per_scan_s"]  # full scans, one thread: the cost of a scan on one core

@@ -60,3 +60,12 @@ def emd_scope(emd_points):
     """How an evaluation scored EMD, from its `emd_points` setting (0: full size)."""
     return ("EMD at full size (n = the smaller side)" if int(emd_points) == 0
             else f"EMD on equal-size subsamples of at most {int(emd_points)} points")
+
+
+def emd_scope_of(report):
+    """emd_scope of a `pcdist evaluate` data-set report, from what its scans scored: full size when every
+    scan's EMD ran on its smaller side, else the largest n (the cap)."""
+    scans = report["scans"]
+    if all(s["emd_points"] == min(s["points"]["prediction"], s["points"]["truth"]) for s in scans):
+        return emd_scope(0)
+    return emd_scope(max(s["emd_points"] for s in scans))

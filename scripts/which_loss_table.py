@@ -132,7 +132,7 @@ def main():
     emd_scope = None
     for s in sets:
         interp_eval = read_json(os.path.join(a.evals, s, "interp.json"))
-        emd_scope = table_support.emd_scope(interp_eval["settings"]["emd_points"])
+        emd_scope = table_support.emd_scope_of(interp_eval)
         names = sorted(row["name"] for row in interp_eval["scans"])
         values = {}  # method -> metric -> (seeds, scans)
         for method in ["duplicate", "interp"]:

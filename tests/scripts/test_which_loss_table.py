@@ -15,7 +15,7 @@ SCRIPT = os.path.join(ROOT, "scripts", "which_loss_table.py")
 
 def scan(name, f, recall, cd):
     return {"name": name, "fscore": {"0.1": {"f": f}}, "dropped_rings": {"recall": {"0.1": recall}}, "cd": cd,
-            "emd": 0.5, "range_mae_all_pixels": 0.2, "range_mae": 0.1, "voxel": {"iou": f / 2},
+            "emd": 0.5, "emd_points": 100, "points": {"prediction": 100, "truth": 120}, "range_mae_all_pixels": 0.2, "range_mae": 0.1, "voxel": {"iou": f / 2},
             "scanline_fidelity": {"all": {"mean": 0.05, "off_line": 0.0}, "dropped_rings": {"mean": 0.1, "off_line": 0.0}}}
 
 
@@ -39,8 +39,7 @@ class WhichLossTable(unittest.TestCase):
             os.makedirs(evals)
             os.makedirs(logs)
             # two scans a, b; F per method and seed
-            write(os.path.join(evals, "interp.json"), {"scans": [scan("a", 0.80, 0.6, 0.1), scan("b", 0.70, 0.5, 0.2)],
-                                                       "settings": {"emd_points": 0}})
+            write(os.path.join(evals, "interp.json"), {"scans": [scan("a", 0.80, 0.6, 0.1), scan("b", 0.70, 0.5, 0.2)]})
             write(os.path.join(evals, "duplicate.json"), {"scans": [scan("a", 0.60, 0.1, 0.3), scan("b", 0.50, 0.1, 0.4)]})
             write(os.path.join(evals, "cd-s0.json"), {"scans": [scan("b", 0.74, 0.55, 0.2), scan("a", 0.82, 0.62, 0.1)]})
             write(os.path.join(evals, "cd-s1.json"), {"scans": [scan("a", 0.84, 0.64, 0.1), scan("b", 0.76, 0.57, 0.2)]})
@@ -93,6 +92,20 @@ class WhichLossTable(unittest.TestCase):
                                capture_output=True, text=True, cwd=ROOT)
             self.assertNotEqual(r.returncode, 0)
             self.assertIn("no stop line", r.stderr)
+
+
+class EmdScopeOf(unittest.TestCase):
+    """table_support.emd_scope_of: what a report's scans scored (oracle: the counts written by hand)."""
+
+    def test_full_size_and_capped(self):
+        sys.path.insert(0, os.path.join(ROOT, "scripts"))
+        import table_support
+        full = {"scans": [{"emd_points": 90, "points": {"prediction": 90, "truth": 100}},
+                          {"emd_points": 70, "points": {"prediction": 80, "truth": 70}}]}
+        self.assertEqual(table_support.emd_scope_of(full), "EMD at full size (n = the smaller side)")
+        capped = {"scans": [{"emd_points": 64, "points": {"prediction": 90, "truth": 100}},
+                            {"emd_points": 64, "points": {"prediction": 64, "truth": 70}}]}
+        self.assertEqual(table_support.emd_scope_of(capped), "EMD on equal-size subsamples of at most 64 points")
 
 
 if __name__ == "__main__":
