@@ -66,6 +66,9 @@
 //   the float rounding of c and p, giving the honest gap_bound = value - D / n <= eps (+ rounding).
 //   The same scan caches each person's best / second best for its next bid (valid while the price of
 //   its best object is unchanged: the cached second best is then a lower bound, so the bid is valid).
+//   Near the end (gap within 16x the target) a second scan, over X, tightens the bound with the
+//   c-transform of the persons' values (ReverseBound; 3-5x tighter on two whole street scans, so the run
+//   stops a phase earlier and with a larger last eps: 11.8M -> 8.3M bids at 131072 points).
 
 namespace pcdist::metrics {
 namespace {
@@ -146,16 +149,45 @@ class PreciseAuction {
   std::unique_ptr<Auction<double, Squared>> auction_;
 };
 
+/// The dual bound improved by the c-transform of the persons' values: with u_i = min_j (c_ij + p_j) from the
+/// auction's dual scan, p'_j = max_i (u_i - c_ij) <= p_j keeps (u, p') feasible, so
+/// D' = sum_i u_i - sum_j p'_j >= D is a lower bound too (weak duality). It is the dual scan of the reversed
+/// auction (persons Y, objects X) at prices -u; an assignment's own eps-CS slack mostly vanishes from it.
+template <typename T, bool Squared>
+class ReverseBound {
+ public:
+  ReverseBound(const Cloud& x, const Cloud& y, const Geometry& g, bool tree, bool scalar)
+      : x_(x), y_(y), g_(g), tree_(tree), scalar_(scalar) {}
+
+  /// D' / n from the forward auction's last dual scan, and its rounding margin.
+  double dual(const Auction<T, Squared>& forward, double& margin) {
+    if (!reverse_) reverse_ = std::make_unique<Auction<T, Squared>>(y_, x_, g_, tree_, scalar_);
+    std::vector<T> q = forward.best_values();
+    for (T& v : q) v = -v;
+    reverse_->set_prices(q);
+    reverse_->normalise_prices();
+    return reverse_->dual_scan(margin);
+  }
+
+ private:
+  const Cloud& x_;
+  const Cloud& y_;
+  const Geometry& g_;
+  bool tree_, scalar_;
+  std::unique_ptr<Auction<T, Squared>> reverse_;  // built on first use
+};
+
 /// Epsilon-scaling phases at precision T until a stopping rule holds. In the float stage, when the float
 /// bound's rounding margin alone is a sizeable part of the requested gap, the prices are certified in
 /// double (precise) before the stage goes on; it hands over to double only when eps gets below what
 /// float prices resolve.
 template <typename T, bool Squared>
 Stage run_stage(Auction<T, Squared>& auction, const Cloud& x, const Cloud& y, const AuctionEmdOptions& o,
-                double& eps, Outcome& out, PreciseAuction<Squared>& precise) {
+                double& eps, Outcome& out, PreciseAuction<Squared>& precise, ReverseBound<T, Squared>& reverse) {
   const GroundCost cost = Squared ? GroundCost::squared_euclidean : GroundCost::euclidean;
   constexpr bool is_float = std::is_same_v<T, float>;
   constexpr int kMaxPhases = 200;
+  constexpr double kReverseBoundFrom = 16.0;  // reverse bound once the gap is within this factor of the target
   const std::int64_t budget = bid_budget(o, x.rows());
   const int bidders = bidder_threads(o);
   for (;;) {
@@ -170,6 +202,18 @@ Stage run_stage(Auction<T, Squared>& auction, const Cloud& x, const Cloud& y, co
     out.assignment = auction.assignment();
     out.value = assignment::assignment_value(x, y, out.assignment, cost);
     out.gap = std::clamp(out.value - dual + margin, 0.0, out.value);
+    // the reverse bound costs one more dual scan: only near the end, where it can stop the run or move
+    // the last eps (it is typically 3-5x tighter than D)
+    const double wanted = o.relative_gap * out.value;
+    if (complete && o.relative_gap > 0.0 && out.gap > wanted && out.gap <= kReverseBoundFrom * wanted) {
+      double reverse_margin = 0.0;
+      const double reverse_dual = reverse.dual(auction, reverse_margin);
+      const double reverse_gap = std::clamp(out.value - reverse_dual + reverse_margin, 0.0, out.value);
+      if (reverse_gap < out.gap) {
+        out.gap = reverse_gap;
+        margin = reverse_margin;
+      }
+    }
     if (!complete) {
       out.status = Status::max_bids;
       return Stage::budget;
@@ -191,8 +235,10 @@ Stage run_stage(Auction<T, Squared>& auction, const Cloud& x, const Cloud& y, co
     if (o.relative_gap > 0.0 && 0.5 * target < eps) {
       // the gap bound is at most eps (+ rounding), so 0.5 target surely ends the run; the measured
       // gap / eps of this phase predicts a larger eps that ends it too, with far fewer bids (a last
-      // phase's bids grow with the eps step; if the prediction fails, the next phase goes on as before)
-      const double predicted = 0.8 * target * eps / std::max(out.gap, 1e-300);
+      // phase's bids grow with the eps step; if the prediction fails, the next phase goes on as before).
+      // The gap / eps ratio grows as eps shrinks (x1.3-1.4 per phase on two whole street scans), hence
+      // 0.6 of the target rather than all of it
+      const double predicted = 0.6 * target * eps / std::max(out.gap, 1e-300);
       next = std::max({next, 0.5 * target, std::min(predicted, 0.5 * eps)});
     }
     if (o.final_epsilon > 0.0) next = std::max(next, o.final_epsilon);
@@ -228,7 +274,8 @@ Outcome solve(const Cloud& x, const Cloud& y, const AuctionEmdOptions& o) {
   const bool tree = x.rows() >= 512;  // leaf pruning pays off from a few hundred points
   Auction<float, Squared> single(x, y, g, tree, o.scalar_kernel);
   PreciseAuction<Squared> precise(x, y, g, tree, o.scalar_kernel);
-  const Stage stage = run_stage(single, x, y, o, eps, out, precise);
+  ReverseBound<float, Squared> reverse(x, y, g, tree, o.scalar_kernel);
+  const Stage stage = run_stage(single, x, y, o, eps, out, precise, reverse);
   if (stage != Stage::need_double && o.keep_prices) out.prices = single.prices();
   out.bidders = single.bidders_used();
   if (stage == Stage::need_double) {
@@ -236,7 +283,8 @@ Outcome solve(const Cloud& x, const Cloud& y, const AuctionEmdOptions& o) {
     double margin = 0.0;
     (void)stage2.dual_scan(margin);
     stage2.release_unhappy(eps);
-    run_stage(stage2, x, y, o, eps, out, precise);
+    ReverseBound<double, Squared> reverse2(x, y, g, tree, o.scalar_kernel);
+    run_stage(stage2, x, y, o, eps, out, precise, reverse2);
     if (o.keep_prices) out.prices = stage2.prices();
     out.bidders = std::max(out.bidders, stage2.bidders_used());
   }

@@ -331,6 +331,18 @@ class Auction {
     for (std::int32_t j = 0; j < n_; ++j) p[static_cast<std::size_t>(j)] = static_cast<double>(price_of_object(j));
     return p;
   }
+  /// Sets every object's price p[j] (by row of Y) and refreshes the leaf minima.
+  void set_prices(const std::vector<T>& p) {
+    for (std::int32_t j = 0; j < n_; ++j)
+      price_[static_cast<std::size_t>(slot_of_[static_cast<std::size_t>(j)])] = p[static_cast<std::size_t>(j)];
+    refresh_leaf_minima();
+  }
+  /// Each person's best value u_i = min_j (c_ij + p_j) from the last dual_scan, by row of X.
+  std::vector<T> best_values() const {
+    std::vector<T> u(static_cast<std::size_t>(n_));
+    for (std::size_t k = 0; k < u.size(); ++k) u[static_cast<std::size_t>(person_of_[k])] = cache_w1_[k];
+    return u;
+  }
   T price_of_object(std::int32_t j) const {
     return price_[static_cast<std::size_t>(slot_of_[static_cast<std::size_t>(j)])];
   }

@@ -289,6 +289,20 @@ TEST(AuctionEmd, WideSceneCertifiedInDoubleBracketsTheExactValue) {
   expect_bracketed(a, exact, "certified in double");
 }
 
+// The bound's second scan (the c-transform of the persons' values over X): the final bound is a small
+// fraction of the last eps, where the plain dual bound D alone leaves about half of eps (the eps-CS slack
+// of every person), and it still brackets the exact optimum.
+TEST(AuctionEmd, ReverseBoundTightensTheGapBelowEps) {
+  for (int kind = 0; kind < 3; ++kind) {
+    const Cloud x = make_cloud(kind, 4096, 60 + static_cast<std::uint64_t>(kind));
+    const Cloud y = make_cloud(kind, 4096, 70 + static_cast<std::uint64_t>(kind));
+    const auto a = auction_emd(x, y, AuctionEmdOptions{});
+    EXPECT_EQ(a.status, Status::converged);
+    EXPECT_LT(a.gap_bound, 0.35 * a.epsilon) << "kind " << kind << ", gap bound " << a.gap_bound << ", eps " << a.epsilon;
+    expect_bracketed(a, emd_exact(x, y).value, "reverse bound");
+  }
+}
+
 // A gap target below what double prices can resolve: not "converged" but precision_limit, with an
 // honest bound (the same bracket).
 TEST(AuctionEmd, UnreachableGapReportsPrecisionLimit) {
