@@ -66,9 +66,9 @@
 //   the float rounding of c and p, giving the honest gap_bound = value - D / n <= eps (+ rounding).
 //   The same scan caches each person's best / second best for its next bid (valid while the price of
 //   its best object is unchanged: the cached second best is then a lower bound, so the bid is valid).
-//   Near the end (gap within 16x the target) a second scan, over X, tightens the bound with the
-//   c-transform of the persons' values (ReverseBound; 3-5x tighter on two whole street scans, so the run
-//   stops a phase earlier and with a larger last eps: 11.8M -> 8.3M bids at 131072 points).
+//   When the gap is within 2x the target, a second scan, over X, tightens the bound with the c-transform
+//   of the persons' values (ReverseBound, 2-3x tighter), which often ends the run a phase earlier: on two
+//   whole street scans (131072 points) 9.5M instead of 11.8M bids, 6 phases instead of 7.
 
 namespace pcdist::metrics {
 namespace {
@@ -187,7 +187,7 @@ Stage run_stage(Auction<T, Squared>& auction, const Cloud& x, const Cloud& y, co
   const GroundCost cost = Squared ? GroundCost::squared_euclidean : GroundCost::euclidean;
   constexpr bool is_float = std::is_same_v<T, float>;
   constexpr int kMaxPhases = 200;
-  constexpr double kReverseBoundFrom = 16.0;  // reverse bound once the gap is within this factor of the target
+  constexpr double kReverseBoundFrom = 2.0;  // reverse bound once the gap is within this factor of the target
   const std::int64_t budget = bid_budget(o, x.rows());
   const int bidders = bidder_threads(o);
   for (;;) {
@@ -202,16 +202,16 @@ Stage run_stage(Auction<T, Squared>& auction, const Cloud& x, const Cloud& y, co
     out.assignment = auction.assignment();
     out.value = assignment::assignment_value(x, y, out.assignment, cost);
     out.gap = std::clamp(out.value - dual + margin, 0.0, out.value);
-    // the reverse bound costs one more dual scan: only near the end, where it can stop the run or move
-    // the last eps (it is typically 3-5x tighter than D)
+    // the reverse bound costs one more dual scan: only where it may end the run now (it is typically 2-3x
+    // tighter than D); when it does not, the next eps is still predicted from D, as without it
     const double wanted = o.relative_gap * out.value;
     if (complete && o.relative_gap > 0.0 && out.gap > wanted && out.gap <= kReverseBoundFrom * wanted) {
       double reverse_margin = 0.0;
       const double reverse_dual = reverse.dual(auction, reverse_margin);
       const double reverse_gap = std::clamp(out.value - reverse_dual + reverse_margin, 0.0, out.value);
-      if (reverse_gap < out.gap) {
+      if (reverse_gap <= wanted) {
         out.gap = reverse_gap;
-        margin = reverse_margin;
+        return Stage::done;
       }
     }
     if (!complete) {
@@ -235,10 +235,8 @@ Stage run_stage(Auction<T, Squared>& auction, const Cloud& x, const Cloud& y, co
     if (o.relative_gap > 0.0 && 0.5 * target < eps) {
       // the gap bound is at most eps (+ rounding), so 0.5 target surely ends the run; the measured
       // gap / eps of this phase predicts a larger eps that ends it too, with far fewer bids (a last
-      // phase's bids grow with the eps step; if the prediction fails, the next phase goes on as before).
-      // The gap / eps ratio grows as eps shrinks (x1.3-1.4 per phase on two whole street scans), hence
-      // 0.6 of the target rather than all of it
-      const double predicted = 0.6 * target * eps / std::max(out.gap, 1e-300);
+      // phase's bids grow with the eps step; if the prediction fails, the next phase goes on as before)
+      const double predicted = 0.8 * target * eps / std::max(out.gap, 1e-300);
       next = std::max({next, 0.5 * target, std::min(predicted, 0.5 * eps)});
     }
     if (o.final_epsilon > 0.0) next = std::max(next, o.final_epsilon);
