@@ -28,6 +28,7 @@ import re
 import numpy as np
 
 from scene_intervals import interval, paired_interval, per_scan_rows
+import table_support
 from table_support import get, provenance, revision
 
 METRICS = [  # key, label, path in a scan's (or patch's) evaluation, format, higher is better
@@ -53,6 +54,12 @@ def units(evaluation, patches):
         for name, item in items:
             out[name] = {k: get(item, path) for k, _, path, _, _ in METRICS}
     return out
+
+
+def whole_emd_scope(evals):
+    """How the whole-scan evaluations in `evals` scored EMD (table_support.emd_scope_of of interp's)."""
+    with open(os.path.join(evals, "interp.json")) as f:
+        return table_support.emd_scope_of(json.load(f))
 
 
 def load(evals, patches):
@@ -225,7 +232,7 @@ def main():
     lines = ["# The loss ablation at scale: the reference upsampler on held-out KITTI scans", "",
              f"Made by `{args.command}` at revision `{rev}` from `{args.evals}` and the logs in `{args.logs}`.", "",
              f"Held out: KITTI {', '.join(scans)} (decimated to their even rings, upsampled 2x, scored against the full scan "
-             "with `pcdist evaluate`). Metres, nothing normalised. Each cell: mean over seeds and held-out scans (a scan's "
+             f"with `pcdist evaluate`; whole scans: {whole_emd_scope(args.evals)}). Metres, nothing normalised. Each cell: mean over seeds and held-out scans (a scan's "
              "patches averaged first), and its 95 % two-way bootstrap interval (seeds and scans resampled independently, "
              "a scan's patches together: scripts/scene_intervals.py); Δ: the paired difference "
              "to `interp` on the same units, with its interval. Higher is better for F and recall, lower for the distances.", "",

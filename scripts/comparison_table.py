@@ -18,7 +18,7 @@ import argparse
 import json
 import subprocess
 
-from ablation_table import METRICS, RUN_FILES, fmt_interval, load, summarise, training_stats
+from ablation_table import METRICS, RUN_FILES, fmt_interval, load, summarise, training_stats, whole_emd_scope
 from table_support import provenance, revision
 
 # setting -> (row label, architecture for `pcdist upsample bench`, the paper's row)
@@ -111,7 +111,7 @@ def main():
              f"Made by `{args.command}` at revision `{rev}` from `{args.evals}` and the training logs in `{args.logs}`.", "",
              f"Held out: KITTI {', '.join(scans)}, decimated to their even rings and upsampled 2x by each method "
              "(`pcdist upsample run`, whole-scan tiling of 1024-point patches), scored against the full scan with "
-             "`pcdist evaluate`. Every network was trained by the same protocol: config `reference`, the same data "
+             f"`pcdist evaluate` (whole scans: {whole_emd_scope(args.evals)}). Every network was trained by the same protocol: config `reference`, the same data "
              f"({data_text}), 864 optimisation steps of 4 patches (1024 -> 2048 points), "
              "Adam 1e-3 with cosine decay over the 864 steps, each with its own published objective; a run stopped "
              "earlier by the time budget shows its steps (column `steps`) and is not comparable in budget (scripts/train_comparison.sh; ours: "
