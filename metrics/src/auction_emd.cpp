@@ -36,7 +36,7 @@
 //   upsampling at gap 1e-3, one thread: 10.4 s with full double scans, 2.2 s pruned); when only the
 //   float bound's worst-case rounding margin stands between a phase and the gap, the float prices are
 //   certified by one dual scan in double instead (a simulated crop of 18652 points at gap 1e-3: 2.8 s
-//   with the double stage, 1.1 s certified);
+//   with the double stage, 0.9 s certified);
 // - the same answer on every CPU: every kernel computes c_ij bit for bit alike (d^2 = (dx^2 + dy^2) + dz^2
 //   without fused multiply-adds, this file is built with -ffp-contract=off; a correctly rounded sqrt),
 //   and ties go to the lowest slot, so the scalar, AVX2 and AVX-512 scans return identical bids;
@@ -121,61 +121,59 @@ struct Outcome {
 
 enum class Stage { done, budget, need_double };
 
-/// The double-precision auction of a solve, built on first use: it certifies the float auction's
-/// prices (the dual bound holds for any prices, so evaluated in double it needs no float rounding
-/// margin, which is a few float units of the scene's radius per point) and runs the double stage.
-template <bool Squared>
-class PreciseAuction {
+/// An auction over (persons, objects) built on first use, for the bounds below and the double stage.
+template <typename T, bool Squared>
+class LazyAuction {
  public:
-  PreciseAuction(const Cloud& x, const Cloud& y, const Geometry& g, bool tree, bool scalar)
-      : x_(x), y_(y), g_(g), tree_(tree), scalar_(scalar) {}
+  LazyAuction(const Cloud& persons, const Cloud& objects, const Geometry& g, bool tree, bool scalar)
+      : persons_(persons), objects_(objects), g_(g), tree_(tree), scalar_(scalar) {}
 
-  /// Takes over the float auction's prices and assignment.
-  Auction<double, Squared>& from(const Auction<float, Squared>& single) {
-    if (!auction_) auction_ = std::make_unique<Auction<double, Squared>>(x_, y_, g_, tree_, scalar_);
-    auction_->take_state(single);
-    auction_->normalise_prices();
+  Auction<T, Squared>& get() {
+    if (!auction_) auction_ = std::make_unique<Auction<T, Squared>>(persons_, objects_, g_, tree_, scalar_);
     return *auction_;
   }
 
-  /// D / n for the float auction's prices, computed in double, and its rounding margin.
-  double dual(const Auction<float, Squared>& single, double& margin) { return from(single).dual_scan(margin); }
-
  private:
-  const Cloud& x_;
-  const Cloud& y_;
+  const Cloud& persons_;
+  const Cloud& objects_;
   const Geometry& g_;
   bool tree_, scalar_;
-  std::unique_ptr<Auction<double, Squared>> auction_;
+  std::unique_ptr<Auction<T, Squared>> auction_;
 };
 
-/// The dual bound improved by the c-transform of the persons' values: with u_i = min_j (c_ij + p_j) from the
-/// auction's dual scan, p'_j = max_i (u_i - c_ij) <= p_j keeps (u, p') feasible, so
-/// D' = sum_i u_i - sum_j p'_j >= D is a lower bound too (weak duality). It is the dual scan of the reversed
-/// auction (persons Y, objects X) at prices -u; an assignment's own eps-CS slack mostly vanishes from it.
+/// The double-precision auction of a solve (persons X): it certifies the float auction's prices (the dual
+/// bound holds for any prices, so evaluated in double it needs no float rounding margin, which is a few
+/// float units of the scene's radius per point) and runs the double stage.
+template <bool Squared>
+using PreciseAuction = LazyAuction<double, Squared>;
+
+/// The precise auction at the float auction's prices and assignment.
+template <bool Squared>
+Auction<double, Squared>& take_over(PreciseAuction<Squared>& precise, const Auction<float, Squared>& single) {
+  Auction<double, Squared>& a = precise.get();
+  a.take_state(single);
+  a.normalise_prices();
+  return a;
+}
+
+/// The reversed auction of a solve (persons Y, objects X), for the dual bound improved by the c-transform
+/// of the persons' values: with u_i = min_j (c_ij + p_j) from the forward auction's dual scan,
+/// p'_j = max_i (u_i - c_ij) <= p_j keeps (u, p') feasible, so D' = sum_i u_i - sum_j p'_j >= D is a lower
+/// bound too (weak duality). It is the dual scan of the reversed auction at prices -u; an assignment's own
+/// eps-CS slack mostly vanishes from it.
 template <typename T, bool Squared>
-class ReverseBound {
- public:
-  ReverseBound(const Cloud& x, const Cloud& y, const Geometry& g, bool tree, bool scalar)
-      : x_(x), y_(y), g_(g), tree_(tree), scalar_(scalar) {}
+using ReverseBound = LazyAuction<T, Squared>;
 
-  /// D' / n from the forward auction's last dual scan, and its rounding margin.
-  double dual(const Auction<T, Squared>& forward, double& margin) {
-    if (!reverse_) reverse_ = std::make_unique<Auction<T, Squared>>(y_, x_, g_, tree_, scalar_);
-    std::vector<T> q = forward.best_values();
-    for (T& v : q) v = -v;
-    reverse_->set_prices(q);
-    reverse_->normalise_prices();
-    return reverse_->dual_scan(margin);
-  }
-
- private:
-  const Cloud& x_;
-  const Cloud& y_;
-  const Geometry& g_;
-  bool tree_, scalar_;
-  std::unique_ptr<Auction<T, Squared>> reverse_;  // built on first use
-};
+/// D' / n from the forward auction's last dual scan, and its rounding margin.
+template <typename T, bool Squared>
+double reverse_dual(ReverseBound<T, Squared>& reverse, const Auction<T, Squared>& forward, double& margin) {
+  Auction<T, Squared>& r = reverse.get();
+  std::vector<T> q = forward.best_values();
+  for (T& v : q) v = -v;
+  r.set_prices(q);
+  r.normalise_prices();
+  return r.dual_scan(margin);
+}
 
 /// Epsilon-scaling phases at precision T until a stopping rule holds. In the float stage, when the float
 /// bound's rounding margin alone is a sizeable part of the requested gap, the prices are certified in
@@ -207,8 +205,8 @@ Stage run_stage(Auction<T, Squared>& auction, const Cloud& x, const Cloud& y, co
     const double wanted = o.relative_gap * out.value;
     if (complete && o.relative_gap > 0.0 && out.gap > wanted && out.gap <= kReverseBoundFrom * wanted) {
       double reverse_margin = 0.0;
-      const double reverse_dual = reverse.dual(auction, reverse_margin);
-      const double reverse_gap = std::clamp(out.value - reverse_dual + reverse_margin, 0.0, out.value);
+      const double improved_dual = reverse_dual(reverse, auction, reverse_margin);
+      const double reverse_gap = std::clamp(out.value - improved_dual + reverse_margin, 0.0, out.value);
       if (reverse_gap <= wanted) {
         out.gap = reverse_gap;
         return Stage::done;
@@ -226,7 +224,7 @@ Stage run_stage(Auction<T, Squared>& auction, const Cloud& x, const Cloud& y, co
       // only when the bound without its margin meets the target (else the certificate cannot either)
       if (o.relative_gap > 0.0 && margin > 0.25 * target && out.gap - margin <= target) {
         double exact_margin = 0.0;
-        const double exact_dual = precise.dual(auction, exact_margin);
+        const double exact_dual = take_over(precise, auction).dual_scan(exact_margin);
         out.gap = std::clamp(out.value - exact_dual + exact_margin, 0.0, out.value);
         if (out.gap <= target) return Stage::done;
       }
@@ -272,16 +270,16 @@ Outcome solve(const Cloud& x, const Cloud& y, const AuctionEmdOptions& o) {
   const bool tree = x.rows() >= 512;  // leaf pruning pays off from a few hundred points
   Auction<float, Squared> single(x, y, g, tree, o.scalar_kernel);
   PreciseAuction<Squared> precise(x, y, g, tree, o.scalar_kernel);
-  ReverseBound<float, Squared> reverse(x, y, g, tree, o.scalar_kernel);
+  ReverseBound<float, Squared> reverse(y, x, g, tree, o.scalar_kernel);
   const Stage stage = run_stage(single, x, y, o, eps, out, precise, reverse);
   if (stage != Stage::need_double && o.keep_prices) out.prices = single.prices();
   out.bidders = single.bidders_used();
   if (stage == Stage::need_double) {
-    Auction<double, Squared>& stage2 = precise.from(single);
+    Auction<double, Squared>& stage2 = take_over(precise, single);
     double margin = 0.0;
     (void)stage2.dual_scan(margin);
     stage2.release_unhappy(eps);
-    ReverseBound<double, Squared> reverse2(x, y, g, tree, o.scalar_kernel);
+    ReverseBound<double, Squared> reverse2(y, x, g, tree, o.scalar_kernel);
     run_stage(stage2, x, y, o, eps, out, precise, reverse2);
     if (o.keep_prices) out.prices = stage2.prices();
     out.bidders = std::max(out.bidders, stage2.bidders_used());
