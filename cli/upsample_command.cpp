@@ -49,7 +49,7 @@ struct UpsampleArgs {
   std::string splits, train_split = "train", val_split = "validation";  ///< train/eval: the named splits of --data
   bool resume = false, force = false, baseline = false, fixed_directions = false;
   std::vector<std::string> loss_options;
-  std::string lr_schedule, base;
+  std::string lr_schedule, base, sensor_features;  ///< train: empty = the configuration's (baselines: duplicate, xyz only)
   std::string network = "points";  ///< train/bench --model: points, ring (the ring refiner), punet, 3pu, pugan, fcae
   int train_threads = 1;
   PointReadFlags read;  ///< run: how IN is read
@@ -126,7 +126,7 @@ std::map<std::string, metrics::OptionValue> parse_loss_options(const std::string
 
 /// `train --model ring`: the ring refiner (ring_refiner.hpp), which has its own loss and schedule.
 void train_ring(const UpsampleArgs& a, const CLI::App& cmd) {
-  for (const char* flag : {"--config", "--lr-schedule", "--base", "--fixed-directions", "--resume", "--force"})
+  for (const char* flag : {"--config", "--lr-schedule", "--base", "--sensor-features", "--fixed-directions", "--resume", "--force"})
     if (cmd.count(flag) > 0)
       throw UsageError(fmt::format("{} does not apply to --model ring (it trains in minutes, so it does not resume)", flag));
   upsampler::RingRefinerOptions o;
@@ -185,11 +185,12 @@ void train(const UpsampleArgs& a, const CLI::App& cmd) {
     throw UsageError(e.what());
   }
   o.config.model = a.network;
-  if (a.network != "points") {  // the others see xyz only
-    if (!a.base.empty()) throw UsageError(fmt::format("--base does not apply to --model {} (it sees xyz only)", a.network));
+  if (a.network != "points") {  // the comparison networks: their published input unless --base / --sensor-features say otherwise
     o.config.base = "duplicate";
     o.config.sensor_features = false;
   }
+  if (a.network == "fcae" && (!a.base.empty() || !a.sensor_features.empty()))
+    throw UsageError("--base and --sensor-features do not apply to --model fcae (it reconstructs xyz patches)");
   if (upsampler::is_baseline_model(a.network)) {
     const auto published = upsampler::published_loss(a.network);
     if (cmd.count("--loss") > 0 && a.loss != published)
@@ -208,6 +209,11 @@ void train(const UpsampleArgs& a, const CLI::App& cmd) {
   if (!a.base.empty()) {
     if (a.base != "duplicate" && a.base != "interp") throw UsageError(fmt::format("--base must be duplicate or interp, got '{}'", a.base));
     o.config.base = a.base;
+  }
+  if (!a.sensor_features.empty()) {
+    const auto on = metrics::parse_boolean(a.sensor_features);
+    if (!on) throw UsageError(fmt::format("--sensor-features must be true or false, got '{}'", a.sensor_features));
+    o.config.sensor_features = *on;
   }
   if (a.force && !a.resume) throw UsageError("--force only applies with --resume");
   o.data = data_spec(a);
@@ -354,7 +360,10 @@ void add_upsample_command(CLI::App& app) {
   t->add_option("--loss-option", a->loss_options, "NAME=VALUE over the loss's defaults (pcdist metrics lists them), repeatable");
   t->add_option("--learning-rate", a->learning_rate, "Peak (initial) Adam learning rate (default: the configuration's)");
   t->add_option("--lr-schedule", a->lr_schedule, "constant or cosine (default: the configuration's)");
-  t->add_option("--base", a->base, "duplicate (the paper's network) or interp (offsets on the interp baseline); default: the configuration's");
+  t->add_option("--base", a->base, "duplicate (the paper's network) or interp (offsets on the interp baseline); default: the configuration's "
+                 "(punet, 3pu, pugan: duplicate)");
+  t->add_option("--sensor-features", a->sensor_features, "true: each point also sees its direction and log distance to the sensor; "
+                 "default: the configuration's (punet, 3pu, pugan: false)");
   t->add_flag("--fixed-directions", a->fixed_directions, "swd/sgw losses: one fixed set of directions instead of new ones every step");
   t->add_option("--threads", a->train_threads, "Threads (0: all cores; the result depends on it)")->capture_default_str();
   t->add_option("--model", a->network, "points (the reference network), ring (the ring refiner: interp + a learned "

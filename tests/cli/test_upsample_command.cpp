@@ -125,6 +125,21 @@ TEST_F(UpsampleCommand, BaselinesTrainWithTheirPublishedLossAndRun) {
   EXPECT_GT(up.points.rows(), low.points.rows());
   EXPECT_LE(up.points.rows(), 2 * low.points.rows());
   EXPECT_TRUE(up.points.allFinite());
+  // any comparison network can be given the interp base and the sensor features (the checkpoint and its log say so)
+  const auto g = run_cli("upsample train --model pugan --config smoke --data sim:1 --epochs 1 --base interp --sensor-features true --out '" +
+                         file("pugan_interp.pt") + "'");
+  ASSERT_EQ(g.exit_code, 0) << g.err;
+  std::ifstream log(file("pugan_interp.pt.jsonl"));
+  std::string first;
+  std::getline(log, first);
+  const auto start = nlohmann::json::parse(first);
+  EXPECT_EQ(start["config"]["base"], "interp") << first;
+  EXPECT_EQ(start["config"]["sensor_features"], true) << first;
+  const auto rg = run_cli("upsample run --model '" + file("pugan_interp.pt") + "' '" + file("low.ply") + "' '" + file("up_pugan.xyz") + "'");
+  ASSERT_EQ(rg.exit_code, 0) << rg.err;
+  const auto up_gan = lidar::read_point_file(file("up_pugan.xyz"));
+  EXPECT_GT(up_gan.points.rows(), low.points.rows());
+  EXPECT_TRUE(up_gan.points.allFinite());
   const auto a = run_cli("upsample train --model fcae --loss swd --config smoke --data sim:1 --epochs 1 --out '" + file("ae.pt") + "'");
   ASSERT_EQ(a.exit_code, 0) << a.err;
   expect_bad("run --model '" + file("ae.pt") + "' '" + file("low.ply") + "' '" + file("o.ply") + "'", "is an autoencoder");
@@ -161,7 +176,9 @@ TEST_F(UpsampleCommand, BadInputs) {
   expect_bad("train --data waymo --out '" + file("x.pt") + "'", "--data");
   expect_bad("train --model mesh --out '" + file("x.pt") + "'", "--model must be ring or one of points, punet, 3pu, pugan, fcae");
   expect_bad("train --model punet --loss cd --out '" + file("x.pt") + "'", "--loss does not apply to --model punet");
-  expect_bad("train --model 3pu --base interp --out '" + file("x.pt") + "'", "--base does not apply to --model 3pu");
+  expect_bad("train --model fcae --base interp --out '" + file("x.pt") + "'", "do not apply to --model fcae");
+  expect_bad("train --model 3pu --sensor-features maybe --out '" + file("x.pt") + "'", "--sensor-features must be true or false, got 'maybe'");
+  expect_bad("train --model ring --sensor-features true --out '" + file("x.pt") + "'", "--sensor-features does not apply to --model ring");
   expect_bad("bench --model pointnet", "--model must be one of");
   expect_bad("train --learning-rate 2 --out '" + file("x.pt") + "'", "--learning-rate must be in (0, 1)");
   expect_bad("train --learning-rate -1e-3 --out '" + file("x.pt") + "'", "--learning-rate must be in (0, 1)");

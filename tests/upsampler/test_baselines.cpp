@@ -1,12 +1,14 @@
 // The comparison networks (PU-Net, 3PU, PU-GAN, PointNetFCAE): shapes, parameter counts against the layer
 // lists written out by hand, a few optimiser steps that lower each published objective on a tiny batch,
-// checkpoint round trips through load_model, and the ball query against brute force.
+// checkpoint round trips through load_model, the shared input and base of model_input.hpp (every model
+// given the interp base starts exactly at the interp baseline), and the ball query against brute force.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 #include <torch/torch.h>
 
 #include "pcdist/upsampler/checkpoint.hpp"
+#include "pcdist/upsampler/model_input.hpp"
 #include "pcdist/upsampler/grouping.hpp"
 #include "pcdist/upsampler/network.hpp"
 #include "pcdist/upsampler/objective.hpp"
@@ -23,6 +25,29 @@ UpsamplerConfig smoke(const std::string& model) {
   c.model = model;
   return c;
 }
+
+/// smoke(model) with the interp base and the sensor features: the input every model can be given.
+UpsamplerConfig smoke_with_base(const std::string& model) {
+  auto c = smoke(model);
+  c.base = "interp";
+  c.sensor_features = true;
+  return c;
+}
+
+/// A B x n x input_channels(c) input: points in [-1, 1]^3, partners a random step away, unit sensor directions.
+torch::Tensor random_input(const UpsamplerConfig& c, std::int64_t batch, std::int64_t n) {
+  const auto xyz = torch::rand({batch, n, 3}) * 2 - 1;
+  std::vector<torch::Tensor> parts{xyz};
+  if (c.base == "interp") parts.push_back(xyz + 0.1 * (torch::rand({batch, n, 3}) - 0.5));
+  if (c.sensor_features) {
+    const auto d = torch::randn({batch, n, 3});
+    parts.push_back(d / d.norm(2, 2, true));
+    parts.push_back(torch::rand({batch, n, 1}) * 3);
+  }
+  return torch::cat(parts, 2);
+}
+
+const std::vector<std::string> kComparisonModels{"points", "punet", "3pu", "pugan"};
 
 /// A dense layer (1x1 convolution or linear) in -> out: weights and bias.
 std::int64_t dense(std::int64_t in, std::int64_t out) { return in * out + out; }
@@ -46,10 +71,14 @@ TEST(Baselines, ShapesOfEveryModel) {
     EXPECT_TRUE(torch::isfinite(out).all().item<bool>()) << m;
   }
   EXPECT_THROW(make_model(smoke("pointnet++")), std::invalid_argument);
-  auto interp = smoke("punet");
-  interp.base = "interp";
-  EXPECT_THROW(make_model(interp), std::invalid_argument);
+  for (const auto& m : kComparisonModels) {
+    const auto c = smoke_with_base(m);
+    const auto out = make_model(c)->forward(random_input(c, 2, c.patch_points));
+    EXPECT_EQ(out.sizes(), (std::vector<std::int64_t>{2, 2 * c.patch_points, 3})) << m;
+    EXPECT_TRUE(torch::isfinite(out).all().item<bool>()) << m;
+  }
   EXPECT_THROW(make_model(smoke("punet"))->forward(torch::rand({1, 64, 6})), std::invalid_argument);
+  EXPECT_THROW(make_model(smoke_with_base("pugan"))->forward(torch::rand({1, 64, 3})), std::invalid_argument);
   EXPECT_THROW(make_model(smoke("fcae"))->forward(torch::rand({1, 64, 3})), std::invalid_argument);  // needs 2n points
 }
 
@@ -57,14 +86,12 @@ TEST(Baselines, ShapesOfEveryModel) {
 TEST(Baselines, MakeModelRefusesWhatCheckConfigRefuses) {
   std::vector<UpsamplerConfig> bad;
   bad.push_back(smoke("pointnet++"));
-  for (const std::string m : {"punet", "3pu", "pugan", "fcae"}) {
-    auto interp = smoke(m);
-    interp.base = "interp";
-    bad.push_back(interp);
-    auto sensor = smoke(m);
-    sensor.sensor_features = true;
-    bad.push_back(sensor);
-  }
+  auto interp = smoke("fcae");  // the autoencoder reconstructs xyz patches: no base, no extra channels
+  interp.base = "interp";
+  bad.push_back(interp);
+  auto sensor = smoke("fcae");
+  sensor.sensor_features = true;
+  bad.push_back(sensor);
   auto base = smoke("points");
   base.base = "mean";
   bad.push_back(base);
@@ -82,7 +109,7 @@ TEST(Baselines, MakeModelRefusesWhatCheckConfigRefuses) {
   auto points = smoke("points");
   points.base = "interp";
   points.sensor_features = true;
-  for (const auto& c : {points, smoke("punet"), smoke("fcae")}) {
+  for (const auto& c : {points, smoke("punet"), smoke("fcae"), smoke_with_base("punet"), smoke_with_base("3pu"), smoke_with_base("pugan")}) {
     EXPECT_NO_THROW(check_config(c)) << to_json(c).dump();
     EXPECT_NO_THROW((void)make_model(c)) << to_json(c).dump();
   }
@@ -107,19 +134,29 @@ TEST(Baselines, ParameterCountsMatchTheLayerLists) {
   std::int64_t g = 0;
   for (const auto& p : gan->generator_parameters()) g += p.numel();
   EXPECT_EQ(g, generator);
+  // the interp base and the sensor features add E = 7 input channels to the first layer only
+  EXPECT_EQ(parameter_count(*make_model(smoke_with_base("punet"))), punet + 7 * 16);
+  EXPECT_EQ(parameter_count(*make_model(smoke_with_base("3pu"))), pu3 + 7 * 24);
+  EXPECT_EQ(parameter_count(*make_model(smoke_with_base("pugan"))), generator + critic + 7 * 24);
   const auto n = smoke("fcae").patch_points;
   EXPECT_EQ(parameter_count(*make_model(smoke("fcae"))),
             dense(3, 64) + dense(64, 128) + dense(128, 128) + dense(128, 256) + dense(256, 256) + dense(256, 6 * n));
 }
 
 TEST(Baselines, OptimiserStepsLowerEachPublishedObjective) {
-  for (const std::string m : {"punet", "3pu", "pugan", "fcae"}) {
+  for (const std::string name : {"punet", "3pu", "pugan", "fcae", "punet+base", "3pu+base", "pugan+base"}) {
     torch::manual_seed(3);
-    const auto c = smoke(m);
+    const bool with_base = name.ends_with("+base");
+    const std::string m = with_base ? name.substr(0, name.size() - 5) : name;
+    const auto c = with_base ? smoke_with_base(m) : smoke(m);
     const auto net = make_model(c);
     const auto n = c.patch_points;
     const auto target = torch::rand({2, 2 * n, 3}) - 0.5;
-    const auto input = m == "fcae" ? target : target.narrow(1, 0, n);
+    auto input = m == "fcae" ? target : target.narrow(1, 0, n);
+    if (with_base) {  // xyz: the kept points; partners and sensor channels as any input
+      input = random_input(c, 2, n);
+      input.narrow(2, 0, 3).copy_(target.narrow(1, 0, n));
+    }
     LossOptions loss = training_loss(m == "fcae" ? "cd" : (published_loss(m) == "emd" ? "emd" : "cd"), c);
     torch::optim::Adam adam(net->generator_parameters(), torch::optim::AdamOptions(3e-3));
     double first = 0, last = 0;
@@ -132,6 +169,48 @@ TEST(Baselines, OptimiserStepsLowerEachPublishedObjective) {
       EXPECT_TRUE(std::isfinite(o.total.item<double>())) << m;
     }
     EXPECT_LT(last, first) << m;
+  }
+}
+
+// model_input.hpp's base rule, written out: with base interp, output row 2i is input point i and row 2i + 1
+// is its partner plus the model's offset, which starts at 0; training moves the new rows only.
+TEST(Baselines, InterpBaseStartsEveryModelAtTheInterpBaseline) {
+  for (const auto& m : kComparisonModels) {
+    torch::manual_seed(7);
+    const auto c = smoke_with_base(m);
+    const auto net = make_model(c);
+    const auto n = c.patch_points;
+    const auto input = random_input(c, 2, n);
+    const auto xyz = input.narrow(2, 0, 3), partner = input.narrow(2, 3, 3);
+    const auto out = net->forward(input).view({2, n, 2, 3});
+    EXPECT_TRUE(torch::equal(out.select(2, 0), xyz)) << m;
+    EXPECT_TRUE(torch::equal(out.select(2, 1), partner)) << m;
+    const auto target = torch::rand({2, 2 * n, 3}) * 2 - 1;
+    torch::optim::Adam adam(net->generator_parameters(), torch::optim::AdamOptions(1e-2));
+    for (int step = 0; step < 2; ++step) {
+      adam.zero_grad();
+      generator_objective(*net, net->forward(input), target, training_loss("cd", c)).total.backward();
+      adam.step();
+    }
+    const auto trained = net->forward(input).view({2, n, 2, 3});
+    EXPECT_TRUE(torch::equal(trained.select(2, 0), xyz)) << m;
+    EXPECT_GT((trained.select(2, 1) - partner).abs().max().item<double>(), 1e-6) << m;
+  }
+}
+
+// The extra channels reach the output: changing only the sensor channels of the input moves a model's points.
+TEST(Baselines, SensorChannelsReachEveryModel) {
+  for (const auto& m : kComparisonModels) {
+    torch::manual_seed(8);
+    auto c = smoke(m);
+    c.sensor_features = true;
+    if (m == "points") c.residual = true;
+    const auto net = make_model(c);
+    const auto input = random_input(c, 1, c.patch_points);
+    auto other = input.clone();
+    other.narrow(2, 3, 4).copy_(random_input(c, 1, c.patch_points).narrow(2, 3, 4));
+    EXPECT_TRUE(torch::equal(other.narrow(2, 0, 3), input.narrow(2, 0, 3))) << m;
+    EXPECT_GT((net->forward(input) - net->forward(other)).abs().max().item<double>(), 1e-6) << m;
   }
 }
 
@@ -156,18 +235,22 @@ TEST(Baselines, DiscriminatorStepSeparatesRealFromFake) {
 
 TEST(Baselines, CheckpointsRoundTripThroughLoadModel) {
   ScratchDir dir("pcdist_baselines_ckpt");
-  for (const std::string m : {"punet", "3pu", "pugan", "fcae"}) {
+  for (const std::string name : {"punet", "3pu", "pugan", "fcae", "punet+base", "3pu+base", "pugan+base"}) {
     torch::manual_seed(5);
-    const auto c = smoke(m);
+    const bool with_base = name.ends_with("+base");
+    const std::string m = with_base ? name.substr(0, name.size() - 5) : name;
+    const auto c = with_base ? smoke_with_base(m) : smoke(m);
     const auto net = make_model(c);
     torch::optim::Adam adam(net->generator_parameters(), torch::optim::AdamOptions(1e-3));
     std::unique_ptr<torch::optim::Adam> critic;
     if (net->discriminator()) critic = std::make_unique<torch::optim::Adam>(net->discriminator()->parameters(), torch::optim::AdamOptions(1e-3));
-    const auto path = dir.file(m + ".pt");
+    const auto path = dir.file(name + ".pt");
     save_checkpoint(path, *net, &adam, CheckpointMeta{c, m == "fcae" ? "swd" : published_loss(m), 1, 2, 5, "sim:3"}, critic.get());
     CheckpointMeta meta;
     const auto back = load_model(path, &meta);
     EXPECT_EQ(meta.config.model, m);
+    EXPECT_EQ(meta.config.base, c.base);
+    EXPECT_EQ(meta.config.sensor_features, c.sensor_features);
     const auto a = net->named_parameters(), b = back->named_parameters();
     ASSERT_EQ(a.size(), b.size()) << m;
     for (const auto& item : a) EXPECT_TRUE(torch::equal(item.value(), b[item.key()])) << m << " " << item.key();

@@ -112,8 +112,8 @@ void check_config(const UpsamplerConfig& c) {
   const auto models = model_names();
   if (std::find(models.begin(), models.end(), c.model) == models.end())
     throw std::invalid_argument(fmt::format("upsampler config: model must be one of {}, got '{}'", fmt::join(models, ", "), c.model));
-  if (c.model != "points" && (c.base != "duplicate" || c.sensor_features))
-    throw std::invalid_argument(fmt::format("upsampler config: model {} sees xyz only (base duplicate, no sensor features)", c.model));
+  if (c.model == "fcae" && (c.base != "duplicate" || c.sensor_features))
+    throw std::invalid_argument("upsampler config: model fcae reconstructs xyz patches (base duplicate, no sensor features)");
   if (c.base != "duplicate" && c.base != "interp")
     throw std::invalid_argument(fmt::format("upsampler config: base must be duplicate or interp, got '{}'", c.base));
   if (c.lr_schedule != "constant" && c.lr_schedule != "cosine")

@@ -10,9 +10,9 @@
 namespace pcdist::upsampler {
 
 DenseFeaturesImpl::DenseFeaturesImpl(const DenseFeaturesOptions& o) : options(o) {
-  if (o.first < 1 || o.blocks < 1 || o.compress < 1 || o.growth < 1 || o.layers < 1 || o.k < 1)
+  if (o.in_channels < 1 || o.first < 1 || o.blocks < 1 || o.compress < 1 || o.growth < 1 || o.layers < 1 || o.k < 1)
     throw std::invalid_argument("pcdist::upsampler::DenseFeatures: every width and count must be >= 1");
-  first = register_module("first", torch::nn::Conv1d(torch::nn::Conv1dOptions(3, o.first, 1)));
+  first = register_module("first", torch::nn::Conv1d(torch::nn::Conv1dOptions(o.in_channels, o.first, 1)));
   std::int64_t previous = o.first;
   out_channels = o.first;
   for (std::int64_t b = 0; b < o.blocks; ++b) {
@@ -27,8 +27,8 @@ DenseFeaturesImpl::DenseFeaturesImpl(const DenseFeaturesOptions& o) : options(o)
   }
 }
 
-torch::Tensor DenseFeaturesImpl::forward(const torch::Tensor& xyz) {
-  auto f = torch::relu(first(xyz));
+torch::Tensor DenseFeaturesImpl::forward(const torch::Tensor& points) {
+  auto f = torch::relu(first(points));
   std::vector<torch::Tensor> outputs{f};
   auto previous = f;
   for (std::size_t b = 0; b < layers.size(); ++b) {

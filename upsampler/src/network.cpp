@@ -9,6 +9,7 @@
 
 #include "pcdist/upsampler/fps.hpp"
 #include "pcdist/upsampler/interpolation.hpp"
+#include "pcdist/upsampler/model_input.hpp"
 
 namespace pcdist::upsampler {
 namespace {
@@ -34,31 +35,21 @@ UpsamplerNetImpl::UpsamplerNetImpl(const UpsamplerConfig& c) : PatchModel(c) {
   rec3 = register_module("rec3", pointwise(H, 3));
   if (c.residual) {
     torch::NoGradGuard no_grad;
-    rec3->weight.mul_(c.base == "interp" ? 0.0 : 0.1);  // interp: the untrained network is the baseline exactly
+    rec3->weight.mul_(0.1);  // offsets start small
     rec3->bias.zero_();
   }
+  start_at_base(c, rec3);  // interp: the untrained network is the baseline exactly
 }
 
 torch::Tensor UpsamplerNetImpl::forward(const torch::Tensor& input, ShapeTrace* trace) {
-  const auto D = input_channels(config);
-  if (input.dim() != 3 || input.size(2) != D || input.size(1) < 1)
-    throw std::invalid_argument(fmt::format("UpsamplerNet: input must be B x N x {} with N >= 1 (xyz{}{})", D,
-                                            config.base == "interp" ? " ++ interp partner" : "",
-                                            config.sensor_features ? " ++ sensor direction, log distance" : ""));
-  const auto all = input.to(torch::kFloat).contiguous();
-  const bool with_partner = config.base == "interp";
-  const auto xyz = D == 3 ? all : all.narrow(2, 0, 3).contiguous();
-  const auto partner = with_partner ? all.narrow(2, 3, 3).contiguous() : torch::Tensor();
-  const auto sensor = config.sensor_features ? all.narrow(2, D - 4, 4) : torch::Tensor();
+  const auto in = split_model_input(config, input, "UpsamplerNet");
+  const auto& xyz = in.xyz;
   const auto B = xyz.size(0), N = xyz.size(1), C = config.channels;
   const auto M = std::max<std::int64_t>(1, N / config.ratio);
   auto note = [&](const char* name, const torch::Tensor& t) {
     if (trace) (*trace)[name] = shape(t);
   };
-  std::vector<torch::Tensor> channels{xyz};
-  if (with_partner) channels.push_back(partner - xyz);
-  if (config.sensor_features) channels.push_back(sensor);
-  const auto x = torch::cat(channels, 2).transpose(1, 2);  // B x D x N
+  const auto x = channels_first(in);  // B x D x N
   const auto f0 = torch::relu(conv0(x));
   note("f0", f0);
   const auto f1 = ec1(f0);
@@ -93,8 +84,8 @@ torch::Tensor UpsamplerNetImpl::forward(const torch::Tensor& input, ShapeTrace* 
   const auto r2 = torch::relu(rec2(r1));
   note("rec2", r2);
   auto out = rec3(r2).transpose(1, 2);  // B x 2N x 3
-  if (with_partner) {  // kept rows: the input; new rows: the partner plus the offset
-    out = torch::stack({xyz, partner + out.reshape({B, N, 2, 3}).select(2, 1)}, 2).reshape({B, 2 * N, 3});
+  if (config.base == "interp") {  // kept rows: the input; new rows: the partner plus the offset
+    out = place_on_base(config, in, out);
   } else if (config.residual) {
     out = out + xyz.repeat_interleave(2, 1);
   }

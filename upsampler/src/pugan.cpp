@@ -1,5 +1,6 @@
 #include "pcdist/upsampler/pugan.hpp"
 #include "pcdist/upsampler/pointwise.hpp"
+#include "pcdist/upsampler/model_input.hpp"
 
 namespace pcdist::upsampler {
 namespace {
@@ -40,7 +41,7 @@ torch::Tensor PuGanDiscriminatorImpl::forward(const torch::Tensor& points) {
 }
 
 PuGanImpl::PuGanImpl(const UpsamplerConfig& c) : PatchModel(c) {
-  features = register_module("features", DenseFeatures(DenseFeaturesOptions{}));
+  features = register_module("features", DenseFeatures(DenseFeaturesOptions{.in_channels = input_channels(c)}));
   reduce = register_module("reduce", pointwise(features->out_channels, kChannels));
   up1 = register_module("up1", UpFeature(kChannels));
   up2 = register_module("up2", UpFeature(kChannels));
@@ -49,6 +50,7 @@ PuGanImpl::PuGanImpl(const UpsamplerConfig& c) : PatchModel(c) {
   rec1 = register_module("rec1", pointwise(kChannels, 32));
   rec2 = register_module("rec2", pointwise(32, 3));
   critic = register_module("discriminator", PuGanDiscriminator());
+  start_at_base(c, rec2);
 }
 
 std::vector<torch::Tensor> PuGanImpl::generator_parameters() {
@@ -59,16 +61,15 @@ std::vector<torch::Tensor> PuGanImpl::generator_parameters() {
 }
 
 torch::Tensor PuGanImpl::forward(const torch::Tensor& input) {
-  if (input.dim() != 3 || input.size(2) != 3 || input.size(1) < 1)
-    throw std::invalid_argument("pcdist::upsampler::PuGan: input must be B x N x 3 with N >= 1");
-  const auto xyz = input.to(torch::kFloat).contiguous();
+  const auto in = split_model_input(config, input, "PuGan");
+  const auto& xyz = in.xyz;
   const auto B = xyz.size(0), N = xyz.size(1);
-  const auto f = torch::relu(reduce(features(xyz.transpose(1, 2))));  // B x C x N
+  const auto f = torch::relu(reduce(features(channels_first(in))));  // B x C x N
   const auto f_up = up1(f);                                            // B x C x 2N
   const auto pairs = f_up.view({B, kChannels, N, 2}).permute({0, 3, 1, 2}).reshape({B, 2 * kChannels, N});
   const auto f_down = torch::relu(down2(torch::relu(down1(pairs))));
   const auto out = f_up + up2(f - f_down);
-  return rec2(torch::relu(rec1(out))).transpose(1, 2);
+  return place_on_base(config, in, rec2(torch::relu(rec1(out))).transpose(1, 2));
 }
 
 }  // namespace pcdist::upsampler

@@ -5,6 +5,7 @@
 
 #include "pcdist/upsampler/grouping.hpp"
 #include "pcdist/upsampler/interpolation.hpp"
+#include "pcdist/upsampler/model_input.hpp"
 
 namespace pcdist::upsampler {
 namespace {
@@ -13,7 +14,7 @@ constexpr std::int64_t kFpWidth = 32, kBranchHidden = 64, kBranchOut = 32, kRecH
 }  // namespace
 
 PuNetImpl::PuNetImpl(const UpsamplerConfig& c) : PatchModel(c) {
-  std::int64_t in = 0;  // level 1 has no input features, only member offsets
+  std::int64_t in = extra_channels(c);  // level 1 sees the member offsets and the input's extra channels
   for (std::size_t l = 0; l < kSaWidths.size(); ++l) {
     std::vector<torch::nn::Conv2d> mlp;
     std::int64_t width = 3 + in;
@@ -31,15 +32,15 @@ PuNetImpl::PuNetImpl(const UpsamplerConfig& c) : PatchModel(c) {
                         register_module(fmt::format("branch{}_1", s), pointwise(kBranchHidden, kBranchOut))});
   rec1 = register_module("rec1", pointwise(kBranchOut, kRecHidden));
   rec2 = register_module("rec2", pointwise(kRecHidden, 3));
+  start_at_base(c, rec2);
 }
 
 torch::Tensor PuNetImpl::forward(const torch::Tensor& input) {
-  if (input.dim() != 3 || input.size(2) != 3 || input.size(1) < 8)
-    throw std::invalid_argument("pcdist::upsampler::PuNet: input must be B x N x 3 with N >= 8");
-  const auto xyz = input.to(torch::kFloat).contiguous();
+  const auto in = split_model_input(config, input, "PuNet", 8);
+  const auto& xyz = in.xyz;
   const auto B = xyz.size(0), N = xyz.size(1);
-  auto level_xyz = xyz;            // B x N_l x 3
-  torch::Tensor level_features;    // B x C_l x N_l (none at level 0)
+  auto level_xyz = xyz;                   // B x N_l x 3
+  torch::Tensor level_features = in.extra;  // B x C_l x N_l (level 0: the extra channels, if any)
   std::vector<torch::Tensor> embedded{xyz.transpose(1, 2)};
   for (std::size_t l = 0; l < sa.size(); ++l) {
     const auto m = l == 0 ? N : std::max<std::int64_t>(1, level_xyz.size(1) / 2);
@@ -57,7 +58,7 @@ torch::Tensor PuNetImpl::forward(const torch::Tensor& input) {
   std::vector<torch::Tensor> expanded;
   for (auto& branch : branches) expanded.push_back(torch::relu(branch[1](torch::relu(branch[0](f)))));
   const auto e = torch::stack(expanded, 3).reshape({B, expanded[0].size(1), 2 * N});  // column 2i + s: branch s
-  return rec2(torch::relu(rec1(e))).transpose(1, 2);
+  return place_on_base(config, in, rec2(torch::relu(rec1(e))).transpose(1, 2));
 }
 
 }  // namespace pcdist::upsampler

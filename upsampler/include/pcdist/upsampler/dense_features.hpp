@@ -22,6 +22,7 @@
 namespace pcdist::upsampler {
 
 struct DenseFeaturesOptions {
+  std::int64_t in_channels = 3;  ///< per-point input channels: xyz, then any extra ones (model_input.hpp)
   std::int64_t first = 24;   ///< width of the first pointwise layer (3PU: 24)
   std::int64_t blocks = 2;   ///< dense blocks (3PU: 4)
   std::int64_t compress = 24;///< c (3PU: 24)
@@ -32,8 +33,8 @@ struct DenseFeaturesOptions {
 
 struct DenseFeaturesImpl : torch::nn::Module {
   explicit DenseFeaturesImpl(const DenseFeaturesOptions& options);
-  /// @param xyz B x 3 x N @return B x out_channels x N
-  torch::Tensor forward(const torch::Tensor& xyz);
+  /// @param points B x in_channels x N (xyz first) @return B x out_channels x N
+  torch::Tensor forward(const torch::Tensor& points);
 
   DenseFeaturesOptions options;
   std::int64_t out_channels = 0;

@@ -1,7 +1,7 @@
 #pragma once
 /// @file pugan.hpp
 /// PU-GAN (Li, Li, Fu, Cohen-Or, Heng, "PU-GAN: a Point Cloud Upsampling Adversarial Network", ICCV 2019),
-/// reduced for 2 CPU cores; xyz in, 2N points out.
+/// reduced for 2 CPU cores; N points in (xyz and the extra channels of model_input.hpp), 2N out.
 /// Generator
 ///   features   dense feature extraction as 3PU (dense_features.hpp, the same reduced widths), then a
 ///              pointwise layer to C = 64 (PU-GAN: 648 -> 128)                                  B x 64 x N
@@ -10,7 +10,8 @@
 ///                    grid ((-0.2, 0) or (0.2, 0)), self-attention (self_attention.hpp), pointwise [64, 64]
 ///              Down: each point's 2 copies side by side (B x 128 x N), pointwise [64, 64]
 ///   regression pointwise [32, 3] (PU-GAN: [64, 3]): absolute coordinates (PU-GAN generates extra points and
-///              keeps r N by FPS; here exactly 2N)
+///              keeps r N by FPS; here exactly 2N); base interp: row 2i + 1 = partner i + offset, starting at 0
+///              (model_input.hpp)
 /// Discriminator
 ///   pointwise [32, 64]; max-pool, the global feature ++ each point's; pointwise 64 (PU-GAN: none, the
 ///   attention sees the 128 channels); self-attention; pointwise 128 (PU-GAN: [128, 256]); max-pool;
