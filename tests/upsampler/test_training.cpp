@@ -1,9 +1,14 @@
 // Smoke training on simulated patches: the loss decreases, the log has one line per epoch, resume works and
-// checks provenance, two trainings with one seed are bit-identical, the learning-rate schedule.
+// checks provenance, two trainings with one seed are bit-identical, the learning-rate schedule, and the process's
+// allocator setting (freed activations are reused, not mapped afresh).
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <fstream>
+
+#include <sys/resource.h>
 
 #include <nlohmann/json.hpp>
 
@@ -17,6 +22,23 @@ namespace pcdist::upsampler {
 namespace {
 
 using pcdist::testing::ScratchDir;
+
+long minor_faults() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_minflt;
+}
+
+/// Page faults of allocating and touching `bytes`, the block freed afterwards.
+long faults_of_touching(std::size_t bytes) {
+  const long before = minor_faults();
+  auto* p = static_cast<char*>(std::malloc(bytes));
+  std::memset(p, 1, bytes);
+  volatile char sink = p[bytes - 1];
+  (void)sink;
+  std::free(p);
+  return minor_faults() - before;
+}
 
 std::vector<nlohmann::json> read_all(const std::string& path) {
   std::ifstream in(path);
@@ -52,6 +74,19 @@ TrainOptions smoke(const ScratchDir& dir, const std::string& loss) {
   o.out = dir.file("m.pt");
   o.seed = 3;
   return o;
+}
+
+// After keep_freed_memory, a freed 16 MB block (an activation of a 1024-point patch) is reused: touching it
+// again costs almost no page faults, where a fresh mapping costs one per 4 KB page (4096).
+TEST(Runtime, FreedBlocksStayInTheHeap) {
+#if defined(__GLIBC__)
+  ASSERT_TRUE(keep_freed_memory());
+  const std::size_t bytes = std::size_t{16} << 20;
+  (void)faults_of_touching(bytes);  // the heap grows once
+  EXPECT_LT(faults_of_touching(bytes), 256);
+#else
+  GTEST_SKIP() << "keep_freed_memory applies to glibc only";
+#endif
 }
 
 TEST(Training, SmokeLossDecreases) {

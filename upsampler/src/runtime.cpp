@@ -1,7 +1,12 @@
 #include "pcdist/upsampler/runtime.hpp"
 
 #include <algorithm>
+#include <climits>
 #include <thread>
+
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include <omp.h>
 
@@ -11,7 +16,17 @@ namespace pcdist::upsampler {
 
 const char* code_revision() { return build_info::revision(); }
 
+bool keep_freed_memory() {
+#if defined(__GLIBC__)
+  static const bool applied = mallopt(M_MMAP_THRESHOLD, 32 << 20) == 1 && mallopt(M_TRIM_THRESHOLD, INT_MAX) == 1;
+  return applied;
+#else
+  return false;
+#endif
+}
+
 void set_threads(int threads) {
+  keep_freed_memory();
   const int n = threads > 0 ? threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   at::set_num_threads(n);
   omp_set_num_threads(n);

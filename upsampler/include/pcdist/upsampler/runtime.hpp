@@ -9,7 +9,14 @@ namespace pcdist::upsampler {
 /// --dirty`, refreshed at every build; "unknown" outside a checkout). Checkpoints record it.
 const char* code_revision();
 
-/// Sets torch's intra-op threads (and OpenMP's) to `threads`, or to all cores for 0.
+/// Sets torch's intra-op threads (and OpenMP's) to `threads`, or to all cores for 0; and keep_freed_memory().
 void set_threads(int threads);
+
+/// Keeps freed blocks of up to 32 MB in the heap for reuse instead of returning them to the kernel (glibc
+/// mallopt: mmap threshold 32 MB, the most glibc allows; no trimming). LibTorch frees and allocates the same
+/// activations at every step, and each fresh mapping costs a page fault per 4 KB page: on one CPU thread a
+/// PU-GAN forward pass of a 1024-point patch took 2.3x the CPU time without it, the reference network's 1.9x.
+/// Results are unchanged. Once per process; returns whether both settings were accepted (false without glibc).
+bool keep_freed_memory();
 
 }  // namespace pcdist::upsampler
