@@ -13,6 +13,7 @@
 #include "pcdist/upsampler/network.hpp"
 #include "pcdist/upsampler/objective.hpp"
 #include "pcdist/upsampler/pugan.hpp"
+#include "pcdist/upsampler/self_attention.hpp"
 #include "support/run_cli.hpp"
 
 namespace pcdist::upsampler {
@@ -212,6 +213,35 @@ TEST(Baselines, SensorChannelsReachEveryModel) {
     EXPECT_TRUE(torch::equal(other.narrow(2, 0, 3), input.narrow(2, 0, 3))) << m;
     EXPECT_GT((net->forward(input) - net->forward(other)).abs().max().item<double>(), 1e-6) << m;
   }
+}
+
+// self_attention.hpp's formula written out in double: A_ij = softmax_j(sum_c q_ci k_cj), y_ci = gamma sum_j v_cj A_ij + x_ci.
+TEST(Baselines, SelfAttentionIsItsFormula) {
+  torch::manual_seed(9);
+  SelfAttention unit(8);
+  {
+    torch::NoGradGuard no_grad;
+    unit->gamma.fill_(0.7);
+  }
+  const auto x = torch::randn({2, 8, 5});
+  const auto y = unit->forward(x).to(torch::kDouble);
+  const auto q = unit->query(x).to(torch::kDouble), k = unit->key(x).to(torch::kDouble), v = unit->value(x).to(torch::kDouble);
+  const auto xd = x.to(torch::kDouble);
+  for (std::int64_t b = 0; b < 2; ++b)
+    for (std::int64_t i = 0; i < 5; ++i) {
+      std::vector<double> logits(5);
+      double top = -1e300, norm = 0;
+      for (std::int64_t j = 0; j < 5; ++j) {
+        for (std::int64_t c = 0; c < 2; ++c) logits[j] += q[b][c][i].item<double>() * k[b][c][j].item<double>();
+        top = std::max(top, logits[j]);
+      }
+      for (auto& l : logits) norm += (l = std::exp(l - top));
+      for (std::int64_t c = 0; c < 8; ++c) {
+        double sum = 0;
+        for (std::int64_t j = 0; j < 5; ++j) sum += v[b][c][j].item<double>() * logits[j] / norm;
+        EXPECT_NEAR(y[b][c][i].item<double>(), 0.7 * sum + xd[b][c][i].item<double>(), 1e-5) << b << " " << c << " " << i;
+      }
+    }
 }
 
 TEST(Baselines, DiscriminatorStepSeparatesRealFromFake) {
