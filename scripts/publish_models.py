@@ -6,8 +6,8 @@
 
 ABLATION_WORK/<name>-s0.pt (+ .pt.jsonl, the full training log) -> results/models/<name>.pt for cd, emd, swd (the
 reference network trained with each loss) and ring (the ring refiner), copied as they are;
-COMPARISON_WORK/<name>-s0.pt -> results/models/<name>.pt for the baselines punet, 3pu, pugan and
-results/models/autoencoder/fcae-<loss>.pt for PointNetFCAE, through `pcdist upsample export` (no optimiser state).
+COMPARISON_WORK/<name>-duplicate-xyz-s0.pt (each baseline's published input) -> results/models/<name>.pt for the
+baselines punet, 3pu, pugan and COMPARISON_WORK/fcae-<loss>-s0.pt -> results/models/autoencoder/fcae-<loss>.pt for PointNetFCAE, through `pcdist upsample export` (no optimiser state).
 The README names, per model, the command that trained it, the code revision, data, seed, size and the training
 log, all read from the log's start line.
 """
@@ -22,9 +22,9 @@ MODELS = {  # published name -> (which work folder, run in it, the training scri
     "emd": ("ablation", "emd-s0", "--loss emd --seed 0"),
     "swd": ("ablation", "swd-s0", "--loss swd --seed 0"),
     "ring": ("ablation", "ring-s0", "--model ring --seed 0"),
-    "punet": ("comparison", "punet-s0", "--model punet --seed 0"),
-    "3pu": ("comparison", "3pu-s0", "--model 3pu --seed 0"),
-    "pugan": ("comparison", "pugan-s0", "--model pugan --seed 0"),
+    "punet": ("comparison", "punet-duplicate-xyz-s0", "--model punet --base duplicate --sensor-features false --seed 0"),
+    "3pu": ("comparison", "3pu-duplicate-xyz-s0", "--model 3pu --base duplicate --sensor-features false --seed 0"),
+    "pugan": ("comparison", "pugan-duplicate-xyz-s0", "--model pugan --base duplicate --sensor-features false --seed 0"),
     "autoencoder/fcae-cd": ("comparison", "fcae-cd-s0", "--model fcae --loss cd --seed 0"),
     "autoencoder/fcae-emd": ("comparison", "fcae-emd-s0", "--model fcae --loss emd --seed 0"),
     "autoencoder/fcae-swd": ("comparison", "fcae-swd-s0", "--model fcae --loss swd --seed 0"),
