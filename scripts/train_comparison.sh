@@ -30,6 +30,7 @@ data="kitti:$kitti+sim:7"
 splits=${SPLITS:-data/splits.json}
 mkdir -p "$work"
 export OMP_WAIT_POLICY=passive
+export OPENBLAS_NUM_THREADS=1  # each run is one thread (--threads 1); OpenBLAS would otherwise start its own
 networks=("ours|--loss swd" "punet|--model punet" "3pu|--model 3pu" "pugan|--model pugan")
 cells=("duplicate-xyz|--base duplicate --sensor-features false" "duplicate-sensor|--base duplicate --sensor-features true"
   "interp-xyz|--base interp --sensor-features false" "interp-sensor|--base interp --sensor-features true")

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <fstream>
 
+#include <dlfcn.h>
 #include <sys/resource.h>
 
 #include <nlohmann/json.hpp>
@@ -87,6 +88,19 @@ TEST(Runtime, FreedBlocksStayInTheHeap) {
 #else
   GTEST_SKIP() << "keep_freed_memory applies to glibc only";
 #endif
+}
+
+// set_threads reaches OpenBLAS's own pool: a pool of 2 (set directly) is brought down to the 1 asked for.
+TEST(Runtime, SetThreadsReachesOpenBlas) {
+  using GetThreads = int (*)();
+  const auto get = reinterpret_cast<GetThreads>(dlsym(RTLD_DEFAULT, "openblas_get_num_threads"));
+  if (get == nullptr || !set_blas_threads(2)) GTEST_SKIP() << "the BLAS LibTorch loaded is not OpenBLAS";
+  if (get() != 2) GTEST_SKIP() << "OpenBLAS was built for one thread";
+  set_threads(1);
+  EXPECT_EQ(get(), 1);
+  set_threads(2);
+  EXPECT_EQ(get(), 2);
+  set_threads(1);
 }
 
 TEST(Training, SmokeLossDecreases) {

@@ -4,6 +4,8 @@
 #include <climits>
 #include <thread>
 
+#include <dlfcn.h>
+
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
@@ -25,11 +27,22 @@ bool keep_freed_memory() {
 #endif
 }
 
+bool set_blas_threads(int threads) {
+  // Looked up at run time: the BLAS is whichever libblas.so.3 LibTorch was linked against (Debian's
+  // alternatives), and only OpenBLAS keeps a thread pool of its own that at::set_num_threads does not reach.
+  using SetThreads = void (*)(int);
+  static const auto set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+  if (set == nullptr) return false;
+  set(threads);
+  return true;
+}
+
 void set_threads(int threads) {
   keep_freed_memory();
   const int n = threads > 0 ? threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   at::set_num_threads(n);
   omp_set_num_threads(n);
+  set_blas_threads(n);
 }
 
 }  // namespace pcdist::upsampler

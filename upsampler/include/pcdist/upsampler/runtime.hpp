@@ -9,8 +9,15 @@ namespace pcdist::upsampler {
 /// --dirty`, refreshed at every build; "unknown" outside a checkout). Checkpoints record it.
 const char* code_revision();
 
-/// Sets torch's intra-op threads (and OpenMP's) to `threads`, or to all cores for 0; and keep_freed_memory().
+/// Sets torch's intra-op threads, OpenMP's and OpenBLAS's (set_blas_threads) to `threads`, or to all cores
+/// for 0; and keep_freed_memory().
 void set_threads(int threads);
+
+/// Sets OpenBLAS's own thread pool to `threads` (openblas_set_num_threads, found in the loaded libraries).
+/// Without it a `--threads 1` run still multiplies matrices on every core: two one-thread trainings on two
+/// cores then ran four threads and spent a tenth of their time yielding to each other.
+/// Returns false when the process's BLAS is not OpenBLAS (nothing to set).
+bool set_blas_threads(int threads);
 
 /// Keeps freed blocks of up to 32 MB in the heap for reuse instead of returning them to the kernel (glibc
 /// mallopt: mmap threshold 32 MB, the most glibc allows; no trimming). LibTorch frees and allocates the same
