@@ -16,6 +16,7 @@ void add_decimate_command(CLI::App& app);
 /// `convert IN OUT [--to-range-image P]`: another point format, or points <-> a range image.
 void add_convert_command(CLI::App& app);
 void add_patches_command(CLI::App& app);
+void add_partition_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 void add_scanstats_command(CLI::App& app);

@@ -64,6 +64,7 @@ int main(int argc, char** argv) {
   pcdist::cli::add_decimate_command(*app);
   pcdist::cli::add_convert_command(*app);
   pcdist::cli::add_patches_command(*app);
+  pcdist::cli::add_partition_command(*app);
   pcdist::cli::add_simulate_command(*app);
   pcdist::cli::add_render_command(*app);
   pcdist::cli::add_scanstats_command(*app);

@@ -14,7 +14,9 @@
 
 #include <cstdio>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <memory>
 #include <map>
@@ -54,6 +56,7 @@ struct UpsampleArgs {
   int train_threads = 1;
   PointReadFlags read;  ///< run: how IN is read
   int epochs = 0, threads = 0, patches = 0, dump_patch = 0, repeats = 5, patience = 0;
+  long native_patches = 0;  ///< run: P > 0 writes the native patch protocol's predictions, one file per patch
   int factor = 2;  ///< train --model ring: the k x task
   double learning_rate = 0;  ///< 0: the configuration's
   std::uint64_t seed = 0;
@@ -240,6 +243,7 @@ void train(const UpsampleArgs& a, const CLI::App& cmd) {
 void run_model(const UpsampleArgs& a) {
   if (a.model.empty()) throw UsageError("--model MODEL.pt is required");
   if (a.in.empty() || a.out_file.empty()) throw UsageError("IN and OUT are required");
+  if (a.native_patches < 0) throw UsageError(fmt::format("--native-patches must be >= 0, got {}", a.native_patches));
   const lidar::PointFile file = lidar::read_point_file(a.in, read_options(a.read, "upsample run"));
   const auto rings = lidar::assign_rings(file, lidar::RingSource::automatic);
   if (rings.rings < 2)
@@ -248,6 +252,23 @@ void run_model(const UpsampleArgs& a) {
                                          a.in, rings.rings));
   upsampler::set_threads(a.threads);
   const auto model = upsampler::open_upsampler(a.model);
+  if (a.native_patches > 0) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto patches = upsampler::upsample_native_patches(*model, file.points, rings.ring, a.native_patches);
+    const std::string stem = std::filesystem::path(a.in).stem().string();
+    std::error_code ec;
+    std::filesystem::create_directories(a.out_file, ec);
+    if (ec) throw std::runtime_error(fmt::format("{}: cannot create: {}", a.out_file, ec.message()));
+    for (std::size_t k = 0; k < patches.size(); ++k) {
+      lidar::PointFile patch;
+      patch.points = patches[k];
+      lidar::write_point_file(std::filesystem::path(a.out_file) / fmt::format("{}_{}.ply", stem, k), patch);
+    }
+    fmt::print("run: {} ({} points, {} rings) -> {}/{}_0..{}.ply ({} native patches of {} input points, {:.2f} s)\n", a.in,
+               file.points.rows(), rings.rings, a.out_file, stem, patches.size() - 1, patches.size(), a.native_patches,
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    return;
+  }
   upsampler::UpsampleStats st;
   lidar::PointFile outf;
   outf.points = model->upsample(file.points, rings.ring, &st);
@@ -376,6 +397,9 @@ void add_upsample_command(CLI::App& app) {
   r->add_option("IN", a->in, "Low-resolution scan");
   r->add_option("OUT", a->out_file, "Output scan (.bin .ply .pcd .xyz)");
   r->add_option("--threads", a->threads, "Threads (0: all cores)")->capture_default_str();
+  r->add_option("--native-patches", a->native_patches, "P > 0: the native patch protocol: cut IN into non-overlapping patches of P points "
+                 "(`pcdist partition`), run the network on each of their tiles of its own patch size alone, and write OUT/<stem>_<k>.ply "
+                 "per patch (OUT: a folder; patch networks only)")->capture_default_str();
   add_point_read_flags(r, a->read);
   r->callback([a] { run_model(*a); });
 

@@ -4,12 +4,15 @@
 #include <cmath>
 #include <filesystem>
 #include <iterator>
+#include <set>
+#include <algorithm>
 #include <string>
 #include <fstream>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "pcdist/lidar/patch_partition.hpp"
 #include "pcdist/lidar/point_file.hpp"
 #include "support/run_cli.hpp"
 
@@ -63,6 +66,50 @@ TEST_F(UpsampleCommand, RunDoublesAWholeScan) {
   EXPECT_TRUE(up.allFinite());
 }
 
+// The native patch protocol: one file per patch of 256 input points, each the network's outputs on the
+// patch's four 64-point tiles; a tile's rows are what the model gives that tile as a whole scan of its own.
+TEST_F(UpsampleCommand, NativePatchesRunEachTileAlone) {
+  const auto r = run_cli("upsample run --model '" + file("m.pt") + "' --native-patches 256 '" + file("low.ply") + "' '" +
+                         file("native") + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto low = lidar::read_point_file(file("low.ply"));
+  const auto p = lidar::partition_patches(low.points, 256, 64);
+  ASSERT_GE(p.patches.size(), 2u);
+  for (std::size_t k = 0; k < p.patches.size(); ++k)
+    EXPECT_EQ(lidar::read_cloud(file("native/low_" + std::to_string(k) + ".ply")).rows(), 512);
+  EXPECT_FALSE(std::filesystem::exists(file("native/low_" + std::to_string(p.patches.size()) + ".ply")));
+  // any tile; `upsample run` needs one that spans two scan lines
+  const auto ring_col = std::find(low.extra_names.begin(), low.extra_names.end(), "ring") - low.extra_names.begin();
+  ASSERT_LT(ring_col, static_cast<std::ptrdiff_t>(low.extra_names.size()));
+  auto spans_two_lines = [&](const std::vector<Eigen::Index>& rows) {
+    std::set<float> rings;
+    for (const auto row : rows) rings.insert(low.extras(row, ring_col));
+    return rings.size() >= 2;
+  };
+  std::size_t k = 0, t = 0;
+  while (k < p.patches.size() && !spans_two_lines(p.tiles[k][t])) {
+    if (++t == p.tiles[k].size()) t = 0, ++k;
+  }
+  ASSERT_LT(k, p.patches.size());
+  lidar::PointFile tile;
+  tile.points.resize(64, 3);
+  for (Eigen::Index j = 0; j < 64; ++j) tile.points.row(j) = low.points.row(p.tiles[k][t][static_cast<std::size_t>(j)]);
+  tile.extra_names = low.extra_names;
+  tile.extras.resize(64, low.extras.cols());
+  for (Eigen::Index j = 0; j < 64; ++j) tile.extras.row(j) = low.extras.row(p.tiles[k][t][static_cast<std::size_t>(j)]);
+  lidar::write_point_file(file("tile.ply"), tile);
+  const auto alone = run_cli("upsample run --model '" + file("m.pt") + "' '" + file("tile.ply") + "' '" + file("tile_up.ply") + "'");
+  ASSERT_EQ(alone.exit_code, 0) << alone.err;
+  const Cloud expected = lidar::read_cloud(file("tile_up.ply"));
+  const Cloud got = lidar::read_cloud(file("native/low_" + std::to_string(k) + ".ply")).middleRows(128 * static_cast<Eigen::Index>(t), 128);
+  ASSERT_EQ(expected.rows(), 128);
+  EXPECT_LT((got - expected).cwiseAbs().maxCoeff(), 1e-4f);
+  expect_bad("run --model '" + file("m.pt") + "' --native-patches 100 '" + file("low.ply") + "' '" + file("n2") + "'",
+             "cannot be cut into the model's tiles of 64");
+  expect_bad("run --model '" + file("m.pt") + "' --native-patches -1 '" + file("low.ply") + "' '" + file("n2") + "'",
+             "--native-patches must be >= 0");
+}
+
 TEST_F(UpsampleCommand, EvalJson) {
   const auto r = run_cli("upsample eval --model '" + file("m.pt") + "' --data sim:1 --format json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -86,6 +133,8 @@ TEST_F(UpsampleCommand, RingRefinerTrainsAndRuns) {
   ASSERT_EQ(t.exit_code, 0) << t.err;
   EXPECT_NE(t.out.find("train: ring refiner"), std::string::npos) << t.out;
   const auto r = run_cli("upsample run --model '" + file("ring.pt") + "' '" + file("low.ply") + "' '" + file("up_ring.ply") + "'");
+  expect_bad("run --model '" + file("ring.pt") + "' --native-patches 1024 '" + file("low.ply") + "' '" + file("n3") + "'",
+             "is not a patch network");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto low = lidar::read_point_file(file("low.ply")).points;
   const auto up = lidar::read_point_file(file("up_ring.ply")).points;

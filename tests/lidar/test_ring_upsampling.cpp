@@ -33,7 +33,7 @@ using pcdist::testing::kDeg;
 /// Horizontal range at which the beam (elevation e, origin height h) at azimuth a meets the surface.
 using Surface = std::function<double(double e, double a, double h)>;
 
-using Scan = pcdist::testing::RingedScan;
+using RingedTestScan = pcdist::testing::RingedScan;
 
 struct ScanSpec {
   std::vector<double> elevation_rad;  ///< per ring, top first
@@ -44,9 +44,9 @@ struct ScanSpec {
 };
 
 /// Rings of points where each beam meets `surface`: (r cos a, r sin a, h + r tan e).
-Scan scan_of(const Surface& surface, const ScanSpec& s) {
+RingedTestScan scan_of(const Surface& surface, const ScanSpec& s) {
   std::vector<std::array<double, 3>> xyz;
-  Scan out;
+  RingedTestScan out;
   for (std::size_t k = 0; k < s.elevation_rad.size(); ++k) {
     for (double a = s.from_rad + static_cast<double>(k) * s.stagger_rad; a < s.to_rad; a += s.step_rad) {
       const double e = s.elevation_rad[k], r = surface(e, a, s.offset_m);
@@ -81,7 +81,7 @@ TEST(RingUpsampling, InterpOnACylinderWallStaysOnTheWallAtTheMidElevation) {
   const double R = 10.0;
   ScanSpec spec;
   spec.elevation_rad = elevations_deg(-2.0, 1.0, 8);
-  const Scan scan = scan_of([R](double, double, double) { return R; }, spec);
+  const RingedTestScan scan = scan_of([R](double, double, double) { return R; }, spec);
   const auto out = upsample_rings(scan.points, scan.ring);
   const Eigen::Index n = scan.points.rows();
   Eigen::Index lowest = 0;
@@ -125,7 +125,7 @@ TEST(RingUpsampling, InterpOnATiltedPlaneMatchesTheRayPlaneIntersectionToFirstOr
   spec.offset_m = h;
   spec.from_rad = -40 * kDeg;
   spec.to_rad = 40 * kDeg;
-  const Scan scan = scan_of(plane, spec);
+  const RingedTestScan scan = scan_of(plane, spec);
   const auto out = upsample_rings(scan.points, scan.ring);
   EXPECT_EQ(out.discontinuities, 0);
   const double d = 0.5 * kDeg;
@@ -161,7 +161,7 @@ TEST(RingUpsampling, DepthJumpsAreNotBridged) {
   };
   ScanSpec spec;
   spec.elevation_rad = elevations_deg(-4.0, 1.0, 6);
-  const Scan scan = scan_of(walls, spec);
+  const RingedTestScan scan = scan_of(walls, spec);
   for (const auto method : {UpsampleMethod::interp, UpsampleMethod::midpoint}) {
     const auto out = upsample_rings(scan.points, scan.ring, with_method(method));
     EXPECT_GT(out.discontinuities, 5 * 250) << to_string(method);  // 5 pairs, ~300 upper points each in the sector
@@ -184,8 +184,8 @@ TEST(RingUpsampling, GapsInTheRingBelowMakeNoPoint) {
   spec.elevation_rad = elevations_deg(-3.0, 1.0, 2);
   spec.from_rad = -30 * kDeg;
   spec.to_rad = 30 * kDeg;
-  Scan full = scan_of([](double, double, double) { return 12.0; }, spec);
-  Scan scan;
+  RingedTestScan full = scan_of([](double, double, double) { return 12.0; }, spec);
+  RingedTestScan scan;
   std::vector<Eigen::Index> keep;
   for (Eigen::Index i = 0; i < full.points.rows(); ++i) {
     const double a = azimuth(full.points, i);
@@ -250,7 +250,7 @@ TEST(RingUpsampling, DuplicateHasEveryPointExactlyTwice) {
   spec.elevation_rad = elevations_deg(-4.0, 1.0, 5);
   spec.from_rad = -40 * kDeg;
   spec.to_rad = 40 * kDeg;
-  const Scan scan = scan_of([](double e, double a, double h) { return (-1.73 - h) / (std::tan(e) - 0.1 * std::cos(a)); }, spec);
+  const RingedTestScan scan = scan_of([](double e, double a, double h) { return (-1.73 - h) / (std::tan(e) - 0.1 * std::cos(a)); }, spec);
   const auto out = upsample_rings(scan.points, scan.ring, with_method(UpsampleMethod::duplicate));
   ASSERT_EQ(out.points.rows(), 2 * scan.points.rows());
   EXPECT_EQ(out.new_points, scan.points.rows());
@@ -273,7 +273,7 @@ std::vector<int> ids_top_down(const std::vector<int>& ids, UpsampleMethod method
   ScanSpec spec;
   spec.elevation_rad = elevations_deg(-3.0, 1.0, static_cast<int>(ids.size()));
   spec.ids = ids;
-  const Scan scan = scan_of([](double, double, double) { return 10.0; }, spec);
+  const RingedTestScan scan = scan_of([](double, double, double) { return 10.0; }, spec);
   const auto out = upsample_rings(scan.points, scan.ring, with_method(method));
   std::map<int, std::pair<double, int>> z_sum;
   for (std::size_t k = 0; k < out.ring.size(); ++k) {
@@ -311,7 +311,7 @@ TEST(RingUpsampling, InterpWithABeamTableUsesTheDroppedBeamsElevation) {
   ScanSpec spec;
   spec.ids = {26, 28, 30, 32, 34};
   for (const int b : spec.ids) spec.elevation_rad.push_back(table.elevation_rad[static_cast<std::size_t>(b)] + calibration);
-  const Scan scan = scan_of([R](double, double, double) { return R; }, spec);
+  const RingedTestScan scan = scan_of([R](double, double, double) { return R; }, spec);
   RingUpsampleOptions o;
   o.beams = &table;
   const auto out = upsample_rings(scan.points, scan.ring, o);
@@ -329,15 +329,15 @@ TEST(RingUpsampling, InterpWithABeamTableUsesTheDroppedBeamsElevation) {
   }
   EXPECT_TRUE(boundary_seen);
   // consecutive ids are not beam ids; ids beyond the table are not either
-  const Scan consecutive = scan_of([R](double, double, double) { return R; }, {.elevation_rad = spec.elevation_rad});
+  const RingedTestScan consecutive = scan_of([R](double, double, double) { return R; }, {.elevation_rad = spec.elevation_rad});
   EXPECT_THROW(upsample_rings(consecutive.points, consecutive.ring, o), std::invalid_argument);
-  Scan beyond = scan;
+  RingedTestScan beyond = scan;
   for (int& r : beyond.ring) r += 40;
   EXPECT_THROW(upsample_rings(beyond.points, beyond.ring, o), std::invalid_argument);
 }
 
 TEST(RingUpsampling, BadInputThrowsNamingTheFunction) {
-  const Scan scan = scan_of([](double, double, double) { return 10.0; }, {.elevation_rad = elevations_deg(-3.0, 1.0, 2)});
+  const RingedTestScan scan = scan_of([](double, double, double) { return 10.0; }, {.elevation_rad = elevations_deg(-3.0, 1.0, 2)});
   auto message = [](const std::function<void()>& f) {
     try {
       f();
@@ -426,7 +426,7 @@ TEST(RingUpsampling, FactorFourInterpPlacesThreeRingsAtTheQuarterElevations) {
   spec.ids = {0, 4, 8};
   spec.from_rad = -10 * kDeg;
   spec.to_rad = 10 * kDeg;
-  const Scan scan = scan_of([](double, double, double) { return 10.0; }, spec);
+  const RingedTestScan scan = scan_of([](double, double, double) { return 10.0; }, spec);
   RingUpsampleOptions o;
   o.factor = 4;
   const auto out = upsample_rings(scan.points, scan.ring, o);

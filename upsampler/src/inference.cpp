@@ -6,9 +6,11 @@
 
 #include <fmt/format.h>
 
+#include "pcdist/lidar/patch_partition.hpp"
 #include "pcdist/upsampler/checkpoint.hpp"
 #include "pcdist/upsampler/network.hpp"
 #include "pcdist/upsampler/open_upsampler.hpp"
+#include "pcdist/upsampler/patch_network_upsampler.hpp"
 #include "pcdist/upsampler/ring_refiner.hpp"
 #include "pcdist/upsampler/runtime.hpp"
 
@@ -18,6 +20,30 @@ Cloud upsample_scan(const std::string& model, const Cloud& scan, const std::vect
                     int threads) {
   set_threads(threads);
   return open_upsampler(model)->upsample(scan, ring, stats);
+}
+
+std::vector<Cloud> upsample_native_patches(const ScanUpsampler& upsampler, const Cloud& scan, const std::vector<int>& ring,
+                                           std::int64_t patch_points) {
+  constexpr const char* fn = "pcdist::upsampler::upsample_native_patches";
+  const auto* net = dynamic_cast<const PatchNetworkUpsampler*>(&upsampler);
+  if (net == nullptr || net->meta().config.model == "fcae")
+    throw std::invalid_argument(fmt::format("{}: {} is not a patch network (it upsamples whole scans, or none): cut its whole-scan "
+                                            "output along the partition instead (`pcdist partition`)", fn, upsampler.info().name));
+  const std::int64_t n = net->meta().config.patch_points;
+  if (patch_points < n || patch_points % n != 0)
+    throw std::invalid_argument(fmt::format("{}: patches of {} points cannot be cut into the model's tiles of {}", fn, patch_points, n));
+  const lidar::PatchPartition partition = lidar::partition_patches(scan, patch_points, n);
+  std::vector<Cloud> out;
+  for (const auto& tiles : partition.tiles) {
+    const std::vector<Cloud> parts = net->upsample_tiles(scan, ring, tiles);
+    Eigen::Index rows = 0;
+    for (const auto& p : parts) rows += p.rows();
+    Cloud stacked(rows, 3);
+    Eigen::Index r = 0;
+    for (const auto& p : parts) stacked.middleRows(r, p.rows()) = p, r += p.rows();
+    out.push_back(std::move(stacked));
+  }
+  return out;
 }
 
 void export_model(const std::string& checkpoint, const std::string& out) {

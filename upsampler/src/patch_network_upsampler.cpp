@@ -38,21 +38,69 @@ Cloud PatchNetworkUpsampler::upsample_pair(const std::vector<PatchPair>& pairs, 
   return to_cloud(net_->forward(network_input(meta_.config, pairs, {index})), 0);
 }
 
+Cloud PatchNetworkUpsampler::checked_partners(const Cloud& scan, const std::vector<int>& ring, const char* fn) const {
+  if (meta_.config.model == "fcae")
+    throw std::invalid_argument(fmt::format("{}: {} is an autoencoder (fcae), not an upsampler", fn, name_));
+  const Eigen::Index N = scan.rows(), n = meta_.config.patch_points;
+  if (N < n)
+    throw std::runtime_error(fmt::format("scan has {} points, the model ({}) needs at least {}", N, name_, n));
+  metrics::require_valid_cloud(scan, fn, "scan");
+  const bool with_partner = meta_.config.base == "interp";
+  if (with_partner && ring.size() != static_cast<std::size_t>(N))
+    throw std::invalid_argument(fmt::format("{}: the model ({}, base interp) needs a ring id per point, got {} for {} points", fn,
+                                            name_, ring.size(), N));
+  return with_partner ? interp_partners(scan, ring) : Cloud();
+}
+
+std::vector<Cloud> PatchNetworkUpsampler::run_patches(const Cloud& scan, const Cloud& partner,
+                                                      const std::vector<std::vector<Eigen::Index>>& patches) const {
+  const Eigen::Index n = meta_.config.patch_points;
+  const bool with_partner = partner.rows() > 0;
+  std::vector<Cloud> out;
+  out.reserve(patches.size());
+  torch::NoGradGuard no_grad;
+  const std::size_t batch = 8;
+  for (std::size_t p0 = 0; p0 < patches.size(); p0 += batch) {
+    const std::size_t p1 = std::min(patches.size(), p0 + batch);
+    std::vector<torch::Tensor> rows;
+    std::vector<InputNormalizer> normalizers;
+    for (std::size_t p = p0; p < p1; ++p) {
+      if (static_cast<Eigen::Index>(patches[p].size()) != n)
+        throw std::invalid_argument(fmt::format("pcdist::upsampler::PatchNetworkUpsampler: a patch of {} points, the model ({}) takes {}",
+                                                patches[p].size(), name_, n));
+      Cloud c(n, 3), c_partner(with_partner ? n : 0, 3);
+      for (Eigen::Index j = 0; j < n; ++j) {
+        const Eigen::Index m = patches[p][static_cast<std::size_t>(j)];
+        c.row(j) = scan.row(m);
+        if (with_partner) c_partner.row(j) = partner.row(m);
+      }
+      normalizers.push_back(normalizer_of(c));
+      const Eigen::Vector3f sensor = (-normalizers.back().centre / normalizers.back().scale).cast<float>();
+      rows.push_back(network_input(meta_.config, normalizers.back().apply(c), normalizers.back().apply(c_partner), sensor));
+    }
+    const auto pred = net_->forward(torch::cat(rows, 0));
+    for (std::size_t p = p0; p < p1; ++p)
+      out.push_back(normalizers[p - p0].invert(to_cloud(pred, static_cast<std::int64_t>(p - p0))));
+  }
+  return out;
+}
+
+std::vector<Cloud> PatchNetworkUpsampler::upsample_tiles(const Cloud& scan, const std::vector<int>& ring,
+                                                         const std::vector<std::vector<Eigen::Index>>& tiles) const {
+  const Cloud partner = checked_partners(scan, ring, "pcdist::upsampler::PatchNetworkUpsampler::upsample_tiles");
+  for (const auto& tile : tiles)
+    for (const auto r : tile)
+      if (r < 0 || r >= scan.rows())
+        throw std::invalid_argument(fmt::format("pcdist::upsampler::PatchNetworkUpsampler::upsample_tiles: row {} of a scan of {} points", r,
+                                                scan.rows()));
+  return run_patches(scan, partner, tiles);
+}
+
 Cloud PatchNetworkUpsampler::upsample(const Cloud& scan, const std::vector<int>& ring, UpsampleStats* stats) const {
   const auto t0 = std::chrono::steady_clock::now();
   const CheckpointMeta& meta = meta_;
-  const std::string& model = name_;
-  if (meta.config.model == "fcae")
-    throw std::invalid_argument(fmt::format("pcdist::upsampler::ScanUpsampler::upsample: {} is an autoencoder (fcae), not an upsampler", model));
+  const Cloud partner = checked_partners(scan, ring, "pcdist::upsampler::ScanUpsampler::upsample");
   const Eigen::Index N = scan.rows(), n = meta.config.patch_points;
-  if (N < n)
-    throw std::runtime_error(fmt::format("scan has {} points, the model ({}) needs at least {}", N, model, n));
-  metrics::require_valid_cloud(scan, "pcdist::upsampler::ScanUpsampler::upsample", "scan");
-  const bool with_partner = meta.config.base == "interp";
-  if (with_partner && ring.size() != static_cast<std::size_t>(N))
-    throw std::invalid_argument(fmt::format("pcdist::upsampler::ScanUpsampler::upsample: the model ({}, base interp) needs a ring id per "
-                                            "point, got {} for {} points", model, ring.size(), N));
-  const Cloud partner = with_partner ? interp_partners(scan, ring) : Cloud();
   // cover the scan with overlapping n-point patches
   std::vector<Eigen::Index> order(static_cast<std::size_t>(N));
   std::iota(order.begin(), order.end(), 0);
@@ -87,45 +135,27 @@ Cloud PatchNetworkUpsampler::upsample(const Cloud& scan, const std::vector<int>&
   const bool row_tied = meta.config.model == "points" || meta.config.model == "3pu";
   Cloud out(2 * N, 3);
   std::vector<Eigen::Vector3f> merged;
-  torch::NoGradGuard no_grad;
-  const int batch = 8;
-  for (std::size_t p0 = 0; p0 < patches.size(); p0 += batch) {
-    const std::size_t p1 = std::min(patches.size(), p0 + batch);
-    std::vector<torch::Tensor> rows;
-    std::vector<InputNormalizer> normalizers;
-    for (std::size_t p = p0; p < p1; ++p) {
-      Cloud c(n, 3), c_partner(with_partner ? n : 0, 3);
-      for (Eigen::Index j = 0; j < n; ++j) {
-        const Eigen::Index m = patches[p][static_cast<std::size_t>(j)];
-        c.row(j) = scan.row(m);
-        if (with_partner) c_partner.row(j) = partner.row(m);
-      }
-      normalizers.push_back(normalizer_of(c));
-      const Eigen::Vector3f sensor = (-normalizers.back().centre / normalizers.back().scale).cast<float>();
-      rows.push_back(network_input(meta.config, normalizers.back().apply(c), normalizers.back().apply(c_partner), sensor));
-    }
-    const auto pred = net_->forward(torch::cat(rows, 0));
-    for (std::size_t p = p0; p < p1; ++p) {
-      const Cloud metres = normalizers[p - p0].invert(to_cloud(pred, static_cast<std::int64_t>(p - p0)));
-      if (!row_tied) {
-        for (Eigen::Index r = 0; r < metres.rows(); ++r) {
-          Eigen::Index nearest = 0;
-          float best = std::numeric_limits<float>::infinity();
-          for (Eigen::Index j = 0; j < n; ++j) {
-            const float dj = (scan.row(patches[p][static_cast<std::size_t>(j)]) - metres.row(r)).squaredNorm();
-            if (dj < best) best = dj, nearest = j;
-          }
-          if (owner[static_cast<std::size_t>(patches[p][static_cast<std::size_t>(nearest)])] == static_cast<int>(p))
-            merged.emplace_back(metres.row(r).transpose());
+  const std::vector<Cloud> predictions = run_patches(scan, partner, patches);
+  for (std::size_t p = 0; p < patches.size(); ++p) {
+    const Cloud& metres = predictions[p];
+    if (!row_tied) {
+      for (Eigen::Index r = 0; r < metres.rows(); ++r) {
+        Eigen::Index nearest = 0;
+        float best = std::numeric_limits<float>::infinity();
+        for (Eigen::Index j = 0; j < n; ++j) {
+          const float dj = (scan.row(patches[p][static_cast<std::size_t>(j)]) - metres.row(r)).squaredNorm();
+          if (dj < best) best = dj, nearest = j;
         }
-        continue;
+        if (owner[static_cast<std::size_t>(patches[p][static_cast<std::size_t>(nearest)])] == static_cast<int>(p))
+          merged.emplace_back(metres.row(r).transpose());
       }
-      for (Eigen::Index j = 0; j < n; ++j) {
-        const Eigen::Index m = patches[p][static_cast<std::size_t>(j)];
-        if (owner[static_cast<std::size_t>(m)] != static_cast<int>(p)) continue;
-        out.row(2 * m) = metres.row(2 * j);
-        out.row(2 * m + 1) = metres.row(2 * j + 1);
-      }
+      continue;
+    }
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const Eigen::Index m = patches[p][static_cast<std::size_t>(j)];
+      if (owner[static_cast<std::size_t>(m)] != static_cast<int>(p)) continue;
+      out.row(2 * m) = metres.row(2 * j);
+      out.row(2 * m + 1) = metres.row(2 * j + 1);
     }
   }
   if (!row_tied) {  // more than 2 N kept (a patch's points crowd its owned centre): farthest point sampling to 2 N

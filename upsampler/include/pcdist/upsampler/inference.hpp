@@ -42,6 +42,18 @@ namespace pcdist::upsampler {
 Cloud upsample_scan(const std::string& model, const Cloud& scan, const std::vector<int>& ring, UpsampleStats* stats = nullptr,
                     int threads = 0);
 
+/// The native patch protocol (lidar/patch_partition.hpp): the scan is partitioned into non-overlapping patches
+/// of `patch_points` points (the paper's 4096), each patch into tiles of the model's n points, and the network
+/// is run on every tile alone, as in training (PatchNetworkUpsampler::upsample_tiles): no overlap, no merge
+/// rule. Returns per patch (partition_patches' order) the outputs of its tiles stacked in tile order:
+/// 2 patch_points by 3, metres (PU-Net and PU-GAN: their 2n points per tile, not tied to input rows).
+/// @param upsampler open_upsampler's model; @param scan N by 3, N >= patch_points; @param ring as upsample_scan
+/// @throws std::invalid_argument naming pcdist::upsampler::upsample_native_patches for a model that takes
+///   whole scans (a ring refiner, a baseline) or an autoencoder, or a patch size that is not a multiple of n;
+///   what partition_patches and upsample_tiles throw.
+std::vector<Cloud> upsample_native_patches(const ScanUpsampler& upsampler, const Cloud& scan, const std::vector<int>& ring,
+                                           std::int64_t patch_points);
+
 struct ForwardBenchmark {
   std::string config;
   std::int64_t points = 0;       ///< input points per patch
