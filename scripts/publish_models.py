@@ -17,6 +17,9 @@ import shutil
 import subprocess
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import table_support  # noqa: E402
+
 MODELS = {  # published name -> (which work folder, run in it, the training script's arguments that made it)
     "cd": ("ablation", "cd-s0", "--loss cd --seed 0"),
     "emd": ("ablation", "emd-s0", "--loss emd --seed 0"),
@@ -38,15 +41,6 @@ def start_line(log):
             if j.get("event") == "start":
                 return j
     raise SystemExit(f"publish_models: {log} has no start line")
-
-
-def last_epoch(log):
-    """The last epoch a training log records as finished (0 if none)."""
-    done = 0
-    with open(log) as f:
-        for line in f:
-            done = max(done, json.loads(line).get("epoch", 0))
-    return done
 
 
 def main(argv):
@@ -76,7 +70,7 @@ def main(argv):
             c = s["config"]
             arch = {"points": "reference network", "punet": "PU-Net", "3pu": "3PU (one 2x unit)", "pugan": "PU-GAN (generator and discriminator)",
                     "fcae": "PointNetFCAE autoencoder"}[c.get("model", "points")]
-            done = last_epoch(src + ".jsonl")
+            done, _, _ = table_support.training_progress(src + ".jsonl")
             epochs = f"{c['epochs']} epochs" if done >= c["epochs"] else f"stopped after {done} of {c['epochs']} epochs"
             what = (f"{arch}, config `{c['name']}` ({c['patch_points']} -> {2 * c['patch_points']} points, "
                     f"base {c['base']}, {epochs}), loss `{s['loss']}`")

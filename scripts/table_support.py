@@ -47,6 +47,33 @@ def metric_names(pcdist="build/cli/pcdist", every=False):
     return [s["name"] for s in specs if every or s["in_all"]]
 
 
+def training_progress(log):
+    """(last finished epoch, planned epochs, stopped) of a `pcdist upsample train` log (.jsonl): the largest "epoch"
+    of its lines, the epochs its last start line plans (a resumed run writes a start line again; a patch network's
+    under "config", the ring refiner's under "options"), and whether a stop line follows that start line (the ring
+    refiner stops early by --patience)."""
+    done, planned, stopped = 0, None, False
+    with open(log) as f:
+        for line in f:
+            if line.strip():
+                row = json.loads(line)
+                if row.get("event") == "start":
+                    planned = (row.get("config") or row.get("options") or {}).get("epochs")
+                    stopped = False
+                elif row.get("event") == "stop":
+                    stopped = True
+                done = max(done, row.get("epoch", 0))
+    if planned is None:
+        raise ValueError(f"{log}: no start line naming its epochs (not a training log)")
+    return done, planned, stopped
+
+
+def finished(log):
+    """Whether a training log's run is over: stopped, or at its planned epochs."""
+    done, planned, stopped = training_progress(log)
+    return stopped or done >= planned
+
+
 def get(tree, path):
     """tree[path[0]][path[1]]..., or None where a key is missing or a value is null."""
     for key in path:
@@ -69,3 +96,10 @@ def emd_scope_of(report):
     if all(s["emd_points"] == min(s["points"]["prediction"], s["points"]["truth"]) for s in scans):
         return emd_scope(0)
     return emd_scope(max(s["emd_points"] for s in scans))
+
+
+if __name__ == "__main__":
+    # `table_support.py finished LOG`: exit 0 when the training log reached its planned epochs, 1 when not yet
+    if len(sys.argv) != 3 or sys.argv[1] != "finished":
+        sys.exit("usage: table_support.py finished LOG.pt.jsonl")
+    sys.exit(0 if finished(sys.argv[2]) else 1)

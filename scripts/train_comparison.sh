@@ -13,7 +13,8 @@
 #   scripts/train_comparison.sh [KITTI_DIR]      (default ../shared/data/kitti)
 # Environment: EPOCHS (default 24: 1728 steps), JOBS (default 2), SEEDS (default "0 1 2"),
 #   WORK (default build/comparison), PCDIST (default build/cli/pcdist), ONLY (a regex over run names),
-#   SPLITS (default data/splits.json).
+#   SPLITS (default data/splits.json), RUNS (a file of "name|train arguments" lines to run instead of the design:
+#   scripts/train_network_losses.sh).
 # Run names: <network>-<base>-<features>-s<seed> (network: ours, punet, 3pu, pugan) and fcae-<loss>-s<seed>.
 # Seed 0 of every cell first. Every run resumes where it stopped (--resume; refused if its provenance differs,
 # the code revision included) and a finished run is skipped, so the study may span several sessions.
@@ -35,7 +36,11 @@ networks=("ours|--loss swd" "punet|--model punet" "3pu|--model 3pu" "pugan|--mod
 cells=("duplicate-xyz|--base duplicate --sensor-features false" "duplicate-sensor|--base duplicate --sensor-features true"
   "interp-xyz|--base interp --sensor-features false" "interp-sensor|--base interp --sensor-features true")
 runs=()  # "name|train arguments", in the order they start
-for seed in ${SEEDS:-0 1 2}; do
+if [[ -n ${RUNS:-} ]]; then
+  mapfile -t runs < "$RUNS"
+  ((${#runs[@]} > 0)) || { echo "train_comparison: $RUNS lists no runs" >&2; exit 2; }
+fi
+for seed in $([[ -n ${RUNS:-} ]] || echo "${SEEDS:-0 1 2}"); do
   for net in "${networks[@]}"; do
     for cell in "${cells[@]}"; do runs+=("${net%%|*}-${cell%%|*}-s$seed|${net#*|} ${cell#*|} --seed $seed"); done
   done
@@ -45,7 +50,7 @@ done
 printf '%s\n' "${runs[@]}" | { if [[ -n ${ONLY:-} ]]; then grep -E "^(${ONLY})\|" || true; else cat; fi; } |
   xargs -P "${JOBS:-2}" -I{} bash -c '
     name=${1%%|*}; args=${1#*|}; out=$4/$name.pt
-    if grep -q "\"epoch\":$6," "$out.jsonl" 2>/dev/null; then echo "== $name: done" >&2; exit 0; fi
+    if [[ -f $out.jsonl ]] && /usr/bin/python3 scripts/table_support.py finished "$out.jsonl"; then echo "== $name: done" >&2; exit 0; fi
     echo "== $name: $args" >&2
     # shellcheck disable=SC2086
     if "$2" upsample train --config reference --epochs "$6" --data "$3" --splits "$5" --train-split train --val-split validation \

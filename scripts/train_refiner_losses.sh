@@ -45,7 +45,7 @@ if [[ $mode == sweep ]]; then
   done
 else
   choice=$work/lr_choice.json
-  [[ -f $choice ]] || { echo "train_refiner_losses: $choice not found (run the sweep, then scripts/refiner_lr_choice.py)" >&2; exit 2; }
+  [[ -f $choice ]] || { echo "train_refiner_losses: $choice not found (run the sweep, then scripts/lr_choice.py)" >&2; exit 2; }
   for spec in "${losses[@]}"; do
     name=${spec%%|*}
     # a loss the sweep did not cover trains at the refiner's default rate, 1e-3

@@ -17,7 +17,7 @@ work=${WORK:-build/refiner-4x}
 best=$(/usr/bin/python3 -c 'import json; print(json.load(open("results/which_loss.json"))["best_set_loss_on_validation"])')
 export FACTOR=4 WORK=$work ONLY="huber-.*|$best-.*"
 bash scripts/train_refiner_losses.sh sweep "$kitti"
-/usr/bin/python3 scripts/refiner_lr_choice.py "$work"
+/usr/bin/python3 scripts/lr_choice.py "$work"
 bash scripts/train_refiner_losses.sh final "$kitti"
 unset ONLY
 RANGE_IMAGES=sensor WORK=build/upsampling-4x OUT=results/upsampling_4x COMMAND="bash scripts/upsampling_4x.sh $kitti" \

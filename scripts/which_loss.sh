@@ -1,14 +1,8 @@
 #!/usr/bin/env bash
 # Scores the loss ablation once on every test set and writes results/which_loss.{md,json}:
 #   scripts/which_loss.sh KITTI_DIR [MODELS_DIR]     (MODELS_DIR default build/refiner-losses/final)
-# Test sets, by name from SPLITS (default data/splits.json), never used for a choice:
-#   kitti    the KITTI test split (000006, 000007: front-camera crops), rings from the firing order
-#   hdl64    simulated HDL-64E streets of the simulated test split (seeds 1001-1060)
-#   waymo64  simulated Waymo-like 64-beam streets (2001-2020), a sensor the learners never trained on
-#   hdl32    simulated 32-beam HDL-32E-like streets (3001-3020), another one
-#   The simulated scans are cropped like the KITTI samples (`pcdist simulate --crop-kitti`), ring ids in a
-#   ring column (.ply).
-# Each scan is decimated to one ring in FACTOR (default 2: its even rings); duplicate and interp (`pcdist upsample baseline`) and every
+# The test sets (kitti, hdl64, waymo64, hdl32) are those of SPLITS (default data/splits.json), made by
+# scripts/test_sets.sh: each scan decimated to one ring in FACTOR (default 2: its even rings). Duplicate and interp (`pcdist upsample baseline`) and every
 # MODELS_DIR/<run>.pt (`pcdist upsample run`) upsample it; `pcdist evaluate` scores each method on each set
 # (whole scans, its defaults). Writes WORK/eval/<set>/<method>.json, copies the training logs to OUT/logs/ (and
 # the learning-rate sweep's choice and logs, when MODELS_DIR/../lr_choice.json exists, to OUT/sweep/),
@@ -33,35 +27,7 @@ export OMP_WAIT_POLICY=passive
 start=$(date +%s)
 [[ ${REUSE:-0} == 1 ]] || rm -rf "$work/eval" "$work/pred"
 mkdir -p "$work/eval" "$work/pred"
-# the test scans: name<TAB>set<TAB>how (kitti NAME | sensor SEED)
-mapfile -t scans < <(/usr/bin/python3 - "$splits" <<'PY'
-import json, sys
-s = json.load(open(sys.argv[1]))
-for name in s["kitti"]["test"]:
-    print(f"{name}\tkitti\tkitti {name}")
-for sensor, parts in s["simulated"].items():
-    t = parts.get("test")
-    if t:
-        for seed in range(t["first_seed"], t["first_seed"] + t["count"]):
-            print(f"{sensor}-{seed}\t{sensor}\t{sensor} {seed}")
-PY
-)
-((${#scans[@]} > 0)) || { echo "which_loss: $splits lists no test scans" >&2; exit 2; }
-for row in "${scans[@]}"; do
-  IFS=$'\t' read -r name set how <<<"$row"
-  mkdir -p "$work/data/$set/gt" "$work/data/$set/low"
-  read -r kind arg <<<"$how"
-  if [[ $kind == kitti ]]; then
-    gt=$work/data/$set/gt/$name.bin low=$work/data/$set/low/$name.bin
-    [[ -f $kitti/$name.bin ]] || { echo "which_loss: $kitti/$name.bin not found" >&2; exit 2; }
-    ln -sf "$(realpath "$kitti/$name.bin")" "$gt"
-  else
-    gt=$work/data/$set/gt/$name.ply low=$work/data/$set/low/$name.ply
-    [[ -f $gt ]] || "$pcdist" simulate --sensor "$kind" --seed "$arg" --crop-kitti --out "$gt" >/dev/null
-  fi
-  [[ -f $low ]] || "$pcdist" decimate "$gt" "$low" --keep even --factor "${FACTOR:-2}" >/dev/null
-done
-sets=$(printf '%s\n' "${scans[@]}" | cut -f2 | sort -u)
+sets=$(SPLITS=$splits bash scripts/test_sets.sh "$kitti" "$work/data")
 methods=(duplicate interp)
 for f in "$models"/*.pt; do methods+=("$(basename "$f" .pt)"); done
 for set in $sets; do for m in "${methods[@]}"; do echo "$set $m"; done; done |

@@ -138,10 +138,12 @@ add_test(NAME scripts.table_revision COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SO
 add_test(NAME scripts.scene_intervals COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_scene_intervals.py)
 # scripts/which_loss_table.py: the loss ablation's table against hand-computed means and paired differences
 add_test(NAME scripts.which_loss_table COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_which_loss_table.py)
+# scripts/comparison_study_table.py: the comparison study's table against hand-computed means, pairs and verdicts
+add_test(NAME scripts.comparison_study_table COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_comparison_study_table.py)
 # a -DPCDIST_MARCH the compiler rejects is a configure error naming it
 add_test(NAME cmake.bad_march_is_a_configure_error
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cmake/test_bad_march.sh ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/bad-march)
-set_tests_properties(scripts.update_readme scripts.table_revision scripts.scene_intervals scripts.which_loss_table cmake.bad_march_is_a_configure_error
+set_tests_properties(scripts.update_readme scripts.table_revision scripts.scene_intervals scripts.which_loss_table scripts.comparison_study_table cmake.bad_march_is_a_configure_error
   PROPERTIES LABELS unit)
 # the core `pcdist` links no LibTorch (so no command but `upsample` loads it)
 set(upsample_executable "")

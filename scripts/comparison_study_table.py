@@ -1,0 +1,244 @@
+#!/usr/bin/python3
+"""results/comparison_study.{md,json}: the comparison study (scripts/train_comparison.sh, scored by
+scripts/comparison.sh), per test set and scoring protocol.
+
+    /usr/bin/python3 scripts/comparison_study_table.py --evals DIR --logs DIR --patch P --command C --out X.md --json X.json
+
+--evals holds <set>/<method>.json (whole scans) and <set>/<method>_native.json (native patches: one row per patch,
+named <scan>_<k>), the `pcdist evaluate` data-set reports. Methods: duplicate, interp, the networks' runs
+<network>-<base>-<features>-s<seed> and the ring refiner's ring-<loss>-s<seed>; a setting is a method without its
+seed. Every number is the mean over seeds and test scans (a scan's patches averaged first) with its 95 % two-way
+percentile-bootstrap interval over scans and seeds (scripts/scene_intervals.py). Paired differences A - B are taken
+on the same scan and patch (and seed row) before the bootstrap. The ranking agreement checks the paper's pairwise
+orderings (its table: lower is better for CD, HD, EMD and SWD) on the published inputs (base duplicate, xyz): an
+ordering holds when the paired interval excludes 0 on the paper's side, is reversed when it excludes 0 on the other,
+and is undecided otherwise.
+"""
+import argparse
+import itertools
+import json
+import os
+import re
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import scene_intervals  # noqa: E402
+import table_support  # noqa: E402
+
+# (key, label, path in a scan's row, higher is better, digits)
+METRICS = [
+    ("f01", "F@0.1", ("fscore", "0.1", "f"), True, 3),
+    ("dropped_r01", "dropped-ring recall@0.1", ("dropped_rings", "recall", "0.1"), True, 3),
+    ("cd", "CD (m²)", ("cd",), False, 4),
+    ("hd", "HD (m)", ("hd",), False, 2),
+    ("emd", "EMD (m)", ("emd",), False, 3),
+    ("swd", "SWD (m)", ("swd",), False, 4),
+    ("fidelity_new", "scan-line fidelity, new rings (beam spacings)", ("scanline_fidelity", "dropped_rings", "mean"), False, 3),
+]
+SET_ORDER = ["kitti", "hdl64", "waymo64", "hdl32"]
+SET_LABEL = {"kitti": "real KITTI (test split)", "hdl64": "simulated HDL-64E (the trained sensor)",
+             "waymo64": "simulated Waymo-like 64 beams (an unseen sensor)", "hdl32": "simulated HDL-32E-like (an unseen sensor)"}
+NETWORKS = {"punet": "PU-Net (EMD + repulsion)", "3pu": "3PU, one 2x unit (counter-outlier CD)",
+            "pugan": "PU-GAN (LSGAN + EMD + uniform + repulsion)", "ours": "the paper's network (reference network, SWD)"}
+CELLS = [("duplicate", "xyz"), ("duplicate", "sensor"), ("interp", "xyz"), ("interp", "sensor")]
+PUBLISHED = ("duplicate", "xyz")  # what every network of the paper's table was given
+# The paper's table (2x, 8192-point KITTI patches): CD, HD, EMD, SWD; lower is better.
+PAPER = {"punet": (0.5272, 1.2627, 0.3851, 15.4002), "3pu": (0.1172, 0.4151, 0.2740, 5.2078),
+         "pugan": (0.0426, 0.1892, 0.2504, 1.3553), "ours": (0.0435, 0.1694, 0.0775, 1.1742)}
+PAPER_METRICS = ["cd", "hd", "emd", "swd"]
+NETWORK_RUN = re.compile(r"^(?P<net>ours|punet|3pu|pugan)-(?P<base>duplicate|interp)-(?P<features>xyz|sensor)-s(?P<seed>\d+)$")
+REFINER_RUN = re.compile(r"^ring-(?P<loss>.+)-s(?P<seed>\d+)$")
+
+
+def setting_of(method):
+    """(setting, seed) of a method name; seed -1 for the baselines."""
+    m = NETWORK_RUN.match(method) or REFINER_RUN.match(method)
+    if m:
+        return method[:method.rindex("-s")], int(m["seed"])
+    return method, -1
+
+
+def label_of(setting):
+    m = re.match(r"^(ours|punet|3pu|pugan)-(duplicate|interp)-(xyz|sensor)$", setting)
+    if m:
+        return f"{NETWORKS[m[1]]}, base {m[2]}, {m[3]}"
+    if setting.startswith("ring-"):
+        return f"beyond the paper: ring refiner trained with {setting[5:]} (the loss study's choice on validation)"
+    return {"duplicate": "duplicate (input repeated)", "interp": "interp (range-image interpolation)"}.get(setting, setting)
+
+
+def order_key(setting):
+    m = re.match(r"^(ours|punet|3pu|pugan)-(duplicate|interp)-(xyz|sensor)$", setting)
+    if m:
+        return (1, CELLS.index((m[2], m[3])), list(NETWORKS).index(m[1]))
+    return (0 if setting in ("duplicate", "interp") else 2, 0, setting)
+
+
+def read_json(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+def cube(reports, scans, path, native):
+    """(seeds, scans, units) values of `path` from the seeds' reports; a native report's rows <scan>_<k> are the
+    units of <scan>. NaN where missing."""
+    rows = []
+    for rep in reports:
+        per_scan = {s: {} for s in scans}
+        for row in rep["scans"]:
+            scan, unit = (row["name"].rsplit("_", 1) if native else (row["name"], "0"))
+            v = table_support.get(row, path)
+            if scan in per_scan:
+                per_scan[scan][int(unit)] = np.nan if v is None else float(v)
+        rows.append(per_scan)
+    units = max([1] + [len(u) for r in rows for u in r.values()])
+    out = np.full((len(reports), len(scans), units), np.nan)
+    for i, r in enumerate(rows):
+        for j, s in enumerate(scans):
+            for k, v in r[s].items():
+                out[i, j, k] = v
+    return out
+
+
+def fmt(i, digits, signed=False):
+    if i is None or not np.isfinite(i["mean"]):
+        return "-"
+    f = f"{{:{'+' if signed else ''}.{digits}f}}"
+    return f"{f.format(i['mean'])} [{f.format(i['ci95'][0])}, {f.format(i['ci95'][1])}]"
+
+
+def verdict(diff, paper_sign):
+    """'holds', 'reversed' or 'undecided' for the paper's sign of A - B (-1: A lower) and our paired interval."""
+    lo, hi = diff["ci95"]
+    if hi < 0 or lo > 0:
+        return "holds" if np.sign(diff["mean"]) == paper_sign else "reversed"
+    return "undecided"
+
+
+def steps_of(logs, method):
+    path = os.path.join(logs, f"{method}.pt.jsonl")
+    if not os.path.exists(path):
+        return None
+    steps, seconds = None, None
+    with open(path) as f:
+        for line in f:
+            if line.strip():
+                row = json.loads(line)
+                steps = row.get("step", steps)
+                seconds = row.get("seconds", seconds)
+    return {"steps": steps, "seconds": seconds}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    for name in ("--evals", "--logs", "--command", "--out", "--json"):
+        ap.add_argument(name, required=True)
+    ap.add_argument("--patch", type=int, required=True, help="low points per native patch")
+    a = ap.parse_args()
+    sets = [s for s in SET_ORDER if os.path.isdir(os.path.join(a.evals, s))]
+    if not sets:
+        sys.exit(f"comparison_study_table: no test-set folders ({', '.join(SET_ORDER)}) in {a.evals}")
+    report = {"revision": table_support.revision(), "command": a.command, "provenance": table_support.provenance(),
+              "patch_points": a.patch, "sets": {}}
+    lines = ["# The comparison study: every network given the same inputs, budget and seeds", "",
+             f"Made by `{a.command}` at revision `{report['revision']}` from `{a.evals}` and the training logs in `{a.logs}`.", "",
+             "Each network was trained with its published objective in a 2 x 2 design of what it is given (base duplicate: "
+             "its published output; base interp: new points as offsets on the interp baseline, starting at it; xyz, or xyz "
+             "and each point's direction and log distance to the sensor), at one budget for all (`bash scripts/train_comparison.sh`). "
+             "Two protocols, reported apart. Native patches: each test scan cut into non-overlapping patches of "
+             f"{a.patch} low-resolution points (about {2 * a.patch} ground-truth points; every point goes to the patch of its "
+             "nearest low-resolution point, `pcdist partition`); a network runs on each 1024-point tile of a patch alone, "
+             "as in training (`pcdist upsample run --native-patches`), while duplicate, interp and the ring refiner upsample "
+             "the whole scan and their output is cut the same way. Whole scans: each method upsamples the whole scan; a "
+             "network tiles it with overlapping patches and keeps each output point from one of them. Each cell: mean over "
+             "seeds and test scans (a scan's patches averaged first) with its 95 % two-way bootstrap interval over scans and "
+             "seeds; Δ: paired differences on the same scans and patches.", ""]
+    for s in sets:
+        folder = os.path.join(a.evals, s)
+        files = sorted(f[:-5] for f in os.listdir(folder) if f.endswith(".json"))
+        methods = [f for f in files if not f.endswith("_native")]
+        if "interp" not in methods:
+            sys.exit(f"comparison_study_table: {folder} has no interp.json (the reference baseline)")
+        settings = {}
+        for m in methods:
+            setting, seed = setting_of(m)
+            settings.setdefault(setting, []).append((seed, m))
+        ordered = sorted(settings, key=order_key)
+        entry = {"label": SET_LABEL[s], "settings": {}}
+        lines += [f"## {SET_LABEL[s]}", ""]
+        for protocol, native in (("native", True), ("whole", False)):
+            suffix = "_native" if native else ""
+            reports = {m: read_json(os.path.join(folder, f"{m}{suffix}.json")) for m in methods
+                       if os.path.exists(os.path.join(folder, f"{m}{suffix}.json"))}
+            scans = sorted({row["name"].rsplit("_", 1)[0] if native else row["name"] for row in reports["interp"]["scans"]})
+            values = {}  # setting -> metric -> cube
+            for st in ordered:
+                runs = [m for _, m in sorted(settings[st]) if m in reports]
+                if runs:
+                    values[st] = {k: cube([reports[m] for m in runs], scans, path, native) for k, _, path, _, _ in METRICS}
+            units = int(np.sum(np.isfinite(values["interp"]["f01"][0])))
+            title = (f"native patches ({units} patches of {a.patch} low points in {len(scans)} scans)" if native
+                     else f"whole scans ({len(scans)} scans)")
+            lines += [f"### {title}", "", "| method | seeds | " + " | ".join(m[1] for m in METRICS) + " |",
+                      "|---|---|" + "---|" * len(METRICS)]
+            for st, vals in values.items():
+                seeds = sorted(seed for seed, m in settings[st] if seed >= 0 and m in reports)
+                cells = {k: scene_intervals.interval(vals[k]) for k, *_ in METRICS}
+                diffs = {k: scene_intervals.paired_interval(vals[k], values["interp"][k]) for k, *_ in METRICS} if st != "interp" else {}
+                entry["settings"].setdefault(st, {"label": label_of(st), "seeds": seeds})[protocol] = {"metrics": cells, "vs_interp": diffs}
+                text = [fmt(cells[k], d) + (f"<br>Δ interp {fmt(diffs[k], d, True)}" if diffs else "") for k, _, _, _, d in METRICS]
+                lines.append(f"| {label_of(st)} | {','.join(map(str, seeds)) or '-'} | " + " | ".join(text) + " |")
+            # every pair of networks given the same inputs
+            pairs = []
+            for base, features in CELLS:
+                nets = [n for n in NETWORKS if f"{n}-{base}-{features}" in values]
+                for x, y in itertools.combinations(nets, 2):
+                    pairs.append((f"{x}-{base}-{features}", f"{y}-{base}-{features}"))
+            if pairs:
+                lines += ["", f"Paired differences between networks given the same inputs ({protocol}): A - B", "",
+                          "| A | B | " + " | ".join(m[1] for m in METRICS) + " |", "|---|---|" + "---|" * len(METRICS)]
+                entry.setdefault("pairs", {})[protocol] = {}
+                for x, y in pairs:
+                    d = {k: scene_intervals.paired_interval(values[x][k], values[y][k]) for k, *_ in METRICS}
+                    entry["pairs"][protocol][f"{x} - {y}"] = d
+                    lines.append(f"| {label_of(x)} | {label_of(y)} | " + " | ".join(fmt(d[k], dg, True) for k, _, _, _, dg in METRICS) + " |")
+            if native:
+                published = {n: f"{n}-{PUBLISHED[0]}-{PUBLISHED[1]}" for n in PAPER}
+                have = [n for n in PAPER if published[n] in values]
+                rows = []
+                for x, y in itertools.combinations(have, 2):
+                    for k in PAPER_METRICS:
+                        i = PAPER_METRICS.index(k)
+                        paper_sign = np.sign(PAPER[x][i] - PAPER[y][i])
+                        d = scene_intervals.paired_interval(values[published[x]][k], values[published[y]][k])
+                        rows.append({"a": x, "b": y, "metric": k, "paper": "lower" if paper_sign < 0 else "higher",
+                                     "here": d, "verdict": verdict(d, paper_sign)})
+                entry["ranking"] = rows
+                if rows:
+                    held = sum(r["verdict"] == "holds" for r in rows)
+                    lines += ["", f"The paper's orderings on these patches (published inputs: base duplicate, xyz): {held} of "
+                              f"{len(rows)} hold", "", "| A | B | metric | the paper: A is | A - B here | verdict |", "|---|---|---|---|---|---|"]
+                    for r in rows:
+                        digits = next(m[4] for m in METRICS if m[0] == r["metric"])
+                        lines.append(f"| {r['a']} | {r['b']} | {r['metric']} | {r['paper']} | {fmt(r['here'], digits, True)} | {r['verdict']} |")
+            lines.append("")
+        report["sets"][s] = entry
+    runs = sorted(f[:-len(".pt.jsonl")] for f in os.listdir(a.logs) if f.endswith(".pt.jsonl")) if os.path.isdir(a.logs) else []
+    report["training"] = {r: steps_of(a.logs, r) for r in runs}
+    if runs:
+        lines += ["## Training", "", "| run | steps | hours (one CPU thread) | steps/s |", "|---|---|---|---|"]
+        for r in runs:
+            t = report["training"][r]
+            if t and t["steps"] and t["seconds"]:
+                lines.append(f"| {r} | {t['steps']} | {t['seconds'] / 3600:.2f} | {t['steps'] / t['seconds']:.3f} |")
+    with open(a.out, "w") as f:
+        f.write("\n".join(lines).rstrip("\n") + "\n")
+    with open(a.json, "w") as f:
+        json.dump(report, f, indent=1)
+    print(f"comparison_study_table: wrote {a.out} and {a.json}")
+
+
+if __name__ == "__main__":
+    main()
