@@ -5,7 +5,9 @@
 # that reached its planned epochs (<network>-<base>-<features>-s<seed>: ours, punet, 3pu, pugan); and the ring
 # refiner, trained with the loss the loss study chose on validation (results/which_loss.json), as ring-<loss>-s<seed>
 # from REFINERS (default build/refiner-losses/final).
-# Test sets (SETS, default "kitti hdl64 waymo64"): scripts/test_sets.sh, the 2x task (even rings kept).
+# Test sets (SETS, default "kitti hdl64 waymo64"): scripts/test_sets.sh, the 2x task (even rings kept), the first
+# SCANS_PER_SET (default 20) scans of each: 2 KITTI, 20 HDL-64E and 20 Waymo-like streets (about 50 methods x 42 scans
+# x 2 protocols is some 4 CPU-hours).
 # Protocols, reported separately:
 #   whole   each method upsamples the whole low-resolution scan (a patch network tiles it: overlapping
 #           patches, each output point kept from one patch; inference.hpp), scored with `pcdist evaluate`
@@ -15,8 +17,7 @@
 #           duplicate, interp and the ring refiner upsample the whole scan and their output is cut the same way.
 #           Each patch is scored as a scan of its own; the patches of a scan are nested in it (scene intervals).
 # Writes WORK/eval/<set>/<method>{,_native}.json, OUT/logs/ (the training logs), OUT.md and OUT.json.
-# Environment: PCDIST_BUILD_DIR (default build), SPLITS, SETS, PATCH, SCANS_PER_SET (N > 0: the first N scans of each
-#   set), JOBS (default 2), WORK (default build/comparison-scores), OUT (default results/comparison_study),
+# Environment: PCDIST_BUILD_DIR (default build), SPLITS, SETS, PATCH, SCANS_PER_SET (0: every scan of each set), JOBS (default 2), WORK (default build/comparison-scores), OUT (default results/comparison_study),
 #   ONLY (a regex over method names), REUSE=1 (keep the evaluations in WORK/eval newer than their model).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -33,7 +34,7 @@ refiners=${REFINERS:-build/refiner-losses/final}
 export OMP_WAIT_POLICY=passive OPENBLAS_NUM_THREADS=1
 start=$(date +%s)
 # shellcheck disable=SC2086
-sets=$(NATIVE_PATCHES=$patch bash scripts/test_sets.sh "$kitti" "$work/data" ${SETS:-kitti hdl64 waymo64})
+sets=$(NATIVE_PATCHES=$patch SCANS_PER_SET=${SCANS_PER_SET:-20} bash scripts/test_sets.sh "$kitti" "$work/data" ${SETS:-kitti hdl64 waymo64})
 rm -rf "$work/models" "$out/logs" && mkdir -p "$work/models" "$work/eval" "$out/logs"
 [[ ${REUSE:-0} == 1 ]] || rm -rf "$work/eval"/* "$work/pred"
 methods=(duplicate interp)

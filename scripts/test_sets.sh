@@ -8,7 +8,7 @@
 # column (.ply). Each scan is decimated to one ring in FACTOR (default 2: its even rings).
 #   scripts/test_sets.sh KITTI_DIR DATA_DIR [SET ...]     (default: every set SPLITS lists)
 # Writes DATA_DIR/<set>/gt/<scan> (KITTI: a link to KITTI_DIR/<scan>.bin) and DATA_DIR/<set>/low/<scan>; files
-# already there are kept. Prints the names of the sets it prepared, one per line. With NATIVE_PATCHES=P > 0 also DATA_DIR/<set>/{gt,low}_native/<scan>_<k>.ply: both cut
+# already there are kept, scans outside the selection removed. Prints the names of the sets it prepared, one per line. With NATIVE_PATCHES=P > 0 also DATA_DIR/<set>/{gt,low}_native/<scan>_<k>.ply: both cut
 # along the non-overlapping patches of P low points (`pcdist partition`), the native patch protocol's pairs.
 # Environment: PCDIST_BUILD_DIR (default build), SPLITS, FACTOR, NATIVE_PATCHES, SCANS_PER_SET (N > 0: the first N
 #   scans of each set only).
@@ -37,10 +37,12 @@ PY
 )
 ((${#scans[@]} > 0)) || { echo "test_sets: $splits lists no test scans" >&2; exit 2; }
 prepared=()
+declare -A selected  # "<set>/<scan>" -> 1
 for row in "${scans[@]}"; do
   IFS=$'\t' read -r name set how <<<"$row"
   [[ $wanted == "  " || $wanted == *" $set "* ]] || continue
   [[ " ${prepared[*]} " == *" $set "* ]] || prepared+=("$set")
+  selected[$set/$name]=1
   mkdir -p "$data/$set/gt" "$data/$set/low"
   read -r kind arg <<<"$how"
   if [[ $kind == kitti ]]; then
@@ -56,5 +58,14 @@ for row in "${scans[@]}"; do
     "$pcdist" partition "$low" "$gt" --points "$native" --rings auto --out "$data/$set/gt_native" >/dev/null
     "$pcdist" partition "$low" "$low" --points "$native" --out "$data/$set/low_native" >/dev/null
   fi
+done
+# a scan left there by an earlier selection (another SCANS_PER_SET) is removed, so DATA_DIR holds the selection only
+for set in "${prepared[@]}"; do
+  for f in "$data/$set"/{gt,low,gt_native,low_native}/*; do
+    [[ -e $f || -L $f ]] || continue
+    name=$(basename "$f"); name=${name%.*}
+    [[ $f == *_native/* ]] && name=${name%_*}
+    [[ -n ${selected[$set/$name]:-} ]] || rm -f "$f"
+  done
 done
 printf '%s\n' "${prepared[@]}"
