@@ -32,6 +32,7 @@ splits=${SPLITS:-data/splits.json}
 mkdir -p "$work"
 export OMP_WAIT_POLICY=passive
 export OPENBLAS_NUM_THREADS=1  # each run is one thread (--threads 1); OpenBLAS would otherwise start its own
+export MALLOC_MMAP_MAX_=0  # glibc: every freed block stays in the heap for reuse, as keep_freed_memory (runtime.hpp) sets
 networks=("ours|--loss swd" "punet|--model punet" "3pu|--model 3pu" "pugan|--model pugan")
 cells=("duplicate-xyz|--base duplicate --sensor-features false" "duplicate-sensor|--base duplicate --sensor-features true"
   "interp-xyz|--base interp --sensor-features false" "interp-sensor|--base interp --sensor-features true")

@@ -77,14 +77,17 @@ TrainOptions smoke(const ScratchDir& dir, const std::string& loss) {
   return o;
 }
 
-// After keep_freed_memory, a freed 16 MB block (an activation of a 1024-point patch) is reused: touching it
-// again costs almost no page faults, where a fresh mapping costs one per 4 KB page (4096).
+// After keep_freed_memory, a freed block is reused: touching it again costs almost no page faults, where a
+// fresh mapping costs one per 4 KB page (4096 for 16 MB).
 TEST(Runtime, FreedBlocksStayInTheHeap) {
 #if defined(__GLIBC__)
   ASSERT_TRUE(keep_freed_memory());
-  const std::size_t bytes = std::size_t{16} << 20;
-  (void)faults_of_touching(bytes);  // the heap grows once
-  EXPECT_LT(faults_of_touching(bytes), 256);
+  // 16 MB: an activation of a 1024-point patch; 64 MB: above glibc's largest mmap threshold (32 MB), a
+  // block that would otherwise always get a fresh mapping
+  for (const std::size_t bytes : {std::size_t{16} << 20, std::size_t{64} << 20}) {
+    (void)faults_of_touching(bytes);  // the heap grows once
+    EXPECT_LT(faults_of_touching(bytes), 256) << bytes << " bytes";
+  }
 #else
   GTEST_SKIP() << "keep_freed_memory applies to glibc only";
 #endif

@@ -20,7 +20,7 @@ const char* code_revision() { return build_info::revision(); }
 
 bool keep_freed_memory() {
 #if defined(__GLIBC__)
-  static const bool applied = mallopt(M_MMAP_THRESHOLD, 32 << 20) == 1 && mallopt(M_TRIM_THRESHOLD, INT_MAX) == 1;
+  static const bool applied = mallopt(M_MMAP_MAX, 0) == 1 && mallopt(M_TRIM_THRESHOLD, INT_MAX) == 1;
   return applied;
 #else
   return false;

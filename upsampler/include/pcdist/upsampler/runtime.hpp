@@ -19,11 +19,13 @@ void set_threads(int threads);
 /// Returns false when the process's BLAS is not OpenBLAS (nothing to set).
 bool set_blas_threads(int threads);
 
-/// Keeps freed blocks of up to 32 MB in the heap for reuse instead of returning them to the kernel (glibc
-/// mallopt: mmap threshold 32 MB, the most glibc allows; no trimming). LibTorch frees and allocates the same
-/// activations at every step, and each fresh mapping costs a page fault per 4 KB page: on one CPU thread a
-/// PU-GAN forward pass of a 1024-point patch took 2.3x the CPU time without it, the reference network's 1.9x.
-/// Results are unchanged. Once per process; returns whether both settings were accepted (false without glibc).
+/// Keeps freed blocks in the heap for reuse instead of returning them to the kernel (glibc mallopt: no block
+/// gets a mapping of its own, M_MMAP_MAX 0; no trimming). LibTorch frees and allocates the same activations at
+/// every step, and each fresh mapping costs a page fault per 4 KB page: on one CPU thread a PU-GAN forward pass of
+/// a 1024-point patch took 2.3x the CPU time with glibc's defaults, the reference network's 1.9x; a PU-Net
+/// training epoch with base interp took 1.6x the time with blocks of up to 32 MB kept (glibc's largest mmap
+/// threshold) than with every block kept. Results are unchanged; the process keeps its peak heap. Once per
+/// process; returns whether both settings were accepted (false without glibc).
 bool keep_freed_memory();
 
 }  // namespace pcdist::upsampler
