@@ -4,13 +4,15 @@
     /usr/bin/python3 scripts/autoencoder.py --pcdist BIN --kitti DIR --models DIR --out results/autoencoder.md \
         --figure plots/autoencoder.png [--figure-only]
 
---models holds fcae-cd.pt, fcae-emd.pt, fcae-swd.pt (or fcae-<loss>-s0.pt), trained by scripts/train_comparison.sh
+--models holds fcae-cd.pt, fcae-emd.pt, fcae-swd.pt, or every seed's fcae-<loss>-s<seed>.pt (each with its training log
+.pt.jsonl, which the table's protocol sentence is read from), trained by scripts/train_comparison.sh
 (`pcdist upsample train --model fcae --loss L --config reference`: 2048-point patches in, 2048 points out). Each is
 scored by `pcdist upsample eval --data kitti:DIR --val-split test --split val --patches 16` on the test split of
 data/splits.json, KITTI 000006 and 000007 (32 patches, the same for every model): CD, EMD, SWD (normalised patch units), F-score and the recall of the
 kept- and dropped-ring points at 0.1 m, scan-line fidelity, coverage, and PU-GAN's uniform term (the target's
-own value beside it). Intervals: 95 % percentile bootstrap over the scans, a scan's patches together
-(scripts/scene_intervals.py); paired differences between losses on the same patches, then the scans resampled. The figure shows one held-out patch (eval's patch 0) and the
+own value beside it). Intervals: 95 % percentile bootstrap over the scans, a scan's patches together, and over the
+seeds when there are several (scripts/scene_intervals.py); paired differences between losses on the same patches
+(and seed number), then resampled alike. The figure shows one held-out patch (eval's patch 0) and the
 three reconstructions, top-down (a PNG and an SVG beside it). --figure-only draws the figure alone: the same
 evaluations (a few seconds per model), no table written.
 """
@@ -56,11 +58,27 @@ def cell(mean_ci, fmt, signed=False):
     return f"{f.format(m)} [{f.format(lo)}, {f.format(hi)}]"
 
 
-def model_file(models, loss):
-    for name in (f"fcae-{loss}.pt", f"fcae-{loss}-s0.pt"):
-        if os.path.exists(os.path.join(models, name)):
-            return os.path.join(models, name)
-    raise SystemExit(f"autoencoder: no fcae-{loss}.pt in {models} (train it: bash scripts/train_comparison.sh)")
+def model_files(models, loss):
+    """[(seed, path)] of the models trained with `loss`: fcae-<loss>.pt (one model, seed 0) or every fcae-<loss>-s<seed>.pt."""
+    one = os.path.join(models, f"fcae-{loss}.pt")
+    if os.path.exists(one):
+        return [(0, one)]
+    seeds = sorted((int(f[len(f"fcae-{loss}-s"):-3]), os.path.join(models, f)) for f in os.listdir(models)
+                   if f.startswith(f"fcae-{loss}-s") and f.endswith(".pt") and f[len(f"fcae-{loss}-s"):-3].isdigit())
+    if not seeds:
+        raise SystemExit(f"autoencoder: no fcae-{loss}.pt or fcae-{loss}-s<seed>.pt in {models} (train it: bash scripts/train_comparison.sh)")
+    return seeds
+
+
+def training_of(model):
+    """What the protocol sentence says about a model's training, from its log: steps, data, the train split."""
+    with open(model + ".jsonl") as f:
+        lines = [json.loads(line) for line in f if line.strip()]
+    start = next(line for line in lines if line.get("event") == "start")
+    steps = max((line.get("step", 0) for line in lines), default=0)
+    split = start.get("splits", {}).get("train")
+    return {"steps": steps, "batch": start["config"]["batch"], "config": start["config"]["name"],
+            "data": start["data"] + (f", the {split} split of data/splits.json" if split else "")}
 
 
 def main():
@@ -72,40 +90,49 @@ def main():
     args = ap.parse_args()
     if not args.out and not args.figure_only:
         ap.error("--out is required unless --figure-only")
-    evals, dumps = {}, {}
+    evals, dumps, files = {}, {}, {loss: model_files(args.models, loss) for loss in LOSSES}
     with tempfile.TemporaryDirectory() as tmp:
         for loss in LOSSES:
-            dump = os.path.join(tmp, loss)
-            out = subprocess.run([args.pcdist, "upsample", "eval", "--model", model_file(args.models, loss), "--data",
-                                  f"kitti:{args.kitti}", "--val-split", "test", "--split", "val", "--patches", "16", "--format", "json",
-                                  "--dump", dump, "--dump-patch", "0", "--threads", "2"],
-                                 capture_output=True, text=True, check=True)
-            evals[loss] = json.loads(out.stdout)
-            dumps[loss] = {k: np.loadtxt(os.path.join(dump, k + ".xyz"), ndmin=2)[:, :3] for k in ("output", "target")}
+            evals[loss] = []
+            for seed, model in files[loss] if not args.figure_only else files[loss][:1]:
+                dump = os.path.join(tmp, f"{loss}-s{seed}")
+                out = subprocess.run([args.pcdist, "upsample", "eval", "--model", model, "--data",
+                                      f"kitti:{args.kitti}", "--val-split", "test", "--split", "val", "--patches", "16", "--format", "json",
+                                      "--dump", dump, "--dump-patch", "0", "--threads", "2"],
+                                     capture_output=True, text=True, check=True)
+                evals[loss].append(json.loads(out.stdout))
+                if loss not in dumps:  # the figure: the first seed's reconstructions
+                    dumps[loss] = {k: np.loadtxt(os.path.join(dump, k + ".xyz"), ndmin=2)[:, :3] for k in ("output", "target")}
         draw(dumps, args.figure)
     if args.figure_only:
         print(f"autoencoder: wrote {args.figure} and its .svg")
         return
-    scans = by_scan(evals["cd"]["per_patch"], "cd")[0]
-    per = {loss: {k: by_scan(evals[loss]["per_patch"], k)[1] for k, *_ in COLUMNS + [("uniform_target",)]}
-           for loss in LOSSES}
-    n = len(evals["cd"]["per_patch"])
+    scans = by_scan(evals["cd"][0]["per_patch"], "cd")[0]
+    per = {loss: {k: np.concatenate([by_scan(e["per_patch"], k)[1] for e in evals[loss]])
+                  for k, *_ in COLUMNS + [("uniform_target",)]} for loss in LOSSES}
+    n = len(evals["cd"][0]["per_patch"])
+    seeds = {loss: [seed for seed, _ in files[loss]] for loss in LOSSES}
+    trained = {loss: [training_of(model) for _, model in files[loss]] for loss in LOSSES}
+    steps = sorted({t["steps"] for ts in trained.values() for t in ts})
+    first = trained["cd"][0]
+    seed_text = (f"seed {seeds['cd'][0]}" if all(len(v) == 1 for v in seeds.values())
+                 else "seeds " + "; ".join(f"{loss} {','.join(map(str, seeds[loss]))}" for loss in LOSSES))
     summary = {loss: {k: interval(per[loss][k]) for k, *_ in COLUMNS} for loss in LOSSES}
     per_scan = {loss: {k: per_scan_rows(per[loss][k], scans) for k, *_ in COLUMNS} for loss in LOSSES}
     target_uniform = interval(per["cd"]["uniform_target"])
     diffs = {f"{a} - cd": {k: interval(per[a][k] - per["cd"][k]) for k, *_ in COLUMNS} for a in ("emd", "swd")}
     diffs["swd - emd"] = {k: interval(per["swd"][k] - per["emd"][k]) for k, *_ in COLUMNS}
     rev = revision()
-    size = evals["cd"]["points_out"]
+    size = evals["cd"][0]["points_out"]
     lines = ["# PointNetFCAE: what CD, EMD and SWD make an autoencoder reconstruct", "",
              f"Made by `/usr/bin/python3 scripts/autoencoder.py --pcdist {args.pcdist} --kitti {args.kitti} --models "
              f"{args.models} --out {args.out} --figure {args.figure}` at revision `{rev}`.", "",
              f"PointNetFCAE (fcae.hpp: PointNet encoder to a 128-d code, fully connected decoder to {size} points) trained "
-             f"with each loss by the same protocol (config `reference`: 864 steps of 4 patches, KITTI 000000-000005 + "
-             f"simulated streets 1-6, seed 0), scored on {n} held-out patches of KITTI {' and '.join(s.removesuffix('.bin') for s in scans)} ({size} points "
+             f"with each loss by the same protocol (config `{first['config']}`: {'-'.join(map(str, steps))} steps of "
+             f"{first['batch']} patches, {first['data']}, {seed_text}), scored on {n} held-out patches of KITTI {' and '.join(s.removesuffix('.bin') for s in scans)} ({size} points "
              f"each: the kept rings are rows 0-{size // 2 - 1} of the target, the dropped rings {size // 2}-{size - 1}; CD, EMD, SWD in "
-             "normalised patch units, recalls in metres). Mean over scans [95 % bootstrap interval over scans, a scan's "
-             "patches resampled together]. Higher is "
+             "normalised patch units, recalls in metres). Mean over seeds and scans [95 % bootstrap interval over scans "
+             "and seeds, a scan's patches resampled together]. Higher is "
              f"better for F, recalls, coverage; lower for the rest. The ground truth's own uniform term: "
              f"{cell(target_uniform, '{:.4f}')}.", "",
              "| loss | " + " | ".join(c[1] for c in COLUMNS) + " |", "|---|" + "---|" * len(COLUMNS)]
@@ -119,7 +146,8 @@ def main():
     with open(args.out, "w") as f:
         f.write("\n".join(lines) + "\n")
     with open(os.path.splitext(args.out)[0] + ".json", "w") as f:
-        json.dump({"revision": rev, "provenance": provenance(seed=0), "patches": n, "summary": summary, "paired": diffs,
+        json.dump({"revision": rev, "provenance": provenance(seed=0), "patches": n, "seeds": seeds, "training": trained,
+                   "summary": summary, "paired": diffs,
                    "per_scan": per_scan, "uniform_target": target_uniform}, f, indent=1)
     print(f"autoencoder: wrote {args.out} and {args.figure}")
 
