@@ -216,6 +216,16 @@ def main():
                         rows.append({"a": x, "b": y, "metric": k, "paper": "lower" if paper_sign < 0 else "higher",
                                      "here": d, "verdict": verdict(d, paper_sign)})
                 entry["ranking"] = rows
+                if have:
+                    lines += ["", "Beside the paper's table (2x, 8192-point KITTI patches; its values copied, ours the means above on "
+                              "the published inputs). Only the orderings compare: the paper's networks are full width and trained "
+                              "for hundreds of epochs on a GPU, on other scans, with its own EMD and SWD.", "",
+                              "| network | paper CD | paper HD | paper EMD | paper SWD | here CD (m²) | here HD (m) | here EMD (m) | here SWD (m) |",
+                              "|---|---|---|---|---|---|---|---|---|"]
+                    for n in have:
+                        here = [scene_intervals.interval(values[published[n]][k])["mean"] for k in PAPER_METRICS]
+                        lines.append(f"| {NETWORKS[n]} | " + " | ".join(f"{v:.4f}" for v in PAPER[n]) + " | "
+                                     + " | ".join(f"{v:.4f}" for v in here) + " |")
                 if rows:
                     held = sum(r["verdict"] == "holds" for r in rows)
                     lines += ["", f"The paper's orderings on these patches (published inputs: base duplicate, xyz): {held} of "
