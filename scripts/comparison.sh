@@ -41,6 +41,7 @@ methods=(duplicate interp)
 add() {  # add MODEL.pt as method NAME when its training reached its planned epochs
   local src=$1 name=$2
   [[ -f $src && -f $src.jsonl ]] || return 0
+  [[ -z ${ONLY:-} ]] || [[ $name =~ ^(${ONLY})$ ]] || return 0
   if ! /usr/bin/python3 scripts/table_support.py finished "$src.jsonl"; then
     echo "comparison: $src has not reached its planned epochs: left out" >&2; return 0
   fi
@@ -51,7 +52,6 @@ add() {  # add MODEL.pt as method NAME when its training reached its planned epo
 for f in "$models"/{ours,punet,3pu,pugan}-*-s[0-9]*.pt; do add "$f" "$(basename "$f" .pt)"; done
 loss=$(/usr/bin/python3 -c 'import json; print(json.load(open("results/which_loss.json"))["best_set_loss_on_validation"])')
 for f in "$refiners/$loss"-s[0-9]*.pt; do add "$f" "ring-$(basename "$f" .pt)"; done
-if [[ -n ${ONLY:-} ]]; then mapfile -t methods < <(printf '%s\n' "${methods[@]}" | grep -E "^(duplicate|interp|${ONLY})$"); fi
 echo "comparison: ${#methods[@]} methods on $(echo $sets | wc -w) test sets" >&2
 for set in $sets; do for m in "${methods[@]}"; do echo "$set $m"; done; done |
   xargs -P "${JOBS:-2}" -I{} bash -c '
@@ -78,6 +78,10 @@ for set in $sets; do for m in "${methods[@]}"; do echo "$set $m"; done; done |
     "$pcdist" evaluate --pred-dir "$native" --gt-dir "$data/gt_native" --low-dir "$data/low_native" --label "$m" --threads 1 \
       --format json --out "$ev_native"
     echo "comparison: $set $m scored" >&2' _ {} "$pcdist" "$work" "$patch"
+for f in "$work"/eval/*/*.json; do  # REUSE=1 may have kept the evaluation of a method not scored this time
+  m=$(basename "$f" .json); m=${m%_native}
+  printf '%s\n' "${methods[@]}" | grep -qx -- "$m" || rm -f "$f"
+done
 /usr/bin/python3 scripts/comparison_study_table.py --evals "$work/eval" --logs "$out/logs" --patch "$patch" \
   --command "${COMMAND:-bash scripts/comparison.sh $kitti $models}" --out "$out.md" --json "$out.json"
 echo "== comparison took $(( $(date +%s) - start )) s"

@@ -118,17 +118,27 @@ def verdict(diff, paper_sign):
 
 
 def steps_of(logs, method):
+    """A run's training from its log: steps, seconds, and its validation F@0.1 per epoch (best and last), which says
+    whether the budget stopped it while validation was still improving."""
     path = os.path.join(logs, f"{method}.pt.jsonl")
     if not os.path.exists(path):
         return None
-    steps, seconds = None, None
+    steps, seconds, val = None, None, {}
     with open(path) as f:
         for line in f:
             if line.strip():
                 row = json.loads(line)
                 steps = row.get("step", steps)
                 seconds = row.get("seconds", seconds)
-    return {"steps": steps, "seconds": seconds}
+                f01 = (row.get("val") or {}).get("f_0.1", row.get("val_f"))
+                if "epoch" in row and f01 is not None:
+                    val[row["epoch"]] = f01
+    out = {"steps": steps, "seconds": seconds}
+    if val:
+        best = max(val, key=lambda e: (val[e], -e))
+        last = max(val)
+        out.update({"val_f_best": val[best], "best_epoch": best, "val_f_last": val[last], "last_epoch": last})
+    return out
 
 
 def main():
@@ -238,11 +248,16 @@ def main():
     runs = sorted(f[:-len(".pt.jsonl")] for f in os.listdir(a.logs) if f.endswith(".pt.jsonl")) if os.path.isdir(a.logs) else []
     report["training"] = {r: steps_of(a.logs, r) for r in runs}
     if runs:
-        lines += ["## Training", "", "| run | steps | hours (one CPU thread) | steps/s |", "|---|---|---|---|"]
+        lines += ["## Training", "", "Validation F@0.1 on the validation split's patches (`val` of the logs), at the best epoch and the "
+                  "last: a best epoch before the last means validation had stopped improving within the budget.", "",
+                  "| run | steps | hours (one CPU thread) | steps/s | validation F@0.1: best (epoch) | last (epoch) |",
+                  "|---|---|---|---|---|---|"]
         for r in runs:
             t = report["training"][r]
             if t and t["steps"] and t["seconds"]:
-                lines.append(f"| {r} | {t['steps']} | {t['seconds'] / 3600:.2f} | {t['steps'] / t['seconds']:.3f} |")
+                val = (f"{t['val_f_best']:.3f} ({t['best_epoch']}) | {t['val_f_last']:.3f} ({t['last_epoch']})"
+                       if "val_f_best" in t else "- | -")
+                lines.append(f"| {r} | {t['steps']} | {t['seconds'] / 3600:.2f} | {t['steps'] / t['seconds']:.3f} | {val} |")
     with open(a.out, "w") as f:
         f.write("\n".join(lines).rstrip("\n") + "\n")
     with open(a.json, "w") as f:

@@ -47,8 +47,9 @@ class ComparisonStudyTable(unittest.TestCase):
             write(os.path.join(ev, "punet-duplicate-xyz-s0_native.json"), rep["scans"])
             with open(os.path.join(logs, "ours-duplicate-xyz-s0.pt.jsonl"), "w") as fh:
                 fh.write(json.dumps({"event": "start", "config": {"epochs": 2}}) + "\n")
-                fh.write(json.dumps({"epoch": 1, "step": 72, "seconds": 36.0}) + "\n")
-                fh.write(json.dumps({"epoch": 2, "step": 144, "seconds": 72.0}) + "\n")
+                fh.write(json.dumps({"epoch": 0, "val": {"f_0.1": 0.80}}) + "\n")
+                fh.write(json.dumps({"epoch": 1, "step": 72, "seconds": 36.0, "val": {"f_0.1": 0.85}}) + "\n")
+                fh.write(json.dumps({"epoch": 2, "step": 144, "seconds": 72.0, "val": {"f_0.1": 0.84}}) + "\n")
             out_md, out_json = os.path.join(d, "t.md"), os.path.join(d, "t.json")
             subprocess.run([sys.executable, SCRIPT, "--evals", os.path.join(d, "eval"), "--logs", logs, "--patch", "4096",
                             "--command", "test", "--out", out_md, "--json", out_json], check=True, capture_output=True, cwd=ROOT)
@@ -72,12 +73,13 @@ class ComparisonStudyTable(unittest.TestCase):
             self.assertEqual(ranking[("punet", "ours", "cd")], "holds")       # the paper: PU-Net's CD higher; here too
             self.assertEqual(ranking[("punet", "ours", "swd")], "reversed")   # here PU-Net's SWD is lower
             self.assertEqual(ranking[("punet", "ours", "hd")], "undecided")
-            self.assertEqual(r["training"]["ours-duplicate-xyz-s0"], {"steps": 144, "seconds": 72.0})
+            self.assertEqual(r["training"]["ours-duplicate-xyz-s0"], {"steps": 144, "seconds": 72.0, "val_f_best": 0.85,
+                                                                      "best_epoch": 1, "val_f_last": 0.84, "last_epoch": 2})
             with open(out_md) as fh:
                 text = fh.read()
             self.assertIn("native patches (3 patches of 4096 low points in 2 scans)", text)
             self.assertIn("beyond the paper: ring refiner", text)
-            self.assertIn("| ours-duplicate-xyz-s0 | 144 | 0.02 | 2.000 |", text)
+            self.assertIn("| ours-duplicate-xyz-s0 | 144 | 0.02 | 2.000 | 0.850 (1) | 0.840 (2) |", text)
 
     def test_training_progress(self):
         with tempfile.TemporaryDirectory() as d:
