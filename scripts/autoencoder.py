@@ -26,6 +26,7 @@ import numpy as np
 
 from scene_intervals import interval as scene_interval, per_scan_rows
 from table_support import provenance, revision
+import table_support
 import gnuplot_figure  # scripts/, beside this file
 
 LOSSES = ("cd", "emd", "swd")
@@ -59,12 +60,14 @@ def cell(mean_ci, fmt, signed=False):
 
 
 def model_files(models, loss):
-    """[(seed, path)] of the models trained with `loss`: fcae-<loss>.pt (one model, seed 0) or every fcae-<loss>-s<seed>.pt."""
+    """[(seed, path)] of the models trained with `loss`: fcae-<loss>.pt (one model, seed 0) or every fcae-<loss>-s<seed>.pt
+    whose training has finished (table_support.finished)."""
     one = os.path.join(models, f"fcae-{loss}.pt")
     if os.path.exists(one):
         return [(0, one)]
     seeds = sorted((int(f[len(f"fcae-{loss}-s"):-3]), os.path.join(models, f)) for f in os.listdir(models)
-                   if f.startswith(f"fcae-{loss}-s") and f.endswith(".pt") and f[len(f"fcae-{loss}-s"):-3].isdigit())
+                   if f.startswith(f"fcae-{loss}-s") and f.endswith(".pt") and f[len(f"fcae-{loss}-s"):-3].isdigit()
+                   and table_support.finished(os.path.join(models, f + ".jsonl")))
     if not seeds:
         raise SystemExit(f"autoencoder: no fcae-{loss}.pt or fcae-{loss}-s<seed>.pt in {models} (train it: bash scripts/train_comparison.sh)")
     return seeds
@@ -90,7 +93,11 @@ def main():
     args = ap.parse_args()
     if not args.out and not args.figure_only:
         ap.error("--out is required unless --figure-only")
-    evals, dumps, files = {}, {}, {loss: model_files(args.models, loss) for loss in LOSSES}
+    files = {loss: model_files(args.models, loss) for loss in LOSSES}
+    if len({tuple(seed for seed, _ in f) for f in files.values()}) > 1:  # differences pair seed s with seed s
+        raise SystemExit("autoencoder: the losses have different seeds finished (" +
+                         "; ".join(f"{loss} {[seed for seed, _ in f]}" for loss, f in files.items()) + "): score them when all have")
+    evals, dumps = {}, {}
     with tempfile.TemporaryDirectory() as tmp:
         for loss in LOSSES:
             evals[loss] = []

@@ -36,7 +36,12 @@ start=$(date +%s)
 # shellcheck disable=SC2086
 sets=$(NATIVE_PATCHES=$patch SCANS_PER_SET=${SCANS_PER_SET:-20} bash scripts/test_sets.sh "$kitti" "$work/data" ${SETS:-kitti hdl64 waymo64})
 rm -rf "$work/models" "$out/logs" && mkdir -p "$work/models" "$work/eval" "$out/logs"
-[[ ${REUSE:-0} == 1 ]] || rm -rf "$work/eval"/* "$work/pred"
+# evaluations of another selection (sets, scans, patch size) are no use to REUSE
+selection="sets $(echo $sets) scans ${SCANS_PER_SET:-20} patch $patch splits $(cksum < "${SPLITS:-data/splits.json}")"
+if [[ ${REUSE:-0} != 1 || $(cat "$work/eval/selection" 2>/dev/null) != "$selection" ]]; then
+  rm -rf "$work/eval" "$work/pred" && mkdir -p "$work/eval"
+fi
+echo "$selection" > "$work/eval/selection"
 methods=(duplicate interp)
 add() {  # add MODEL.pt as method NAME when its training reached its planned epochs
   local src=$1 name=$2
@@ -80,7 +85,7 @@ for set in $sets; do for m in "${methods[@]}"; do echo "$set $m"; done; done |
     echo "comparison: $set $m scored" >&2' _ {} "$pcdist" "$work" "$patch"
 for f in "$work"/eval/*/*.json; do  # REUSE=1 may have kept the evaluation of a method not scored this time
   m=$(basename "$f" .json); m=${m%_native}
-  printf '%s\n' "${methods[@]}" | grep -qx -- "$m" || rm -f "$f"
+  [[ " ${methods[*]} " == *" $m "* ]] || rm -f "$f"
 done
 /usr/bin/python3 scripts/comparison_study_table.py --evals "$work/eval" --logs "$out/logs" --patch "$patch" \
   --command "${COMMAND:-bash scripts/comparison.sh $kitti $models}" --out "$out.md" --json "$out.json"

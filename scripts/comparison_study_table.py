@@ -9,7 +9,8 @@ named <scan>_<k>), the `pcdist evaluate` data-set reports. Methods: duplicate, i
 <network>-<base>-<features>-s<seed> and the ring refiner's ring-<loss>-s<seed>; a setting is a method without its
 seed. Every number is the mean over seeds and test scans (a scan's patches averaged first) with its 95 % two-way
 percentile-bootstrap interval over scans and seeds (scripts/scene_intervals.py). Paired differences A - B are taken
-on the same scan and patch (and seed row) before the bootstrap. The ranking agreement checks the paper's pairwise
+on the same scan and patch, and between two trained settings on the seed numbers both have (seed s of A against
+seed s of B), before the bootstrap; a baseline is set against every seed. The ranking agreement checks the paper's pairwise
 orderings (its table: lower is better for CD, HD, EMD and SWD) on the published inputs (base duplicate, xyz): an
 ordering holds when the paired interval excludes 0 on the paper's side, is reversed when it excludes 0 on the other,
 and is undecided otherwise.
@@ -102,6 +103,20 @@ def cube(reports, scans, path, native):
     return out
 
 
+def paired(values, a, b, key):
+    """The paired interval of setting a - setting b on `key`: on the same scans and patches, and for two trained
+    settings on the seed numbers both have (a seed is paired with the same seed number; None when they share none).
+    A baseline (one deterministic row) is set against every seed row."""
+    va, vb = values[a][key], values[b][key]
+    sa, sb = values[a]["seeds"], values[b]["seeds"]
+    if sa != [-1] and sb != [-1]:
+        common = sorted(set(sa) & set(sb))
+        if not common:
+            return None
+        va, vb = va[[sa.index(x) for x in common]], vb[[sb.index(x) for x in common]]
+    return scene_intervals.paired_interval(va, vb)
+
+
 def fmt(i, digits, signed=False):
     if i is None or not np.isfinite(i["mean"]):
         return "-"
@@ -185,18 +200,19 @@ def main():
             scans = sorted({row["name"].rsplit("_", 1)[0] if native else row["name"] for row in reports["interp"]["scans"]})
             values = {}  # setting -> metric -> cube
             for st in ordered:
-                runs = [m for _, m in sorted(settings[st]) if m in reports]
+                runs = [(seed, m) for seed, m in sorted(settings[st]) if m in reports]
                 if runs:
-                    values[st] = {k: cube([reports[m] for m in runs], scans, path, native) for k, _, path, _, _ in METRICS}
+                    values[st] = {k: cube([reports[m] for _, m in runs], scans, path, native) for k, _, path, _, _ in METRICS}
+                    values[st]["seeds"] = [seed for seed, _ in runs]
             units = int(np.sum(np.isfinite(values["interp"]["f01"][0])))
             title = (f"native patches ({units} patches of {a.patch} low points in {len(scans)} scans)" if native
                      else f"whole scans ({len(scans)} scans)")
             lines += [f"### {title}", "", "| method | seeds | " + " | ".join(m[1] for m in METRICS) + " |",
                       "|---|---|" + "---|" * len(METRICS)]
             for st, vals in values.items():
-                seeds = sorted(seed for seed, m in settings[st] if seed >= 0 and m in reports)
+                seeds = [seed for seed in vals["seeds"] if seed >= 0]
                 cells = {k: scene_intervals.interval(vals[k]) for k, *_ in METRICS}
-                diffs = {k: scene_intervals.paired_interval(vals[k], values["interp"][k]) for k, *_ in METRICS} if st != "interp" else {}
+                diffs = {k: paired(values, st, "interp", k) for k, *_ in METRICS} if st != "interp" else {}
                 entry["settings"].setdefault(st, {"label": label_of(st), "seeds": seeds})[protocol] = {"metrics": cells, "vs_interp": diffs}
                 text = [fmt(cells[k], d) + (f"<br>Δ interp {fmt(diffs[k], d, True)}" if diffs else "") for k, _, _, _, d in METRICS]
                 lines.append(f"| {label_of(st)} | {','.join(map(str, seeds)) or '-'} | " + " | ".join(text) + " |")
@@ -211,7 +227,7 @@ def main():
                           "| A | B | " + " | ".join(m[1] for m in METRICS) + " |", "|---|---|" + "---|" * len(METRICS)]
                 entry.setdefault("pairs", {})[protocol] = {}
                 for x, y in pairs:
-                    d = {k: scene_intervals.paired_interval(values[x][k], values[y][k]) for k, *_ in METRICS}
+                    d = {k: paired(values, x, y, k) for k, *_ in METRICS}
                     entry["pairs"][protocol][f"{x} - {y}"] = d
                     lines.append(f"| {label_of(x)} | {label_of(y)} | " + " | ".join(fmt(d[k], dg, True) for k, _, _, _, dg in METRICS) + " |")
             if native:
@@ -222,7 +238,9 @@ def main():
                     for k in PAPER_METRICS:
                         i = PAPER_METRICS.index(k)
                         paper_sign = np.sign(PAPER[x][i] - PAPER[y][i])
-                        d = scene_intervals.paired_interval(values[published[x]][k], values[published[y]][k])
+                        d = paired(values, published[x], published[y], k)
+                        if d is None:
+                            continue
                         rows.append({"a": x, "b": y, "metric": k, "paper": "lower" if paper_sign < 0 else "higher",
                                      "here": d, "verdict": verdict(d, paper_sign)})
                 entry["ranking"] = rows

@@ -49,15 +49,15 @@ def metric_names(pcdist="build/cli/pcdist", every=False):
 
 def training_progress(log):
     """(last finished epoch, planned epochs, stopped) of a `pcdist upsample train` log (.jsonl): the largest "epoch"
-    of its lines, the epochs its last start line plans (a resumed run writes a start line again; a patch network's
-    under "config", the ring refiner's under "options"), and whether a stop line follows that start line (the ring
-    refiner stops early by --patience)."""
+    of its lines, the epochs its last start or resume line plans (a patch network's under "config", the ring
+    refiner's under "options"), and whether a stop line follows that line (the ring refiner stops early by
+    --patience)."""
     done, planned, stopped = 0, None, False
     with open(log) as f:
         for line in f:
             if line.strip():
                 row = json.loads(line)
-                if row.get("event") == "start":
+                if row.get("event") in ("start", "resume"):
                     planned = (row.get("config") or row.get("options") or {}).get("epochs")
                     stopped = False
                 elif row.get("event") == "stop":

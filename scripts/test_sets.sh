@@ -9,7 +9,8 @@
 #   scripts/test_sets.sh KITTI_DIR DATA_DIR [SET ...]     (default: every set SPLITS lists)
 # Writes DATA_DIR/<set>/gt/<scan> (KITTI: a link to KITTI_DIR/<scan>.bin) and DATA_DIR/<set>/low/<scan>; files
 # already there are kept, scans outside the selection removed. Prints the names of the sets it prepared, one per line. With NATIVE_PATCHES=P > 0 also DATA_DIR/<set>/{gt,low}_native/<scan>_<k>.ply: both cut
-# along the non-overlapping patches of P low points (`pcdist partition`), the native patch protocol's pairs.
+# along the non-overlapping patches of P low points (`pcdist partition`), the native patch protocol's pairs
+# (DATA_DIR/<set>/native_points records P: cuts for another P are made again).
 # Environment: PCDIST_BUILD_DIR (default build), SPLITS, FACTOR, NATIVE_PATCHES, SCANS_PER_SET (N > 0: the first N
 #   scans of each set only).
 set -euo pipefail
@@ -41,7 +42,15 @@ declare -A selected  # "<set>/<scan>" -> 1
 for row in "${scans[@]}"; do
   IFS=$'\t' read -r name set how <<<"$row"
   [[ $wanted == "  " || $wanted == *" $set "* ]] || continue
-  [[ " ${prepared[*]} " == *" $set "* ]] || prepared+=("$set")
+  if [[ " ${prepared[*]} " != *" $set "* ]]; then
+    prepared+=("$set")
+    # native patches cut for another P are no use: cut again
+    if ((native > 0)) && [[ $(cat "$data/$set/native_points" 2>/dev/null) != "$native" ]]; then
+      rm -rf "$data/$set/gt_native" "$data/$set/low_native"
+      mkdir -p "$data/$set"
+      echo "$native" > "$data/$set/native_points"
+    fi
+  fi
   selected[$set/$name]=1
   mkdir -p "$data/$set/gt" "$data/$set/low"
   read -r kind arg <<<"$how"
@@ -55,8 +64,14 @@ for row in "${scans[@]}"; do
   fi
   [[ -f $low ]] || "$pcdist" decimate "$gt" "$low" --keep even --factor "${FACTOR:-2}" >/dev/null
   if ((native > 0)) && [[ ! -f $data/$set/low_native/${name}_0.ply ]]; then
-    "$pcdist" partition "$low" "$gt" --points "$native" --rings auto --out "$data/$set/gt_native" >/dev/null
-    "$pcdist" partition "$low" "$low" --points "$native" --out "$data/$set/low_native" >/dev/null
+    # cut into a scratch folder and move: a cut stopped half-way leaves no low_native/<scan>_0 to be taken as done
+    cut=$(mktemp -d)
+    "$pcdist" partition "$low" "$gt" --points "$native" --rings auto --out "$cut/gt" >/dev/null
+    "$pcdist" partition "$low" "$low" --points "$native" --out "$cut/low" >/dev/null
+    mkdir -p "$data/$set/gt_native" "$data/$set/low_native"
+    rm -f "$data/$set/gt_native/${name}"_*.ply
+    mv "$cut"/gt/* "$data/$set/gt_native/" && mv "$cut"/low/* "$data/$set/low_native/"
+    rm -rf "$cut"
   fi
 done
 # a scan left there by an earlier selection (another SCANS_PER_SET) is removed, so DATA_DIR holds the selection only

@@ -27,7 +27,7 @@ export OMP_WAIT_POLICY=passive
 start=$(date +%s)
 [[ ${REUSE:-0} == 1 ]] || rm -rf "$work/eval" "$work/pred"
 mkdir -p "$work/eval" "$work/pred"
-sets=$(SPLITS=$splits bash scripts/test_sets.sh "$kitti" "$work/data")
+sets=$(SPLITS=$splits SCANS_PER_SET=0 NATIVE_PATCHES=0 bash scripts/test_sets.sh "$kitti" "$work/data")
 methods=(duplicate interp)
 for f in "$models"/*.pt; do methods+=("$(basename "$f" .pt)"); done
 for set in $sets; do for m in "${methods[@]}"; do echo "$set $m"; done; done |

@@ -81,6 +81,7 @@ PatchPartition partition_patches(const Cloud& points, Eigen::Index patch_points,
 
 std::vector<int> patch_of_nearest(const Cloud& points, const PatchPartition& partition, const Cloud& cloud) {
   constexpr const char* fn = "pcdist::lidar::patch_of_nearest";
+  metrics::require_valid_cloud(points, fn, "points");
   metrics::require_valid_cloud(cloud, fn, "cloud");
   if (static_cast<Eigen::Index>(partition.patch_of.size()) != points.rows())
     throw std::invalid_argument(fmt::format("{}: the partition is of {} points, not of the {} given", fn, partition.patch_of.size(),

@@ -57,8 +57,19 @@ TEST_F(PartitionCommand, EveryPointGoesToThePatchOfItsNearestLowPoint) {
   for (Eigen::Index i = 0; i < s.points.rows(); ++i)
     found += written.count({s.points(i, 0), s.points(i, 1), s.points(i, 2), s.extras(i, ring_col)});
   EXPECT_EQ(found, total);
+  // and none is missing: the scan's points whose brute-force nearest low point is in a patch, counted
+  Eigen::Index in_a_patch = 0;
+  for (Eigen::Index i = 0; i < s.points.rows(); ++i) {
+    Eigen::Index best = 0;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (Eigen::Index j = 0; j < l.points.rows(); ++j) {
+      const double d = (s.points.row(i).cast<double>() - l.points.row(j).cast<double>()).squaredNorm();
+      if (d < best_d) best_d = d, best = j;
+    }
+    in_a_patch += p.patch_of[static_cast<std::size_t>(best)] >= 0;
+  }
+  EXPECT_EQ(total, in_a_patch);
   EXPECT_LT(total, s.points.rows());
-  EXPECT_GT(total, s.points.rows() * 7 / 10);
   // LOW cut along its own partition: exactly its patches
   const auto r2 = run_cli("partition '" + low + "' '" + low + "' --points 1024 --out '" + dir.file("low") + "'");
   ASSERT_EQ(r2.exit_code, 0) << r2.err;

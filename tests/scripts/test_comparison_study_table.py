@@ -35,7 +35,7 @@ class ComparisonStudyTable(unittest.TestCase):
             # whole scans a, b; native: a has patches 0 and 1, b has patch 0
             for m, f, cd in (("interp", 0.80, 0.10), ("duplicate", 0.60, 0.30), ("ours-duplicate-xyz-s0", 0.82, 0.08),
                              ("ours-duplicate-xyz-s1", 0.84, 0.06), ("punet-duplicate-xyz-s0", 0.70, 0.20),
-                             ("ring-emd-s0", 0.90, 0.05)):
+                             ("ring-emd-s0", 0.90, 0.05), ("3pu-duplicate-xyz-s2", 0.75, 0.1)):
                 write(os.path.join(ev, f"{m}.json"), [row("a", f, cd), row("b", f - 0.1, cd)])
                 write(os.path.join(ev, f"{m}_native.json"), [row("a_0", f, cd), row("a_1", f + 0.02, cd), row("b_0", f - 0.1, cd)])
             # punet's SWD is made lower than ours on every unit: the paper's "ours lower" is reversed there
@@ -66,9 +66,13 @@ class ComparisonStudyTable(unittest.TestCase):
             self.assertAlmostEqual(ours["native"]["vs_interp"]["f01"]["mean"], (0.02 + 0.04) / 2)
             self.assertEqual(s["interp"]["native"]["vs_interp"], {})
             pair = r["sets"]["kitti"]["pairs"]["native"]["punet-duplicate-xyz - ours-duplicate-xyz"]
-            # punet has one seed: broadcast against both of ours
-            self.assertAlmostEqual(pair["f01"]["mean"], ((0.70 - 0.82) + (0.70 - 0.84)) / 2)
+            # punet has seed 0 only: paired with ours' seed 0, not with both of ours' seeds
+            self.assertAlmostEqual(pair["f01"]["mean"], 0.70 - 0.82)
+            self.assertEqual(pair["f01"]["seeds"], 1)
             self.assertIn("ring-emd", s)
+            # 3PU has seed 2 only, ours seeds 0 and 1: no seed to pair, no difference claimed
+            self.assertIsNone(r["sets"]["kitti"]["pairs"]["native"]["3pu-duplicate-xyz - ours-duplicate-xyz"]["f01"])
+            self.assertNotIn(("3pu", "ours", "cd"), {(x["a"], x["b"], x["metric"]) for x in r["sets"]["kitti"]["ranking"]})
             ranking = {(x["a"], x["b"], x["metric"]): x["verdict"] for x in r["sets"]["kitti"]["ranking"]}
             self.assertEqual(ranking[("punet", "ours", "cd")], "holds")       # the paper: PU-Net's CD higher; here too
             self.assertEqual(ranking[("punet", "ours", "swd")], "reversed")   # here PU-Net's SWD is lower
@@ -87,7 +91,7 @@ class ComparisonStudyTable(unittest.TestCase):
             with open(log, "w") as fh:
                 fh.write(json.dumps({"event": "start", "config": {"epochs": 3}}) + "\n")
                 fh.write(json.dumps({"epoch": 2}) + "\n")
-                fh.write(json.dumps({"event": "start", "config": {"epochs": 4}}) + "\n")  # resumed with a longer plan
+                fh.write(json.dumps({"event": "resume", "config": {"epochs": 4}}) + "\n")  # resumed with a longer plan
                 fh.write(json.dumps({"epoch": 3}) + "\n")
             self.assertEqual(table_support.training_progress(log), (3, 4, False))
             done = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "table_support.py"), "finished", log])

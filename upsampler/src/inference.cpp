@@ -33,14 +33,17 @@ std::vector<Cloud> upsample_native_patches(const ScanUpsampler& upsampler, const
   if (patch_points < n || patch_points % n != 0)
     throw std::invalid_argument(fmt::format("{}: patches of {} points cannot be cut into the model's tiles of {}", fn, patch_points, n));
   const lidar::PatchPartition partition = lidar::partition_patches(scan, patch_points, n);
+  std::vector<std::vector<Eigen::Index>> tiles;  // every patch's tiles in one call: the partners are computed once
+  for (const auto& patch_tiles : partition.tiles) tiles.insert(tiles.end(), patch_tiles.begin(), patch_tiles.end());
+  const std::vector<Cloud> parts = net->upsample_tiles(scan, ring, tiles);
   std::vector<Cloud> out;
-  for (const auto& tiles : partition.tiles) {
-    const std::vector<Cloud> parts = net->upsample_tiles(scan, ring, tiles);
+  std::size_t t = 0;
+  for (const auto& patch_tiles : partition.tiles) {
     Eigen::Index rows = 0;
-    for (const auto& p : parts) rows += p.rows();
+    for (std::size_t j = 0; j < patch_tiles.size(); ++j) rows += parts[t + j].rows();
     Cloud stacked(rows, 3);
     Eigen::Index r = 0;
-    for (const auto& p : parts) stacked.middleRows(r, p.rows()) = p, r += p.rows();
+    for (std::size_t j = 0; j < patch_tiles.size(); ++j, ++t) stacked.middleRows(r, parts[t].rows()) = parts[t], r += parts[t].rows();
     out.push_back(std::move(stacked));
   }
   return out;

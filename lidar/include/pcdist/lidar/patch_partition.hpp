@@ -39,7 +39,7 @@ PatchPartition partition_patches(const Cloud& points, Eigen::Index patch_points,
 
 /// For every row of `cloud` (M by 3): the patch of its nearest row of `points` (ties: the lower row), or -1
 /// when that row is in no patch. `points` and `partition` as partition_patches took and gave them.
-/// @throws std::invalid_argument naming pcdist::lidar::patch_of_nearest for an empty or non-finite cloud, or a partition of another size than `points`.
+/// @throws std::invalid_argument naming pcdist::lidar::patch_of_nearest for an empty or non-finite cloud or points, or a partition of another size than `points`.
 std::vector<int> patch_of_nearest(const Cloud& points, const PatchPartition& partition, const Cloud& cloud);
 
 }  // namespace pcdist::lidar
