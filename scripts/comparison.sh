@@ -4,7 +4,8 @@
 # Methods: duplicate and interp (`pcdist upsample baseline`); every run of scripts/train_comparison.sh in MODELS_DIR
 # that reached its planned epochs (<network>-<base>-<features>-s<seed>: ours, punet, 3pu, pugan); and the ring
 # refiner, trained with the loss the loss study chose on validation (results/which_loss.json), as ring-<loss>-s<seed>
-# from REFINERS (default build/refiner-losses/final).
+# from REFINERS (default build/refiner-losses/final); and the loss study on the patch networks,
+# <paper|reference>-<loss>-s<seed> from LOSSES (default build/network-losses/final: scripts/train_network_losses.sh).
 # Test sets (SETS, default "kitti hdl64 waymo64"): scripts/test_sets.sh, the 2x task (even rings kept), the first
 # SCANS_PER_SET (default 20) scans of each: 2 KITTI, 20 HDL-64E and 20 Waymo-like streets (about 50 methods x 42 scans
 # x 2 protocols is some 4 CPU-hours).
@@ -31,6 +32,7 @@ work=${WORK:-build/comparison-scores}
 out=${OUT:-results/comparison_study}
 patch=${PATCH:-4096}
 refiners=${REFINERS:-build/refiner-losses/final}
+loss_study=${LOSSES:-build/network-losses/final}
 export OMP_WAIT_POLICY=passive OPENBLAS_NUM_THREADS=1
 start=$(date +%s)
 # shellcheck disable=SC2086
@@ -55,6 +57,7 @@ add() {  # add MODEL.pt as method NAME when its training reached its planned epo
   methods+=("$name")
 }
 for f in "$models"/{ours,punet,3pu,pugan}-*-s[0-9]*.pt; do add "$f" "$(basename "$f" .pt)"; done
+for f in "$loss_study"/{paper,reference}-*-s[0-9]*.pt; do add "$f" "$(basename "$f" .pt)"; done
 loss=$(/usr/bin/python3 -c 'import json; print(json.load(open("results/which_loss.json"))["best_set_loss_on_validation"])')
 for f in "$refiners/$loss"-s[0-9]*.pt; do add "$f" "ring-$(basename "$f" .pt)"; done
 echo "comparison: ${#methods[@]} methods on $(echo $sets | wc -w) test sets" >&2

@@ -6,8 +6,8 @@ scripts/comparison.sh), per test set and scoring protocol.
 
 --evals holds <set>/<method>.json (whole scans) and <set>/<method>_native.json (native patches: one row per patch,
 named <scan>_<k>), the `pcdist evaluate` data-set reports. Methods: duplicate, interp, the networks' runs
-<network>-<base>-<features>-s<seed> and the ring refiner's ring-<loss>-s<seed>; a setting is a method without its
-seed. Every number is the mean over seeds and test scans (a scan's patches averaged first) with its 95 % two-way
+<network>-<base>-<features>-s<seed>, the ring refiner's ring-<loss>-s<seed>, and the loss study's <paper|reference>-<loss>-s<seed>
+(scripts/train_network_losses.sh); a setting is a method without its seed. Every number is the mean over seeds and test scans (a scan's patches averaged first) with its 95 % two-way
 percentile-bootstrap interval over scans and seeds (scripts/scene_intervals.py). Paired differences A - B are taken
 on the same scan and patch, and between two trained settings on the seed numbers both have (seed s of A against
 seed s of B), before the bootstrap; a baseline is set against every seed. The ranking agreement checks the paper's pairwise
@@ -51,11 +51,15 @@ PAPER = {"punet": (0.5272, 1.2627, 0.3851, 15.4002), "3pu": (0.1172, 0.4151, 0.2
 PAPER_METRICS = ["cd", "hd", "emd", "swd"]
 NETWORK_RUN = re.compile(r"^(?P<net>ours|punet|3pu|pugan)-(?P<base>duplicate|interp)-(?P<features>xyz|sensor)-s(?P<seed>\d+)$")
 REFINER_RUN = re.compile(r"^ring-(?P<loss>.+)-s(?P<seed>\d+)$")
+# the loss study on patch networks (scripts/train_network_losses.sh): each network with each loss
+LOSS_RUN = re.compile(r"^(?P<net>paper|reference)-(?P<loss>cd|emd|swd)-s(?P<seed>\d+)$")
+LOSS_NETWORKS = {"paper": "the paper's network (base duplicate, xyz)", "reference": "the reference network (base interp, sensor features)"}
+LOSS_LABEL = {"cd": "CD", "emd": "auction EMD", "swd": "SWD p = 1"}
 
 
 def setting_of(method):
     """(setting, seed) of a method name; seed -1 for the baselines."""
-    m = NETWORK_RUN.match(method) or REFINER_RUN.match(method)
+    m = NETWORK_RUN.match(method) or REFINER_RUN.match(method) or LOSS_RUN.match(method)
     if m:
         return method[:method.rindex("-s")], int(m["seed"])
     return method, -1
@@ -67,6 +71,9 @@ def label_of(setting):
         return f"{NETWORKS[m[1]]}, base {m[2]}, {m[3]}"
     if setting.startswith("ring-"):
         return f"beyond the paper: ring refiner trained with {setting[5:]} (the loss study's choice on validation)"
+    m = re.match(r"^(paper|reference)-(cd|emd|swd)$", setting)
+    if m:
+        return f"{LOSS_NETWORKS[m[1]]} trained with {LOSS_LABEL[m[2]]} (learning rate chosen on validation)"
     return {"duplicate": "duplicate (input repeated)", "interp": "interp (range-image interpolation)"}.get(setting, setting)
 
 
@@ -74,6 +81,9 @@ def order_key(setting):
     m = re.match(r"^(ours|punet|3pu|pugan)-(duplicate|interp)-(xyz|sensor)$", setting)
     if m:
         return (1, CELLS.index((m[2], m[3])), list(NETWORKS).index(m[1]))
+    m = re.match(r"^(paper|reference)-(cd|emd|swd)$", setting)
+    if m:
+        return (3, list(LOSS_NETWORKS).index(m[1]), list(LOSS_LABEL).index(m[2]))
     return (0 if setting in ("duplicate", "interp") else 2, 0, setting)
 
 
@@ -222,8 +232,12 @@ def main():
                 nets = [n for n in NETWORKS if f"{n}-{base}-{features}" in values]
                 for x, y in itertools.combinations(nets, 2):
                     pairs.append((f"{x}-{base}-{features}", f"{y}-{base}-{features}"))
+            for net in LOSS_NETWORKS:  # the loss study: every two losses on one network
+                losses = [loss for loss in LOSS_LABEL if f"{net}-{loss}" in values]
+                pairs += [(f"{net}-{x}", f"{net}-{y}") for x, y in itertools.combinations(losses, 2)]
             if pairs:
-                lines += ["", f"Paired differences between networks given the same inputs ({protocol}): A - B", "",
+                lines += ["", f"Paired differences between networks given the same inputs, and between losses on one network "
+                          f"({protocol}): A - B", "",
                           "| A | B | " + " | ".join(m[1] for m in METRICS) + " |", "|---|---|" + "---|" * len(METRICS)]
                 entry.setdefault("pairs", {})[protocol] = {}
                 for x, y in pairs:

@@ -35,7 +35,8 @@ class ComparisonStudyTable(unittest.TestCase):
             # whole scans a, b; native: a has patches 0 and 1, b has patch 0
             for m, f, cd in (("interp", 0.80, 0.10), ("duplicate", 0.60, 0.30), ("ours-duplicate-xyz-s0", 0.82, 0.08),
                              ("ours-duplicate-xyz-s1", 0.84, 0.06), ("punet-duplicate-xyz-s0", 0.70, 0.20),
-                             ("ring-emd-s0", 0.90, 0.05), ("3pu-duplicate-xyz-s2", 0.75, 0.1)):
+                             ("ring-emd-s0", 0.90, 0.05), ("3pu-duplicate-xyz-s2", 0.75, 0.1),
+                             ("paper-cd-s0", 0.86, 0.07), ("paper-swd-s0", 0.85, 0.08)):
                 write(os.path.join(ev, f"{m}.json"), [row("a", f, cd), row("b", f - 0.1, cd)])
                 write(os.path.join(ev, f"{m}_native.json"), [row("a_0", f, cd), row("a_1", f + 0.02, cd), row("b_0", f - 0.1, cd)])
             # punet's SWD is made lower than ours on every unit: the paper's "ours lower" is reversed there
@@ -70,6 +71,9 @@ class ComparisonStudyTable(unittest.TestCase):
             self.assertAlmostEqual(pair["f01"]["mean"], 0.70 - 0.82)
             self.assertEqual(pair["f01"]["seeds"], 1)
             self.assertIn("ring-emd", s)
+            # the loss study: losses compared on one network
+            self.assertAlmostEqual(r["sets"]["kitti"]["pairs"]["whole"]["paper-cd - paper-swd"]["f01"]["mean"], 0.01)
+            self.assertIn("the paper's network (base duplicate, xyz) trained with CD", s["paper-cd"]["label"])
             # 3PU has seed 2 only, ours seeds 0 and 1: no seed to pair, no difference claimed
             self.assertIsNone(r["sets"]["kitti"]["pairs"]["native"]["3pu-duplicate-xyz - ours-duplicate-xyz"]["f01"])
             self.assertNotIn(("3pu", "ours", "cd"), {(x["a"], x["b"], x["metric"]) for x in r["sets"]["kitti"]["ranking"]})
