@@ -27,6 +27,15 @@ class PartitionCommand : public ::testing::Test {
 TEST_F(PartitionCommand, EveryPointGoesToThePatchOfItsNearestLowPoint) {
   const auto l = lidar::read_point_file(low), s = lidar::read_point_file(scan);
   const auto p = lidar::partition_patches(l.points, 1024, 1024);
+  auto patch_of_nearest_low = [&](const auto& point) {  // the patch of the nearest low point, by brute force
+    Eigen::Index best = 0;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (Eigen::Index j = 0; j < l.points.rows(); ++j) {
+      const double d = (point.template cast<double>() - l.points.row(j).template cast<double>()).squaredNorm();
+      if (d < best_d) best_d = d, best = j;
+    }
+    return p.patch_of[static_cast<std::size_t>(best)];
+  };
   const auto r = run_cli("partition '" + low + "' '" + scan + "' --points 1024 --rings column --out '" + dir.file("gt") + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::set<std::tuple<float, float, float, float>> written;
@@ -36,14 +45,7 @@ TEST_F(PartitionCommand, EveryPointGoesToThePatchOfItsNearestLowPoint) {
     ASSERT_EQ(f.extra_names, std::vector<std::string>{"ring"});
     total += f.points.rows();
     for (Eigen::Index i = 0; i < f.points.rows(); ++i) {
-      // brute force: the nearest low point of this point is in patch k
-      Eigen::Index best = 0;
-      double best_d = std::numeric_limits<double>::infinity();
-      for (Eigen::Index j = 0; j < l.points.rows(); ++j) {
-        const double d = (f.points.row(i).cast<double>() - l.points.row(j).cast<double>()).squaredNorm();
-        if (d < best_d) best_d = d, best = j;
-      }
-      EXPECT_EQ(p.patch_of[static_cast<std::size_t>(best)], static_cast<int>(k));
+      EXPECT_EQ(patch_of_nearest_low(f.points.row(i)), static_cast<int>(k));  // brute force
       written.emplace(f.points(i, 0), f.points(i, 1), f.points(i, 2), f.extras(i, 0));
     }
   }
@@ -59,15 +61,7 @@ TEST_F(PartitionCommand, EveryPointGoesToThePatchOfItsNearestLowPoint) {
   EXPECT_EQ(found, total);
   // and none is missing: the scan's points whose brute-force nearest low point is in a patch, counted
   Eigen::Index in_a_patch = 0;
-  for (Eigen::Index i = 0; i < s.points.rows(); ++i) {
-    Eigen::Index best = 0;
-    double best_d = std::numeric_limits<double>::infinity();
-    for (Eigen::Index j = 0; j < l.points.rows(); ++j) {
-      const double d = (s.points.row(i).cast<double>() - l.points.row(j).cast<double>()).squaredNorm();
-      if (d < best_d) best_d = d, best = j;
-    }
-    in_a_patch += p.patch_of[static_cast<std::size_t>(best)] >= 0;
-  }
+  for (Eigen::Index i = 0; i < s.points.rows(); ++i) in_a_patch += patch_of_nearest_low(s.points.row(i)) >= 0;
   EXPECT_EQ(total, in_a_patch);
   EXPECT_LT(total, s.points.rows());
   // LOW cut along its own partition: exactly its patches
