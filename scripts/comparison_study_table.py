@@ -87,11 +87,6 @@ def order_key(setting):
     return (0 if setting in ("duplicate", "interp") else 2, 0, setting)
 
 
-def read_json(path):
-    with open(path) as f:
-        return json.load(f)
-
-
 def cube(reports, scans, path, native):
     """(seeds, scans, units) values of `path` from the seeds' reports; a native report's rows <scan>_<k> are the
     units of <scan>. NaN where missing."""
@@ -125,13 +120,6 @@ def paired(values, a, b, key):
             return None
         va, vb = va[[sa.index(x) for x in common]], vb[[sb.index(x) for x in common]]
     return scene_intervals.paired_interval(va, vb)
-
-
-def fmt(i, digits, signed=False):
-    if i is None or not np.isfinite(i["mean"]):
-        return "-"
-    f = f"{{:{'+' if signed else ''}.{digits}f}}"
-    return f"{f.format(i['mean'])} [{f.format(i['ci95'][0])}, {f.format(i['ci95'][1])}]"
 
 
 def verdict(diff, paper_sign):
@@ -205,7 +193,7 @@ def main():
         lines += [f"## {SET_LABEL[s]}", ""]
         for protocol, native in (("native", True), ("whole", False)):
             suffix = "_native" if native else ""
-            reports = {m: read_json(os.path.join(folder, f"{m}{suffix}.json")) for m in methods
+            reports = {m: table_support.read_json(os.path.join(folder, f"{m}{suffix}.json")) for m in methods
                        if os.path.exists(os.path.join(folder, f"{m}{suffix}.json"))}
             scans = sorted({row["name"].rsplit("_", 1)[0] if native else row["name"] for row in reports["interp"]["scans"]})
             values = {}  # setting -> metric -> cube
@@ -224,7 +212,7 @@ def main():
                 cells = {k: scene_intervals.interval(vals[k]) for k, *_ in METRICS}
                 diffs = {k: paired(values, st, "interp", k) for k, *_ in METRICS} if st != "interp" else {}
                 entry["settings"].setdefault(st, {"label": label_of(st), "seeds": seeds})[protocol] = {"metrics": cells, "vs_interp": diffs}
-                text = [fmt(cells[k], d) + (f"<br>Δ interp {fmt(diffs[k], d, True)}" if diffs else "") for k, _, _, _, d in METRICS]
+                text = [table_support.interval_text(cells[k], d) + (f"<br>Δ interp {table_support.interval_text(diffs[k], d, True)}" if diffs else "") for k, _, _, _, d in METRICS]
                 lines.append(f"| {label_of(st)} | {','.join(map(str, seeds)) or '-'} | " + " | ".join(text) + " |")
             # every pair of networks given the same inputs
             pairs = []
@@ -243,7 +231,7 @@ def main():
                 for x, y in pairs:
                     d = {k: paired(values, x, y, k) for k, *_ in METRICS}
                     entry["pairs"][protocol][f"{x} - {y}"] = d
-                    lines.append(f"| {label_of(x)} | {label_of(y)} | " + " | ".join(fmt(d[k], dg, True) for k, _, _, _, dg in METRICS) + " |")
+                    lines.append(f"| {label_of(x)} | {label_of(y)} | " + " | ".join(table_support.interval_text(d[k], dg, True) for k, _, _, _, dg in METRICS) + " |")
             if native:
                 published = {n: f"{n}-{PUBLISHED[0]}-{PUBLISHED[1]}" for n in PAPER}
                 have = [n for n in PAPER if published[n] in values]
@@ -274,7 +262,7 @@ def main():
                               f"{len(rows)} hold", "", "| A | B | metric | the paper: A is | A - B here | verdict |", "|---|---|---|---|---|---|"]
                     for r in rows:
                         digits = next(m[4] for m in METRICS if m[0] == r["metric"])
-                        lines.append(f"| {r['a']} | {r['b']} | {r['metric']} | {r['paper']} | {fmt(r['here'], digits, True)} | {r['verdict']} |")
+                        lines.append(f"| {r['a']} | {r['b']} | {r['metric']} | {r['paper']} | {table_support.interval_text(r['here'], digits, True)} | {r['verdict']} |")
             lines.append("")
         report["sets"][s] = entry
     runs = sorted(f[:-len(".pt.jsonl")] for f in os.listdir(a.logs) if f.endswith(".pt.jsonl")) if os.path.isdir(a.logs) else []

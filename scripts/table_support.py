@@ -1,5 +1,6 @@
 """Shared by the scripts that write results tables: the revision a table names, provenance, JSON lookups."""
 import json
+import math
 import os
 import subprocess
 import sys
@@ -72,6 +73,19 @@ def finished(log):
     """Whether a training log's run is over: stopped, or at its planned epochs."""
     done, planned, stopped = training_progress(log)
     return stopped or done >= planned
+
+
+def read_json(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+def interval_text(cell, digits=4, signed=False):
+    """A cell {"mean", "ci95"} as "mean [low, high]" ("-" for none or a non-finite mean); signed: with + on positives."""
+    if cell is None or not math.isfinite(cell["mean"]):
+        return "-"
+    f = f"{{:{'+' if signed else ''}.{digits}f}}"
+    return f"{f.format(cell['mean'])} [{f.format(cell['ci95'][0])}, {f.format(cell['ci95'][1])}]"
 
 
 def get(tree, path):

@@ -39,11 +39,6 @@ LOSS_LABEL = {"huber": "Huber to assigned points (supervised; upper bound)", "cd
 RUN = re.compile(r"^(?P<loss>.+)-s(?P<seed>\d+)$")
 
 
-def read_json(path):
-    with open(path) as f:
-        return json.load(f)
-
-
 def read_log(path):
     with open(path) as f:
         lines = [json.loads(line) for line in f if line.strip()]
@@ -62,12 +57,6 @@ def scan_values(evaluation, names, path):
         v = table_support.get(rows.get(n, {}), path)
         out.append(np.nan if v is None else float(v))
     return np.array(out)
-
-
-def fmt(i, digits=4):
-    if not np.isfinite(i["mean"]):
-        return "-"
-    return f"{i['mean']:.{digits}f} [{i['ci95'][0]:.{digits}f}, {i['ci95'][1]:.{digits}f}]"
 
 
 def main():
@@ -131,15 +120,15 @@ def main():
                   f"({v['val_f_interp']:.4f}) | {', '.join(map(str, v['best_epochs']))} |")
     emd_scope = None
     for s in sets:
-        interp_eval = read_json(os.path.join(a.evals, s, "interp.json"))
+        interp_eval = table_support.read_json(os.path.join(a.evals, s, "interp.json"))
         emd_scope = table_support.emd_scope_of(interp_eval)
         names = sorted(row["name"] for row in interp_eval["scans"])
         values = {}  # method -> metric -> (seeds, scans)
         for method in ["duplicate", "interp"]:
-            e = read_json(os.path.join(a.evals, s, f"{method}.json"))
+            e = table_support.read_json(os.path.join(a.evals, s, f"{method}.json"))
             values[method] = {k: scan_values(e, names, p)[None, :] for k, _, p, _ in METRICS}
         for loss in losses:
-            evals = [read_json(os.path.join(a.evals, s, f"{runs[loss][seed]}.json")) for seed in sorted(runs[loss])]
+            evals = [table_support.read_json(os.path.join(a.evals, s, f"{runs[loss][seed]}.json")) for seed in sorted(runs[loss])]
             values[loss] = {k: np.stack([scan_values(e, names, p) for e in evals]) for k, _, p, _ in METRICS}
         out = {"scans": names, "methods": {}}
         md += ["", f"### {SET_LABEL.get(s, s)}: {len(names)} scans", "",
@@ -156,15 +145,15 @@ def main():
                         row[k]["minus_best_set_loss"] = scene_intervals.paired_interval(values[method][k], values[best][k])
             out["methods"][method] = row
             label = LOSS_LABEL.get(method, method)
-            md.append(f"| {label} | " + " | ".join(fmt(row[k]) for k, _, _, _ in METRICS) + " |")
+            md.append(f"| {label} | " + " | ".join(table_support.interval_text(row[k]) for k, _, _, _ in METRICS) + " |")
         md += ["", "Paired differences on the same scans and seeds (minus interp; minus the best set loss):", "",
                "| method | F@0.1 − interp | dropped recall@0.1 − interp | F@0.1 − best | dropped recall@0.1 − best |",
                "|---|---|---|---|---|"]
         for method in losses:
             row = out["methods"][method]
-            vs_best = [fmt(row[k]["minus_best_set_loss"]) if "minus_best_set_loss" in row[k] else "-" for k in ("f01", "dropped_r01")]
-            md.append(f"| {LOSS_LABEL.get(method, method)} | {fmt(row['f01']['minus_interp'])} | "
-                      f"{fmt(row['dropped_r01']['minus_interp'])} | {vs_best[0]} | {vs_best[1]} |")
+            vs_best = [table_support.interval_text(row[k]["minus_best_set_loss"]) if "minus_best_set_loss" in row[k] else "-" for k in ("f01", "dropped_r01")]
+            md.append(f"| {LOSS_LABEL.get(method, method)} | {table_support.interval_text(row['f01']['minus_interp'])} | "
+                      f"{table_support.interval_text(row['dropped_r01']['minus_interp'])} | {vs_best[0]} | {vs_best[1]} |")
         report["sets"][s] = out
     md += ["", f"Conventions: `pcdist evaluate` at its defaults (whole scans; {emd_scope}; {grid}). "
            "F@0.1 and recall at 0.1 m; dropped-ring recall over the ground-truth points of the rings the input lacks; "
