@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # The comparison study, scored on every test set by two protocols, and its table (scripts/comparison_study_table.py):
-#   scripts/comparison.sh KITTI_DIR [MODELS_DIR]     (MODELS_DIR default build/comparison)
+#   scripts/comparison.sh KITTI_DIR [MODELS_DIR]     (MODELS_DIR default results/training/comparison)
 # Methods: duplicate and interp (`pcdist upsample baseline`); every run of scripts/train_comparison.sh in MODELS_DIR
 # that reached its planned epochs (<network>-<base>-<features>-s<seed>: ours, punet, 3pu, pugan); and the ring
 # refiner, trained with the loss the loss study chose on validation (results/which_loss.json), as ring-<loss>-s<seed>
-# from REFINERS (default build/refiner-losses/final); and the loss study on the patch networks,
-# <paper|reference>-<loss>-s<seed> from LOSSES (default build/network-losses/final: scripts/train_network_losses.sh).
+# from REFINERS (default results/training/refiner-losses/final); and the loss study on the patch networks,
+# <paper|reference>-<loss>-s<seed> from LOSSES (default results/training/network-losses/final: scripts/train_network_losses.sh).
 # Test sets (SETS, default "kitti hdl64 waymo64"): scripts/test_sets.sh, the 2x task (even rings kept), the first
 # SCANS_PER_SET (default 20) scans of each: 2 KITTI, 20 HDL-64E and 20 Waymo-like streets (about 50 methods x 42 scans
 # x 2 protocols is some 4 CPU-hours).
@@ -24,15 +24,15 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 usage="usage: scripts/comparison.sh KITTI_DIR [MODELS_DIR]"
 kitti=${1:?$usage}
-models=${2:-build/comparison}
+models=${2:-results/training/comparison}
 [[ -d $kitti ]] || { echo "comparison: $kitti is not a folder of KITTI scans" >&2; exit 2; }
 build=${PCDIST_BUILD_DIR:-build}
 pcdist=$(realpath "$build/cli/pcdist")
 work=${WORK:-build/comparison-scores}
 out=${OUT:-results/comparison_study}
 patch=${PATCH:-4096}
-refiners=${REFINERS:-build/refiner-losses/final}
-loss_study=${LOSSES:-build/network-losses/final}
+refiners=${REFINERS:-results/training/refiner-losses/final}
+loss_study=${LOSSES:-results/training/network-losses/final}
 export OMP_WAIT_POLICY=passive OPENBLAS_NUM_THREADS=1
 start=$(date +%s)
 # shellcheck disable=SC2086

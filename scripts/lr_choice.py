@@ -3,7 +3,7 @@ the rate whose seed-0 run reached the highest validation F@0.1. A ring refiner's
 reports it on its stop line (its best epoch); a patch network's (scripts/train_network_losses.sh) is scored at its
 last epoch, which must be its planned one. Writes WORK/lr_choice.json, which the sweep script's `final` mode reads.
 
-    /usr/bin/python3 scripts/lr_choice.py [WORK]      (default build/refiner-losses)
+    /usr/bin/python3 scripts/lr_choice.py [WORK]      (default results/training/refiner-losses)
 """
 import json
 import os
@@ -17,7 +17,7 @@ RUN = re.compile(r"^(?P<loss>.+)-lr(?P<lr>[0-9.e+-]+)\.pt\.jsonl$")
 
 
 def main():
-    work = sys.argv[1] if len(sys.argv) > 1 else "build/refiner-losses"
+    work = sys.argv[1] if len(sys.argv) > 1 else "results/training/refiner-losses"
     sweep = os.path.join(work, "sweep")
     if not os.path.isdir(sweep):
         sys.exit(f"lr_choice: {sweep} not found (run scripts/train_refiner_losses.sh sweep first)")

@@ -2,7 +2,7 @@
 """Copies the seed-0 models into results/models/ and writes results/models/README.md.
 
     /usr/bin/python3 scripts/publish_models.py [ABLATION_WORK [COMPARISON_WORK]]
-    (defaults build/ablation-reference, build/comparison; the binary: PCDIST, default build/cli/pcdist)
+    (defaults build/ablation-reference, results/training/comparison; the binary: PCDIST, default build/cli/pcdist)
 
 ABLATION_WORK/<name>-s0.pt (+ .pt.jsonl, the full training log) -> results/models/<name>.pt for cd, emd, swd (the
 reference network trained with each loss) and ring (the ring refiner), copied as they are;
@@ -45,7 +45,7 @@ def start_line(log):
 
 def main(argv):
     works = {"ablation": argv[0] if argv else "build/ablation-reference",
-             "comparison": argv[1] if len(argv) > 1 else "build/comparison"}
+             "comparison": argv[1] if len(argv) > 1 else "results/training/comparison"}
     scripts = {"ablation": "scripts/train_ablation.sh", "comparison": "scripts/train_comparison.sh"}
     pcdist = os.environ.get("PCDIST", "build/cli/pcdist")
     out = "results/models"

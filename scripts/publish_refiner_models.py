@@ -3,7 +3,7 @@
 and writes its README: the set loss chosen on validation (results/which_loss.json, best_set_loss_on_validation)
 and the Huber-supervised refiner (the upper bound), each with its full training log.
 
-    /usr/bin/python3 scripts/publish_refiner_models.py [MODELS_DIR]     (default build/refiner-losses/final)
+    /usr/bin/python3 scripts/publish_refiner_models.py [MODELS_DIR]     (default results/training/refiner-losses/final)
 """
 import json
 import os
@@ -26,7 +26,7 @@ def start_and_stop(log):
 
 
 def main(argv):
-    models = argv[0] if argv else "build/refiner-losses/final"
+    models = argv[0] if argv else "results/training/refiner-losses/final"
     with open("results/which_loss.json") as f:
         report = json.load(f)
     best = report["best_set_loss_on_validation"]

@@ -12,7 +12,7 @@
 # validation split (KITTI 000005 + streets 25-31) every epoch; the test split is scored by scripts/comparison.sh.
 #   scripts/train_comparison.sh [KITTI_DIR]      (default ../shared/data/kitti)
 # Environment: EPOCHS (default 24: 1728 steps), JOBS (default 2), SEEDS (default "0 1 2"),
-#   WORK (default build/comparison), PCDIST (default build/cli/pcdist), ONLY (a regex over run names),
+#   WORK (default results/training/comparison), PCDIST (default build/cli/pcdist), ONLY (a regex over run names),
 #   SPLITS (default data/splits.json), RUNS (a file of "name|train arguments" lines to run instead of the design:
 #   scripts/train_network_losses.sh).
 # Run names: <network>-<base>-<features>-s<seed> (network: ours, punet, 3pu, pugan) and fcae-<loss>-s<seed>.
@@ -24,7 +24,7 @@ cd "$(dirname "$0")/.."
 kitti=${1:-../shared/data/kitti}
 [[ -d $kitti ]] || { echo "train_comparison: $kitti is not a folder of KITTI scans" >&2; exit 2; }
 pcdist=${PCDIST:-build/cli/pcdist}
-work=${WORK:-build/comparison}
+work=${WORK:-results/training/comparison}
 epochs=${EPOCHS:-24}
 [[ $epochs =~ ^[1-9][0-9]*$ ]] || { echo "train_comparison: EPOCHS must be a positive integer, got '$epochs'" >&2; exit 2; }
 data="kitti:$kitti+sim:7"

@@ -10,13 +10,13 @@
 # Trained on the train split of SPLITS, validated on its validation split every epoch; the rate is chosen by the
 # last epoch's validation F@0.1. Run names: <paper|reference>-<loss>-lr<rate> (sweep), <paper|reference>-<loss>-s<seed>.
 # Environment: LRS (default "3e-4 1e-3 3e-3"), EPOCHS (default 24), JOBS, PCDIST, SPLITS, ONLY (as train_comparison.sh),
-#   WORK (default build/network-losses).
+#   WORK (default results/training/network-losses).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mode=${1:?usage: scripts/train_network_losses.sh sweep|final [KITTI_DIR]}
 kitti=${2:-../shared/data/kitti}
 [[ $mode == sweep || $mode == final ]] || { echo "train_network_losses: mode must be sweep or final, got $mode" >&2; exit 2; }
-work=${WORK:-build/network-losses}
+work=${WORK:-results/training/network-losses}
 mkdir -p "$work/$mode"
 networks=("paper|--base duplicate --sensor-features false" "reference|--base interp --sensor-features true")
 runs=$work/$mode/runs.txt
@@ -35,7 +35,7 @@ for net in "${networks[@]}"; do
 for p in sys.stdin.read().split():
     if float(p.rsplit("-lr", 1)[1][:-3]) == float(sys.argv[1]): print(p)' "$lr")
       [[ -n $chosen ]] || { echo "train_network_losses: no sweep run of ${net%%|*}-$loss at $lr" >&2; exit 2; }
-      for ext in pt pt.jsonl; do ln -sf "$(realpath "${chosen%.pt}.$ext")" "$work/final/${net%%|*}-$loss-s0.$ext"; done
+      for ext in pt pt.jsonl; do ln -sfr "${chosen%.pt}.$ext" "$work/final/${net%%|*}-$loss-s0.$ext"; done
       for seed in 1 2; do echo "${net%%|*}-$loss-s$seed|--loss $loss ${net#*|} --learning-rate $lr --seed $seed" >> "$runs"; done
     fi
   done

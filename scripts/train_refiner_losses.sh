@@ -12,7 +12,7 @@
 # (scripts/which_loss.sh scores it once).
 # Environment: FACTOR (default 2: the k x task, one ring in k kept; 4: the 16 -> 64 beam task),
 #   JOBS (default 2), SEEDS (default "0 1 2"), LRS (default "3e-4 1e-3 3e-3"), EPOCHS (default 25),
-#   PATIENCE (default 5), WORK (default build/refiner-losses), PCDIST (default build/cli/pcdist),
+#   PATIENCE (default 5), WORK (default results/training/refiner-losses), PCDIST (default build/cli/pcdist),
 #   SPLITS (default data/splits.json), ONLY (a regex over run names).
 # Per run: WORK/<mode>/<run>.pt, .pt.jsonl (learning curve), .out. A finished run (its log has a stop line) is skipped.
 set -euo pipefail
@@ -22,7 +22,7 @@ kitti=${2:-../shared/data/kitti}
 [[ $mode == sweep || $mode == final ]] || { echo "train_refiner_losses: mode must be sweep or final, got $mode" >&2; exit 2; }
 [[ -d $kitti ]] || { echo "train_refiner_losses: $kitti is not a folder of KITTI scans" >&2; exit 2; }
 pcdist=${PCDIST:-build/cli/pcdist}
-work=${WORK:-build/refiner-losses}
+work=${WORK:-results/training/refiner-losses}
 splits=${SPLITS:-data/splits.json}
 export OMP_WAIT_POLICY=passive
 mkdir -p "$work/$mode"

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Scores the loss ablation once on every test set and writes results/which_loss.{md,json}:
-#   scripts/which_loss.sh KITTI_DIR [MODELS_DIR]     (MODELS_DIR default build/refiner-losses/final)
+#   scripts/which_loss.sh KITTI_DIR [MODELS_DIR]     (MODELS_DIR default results/training/refiner-losses/final)
 # The test sets (kitti, hdl64, waymo64, hdl32) are those of SPLITS (default data/splits.json), made by
 # scripts/test_sets.sh: each scan decimated to one ring in FACTOR (default 2: its even rings). Duplicate and interp (`pcdist upsample baseline`) and every
 # MODELS_DIR/<run>.pt (`pcdist upsample run`) upsample it; `pcdist evaluate` scores each method on each set
@@ -16,7 +16,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 usage="usage: scripts/which_loss.sh KITTI_DIR [MODELS_DIR]"
 kitti=${1:?$usage}
-models=${2:-build/refiner-losses/final}
+models=${2:-results/training/refiner-losses/final}
 [[ -d $kitti ]] || { echo "which_loss: $kitti is not a folder of KITTI scans" >&2; exit 2; }
 compgen -G "$models/*.pt" >/dev/null || { echo "which_loss: no models (*.pt) in $models" >&2; exit 2; }
 pcdist=$(realpath "${PCDIST_BUILD_DIR:-build}/cli/pcdist")
