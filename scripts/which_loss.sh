@@ -1,17 +1,19 @@
 #!/usr/bin/env bash
-# Scores the loss ablation once on every test set and writes results/which_loss.{md,json}:
+# Scores the loss ablations once on every test set and writes results/which_loss.{md,json}:
 #   scripts/which_loss.sh KITTI_DIR [MODELS_DIR]     (MODELS_DIR default results/training/refiner-losses/final)
-# The test sets (kitti, hdl64, waymo64, hdl32) are those of SPLITS (default data/splits.json), made by
+# Learners: the ring refiner, MODELS_DIR/<loss>-s<seed>.pt, and the patch networks of the loss study,
+# NETWORKS/<paper|reference>-<loss>-s<seed>.pt (default results/training/network-losses/final; those whose
+# training reached its planned epochs; NETWORKS= leaves them out; 2x task only). The test sets (kitti, hdl64, waymo64, hdl32) are those of SPLITS (default data/splits.json), made by
 # scripts/test_sets.sh: each scan decimated to one ring in FACTOR (default 2: its even rings). Duplicate and interp (`pcdist upsample baseline`) and every
 # MODELS_DIR/<run>.pt (`pcdist upsample run`) upsample it; `pcdist evaluate` scores each method on each set
 # (whole scans, its defaults). Writes WORK/eval/<set>/<method>.json, copies the training logs to OUT/logs/ (and
 # the learning-rate sweep's choice and logs, when MODELS_DIR/../lr_choice.json exists, to OUT/sweep/),
 # then scripts/which_loss_table.py writes OUT.md and OUT.json (and, for the default OUT,
-# scripts/which_loss_curves.py plots/which_loss_curves.png).
+# scripts/which_loss_curves.py plots/which_loss_curves.png and, per patch network, plots/which_loss_curves_<learner>.png).
 # Environment: FACTOR (default 2; the models must be trained for it), RANGE_IMAGES=sensor (score range images on
 #   each set's sensor grid, `pcdist evaluate --range-image`: kitti = TULIP's 64 x 1024, else the simulated sensor's;
 #   default: evaluate's 64 x 2048), PCDIST_BUILD_DIR (default build), SPLITS, JOBS (default 2), WORK (default build/which-loss),
-#   OUT (default results/which_loss), REUSE=1 (keep the evaluations in WORK/eval newer than their model).
+#   NETWORKS, OUT (default results/which_loss), REUSE=1 (keep the evaluations in WORK/eval newer than their model).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 usage="usage: scripts/which_loss.sh KITTI_DIR [MODELS_DIR]"
@@ -28,8 +30,21 @@ start=$(date +%s)
 [[ ${REUSE:-0} == 1 ]] || rm -rf "$work/eval" "$work/pred"
 mkdir -p "$work/eval" "$work/pred"
 sets=$(SPLITS=$splits SCANS_PER_SET=0 NATIVE_PATCHES=0 bash scripts/test_sets.sh "$kitti" "$work/data")
+networks=${NETWORKS-results/training/network-losses/final}
+[[ ${FACTOR:-2} == 2 ]] || networks=  # the patch networks do the 2x task only
 methods=(duplicate interp)
-for f in "$models"/*.pt; do methods+=("$(basename "$f" .pt)"); done
+rm -rf "$work/models" && mkdir -p "$work/models"
+add() {  # add MODEL.pt as a method of its own name
+  ln -s "$(realpath "$1")" "$work/models/$(basename "$1")"
+  methods+=("$(basename "$1" .pt)")
+}
+for f in "$models"/*.pt; do add "$f"; done
+if [[ -n $networks ]]; then
+  for f in "$networks"/{paper,reference}-*-s[0-9]*.pt; do
+    [[ -f $f && -f $f.jsonl ]] || continue
+    if /usr/bin/python3 scripts/table_support.py finished "$f.jsonl"; then add "$f"; else echo "which_loss: $f is unfinished: left out" >&2; fi
+  done
+fi
 for set in $sets; do for m in "${methods[@]}"; do echo "$set $m"; done; done |
   xargs -P "${JOBS:-2}" -I{} bash -c '
     set -euo pipefail
@@ -48,18 +63,28 @@ for set in $sets; do for m in "${methods[@]}"; do echo "$set $m"; done; done |
     done
     "$pcdist" evaluate --pred-dir "$pred" --gt-dir "$work/data/$set/gt" --low-dir "$work/data/$set/low" --label "$m" \
       --factor "$factor" "${grid[@]}" --threads 1 --progress --format json --out "$ev" 2>/dev/null
-    echo "which_loss: $set $m scored" >&2' _ {} "$pcdist" "$work" "$models" "${FACTOR:-2}" "${RANGE_IMAGES:-}"
+    echo "which_loss: $set $m scored" >&2' _ {} "$pcdist" "$work" "$work/models" "${FACTOR:-2}" "${RANGE_IMAGES:-}"
 rm -rf "$out/logs" && mkdir -p "$out/logs"
-cp "$models"/*.pt.jsonl "$out/logs/"
-# the learning-rate sweep the runs were chosen by (train_refiner_losses.sh keeps it beside final/)
-sweep=$(dirname "$(realpath "$models")")
-if [[ -f $sweep/lr_choice.json ]]; then
-  rm -rf "$out/sweep" && mkdir -p "$out/sweep"
-  cp "$sweep/lr_choice.json" "$out/sweep/"
-  cp "$sweep"/sweep/*.pt.jsonl "$out/sweep/" 2>/dev/null || true
-fi
+for m in "${methods[@]:2}"; do cp "$(realpath "$work/models/$m.pt").jsonl" "$out/logs/$m.pt.jsonl"; done
+# the learning-rate sweeps the runs were chosen by (the training scripts keep them beside final/): the refiner's in
+# OUT/sweep, the patch networks' in OUT/sweep/networks; a sweep that is not here (only its choice) stays as committed
+copy_sweep() {  # copy_sweep FINAL_DIR DEST
+  local sweep
+  sweep=$(dirname "$(realpath "$1")")
+  compgen -G "$sweep/sweep/*.pt.jsonl" >/dev/null || return 0
+  rm -rf "$2" && mkdir -p "$2"
+  cp "$sweep/lr_choice.json" "$sweep"/sweep/*.pt.jsonl "$2/"
+}
+copy_sweep "$models" "$out/sweep"
+if [[ -n $networks && -d $networks ]]; then copy_sweep "$networks" "$out/sweep/networks"; fi
 /usr/bin/python3 scripts/which_loss_table.py --evals "$work/eval" --logs "$out/logs" \
   --command "${COMMAND:-bash scripts/which_loss.sh $kitti $models}" --factor "${FACTOR:-2}" --range-images "${RANGE_IMAGES:-default}" \
   --out "$out.md" --json "$out.json"
-[[ $out == results/which_loss ]] && /usr/bin/python3 scripts/which_loss_curves.py "$out/logs" --out plots/which_loss_curves.png
+if [[ $out == results/which_loss ]]; then
+  for learner in ring paper reference; do
+    if [[ $learner == ring ]] || compgen -G "$out/logs/$learner-*.pt.jsonl" >/dev/null; then
+      /usr/bin/python3 scripts/which_loss_curves.py "$out/logs" --learner "$learner"
+    fi
+  done
+fi
 echo "== which_loss took $(( $(date +%s) - start )) s"

@@ -32,6 +32,15 @@ def log(path, loss, seed, val_f):
         f.write(json.dumps({"event": "stop", "best_epoch": 1, "epochs": 1, "val_f": val_f, "val_f_interp": 0.9}) + "\n")
 
 
+def network_log(path, loss, seed, val_f, epochs=2, done=2):
+    """A patch network's log (scripts/train_network_losses.sh): config epochs, val["f_0.1"] per epoch, no stop line."""
+    with open(path, "w") as f:
+        f.write(json.dumps({"event": "start", "loss": loss, "seed": seed,
+                            "config": {"epochs": epochs, "learning_rate": 0.003}}) + "\n")
+        for epoch in range(done + 1):
+            f.write(json.dumps({"epoch": epoch, "loss": 0.1, "val": {"f_0.1": 0.5 if epoch == 0 else val_f}}) + "\n")
+
+
 class WhichLossTable(unittest.TestCase):
     def test_means_paired_differences_and_the_validation_choice(self):
         with tempfile.TemporaryDirectory() as d:
@@ -80,6 +89,47 @@ class WhichLossTable(unittest.TestCase):
                 text = f.read()
             self.assertIn("the 4x task", text)
             self.assertIn("TULIP's 64 x 1024", text)
+
+    def test_each_learner_has_its_own_best_loss_and_differences(self):
+        with tempfile.TemporaryDirectory() as d:
+            evals, logs = os.path.join(d, "eval", "kitti"), os.path.join(d, "logs")
+            os.makedirs(evals)
+            os.makedirs(logs)
+            write(os.path.join(evals, "interp.json"), {"scans": [scan("a", 0.80, 0.6, 0.1), scan("b", 0.70, 0.5, 0.2)]})
+            write(os.path.join(evals, "duplicate.json"), {"scans": [scan("a", 0.60, 0.1, 0.3), scan("b", 0.50, 0.1, 0.4)]})
+            write(os.path.join(evals, "emd-s0.json"), {"scans": [scan("a", 0.90, 0.70, 0.1), scan("b", 0.80, 0.60, 0.2)]})
+            write(os.path.join(evals, "paper-cd-s0.json"), {"scans": [scan("a", 0.70, 0.40, 0.1), scan("b", 0.60, 0.30, 0.2)]})
+            write(os.path.join(evals, "paper-swd-s0.json"), {"scans": [scan("a", 0.75, 0.45, 0.1), scan("b", 0.68, 0.35, 0.2)]})
+            log(os.path.join(logs, "emd-s0.pt.jsonl"), "emd", 0, 0.97)
+            network_log(os.path.join(logs, "paper-cd-s0.pt.jsonl"), "cd", 0, 0.88)
+            network_log(os.path.join(logs, "paper-swd-s0.pt.jsonl"), "swd", 0, 0.86)
+            out_md, out_json = os.path.join(d, "t.md"), os.path.join(d, "t.json")
+            subprocess.run([sys.executable, SCRIPT, "--evals", os.path.join(d, "eval"), "--logs", logs, "--command", "test",
+                            "--out", out_md, "--json", out_json], check=True, capture_output=True, cwd=ROOT)
+            with open(out_json) as f:
+                r = json.load(f)
+            self.assertEqual(r["best_set_loss_on_validation"], "emd")  # the ring refiner's, as before
+            self.assertEqual(r["best_on_validation"], {"ring": "emd", "paper": "paper-cd"})
+            v = r["validation"]["paper-swd"]
+            self.assertEqual((v["learner"], v["loss"], v["epochs_scored"], v["learning_rate"]), ("paper", "swd", [2], 0.003))
+            self.assertAlmostEqual(v["val_f"], 0.86)
+            self.assertAlmostEqual(v["val_f_initial"], 0.5)
+            m = r["sets"]["kitti"]["methods"]
+            # paper-swd against the paper network's best (paper-cd), never against the ring refiner's
+            self.assertAlmostEqual(m["paper-swd"]["f01"]["minus_best_set_loss"]["mean"], (0.05 + 0.08) / 2)
+            self.assertAlmostEqual(m["paper-cd"]["f01"]["minus_interp"]["mean"], -0.10)
+            self.assertNotIn("minus_best_set_loss", m["paper-cd"]["f01"])
+            self.assertNotIn("minus_best_set_loss", m["emd"]["f01"])
+            with open(out_md) as f:
+                text = f.read()
+            self.assertIn("| the paper's network: SWD p = 1 (the paper's) |", text)
+            self.assertIn("the paper's network: **Chamfer (CD)**", text)
+            # a patch network short of its planned epochs is refused
+            network_log(os.path.join(logs, "paper-cd-s1.pt.jsonl"), "cd", 1, 0.88, epochs=3, done=2)
+            run = subprocess.run([sys.executable, SCRIPT, "--evals", os.path.join(d, "eval"), "--logs", logs, "--command", "t",
+                                  "--out", out_md, "--json", out_json], capture_output=True, text=True, cwd=ROOT)
+            self.assertNotEqual(run.returncode, 0)
+            self.assertIn("paper-cd has not reached its planned epochs", run.stderr)
 
     def test_an_unfinished_run_is_refused(self):
         with tempfile.TemporaryDirectory() as d:
