@@ -41,6 +41,31 @@ def network_log(path, loss, seed, val_f, epochs=2, done=2):
             f.write(json.dumps({"epoch": epoch, "loss": 0.1, "val": {"f_0.1": 0.5 if epoch == 0 else val_f}}) + "\n")
 
 
+def write_baselines(evals):
+    """interp and duplicate on scans a, b."""
+    write(os.path.join(evals, "interp.json"), {"scans": [scan("a", 0.80, 0.6, 0.1), scan("b", 0.70, 0.5, 0.2)]})
+    write(os.path.join(evals, "duplicate.json"), {"scans": [scan("a", 0.60, 0.1, 0.3), scan("b", 0.50, 0.1, 0.4)]})
+
+
+def table_command(d, *extra):
+    return [sys.executable, SCRIPT, "--evals", os.path.join(d, "eval"), "--logs", os.path.join(d, "logs"), "--command",
+            "test", *extra, "--out", os.path.join(d, "t.md"), "--json", os.path.join(d, "t.json")]
+
+
+def run_table(d, *extra):
+    """Runs the script on d/eval and d/logs; returns (the JSON report, the markdown text)."""
+    subprocess.run(table_command(d, *extra), check=True, capture_output=True, cwd=ROOT)
+    with open(os.path.join(d, "t.json")) as f, open(os.path.join(d, "t.md")) as g:
+        return json.load(f), g.read()
+
+
+def refused(d):
+    """Runs the script on d/eval and d/logs expecting it to fail; returns its stderr."""
+    run = subprocess.run(table_command(d), capture_output=True, text=True, cwd=ROOT)
+    assert run.returncode != 0, "the script accepted what it should refuse"
+    return run.stderr
+
+
 class WhichLossTable(unittest.TestCase):
     def test_means_paired_differences_and_the_validation_choice(self):
         with tempfile.TemporaryDirectory() as d:
@@ -48,19 +73,14 @@ class WhichLossTable(unittest.TestCase):
             os.makedirs(evals)
             os.makedirs(logs)
             # two scans a, b; F per method and seed
-            write(os.path.join(evals, "interp.json"), {"scans": [scan("a", 0.80, 0.6, 0.1), scan("b", 0.70, 0.5, 0.2)]})
-            write(os.path.join(evals, "duplicate.json"), {"scans": [scan("a", 0.60, 0.1, 0.3), scan("b", 0.50, 0.1, 0.4)]})
+            write_baselines(evals)
             write(os.path.join(evals, "cd-s0.json"), {"scans": [scan("b", 0.74, 0.55, 0.2), scan("a", 0.82, 0.62, 0.1)]})
             write(os.path.join(evals, "cd-s1.json"), {"scans": [scan("a", 0.84, 0.64, 0.1), scan("b", 0.76, 0.57, 0.2)]})
             write(os.path.join(evals, "emd-s0.json"), {"scans": [scan("a", 0.90, 0.70, 0.1), scan("b", 0.80, 0.60, 0.2)]})
             log(os.path.join(logs, "cd-s0.pt.jsonl"), "cd", 0, 0.95)
             log(os.path.join(logs, "cd-s1.pt.jsonl"), "cd", 1, 0.93)
             log(os.path.join(logs, "emd-s0.pt.jsonl"), "emd", 0, 0.92)  # better on test, worse on validation
-            out_md, out_json = os.path.join(d, "t.md"), os.path.join(d, "t.json")
-            subprocess.run([sys.executable, SCRIPT, "--evals", os.path.join(d, "eval"), "--logs", logs, "--command", "test",
-                            "--out", out_md, "--json", out_json], check=True, capture_output=True, cwd=ROOT)
-            with open(out_json) as f:
-                r = json.load(f)
+            r, text = run_table(d)
             self.assertEqual(r["best_set_loss_on_validation"], "cd")
             self.assertAlmostEqual(r["validation"]["cd"]["val_f"], 0.94)
             m = r["sets"]["hdl64"]["methods"]
@@ -76,17 +96,11 @@ class WhichLossTable(unittest.TestCase):
             self.assertEqual([row["scan"] for row in m["cd"]["cd"]["per_scan"]], ["a", "b"])
             self.assertAlmostEqual(m["interp"]["voxel_iou"]["mean"], (0.40 + 0.35) / 2)
             self.assertEqual(r["factor"], 2)
-            with open(out_md) as f:
-                text = f.read()
             self.assertIn("Chamfer (CD)", text)
             self.assertIn("the 2x task", text)
             self.assertIn("EMD at full size (n = the smaller side)", text)  # from the evaluations' settings
             # the 4x task's table says so
-            subprocess.run([sys.executable, SCRIPT, "--evals", os.path.join(d, "eval"), "--logs", logs, "--command", "test",
-                            "--factor", "4", "--range-images", "sensor", "--out", out_md, "--json", out_json],
-                           check=True, capture_output=True, cwd=ROOT)
-            with open(out_md) as f:
-                text = f.read()
+            _, text = run_table(d, "--factor", "4", "--range-images", "sensor")
             self.assertIn("the 4x task", text)
             self.assertIn("TULIP's 64 x 1024", text)
 
@@ -95,19 +109,14 @@ class WhichLossTable(unittest.TestCase):
             evals, logs = os.path.join(d, "eval", "kitti"), os.path.join(d, "logs")
             os.makedirs(evals)
             os.makedirs(logs)
-            write(os.path.join(evals, "interp.json"), {"scans": [scan("a", 0.80, 0.6, 0.1), scan("b", 0.70, 0.5, 0.2)]})
-            write(os.path.join(evals, "duplicate.json"), {"scans": [scan("a", 0.60, 0.1, 0.3), scan("b", 0.50, 0.1, 0.4)]})
+            write_baselines(evals)
             write(os.path.join(evals, "emd-s0.json"), {"scans": [scan("a", 0.90, 0.70, 0.1), scan("b", 0.80, 0.60, 0.2)]})
             write(os.path.join(evals, "paper-cd-s0.json"), {"scans": [scan("a", 0.70, 0.40, 0.1), scan("b", 0.60, 0.30, 0.2)]})
             write(os.path.join(evals, "paper-swd-s0.json"), {"scans": [scan("a", 0.75, 0.45, 0.1), scan("b", 0.68, 0.35, 0.2)]})
             log(os.path.join(logs, "emd-s0.pt.jsonl"), "emd", 0, 0.97)
             network_log(os.path.join(logs, "paper-cd-s0.pt.jsonl"), "cd", 0, 0.88)
             network_log(os.path.join(logs, "paper-swd-s0.pt.jsonl"), "swd", 0, 0.86)
-            out_md, out_json = os.path.join(d, "t.md"), os.path.join(d, "t.json")
-            subprocess.run([sys.executable, SCRIPT, "--evals", os.path.join(d, "eval"), "--logs", logs, "--command", "test",
-                            "--out", out_md, "--json", out_json], check=True, capture_output=True, cwd=ROOT)
-            with open(out_json) as f:
-                r = json.load(f)
+            r, text = run_table(d)
             self.assertEqual(r["best_set_loss_on_validation"], "emd")  # the ring refiner's, as before
             self.assertEqual(r["best_on_validation"], {"ring": "emd", "paper": "paper-cd"})
             v = r["validation"]["paper-swd"]
@@ -120,16 +129,11 @@ class WhichLossTable(unittest.TestCase):
             self.assertAlmostEqual(m["paper-cd"]["f01"]["minus_interp"]["mean"], -0.10)
             self.assertNotIn("minus_best_set_loss", m["paper-cd"]["f01"])
             self.assertNotIn("minus_best_set_loss", m["emd"]["f01"])
-            with open(out_md) as f:
-                text = f.read()
             self.assertIn("| the paper's network: SWD p = 1 (the paper's) |", text)
             self.assertIn("the paper's network: **Chamfer (CD)**", text)
             # a patch network short of its planned epochs is refused
             network_log(os.path.join(logs, "paper-cd-s1.pt.jsonl"), "cd", 1, 0.88, epochs=3, done=2)
-            run = subprocess.run([sys.executable, SCRIPT, "--evals", os.path.join(d, "eval"), "--logs", logs, "--command", "t",
-                                  "--out", out_md, "--json", out_json], capture_output=True, text=True, cwd=ROOT)
-            self.assertNotEqual(run.returncode, 0)
-            self.assertIn("paper-cd has not reached its planned epochs", run.stderr)
+            self.assertIn("paper-cd has not reached its planned epochs", refused(d))
 
     def test_an_unfinished_run_is_refused(self):
         with tempfile.TemporaryDirectory() as d:
@@ -137,11 +141,7 @@ class WhichLossTable(unittest.TestCase):
             os.makedirs(os.path.join(d, "logs"))
             with open(os.path.join(d, "logs", "cd-s0.pt.jsonl"), "w") as f:
                 f.write(json.dumps({"event": "start", "options": {"learning_rate": 0.001}}) + "\n")
-            r = subprocess.run([sys.executable, SCRIPT, "--evals", os.path.join(d, "eval"), "--logs", os.path.join(d, "logs"),
-                                "--command", "t", "--out", os.path.join(d, "t.md"), "--json", os.path.join(d, "t.json")],
-                               capture_output=True, text=True, cwd=ROOT)
-            self.assertNotEqual(r.returncode, 0)
-            self.assertIn("no stop line", r.stderr)
+            self.assertIn("no stop line", refused(d))
 
 
 class EmdScopeOf(unittest.TestCase):
