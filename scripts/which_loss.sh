@@ -3,13 +3,16 @@
 #   scripts/which_loss.sh KITTI_DIR [MODELS_DIR]     (MODELS_DIR default results/training/refiner-losses/final)
 # Learners: the ring refiner, MODELS_DIR/<loss>-s<seed>.pt, and the patch networks of the loss study,
 # NETWORKS/<paper|reference>-<loss>-s<seed>.pt (default results/training/network-losses/final; those whose
-# training reached its planned epochs; NETWORKS= leaves them out; 2x task only). The test sets (kitti, hdl64, waymo64, hdl32) are those of SPLITS (default data/splits.json), made by
-# scripts/test_sets.sh: each scan decimated to one ring in FACTOR (default 2: its even rings). Duplicate and interp (`pcdist upsample baseline`) and every
-# MODELS_DIR/<run>.pt (`pcdist upsample run`) upsample it; `pcdist evaluate` scores each method on each set
-# (whole scans, its defaults). Writes WORK/eval/<set>/<method>.json, copies the training logs to OUT/logs/ (and
-# the learning-rate sweep's choice and logs, when MODELS_DIR/../lr_choice.json exists, to OUT/sweep/),
-# then scripts/which_loss_table.py writes OUT.md and OUT.json (and, for the default OUT,
-# scripts/which_loss_curves.py plots/which_loss_curves.png and, per patch network, plots/which_loss_curves_<learner>.png).
+# training reached its planned epochs; NETWORKS= leaves them out; 2x task only).
+# The test sets (kitti, hdl64, waymo64, hdl32) are those of SPLITS (default data/splits.json), made by
+# scripts/test_sets.sh: each scan decimated to one ring in FACTOR (default 2: its even rings). Duplicate and interp
+# (`pcdist upsample baseline`) and every model (`pcdist upsample run`) upsample it; `pcdist evaluate` scores each
+# method on each set (whole scans, its defaults) into WORK/eval/<set>/<method>.json. scripts/which_loss_table.py
+# checks the training logs before the scoring (every run finished, the same seeds for every loss of a learner) and
+# writes OUT.md and OUT.json after it; only then do the logs replace OUT/logs/ (and the learning-rate sweeps'
+# choices and logs, where a sweep/ folder is beside the model folder, OUT/sweep/ and OUT/sweep/networks/). For the
+# default OUT, scripts/which_loss_curves.py draws plots/which_loss_curves.png and, per patch network,
+# plots/which_loss_curves_<learner>.png.
 # Environment: FACTOR (default 2; the models must be trained for it), RANGE_IMAGES=sensor (score range images on
 #   each set's sensor grid, `pcdist evaluate --range-image`: kitti = TULIP's 64 x 1024, else the simulated sensor's;
 #   default: evaluate's 64 x 2048), PCDIST_BUILD_DIR (default build), SPLITS, JOBS (default 2), WORK (default build/which-loss),
@@ -45,6 +48,13 @@ if [[ -n $networks ]]; then
     if /usr/bin/python3 scripts/table_support.py finished "$f.jsonl"; then add "$f"; else echo "which_loss: $f is unfinished: left out" >&2; fi
   done
 fi
+# the training logs, checked before hours of scoring (every run finished, the same seeds for every loss of a learner)
+rm -rf "$work/logs" && mkdir -p "$work/logs"
+for m in "${methods[@]:2}"; do cp "$(realpath "$work/models/$m.pt").jsonl" "$work/logs/$m.pt.jsonl"; done
+table=(/usr/bin/python3 scripts/which_loss_table.py --evals "$work/eval" --logs "$work/logs"
+  --command "${COMMAND:-bash scripts/which_loss.sh $kitti $models}" --factor "${FACTOR:-2}" --range-images "${RANGE_IMAGES:-default}"
+  --out "$out.md" --json "$out.json")
+"${table[@]}" --check
 for set in $sets; do for m in "${methods[@]}"; do echo "$set $m"; done; done |
   xargs -P "${JOBS:-2}" -I{} bash -c '
     set -euo pipefail
@@ -64,22 +74,21 @@ for set in $sets; do for m in "${methods[@]}"; do echo "$set $m"; done; done |
     "$pcdist" evaluate --pred-dir "$pred" --gt-dir "$work/data/$set/gt" --low-dir "$work/data/$set/low" --label "$m" \
       --factor "$factor" "${grid[@]}" --threads 1 --progress --format json --out "$ev" 2>/dev/null
     echo "which_loss: $set $m scored" >&2' _ {} "$pcdist" "$work" "$work/models" "${FACTOR:-2}" "${RANGE_IMAGES:-}"
-rm -rf "$out/logs" && mkdir -p "$out/logs"
-for m in "${methods[@]:2}"; do cp "$(realpath "$work/models/$m.pt").jsonl" "$out/logs/$m.pt.jsonl"; done
+"${table[@]}"
+# the table is written: its logs and sweeps replace the committed ones
+rm -rf "$out/logs" && mkdir -p "$out" && cp -r "$work/logs" "$out/logs"
 # the learning-rate sweeps the runs were chosen by (the training scripts keep them beside final/): the refiner's in
 # OUT/sweep, the patch networks' in OUT/sweep/networks; a sweep that is not here (only its choice) stays as committed
 copy_sweep() {  # copy_sweep FINAL_DIR DEST
   local sweep
   sweep=$(dirname "$(realpath "$1")")
-  compgen -G "$sweep/sweep/*.pt.jsonl" >/dev/null || return 0
-  rm -rf "$2" && mkdir -p "$2"
-  cp "$sweep/lr_choice.json" "$sweep"/sweep/*.pt.jsonl "$2/"
+  if [[ -f $sweep/lr_choice.json ]] && compgen -G "$sweep/sweep/*.pt.jsonl" >/dev/null; then
+    rm -rf "$2" && mkdir -p "$2"
+    cp "$sweep/lr_choice.json" "$sweep"/sweep/*.pt.jsonl "$2/"
+  fi
 }
 copy_sweep "$models" "$out/sweep"
 if [[ -n $networks && -d $networks ]]; then copy_sweep "$networks" "$out/sweep/networks"; fi
-/usr/bin/python3 scripts/which_loss_table.py --evals "$work/eval" --logs "$out/logs" \
-  --command "${COMMAND:-bash scripts/which_loss.sh $kitti $models}" --factor "${FACTOR:-2}" --range-images "${RANGE_IMAGES:-default}" \
-  --out "$out.md" --json "$out.json"
 if [[ $out == results/which_loss ]]; then
   for learner in ring paper reference; do
     if [[ $learner == ring ]] || compgen -G "$out/logs/$learner-*.pt.jsonl" >/dev/null; then

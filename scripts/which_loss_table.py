@@ -9,8 +9,10 @@ Methods: duplicate and interp (no training), and each learner trained with each 
                  scored at their last, planned epoch).
 Every number is a mean over test scans (and seeds) with its 95 % percentile-bootstrap interval over scans (scenes)
 and seeds (scripts/scene_intervals.py); paired differences are taken on the same scan and seed before the
-bootstrap. Each learner's "best set loss" is chosen on validation (the highest mean validation F@0.1 over seeds,
-from the logs), never on test.
+bootstrap; every loss of a learner must have the same seeds. Each learner's "best set loss" is chosen on validation
+(the highest mean validation F@0.1 over seeds, from the logs), never on test. JSON: best_on_validation maps each
+learner to its best method key (the ring refiner's methods are its loss names, e.g. "emd"; a network's
+"<learner>-<loss>", e.g. "paper-cd"); best_set_loss_on_validation is the ring refiner's.
 """
 import argparse
 import json
@@ -81,7 +83,8 @@ def validation_of(learner, name, runs):
             epochs.append(log["curve"][-1]["epoch"])
         initial.append(log["curve"][0]["val_f"] if log["curve"] and log["curve"][0]["epoch"] == 0 else np.nan)
     options = runs[0]["start"].get("options") or runs[0]["start"].get("config") or {}
-    return {"val_f": float(np.mean(scored)), "val_f_initial": float(np.mean(initial)), "epochs_scored": epochs,
+    initial_mean = None if np.isnan(initial).any() else float(np.mean(initial))  # None: a log without epoch 0
+    return {"val_f": float(np.mean(scored)), "val_f_initial": initial_mean, "epochs_scored": epochs,
             "learning_rate": options.get("learning_rate")}
 
 
@@ -113,11 +116,10 @@ def main():
                     help="default (evaluate's 64 x 2048) or sensor (each set's sensor grid; KITTI: TULIP's 64 x 1024)")
     ap.add_argument("--out", required=True)
     ap.add_argument("--json", required=True)
+    ap.add_argument("--check", action="store_true",
+                    help="only check the logs (every run finished, the same seeds for every loss of a learner) and exit")
     a = ap.parse_args()
 
-    sets = [s for s in SET_ORDER if os.path.isdir(os.path.join(a.evals, s))]
-    if not sets:
-        sys.exit(f"which_loss_table: no test-set folders ({', '.join(SET_ORDER)}) in {a.evals}")
     logs = {}
     for f in sorted(os.listdir(a.logs)):
         if f.endswith(".pt.jsonl"):
@@ -143,11 +145,25 @@ def main():
         g = groups[method]
         validation[method] = validation_of(g["learner"], method, [logs[r] for r in g["runs"].values()])
         validation[method].update(learner=g["learner"], loss=g["loss"], seeds=sorted(g["runs"]))
-    best = {}  # learner -> its best set loss's method (Huber is supervision, not a set loss)
+    # paired differences pair runs by seed, and the best loss is chosen over the same seeds: every loss of a
+    # learner must have the same ones
+    for learner in learners:
+        seeds = {k: validation[k]["seeds"] for k in methods if groups[k]["learner"] == learner}
+        if len({tuple(v) for v in seeds.values()}) > 1:
+            sys.exit(f"which_loss_table: the {LEARNER_LABEL[learner]}'s losses have different seeds ("
+                     + "; ".join(f"{k}: {' '.join(map(str, v))}" for k, v in seeds.items())
+                     + "): every loss of a learner needs the same seeds")
+    best = {}  # learner -> the method of its best set loss (Huber is supervision, not a set loss)
     for learner in learners:
         candidates = [k for k in methods if groups[k]["learner"] == learner and groups[k]["loss"] != "huber"]
         if candidates:
             best[learner] = max(candidates, key=lambda k: validation[k]["val_f"])
+    if a.check:
+        print(f"which_loss_table: {len(logs)} logs, {len(methods)} learner x loss groups: ready", file=sys.stderr)
+        return
+    sets = [s for s in SET_ORDER if os.path.isdir(os.path.join(a.evals, s))]
+    if not sets:
+        sys.exit(f"which_loss_table: no test-set folders ({', '.join(SET_ORDER)}) in {a.evals}")
 
     task = ("the 2x task (every second ring kept)" if a.factor == 2 else
             f"the {a.factor}x task (one ring in {a.factor} kept, {a.factor - 1} new rings between kept rings; "
@@ -162,16 +178,16 @@ def main():
     bests = "; ".join(f"{LEARNER_LABEL[learner]}: **{LOSS_LABEL.get(groups[k]['loss'], groups[k]['loss'])}**"
                       for learner, k in best.items())
     md = [f"Made by `{a.command}` at revision `{report['revision']}`.", "",
-          f"On {task}: each learner ({about}) trained with each loss on the train split, the learning rate chosen on "
-          "the validation split (F@0.1 of the new points), then scored once on each test set. Mean over test scans and "
-          "seeds [95 % interval, bootstrap over scans and seeds]. "
+          f"On {task}: each learner trained with each loss on the train split, the learning rate chosen on "
+          "the validation split (F@0.1 of the new points), then scored once on each test set. "
+          f"Learners: {about}. Mean over test scans and seeds [95 % interval, bootstrap over scans and seeds]. "
           f"Best set loss on validation, per learner: {bests}.", "",
           "| learner | loss | learning rate | seeds | validation F@0.1 | at initialisation (epoch 0) | epochs scored |",
           "|---|---|---|---|---|---|---|"]
     for method in methods:
         v = validation[method]
         md.append(f"| {LEARNER_LABEL[v['learner']]} | {LOSS_LABEL.get(v['loss'], v['loss'])} | {v['learning_rate']:g} | "
-                  f"{len(v['seeds'])} | {v['val_f']:.4f} | {v['val_f_initial']:.4f} | {', '.join(map(str, v['epochs_scored']))} |")
+                  f"{len(v['seeds'])} | {v['val_f']:.4f} | {'-' if v['val_f_initial'] is None else format(v['val_f_initial'], '.4f')} | {', '.join(map(str, v['epochs_scored']))} |")
     emd_scope = None
     for s in sets:
         interp_eval = table_support.read_json(os.path.join(a.evals, s, "interp.json"))

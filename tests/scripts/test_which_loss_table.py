@@ -77,9 +77,11 @@ class WhichLossTable(unittest.TestCase):
             write(os.path.join(evals, "cd-s0.json"), {"scans": [scan("b", 0.74, 0.55, 0.2), scan("a", 0.82, 0.62, 0.1)]})
             write(os.path.join(evals, "cd-s1.json"), {"scans": [scan("a", 0.84, 0.64, 0.1), scan("b", 0.76, 0.57, 0.2)]})
             write(os.path.join(evals, "emd-s0.json"), {"scans": [scan("a", 0.90, 0.70, 0.1), scan("b", 0.80, 0.60, 0.2)]})
+            write(os.path.join(evals, "emd-s1.json"), {"scans": [scan("a", 0.88, 0.70, 0.1), scan("b", 0.78, 0.60, 0.2)]})
             log(os.path.join(logs, "cd-s0.pt.jsonl"), "cd", 0, 0.95)
             log(os.path.join(logs, "cd-s1.pt.jsonl"), "cd", 1, 0.93)
             log(os.path.join(logs, "emd-s0.pt.jsonl"), "emd", 0, 0.92)  # better on test, worse on validation
+            log(os.path.join(logs, "emd-s1.pt.jsonl"), "emd", 1, 0.92)
             r, text = run_table(d)
             self.assertEqual(r["best_set_loss_on_validation"], "cd")
             self.assertAlmostEqual(r["validation"]["cd"]["val_f"], 0.94)
@@ -88,8 +90,8 @@ class WhichLossTable(unittest.TestCase):
             self.assertAlmostEqual(m["cd"]["f01"]["mean"], (0.82 + 0.74 + 0.84 + 0.76) / 4)
             self.assertEqual(m["cd"]["f01"]["seeds"], 2)
             self.assertAlmostEqual(m["cd"]["f01"]["minus_interp"]["mean"], (0.02 + 0.04 + 0.04 + 0.06) / 4)
-            # one emd seed against both cd seeds, scan by scan
-            self.assertAlmostEqual(m["emd"]["f01"]["minus_best_set_loss"]["mean"], (0.08 + 0.06 + 0.06 + 0.04) / 4)
+            # paired by seed and scan: emd s0 - cd s0, emd s1 - cd s1
+            self.assertAlmostEqual(m["emd"]["f01"]["minus_best_set_loss"]["mean"], (0.08 + 0.06 + 0.04 + 0.02) / 4)
             self.assertNotIn("minus_best_set_loss", m["cd"]["f01"])
             self.assertAlmostEqual(m["interp"]["dropped_r01"]["mean"], 0.55)
             self.assertAlmostEqual(m["cd"]["fidelity_new"]["mean"], 0.1)
@@ -103,6 +105,9 @@ class WhichLossTable(unittest.TestCase):
             _, text = run_table(d, "--factor", "4", "--range-images", "sensor")
             self.assertIn("the 4x task", text)
             self.assertIn("TULIP's 64 x 1024", text)
+            # a loss with other seeds than the rest of its learner is refused (the pairs are by seed)
+            os.remove(os.path.join(logs, "emd-s1.pt.jsonl"))
+            self.assertIn("have different seeds (cd: 0 1; emd: 0)", refused(d))
 
     def test_each_learner_has_its_own_best_loss_and_differences(self):
         with tempfile.TemporaryDirectory() as d:
@@ -116,6 +121,8 @@ class WhichLossTable(unittest.TestCase):
             log(os.path.join(logs, "emd-s0.pt.jsonl"), "emd", 0, 0.97)
             network_log(os.path.join(logs, "paper-cd-s0.pt.jsonl"), "cd", 0, 0.88)
             network_log(os.path.join(logs, "paper-swd-s0.pt.jsonl"), "swd", 0, 0.86)
+            subprocess.run(table_command(d, "--check"), check=True, capture_output=True, cwd=ROOT)  # the logs alone
+            self.assertFalse(os.path.exists(os.path.join(d, "t.json")))
             r, text = run_table(d)
             self.assertEqual(r["best_set_loss_on_validation"], "emd")  # the ring refiner's, as before
             self.assertEqual(r["best_on_validation"], {"ring": "emd", "paper": "paper-cd"})
