@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <iterator>
 #include <set>
+#include <utility>
 #include <algorithm>
 #include <string>
 #include <fstream>
@@ -34,6 +35,32 @@ class UpsampleCommand : public ::testing::Test {
     ASSERT_EQ(d.exit_code, 0) << d.err;
   }
   static void TearDownTestSuite() { delete dir; }
+  /// The rows `rows` of `scan` (points and extra columns) as a point file of their own.
+  static lidar::PointFile rows_of(const lidar::PointFile& scan, const std::vector<Eigen::Index>& rows) {
+    lidar::PointFile f;
+    const auto n = static_cast<Eigen::Index>(rows.size());
+    f.points.resize(n, 3);
+    f.extra_names = scan.extra_names;
+    f.extras.resize(n, scan.extras.cols());
+    for (Eigen::Index j = 0; j < n; ++j) {
+      f.points.row(j) = scan.points.row(rows[static_cast<std::size_t>(j)]);
+      f.extras.row(j) = scan.extras.row(rows[static_cast<std::size_t>(j)]);
+    }
+    return f;
+  }
+  /// The first tile (patch k, tile t) of `p` whose points lie on two scan lines or more (`upsample run` needs two).
+  static std::pair<std::size_t, std::size_t> tile_on_two_lines(const lidar::PointFile& low, const lidar::PatchPartition& p) {
+    const auto ring_col = std::find(low.extra_names.begin(), low.extra_names.end(), "ring") - low.extra_names.begin();
+    EXPECT_LT(ring_col, static_cast<std::ptrdiff_t>(low.extra_names.size()));
+    for (std::size_t k = 0; k < p.patches.size(); ++k)
+      for (std::size_t t = 0; t < p.tiles[k].size(); ++t) {
+        std::set<float> rings;
+        for (const auto row : p.tiles[k][t]) rings.insert(low.extras(row, ring_col));
+        if (rings.size() >= 2) return {k, t};
+      }
+    ADD_FAILURE() << "no tile spans two scan lines";
+    return {0, 0};
+  }
   void expect_bad(const std::string& args, const std::string& needle) {
     const CliRun run = run_cli("upsample " + args);
     EXPECT_EQ(run.exit_code, 2) << args << "\nstderr: " << run.err;
@@ -79,25 +106,8 @@ TEST_F(UpsampleCommand, NativePatchesRunEachTileAlone) {
     EXPECT_EQ(lidar::read_cloud(file("native/low_" + std::to_string(k) + ".ply")).rows(), 512);
   EXPECT_FALSE(std::filesystem::exists(file("native/low_" + std::to_string(p.patches.size()) + ".ply")));
   // any tile; `upsample run` needs one that spans two scan lines
-  const auto ring_col = std::find(low.extra_names.begin(), low.extra_names.end(), "ring") - low.extra_names.begin();
-  ASSERT_LT(ring_col, static_cast<std::ptrdiff_t>(low.extra_names.size()));
-  auto spans_two_lines = [&](const std::vector<Eigen::Index>& rows) {
-    std::set<float> rings;
-    for (const auto row : rows) rings.insert(low.extras(row, ring_col));
-    return rings.size() >= 2;
-  };
-  std::size_t k = 0, t = 0;
-  while (k < p.patches.size() && !spans_two_lines(p.tiles[k][t])) {
-    if (++t == p.tiles[k].size()) t = 0, ++k;
-  }
-  ASSERT_LT(k, p.patches.size());
-  lidar::PointFile tile;
-  tile.points.resize(64, 3);
-  for (Eigen::Index j = 0; j < 64; ++j) tile.points.row(j) = low.points.row(p.tiles[k][t][static_cast<std::size_t>(j)]);
-  tile.extra_names = low.extra_names;
-  tile.extras.resize(64, low.extras.cols());
-  for (Eigen::Index j = 0; j < 64; ++j) tile.extras.row(j) = low.extras.row(p.tiles[k][t][static_cast<std::size_t>(j)]);
-  lidar::write_point_file(file("tile.ply"), tile);
+  const auto [k, t] = tile_on_two_lines(low, p);
+  lidar::write_point_file(file("tile.ply"), rows_of(low, p.tiles[k][t]));
   const auto alone = run_cli("upsample run --model '" + file("m.pt") + "' '" + file("tile.ply") + "' '" + file("tile_up.ply") + "'");
   ASSERT_EQ(alone.exit_code, 0) << alone.err;
   const Cloud expected = lidar::read_cloud(file("tile_up.ply"));
@@ -108,6 +118,42 @@ TEST_F(UpsampleCommand, NativePatchesRunEachTileAlone) {
              "cannot be cut into the model's tiles of 64");
   expect_bad("run --model '" + file("m.pt") + "' --native-patches -1 '" + file("low.ply") + "' '" + file("n2") + "'",
              "--native-patches must be >= 0");
+}
+
+// A base-interp model gets its interp partners from the whole scan in the native protocol too, as in training:
+// at a learning rate of 1e-9 the model is still the interp baseline (output row 2i + 1 = partner i), so every
+// native new point equals the whole-scan run's (rows 2i, 2i + 1 of input row i), and a tile run as a scan of its
+// own, whose partners are found among its 64 points only, differs.
+TEST_F(UpsampleCommand, NativePatchesTakeInterpPartnersFromTheWholeScan) {
+  const auto trained = run_cli("upsample train --loss cd --config smoke --data sim:1 --epochs 1 --base interp "
+                               "--learning-rate 1e-9 --seed 1 --out '" + file("interp.pt") + "'");
+  ASSERT_EQ(trained.exit_code, 0) << trained.err;
+  const std::string model = "upsample run --model '" + file("interp.pt") + "' ";
+  ASSERT_EQ(run_cli(model + "--native-patches 256 '" + file("low.ply") + "' '" + file("native_interp") + "'").exit_code, 0);
+  ASSERT_EQ(run_cli(model + "'" + file("low.ply") + "' '" + file("whole_interp.ply") + "'").exit_code, 0);
+  const auto low = lidar::read_point_file(file("low.ply"));
+  const Cloud whole = lidar::read_cloud(file("whole_interp.ply"));
+  ASSERT_EQ(whole.rows(), 2 * low.points.rows());
+  const auto p = lidar::partition_patches(low.points, 256, 64);
+  for (std::size_t patch = 0; patch < p.patches.size(); ++patch) {
+    const Cloud out = lidar::read_cloud(file("native_interp/low_" + std::to_string(patch) + ".ply"));
+    ASSERT_EQ(out.rows(), 512);
+    for (std::size_t tile = 0; tile < p.tiles[patch].size(); ++tile)
+      for (std::size_t j = 0; j < p.tiles[patch][tile].size(); ++j) {
+        const auto row = static_cast<Eigen::Index>(128 * tile + 2 * j);
+        const Eigen::Index i = p.tiles[patch][tile][j];
+        ASSERT_LT((out.row(row) - low.points.row(i)).cwiseAbs().maxCoeff(), 1e-5f) << patch << " " << tile << " " << j;
+        ASSERT_LT((out.row(row + 1) - whole.row(2 * i + 1)).cwiseAbs().maxCoeff(), 1e-4f) << patch << " " << tile << " " << j;
+      }
+  }
+  // a tile as a scan of its own: some of its partners change
+  const auto [k, t] = tile_on_two_lines(low, p);
+  lidar::write_point_file(file("tile_interp.ply"), rows_of(low, p.tiles[k][t]));
+  ASSERT_EQ(run_cli(model + "'" + file("tile_interp.ply") + "' '" + file("tile_interp_up.ply") + "'").exit_code, 0);
+  const Cloud alone = lidar::read_cloud(file("tile_interp_up.ply"));
+  const Cloud native = lidar::read_cloud(file("native_interp/low_" + std::to_string(k) + ".ply"))
+                           .middleRows(128 * static_cast<Eigen::Index>(t), 128);
+  EXPECT_GT((alone - native).cwiseAbs().maxCoeff(), 1e-2f);
 }
 
 TEST_F(UpsampleCommand, EvalJson) {
