@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -15,6 +16,7 @@
 #include "pcdist/lidar/point_file.hpp"
 #include "pcdist/lidar/rings.hpp"
 #include "point_read_flags.hpp"
+#include "ring_column.hpp"
 #include "usage_error.hpp"
 
 namespace pcdist::cli {
@@ -50,15 +52,13 @@ void run(const PartitionArgs& args) {
     if (patch[i] >= 0) rows[static_cast<std::size_t>(patch[i])].push_back(static_cast<Eigen::Index>(i));
   std::size_t fewest = in.points.rows(), most = 0, kept = 0;
   for (std::size_t k = 0; k < rows.size(); ++k) {
+    Cloud points(static_cast<Eigen::Index>(rows[k].size()), 3);
+    for (std::size_t r = 0; r < rows[k].size(); ++r) points.row(static_cast<Eigen::Index>(r)) = in.points.row(rows[k][r]);
     lidar::PointFile f;
-    f.points.resize(static_cast<Eigen::Index>(rows[k].size()), 3);
     if (with_rings) {
-      f.extra_names = {"ring"};
-      f.extras.resize(f.points.rows(), 1);
-    }
-    for (std::size_t r = 0; r < rows[k].size(); ++r) {
-      f.points.row(static_cast<Eigen::Index>(r)) = in.points.row(rows[k][r]);
-      if (with_rings) f.extras(static_cast<Eigen::Index>(r), 0) = static_cast<float>(ring[static_cast<std::size_t>(rows[k][r])]);
+      f = with_ring_column(std::move(points), ring, rows[k]);
+    } else {
+      f.points = std::move(points);
     }
     lidar::write_point_file(std::filesystem::path(args.out) / fmt::format("{}_{}.ply", stem, k), f);
     fewest = std::min(fewest, rows[k].size());

@@ -17,6 +17,7 @@
 #include "pcdist/lidar/rings.hpp"
 #include "pcdist/provenance.hpp"
 #include "point_read_flags.hpp"
+#include "ring_column.hpp"
 #include "usage_error.hpp"
 
 namespace pcdist::cli {
@@ -65,12 +66,7 @@ void run(const PatchesArgs& args) {
     const auto& p = patches[k];
     const std::string low = fmt::format("low_{}.{}", k, args.ext), full = fmt::format("full_{}.{}", k, args.ext);
     auto write = [&](const std::string& name, const Cloud& c, const std::vector<Eigen::Index>& idx) {
-      lidar::PointFile f;
-      f.points = c;
-      f.extra_names = {"ring"};
-      f.extras.resize(c.rows(), 1);
-      for (Eigen::Index r = 0; r < c.rows(); ++r) f.extras(r, 0) = static_cast<float>(rings.ring[static_cast<std::size_t>(idx[static_cast<std::size_t>(r)])]);
-      lidar::write_point_file(std::filesystem::path(args.out) / name, f);
+      lidar::write_point_file(std::filesystem::path(args.out) / name, with_ring_column(c, rings.ring, idx));
     };
     write(low, p.low, p.low_index);
     write(full, p.full, p.full_index);
