@@ -1,18 +1,26 @@
 #!/usr/bin/python3
-"""Copies the seed-0 models into results/models/ and writes results/models/README.md.
+"""Copies the models the README shows into results/models/ and writes results/models/README.md, from the
+committed training state (results/training/, scripts/train_studies.sh) and the choices made on validation:
 
-    /usr/bin/python3 scripts/publish_models.py [ABLATION_WORK [COMPARISON_WORK]]
-    (defaults build/ablation-reference, results/training/comparison; the binary: PCDIST, default build/cli/pcdist)
+  <learner>-<loss>.pt          the loss study: the paper's and the reference network, each with the loss it does best
+                               with on validation (results/which_loss.json, best_on_validation)
+  <network>.pt                 the comparison: ours, punet, 3pu, pugan, each at the cell of its 2 x 2 design (base x
+                               features) with the highest mean validation F@0.1 over its seeds (last epoch)
+  autoencoder/fcae-<loss>.pt   PointNetFCAE with each loss
 
-ABLATION_WORK/<name>-s0.pt (+ .pt.jsonl, the full training log) -> results/models/<name>.pt for cd, emd, swd (the
-reference network trained with each loss) and ring (the ring refiner), copied as they are;
-COMPARISON_WORK/<name>-duplicate-xyz-s0.pt (each baseline's published input) -> results/models/<name>.pt for the
-baselines punet, 3pu, pugan and COMPARISON_WORK/fcae-<loss>-s0.pt -> results/models/autoencoder/fcae-<loss>.pt for PointNetFCAE, through `pcdist upsample export` (no optimiser state).
-The README names, per model, the command that trained it, the code revision, data, seed, size and the training
-log, all read from the log's start line.
+    /usr/bin/python3 scripts/publish_models.py [TRAINING]     (default results/training; the binary: PCDIST,
+                                                              default build/cli/pcdist)
+
+Seed 0 of each, through `pcdist upsample export` (no optimiser state), with its full training log beside it. Every
+run read must have finished and all must come from one code revision. The ring refiner is published by
+scripts/publish_refiner_models.py (results/models/refiner/). The README names per model its architecture, base,
+inputs, loss, learning rate, steps, how it was chosen, the command that trained it (the log's provenance), the
+revision and the size.
 """
+import glob
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -20,78 +28,102 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import table_support  # noqa: E402
 
-MODELS = {  # published name -> (which work folder, run in it, the training script's arguments that made it)
-    "cd": ("ablation", "cd-s0", "--loss cd --seed 0"),
-    "emd": ("ablation", "emd-s0", "--loss emd --seed 0"),
-    "swd": ("ablation", "swd-s0", "--loss swd --seed 0"),
-    "ring": ("ablation", "ring-s0", "--model ring --seed 0"),
-    "punet": ("comparison", "punet-duplicate-xyz-s0", "--model punet --base duplicate --sensor-features false --seed 0"),
-    "3pu": ("comparison", "3pu-duplicate-xyz-s0", "--model 3pu --base duplicate --sensor-features false --seed 0"),
-    "pugan": ("comparison", "pugan-duplicate-xyz-s0", "--model pugan --base duplicate --sensor-features false --seed 0"),
-    "autoencoder/fcae-cd": ("comparison", "fcae-cd-s0", "--model fcae --loss cd --seed 0"),
-    "autoencoder/fcae-emd": ("comparison", "fcae-emd-s0", "--model fcae --loss emd --seed 0"),
-    "autoencoder/fcae-swd": ("comparison", "fcae-swd-s0", "--model fcae --loss swd --seed 0"),
-}
+OUT = "results/models"
+ARCHITECTURE = {"points": "reference network", "punet": "PU-Net", "3pu": "3PU (one 2x unit)",
+                "pugan": "PU-GAN (generator and discriminator)", "fcae": "PointNetFCAE autoencoder"}
+NETWORKS = ["ours", "punet", "3pu", "pugan"]
+CELL = re.compile(r"^(?P<net>ours|punet|3pu|pugan)-(?P<cell>(duplicate|interp)-(xyz|sensor))-s(?P<seed>\d+)\.pt\.jsonl$")
 
 
-def start_line(log):
-    with open(log) as f:
-        for line in f:
-            j = json.loads(line)
-            if j.get("event") == "start":
-                return j
-    raise SystemExit(f"publish_models: {log} has no start line")
+def read_log(path):
+    """(start line, last epoch line) of a finished run's log; exits naming it when it has not finished."""
+    if not os.path.exists(path):
+        sys.exit(f"publish_models: {path} not found (bash scripts/train_studies.sh)")
+    if not table_support.finished(path):
+        sys.exit(f"publish_models: {path} has not reached its planned epochs (unfinished)")
+    with open(path) as f:
+        rows = [json.loads(line) for line in f if line.strip()]
+    start = next(r for r in rows if r.get("event") == "start")
+    last = max((r for r in rows if "epoch" in r and "val" in r), key=lambda r: r["epoch"])
+    return start, last
+
+
+def best_cells(comparison):
+    """Per network of the comparison: its cell with the highest mean validation F@0.1 over its seeds."""
+    scores = {}  # net -> cell -> [val F per seed]
+    for path in sorted(glob.glob(os.path.join(comparison, "*.pt.jsonl"))):
+        m = CELL.match(os.path.basename(path))
+        if m:
+            scores.setdefault(m["net"], {}).setdefault(m["cell"], []).append(read_log(path)[1]["val"]["f_0.1"])
+    missing = [net for net in NETWORKS if net not in scores]
+    if missing:
+        sys.exit(f"publish_models: no finished runs of {', '.join(missing)} in {comparison}")
+    return {net: max(cells, key=lambda c: sum(cells[c]) / len(cells[c])) for net, cells in scores.items()}, scores
+
+
+def command_of(start, name):
+    """The command of the log's provenance, as a user types it: `pcdist ...`, --out NAME.pt."""
+    cmd = list(start["provenance"]["command"])
+    cmd[0] = "pcdist"
+    if "--out" in cmd:
+        cmd[cmd.index("--out") + 1] = f"{name}.pt"
+    return " ".join(cmd)
 
 
 def main(argv):
-    works = {"ablation": argv[0] if argv else "build/ablation-reference",
-             "comparison": argv[1] if len(argv) > 1 else "results/training/comparison"}
-    scripts = {"ablation": "scripts/train_ablation.sh", "comparison": "scripts/train_comparison.sh"}
+    training = argv[0] if argv else "results/training"
     pcdist = os.environ.get("PCDIST", "build/cli/pcdist")
-    out = "results/models"
-    os.makedirs(os.path.join(out, "autoencoder"), exist_ok=True)
+    with open("results/which_loss.json") as f:
+        best_loss = json.load(f).get("best_on_validation", {})
+    cells, scores = best_cells(os.path.join(training, "comparison"))
+    models = []  # (published name, run path without .pt, how it was chosen)
+    for learner in ("paper", "reference"):
+        if learner not in best_loss:
+            sys.exit(f"publish_models: results/which_loss.json names no best loss of the {learner} network "
+                     "(bash scripts/which_loss.sh)")
+        method = best_loss[learner]
+        models.append((method, os.path.join(training, "network-losses", "final", f"{method}-s0"),
+                       "its best loss on validation (results/which_loss.md)"))
+    for net in NETWORKS:
+        f = ", ".join(f"{c} {sum(v) / len(v):.4f}" for c, v in sorted(scores[net].items()))
+        models.append((net, os.path.join(training, "comparison", f"{net}-{cells[net]}-s0"),
+                       f"its best cell on validation (mean F@0.1 over seeds: {f})"))
+    for loss in ("cd", "emd", "swd"):
+        models.append((f"autoencoder/fcae-{loss}", os.path.join(training, "comparison", f"fcae-{loss}-s0"), "each loss"))
+
+    logs = {name: read_log(run + ".pt.jsonl") for name, run, _ in models}  # every run checked before any is written
+    revisions = {start["revision"] for start, _ in logs.values()}
+    if len(revisions) > 1:
+        sys.exit(f"publish_models: the models come from several code revisions ({', '.join(sorted(revisions))})")
     rows = []
-    for name, (which, run, args) in MODELS.items():
-        src = os.path.join(works[which], run + ".pt")
-        if not os.path.exists(src):
-            raise SystemExit(f"publish_models: {src} not found (train it: bash {scripts[which]})")
-        dst = os.path.join(out, name + ".pt")
-        if which == "comparison":
-            subprocess.run([pcdist, "upsample", "export", "--model", src, "--out", dst], check=True, capture_output=True)
-        else:
-            shutil.copyfile(src, dst)
-        shutil.copyfile(src + ".jsonl", dst + ".jsonl")
-        s = start_line(src + ".jsonl")
-        size = os.path.getsize(dst) / 1e6
-        if name == "ring":
-            what = f"ring refiner (hidden {s['options']['hidden']}, {s['options']['epochs']} epochs)"
-            cmd = f"pcdist upsample train --model ring --data {s['data']} --seed {s['seed']} --threads 1 --out {name}.pt"
-        else:
-            c = s["config"]
-            arch = {"points": "reference network", "punet": "PU-Net", "3pu": "3PU (one 2x unit)", "pugan": "PU-GAN (generator and discriminator)",
-                    "fcae": "PointNetFCAE autoencoder"}[c.get("model", "points")]
-            done, _, _ = table_support.training_progress(src + ".jsonl")
-            epochs = f"{c['epochs']} epochs" if done >= c["epochs"] else f"stopped after {done} of {c['epochs']} epochs"
-            what = (f"{arch}, config `{c['name']}` ({c['patch_points']} -> {2 * c['patch_points']} points, "
-                    f"base {c['base']}, {epochs}), loss `{s['loss']}`")
-            cmd = (f"pcdist upsample train --config {c['name']} --data {s['data']} --resume {args} --threads 1 "
-                   f"--out {name}.pt")
-        rows.append(f"| `{name}.pt` | {what} | `{cmd}` | `{s['revision']}` | `{s['data']}` | {size:.2f} MB |")
-    text = ["# Pretrained models (seed 0 of the loss ablation and of the comparison)", "",
-            f"Copied from `{works['ablation']}` and `{works['comparison']}` by `/usr/bin/python3 scripts/publish_models.py "
-            f"{works['ablation']} {works['comparison']}` after `bash scripts/train_ablation.sh` and "
-            "`bash scripts/train_comparison.sh` (which run each command below, on one thread; the comparison's models "
-            "through `pcdist upsample export`, without their optimiser state). Each `NAME.pt.jsonl` is the "
-            "model's full training log (its first line: revision, configuration, data, seed). Held out from all "
-            "training: KITTI 000006 and 000007 and simulated streets 7 and 8.", "",
+    for name, run, chosen in models:
+        start, last = logs[name]
+        dst = os.path.join(OUT, name + ".pt")
+        os.makedirs(os.path.dirname(dst), exist_ok=True)
+        subprocess.run([pcdist, "upsample", "export", "--model", run + ".pt", "--out", dst], check=True, capture_output=True)
+        shutil.copyfile(run + ".pt.jsonl", dst + ".jsonl")
+        c = start["config"]
+        inputs = "xyz" + (", sensor direction and log distance" if c.get("sensor_features") else "")
+        what = (f"{ARCHITECTURE[c.get('model', 'points')]}, base {c['base']}, input {inputs}, loss `{start['loss']}`, "
+                f"learning rate {c['learning_rate']:g}, {last['step']} steps ({last['epoch']} epochs of batch {c['batch']}); "
+                f"validation F@0.1 {last['val']['f_0.1']:.4f}")
+        rows.append(f"| `{name}.pt` | {what} | {chosen} | `{command_of(start, name)}` | `{start['revision']}` | "
+                    f"{os.path.getsize(dst) / 1e6:.2f} MB |")
+    text = ["# Pretrained models (seed 0 of the loss study and of the comparison)", "",
+            f"Exported from `{training}` by `/usr/bin/python3 scripts/publish_models.py {training}` (through "
+            "`pcdist upsample export`, without their optimiser state), after `bash scripts/train_studies.sh` and "
+            f"`bash scripts/which_loss.sh`. All come from code revision `{revisions.pop()}`, trained on the train split "
+            "of data/splits.json and chosen on its validation split; their test scores are in results/which_loss.md "
+            "and results/comparison_study.md. Each `NAME.pt.jsonl` is the model's full training log (its first line: "
+            "revision, configuration, data, splits, seed). The ring refiners are in [refiner/](refiner/README.md).", "",
             "```sh",
-            "build/cli/pcdist decimate scan.bin low.bin                               # a 64-ring scan -> its even rings",
-            "build/cli/pcdist upsample run --model results/models/swd.pt low.bin out.bin  # any upsampler here, no training",
+            "build/cli/pcdist decimate scan.bin low.bin                                # a 64-ring scan -> its even rings",
+            f"build/cli/pcdist upsample run --model results/models/{models[0][0]}.pt low.bin out.bin  # any model here",
             "```", "",
-            "| file | model | command | revision | data | size |", "|---|---|---|---|---|---|"] + rows
-    with open(os.path.join(out, "README.md"), "w") as f:
+            "| file | model | chosen as | command | revision | size |", "|---|---|---|---|---|---|"] + rows
+    with open(os.path.join(OUT, "README.md"), "w") as f:
         f.write("\n".join(text) + "\n")
-    print(f"wrote {out}/README.md and {len(rows)} models")
+    print(f"wrote {OUT}/README.md and {len(rows)} models")
 
 
 if __name__ == "__main__":
