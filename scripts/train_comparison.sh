@@ -18,7 +18,8 @@
 # Run names: <network>-<base>-<features>-s<seed> (network: ours, punet, 3pu, pugan) and fcae-<loss>-s<seed>.
 # Seed 0 of every cell first. Every run resumes where it stopped (--resume; refused if its provenance differs,
 # the code revision included) and a finished run is skipped, so the study may span several sessions.
-# Per run: WORK/<run>.pt, WORK/<run>.pt.jsonl (log), WORK/<run>.out.
+# Per run: WORK/<run>.pt (with its optimiser state until the run finishes, then exported without it),
+# WORK/<run>.pt.jsonl (log), WORK/<run>.out.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 kitti=${1:-../shared/data/kitti}
@@ -57,6 +58,8 @@ printf '%s\n' "${runs[@]}" | { if [[ -n ${ONLY:-} ]]; then grep -E "^(${ONLY})\|
     if "$2" upsample train --config reference --epochs "$6" --data "$3" --splits "$5" --train-split train --val-split validation \
         --resume --out "$out" $args --threads 1 > "$4/$name.out" 2>&1; then
       tail -1 "$4/$name.out" >&2
+      # finished: the model without its optimiser state (a third of the size; nothing resumes a finished run)
+      "$2" upsample export --model "$out" --out "$out.tmp" > /dev/null && mv "$out.tmp" "$out"
     else
       echo "== $name FAILED (see $4/$name.out)" >&2
     fi' _ {} "$pcdist" "$data" "$work" "$splits" "$epochs"
