@@ -47,6 +47,15 @@ def write_baselines(evals):
     write(os.path.join(evals, "duplicate.json"), {"scans": [scan("a", 0.60, 0.1, 0.3), scan("b", 0.50, 0.1, 0.4)]})
 
 
+def setup_folders(d, test_set):
+    """d/eval/<test_set> with interp and duplicate written, and d/logs; returns both paths."""
+    evals, logs = os.path.join(d, "eval", test_set), os.path.join(d, "logs")
+    os.makedirs(evals)
+    os.makedirs(logs)
+    write_baselines(evals)
+    return evals, logs
+
+
 def table_command(d, *extra):
     return [sys.executable, SCRIPT, "--evals", os.path.join(d, "eval"), "--logs", os.path.join(d, "logs"), "--command",
             "test", *extra, "--out", os.path.join(d, "t.md"), "--json", os.path.join(d, "t.json")]
@@ -69,11 +78,8 @@ def refused(d):
 class WhichLossTable(unittest.TestCase):
     def test_means_paired_differences_and_the_validation_choice(self):
         with tempfile.TemporaryDirectory() as d:
-            evals, logs = os.path.join(d, "eval", "hdl64"), os.path.join(d, "logs")
-            os.makedirs(evals)
-            os.makedirs(logs)
+            evals, logs = setup_folders(d, "hdl64")
             # two scans a, b; F per method and seed
-            write_baselines(evals)
             write(os.path.join(evals, "cd-s0.json"), {"scans": [scan("b", 0.74, 0.55, 0.2), scan("a", 0.82, 0.62, 0.1)]})
             write(os.path.join(evals, "cd-s1.json"), {"scans": [scan("a", 0.84, 0.64, 0.1), scan("b", 0.76, 0.57, 0.2)]})
             write(os.path.join(evals, "emd-s0.json"), {"scans": [scan("a", 0.90, 0.70, 0.1), scan("b", 0.80, 0.60, 0.2)]})
@@ -111,10 +117,7 @@ class WhichLossTable(unittest.TestCase):
 
     def test_each_learner_has_its_own_best_loss_and_differences(self):
         with tempfile.TemporaryDirectory() as d:
-            evals, logs = os.path.join(d, "eval", "kitti"), os.path.join(d, "logs")
-            os.makedirs(evals)
-            os.makedirs(logs)
-            write_baselines(evals)
+            evals, logs = setup_folders(d, "kitti")
             write(os.path.join(evals, "emd-s0.json"), {"scans": [scan("a", 0.90, 0.70, 0.1), scan("b", 0.80, 0.60, 0.2)]})
             write(os.path.join(evals, "paper-cd-s0.json"), {"scans": [scan("a", 0.70, 0.40, 0.1), scan("b", 0.60, 0.30, 0.2)]})
             write(os.path.join(evals, "paper-swd-s0.json"), {"scans": [scan("a", 0.75, 0.45, 0.1), scan("b", 0.68, 0.35, 0.2)]})
