@@ -1,21 +1,21 @@
 #!/usr/bin/python3
-"""Copies the models the README shows into results/models/ and writes results/models/README.md, from the
-committed training state (results/training/, scripts/train_studies.sh) and the choices made on validation:
+"""Exports the models the README shows into results/models/ with a README per folder, from the committed training
+state (results/training/, scripts/train_studies.sh) and the choices made on validation, one study at a time:
 
-  <learner>-<loss>.pt          the loss study: the paper's and the reference network, each with the loss it does best
-                               with on validation (results/which_loss.json, best_on_validation)
-  <network>.pt                 the comparison: ours, punet, 3pu, pugan, each at the cell of its 2 x 2 design (base x
-                               features) with the highest mean validation F@0.1 over its seeds (last epoch)
-  autoencoder/fcae-<loss>.pt   PointNetFCAE with each loss
+  losses       results/models/loss-study/<learner>-<loss>.pt: the paper's and the reference network, each with the
+               loss it does best with on validation (results/which_loss.json, best_on_validation)
+  comparison   results/models/<network>.pt: ours, punet, 3pu, pugan, each at the cell of its 2 x 2 design (base x
+               features) with the highest mean validation F@0.1 over its seeds (last epoch); and
+               results/models/autoencoder/fcae-<loss>.pt, PointNetFCAE with each loss
 
-    /usr/bin/python3 scripts/publish_models.py [TRAINING]     (default results/training; the binary: PCDIST,
-                                                              default build/cli/pcdist)
+    /usr/bin/python3 scripts/publish_models.py losses|comparison [TRAINING]     (default results/training; the
+                                                                               binary: PCDIST, default build/cli/pcdist)
 
 Seed 0 of each, through `pcdist upsample export` (no optimiser state), with its full training log beside it. Every
-run read must have finished and all must come from one code revision. The ring refiner is published by
-scripts/publish_refiner_models.py (results/models/refiner/). The README names per model its architecture, base,
-inputs, loss, learning rate, steps, how it was chosen, the command that trained it (the log's provenance), the
-revision and the size.
+run read must have finished and all of a study must come from one code revision; nothing is written otherwise. The
+ring refiner is published by scripts/publish_refiner_models.py (results/models/refiner/). Each README names per
+model its architecture, base, inputs, loss, learning rate, steps, how it was chosen, the command that trained it
+(the log's provenance), the revision and the size.
 """
 import glob
 import json
@@ -70,12 +70,10 @@ def command_of(start, name):
     return " ".join(cmd)
 
 
-def main(argv):
-    training = argv[0] if argv else "results/training"
-    pcdist = os.environ.get("PCDIST", "build/cli/pcdist")
+def loss_study(training):
+    """(output folder, models, title, what they are) of the loss study's winners on validation."""
     with open("results/which_loss.json") as f:
         best_loss = json.load(f).get("best_on_validation", {})
-    cells, scores = best_cells(os.path.join(training, "comparison"))
     models = []  # (published name, run path without .pt, how it was chosen)
     for learner in ("paper", "reference"):
         if learner not in best_loss:
@@ -84,13 +82,36 @@ def main(argv):
         method = best_loss[learner]
         models.append((method, os.path.join(training, "network-losses", "final", f"{method}-s0"),
                        "its best loss on validation (results/which_loss.md)"))
+    return (os.path.join(OUT, "loss-study"), models, "Patch networks of the loss study (seed 0)",
+            "the paper's network and the reference network, each trained with the loss it does best with on "
+            "validation; their test scores are in results/which_loss.md")
+
+
+def comparison_study(training):
+    """(output folder, models, title, what they are) of the comparison's networks at their best cells."""
+    cells, scores = best_cells(os.path.join(training, "comparison"))
+    models = []
     for net in NETWORKS:
         f = ", ".join(f"{c} {sum(v) / len(v):.4f}" for c, v in sorted(scores[net].items()))
         models.append((net, os.path.join(training, "comparison", f"{net}-{cells[net]}-s0"),
                        f"its best cell on validation (mean F@0.1 over seeds: {f})"))
     for loss in ("cd", "emd", "swd"):
         models.append((f"autoencoder/fcae-{loss}", os.path.join(training, "comparison", f"fcae-{loss}-s0"), "each loss"))
+    return (OUT, models, "Pretrained models (seed 0 of the comparison)",
+            "each network of the comparison at its best cell on validation and the autoencoder with each loss; their "
+            "test scores are in results/comparison_study.md. The ring refiners are in [refiner/](refiner/README.md), "
+            "the loss study's patch networks in [loss-study/](loss-study/README.md)")
 
+
+STUDIES = {"losses": loss_study, "comparison": comparison_study}
+
+
+def main(argv):
+    if not argv or argv[0] not in STUDIES:
+        sys.exit("usage: scripts/publish_models.py losses|comparison [TRAINING]")
+    training = argv[1] if len(argv) > 1 else "results/training"
+    pcdist = os.environ.get("PCDIST", "build/cli/pcdist")
+    out, models, title, what_they_are = STUDIES[argv[0]](training)
     logs = {name: read_log(run + ".pt.jsonl") for name, run, _ in models}  # every run checked before any is written
     revisions = {start["revision"] for start, _ in logs.values()}
     if len(revisions) > 1:
@@ -98,7 +119,7 @@ def main(argv):
     rows = []
     for name, run, chosen in models:
         start, last = logs[name]
-        dst = os.path.join(OUT, name + ".pt")
+        dst = os.path.join(out, name + ".pt")
         os.makedirs(os.path.dirname(dst), exist_ok=True)
         subprocess.run([pcdist, "upsample", "export", "--model", run + ".pt", "--out", dst], check=True, capture_output=True)
         shutil.copyfile(run + ".pt.jsonl", dst + ".jsonl")
@@ -109,21 +130,20 @@ def main(argv):
                 f"validation F@0.1 {last['val']['f_0.1']:.4f}")
         rows.append(f"| `{name}.pt` | {what} | {chosen} | `{command_of(start, name)}` | `{start['revision']}` | "
                     f"{os.path.getsize(dst) / 1e6:.2f} MB |")
-    text = ["# Pretrained models (seed 0 of the loss study and of the comparison)", "",
-            f"Exported from `{training}` by `/usr/bin/python3 scripts/publish_models.py {training}` (through "
+    text = [f"# {title}", "",
+            f"Exported from `{training}` by `/usr/bin/python3 scripts/publish_models.py {argv[0]} {training}` (through "
             "`pcdist upsample export`, without their optimiser state), after `bash scripts/train_studies.sh` and "
-            f"`bash scripts/which_loss.sh`. All come from code revision `{revisions.pop()}`, trained on the train split "
-            "of data/splits.json and chosen on its validation split; their test scores are in results/which_loss.md "
-            "and results/comparison_study.md. Each `NAME.pt.jsonl` is the model's full training log (its first line: "
-            "revision, configuration, data, splits, seed). The ring refiners are in [refiner/](refiner/README.md).", "",
+            f"`bash scripts/which_loss.sh`: {what_they_are}. All come from code revision `{revisions.pop()}`, trained "
+            "on the train split of data/splits.json and chosen on its validation split. Each `NAME.pt.jsonl` is the "
+            "model's full training log (its first line: revision, configuration, data, splits, seed).", "",
             "```sh",
             "build/cli/pcdist decimate scan.bin low.bin                                # a 64-ring scan -> its even rings",
-            f"build/cli/pcdist upsample run --model results/models/{models[0][0]}.pt low.bin out.bin  # any model here",
+            f"build/cli/pcdist upsample run --model {out}/{models[0][0]}.pt low.bin out.bin  # any model here",
             "```", "",
             "| file | model | chosen as | command | revision | size |", "|---|---|---|---|---|---|"] + rows
-    with open(os.path.join(OUT, "README.md"), "w") as f:
+    with open(os.path.join(out, "README.md"), "w") as f:
         f.write("\n".join(text) + "\n")
-    print(f"wrote {OUT}/README.md and {len(rows)} models")
+    print(f"wrote {out}/README.md and {len(rows)} models")
 
 
 if __name__ == "__main__":

@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """scripts/publish_models.py on hand-made training state (run by ctest: scripts.publish_models).
 Oracles: the cell with the higher mean validation F over its seeds is published (not the best single seed), the
-loss study's winners come from which_loss.json, an unfinished run or a second code revision is refused."""
+loss study's winners come from which_loss.json and need no comparison, an unfinished run or a second code revision
+is refused."""
 import json
 import os
 import subprocess
@@ -55,17 +56,18 @@ class PublishModels(unittest.TestCase):
     def tearDown(self):
         self.tmp.cleanup()
 
-    def publish(self):
-        return subprocess.run([sys.executable, SCRIPT], cwd=self.d, capture_output=True, text=True,
+    def publish(self, study):
+        return subprocess.run([sys.executable, SCRIPT, study], cwd=self.d, capture_output=True, text=True,
                               env=dict(os.environ, PCDIST=self.pcdist))
 
-    def test_best_cell_by_the_mean_over_seeds_and_the_loss_study_winners(self):
-        r = self.publish()
+    def test_the_comparison_publishes_the_best_cell_by_the_mean_over_seeds(self):
+        r = self.publish("comparison")
         self.assertEqual(r.returncode, 0, r.stderr)
         models = os.path.join(self.d, "results/models")
-        for name in ("paper-emd", "reference-cd", "ours", "punet", "3pu", "pugan", "autoencoder/fcae-swd"):
+        for name in ("ours", "punet", "3pu", "pugan", "autoencoder/fcae-swd"):
             self.assertTrue(os.path.exists(os.path.join(models, name + ".pt")), name)
             self.assertTrue(os.path.exists(os.path.join(models, name + ".pt.jsonl")), name)
+        self.assertFalse(os.path.exists(os.path.join(models, "loss-study")))  # one study at a time
         with open(os.path.join(models, "README.md")) as f:
             text = f.read()
         self.assertIn("| `punet.pt` |", text)
@@ -75,15 +77,29 @@ class PublishModels(unittest.TestCase):
             self.assertIn("interp-sensor-s0", f.readline())  # the log of the chosen cell's seed 0
         self.assertIn("All come from code revision `abc`", text)
 
+    def test_the_loss_study_publishes_the_winners_of_which_loss_json_without_the_comparison(self):
+        for f in os.listdir(os.path.join(self.d, "results/training/comparison")):
+            os.remove(os.path.join(self.d, "results/training/comparison", f))
+        r = self.publish("losses")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        models = os.path.join(self.d, "results/models/loss-study")
+        self.assertEqual(sorted(os.listdir(models)), ["README.md", "paper-emd.pt", "paper-emd.pt.jsonl",
+                                                      "reference-cd.pt", "reference-cd.pt.jsonl"])
+        with open(os.path.join(models, "README.md")) as f:
+            text = f.read()
+        self.assertIn("| `paper-emd.pt` | reference network, base duplicate,", text)
+        self.assertIn("its best loss on validation", text)
+        self.assertEqual(self.publish("neither").returncode, 1)
+
     def test_an_unfinished_run_or_a_second_revision_is_refused(self):
         comparison = os.path.join(self.d, "results/training/comparison")
         run_log(os.path.join(comparison, "3pu-interp-xyz-s0.pt.jsonl"), 0.99, epochs=3, done=2)
-        r = self.publish()
+        r = self.publish("comparison")
         self.assertNotEqual(r.returncode, 0)
         self.assertIn("3pu-interp-xyz-s0.pt.jsonl has not reached its planned epochs", r.stderr)
         os.remove(os.path.join(comparison, "3pu-interp-xyz-s0.pt.jsonl"))
         run_log(os.path.join(comparison, "fcae-emd-s0.pt.jsonl"), 0.5, model="fcae", revision="def")
-        r = self.publish()
+        r = self.publish("comparison")
         self.assertNotEqual(r.returncode, 0)
         self.assertIn("several code revisions (abc, def)", r.stderr)
         self.assertFalse(os.path.exists(os.path.join(self.d, "results/models")))  # refused before writing anything
