@@ -29,7 +29,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import table_support  # noqa: E402
 
 OUT = "results/models"
-ARCHITECTURE = {"points": "reference network", "punet": "PU-Net", "3pu": "3PU (one 2x unit)",
+ARCHITECTURE = {"points": "reference architecture", "punet": "PU-Net", "3pu": "3PU (one 2x unit)",
                 "pugan": "PU-GAN (generator and discriminator)", "fcae": "PointNetFCAE autoencoder"}
 NETWORKS = ["ours", "punet", "3pu", "pugan"]
 CELL = re.compile(r"^(?P<net>ours|punet|3pu|pugan)-(?P<cell>(duplicate|interp)-(xyz|sensor))-s(?P<seed>\d+)\.pt\.jsonl$")

@@ -87,7 +87,7 @@ class PublishModels(unittest.TestCase):
                                                       "reference-cd.pt", "reference-cd.pt.jsonl"])
         with open(os.path.join(models, "README.md")) as f:
             text = f.read()
-        self.assertIn("| `paper-emd.pt` | reference network, base duplicate,", text)
+        self.assertIn("| `paper-emd.pt` | reference architecture, base duplicate,", text)
         self.assertIn("its best loss on validation", text)
         self.assertEqual(self.publish("neither").returncode, 1)
 
