@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Copies the seed-0 ring refiners of the loss ablation's chosen configurations into results/models/refiner/
 and writes its README: the set loss chosen on validation (results/which_loss.json, best_set_loss_on_validation)
-and the Huber-supervised refiner (the upper bound), each with its full training log.
+and the Huber-supervised refiner (the upper bound), each with its full training log. Both runs must have finished
+and come from one code revision; nothing is written otherwise.
 
     /usr/bin/python3 scripts/publish_refiner_models.py [MODELS_DIR]     (default results/training/refiner-losses/final)
 """
@@ -30,16 +31,23 @@ def main(argv):
     with open("results/which_loss.json") as f:
         report = json.load(f)
     best = report["best_set_loss_on_validation"]
-    os.makedirs(OUT, exist_ok=True)
-    rows = []
+    logs = {}  # every run checked before any is written
     for loss in [best, "huber"]:
         src = os.path.join(models, f"{loss}-s0.pt")
         if not os.path.exists(src):
             raise SystemExit(f"publish_refiner_models: {src} not found (bash scripts/train_refiner_losses.sh final)")
+        logs[loss] = start_and_stop(src + ".jsonl")
+    revisions = sorted({start["revision"] for start, _ in logs.values()})
+    if len(revisions) > 1:
+        raise SystemExit(f"publish_refiner_models: the models come from several code revisions ({', '.join(revisions)})")
+    os.makedirs(OUT, exist_ok=True)
+    rows = []
+    for loss in [best, "huber"]:
+        src = os.path.join(models, f"{loss}-s0.pt")
         dst = os.path.join(OUT, f"ring-{loss}.pt")
         shutil.copyfile(src, dst)
         shutil.copyfile(src + ".jsonl", dst + ".jsonl")
-        s, stop = start_and_stop(src + ".jsonl")
+        s, stop = logs[loss]
         opts = " ".join(f"--loss-option {k}={str(v).lower()}" for k, v in sorted(s["loss_options"].items()) if k != "regularized")
         loss_flag = "" if loss == "huber" else f" --loss {s['loss']}" + (f" {opts}" if opts else "")
         cmd = (f"pcdist upsample train --model ring --data {s['data']} --splits data/splits.json --train-split train "
