@@ -142,13 +142,15 @@ add_test(NAME scripts.which_loss_table COMMAND /usr/bin/python3 ${CMAKE_CURRENT_
 add_test(NAME scripts.comparison_study_table COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_comparison_study_table.py)
 # scripts/publish_models.py: the published cells chosen by their mean validation F over seeds; refusals
 add_test(NAME scripts.publish_models COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_publish_models.py)
+# scripts/commit_training_state.sh: finished runs, runs in progress and the folders' choices, each in its commit
+add_test(NAME scripts.commit_training_state COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_commit_training_state.py)
 # scripts/publish_refiner_models.py: the chosen set loss and Huber with their commands; refusals
 add_test(NAME scripts.publish_refiner_models COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_publish_refiner_models.py)
 # a -DPCDIST_MARCH the compiler rejects is a configure error naming it
 add_test(NAME cmake.bad_march_is_a_configure_error
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cmake/test_bad_march.sh ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/bad-march)
 set_tests_properties(scripts.update_readme scripts.table_revision scripts.scene_intervals scripts.which_loss_table scripts.comparison_study_table
-  scripts.publish_models scripts.publish_refiner_models cmake.bad_march_is_a_configure_error
+  scripts.publish_models scripts.publish_refiner_models scripts.commit_training_state cmake.bad_march_is_a_configure_error
   PROPERTIES LABELS unit)
 # the core `pcdist` links no LibTorch (so no command but `upsample` loads it)
 set(upsample_executable "")
