@@ -43,15 +43,12 @@ bool DirectionChunks::next(Directions& chunk) {
 void SortedProjection::compute(const Cloud& cloud, const double* theta) {
   const auto n = static_cast<std::size_t>(cloud.rows());
   value.resize(n);
-  key.resize(n);
   const float* p = cloud.data();
   for (std::size_t i = 0; i < n; ++i) {
-    const double v = static_cast<double>(p[3 * i]) * theta[0] + static_cast<double>(p[3 * i + 1]) * theta[1] +
-                     static_cast<double>(p[3 * i + 2]) * theta[2];
-    value[i] = v;
-    key[i] = static_cast<float>(v);
+    value[i] = static_cast<double>(p[3 * i]) * theta[0] + static_cast<double>(p[3 * i + 1]) * theta[1] +
+                static_cast<double>(p[3 * i + 2]) * theta[2];
   }
-  radix_argsort(key, order, scratch);
+  radix_argsort(value, order, scratch);
 }
 
 OptionSpec projections_option() {

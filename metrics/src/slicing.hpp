@@ -52,8 +52,7 @@ OptionSpec seed_option();
 /// Buffers are reused across calls, one instance per thread.
 struct SortedProjection {
   std::vector<double> value;        ///< x_i . theta in double, input order
-  std::vector<std::uint32_t> order;  ///< sorting permutation (sorted on float32 keys)
-  std::vector<float> key;
+  std::vector<std::uint32_t> order;  ///< the stable sorting permutation of value
   std::vector<std::uint64_t> scratch;
 
   void compute(const Cloud& cloud, const double* theta);

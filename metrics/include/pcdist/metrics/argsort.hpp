@@ -1,6 +1,6 @@
 #pragma once
 /// @file argsort.hpp
-/// Stable argsort of float keys by LSD radix sort — the inner loop of the sliced metrics.
+/// Stable argsort of double keys by LSD radix sort — the inner loop of the sliced metrics.
 
 #include <cstdint>
 #include <vector>
@@ -12,9 +12,11 @@ namespace pcdist::metrics {
 /// @param keys     n values
 /// @param order    resized to n
 /// @param scratch  reusable buffer (avoids allocation in loops)
-/// @note O(n): three 11-bit passes over order-preserving integer images of the floats (passes where
-///   every key has the same digit are skipped); std::sort below 256 keys. Thread safe for distinct buffers.
-void radix_argsort(const std::vector<float>& keys, std::vector<std::uint32_t>& order,
+/// @note Exact, and O(n) unless many keys crowd into one bin: two 11-bit LSD passes over the bins
+///   floor((v - min) / (max - min) (2^22 - 1)), which are monotone in v, then each run of records sharing a
+///   bin is put in (value, index) order (insertion sort; std::sort above 16). std::stable_sort below 256
+///   keys or where max - min overflows. Thread safe for distinct buffers.
+void radix_argsort(const std::vector<double>& keys, std::vector<std::uint32_t>& order,
                    std::vector<std::uint64_t>& scratch);
 
 }  // namespace pcdist::metrics
