@@ -21,10 +21,10 @@ for path in "${changed[@]}"; do
   if [[ -L $path ]]; then extra+=("$path"); continue; fi
   case $path in
     *.pt.jsonl)
-      if /usr/bin/python3 scripts/table_support.py finished "$path"; then finished+=("${path%.pt.jsonl}")
-      elif [[ $(/usr/bin/python3 -c 'import json, sys; print(json.loads(open(sys.argv[1]).readline()).get("model"))' "$path") != ring_refiner ]]; then
-        running+=("${path%.pt.jsonl}")
-      fi ;;
+      case $(/usr/bin/python3 scripts/table_support.py state "$path") in
+        finished) finished+=("${path%.pt.jsonl}") ;;
+        running) running+=("${path%.pt.jsonl}") ;;
+      esac ;;
     */lr_choice.json|*/runs.txt|*/.gitignore) extra+=("$path") ;;
   esac
 done

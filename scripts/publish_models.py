@@ -37,14 +37,7 @@ CELL = re.compile(r"^(?P<net>ours|punet|3pu|pugan)-(?P<cell>(duplicate|interp)-(
 
 def read_log(path):
     """(start line, last epoch line) of a finished run's log; exits naming it when it has not finished."""
-    if not os.path.exists(path):
-        sys.exit(f"publish_models: {path} not found (bash scripts/train_studies.sh)")
-    if not table_support.finished(path):
-        sys.exit(f"publish_models: {path} has not reached its planned epochs (unfinished)")
-    with open(path) as f:
-        rows = [json.loads(line) for line in f if line.strip()]
-    start = next(r for r in rows if r.get("event") == "start")
-    last = max((r for r in rows if "epoch" in r and "val" in r), key=lambda r: r["epoch"])
+    start, _, last = table_support.finished_training_log(path, "publish_models")
     return start, last
 
 
@@ -113,9 +106,7 @@ def main(argv):
     pcdist = os.environ.get("PCDIST", "build/cli/pcdist")
     out, models, title, what_they_are = STUDIES[argv[0]](training)
     logs = {name: read_log(run + ".pt.jsonl") for name, run, _ in models}  # every run checked before any is written
-    revisions = {start["revision"] for start, _ in logs.values()}
-    if len(revisions) > 1:
-        sys.exit(f"publish_models: the models come from several code revisions ({', '.join(sorted(revisions))})")
+    revision = table_support.one_revision([start for start, _ in logs.values()], "publish_models")
     rows = []
     for name, run, chosen in models:
         start, last = logs[name]
@@ -133,7 +124,7 @@ def main(argv):
     text = [f"# {title}", "",
             f"Exported from `{training}` by `/usr/bin/python3 scripts/publish_models.py {argv[0]} {training}` (through "
             "`pcdist upsample export`, without their optimiser state), after `bash scripts/train_studies.sh` and "
-            f"`bash scripts/which_loss.sh`: {what_they_are}. All come from code revision `{revisions.pop()}`, trained "
+            f"`bash scripts/which_loss.sh`: {what_they_are}. All come from code revision `{revision}`, trained "
             "on the train split of data/splits.json and chosen on its validation split. Each `NAME.pt.jsonl` is the "
             "model's full training log (its first line: revision, configuration, data, splits, seed).", "",
             "```sh",

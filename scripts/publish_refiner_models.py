@@ -11,18 +11,18 @@ import os
 import shutil
 import sys
 
+sys.path.insert(0, os.path.dirname(__file__))
+import table_support  # noqa: E402
+
 OUT = "results/models/refiner"
+SCRIPT = "publish_refiner_models"
 
 
 def start_and_stop(log):
-    start = stop = None
-    with open(log) as f:
-        for line in f:
-            j = json.loads(line)
-            start = j if j.get("event") == "start" else start
-            stop = j if j.get("event") == "stop" else stop
-    if start is None or stop is None:
-        raise SystemExit(f"publish_refiner_models: {log} lacks a start or a stop line (unfinished run?)")
+    """The start and stop lines of a finished refiner's log (a refiner always ends with a stop line)."""
+    start, stop, _ = table_support.finished_training_log(log, SCRIPT)
+    if stop is None:
+        sys.exit(f"{SCRIPT}: {log} has no stop line")
     return start, stop
 
 
@@ -35,11 +35,9 @@ def main(argv):
     for loss in [best, "huber"]:
         src = os.path.join(models, f"{loss}-s0.pt")
         if not os.path.exists(src):
-            raise SystemExit(f"publish_refiner_models: {src} not found (bash scripts/train_refiner_losses.sh final)")
+            sys.exit(f"{SCRIPT}: {src} not found (bash scripts/train_refiner_losses.sh final)")
         logs[loss] = start_and_stop(src + ".jsonl")
-    revisions = sorted({start["revision"] for start, _ in logs.values()})
-    if len(revisions) > 1:
-        raise SystemExit(f"publish_refiner_models: the models come from several code revisions ({', '.join(revisions)})")
+    table_support.one_revision([start for start, _ in logs.values()], SCRIPT)
     os.makedirs(OUT, exist_ok=True)
     rows = []
     for loss in [best, "huber"]:

@@ -75,6 +75,39 @@ def finished(log):
     return stopped or done >= planned
 
 
+def training_state(log):
+    """What a training log's run needs next: "finished"; "running" (a patch network: its checkpoint resumes); or
+    "restarts" (an unfinished ring refiner: `--resume` does not continue it, it trains again from the start)."""
+    if finished(log):
+        return "finished"
+    with open(log) as f:
+        first = json.loads(f.readline())
+    return "restarts" if first.get("model") == "ring_refiner" else "running"
+
+
+def finished_training_log(path, script):
+    """(start line, stop line or None, last epoch line with validation scores or None) of a finished
+    `pcdist upsample train` log. Exits naming `script` and the log when it is missing or has not finished."""
+    if not os.path.exists(path):
+        sys.exit(f"{script}: {path} not found (bash scripts/train_studies.sh)")
+    if not finished(path):
+        sys.exit(f"{script}: {path} has not reached its planned epochs (unfinished)")
+    with open(path) as f:
+        rows = [json.loads(line) for line in f if line.strip()]
+    start = next(r for r in rows if r.get("event") == "start")
+    stop = next((r for r in reversed(rows) if r.get("event") == "stop"), None)
+    last = max((r for r in rows if "epoch" in r and "val" in r), key=lambda r: r["epoch"], default=None)
+    return start, stop, last
+
+
+def one_revision(starts, script):
+    """The code revision that every start line names; exits naming `script` when they name several."""
+    revisions = sorted({s["revision"] for s in starts})
+    if len(revisions) != 1:
+        sys.exit(f"{script}: the models come from several code revisions ({', '.join(revisions)})")
+    return revisions[0]
+
+
 def read_json(path):
     with open(path) as f:
         return json.load(f)
@@ -113,7 +146,11 @@ def emd_scope_of(report):
 
 
 if __name__ == "__main__":
-    # `table_support.py finished LOG`: exit 0 when the training log reached its planned epochs, 1 when not yet
-    if len(sys.argv) != 3 or sys.argv[1] != "finished":
-        sys.exit("usage: table_support.py finished LOG.pt.jsonl")
+    # `table_support.py finished LOG`: exit 0 when the training log's run is over, 1 when not yet;
+    # `table_support.py state LOG`: print training_state (finished, running or restarts)
+    if len(sys.argv) != 3 or sys.argv[1] not in ("finished", "state"):
+        sys.exit("usage: table_support.py finished|state LOG.pt.jsonl")
+    if sys.argv[1] == "state":
+        print(training_state(sys.argv[2]))
+        sys.exit(0)
     sys.exit(0 if finished(sys.argv[2]) else 1)

@@ -68,7 +68,7 @@ class PublishRefinerModels(unittest.TestCase):
         refiner_run(self.models, "huber", finished=False)
         r = self.publish()
         self.assertEqual(r.returncode, 1)
-        self.assertIn("huber-s0.pt.jsonl lacks a start or a stop line", r.stderr)
+        self.assertIn("huber-s0.pt.jsonl has not reached its planned epochs", r.stderr)
         refiner_run(self.models, "huber", revision="def")
         r = self.publish()
         self.assertEqual(r.returncode, 1)
