@@ -92,6 +92,7 @@ SlicedGromovWassersteinResult sliced_gromov_wasserstein(const Cloud& x, const Cl
 
   struct Workspace {
     detail::SortedProjection px, py;
+    std::vector<std::uint64_t> sort_buffer;  // shared by px and py
     std::vector<double> u, v, v_reversed;
   };
   const bool parallel = parallel::kSlicedMinProjectedPoints <= static_cast<double>(L) * static_cast<double>(x.rows() + y.rows());
@@ -100,8 +101,8 @@ SlicedGromovWassersteinResult sliced_gromov_wasserstein(const Cloud& x, const Cl
   const detail::SlicedSum s = detail::sum_over_directions<Workspace>(
       chunks, gradients, parallel, options.progress,
       [&](Workspace& w, const double* theta, double* coef_x, double* coef_y) {
-        w.px.compute(x, theta);
-        w.py.compute(y, theta);
+        w.px.compute(x, theta, w.sort_buffer);
+        w.py.compute(y, theta, w.sort_buffer);
         w.u.resize(n);
         w.v.resize(n);
         w.v_reversed.resize(n);

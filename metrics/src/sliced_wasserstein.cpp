@@ -116,6 +116,7 @@ SlicedWassersteinResult sliced_wasserstein(const Cloud& x, const Cloud& y, const
 
   struct Workspace {
     detail::SortedProjection px, py;
+    std::vector<std::uint64_t> sort_buffer;  // shared by px and py
   };
   const bool parallel = parallel::kSlicedMinProjectedPoints <= static_cast<double>(L) * static_cast<double>(x.rows() + y.rows());
   const detail::SlicedGradients gradients{.x_rows = options.compute_gradient ? x.rows() : 0,
@@ -127,15 +128,15 @@ SlicedWassersteinResult sliced_wasserstein(const Cloud& x, const Cloud& y, const
             [&, a = options.x_weights.empty() ? uniform_weights(x.rows()) : options.x_weights,
              b = options.y_weights.empty() ? uniform_weights(y.rows()) : options.y_weights](
                 Workspace& w, const double* theta, double* coef_x, double* coef_y) {
-              w.px.compute(x, theta);
-              w.py.compute(y, theta);
+              w.px.compute(x, theta, w.sort_buffer);
+              w.py.compute(y, theta, w.sort_buffer);
               return weighted_wasserstein_1d(w.px, w.py, options.p, a, b, coef_x, coef_y);
             })
       : detail::sum_over_directions<Workspace>(
             chunks, gradients, parallel, options.progress,
             [&](Workspace& w, const double* theta, double* coef_x, double* coef_y) {
-              w.px.compute(x, theta);
-              w.py.compute(y, theta);
+              w.px.compute(x, theta, w.sort_buffer);
+              w.py.compute(y, theta, w.sort_buffer);
               return wasserstein_1d(w.px, w.py, options.p, coef_x, coef_y);
             });
   const double mean = s.sum / L;

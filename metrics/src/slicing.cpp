@@ -40,7 +40,7 @@ bool DirectionChunks::next(Directions& chunk) {
   return true;
 }
 
-void SortedProjection::compute(const Cloud& cloud, const double* theta) {
+void SortedProjection::compute(const Cloud& cloud, const double* theta, std::vector<std::uint64_t>& sort_buffer) {
   const auto n = static_cast<std::size_t>(cloud.rows());
   value.resize(n);
   const float* p = cloud.data();
@@ -48,7 +48,7 @@ void SortedProjection::compute(const Cloud& cloud, const double* theta) {
     value[i] = static_cast<double>(p[3 * i]) * theta[0] + static_cast<double>(p[3 * i + 1]) * theta[1] +
                 static_cast<double>(p[3 * i + 2]) * theta[2];
   }
-  radix_argsort(value, order, scratch);
+  radix_argsort(value, order, sort_buffer);
 }
 
 OptionSpec projections_option() {
